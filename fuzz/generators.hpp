@@ -1,0 +1,177 @@
+// Seeded generators of adversarial configurations for the predicates.
+//
+// Every coordinate is float-representable, so that every kernel sees exactly the same
+// geometry and differences between kernels come from arithmetic alone.
+//
+// Families:
+//   random          uniform 24-bit coordinates in [-1, 1)
+//   degenerate      exactly collinear (2D) or coplanar (3D) points. Half are small-integer
+//                   grid points on a line or plane (exact in double, hard for float); half are
+//                   multi-scale points (few significant bits, scales 2^-30..2^30) on a dyadic
+//                   line y = a x or plane z = a x + b y through the origin: their differences
+//                   need up to 65 bits, so even double rounds them and the sign is often wrong.
+//   near_degenerate a degenerate configuration with one coordinate moved by 1 to 4 float ulps
+// and any of them scaled by a power of two 2^s, s in [-60, 60] (exact: it moves exponents only).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string_view>
+
+#include <sightline/fuzz/rng.hpp>
+#include <sightline/geom/point.hpp>
+
+namespace sightline::gen {
+
+enum class Family { random, degenerate, near_degenerate };
+
+constexpr std::string_view to_string(Family f) {
+  switch (f) {
+    case Family::random: return "random";
+    case Family::degenerate: return "degenerate";
+    case Family::near_degenerate: return "near-degenerate";
+  }
+  return "?";
+}
+
+inline bool is_float(double x) { return static_cast<double>(static_cast<float>(x)) == x; }
+
+// A uniform float in [-1, 1) with a full 24-bit mantissa grid.
+inline double uniform_coordinate(Rng& rng) {
+  return static_cast<double>(rng.uniform_int(-(1 << 24), (1 << 24) - 1)) * 0x1p-24;
+}
+
+// x moved by k float ulps (k may be negative); stays float-representable.
+inline double float_ulps(double x, int k) {
+  float f = static_cast<float>(x);
+  const float dir = k > 0 ? INFINITY : -INFINITY;
+  for (int i = 0; i < (k > 0 ? k : -k); ++i) f = std::nextafter(f, dir);
+  return f;
+}
+
+// A random scale 2^s with s uniform in [lo, hi].
+inline double random_scale(Rng& rng, int lo = -60, int hi = 60) {
+  return std::ldexp(1.0, static_cast<int>(rng.uniform_int(lo, hi)));
+}
+
+namespace detail {
+
+// A small odd integer times 2^k: few significant bits, any scale.
+inline double multiscale_value(Rng& rng, int spread) {
+  const double m = static_cast<double>(2 * rng.uniform_int(0, 15) + 1);
+  const int k = static_cast<int>(rng.uniform_int(-spread, spread));
+  return (rng.coin() ? -1.0 : 1.0) * std::ldexp(m, k);
+}
+
+inline double dyadic_slope(Rng& rng) {
+  return static_cast<double>(rng.uniform_int(-31, 31)) * 0x1p-4;  // a/16 with |a| < 32
+}
+
+// Points (x_i, a x_i + c) on a dyadic line; each coordinate checked float-representable.
+template <std::size_t N>
+std::array<Point2<double>, N> on_line(Rng& rng) {
+  for (;;) {
+    std::array<Point2<double>, N> pts;
+    bool ok = true;
+    if (rng.coin()) {  // small-integer grid line p + t d
+      const double px = static_cast<double>(rng.uniform_int(-(1 << 12), 1 << 12));
+      const double py = static_cast<double>(rng.uniform_int(-(1 << 12), 1 << 12));
+      const double dx = static_cast<double>(rng.uniform_int(-(1 << 10), 1 << 10));
+      const double dy = static_cast<double>(rng.uniform_int(-(1 << 10), 1 << 10));
+      for (auto& p : pts) {
+        const double t = static_cast<double>(rng.uniform_int(-(1 << 10), 1 << 10));
+        p = {px + t * dx, py + t * dy};
+      }
+    } else {  // multi-scale points on the line y = a x through the origin
+      const double a = dyadic_slope(rng);
+      for (auto& p : pts) {
+        p.x = multiscale_value(rng, 30);
+        p.y = a * p.x;  // exact: 10 significant bits
+      }
+    }
+    for (const auto& p : pts) ok = ok && is_float(p.x) && is_float(p.y);
+    if (ok) return pts;
+  }
+}
+
+template <std::size_t N>
+std::array<Point3<double>, N> on_plane(Rng& rng) {
+  for (;;) {
+    std::array<Point3<double>, N> pts;
+    const double a = dyadic_slope(rng), b = dyadic_slope(rng);
+    const bool grid = rng.coin();
+    const double c = grid ? static_cast<double>(rng.uniform_int(-(1 << 10), 1 << 10)) : 0.0;
+    bool ok = true;
+    for (auto& p : pts) {
+      if (grid) {
+        p.x = static_cast<double>(rng.uniform_int(-(1 << 12), 1 << 12));
+        p.y = static_cast<double>(rng.uniform_int(-(1 << 12), 1 << 12));
+      } else {  // x and y share one scale per point; the scales differ by up to 2^60
+        const double scale = std::ldexp(1.0, static_cast<int>(rng.uniform_int(-30, 30)));
+        p.x = static_cast<double>(rng.uniform_int(-31, 31)) * scale;
+        p.y = static_cast<double>(rng.uniform_int(-31, 31)) * scale;
+      }
+      p.z = a * p.x + b * p.y + c;
+      ok = ok && is_float(p.x) && is_float(p.y) && is_float(p.z);
+    }
+    // The plane z = a x + b y + c is exactly representable only if every z is a float.
+    if (ok) return pts;
+  }
+}
+
+template <class P>
+void scale_all(P* pts, std::size_t n, double s) {
+  for (std::size_t i = 0; i < n; ++i) {
+    pts[i].x *= s;
+    pts[i].y *= s;
+    if constexpr (requires { pts[i].z; }) pts[i].z *= s;
+  }
+}
+
+}  // namespace detail
+
+// Three points in the plane from the given family, scaled by a random power of two
+// (except for `random`, which stays in [-1, 1)).
+inline std::array<Point2<double>, 3> points2(Rng& rng, Family family, bool scaled = true) {
+  std::array<Point2<double>, 3> pts;
+  if (family == Family::random) {
+    for (auto& p : pts) p = {uniform_coordinate(rng), uniform_coordinate(rng)};
+  } else {
+    pts = detail::on_line<3>(rng);
+    if (family == Family::near_degenerate) {
+      auto& p = pts[rng.uniform_int(0, 2)];
+      double& c = rng.coin() ? p.x : p.y;
+      const int k = static_cast<int>(rng.uniform_int(1, 4));
+      c = float_ulps(c, rng.coin() ? k : -k);
+    }
+  }
+  if (scaled) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
+  return pts;
+}
+
+inline std::array<Point3<double>, 4> points3(Rng& rng, Family family, bool scaled = true) {
+  std::array<Point3<double>, 4> pts;
+  if (family == Family::random) {
+    for (auto& p : pts) p = {uniform_coordinate(rng), uniform_coordinate(rng), uniform_coordinate(rng)};
+  } else {
+    pts = detail::on_plane<4>(rng);
+    if (family == Family::near_degenerate) {
+      auto& p = pts[rng.uniform_int(0, 3)];
+      const auto axis = rng.uniform_int(0, 2);
+      double& c = axis == 0 ? p.x : (axis == 1 ? p.y : p.z);
+      const int k = static_cast<int>(rng.uniform_int(1, 4));
+      c = float_ulps(c, rng.coin() ? k : -k);
+    }
+  }
+  if (scaled) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
+  return pts;
+}
+
+// Convenience names for the common cases (what a user calls from a property test).
+inline std::array<Point2<double>, 3> nearly_collinear_2d(Rng& rng) { return points2(rng, Family::near_degenerate); }
+inline std::array<Point2<double>, 3> collinear_2d(Rng& rng) { return points2(rng, Family::degenerate); }
+inline std::array<Point3<double>, 4> nearly_coplanar_3d(Rng& rng) { return points3(rng, Family::near_degenerate); }
+inline std::array<Point3<double>, 4> coplanar_3d(Rng& rng) { return points3(rng, Family::degenerate); }
+
+}  // namespace sightline::gen

@@ -1,0 +1,119 @@
+// `cgal-epick` and `cgal-epeck`: CGAL's Exact_predicates_inexact_constructions_kernel and
+// Exact_predicates_exact_constructions_kernel behind sightline's kernel interface, for
+// interop and a second opinion. Both have exact predicates (CGAL filters them itself).
+// Including this header costs ~10 s of compile time: keep it out of ordinary code.
+#pragma once
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <string>
+#include <type_traits>
+
+#include <gmpxx.h>
+
+#include <sightline/geom/kernel/double_kernel.hpp>
+#include <sightline/geom/kernel/concept.hpp>
+#include <sightline/predicates/rounding.hpp>
+
+namespace sightline {
+
+template <class CK>
+struct CgalKernelBase {
+  using FT = typename CK::FT;
+  using P2 = typename CK::Point_2;
+  using P3 = typename CK::Point_3;
+  static constexpr PrecisionTag predicate_tag = PrecisionTag::exact;
+
+  static Sign from_cgal(CGAL::Sign s) { return s == CGAL::POSITIVE ? Sign::positive : (s == CGAL::NEGATIVE ? Sign::negative : Sign::zero); }
+  static P2 cgal(const Point2<FT>& p) { return P2(p.x, p.y); }
+  static P3 cgal(const Point3<FT>& p) { return P3(p.x, p.y, p.z); }
+
+  // orient2d — Exact (CGAL::orientation): positive when p, q, r turn counter-clockwise.
+  Sign orient2d(const Point2<FT>& p, const Point2<FT>& q, const Point2<FT>& r) const {
+    return from_cgal(CGAL::orientation(cgal(p), cgal(q), cgal(r)));
+  }
+  // orient3d — Exact (CGAL::orientation): the sign of det[q - p, r - p, s - p].
+  Sign orient3d(const Point3<FT>& p, const Point3<FT>& q, const Point3<FT>& r, const Point3<FT>& s) const {
+    return from_cgal(CGAL::orientation(cgal(p), cgal(q), cgal(r), cgal(s)));
+  }
+  // side_of_plane — Exact: CGAL's Plane_3(a, b, c, d).oriented_side, positive where the
+  // normal (a, b, c) points.
+  Sign side_of_plane(const Plane3<FT>& h, const Point3<FT>& s) const {
+    typename CK::Plane_3 plane(h.normal.x, h.normal.y, h.normal.z, h.offset);
+    return from_cgal(plane.oriented_side(cgal(s)));
+  }
+  Sign side_of_plane(const PlaneThroughPoints<FT>& h, const Point3<FT>& s) const { return orient3d(h.p, h.q, h.r, s); }
+  // dot_sign — Exact (CGAL::angle on vectors: acute is positive).
+  Sign dot_sign(const Vector2<FT>& a, const Vector2<FT>& b) const {
+    return angle_sign(CGAL::angle(typename CK::Vector_2(a.x, a.y), typename CK::Vector_2(b.x, b.y)));
+  }
+  Sign dot_sign(const Vector3<FT>& a, const Vector3<FT>& b) const {
+    return angle_sign(CGAL::angle(typename CK::Vector_3(a.x, a.y, a.z), typename CK::Vector_3(b.x, b.y, b.z)));
+  }
+  Sign compare_coordinate(const Point2<FT>& p, const Point2<FT>& q, int axis) const {
+    check_axis(axis, 2);
+    return from_cgal(axis == 0 ? CGAL::compare_x(cgal(p), cgal(q)) : CGAL::compare_y(cgal(p), cgal(q)));
+  }
+  Sign compare_coordinate(const Point3<FT>& p, const Point3<FT>& q, int axis) const {
+    check_axis(axis, 3);
+    const P3 a = cgal(p), b = cgal(q);
+    return from_cgal(axis == 0 ? CGAL::compare_x(a, b) : (axis == 1 ? CGAL::compare_y(a, b) : CGAL::compare_z(a, b)));
+  }
+  // compare_squared_distance — Exact (CGAL::compare_distance_to_point).
+  Sign compare_squared_distance(const Point2<FT>& p, const Point2<FT>& q, const Point2<FT>& r) const {
+    return from_cgal(CGAL::compare_distance_to_point(cgal(p), cgal(q), cgal(r)));
+  }
+  Sign compare_squared_distance(const Point3<FT>& p, const Point3<FT>& q, const Point3<FT>& r) const {
+    return from_cgal(CGAL::compare_distance_to_point(cgal(p), cgal(q), cgal(r)));
+  }
+
+ private:
+  static Sign angle_sign(CGAL::Angle a) { return a == CGAL::ACUTE ? Sign::positive : (a == CGAL::OBTUSE ? Sign::negative : Sign::zero); }
+  static void check_axis(int axis, int dim) {
+    if (axis < 0 || axis >= dim) throw Error(ErrorCode::bad_argument, "axis " + std::to_string(axis) + " out of range");
+  }
+};
+
+// Epick: double coordinates, filtered exact predicates, rounded constructions.
+struct CgalEpickKernel : CgalKernelBase<CGAL::Epick> {
+  static constexpr bool exact_constructions = false;
+  std::string name() const { return "cgal-epick"; }
+  double number(double x, bool* inexact = nullptr) const { return DoubleKernel{}.number(x, inexact); }
+  double number(const mpq_class& q, bool* inexact = nullptr) const { return DoubleKernel{}.number(q, inexact); }
+  double to_double(double x) const { return x; }
+  mpq_class to_rational(double x) const { return mpq_class(x); }
+};
+
+// CGAL's exact rational is mpq_class or Boost's gmp_rational, as CGAL was configured.
+template <class To, class From>
+To convert(const From& x) {
+  if constexpr (std::is_same_v<To, From>) return x;
+  else if constexpr (std::is_same_v<From, mpq_class>) return To(x.get_mpq_t());
+  else return mpq_class(x.backend().data());
+}
+
+// Epeck: lazy exact rationals (mpq_class underneath when CGAL uses gmpxx).
+struct CgalEpeckKernel : CgalKernelBase<CGAL::Epeck> {
+  using FT = CGAL::Epeck::FT;
+  static constexpr bool exact_constructions = true;
+  std::string name() const { return "cgal-epeck"; }
+  FT number(double x, bool* inexact = nullptr) const {
+    require_finite(x);
+    if (inexact) *inexact = false;
+    return FT(x);
+  }
+  FT number(const mpq_class& q, bool* inexact = nullptr) const {
+    if (inexact) *inexact = false;
+    return FT(convert<CGAL::Epeck::FT::ET>(q));
+  }
+  double to_double(const FT& x) const { return round_to_double(to_rational(x)); }
+  mpq_class to_rational(const FT& x) const {
+    return convert<mpq_class>(x.exact());
+  }
+};
+
+static_assert(Kernel<CgalEpickKernel>);
+static_assert(Kernel<CgalEpeckKernel>);
+
+}  // namespace sightline

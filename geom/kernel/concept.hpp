@@ -1,0 +1,48 @@
+// What a kernel provides. Algorithms in geom/ take a kernel object (last, with a default)
+// and decide only through these predicates; a kernel that misses one fails to compile at
+// the algorithm that needs it, naming the missing requirement.
+#pragma once
+
+#include <concepts>
+#include <string>
+
+#include <gmpxx.h>
+
+#include <sightline/geom/plane.hpp>
+#include <sightline/geom/point.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline {
+
+template <class K>
+concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<typename K::FT>& p2,
+                          const Point3<typename K::FT>& p3, const Vector2<typename K::FT>& v2,
+                          const Vector3<typename K::FT>& v3, const Plane3<typename K::FT>& plane,
+                          const PlaneThroughPoints<typename K::FT>& plane3, double x, const mpq_class& q,
+                          bool* inexact, int axis) {
+  typename K::FT;
+  // Identity: the name used by eval and the CLI ("double", "mpfr:100"), and how far its
+  // predicates can be trusted.
+  { k.name() } -> std::convertible_to<std::string>;
+  { K::predicate_tag } -> std::convertible_to<PrecisionTag>;
+  { K::exact_constructions } -> std::convertible_to<bool>;
+  // Input conversion: every kernel receives the same coordinates, rounds them to nearest
+  // and says when that was inexact; non-finite or unrepresentable input throws an Error.
+  { k.number(x, inexact) } -> std::same_as<typename K::FT>;
+  { k.number(q, inexact) } -> std::same_as<typename K::FT>;
+  { k.to_double(a) } -> std::same_as<double>;
+  { k.to_rational(a) } -> std::same_as<mpq_class>;
+  // Predicates.
+  { k.orient2d(p2, p2, p2) } -> std::same_as<Sign>;
+  { k.orient3d(p3, p3, p3, p3) } -> std::same_as<Sign>;
+  { k.side_of_plane(plane, p3) } -> std::same_as<Sign>;
+  { k.side_of_plane(plane3, p3) } -> std::same_as<Sign>;
+  { k.dot_sign(v2, v2) } -> std::same_as<Sign>;
+  { k.dot_sign(v3, v3) } -> std::same_as<Sign>;
+  { k.compare_coordinate(p2, p2, axis) } -> std::same_as<Sign>;
+  { k.compare_coordinate(p3, p3, axis) } -> std::same_as<Sign>;
+  { k.compare_squared_distance(p2, p2, p2) } -> std::same_as<Sign>;
+  { k.compare_squared_distance(p3, p3, p3) } -> std::same_as<Sign>;
+};
+
+}  // namespace sightline

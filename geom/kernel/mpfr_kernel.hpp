@@ -1,0 +1,46 @@
+// `mpfr:N`: every operation rounded to nearest at N mantissa bits (2 <= N <= 4096), for
+// precision sweeps (11 ~ half, 24 ~ float, 53 ~ double, 113 ~ quad). Naive predicates.
+// Inputs are rounded to N bits too, so below 24 bits even float-grid inputs move.
+#pragma once
+
+#include <string>
+
+#include <gmpxx.h>
+
+#include <sightline/geom/kernel/naive.hpp>
+#include <sightline/predicates/mpfr_number.hpp>
+#include <sightline/predicates/rounding.hpp>
+
+namespace sightline {
+
+class MpfrKernel : public NaiveKernelBase<MpfrKernel, MpfrNumber> {
+ public:
+  static constexpr PrecisionTag predicate_tag = PrecisionTag::inexact;
+  static constexpr bool exact_constructions = false;
+
+  explicit MpfrKernel(int bits = 53) : bits_(bits) {
+    if (bits < MpfrNumber::min_bits || bits > MpfrNumber::max_bits)
+      throw Error(ErrorCode::unknown_kernel, "mpfr:" + std::to_string(bits) + ": the mantissa must have between " +
+                                                 std::to_string(MpfrNumber::min_bits) + " and " +
+                                                 std::to_string(MpfrNumber::max_bits) + " bits");
+  }
+  int bits() const { return bits_; }
+  std::string name() const { return "mpfr:" + std::to_string(bits_); }
+
+  MpfrNumber number(double x, bool* inexact = nullptr) const {
+    require_finite(x);
+    return MpfrNumber(bits_, x, inexact);
+  }
+  MpfrNumber number(const mpq_class& q, bool* inexact = nullptr) const { return MpfrNumber(bits_, q, inexact); }
+  double to_double(const MpfrNumber& x) const { return x.to_double(); }
+  mpq_class to_rational(const MpfrNumber& x) const { return x.to_rational(); }
+  Sign sign_of(const MpfrNumber& v) const {
+    if (v.is_nan()) throw Error(ErrorCode::non_finite_result, "the evaluation produced NaN");
+    return v.sign();
+  }
+
+ private:
+  int bits_;
+};
+
+}  // namespace sightline

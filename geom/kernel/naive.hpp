@@ -1,0 +1,79 @@
+// The predicates of every kernel that evaluates the polynomials directly in its own number
+// type: float, double and mpfr:N (each operation rounded, so Inexact) and exact (GMP
+// rationals, so Exact). One body, shared through CRTP; the derived kernel supplies its
+// number type, its conversions and `sign_of`.
+#pragma once
+
+#include <string>
+
+#include <sightline/geom/plane.hpp>
+#include <sightline/geom/point.hpp>
+#include <sightline/predicates/error.hpp>
+#include <sightline/predicates/polynomials.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline {
+
+// The sign of a rounded float or double value. A NaN means the evaluation overflowed
+// (inf - inf): the kernel has no answer, and says so rather than guessing.
+template <class T>
+Sign naive_sign(T v) {
+  if (v > 0) return Sign::positive;
+  if (v < 0) return Sign::negative;
+  if (v == 0) return Sign::zero;
+  throw Error(ErrorCode::non_finite_result, "the evaluation overflowed to NaN");
+}
+
+template <class Derived, class FTType>
+struct NaiveKernelBase {
+  using FT = FTType;
+
+  // orient2d — Inexact (float, double, mpfr:N) or Exact (exact): the sign of the rounded
+  // (resp. exact) value of det[q - p, r - p]; positive when p, q, r turn counter-clockwise.
+  Sign orient2d(const Point2<FT>& p, const Point2<FT>& q, const Point2<FT>& r) const {
+    return self().sign_of(poly::orient2d(p.x, p.y, q.x, q.y, r.x, r.y));
+  }
+  // orient3d — as orient2d, for det[q - p, r - p, s - p].
+  Sign orient3d(const Point3<FT>& p, const Point3<FT>& q, const Point3<FT>& r, const Point3<FT>& s) const {
+    return self().sign_of(poly::orient3d(p.x, p.y, p.z, q.x, q.y, q.z, r.x, r.y, r.z, s.x, s.y, s.z));
+  }
+  // side_of_plane — the sign of n . s + d, positive on the side the normal points to.
+  Sign side_of_plane(const Plane3<FT>& h, const Point3<FT>& s) const {
+    return self().sign_of(poly::plane_value(h.normal.x, h.normal.y, h.normal.z, h.offset, s.x, s.y, s.z));
+  }
+  // side_of_plane — through three points: orient3d(p, q, r, s).
+  Sign side_of_plane(const PlaneThroughPoints<FT>& h, const Point3<FT>& s) const { return orient3d(h.p, h.q, h.r, s); }
+  // dot_sign — the sign of a . b.
+  Sign dot_sign(const Vector2<FT>& a, const Vector2<FT>& b) const { return self().sign_of(poly::dot2(a.x, a.y, b.x, b.y)); }
+  Sign dot_sign(const Vector3<FT>& a, const Vector3<FT>& b) const {
+    return self().sign_of(poly::dot3(a.x, a.y, a.z, b.x, b.y, b.z));
+  }
+  // compare_coordinate — the sign of p[axis] - q[axis]; exact in every kernel (no rounding).
+  Sign compare_coordinate(const Point2<FT>& p, const Point2<FT>& q, int axis) const {
+    return compare(axis == 0 ? p.x : p.y, axis == 0 ? q.x : q.y, axis, 2);
+  }
+  Sign compare_coordinate(const Point3<FT>& p, const Point3<FT>& q, int axis) const {
+    const FT& a = axis == 0 ? p.x : (axis == 1 ? p.y : p.z);
+    const FT& b = axis == 0 ? q.x : (axis == 1 ? q.y : q.z);
+    return compare(a, b, axis, 3);
+  }
+  // compare_squared_distance — the sign of |p - q|^2 - |p - r|^2.
+  Sign compare_squared_distance(const Point2<FT>& p, const Point2<FT>& q, const Point2<FT>& r) const {
+    return self().sign_of(poly::sqdist_difference2(p.x, p.y, q.x, q.y, r.x, r.y));
+  }
+  Sign compare_squared_distance(const Point3<FT>& p, const Point3<FT>& q, const Point3<FT>& r) const {
+    return self().sign_of(poly::sqdist_difference3(p.x, p.y, p.z, q.x, q.y, q.z, r.x, r.y, r.z));
+  }
+
+ private:
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+  static Sign compare(const FT& a, const FT& b, int axis, int dim) {
+    if (axis < 0 || axis >= dim)
+      throw Error(ErrorCode::bad_argument, "axis " + std::to_string(axis) + " out of range for dimension " + std::to_string(dim));
+    if (a < b) return Sign::negative;
+    if (b < a) return Sign::positive;
+    return Sign::zero;
+  }
+};
+
+}  // namespace sightline

@@ -1,0 +1,260 @@
+// Filtered exact predicates on double coordinates: a floating-point filter with a proven
+// error bound decides whenever it can; otherwise the sign is computed exactly, first with
+// stack expansions (no heap), and with GMP rationals only outside the expansions' range.
+//
+// Every bound below assumes IEEE binary64, round to nearest even, no FMA contraction
+// (config.hpp refuses -ffast-math; the build passes -ffp-contract=off).
+//   u   = 2^-53, the unit roundoff;
+//   eta = 2^-1075, half the smallest subnormal: the absolute error a product can take
+//         beyond its relative error when it underflows. Sums never add underflow error
+//         (a sum that lands below the normal range is exact).
+// Overflow needs no range check on the fast path: an overflowing intermediate becomes inf
+// or NaN, which makes the bound inf or the comparison false, so the filter never certifies
+// and the exact path (which checks its own range) takes over.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <tuple>
+
+#include <gmpxx.h>
+
+#include <sightline/predicates/config.hpp>
+#include <sightline/predicates/error.hpp>
+#include <sightline/predicates/expansion.hpp>
+#include <sightline/predicates/polynomials.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline::filtered {
+
+// Per-thread counts of how often the filter could not decide. Counting the fallbacks costs
+// nothing on the fast path; counting every call is compiled in only with SIGHTLINE_FILTER_STATS.
+struct Stats {
+  std::uint64_t calls = 0;                // only with SIGHTLINE_FILTER_STATS
+  std::uint64_t expansion_fallbacks = 0;  // decided exactly on the stack
+  std::uint64_t gmp_fallbacks = 0;        // decided with GMP rationals (outside the expansion range)
+};
+inline thread_local Stats stats;
+
+namespace detail {
+
+#if defined(SIGHTLINE_FILTER_STATS)
+inline void count_call() noexcept { ++stats.calls; }
+#else
+inline void count_call() noexcept {}
+#endif
+
+// Bound for an expression whose every monomial carries at most K rounding factors
+// (a rounded difference of inputs counts one, a product adds those of both operands plus
+// one, a sum the larger of its operands' plus one). With `perm` the floating-point value of
+// the same expression over absolute values:
+//   |fl(E) - E| <= gamma''_K * P  and  P <= perm / (1-u)^K,  gamma''_K = (1 + u/(1-u))^K - 1,
+// and the bound itself is computed with one more rounding, so it suffices that
+//   C_K >= gamma''_K / (1-u)^(K+1) = K u (1 + O(K^2 u)).
+// For K <= 20 the O(K^2 u) term is below 5e-14, far under the 2^-40 margin taken here.
+template <int K>
+constexpr double sum_of_products_bound() {
+  static_assert(K >= 1 && K <= 20);
+  return K * 0x1p-53 * (1.0 + 0x1p-40);
+}
+
+// An absolute term for underflow: at most 16 products in one expression here, each off by
+// at most eta = 2^-1075 beyond its relative error, 16 eta = 2^-1071 < 2^-1070.
+inline constexpr double underflow_guard = 0x1p-1070;
+
+inline void require_finite(const double* v, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(v[i]))
+      throw Error(ErrorCode::non_finite, "non-finite coordinate " + std::to_string(v[i]) + " passed to a predicate");
+}
+
+// The certified range of the expansion path for a polynomial of degree D in the inputs.
+// Underflow: every input is a multiple of 2^G, G the smallest ulp exponent of a nonzero
+// input; every intermediate of degree d is then a multiple of 2^(dG), and TwoProduct's error
+// term is representable as long as that grid is no finer than the subnormals: D*G >= -1074.
+// Overflow: |inputs| < 2^(E+1) makes every intermediate smaller than 16 * 2^(D(E+2)),
+// which stays below 2^1023 when E <= 1000/D - 2.
+template <int D>
+bool expansion_range_ok(const double* v, std::size_t n) noexcept {
+  int min_ulp_exponent = 1 << 20;
+  int max_exponent = -(1 << 20);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (v[i] == 0.0) continue;
+    const int e = std::ilogb(v[i]);
+    max_exponent = e > max_exponent ? e : max_exponent;
+    const int ulp = e - 52 < -1074 ? -1074 : e - 52;
+    min_ulp_exponent = ulp < min_ulp_exponent ? ulp : min_ulp_exponent;
+  }
+  if (max_exponent == -(1 << 20)) return true;  // all zero
+  return D * min_ulp_exponent >= -1074 && max_exponent <= 1000 / D - 2;
+}
+
+// The exact sign of poly(inputs...), for a polynomial of degree D.
+template <int D, std::size_t N, class Poly>
+Sign exact_sign(const std::array<double, N>& in, Poly poly) {
+  require_finite(in.data(), N);
+  if (expansion_range_ok<D>(in.data(), N)) {
+    ++stats.expansion_fallbacks;
+    return std::apply([&](auto... x) { return poly(expansion::Expansion<1>(x)...).sign(); }, in);
+  }
+  ++stats.gmp_fallbacks;
+  return std::apply(
+      [&](auto... x) {
+        const mpq_class v = poly(mpq_class(x)...);
+        const int s = sgn(v);
+        return s > 0 ? Sign::positive : (s < 0 ? Sign::negative : Sign::zero);
+      },
+      in);
+}
+
+inline Sign certified(double value, double bound, bool& decided) noexcept {
+  // Written so that a NaN value or bound certifies nothing.
+  decided = true;
+  if (value > bound) return Sign::positive;
+  if (-value > bound) return Sign::negative;
+  decided = false;
+  return Sign::zero;
+}
+
+}  // namespace detail
+
+// ---------------------------------------------------------------------------------------
+// orient2d(p, q, r) — Filtered.
+// Contract: the sign of det[q - p, r - p]; positive when p, q, r turn counter-clockwise,
+//   zero when they are collinear (including coincident points).
+// Range: every finite double. The filter decides when |det| exceeds its bound; the
+//   expansion path covers inputs up to 2^498 in magnitude with ulps no finer than 2^-537;
+//   GMP covers everything else.
+// Bound: Shewchuk's ccwerrboundA = (3 + 16u)u times |l| + |r| (l, r the two rounded
+//   products), plus the underflow guard (two products, each off by at most eta).
+// Source: Shewchuk 1997, orient2d stage A; the underflow term is ours.
+inline Sign orient2d(double px, double py, double qx, double qy, double rx, double ry) {
+  detail::count_call();
+  const double ux = qx - px, uy = qy - py, vx = rx - px, vy = ry - py;
+  const double l = ux * vy, r = uy * vx;
+  const double det = l - r;
+  constexpr double ccwerrboundA = (3.0 + 16.0 * 0x1p-53) * 0x1p-53;
+  const double bound = ccwerrboundA * (std::fabs(l) + std::fabs(r)) + detail::underflow_guard;
+  bool decided;
+  const Sign s = detail::certified(det, bound, decided);
+  if (decided) return s;
+  return detail::exact_sign<2>(std::array{px, py, qx, qy, rx, ry},
+                               [](const auto&... x) { return poly::orient2d(x...); });
+}
+
+// ---------------------------------------------------------------------------------------
+// orient3d(p, q, r, s) — Filtered.
+// Contract: the sign of det[q - p, r - p, s - p]; positive when s lies on the side of the
+//   plane (p, q, r) from which p, q, r appear counter-clockwise (CGAL's orientation);
+//   zero when the four points are coplanar.
+// Range: every finite double; expansions up to 2^331 with ulps no finer than 2^-358.
+// Bound: Shewchuk's o3derrboundA = (7 + 56u)u times the permanent
+//   sum_i |u_i| (|v_j w_k| + |v_k w_j|). Underflow: a product inside a 2x2 minor that
+//   underflows is then multiplied by |u_i|, so the absolute term grows with sum |u_i|:
+//   at most (2 sum|u_i| + 3) eta (1 + O(u)) < 2^-1070 (1 + sum |u_i|).
+// Source: Shewchuk 1997, orient3d stage A, with the pivot p and the sign of CGAL.
+inline Sign orient3d(double px, double py, double pz, double qx, double qy, double qz, double rx, double ry,
+                     double rz, double sx, double sy, double sz) {
+  detail::count_call();
+  const double ux = qx - px, uy = qy - py, uz = qz - pz;
+  const double vx = rx - px, vy = ry - py, vz = rz - pz;
+  const double wx = sx - px, wy = sy - py, wz = sz - pz;
+  const double vywz = vy * wz, vzwy = vz * wy;
+  const double vzwx = vz * wx, vxwz = vx * wz;
+  const double vxwy = vx * wy, vywx = vy * wx;
+  const double det = (ux * (vywz - vzwy) + uy * (vzwx - vxwz)) + uz * (vxwy - vywx);
+  const double aux = std::fabs(ux), auy = std::fabs(uy), auz = std::fabs(uz);
+  const double permanent = ((std::fabs(vywz) + std::fabs(vzwy)) * aux + (std::fabs(vzwx) + std::fabs(vxwz)) * auy) +
+                           (std::fabs(vxwy) + std::fabs(vywx)) * auz;
+  constexpr double o3derrboundA = (7.0 + 56.0 * 0x1p-53) * 0x1p-53;
+  const double bound = o3derrboundA * permanent + detail::underflow_guard * (1.0 + aux + auy + auz);
+  bool decided;
+  const Sign s = detail::certified(det, bound, decided);
+  if (decided) return s;
+  return detail::exact_sign<3>(std::array{px, py, pz, qx, qy, qz, rx, ry, rz, sx, sy, sz},
+                               [](const auto&... x) { return poly::orient3d(x...); });
+}
+
+// ---------------------------------------------------------------------------------------
+// dot2 / dot3 (a, b) — Filtered.
+// Contract: the sign of a . b: positive when the angle between a and b is acute, zero when
+//   they are orthogonal (or one is zero).
+// Bound: K = 2 (2D) or 3 (3D) roundings per monomial (product, then the sums).
+// Range: every finite double; expansions up to 2^498.
+inline Sign dot2(double ax, double ay, double bx, double by) {
+  detail::count_call();
+  const double p0 = ax * bx, p1 = ay * by;
+  const double v = p0 + p1;
+  const double bound = detail::sum_of_products_bound<2>() * (std::fabs(p0) + std::fabs(p1)) + detail::underflow_guard;
+  bool decided;
+  const Sign s = detail::certified(v, bound, decided);
+  if (decided) return s;
+  return detail::exact_sign<2>(std::array{ax, ay, bx, by}, [](const auto&... x) { return poly::dot2(x...); });
+}
+
+inline Sign dot3(double ax, double ay, double az, double bx, double by, double bz) {
+  detail::count_call();
+  const double p0 = ax * bx, p1 = ay * by, p2 = az * bz;
+  const double v = (p0 + p1) + p2;
+  const double bound =
+      detail::sum_of_products_bound<3>() * ((std::fabs(p0) + std::fabs(p1)) + std::fabs(p2)) + detail::underflow_guard;
+  bool decided;
+  const Sign s = detail::certified(v, bound, decided);
+  if (decided) return s;
+  return detail::exact_sign<2>(std::array{ax, ay, az, bx, by, bz}, [](const auto&... x) { return poly::dot3(x...); });
+}
+
+// ---------------------------------------------------------------------------------------
+// side_of_plane(n, d, s) — Filtered.
+// Contract: the sign of n . s + d: positive on the side the normal n points to, zero on the
+//   plane n . x + d = 0.
+// Bound: K = 4 (a product, then three sums); the offset d enters exactly.
+// Range: every finite double; expansions up to 2^498.
+inline Sign plane_side(double nx, double ny, double nz, double d, double sx, double sy, double sz) {
+  detail::count_call();
+  const double p0 = nx * sx, p1 = ny * sy, p2 = nz * sz;
+  const double v = ((p0 + p1) + p2) + d;
+  const double bound = detail::sum_of_products_bound<4>() * (((std::fabs(p0) + std::fabs(p1)) + std::fabs(p2)) + std::fabs(d)) +
+                       detail::underflow_guard;
+  bool decided;
+  const Sign s = detail::certified(v, bound, decided);
+  if (decided) return s;
+  return detail::exact_sign<2>(std::array{nx, ny, nz, d, sx, sy, sz},
+                               [](const auto&... x) { return poly::plane_value(x...); });
+}
+
+// ---------------------------------------------------------------------------------------
+// compare_squared_distance(p, q, r) — Filtered.
+// Contract: the sign of |p - q|^2 - |p - r|^2: negative when q is closer to p than r is.
+// Bound: K = 5 (2D) or 6 (3D): a rounded difference, its square, then the sums.
+// Range: every finite double; expansions up to 2^498 with ulps no finer than 2^-537.
+inline Sign compare_squared_distance2(double px, double py, double qx, double qy, double rx, double ry) {
+  detail::count_call();
+  const double ax = px - qx, ay = py - qy, bx = px - rx, by = py - ry;
+  const double a = ax * ax + ay * ay, b = bx * bx + by * by;
+  const double v = a - b;
+  const double bound = detail::sum_of_products_bound<5>() * (a + b) + detail::underflow_guard;
+  bool decided;
+  const Sign s = detail::certified(v, bound, decided);
+  if (decided) return s;
+  return detail::exact_sign<2>(std::array{px, py, qx, qy, rx, ry},
+                               [](const auto&... x) { return poly::sqdist_difference2(x...); });
+}
+
+inline Sign compare_squared_distance3(double px, double py, double pz, double qx, double qy, double qz, double rx,
+                                      double ry, double rz) {
+  detail::count_call();
+  const double ax = px - qx, ay = py - qy, az = pz - qz, bx = px - rx, by = py - ry, bz = pz - rz;
+  const double a = (ax * ax + ay * ay) + az * az, b = (bx * bx + by * by) + bz * bz;
+  const double v = a - b;
+  const double bound = detail::sum_of_products_bound<6>() * (a + b) + detail::underflow_guard;
+  bool decided;
+  const Sign s = detail::certified(v, bound, decided);
+  if (decided) return s;
+  return detail::exact_sign<2>(std::array{px, py, pz, qx, qy, qz, rx, ry, rz},
+                               [](const auto&... x) { return poly::sqdist_difference3(x...); });
+}
+
+}  // namespace sightline::filtered

@@ -1,0 +1,19 @@
+# Tests mirror the source tree: tests/predicates/X_test.cpp tests predicates/X.hpp, and so on.
+# sightline_add_test(name SOURCES a.cpp ... [CGAL] [LIBS ...]) builds one GoogleTest program
+# and registers its tests with CTest (gtest_discover_tests).
+include(GoogleTest)
+
+function(sightline_add_test name)
+  cmake_parse_arguments(ARG "CGAL" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE sightline::sightline GTest::gtest_main rapidcheck rapidcheck_gtest ${ARG_LIBS})
+  if(ARG_CGAL)
+    target_link_libraries(${name} PRIVATE CGAL::CGAL)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(predicates)
+add_subdirectory(geom)
+add_subdirectory(fuzz)
+add_subdirectory(cli)

@@ -1,0 +1,1 @@
+# Tests for predicates/ (see tests/CMakeLists.txt for sightline_add_test).
