@@ -51,7 +51,8 @@ if(SIGHTLINE_FILTER_STATS)
 endif()
 
 # --- Parts ---------------------------------------------------------------------------------
-if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS)
+if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS OR SIGHTLINE_FUZZERS)
+  add_subdirectory(fuzz)
   add_subdirectory(cli)
 endif()
 if(SIGHTLINE_BUILD_TESTS)
@@ -63,9 +64,6 @@ if(SIGHTLINE_BUILD_BENCH)
 endif()
 if(SIGHTLINE_BUILD_EXAMPLES)
   add_subdirectory(examples)
-endif()
-if(SIGHTLINE_FUZZERS)
-  add_subdirectory(fuzz)
 endif()
 
 # --- Install and package -------------------------------------------------------------------

@@ -1,1 +1,17 @@
-# Benchmarks (Google Benchmark).
+# Benchmarks (Google Benchmark). They report ratios measured in one run: every kernel
+# against naive double on the same inputs, and against CGAL Epick/Epeck as peers.
+#
+#   predicates_bench                       plain Google Benchmark output
+#   predicates_bench --sightline_table     ... then a markdown table of ratios (see
+#                                          run_predicates.sh, which picks the settings)
+
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _sl_bench_build_type)
+set(_sl_bench_flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_sl_bench_build_type}}")
+string(STRIP "${_sl_bench_flags}" _sl_bench_flags)
+
+add_executable(predicates_bench predicates_bench.cpp)
+target_link_libraries(predicates_bench PRIVATE sightline::sightline CGAL::CGAL benchmark::benchmark)
+# So that the table can say how it was built.
+target_compile_definitions(predicates_bench PRIVATE
+  SIGHTLINE_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  SIGHTLINE_BENCH_CXX_FLAGS="${_sl_bench_flags}")

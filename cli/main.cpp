@@ -1,0 +1,93 @@
+// The sightline command: eval (the JSON-lines protocol), fuzz (differential campaigns),
+// fuzz merge, report (the main job) and kernels.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include <sightline/fuzz/engine/eval.hpp>
+#include <sightline/fuzz/engine/kernel_spec.hpp>
+#include <sightline/fuzz/engine/op.hpp>
+#include <sightline/predicates/error.hpp>
+
+#include "fuzz_command.hpp"
+#include "report.hpp"
+
+int main(int argc, char** argv) {
+  using namespace sightline;
+  CLI::App app{"sightline: visibility determination that is honest about numbers"};
+  app.require_subcommand(1);
+
+  auto* eval = app.add_subcommand("eval", "answer JSON requests, one per line on standard input (see docs/eval.md)");
+
+  auto* kernels = app.add_subcommand("kernels", "list the kernels and the ops");
+
+  FuzzOptions fuzz;
+  auto* fuzz_cmd = app.add_subcommand("fuzz", "run a differential campaign of one op across kernels");
+  fuzz_cmd->add_option("--op", fuzz.op, "the op to fuzz (sightline kernels lists them)");
+  fuzz_cmd->add_option("--kernel,--kernels", fuzz.kernels, "comma-separated kernels to test against the exact answer")
+      ->capture_default_str();
+  fuzz_cmd->add_option("--cases", fuzz.cases, "number of cases over all shards")->capture_default_str()->check(CLI::PositiveNumber);
+  fuzz_cmd->add_option("--seed", fuzz.seed, "campaign seed")->capture_default_str();
+  fuzz_cmd->add_option("--jobs", fuzz.jobs, "worker threads (0: all cores)")->capture_default_str();
+  fuzz_cmd->add_option("--shard", fuzz.shard, "run shard i of n (i/n): the cases g with g mod n = i")->capture_default_str();
+  fuzz_cmd->add_option("--families", fuzz.families, "comma-separated input families (default: all)");
+  fuzz_cmd->add_option("--out", fuzz.out, "directory for failures.jsonl, minimal.jsonl and summary.json");
+  fuzz_cmd->add_option("--keep", fuzz.keep, "failure records kept per (kernel, tag)")->capture_default_str();
+  fuzz_cmd->add_flag("!--no-shrink", fuzz.shrink, "do not shrink counterexamples");
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  auto* merge = fuzz_cmd->add_subcommand("merge", "merge the summary.json of several fuzz output directories into one table");
+  merge->add_option("dirs", merge_dirs, "fuzz output directories")->required();
+  merge->add_option("--out", merge_out, "write the merged summary.json here");
+
+  ReportOptions report;
+  auto* report_cmd = app.add_subcommand("report", "run every op across the kernels and write an HTML catalogue of failure modes");
+  std::string budget_text = "60";
+  report_cmd->add_option("--budget", budget_text, "time budget in seconds")->capture_default_str();
+  report_cmd->add_option("--out", report.out, "output directory (gets index.html)")->capture_default_str();
+  report_cmd->add_option("--jobs", report.jobs, "worker threads (0: all cores)")->capture_default_str();
+  report_cmd->add_option("--seed", report.seed, "seed")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (eval->parsed()) return eval_stream(std::cin, std::cout);
+    if (kernels->parsed()) {
+      std::cout << "kernels:\n";
+      for (const auto& k : kernel_catalogue())
+        std::cout << "  " << k.name << " — " << to_string(k.predicates) << " predicates, "
+                  << (k.exact_constructions ? "exact" : "rounded") << " constructions; " << k.numbers << "; " << k.role << "\n";
+      std::cout << "ops:\n";
+      for (const auto& op : ops()) std::cout << "  " << op->name() << " — " << op->summary() << "\n";
+      return 0;
+    }
+    install_interrupt_handler();
+    if (merge->parsed()) return run_fuzz_merge(merge_dirs, merge_out);
+    if (fuzz_cmd->parsed()) {
+      if (fuzz.op.empty()) throw Error(ErrorCode::bad_argument, "fuzz needs --op (sightline kernels lists the ops)");
+      return run_fuzz(fuzz);
+    }
+    if (report_cmd->parsed()) {
+      try {
+        std::size_t used = 0;
+        report.budget_seconds = std::stod(budget_text, &used);
+        if (used != budget_text.size()) throw std::invalid_argument("junk");
+      } catch (const std::exception&) {
+        throw Error(ErrorCode::bad_argument, "--budget \"" + budget_text + "\" is not a number of seconds");
+      }
+      for (int i = 0; i < argc; ++i) report.command_line += (i ? " " : "") + std::string(i == 0 ? "sightline" : argv[i]);
+      return run_report(report);
+    }
+  } catch (const Error& e) {
+    std::cerr << "sightline: error (" << to_string(e.code()) << "): " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "sightline: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

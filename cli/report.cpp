@@ -1,0 +1,384 @@
+#include "report.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <sightline/fuzz/engine/campaign.hpp>
+#include <sightline/fuzz/engine/stats.hpp>
+#include <sightline/fuzz/engine/svg.hpp>
+#include <sightline/fuzz/orientation_map.hpp>
+#include <sightline/fuzz/tags.hpp>
+#include <sightline/geom/kernel/kernels.hpp>
+#include <sightline/predicates/error.hpp>
+
+#include "fuzz_command.hpp"
+#include "png.hpp"
+#include "table.hpp"
+
+namespace sightline {
+
+namespace {
+
+using nlohmann::json;
+
+// The kernels every op is measured in. The slow ones get their own, smaller share of the
+// budget so that they do not limit how many cases the fast ones see.
+const char* kFastKernels = "float,double,filtered,cgal-epick";
+const char* kSlowKernels = "mpfr:24,mpfr:53,exact,cgal-epeck";
+const int kSweepBits[] = {8, 12, 16, 20, 24, 28, 32, 36, 40, 44, 48, 53, 56, 60, 64};
+
+std::string html_escape(const std::string& s) { return svg::escape(s); }
+
+std::string shell_quote(const std::string& s) {
+  std::string r = "'";
+  for (char c : s) r += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return r + "'";
+}
+
+std::string rate_cell(std::uint64_t k, std::uint64_t n) {
+  if (n == 0) return "<td class=\"na\">—</td>";
+  const Interval iv = wilson95(k, n);
+  const char* cls = k == 0 ? "zero" : (iv.rate < 0.001 ? "low" : (iv.rate < 0.05 ? "mid" : "high"));
+  return std::string("<td class=\"") + cls + "\" title=\"" + std::to_string(k) + " of " + std::to_string(n) + "\">" +
+         percent(iv.rate) + "<small> [" + percent(iv.low) + ", " + percent(iv.high) + "]</small></td>";
+}
+
+std::string tag_meaning(const std::string& id) {
+  for (const auto& t : tags::all)
+    if (t.id == id) return std::string(t.meaning);
+  return {};
+}
+
+// --- Orientation maps ------------------------------------------------------------------------
+
+struct MapPanel {
+  std::string kernel;
+  std::string step;
+  int wrong = 0;
+  std::string png_base64;
+};
+
+std::uint32_t sign_colour(Sign s) {
+  return s == Sign::positive ? 0x2f6fd0u : (s == Sign::negative ? 0xf0b429u : 0x202020u);
+}
+
+template <class K>
+MapPanel map_panel(const K& k, double step, const std::string& step_text) {
+  const OrientationMap m = orientation_map(k, step);
+  const OrientationMap exact = orientation_map(ExactKernel{}, step);
+  RgbImage img(2 * OrientationMap::size, 2 * OrientationMap::size);
+  for (int y = 0; y < OrientationMap::size; ++y)
+    for (int x = 0; x < OrientationMap::size; ++x) {
+      const std::uint32_t c = sign_colour(m.at(x, y));
+      // Row 0 at the bottom, as in the paper's pictures.
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) img.set(2 * x + dx, 2 * (OrientationMap::size - 1 - y) + dy, c);
+    }
+  return {k.name(), step_text, count_differences(m, exact), base64(encode_png(img))};
+}
+
+// --- Precision sweep chart ---------------------------------------------------------------------
+
+std::string sweep_chart(const CampaignResult& r) {
+  const int w = 520, h = 240, left = 48, bottom = 30, top = 12, right = 110;
+  double max_rate = 0;
+  for (std::size_t k = 0; k < r.kernel_names.size(); ++k)
+    for (std::size_t f = 0; f < r.family_names.size(); ++f) {
+      const auto& c = r.counts[k][f];
+      if (c.cases) max_rate = std::max(max_rate, static_cast<double>(c.failing) / static_cast<double>(c.cases));
+    }
+  if (max_rate <= 0) max_rate = 1e-3;
+  const double xmin = kSweepBits[0], xmax = 64;
+  auto X = [&](double b) { return left + (b - xmin) / (xmax - xmin) * (w - left - right); };
+  auto Y = [&](double v) { return h - bottom - v / max_rate * (h - bottom - top); };
+  std::string s = svg::open(w, h) + svg::rect(0, 0, w, h, "#fff", "#ddd");
+  s += svg::line(left, h - bottom, w - right, h - bottom, "#444", 1) + svg::line(left, top, left, h - bottom, "#444", 1);
+  for (int b : {8, 16, 24, 32, 40, 48, 53, 64}) {
+    s += svg::line(X(b), h - bottom, X(b), h - bottom + 4, "#444", 1);
+    s += svg::text(X(b), h - bottom + 16, std::to_string(b), 10, "#444", "middle");
+  }
+  s += svg::text((left + w - right) / 2.0, h - 2, "mantissa bits (mpfr:N)", 10, "#444", "middle");
+  for (int i = 0; i <= 4; ++i) {
+    const double v = max_rate * i / 4;
+    s += svg::line(left - 4, Y(v), left, Y(v), "#444", 1) + svg::text(left - 6, Y(v) + 3, percent(v), 9, "#444", "end");
+  }
+  const char* colours[] = {"#1f6feb", "#d1242f", "#2da44e", "#8250df"};
+  for (std::size_t f = 0; f < r.family_names.size(); ++f) {
+    std::string pts;
+    for (std::size_t k = 0; k < r.kernel_names.size(); ++k) {
+      const auto& c = r.counts[k][f];
+      if (!c.cases) continue;
+      const int bits = parse_kernel(r.kernel_names[k]).bits;
+      const double rate = static_cast<double>(c.failing) / static_cast<double>(c.cases);
+      pts += svg::num(X(bits)) + "," + svg::num(Y(rate)) + " ";
+      s += svg::circle(X(bits), Y(rate), 2.5, colours[f % 4]);
+    }
+    s += svg::polyline(pts, colours[f % 4], 1.5);
+    s += svg::rect(w - right + 10, top + 8 + 16.0 * f, 10, 10, colours[f % 4]);
+    s += svg::text(w - right + 24, top + 17 + 16.0 * f, r.family_names[f], 10);
+  }
+  return s + svg::close();
+}
+
+// The smallest N from which no case failed, per family.
+std::string sweep_threshold_text(const CampaignResult& r) {
+  std::string out;
+  for (std::size_t f = 0; f < r.family_names.size(); ++f) {
+    int threshold = -1;
+    for (std::size_t k = r.kernel_names.size(); k-- > 0;) {
+      if (r.counts[k][f].failing != 0) break;
+      threshold = parse_kernel(r.kernel_names[k]).bits;
+    }
+    out += r.family_names[f] + ": " +
+           (threshold < 0 ? std::string("failures at every N up to 64") : "no failure from N = " + std::to_string(threshold)) + ". ";
+  }
+  return out;
+}
+
+// --- Filter statistics -------------------------------------------------------------------------
+
+struct FilterStats {
+  std::string family;
+  std::uint64_t calls = 0, expansion = 0, gmp = 0;
+};
+
+std::vector<FilterStats> orient2d_filter_stats(std::uint64_t seed) {
+  std::vector<FilterStats> out;
+  const Op& op = find_op("orient2d");
+  const auto families = op.families();
+  std::vector<double> c(op.case_size());
+  for (std::size_t f = 0; f < families.size(); ++f) {
+    const filtered::Stats before = filtered::stats;
+    const std::uint64_t n = 20000;
+    for (std::uint64_t i = 0; i < n; ++i) {
+      Rng rng = Rng::for_case(seed, 77, i);
+      op.generate(f, rng, c.data());
+      (void)filtered::orient2d(c[0], c[1], c[2], c[3], c[4], c[5]);
+    }
+    out.push_back({families[f], n, filtered::stats.expansion_fallbacks - before.expansion_fallbacks,
+                   filtered::stats.gmp_fallbacks - before.gmp_fallbacks});
+  }
+  return out;
+}
+
+// --- The page ------------------------------------------------------------------------------------
+
+const char* kStyle = R"(
+body{font-family:system-ui,sans-serif;margin:24px auto;max-width:1180px;color:#1f2328;line-height:1.45}
+h1{margin-bottom:4px}h2{border-bottom:1px solid #ddd;padding-bottom:4px;margin-top:36px}
+table{border-collapse:collapse;margin:8px 0 16px;font-size:13px}th,td{border:1px solid #ddd;padding:3px 7px;text-align:right}
+th{background:#f6f8fa}td.k,th.k{text-align:left}td small{color:#666}
+td.zero{background:#eefbf0}td.low{background:#fff8e1}td.mid{background:#ffe9cc}td.high{background:#ffd7d5}td.na{color:#aaa}
+.cx{border:1px solid #ddd;border-radius:6px;padding:10px;margin:10px 0;display:flex;gap:14px;align-items:flex-start}
+.cx pre{white-space:pre-wrap;word-break:break-all;font-size:12px;background:#f6f8fa;padding:6px;margin:4px 0}
+.meta{color:#555;font-size:13px}.maps{display:flex;gap:18px;flex-wrap:wrap}.maps figure{margin:0}
+figcaption{font-size:13px;text-align:center}code{font-size:12px}
+)";
+
+// Checks that every picture rendered; the browser test reads the attribute it sets.
+const char* kRenderCheck = R"(<script>
+window.addEventListener('load', function () {
+  var bad = [];
+  document.querySelectorAll('svg').forEach(function (s, i) { var b = s.getBoundingClientRect(); if (!(b.width > 0 && b.height > 0)) bad.push('svg' + i); });
+  document.querySelectorAll('img').forEach(function (im, i) { if (!(im.complete && im.naturalWidth > 0)) bad.push('img' + i); });
+  document.body.setAttribute('data-rendered', bad.length ? 'failed:' + bad.join(',') : 'ok');
+  document.body.setAttribute('data-pictures', String(document.querySelectorAll('svg,img').length));
+});
+</script>)";
+
+std::string counts_table(const CampaignResult& r) {
+  std::string s = "<table><tr><th class=\"k\">kernel</th><th class=\"k\">inputs</th><th>cases</th><th>any failure</th>";
+  for (const auto& t : r.tag_names) s += "<th title=\"" + html_escape(tag_meaning(t)) + "\">" + t + "</th>";
+  s += "</tr>";
+  for (std::size_t k = 0; k < r.kernel_names.size(); ++k)
+    for (std::size_t f = 0; f < r.family_names.size(); ++f) {
+      const auto& c = r.counts[k][f];
+      s += "<tr><td class=\"k\">" + r.kernel_names[k] + "</td><td class=\"k\">" + r.family_names[f] + "</td><td>" +
+           std::to_string(c.cases) + "</td>" + rate_cell(c.failing, c.cases);
+      for (std::size_t t = 0; t < r.tag_names.size(); ++t) s += rate_cell(c.tags[t], c.cases);
+      s += "</tr>";
+    }
+  return s + "</table>";
+}
+
+std::string counterexamples_html(const Op& op, const CampaignResult& r) {
+  if (r.minimal.empty()) return "<p>No failure was found, so there is no counterexample.</p>";
+  std::string s;
+  for (const auto& m : r.minimal) {
+    const KernelSpec kernel = parse_kernel(r.kernel_names[m.kernel]);
+    json request = op.case_request(m.input.data());
+    request["kernel"] = kernel.name();
+    const json outcome = op.outcome(kernel, m.input.data());
+    const json exact = op.outcome(kernel.reference(), m.input.data());
+    s += "<div class=\"cx\">";
+    const std::string pic = op.picture(m.input.data(), 260, 170);
+    if (!pic.empty()) s += pic;
+    s += "<div><b>" + r.tag_names[m.tag] + "</b> under <b>" + kernel.name() + "</b> (" + r.family_names[m.family] +
+         " input; " + html_escape(tag_meaning(r.tag_names[m.tag])) + ")";
+    s += "<pre>" + html_escape(request.dump()) + "</pre>";
+    s += "<div>answer " + html_escape(outcome.dump()) + ", exact " + html_escape(exact.dump()) + "</div>";
+    s += "<div>reproduce: <pre>echo " + html_escape(shell_quote(request.dump())) + " | sightline eval</pre></div>";
+    s += "</div></div>";
+  }
+  return s;
+}
+
+}  // namespace
+
+int run_report(const ReportOptions& o) {
+  if (!std::isfinite(o.budget_seconds) || o.budget_seconds <= 0 || o.budget_seconds > 7 * 24 * 3600)
+    throw Error(ErrorCode::bad_argument, "--budget must be a number of seconds greater than 0 (and at most a week)");
+  prepare_output_directory(o.out);
+  const auto start = std::chrono::steady_clock::now();
+  const unsigned jobs = o.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.jobs;
+  const auto& all_ops = ops();
+  const double per_op = o.budget_seconds * 0.92 / static_cast<double>(all_ops.size());
+
+  struct OpResult {
+    const Op* op;
+    CampaignResult main;
+    CampaignResult sweep;
+  };
+  std::vector<OpResult> results;
+  for (const auto& op : all_ops) {
+    auto campaign = [&](const std::string& kernels, double seconds, std::vector<std::size_t> families, const std::string& label) {
+      CampaignConfig cfg;
+      cfg.op = op.get();
+      cfg.kernels = parse_kernel_list(kernels);
+      cfg.families = std::move(families);
+      cfg.cases = 200000000;  // the budget decides
+      cfg.seed = o.seed;
+      cfg.jobs = jobs;
+      cfg.time_budget_seconds = seconds;
+      cfg.keep_failures = 1;
+      cfg.stop = &stop_requested();
+      ProgressBar bar(label);
+      cfg.progress = [&](std::uint64_t, std::uint64_t) {
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        bar.update(static_cast<std::uint64_t>(std::min(t, o.budget_seconds) * 1000), static_cast<std::uint64_t>(o.budget_seconds * 1000));
+      };
+      CampaignResult r = run_campaign(cfg);
+      bar.finish();
+      return r;
+    };
+    OpResult res{op.get(), campaign(kFastKernels, per_op * 0.45, {}, "report " + op->name()), {}};
+    res.main.merge(campaign(kSlowKernels, per_op * 0.25, {}, "report " + op->name()));
+    std::string sweep_kernels;
+    for (int b : kSweepBits) sweep_kernels += (sweep_kernels.empty() ? "" : ",") + std::string("mpfr:") + std::to_string(b);
+    res.sweep = campaign(sweep_kernels, per_op * 0.30, {1, 2}, "sweep " + op->name());
+    results.push_back(std::move(res));
+    if (stop_requested().load()) break;
+  }
+
+  const std::vector<MapPanel> maps = {map_panel(FloatKernel{}, 0x1p-24, "2^-24"), map_panel(DoubleKernel{}, 0x1p-53, "2^-53"),
+                                      map_panel(FilteredKernel{}, 0x1p-53, "2^-53")};
+  const auto filter_stats = orient2d_filter_stats(o.seed);
+  const double total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // ---- Summary on standard output.
+  std::cout << "sightline report: " << results.size() << " ops, budget " << o.budget_seconds << " s, " << std::fixed
+            << std::setprecision(1) << total_seconds << " s\n";
+  std::cout << "rate of failing cases (any tag) per kernel and input family, 95% interval\n";
+  for (const auto& res : results) {
+    const auto& r = res.main;
+    std::cout << "\n" << r.op << "\n";
+    std::cout << std::left << std::setw(12) << "  kernel";
+    for (const auto& f : r.family_names) std::cout << std::setw(34) << f;
+    std::cout << "\n";
+    for (std::size_t k = 0; k < r.kernel_names.size(); ++k) {
+      std::cout << "  " << std::setw(10) << r.kernel_names[k];
+      for (std::size_t f = 0; f < r.family_names.size(); ++f) {
+        const auto& c = r.counts[k][f];
+        const Interval iv = wilson95(c.failing, c.cases);
+        std::ostringstream cell;
+        cell << percent(iv.rate) << " [" << percent(iv.low) << ", " << percent(iv.high) << "] n=" << c.cases;
+        std::cout << std::setw(34) << cell.str();
+      }
+      std::cout << "\n";
+    }
+  }
+  std::cout << std::right;
+  for (const auto& m : maps) std::cout << "orientation map " << m.kernel << " (step " << m.step << "): " << m.wrong << " of 65536 cells wrong\n";
+
+  // ---- The page.
+  std::ostringstream h;
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  h << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>sightline report</title><style>" << kStyle
+    << "</style></head><body>";
+  h << "<h1>sightline: precision failure modes</h1><p class=\"meta\">Generated " << date << " by <code>"
+    << html_escape(o.command_line.empty() ? "sightline report" : o.command_line) << "</code>; budget " << o.budget_seconds
+    << " s, " << jobs << " jobs, seed " << o.seed << ", " << std::setprecision(1) << total_seconds << " s in all.</p>";
+  h << "<p>Every op is run on the same float-representable inputs under each kernel and compared with the exact answer "
+       "(the <code>filtered</code> kernel, itself checked against <code>exact</code>). Rates are of failing cases, with 95% "
+       "Wilson intervals; hover a cell for the counts. Input families: <b>random</b> (uniform coordinates), <b>degenerate</b> "
+       "(exactly collinear, coplanar, orthogonal or equidistant), <b>near-degenerate</b> (those moved by 1 to 4 float ulps); "
+       "all but random are scaled by 2<sup>s</sup>, s in [-60, 60].</p>";
+
+  h << "<h2>Summary</h2><table><tr><th class=\"k\">op</th><th class=\"k\">kernel</th>";
+  if (!results.empty())
+    for (const auto& f : results.front().main.family_names) h << "<th>" << f << "</th>";
+  h << "</tr>";
+  for (const auto& res : results) {
+    const auto& r = res.main;
+    for (std::size_t k = 0; k < r.kernel_names.size(); ++k) {
+      h << "<tr><td class=\"k\"><a href=\"#op-" << r.op << "\">" << r.op << "</a></td><td class=\"k\">" << r.kernel_names[k] << "</td>";
+      for (std::size_t f = 0; f < r.family_names.size(); ++f) h << rate_cell(r.counts[k][f].failing, r.counts[k][f].cases);
+      h << "</tr>";
+    }
+  }
+  h << "</table>";
+
+  std::string section;
+  for (const auto& res : results) {
+    if (res.op->section() != section) {
+      section = res.op->section();
+      h << "<h2>" << html_escape(section) << "</h2>";
+    }
+    h << "<h3 id=\"op-" << res.op->name() << "\">" << res.op->name() << "</h3><p>" << html_escape(res.op->summary()) << "</p>";
+    h << counts_table(res.main);
+    h << "<h4>Minimal counterexamples</h4>" << counterexamples_html(*res.op, res.main);
+    h << "<h4>Precision sweep</h4><p>Failing cases on degenerate inputs against the mantissa width N of <code>mpfr:N</code> "
+         "(inputs are rounded to N bits too, so below 24 bits the geometry itself moves). "
+      << html_escape(sweep_threshold_text(res.sweep)) << "</p>" << sweep_chart(res.sweep);
+  }
+
+  h << "<h2>Orientation maps</h2><p>The sign of orient2d(p, q, r) for q = (12, 12), r = (24, 24) and p = (0.5 + X·step, "
+       "0.5 + Y·step), X, Y in 0..255 (Kettner, Mehlhorn, Pion, Schirra, Yap 2008): blue left, yellow right, black on the "
+       "line. Exactly, the diagonal y = x splits the grid.</p><div class=\"maps\">";
+  for (const auto& m : maps)
+    h << "<figure><img width=\"512\" height=\"512\" alt=\"orientation map " << m.kernel << "\" src=\"data:image/png;base64,"
+      << m.png_base64 << "\"><figcaption><b>" << m.kernel << "</b>, step " << m.step << ": " << m.wrong
+      << " of 65,536 cells wrong</figcaption></figure>";
+  h << "</div>";
+
+  h << "<h2>The filter at work</h2><p>How often the <code>filtered</code> kernel's floating-point filter could not decide "
+       "orient2d and fell back to exact arithmetic (20,000 cases per family):</p><table><tr><th class=\"k\">inputs</th>"
+       "<th>stack expansions</th><th>GMP</th></tr>";
+  for (const auto& fs : filter_stats)
+    h << "<tr><td class=\"k\">" << fs.family << "</td><td>" << percent(static_cast<double>(fs.expansion) / fs.calls) << "</td><td>"
+      << percent(static_cast<double>(fs.gmp) / fs.calls) << "</td></tr>";
+  h << "</table>";
+
+  h << "<h2>Failure modes</h2><table><tr><th class=\"k\">tag</th><th class=\"k\">meaning</th><th class=\"k\">how to avoid it</th></tr>";
+  for (const auto& t : tags::all)
+    h << "<tr><td class=\"k\"><code>" << t.id << "</code></td><td class=\"k\">" << html_escape(std::string(t.meaning))
+      << "</td><td class=\"k\">" << html_escape(std::string(t.avoid)) << "</td></tr>";
+  h << "</table>" << kRenderCheck << "</body></html>\n";
+
+  const std::string path = (std::filesystem::path(o.out) / "index.html").string();
+  std::ofstream f(path);
+  if (!f || !(f << h.str())) throw Error(ErrorCode::io_error, "cannot write " + path);
+  std::cout << "wrote " << path << "\n";
+  return 0;
+}
+
+}  // namespace sightline

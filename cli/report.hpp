@@ -1,0 +1,20 @@
+// `sightline report`: runs every registered op across the kernels within a time budget and
+// writes a self-contained HTML page (inline SVG, PNG as data: URIs) plus a summary table.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace sightline {
+
+struct ReportOptions {
+  double budget_seconds = 60;
+  std::string out = "sightline-report";
+  unsigned jobs = 0;  // 0: all cores
+  std::uint64_t seed = 1;
+  std::string command_line;  // shown on the page
+};
+
+int run_report(const ReportOptions& options);
+
+}  // namespace sightline

@@ -1,0 +1,17 @@
+# The differential engine (ops, campaigns, eval protocol), used by the sightline command,
+# the tests and the libFuzzer targets. The generator headers beside it are header-only
+# public API; this library is internal to the build.
+add_library(sightline_engine STATIC
+  engine/campaign.cpp
+  engine/eval.cpp
+  engine/json_io.cpp
+  engine/kernel_spec.cpp
+  engine/op.cpp
+  engine/registry.cpp
+  engine/shrink.cpp
+  ops/predicate_ops.cpp)
+target_link_libraries(sightline_engine PUBLIC sightline::sightline nlohmann_json::nlohmann_json CGAL::CGAL Threads::Threads)
+
+if(SIGHTLINE_FUZZERS)
+  add_subdirectory(targets)
+endif()

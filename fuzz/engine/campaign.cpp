@@ -1,0 +1,311 @@
+#include <sightline/fuzz/engine/campaign.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <queue>
+#include <thread>
+
+#include <sightline/fuzz/engine/shrink.hpp>
+#include <sightline/predicates/error.hpp>
+
+namespace sightline {
+
+namespace {
+
+constexpr std::uint64_t kChunk = 2048;
+
+std::uint64_t op_stream(const std::string& name) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+// Keeps the `limit` failures with the smallest case index for each (kernel, tag).
+struct FailureKeeper {
+  std::size_t limit;
+  struct ByIndex {
+    bool operator()(const FailureRecord& a, const FailureRecord& b) const { return a.index < b.index; }
+  };
+  std::map<std::pair<std::size_t, std::size_t>, std::priority_queue<FailureRecord, std::vector<FailureRecord>, ByIndex>> kept;
+  void offer(FailureRecord&& f) {
+    auto& q = kept[{f.kernel, f.tag}];
+    if (q.size() < limit) q.push(std::move(f));
+    else if (limit > 0 && f.index < q.top().index) {
+      q.pop();
+      q.push(std::move(f));
+    }
+  }
+  void absorb(FailureKeeper& other) {
+    for (auto& [key, q] : other.kept)
+      while (!q.empty()) {
+        offer(FailureRecord(q.top()));
+        q.pop();
+      }
+  }
+  std::vector<FailureRecord> sorted() {
+    std::vector<FailureRecord> v;
+    for (auto& [key, q] : kept)
+      while (!q.empty()) {
+        v.push_back(q.top());
+        q.pop();
+      }
+    std::sort(v.begin(), v.end(), [](const FailureRecord& a, const FailureRecord& b) {
+      return std::tie(a.kernel, a.tag, a.index) < std::tie(b.kernel, b.tag, b.index);
+    });
+    return v;
+  }
+};
+
+}  // namespace
+
+std::uint64_t CampaignResult::tag_total(std::size_t kernel, std::size_t tag) const {
+  std::uint64_t n = 0;
+  for (const auto& c : counts[kernel]) n += c.tags[tag];
+  return n;
+}
+
+CampaignResult run_campaign(const CampaignConfig& cfg) {
+  if (cfg.op == nullptr) throw Error(ErrorCode::bad_argument, "campaign without an op");
+  if (cfg.kernels.empty()) throw Error(ErrorCode::bad_argument, "campaign without kernels");
+  if (cfg.shards == 0 || cfg.shard >= cfg.shards)
+    throw Error(ErrorCode::bad_argument, "shard " + std::to_string(cfg.shard) + "/" + std::to_string(cfg.shards) + " is not valid");
+  const Op& op = *cfg.op;
+  const auto all_families = op.families();
+  std::vector<std::size_t> families = cfg.families;
+  if (families.empty())
+    for (std::size_t i = 0; i < all_families.size(); ++i) families.push_back(i);
+
+  CampaignResult r;
+  r.op = op.name();
+  r.seed = cfg.seed;
+  r.shard = cfg.shard;
+  r.shards = cfg.shards;
+  for (const auto& k : cfg.kernels) r.kernel_names.push_back(k.name());
+  for (auto f : families) r.family_names.push_back(all_families.at(f));
+  r.tag_names = op.tags();
+  const std::size_t ntags = r.tag_names.size(), nk = cfg.kernels.size(), nf = families.size();
+  r.counts.assign(nk, std::vector<TagCounts>(nf, TagCounts{0, std::vector<std::uint64_t>(ntags, 0), 0}));
+
+  // This shard's cases are the global indices g = shard + shards * j, j in [0, per_shard).
+  const std::uint64_t per_shard = cfg.cases / cfg.shards + (cfg.shard < cfg.cases % cfg.shards ? 1 : 0);
+  const std::uint64_t chunks = (per_shard + kChunk - 1) / kChunk;
+  const std::size_t size = op.case_size();
+  const std::uint64_t stream = op_stream(op.name());
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+
+  std::atomic<std::uint64_t> next_chunk{0}, done{0};
+  std::atomic<bool> out_of_time{false};
+  std::mutex merge_mutex;
+  FailureKeeper keeper{cfg.keep_failures, {}};
+  std::exception_ptr worker_error;
+
+  auto worker = [&] {
+    try {
+      std::vector<std::vector<TagCounts>> local(nk, std::vector<TagCounts>(nf, TagCounts{0, std::vector<std::uint64_t>(ntags, 0), 0}));
+      FailureKeeper local_keeper{cfg.keep_failures, {}};
+      std::vector<double> buf(kChunk * size);
+      std::vector<std::size_t> fam(kChunk);
+      std::vector<std::uint64_t> index(kChunk);
+      std::vector<std::uint32_t> masks(kChunk);
+      for (;;) {
+        if ((cfg.stop && cfg.stop->load()) || out_of_time.load()) break;
+        if (cfg.time_budget_seconds > 0 && elapsed() > cfg.time_budget_seconds) {
+          out_of_time = true;
+          break;
+        }
+        const std::uint64_t chunk = next_chunk.fetch_add(1);
+        if (chunk >= chunks) break;
+        const std::uint64_t j0 = chunk * kChunk, n = std::min<std::uint64_t>(kChunk, per_shard - j0);
+        for (std::uint64_t i = 0; i < n; ++i) {
+          const std::uint64_t g = cfg.shard + cfg.shards * (j0 + i);
+          index[i] = g;
+          fam[i] = static_cast<std::size_t>(g % nf);
+          Rng rng = Rng::for_case(cfg.seed, stream, g);
+          op.generate(families[fam[i]], rng, buf.data() + i * size);
+        }
+        for (std::size_t k = 0; k < nk; ++k) {
+          op.differential(cfg.kernels[k], buf.data(), n, masks.data());
+          for (std::uint64_t i = 0; i < n; ++i) {
+            auto& cell = local[k][fam[i]];
+            ++cell.cases;
+            cell.failing += masks[i] != 0;
+            for (std::uint32_t m = masks[i], t = 0; m != 0; m >>= 1, ++t) {
+              if ((m & 1u) == 0) continue;
+              ++cell.tags[t];
+              local_keeper.offer(FailureRecord{index[i], k, fam[i], t,
+                                               std::vector<double>(buf.begin() + i * size, buf.begin() + (i + 1) * size)});
+            }
+          }
+        }
+        done += n;
+      }
+      std::lock_guard lock(merge_mutex);
+      for (std::size_t k = 0; k < nk; ++k)
+        for (std::size_t f = 0; f < nf; ++f) {
+          r.counts[k][f].cases += local[k][f].cases;
+          r.counts[k][f].failing += local[k][f].failing;
+          for (std::size_t t = 0; t < ntags; ++t) r.counts[k][f].tags[t] += local[k][f].tags[t];
+        }
+      keeper.absorb(local_keeper);
+    } catch (...) {
+      std::lock_guard lock(merge_mutex);
+      worker_error = std::current_exception();
+    }
+  };
+
+  const unsigned jobs = std::max(1u, cfg.jobs);
+  std::atomic<unsigned> finished{0};
+  auto run_worker = [&] {
+    worker();
+    ++finished;
+  };
+  if (cfg.progress) {
+    // All workers on threads; the calling thread reports progress until they finish.
+    std::vector<std::thread> threads;
+    for (unsigned j = 0; j < jobs; ++j) threads.emplace_back(run_worker);
+    while (finished.load() < jobs) {
+      cfg.progress(done.load(), per_shard);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    for (auto& t : threads) t.join();
+    cfg.progress(done.load(), per_shard);
+  } else {
+    std::vector<std::thread> threads;
+    for (unsigned j = 1; j < jobs; ++j) threads.emplace_back(run_worker);
+    run_worker();
+    for (auto& t : threads) t.join();
+  }
+  if (worker_error) std::rethrow_exception(worker_error);
+
+  r.cases_run = done.load();
+  r.interrupted = (cfg.stop && cfg.stop->load()) || (r.cases_run < per_shard && cfg.time_budget_seconds <= 0);
+  r.failures = keeper.sorted();
+  if (cfg.shrink) {
+    std::map<std::pair<std::size_t, std::size_t>, bool> seen;
+    for (const auto& f : r.failures) {  // sorted by (kernel, tag, index): the first of each key
+      if (seen[{f.kernel, f.tag}]) continue;
+      seen[{f.kernel, f.tag}] = true;
+      FailureRecord m = f;
+      m.input = shrink_case(op, cfg.kernels[f.kernel], 1u << f.tag, f.input);
+      r.minimal.push_back(std::move(m));
+    }
+  }
+  r.seconds = elapsed();
+  return r;
+}
+
+nlohmann::json CampaignResult::summary_json() const {
+  nlohmann::json j;
+  j["op"] = op;
+  j["seed"] = seed;
+  j["shard"] = std::to_string(shard) + "/" + std::to_string(shards);
+  j["kernels"] = kernel_names;
+  j["families"] = family_names;
+  j["tags"] = tag_names;
+  j["cases_run"] = cases_run;
+  j["interrupted"] = interrupted;
+  j["seconds"] = seconds;
+  nlohmann::json counts_j = nlohmann::json::array();
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    for (std::size_t f = 0; f < counts[k].size(); ++f)
+      counts_j.push_back({{"kernel", kernel_names[k]}, {"family", family_names[f]}, {"cases", counts[k][f].cases}, {"failing", counts[k][f].failing}, {"tags", counts[k][f].tags}});
+  j["counts"] = counts_j;
+  nlohmann::json minimal_j = nlohmann::json::array();
+  for (const auto& m : minimal)
+    minimal_j.push_back({{"kernel", kernel_names[m.kernel]}, {"family", family_names[m.family]}, {"tag", tag_names[m.tag]},
+                         {"index", m.index}, {"input", m.input}});
+  j["minimal"] = minimal_j;
+  return j;
+}
+
+namespace {
+std::size_t index_of(std::vector<std::string>& names, const std::string& name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it != names.end()) return static_cast<std::size_t>(it - names.begin());
+  names.push_back(name);
+  return names.size() - 1;
+}
+}  // namespace
+
+CampaignResult CampaignResult::from_summary_json(const nlohmann::json& j) {
+  CampaignResult r;
+  try {
+    r.op = j.at("op").get<std::string>();
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.kernel_names = j.at("kernels").get<std::vector<std::string>>();
+    r.family_names = j.at("families").get<std::vector<std::string>>();
+    r.tag_names = j.at("tags").get<std::vector<std::string>>();
+    r.cases_run = j.at("cases_run").get<std::uint64_t>();
+    r.interrupted = j.at("interrupted").get<bool>();
+    r.seconds = j.at("seconds").get<double>();
+    r.counts.assign(r.kernel_names.size(),
+                    std::vector<TagCounts>(r.family_names.size(), TagCounts{0, std::vector<std::uint64_t>(r.tag_names.size(), 0), 0}));
+    for (const auto& c : j.at("counts")) {
+      const std::size_t k = index_of(r.kernel_names, c.at("kernel").get<std::string>());
+      const std::size_t f = index_of(r.family_names, c.at("family").get<std::string>());
+      if (k >= r.counts.size() || f >= r.counts[k].size()) throw Error(ErrorCode::bad_argument, "counts name an unlisted kernel or family");
+      r.counts[k][f].cases = c.at("cases").get<std::uint64_t>();
+      r.counts[k][f].failing = c.at("failing").get<std::uint64_t>();
+      r.counts[k][f].tags = c.at("tags").get<std::vector<std::uint64_t>>();
+      if (r.counts[k][f].tags.size() != r.tag_names.size()) throw Error(ErrorCode::bad_argument, "tag counts do not match the tag list");
+    }
+    for (const auto& m : j.at("minimal")) {
+      FailureRecord f;
+      f.kernel = index_of(r.kernel_names, m.at("kernel").get<std::string>());
+      f.family = index_of(r.family_names, m.at("family").get<std::string>());
+      f.tag = index_of(r.tag_names, m.at("tag").get<std::string>());
+      f.index = m.at("index").get<std::uint64_t>();
+      f.input = m.at("input").get<std::vector<double>>();
+      r.minimal.push_back(std::move(f));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorCode::bad_argument, std::string("malformed campaign summary: ") + e.what());
+  }
+  return r;
+}
+
+void CampaignResult::merge(const CampaignResult& o) {
+  if (o.op != op) throw Error(ErrorCode::bad_argument, "cannot merge results of op " + o.op + " into " + op);
+  if (o.tag_names != tag_names) throw Error(ErrorCode::bad_argument, "cannot merge results with different tags");
+  for (std::size_t k = 0; k < o.kernel_names.size(); ++k) {
+    const std::size_t kk = index_of(kernel_names, o.kernel_names[k]);
+    if (kk >= counts.size()) counts.resize(kk + 1);
+    for (std::size_t f = 0; f < o.family_names.size(); ++f) {
+      const std::size_t ff = index_of(family_names, o.family_names[f]);
+      for (auto& row : counts) row.resize(family_names.size(), TagCounts{0, std::vector<std::uint64_t>(tag_names.size(), 0), 0});
+      counts[kk][ff].cases += o.counts[k][f].cases;
+      counts[kk][ff].failing += o.counts[k][f].failing;
+      for (std::size_t t = 0; t < tag_names.size(); ++t) counts[kk][ff].tags[t] += o.counts[k][f].tags[t];
+    }
+  }
+  for (const auto& m : o.minimal) {
+    FailureRecord f = m;
+    f.kernel = index_of(kernel_names, o.kernel_names[m.kernel]);
+    f.family = index_of(family_names, o.family_names[m.family]);
+    auto it = std::find_if(minimal.begin(), minimal.end(), [&](const FailureRecord& x) { return x.kernel == f.kernel && x.tag == f.tag; });
+    if (it == minimal.end()) minimal.push_back(std::move(f));
+    else if (case_complexity(f.input) < case_complexity(it->input)) *it = std::move(f);
+  }
+  cases_run += o.cases_run;
+  interrupted = interrupted || o.interrupted;
+  seconds += o.seconds;
+  shards = std::max(shards, o.shards);
+}
+
+nlohmann::json failure_json(const Op& op, const CampaignResult& r, const FailureRecord& f) {
+  const KernelSpec kernel = parse_kernel(r.kernel_names[f.kernel]);
+  nlohmann::json request = op.case_request(f.input.data());
+  return {{"op", r.op},
+          {"kernel", r.kernel_names[f.kernel]},
+          {"family", r.family_names[f.family]},
+          {"tag", r.tag_names[f.tag]},
+          {"index", f.index},
+          {"input", request},
+          {"outcome", op.outcome(kernel, f.input.data())},
+          {"exact_outcome", op.outcome(kernel.reference(), f.input.data())}};
+}
+
+}  // namespace sightline

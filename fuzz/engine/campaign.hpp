@@ -1,0 +1,73 @@
+// Differential campaigns: generate cases for an op, run them under each kernel, compare
+// with the exact reference, count tags per (kernel, family), keep failures and shrink one
+// counterexample per (kernel, tag). Deterministic for a seed and shard: case g is drawn
+// from Rng::for_case(seed, op, g), whatever the number of jobs.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <sightline/fuzz/engine/op.hpp>
+
+namespace sightline {
+
+struct CampaignConfig {
+  const Op* op = nullptr;
+  std::vector<KernelSpec> kernels;
+  std::vector<std::size_t> families;  // indices into op->families(); empty means all
+  std::uint64_t cases = 100000;       // total over all shards
+  std::uint64_t seed = 1;
+  unsigned jobs = 1;
+  unsigned shard = 0, shards = 1;
+  double time_budget_seconds = 0;  // 0: run all cases
+  std::size_t keep_failures = 100;  // failure records kept per (kernel, tag), smallest case index first
+  bool shrink = true;
+  const std::atomic<bool>* stop = nullptr;        // set (e.g. by SIGINT) to stop cleanly
+  std::function<void(std::uint64_t done, std::uint64_t total)> progress;  // called from the calling thread
+};
+
+struct TagCounts {
+  std::uint64_t cases = 0;
+  std::vector<std::uint64_t> tags;  // per tag
+  std::uint64_t failing = 0;        // cases with at least one tag
+};
+
+struct FailureRecord {
+  std::uint64_t index = 0;  // global case index
+  std::size_t kernel = 0;   // index into kernel_names
+  std::size_t family = 0;   // index into family_names
+  std::size_t tag = 0;      // index into tag_names
+  std::vector<double> input;
+};
+
+struct CampaignResult {
+  std::string op;
+  std::uint64_t seed = 0;
+  unsigned shard = 0, shards = 1;
+  std::vector<std::string> kernel_names, family_names, tag_names;
+  std::vector<std::vector<TagCounts>> counts;  // [kernel][family]
+  std::vector<FailureRecord> failures;         // kept records
+  std::vector<FailureRecord> minimal;          // one shrunk counterexample per (kernel, tag) seen
+  std::uint64_t cases_run = 0;
+  bool interrupted = false;
+  double seconds = 0;
+
+  std::uint64_t tag_total(std::size_t kernel, std::size_t tag) const;
+  nlohmann::json summary_json() const;  // everything but the failure records
+  static CampaignResult from_summary_json(const nlohmann::json& j);
+  // Adds another shard's (or run's) counts; keeps the simpler minimal counterexample.
+  void merge(const CampaignResult& other);
+};
+
+CampaignResult run_campaign(const CampaignConfig& config);
+
+// One failure record as a JSON line: op, kernel, family, tag, case index, the eval request
+// with hex-float input, the kernel's outcome and the exact outcome.
+nlohmann::json failure_json(const Op& op, const CampaignResult& r, const FailureRecord& f);
+
+}  // namespace sightline

@@ -1,0 +1,38 @@
+#include <sightline/fuzz/engine/op.hpp>
+
+#include <cstdlib>
+#include <cstdio>
+
+#include <sightline/predicates/error.hpp>
+
+namespace sightline {
+
+json Op::outcome(const KernelSpec& kernel, const double* c) const {
+  json request = case_request(c);
+  try {
+    json answer = eval(request, kernel);
+    answer.erase("inexact_input");
+    return answer;
+  } catch (const Error& e) {
+    return json{{"error", std::string(to_string(e.code()))}};
+  }
+}
+
+int Op::check_invariants(const double* c) const {
+  // The generic invariant: the exact kernel and the filtered kernel agree.
+  std::uint32_t mask = 0;
+  differential(KernelSpec{KernelFamily::filtered, 0}, c, 1, &mask);
+  if (mask != 0) {
+    std::fprintf(stderr, "sightline invariant violated: %s filtered != exact on %s\n", name().c_str(),
+                 case_request(c).dump().c_str());
+    std::abort();
+  }
+  int disagreements = 0;
+  for (const auto k : {KernelFamily::float_, KernelFamily::double_}) {
+    differential(KernelSpec{k, 0}, c, 1, &mask);
+    disagreements += mask != 0;
+  }
+  return disagreements;
+}
+
+}  // namespace sightline

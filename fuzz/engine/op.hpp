@@ -1,0 +1,66 @@
+// An op of the differential oracle: one algorithm's (or predicate's) entry point into
+// eval, fuzz campaigns, shrinking and the report. The engine knows nothing else about it.
+//
+// A case is a fixed-length array of float-representable doubles (the op's layout), so the
+// engine can generate, store (hex floats), shrink and replay any op's cases generically.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <sightline/fuzz/engine/kernel_spec.hpp>
+#include <sightline/fuzz/rng.hpp>
+
+namespace sightline {
+
+using nlohmann::json;
+
+class Op {
+ public:
+  virtual ~Op() = default;
+
+  virtual std::string name() const = 0;
+  virtual std::string summary() const = 0;
+  virtual std::string section() const = 0;  // report section, e.g. "Predicates"
+
+  // --- eval ---
+  // Answers one request (already checked to be an object with this op's name); throws
+  // sightline::Error for bad input.
+  virtual json eval(const json& request, const KernelSpec& kernel) const = 0;
+  // A documented example request, without "op" and "kernel".
+  virtual json example_request() const = 0;
+
+  // --- differential campaigns ---
+  virtual std::size_t case_size() const = 0;           // doubles per case
+  virtual std::vector<std::string> families() const = 0;  // input families, e.g. random, degenerate
+  virtual std::vector<std::string> tags() const = 0;      // failure tags the comparison can return
+  virtual void generate(std::size_t family, Rng& rng, double* out) const = 0;
+  // Runs `kernel` on n cases (case_size() doubles each) and compares with its reference
+  // (KernelSpec::reference()); masks[i] gets bit t set when tags()[t] applies to case i.
+  virtual void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const = 0;
+  // The eval request (without "kernel") that replays one case, with hex-float coordinates.
+  virtual json case_request(const double* c) const = 0;
+  // What `kernel` answers on the case, as eval would answer it.
+  json outcome(const KernelSpec& kernel, const double* c) const;
+  // An SVG picture of a case (a fragment sized width x height), or empty.
+  virtual std::string picture(const double* c, int width, int height) const {
+    (void)c, (void)width, (void)height;
+    return {};
+  }
+  // libFuzzer: the invariants that must hold under exact kernels (a violation is a bug in
+  // sightline and aborts). Returns the number of inexact kernels that disagreed (counted).
+  virtual int check_invariants(const double* c) const;
+};
+
+using OpPtr = std::unique_ptr<Op>;
+
+// All registered ops, in report order. An op family registers itself in registry.cpp.
+const std::vector<OpPtr>& ops();
+const Op& find_op(const std::string& name);  // throws Error(unknown_op)
+
+}  // namespace sightline

@@ -1,0 +1,26 @@
+// The registry of ops. Each op family adds itself here, once; eval, fuzz and the report
+// then find it without any other change.
+#include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/ops/predicate_ops.hpp>
+#include <sightline/predicates/error.hpp>
+
+namespace sightline {
+
+const std::vector<OpPtr>& ops() {
+  static const std::vector<OpPtr> all = [] {
+    std::vector<OpPtr> v;
+    add_predicate_ops(v);
+    return v;
+  }();
+  return all;
+}
+
+const Op& find_op(const std::string& name) {
+  for (const auto& op : ops())
+    if (op->name() == name) return *op;
+  std::string known;
+  for (const auto& op : ops()) known += (known.empty() ? "" : ", ") + op->name();
+  throw Error(ErrorCode::unknown_op, "unknown op \"" + name + "\"; ops are kernels, " + known);
+}
+
+}  // namespace sightline
