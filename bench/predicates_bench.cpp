@@ -173,9 +173,21 @@ std::map<std::string, std::map<std::string, long long>> g_wrong;
 std::map<std::string, double> g_fallback_rate;  // predicate/family -> filtered fallbacks / calls
 std::vector<std::string> g_row_order;
 
-const std::vector<std::string> kRows = {"double (naive)", "float (naive)",         "filtered",
-                                        "exact (GMP mpq)", "mpfr:53",               "cgal-epick (adapter)",
-                                        "cgal-epick (native)", "cgal-epeck (adapter)", "cgal-epeck (native)"};
+const std::vector<std::string> kRows = {"double (naive)",       "float (naive)",        "filtered",
+                                        "exact (GMP mpq)",      "mpfr:53",              "cgal-epick (adapter)",
+                                        "cgal-epick (native)",  "cgal-epeck (adapter)", "cgal-epeck (native)",
+                                        "double, branchless sign (reference)"};
+
+// A reference point, not a kernel: the same naive double polynomial as DoubleKernel, with
+// its sign taken without a data-dependent branch. On random inputs DoubleKernel's sign
+// branch (naive_sign) is mispredicted half of the time, and that misprediction is most of
+// its cost; this row shows what naive double costs without it.
+template <class V>
+int branchless_sign(V v) {
+  if (v != v) [[unlikely]]
+    throw Error(ErrorCode::non_finite_result, "the evaluation overflowed to NaN");
+  return static_cast<int>(v > 0) - static_cast<int>(v < 0);
+}
 
 template <class Cases, class F>
 void add(const std::string& predicate, gen::Family family, const std::string& kernel, const Cases* cases, F f) {
@@ -250,6 +262,13 @@ void prepare_and_register(std::size_t n) {
     // The predicate calls, one per kernel. Each returns the sign as an int.
     auto d2 = [](const Case2<double>& c) { return to_int(dk.orient2d(c.p, c.q, c.r)); };
     auto d3 = [](const Case3<double>& c) { return to_int(dk.orient3d(c.p, c.q, c.r, c.s)); };
+    auto b2 = [](const Case2<double>& c) {
+      return branchless_sign(poly::orient2d(c.p.x, c.p.y, c.q.x, c.q.y, c.r.x, c.r.y));
+    };
+    auto b3 = [](const Case3<double>& c) {
+      return branchless_sign(
+          poly::orient3d(c.p.x, c.p.y, c.p.z, c.q.x, c.q.y, c.q.z, c.r.x, c.r.y, c.r.z, c.s.x, c.s.y, c.s.z));
+    };
     auto fl2 = [](const Case2<float>& c) { return to_int(fk.orient2d(c.p, c.q, c.r)); };
     auto fl3 = [](const Case3<float>& c) { return to_int(fk.orient3d(c.p, c.q, c.r, c.s)); };
     auto fi2 = [](const Case2<double>& c) { return to_int(filk.orient2d(c.p, c.q, c.r)); };
@@ -292,6 +311,7 @@ void prepare_and_register(std::size_t n) {
       record("cgal-epick (native)", mismatches(signs_of(P.ck2, kn2), x2), mismatches(signs_of(P.ck3, kn3), x3));
       record("cgal-epeck (adapter)", mismatches(signs_of(P.e2, ea2), x2), mismatches(signs_of(P.e3, ea3), x3));
       record("cgal-epeck (native)", mismatches(signs_of(P.ce2, en2), x2), mismatches(signs_of(P.ce3, en3), x3));
+      record(kRows[9], mismatches(signs_of(P.in.c2, b2), x2), mismatches(signs_of(P.in.c3, b3), x3));
     } catch (const Error& e) {
       // A naive kernel overflowed to NaN: the timed loops would throw too. Say so and stop.
       std::fprintf(stderr, "input set %s: a kernel has no answer (%s); not benchmarking it\n", fam_name.c_str(),
@@ -312,6 +332,7 @@ void prepare_and_register(std::size_t n) {
         add(pred, fam, kRows[6], &P.ck2, kn2);
         add(pred, fam, kRows[7], &P.e2, ea2);
         add(pred, fam, kRows[8], &P.ce2, en2);
+        add(pred, fam, kRows[9], &P.in.c2, b2);
       } else {
         add(pred, fam, kRows[0], &P.in.c3, d3);
         add(pred, fam, kRows[1], &P.f3, fl3);
@@ -322,6 +343,7 @@ void prepare_and_register(std::size_t n) {
         add(pred, fam, kRows[6], &P.ck3, kn3);
         add(pred, fam, kRows[7], &P.e3, ea3);
         add(pred, fam, kRows[8], &P.ce3, en3);
+        add(pred, fam, kRows[9], &P.in.c3, b3);
       }
     }
     g_sets.push_back(std::move(ps));

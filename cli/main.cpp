@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--out", report.out, "output directory (gets index.html)")->capture_default_str();
   report_cmd->add_option("--jobs", report.jobs, "worker threads (0: all cores)")->capture_default_str();
   report_cmd->add_option("--seed", report.seed, "seed")->capture_default_str();
+  report_cmd->add_option("--markdown", report.markdown, "also write the failure-mode catalogue (markdown) to this file");
 
   try {
     app.parse(argc, argv);

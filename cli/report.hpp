@@ -13,6 +13,7 @@ struct ReportOptions {
   unsigned jobs = 0;  // 0: all cores
   std::uint64_t seed = 1;
   std::string command_line;  // shown on the page
+  std::string markdown;      // if set, also write the failure-mode catalogue (docs/failure-modes.md) here
 };
 
 int run_report(const ReportOptions& options);

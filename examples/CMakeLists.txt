@@ -1,1 +1,20 @@
-# Examples.
+# Examples: small programs, each teaching one failure mode next to its exact twin. They use
+# only the public headers (#include <sightline/...>) and sightline::sightline.
+if(NOT TARGET PNG::PNG)
+  find_package(PNG REQUIRED)
+endif()
+
+# orientation_map [out.png]: Kettner et al.'s orientation map for float, double and filtered.
+add_executable(example_orientation_map orientation_map.cpp)
+set_target_properties(example_orientation_map PROPERTIES OUTPUT_NAME orientation_map)
+target_link_libraries(example_orientation_map PRIVATE sightline::sightline PNG::PNG)
+
+# surprising_orientation: one triangle, three answers from double; exact from filtered.
+add_executable(example_surprising_orientation surprising_orientation.cpp)
+set_target_properties(example_surprising_orientation PROPERTIES OUTPUT_NAME surprising_orientation)
+target_link_libraries(example_surprising_orientation PRIVATE sightline::sightline)
+
+# Both exit non-zero if the filtered kernel ever disagrees with the exact one.
+add_test(NAME example.orientation_map
+         COMMAND example_orientation_map ${CMAKE_CURRENT_BINARY_DIR}/orientation-map.png)
+add_test(NAME example.surprising_orientation COMMAND example_surprising_orientation)

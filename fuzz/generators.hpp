@@ -11,7 +11,7 @@
 //                   line y = a x or plane z = a x + b y through the origin: their differences
 //                   need up to 65 bits, so even double rounds them and the sign is often wrong.
 //   near_degenerate a degenerate configuration with one coordinate moved by 1 to 4 float ulps
-// and any of them scaled by a power of two 2^s, s in [-60, 60] (exact: it moves exponents only).
+// and all but `random` scaled by a power of two 2^s, s in [-60, 60] (exact: it moves exponents only).
 #pragma once
 
 #include <array>
@@ -146,7 +146,7 @@ inline std::array<Point2<double>, 3> points2(Rng& rng, Family family, bool scale
       c = float_ulps(c, rng.coin() ? k : -k);
     }
   }
-  if (scaled) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
+  if (scaled && family != Family::random) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
   return pts;
 }
 
@@ -164,7 +164,7 @@ inline std::array<Point3<double>, 4> points3(Rng& rng, Family family, bool scale
       c = float_ulps(c, rng.coin() ? k : -k);
     }
   }
-  if (scaled) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
+  if (scaled && family != Family::random) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
   return pts;
 }
 

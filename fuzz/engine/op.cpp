@@ -27,6 +27,12 @@ int Op::check_invariants(const double* c) const {
                  case_request(c).dump().c_str());
     std::abort();
   }
+  differential(KernelSpec{KernelFamily::cgal_epick, 0}, c, 1, &mask);
+  if (mask != 0) {
+    std::fprintf(stderr, "sightline invariant violated: %s cgal-epick != filtered on %s\n", name().c_str(),
+                 case_request(c).dump().c_str());
+    std::abort();
+  }
   int disagreements = 0;
   for (const auto k : {KernelFamily::float_, KernelFamily::double_}) {
     differential(KernelSpec{k, 0}, c, 1, &mask);

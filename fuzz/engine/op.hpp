@@ -47,9 +47,9 @@ class Op {
   virtual json case_request(const double* c) const = 0;
   // What `kernel` answers on the case, as eval would answer it.
   json outcome(const KernelSpec& kernel, const double* c) const;
-  // An SVG picture of a case (a fragment sized width x height), or empty.
-  virtual std::string picture(const double* c, int width, int height) const {
-    (void)c, (void)width, (void)height;
+  // An SVG picture of a case and of what `kernel` answered (width x height), or empty.
+  virtual std::string picture(const double* c, const KernelSpec& kernel, int width, int height) const {
+    (void)c, (void)kernel, (void)width, (void)height;
     return {};
   }
   // libFuzzer: the invariants that must hold under exact kernels (a violation is a bug in

@@ -3,6 +3,7 @@
 #include <sightline/fuzz/ops/predicate_ops.hpp>
 
 #include <array>
+#include <optional>
 #include <cmath>
 #include <string>
 
@@ -56,6 +57,18 @@ bool exactly_float(const mpq_class& q) {
 
 // --- Pictures ------------------------------------------------------------------------------
 
+template <class K>
+Sign run_orient2d(const K& k, const double* c) {
+  using P = Point2<typename K::FT>;
+  return k.orient2d(P{k.number(c[0]), k.number(c[1])}, P{k.number(c[2]), k.number(c[3])}, P{k.number(c[4]), k.number(c[5])});
+}
+template <class K>
+Sign run_orient3d(const K& k, const double* c) {
+  using P = Point3<typename K::FT>;
+  auto pt = [&](int i) { return P{k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}; };
+  return k.orient3d(pt(0), pt(1), pt(2), pt(3));
+}
+
 // Maps model coordinates into a w x h box with a margin, keeping the aspect ratio.
 struct Frame {
   double minx, miny, scale, w, h, margin = 24;
@@ -80,15 +93,13 @@ std::string sign_word(Sign s, const char* neg, const char* zero, const char* pos
 
 // Three points with the line through the first two; r is drawn on its exact side, at a
 // visible distance, since the true distance is usually far below a pixel.
-std::string orient2d_picture(const double* c, int w, int h) {
+std::string orient2d_picture(const double* c, const KernelSpec& kernel, int w, int h) {
   const Sign exact = FilteredKernel{}.orient2d({c[0], c[1]}, {c[2], c[3]}, {c[4], c[5]});
-  const Sign dbl = [&] {
-    try {
-      return DoubleKernel{}.orient2d({c[0], c[1]}, {c[2], c[3]}, {c[4], c[5]});
-    } catch (const Error&) {
-      return Sign::zero;
-    }
-  }();
+  std::optional<Sign> answer;
+  try {
+    answer = with_kernel(kernel, [&](const auto& k) { return run_orient2d(k, c); });
+  } catch (const Error&) {
+  }
   // Normalised frame: p at the left, q at the right, r at its projection on pq.
   const double dx = c[2] - c[0], dy = c[3] - c[1];
   const double len2 = dx * dx + dy * dy;
@@ -103,13 +114,14 @@ std::string orient2d_picture(const double* c, int w, int h) {
   s += svg::circle(f.x(1), f.y(0), 4, "#1f6feb") + svg::text(f.x(1), f.y(0) + 18, "q", 12, "#1f6feb", "middle");
   s += svg::circle(f.x(rt), f.y(off), 5, "#d1242f") + svg::text(f.x(rt), f.y(off) - 9, "r", 12, "#d1242f", "middle");
   s += svg::text(6, 14, "exact: r " + sign_word(exact, "right of pq", "on pq", "left of pq"), 11);
-  s += svg::text(6, 28, "double: r " + sign_word(dbl, "right of pq", "on pq", "left of pq"), 11, "#d1242f");
+  s += svg::text(6, 28, kernel.name() + ": " + (answer ? "r " + sign_word(*answer, "right of pq", "on pq", "left of pq") : "no answer"),
+                 11, "#d1242f");
   s += svg::text(6, h - 6, "schematic: distance to pq exaggerated", 9, "#777");
   return s + svg::close();
 }
 
 // The triangle pqr projected along its dominant normal axis, and s coloured by side.
-std::string orient3d_picture(const double* c, int w, int h) {
+std::string orient3d_picture(const double* c, const KernelSpec& kernel, int w, int h) {
   const Point3<double> p{c[0], c[1], c[2]}, q{c[3], c[4], c[5]}, r{c[6], c[7], c[8]}, s3{c[9], c[10], c[11]};
   const Sign exact = FilteredKernel{}.orient3d(p, q, r, s3);
   const double nx = std::fabs((q.y - p.y) * (r.z - p.z) - (q.z - p.z) * (r.y - p.y));
@@ -130,7 +142,14 @@ std::string orient3d_picture(const double* c, int w, int h) {
   const char* names[] = {"p", "q", "r"};
   for (int i = 0; i < 3; ++i) s += svg::text(f.x(pts[i][0]), f.y(pts[i][1]) - 6, names[i], 12, "#1f6feb", "middle");
   s += svg::circle(f.x(pts[3][0]), f.y(pts[3][1]), 5, "#d1242f") + svg::text(f.x(pts[3][0]) + 8, f.y(pts[3][1]), "s", 12, "#d1242f");
+  std::optional<Sign> answer;
+  try {
+    answer = with_kernel(kernel, [&](const auto& k) { return run_orient3d(k, c); });
+  } catch (const Error&) {
+  }
   s += svg::text(6, 14, "exact: s " + sign_word(exact, "below plane pqr", "on plane pqr", "above plane pqr"), 11);
+  s += svg::text(6, 28, kernel.name() + ": " + (answer ? "s " + sign_word(*answer, "below plane pqr", "on plane pqr", "above plane pqr") : "no answer"),
+                 11, "#d1242f");
   s += svg::text(6, h - 6, std::string("projection along ") + "xyz"[drop], 9, "#777");
   return s + svg::close();
 }
@@ -148,9 +167,7 @@ struct Orient2dSpec {
   }
   template <class K>
   static Sign run(const K& k, const double* c) {
-    using P = Point2<typename K::FT>;
-    return k.orient2d(P{k.number(c[0]), k.number(c[1])}, P{k.number(c[2]), k.number(c[3])},
-                      P{k.number(c[4]), k.number(c[5])});
+    return run_orient2d(k, c);
   }
   template <class K>
   static Sign eval(const json& req, io::Converter<K>& conv) {
@@ -159,7 +176,7 @@ struct Orient2dSpec {
   }
   static json request(const double* c) { return {{"points", json::array({hex_point(c, 2), hex_point(c + 2, 2), hex_point(c + 4, 2)})}}; }
   static json example() { return {{"points", json::array({{0, 0}, {1, 0}, {0, 1}})}}; }
-  static std::string picture(const double* c, int w, int h) { return orient2d_picture(c, w, h); }
+  static std::string picture(const double* c, const KernelSpec& k, int w, int h) { return orient2d_picture(c, k, w, h); }
 };
 
 struct Orient3dSpec {
@@ -174,9 +191,7 @@ struct Orient3dSpec {
   }
   template <class K>
   static Sign run(const K& k, const double* c) {
-    using P = Point3<typename K::FT>;
-    auto pt = [&](int i) { return P{k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}; };
-    return k.orient3d(pt(0), pt(1), pt(2), pt(3));
+    return run_orient3d(k, c);
   }
   template <class K>
   static Sign eval(const json& req, io::Converter<K>& conv) {
@@ -187,7 +202,7 @@ struct Orient3dSpec {
     return {{"points", json::array({hex_point(c, 3), hex_point(c + 3, 3), hex_point(c + 6, 3), hex_point(c + 9, 3)})}};
   }
   static json example() { return {{"points", json::array({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}})}}; }
-  static std::string picture(const double* c, int w, int h) { return orient3d_picture(c, w, h); }
+  static std::string picture(const double* c, const KernelSpec& k, int w, int h) { return orient3d_picture(c, k, w, h); }
 };
 
 // side_of_plane with the plane as normal and offset: the case is (nx, ny, nz, d, sx, sy, sz).
@@ -238,7 +253,7 @@ struct SideOfPlaneSpec {
     return {{"plane", {{"normal", hex_point(c, 3)}, {"offset", hexfloat(c[3])}}}, {"point", hex_point(c + 4, 3)}};
   }
   static json example() { return {{"plane", {{"normal", {0, 0, 1}}, {"offset", -1}}}, {"point", {0, 0, 2}}}; }
-  static std::string picture(const double*, int, int) { return {}; }
+  static std::string picture(const double*, const KernelSpec&, int, int) { return {}; }
 };
 
 // dot_sign in 3D: the case is (ax, ay, az, bx, by, bz).
@@ -287,7 +302,7 @@ struct DotSignSpec {
   }
   static json request(const double* c) { return {{"a", hex_point(c, 3)}, {"b", hex_point(c + 3, 3)}}; }
   static json example() { return {{"a", {1, 2, 0}}, {"b", {-2, 1, 5}}}; }
-  static std::string picture(const double*, int, int) { return {}; }
+  static std::string picture(const double*, const KernelSpec&, int, int) { return {}; }
 };
 
 // compare_squared_distance in 3D: the case is (p, q, r).
@@ -342,7 +357,7 @@ struct CompareSquaredDistanceSpec {
   }
   static json request(const double* c) { return {{"p", hex_point(c, 3)}, {"q", hex_point(c + 3, 3)}, {"r", hex_point(c + 6, 3)}}; }
   static json example() { return {{"p", {0, 0, 0}}, {"q", {1, 0, 0}}, {"r", {0, 2, 0}}}; }
-  static std::string picture(const double*, int, int) { return {}; }
+  static std::string picture(const double*, const KernelSpec&, int, int) { return {}; }
 };
 
 // --- The op ----------------------------------------------------------------------------------
@@ -385,7 +400,7 @@ class SignOp final : public Op {
     r["op"] = Spec::name;
     return r;
   }
-  std::string picture(const double* c, int w, int h) const override { return Spec::picture(c, w, h); }
+  std::string picture(const double* c, const KernelSpec& k, int w, int h) const override { return Spec::picture(c, k, w, h); }
 
  private:
   template <class K, class R>

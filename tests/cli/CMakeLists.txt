@@ -1,1 +1,12 @@
-# Tests for cli/ (see tests/CMakeLists.txt for sightline_add_test).
+# The sightline command run as a user runs it: a process, standard input and output, files.
+sightline_add_test(cli_test SOURCES cli_test.cpp)
+target_compile_definitions(cli_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")
+add_dependencies(cli_test sightline_cli)
+find_program(CHROMIUM NAMES chromium chromium-browser)
+if(CHROMIUM)
+  add_executable(report_browser_test report_browser_test.cpp)
+  target_link_libraries(report_browser_test PRIVATE GTest::gtest_main)
+  target_compile_definitions(report_browser_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>" CHROMIUM="${CHROMIUM}")
+  add_dependencies(report_browser_test sightline_cli)
+  gtest_discover_tests(report_browser_test TEST_PREFIX browser. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

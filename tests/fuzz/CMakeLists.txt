@@ -1,1 +1,3 @@
-# Tests for fuzz/ (see tests/CMakeLists.txt for sightline_add_test).
+sightline_add_test(generators_test SOURCES generators_test.cpp rapidcheck_test.cpp)
+sightline_add_test(engine_test SOURCES engine/eval_test.cpp engine/json_io_test.cpp engine/campaign_test.cpp engine/shrink_test.cpp
+  LIBS sightline_engine)

@@ -440,7 +440,7 @@ TYPED_TEST_P(KernelLaws, Conventions) {
   EXPECT_EQ(k.compare_squared_distance(this->P(P3{0, 0, 0}), this->P(P3{0, 0, 3}), this->P(P3{1, 1, 1})), Sign::positive);
   EXPECT_EQ(k.compare_coordinate(this->P(P2{1, 5}), this->P(P2{2, 0}), 0), Sign::negative);
   EXPECT_EQ(k.compare_coordinate(this->P(P2{1, 5}), this->P(P2{2, 0}), 1), Sign::positive);
-  EXPECT_EQ(sightline::PrecisionTag{TypeParam::predicate_tag} == sightline::PrecisionTag::inexact, false);
+  EXPECT_TRUE(TypeParam::predicate_tag != sightline::PrecisionTag::inexact) << "the laws are for exact predicates";
 }
 
 REGISTER_TYPED_TEST_SUITE_P(KernelLaws, Orient2dPermutationsAndReference, Orient2dDegenerate,

@@ -1,0 +1,13 @@
+# One libFuzzer target per op (built by fuzz/build.sh, OSS-Fuzz style, with clang).
+set(SIGHTLINE_FUZZING_ENGINE "-fsanitize=fuzzer" CACHE STRING "Flags that link the fuzzing engine ($LIB_FUZZING_ENGINE)")
+set(SIGHTLINE_FUZZ_OPS orient2d orient3d side_of_plane dot_sign compare_squared_distance)
+foreach(op IN LISTS SIGHTLINE_FUZZ_OPS)
+  add_executable(${op}_fuzzer op_fuzzer.cpp)
+  target_compile_definitions(${op}_fuzzer PRIVATE SIGHTLINE_FUZZ_OP="${op}")
+  target_link_libraries(${op}_fuzzer PRIVATE sightline_engine)
+  separate_arguments(engine_flags UNIX_COMMAND "${SIGHTLINE_FUZZING_ENGINE}")
+  target_link_options(${op}_fuzzer PRIVATE ${engine_flags})
+  if(DEFINED ENV{OUT})
+    set_target_properties(${op}_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY $ENV{OUT})
+  endif()
+endforeach()
