@@ -18,10 +18,11 @@
 // CGAL::Epeck point arrays, so that CGAL is measured fairly.
 //
 // With --sightline_table the program prints, after the usual output, markdown tables of
-// each kernel's median time per call and its ratio to naive double on the same inputs,
+// each kernel's best time per call over the repetitions and its ratio to naive double on the same inputs,
 // plus how often each kernel's sign was wrong and how often the filter fell back.
 // Extra flags: --sightline_cases_log2=N (default 16), --sightline_markdown=FILE (also write
-// the tables there). Everything else goes to Google Benchmark.
+// the tables there), --sightline_median (tabulate the median repetition instead of the best).
+// Everything else goes to Google Benchmark.
 #include <benchmark/benchmark.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -371,9 +372,17 @@ class TableReporter : public benchmark::ConsoleReporter {
   std::map<std::string, std::vector<double>> samples;  // ns per call, one per repetition
 };
 
-double median(std::vector<double> v) {
+// The statistic over repetitions: the minimum by default. On a shared machine noise only
+// ever adds time (another process on the sibling hardware thread, a migration, a cold
+// cache), and it comes in bursts that can double a fast kernel's time for a whole
+// repetition; the best repetition of each kernel is the most reproducible estimate of its
+// undisturbed cost, and the ratio of two minima the most reproducible ratio.
+bool g_use_median = false;
+
+double summary(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
+  if (!g_use_median) return v.front();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
@@ -400,12 +409,13 @@ std::string make_tables(const TableReporter& rep, std::size_t n, int repetitions
   const std::vector<std::string> fams = {"random", "degenerate", "near-degenerate"};
   auto med = [&](const std::string& name) -> double {
     const auto it = rep.samples.find(name);
-    return it == rep.samples.end() || it->second.empty() ? -1.0 : median(it->second);
+    return it == rep.samples.end() || it->second.empty() ? -1.0 : summary(it->second);
   };
   o << "Build: " << SIGHTLINE_BENCH_BUILD_TYPE << " (`" << SIGHTLINE_BENCH_CXX_FLAGS
     << " -ffp-contract=off`), compiler " << __VERSION__ << ", " << std::thread::hardware_concurrency()
-    << " hardware threads. " << n << " cases per input set, median CPU time per call over " << repetitions
-    << " repetition(s).\n\n";
+    << " hardware threads. " << n << " cases per input set; CPU time per call, "
+    << (g_use_median ? "median" : "best") << " of " << repetitions
+    << " repetition(s); ratio = that time / double (naive)'s on the same inputs.\n\n";
   for (const std::string pred : {"orient2d", "orient3d"}) {
     o << "### " << pred << "\n\n";
     o << "| kernel |";
@@ -458,6 +468,7 @@ int main(int argc, char** argv) {
     if (a == "--sightline_table") table = true;
     else if (a.rfind("--sightline_cases_log2=", 0) == 0) cases_log2 = std::stoi(a.substr(23));
     else if (a.rfind("--sightline_markdown=", 0) == 0) markdown_path = a.substr(21), table = true;
+    else if (a == "--sightline_median") g_use_median = true;
     else {
       if (a.rfind("--benchmark_repetitions=", 0) == 0) repetitions = std::stoi(a.substr(24));
       rest.push_back(argv[i]);

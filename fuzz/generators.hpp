@@ -50,6 +50,27 @@ inline double float_ulps(double x, int k) {
   return f;
 }
 
+// Moves one of n consecutive coordinates by 1 to 4 float ulps, up or down.
+inline void nudge(Rng& rng, double* c, std::size_t n) {
+  const auto i = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(n) - 1));
+  const int k = static_cast<int>(rng.uniform_int(1, 4));
+  c[i] = float_ulps(c[i], rng.coin() ? k : -k);
+}
+
+// Moves one coordinate of one of the points by 1 to 4 float ulps.
+template <class P, std::size_t N>
+void nudge(Rng& rng, std::array<P, N>& pts) {
+  P& p = pts[static_cast<std::size_t>(rng.uniform_int(0, N - 1))];
+  const int k = static_cast<int>(rng.uniform_int(1, 4)) * (rng.coin() ? 1 : -1);
+  constexpr int dim = requires { p.z; } ? 3 : 2;
+  switch (rng.uniform_int(0, dim - 1)) {
+    case 0: p.x = float_ulps(p.x, k); break;
+    case 1: p.y = float_ulps(p.y, k); break;
+    default:
+      if constexpr (dim == 3) p.z = float_ulps(p.z, k);
+  }
+}
+
 // A random scale 2^s with s uniform in [lo, hi].
 inline double random_scale(Rng& rng, int lo = -60, int hi = 60) {
   return std::ldexp(1.0, static_cast<int>(rng.uniform_int(lo, hi)));
@@ -139,14 +160,10 @@ inline std::array<Point2<double>, 3> points2(Rng& rng, Family family, bool scale
     for (auto& p : pts) p = {uniform_coordinate(rng), uniform_coordinate(rng)};
   } else {
     pts = detail::on_line<3>(rng);
-    if (family == Family::near_degenerate) {
-      auto& p = pts[rng.uniform_int(0, 2)];
-      double& c = rng.coin() ? p.x : p.y;
-      const int k = static_cast<int>(rng.uniform_int(1, 4));
-      c = float_ulps(c, rng.coin() ? k : -k);
-    }
+    if (scaled) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
+    // After scaling, so that the moved value stays a float.
+    if (family == Family::near_degenerate) nudge(rng, pts);
   }
-  if (scaled && family != Family::random) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
   return pts;
 }
 
@@ -156,15 +173,9 @@ inline std::array<Point3<double>, 4> points3(Rng& rng, Family family, bool scale
     for (auto& p : pts) p = {uniform_coordinate(rng), uniform_coordinate(rng), uniform_coordinate(rng)};
   } else {
     pts = detail::on_plane<4>(rng);
-    if (family == Family::near_degenerate) {
-      auto& p = pts[rng.uniform_int(0, 3)];
-      const auto axis = rng.uniform_int(0, 2);
-      double& c = axis == 0 ? p.x : (axis == 1 ? p.y : p.z);
-      const int k = static_cast<int>(rng.uniform_int(1, 4));
-      c = float_ulps(c, rng.coin() ? k : -k);
-    }
+    if (scaled) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
+    if (family == Family::near_degenerate) nudge(rng, pts);
   }
-  if (scaled && family != Family::random) detail::scale_all(pts.data(), pts.size(), random_scale(rng));
   return pts;
 }
 

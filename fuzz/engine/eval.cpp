@@ -42,8 +42,12 @@ json ops_answer() {
 json eval_line(std::string_view line) {
   json id;
   try {
-    json request = json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (request.is_discarded()) return error_answer("invalid_json", "the line is not valid JSON");
+    json request;
+    try {
+      request = json::parse(line);
+    } catch (const json::exception& e) {  // parse errors and number overflow
+      return error_answer("invalid_json", std::string("the line is not valid JSON: ") + e.what());
+    }
     if (!request.is_object()) return error_answer("invalid_json", std::string("expected a JSON object, got ") + request.type_name());
     if (const auto it = request.find("id"); it != request.end()) {
       if (!(it->is_string() || it->is_number() || it->is_null()))

@@ -38,13 +38,6 @@ json hex_point(const double* c, std::size_t dim) {
   return p;
 }
 
-// Moves one of the n coordinates by 1 to 4 float ulps.
-void nudge_one(Rng& rng, double* c, std::size_t n) {
-  const auto i = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(n) - 1));
-  const int k = static_cast<int>(rng.uniform_int(1, 4));
-  c[i] = gen::float_ulps(c[i], rng.coin() ? k : -k);
-}
-
 bool exactly_float(const mpq_class& q) {
   bool inexact = true;
   try {
@@ -226,7 +219,7 @@ struct SideOfPlaneSpec {
       const double scale = gen::random_scale(rng);
       c[0] = n[0], c[1] = n[1], c[2] = n[2], c[3] = d.get_d() * scale;
       c[4] = s.x * scale, c[5] = s.y * scale, c[6] = s.z * scale;
-      if (f == Family::near_degenerate) nudge_one(rng, c + 3, 4);
+      if (f == Family::near_degenerate) gen::nudge(rng, c + 3, 4);
       return;
     }
   }
@@ -282,7 +275,7 @@ struct DotSignSpec {
         const double b[3][3] = {{-a.y, a.x, 0}, {a.z, 0, -a.x}, {0, -a.z, a.y}};
         c[3] = b[plane][0] * sb, c[4] = b[plane][1] * sb, c[5] = b[plane][2] * sb;
       }
-      if (f == Family::near_degenerate) nudge_one(rng, c, 6);
+      if (f == Family::near_degenerate) gen::nudge(rng, c, 6);
       return;
     }
   }
@@ -335,7 +328,7 @@ struct CompareSquaredDistanceSpec {
       const double s = gen::random_scale(rng);
       c[0] = p.x * s, c[1] = p.y * s, c[2] = p.z * s, c[3] = q.x * s, c[4] = q.y * s, c[5] = q.z * s;
       c[6] = r[0] * s, c[7] = r[1] * s, c[8] = r[2] * s;
-      if (f == Family::near_degenerate) nudge_one(rng, c + 6, 3);
+      if (f == Family::near_degenerate) gen::nudge(rng, c + 6, 3);
       return;
     }
   }

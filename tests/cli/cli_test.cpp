@@ -19,7 +19,7 @@ TEST(Cli, EvalAnswersEveryLineAndExitsZero) {
       << R"({"op":"orient2d","points":[["nan",0],[1,1],[2,2]]})" << "\n"
       << R"({"op":"kernels"})" << "\n";
   }
-  const Run r = run(cli + " eval < " + (dir / "in.jsonl").string());
+  const ProcessResult r = run(cli + " eval < " + (dir / "in.jsonl").string());
   EXPECT_EQ(r.status, 0);
   std::istringstream lines(r.out);
   std::string line;
@@ -40,7 +40,7 @@ TEST(Cli, EvalSurvivesBinaryGarbage) {
     std::mt19937 g(5);
     for (int i = 0; i < 20000; ++i) f.put(static_cast<char>(g()));
   }
-  const Run r = run(cli + " eval < " + (dir / "in.bin").string() + " > " + (dir / "out.jsonl").string());
+  const ProcessResult r = run(cli + " eval < " + (dir / "in.bin").string() + " > " + (dir / "out.jsonl").string());
   EXPECT_EQ(r.status, 0) << r.out;
   std::istringstream lines(read_file(dir / "out.jsonl"));
   std::string line;
@@ -55,7 +55,7 @@ TEST(Cli, EvalSurvivesBinaryGarbage) {
 
 TEST(Cli, FuzzFindsDoubleSignFlipsAndNoneForFiltered) {
   const auto dir = temp_dir("fuzz");
-  const Run r = run(cli + " fuzz --op orient2d --kernel double,filtered --cases 200000 --seed 3 --jobs 2 --out " + dir.string());
+  const ProcessResult r = run(cli + " fuzz --op orient2d --kernel double,filtered --cases 200000 --seed 3 --jobs 2 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
   const auto summary = nlohmann::json::parse(read_file(dir / "summary.json"));
   std::uint64_t double_flips = 0, filtered_failures = 0;
@@ -78,7 +78,7 @@ TEST(Cli, FuzzFindsDoubleSignFlipsAndNoneForFiltered) {
     std::ofstream f(dir / "replay.jsonl");
     f << request.dump() << "\n";
   }
-  const Run replay = run(cli + " eval < " + (dir / "replay.jsonl").string());
+  const ProcessResult replay = run(cli + " eval < " + (dir / "replay.jsonl").string());
   auto answer = nlohmann::json::parse(replay.out);
   for (const auto& [key, value] : failure["outcome"].items()) EXPECT_EQ(answer[key], value) << replay.out;
   EXPECT_TRUE(std::filesystem::exists(dir / "minimal.jsonl"));
@@ -90,7 +90,7 @@ TEST(Cli, FuzzShardsMergeIntoTheWholeRun) {
   ASSERT_EQ(run(common + "--shard 0/2 --out " + a.string()).status, 0);
   ASSERT_EQ(run(common + "--shard 1/2 --out " + b.string()).status, 0);
   ASSERT_EQ(run(common + "--out " + all.string()).status, 0);
-  const Run m = run(cli + " fuzz merge " + a.string() + " " + b.string() + " --out " + merged.string());
+  const ProcessResult m = run(cli + " fuzz merge " + a.string() + " " + b.string() + " --out " + merged.string());
   ASSERT_EQ(m.status, 0) << m.out;
   const auto whole = nlohmann::json::parse(read_file(all / "summary.json"));
   const auto sum = nlohmann::json::parse(read_file(merged / "summary.json"));
@@ -110,7 +110,7 @@ TEST(Cli, BadArgumentsAreClearErrors) {
       {" fuzz merge /nonexistent-dir", "cannot read"},
   };
   for (const auto& [args, message] : cases) {
-    const Run r = run(cli + args);
+    const ProcessResult r = run(cli + args);
     EXPECT_NE(r.status, 0) << args;
     EXPECT_NE(r.out.find(message), std::string::npos) << args << " -> " << r.out;
   }
@@ -118,7 +118,7 @@ TEST(Cli, BadArgumentsAreClearErrors) {
 
 TEST(Cli, ReportWritesThePageAndTheCatalogue) {
   const auto dir = temp_dir("report");
-  const Run r = run(cli + " report --budget 6 --out " + dir.string() + " --markdown " + (dir / "failure-modes.md").string());
+  const ProcessResult r = run(cli + " report --budget 6 --out " + dir.string() + " --markdown " + (dir / "failure-modes.md").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string html = read_file(dir / "index.html");
   for (const char* needle : {"<svg", "data:image/png;base64,", "orient2d", "orient3d", "Precision sweep", "Minimal counterexamples",

@@ -12,13 +12,13 @@
 
 namespace sightline::test {
 
-struct Run {
+struct ProcessResult {
   int status;
   std::string out;
 };
 
-inline Run run(const std::string& command) {
-  Run r{-1, {}};
+inline ProcessResult run(const std::string& command) {
+  ProcessResult r{-1, {}};
   FILE* p = popen((command + " 2>&1").c_str(), "r");
   if (!p) return r;
   char buf[4096];

@@ -68,6 +68,12 @@ Point3<mpq_class> Q3(const Args& a, int i) { return {Q(a[i]), Q(a[i + 1]), Q(a[i
 // Rounds the exact value to double (it never overflows for the generators' magnitudes).
 double rd(const mpq_class& q) { return sightline::round_to_double(q); }
 int ulps(Rng& rng) { return static_cast<int>(rng.uniform_int(1, 4)) * (rng.coin() ? 1 : -1); }
+// Moves x by a few ulps: float ulps for the float-grid families (so that the case stays on the
+// float grid, and a zero becomes +-2^-149, not a double subnormal), double ulps otherwise.
+double nudge(double x, Fam f, Rng& rng) {
+  const bool on_float_grid = f != Fam::full_mantissa && gen::is_float(x) && std::fabs(x) < 0x1p100;
+  return on_float_grid ? gen::float_ulps(x, ulps(rng)) : double_ulps(x, ulps(rng));
+}
 
 template <std::size_t N, class P>
 void put(Args& a, const std::array<P, N>& pts) {
@@ -151,7 +157,10 @@ void make_dot2(Rng& rng, Fam f, Args& a) {
   if (f != Fam::random) {  // perpendicular, then a few ulps off
     bx = -ay;
     by = ax;
-    if (f != Fam::degenerate) (rng.coin() ? bx : by) = double_ulps(rng.coin() ? bx : by, ulps(rng));
+    if (f != Fam::degenerate) {
+      double& c = rng.coin() ? bx : by;
+      c = nudge(c, f, rng);
+    }
   }
   a = {ax, ay, bx, by};
 }
@@ -166,9 +175,9 @@ void make_dot3(Rng& rng, Fam f, Args& a) {
     b[0] = rd(ay * cz - az * cy);
     b[1] = rd(az * cx - ax * cz);
     b[2] = rd(ax * cy - ay * cx);
-    if (f == Fam::near_degenerate) {
+    if (f != Fam::degenerate) {
       const auto j = rng.uniform_int(0, 2);
-      b[j] = double_ulps(b[j], ulps(rng));
+      b[j] = nudge(b[j], f, rng);
     }
   }
   a = {ax, ay, az, b[0], b[1], b[2]};
@@ -185,7 +194,7 @@ void make_csd2(Rng& rng, Fam f, Args& a) {
   auto pts = f == Fam::full_mantissa ? near_collinear_full(rng) : gen::points2(rng, to_gen(f));
   if (f != Fam::random) {
     pts[2] = {pts[0].x - (pts[1].y - pts[0].y), pts[0].y + (pts[1].x - pts[0].x)};
-    if (f != Fam::degenerate) pts[2].x = double_ulps(pts[2].x, ulps(rng));
+    if (f != Fam::degenerate) pts[2].x = nudge(pts[2].x, f, rng);
   }
   put(a, pts);
 }
@@ -193,7 +202,7 @@ void make_csd3(Rng& rng, Fam f, Args& a) {
   auto pts = f == Fam::full_mantissa ? near_coplanar_full(rng) : gen::points3(rng, to_gen(f));
   if (f != Fam::random) {
     pts[2] = {pts[0].x + (pts[1].y - pts[0].y), pts[0].y + (pts[1].z - pts[0].z), pts[0].z + (pts[1].x - pts[0].x)};
-    if (f != Fam::degenerate) pts[2].z = double_ulps(pts[2].z, ulps(rng));
+    if (f != Fam::degenerate) pts[2].z = nudge(pts[2].z, f, rng);
   }
   std::array<Point3<double>, 3> three = {pts[0], pts[1], pts[2]};
   put(a, three);
@@ -290,8 +299,12 @@ TEST(Filtered, DegenerateAndNearDegenerateMatchExact) {
         if (fam == Fam::degenerate && pi < 2)  // the generator's collinear / coplanar points
           f.equal(kPredicates[pi].filtered(a), Sign::zero, [&] { return show_args(kPredicates[pi], a); });
       }
-      if (fam == Fam::degenerate) EXPECT_GT(counts.zero, pi < 2 ? 5999 : 1500) << kPredicates[pi].name << " " << name(fam);
-      if (fam == Fam::near_degenerate) EXPECT_GT(counts.pos + counts.neg, 3000) << kPredicates[pi].name << " " << name(fam);
+      if (fam == Fam::degenerate) {
+        EXPECT_GT(counts.zero, pi < 2 ? 5999 : 1500) << kPredicates[pi].name << " " << name(fam);
+      }
+      if (fam == Fam::near_degenerate) {
+        EXPECT_GT(counts.pos + counts.neg, 3000) << kPredicates[pi].name << " " << name(fam);
+      }
     }
   }
   SL_EXPECT_NO_FAILURES(f);

@@ -155,6 +155,12 @@ struct Failures {
   }
 };
 
+// Counts of the signs a sweep produced, to check that it was not vacuous.
+struct SignCounts {
+  int neg = 0, zero = 0, pos = 0;
+  void add(Sign s) { (s == Sign::negative ? neg : s == Sign::zero ? zero : pos)++; }
+};
+
 #define SL_EXPECT_NO_FAILURES(f)        \
   do {                                  \
     EXPECT_GT((f).checked, 0u);         \

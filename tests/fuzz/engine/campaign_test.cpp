@@ -3,6 +3,7 @@
 
 #include <sightline/fuzz/engine/campaign.hpp>
 #include <sightline/fuzz/engine/shrink.hpp>
+#include <sightline/predicates/error.hpp>
 
 namespace sightline {
 namespace {

@@ -65,12 +65,6 @@ std::string where(const std::array<P, N>& pts, gen::Family fam, int shift) {
   return show(pts) + " family=" + std::string(gen::to_string(fam)) + " shift=" + std::to_string(shift);
 }
 
-// Counts of the signs a sweep produced, to check that it was not vacuous.
-struct SignCounts {
-  int neg = 0, zero = 0, pos = 0;
-  void add(Sign s) { (s == Sign::negative ? neg : s == Sign::zero ? zero : pos)++; }
-};
-
 template <class K>
 class KernelLaws : public ::testing::Test {
  protected:
