@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -243,7 +244,9 @@ std::string failure_catalogue(const Results& results, const ReportOptions& o, do
      << " s), on float-representable inputs, against the exact answer; intervals are 95 % Wilson intervals. "
         "Regenerate with `sightline report --budget 120 --markdown docs/failure-modes.md`.\n\n";
   for (const auto& t : tags::all) {
-    md << "## `" << t.id << "`\n\n" << t.meaning << ".\n\n";
+    std::string meaning(t.meaning);
+    meaning[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(meaning[0])));
+    md << "## `" << t.id << "`\n\n" << meaning << ".\n\n";
     std::string rows, examples;
     for (const auto& res : results) {
       const auto& r = res.main;
