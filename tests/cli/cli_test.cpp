@@ -97,6 +97,19 @@ TEST(Cli, FuzzShardsMergeIntoTheWholeRun) {
   EXPECT_EQ(whole["counts"], sum["counts"]);
 }
 
+TEST(Cli, InterruptStopsCleanlyAndKeepsWhatWasFound) {
+  const auto dir = temp_dir("sigint");
+  // A campaign far too long to finish; SIGINT after a second must still write the results.
+  const ProcessResult r = run("timeout --preserve-status -s INT 1 " + cli + " fuzz --op orient2d --kernel double --cases 100000000000 --jobs 2 --out " +
+                              dir.string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("interrupted"), std::string::npos) << r.out;
+  const auto summary = nlohmann::json::parse(read_file(dir / "summary.json"));
+  EXPECT_TRUE(summary["interrupted"].get<bool>());
+  EXPECT_GT(summary["cases_run"].get<std::uint64_t>(), 0u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "minimal.jsonl"));
+}
+
 TEST(Cli, BadArgumentsAreClearErrors) {
   const std::pair<std::string, std::string> cases[] = {
       {" fuzz --op nope --cases 10", "unknown op"},
