@@ -51,8 +51,10 @@ if(SIGHTLINE_FILTER_STATS)
 endif()
 
 # --- Parts ---------------------------------------------------------------------------------
-if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS OR SIGHTLINE_FUZZERS)
-  add_subdirectory(fuzz)
+if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS OR SIGHTLINE_BUILD_BENCH OR SIGHTLINE_FUZZERS)
+  add_subdirectory(fuzz)  # the differential engine
+endif()
+if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS)
   add_subdirectory(cli)
 endif()
 if(SIGHTLINE_BUILD_TESTS)

@@ -15,3 +15,8 @@ target_link_libraries(predicates_bench PRIVATE sightline::sightline CGAL::CGAL b
 target_compile_definitions(predicates_bench PRIVATE
   SIGHTLINE_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   SIGHTLINE_BENCH_CXX_FLAGS="${_sl_bench_flags}")
+
+# Differential-campaign throughput (orient2d cases per second per core, double against
+# the exact answer, generation included). Target: >= 2 million.
+add_executable(fuzz_throughput_bench fuzz_throughput_bench.cpp)
+target_link_libraries(fuzz_throughput_bench PRIVATE sightline_engine benchmark::benchmark)

@@ -393,14 +393,14 @@ std::string fmt(const char* f, double x) {
 }
 
 std::string time_str(double ns) {
-  if (ns < 10) return fmt("%.2f", ns);
-  if (ns < 100) return fmt("%.1f", ns);
+  if (ns < 9.995) return fmt("%.2f", ns);  // thresholds at the rounding points: no "10.00"
+  if (ns < 99.95) return fmt("%.1f", ns);
   return fmt("%.0f", ns);
 }
 
 std::string ratio_str(double r) {
-  if (r < 10) return fmt("%.2f×", r);
-  if (r < 100) return fmt("%.1f×", r);
+  if (r < 9.995) return fmt("%.2f×", r);
+  if (r < 99.95) return fmt("%.1f×", r);
   return fmt("%.0f×", r);
 }
 

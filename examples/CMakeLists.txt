@@ -18,3 +18,14 @@ target_link_libraries(example_surprising_orientation PRIVATE sightline::sightlin
 add_test(NAME example.orientation_map
          COMMAND example_orientation_map ${CMAKE_CURRENT_BINARY_DIR}/orientation-map.png)
 add_test(NAME example.surprising_orientation COMMAND example_surprising_orientation)
+
+# property_test: RapidCheck with sightline's generators against your own predicate.
+if(TARGET rapidcheck OR SIGHTLINE_BUILD_TESTS)
+  if(NOT TARGET rapidcheck)
+    find_package(rapidcheck REQUIRED)
+  endif()
+  add_executable(example_property_test property_test.cpp)
+  set_target_properties(example_property_test PROPERTIES OUTPUT_NAME property_test)
+  target_link_libraries(example_property_test PRIVATE sightline::sightline rapidcheck)
+  add_test(NAME example.property_test COMMAND example_property_test)
+endif()

@@ -40,15 +40,38 @@ inline void two_diff(double a, double b, double& x, double& y) noexcept {
 }
 
 // x + y == a * b exactly, x = fl(a * b); exact when the product does not underflow.
+// With a hardware FMA the error term is one instruction. Without one (the x86-64 baseline),
+// std::fma is a slow software routine, so Dekker's product with Veltkamp's split is used:
+// exact as long as |a|, |b| < 2^995 (the split must not overflow), which the expansion
+// path's certified range guarantees.
+#if defined(__FMA__) || defined(__aarch64__)
 inline void two_product(double a, double b, double& x, double& y) noexcept {
   x = a * b;
   y = std::fma(a, b, -x);
 }
+#else
+inline void split(double a, double& hi, double& lo) noexcept {
+  const double c = 134217729.0 * a;  // 2^27 + 1
+  const double abig = c - a;
+  hi = c - abig;
+  lo = a - hi;
+}
+inline void two_product(double a, double b, double& x, double& y) noexcept {
+  x = a * b;
+  double ahi, alo, bhi, blo;
+  split(a, ahi, alo);
+  split(b, bhi, blo);
+  const double err1 = x - ahi * bhi;
+  const double err2 = err1 - alo * bhi;
+  const double err3 = err2 - ahi * blo;
+  y = alo * blo - err3;
+}
+#endif
 
 template <std::size_t N>
 struct Expansion {
   static_assert(N >= 1);
-  std::array<double, N> c{};  // increasing magnitude, nonoverlapping, no zeros
+  std::array<double, N> c;  // increasing magnitude, nonoverlapping, no zeros; only c[0..n) is ever read
   std::size_t n = 0;          // number of components in use; 0 means the value zero
 
   Expansion() = default;

@@ -61,8 +61,14 @@ constexpr double sum_of_products_bound() {
 }
 
 // An absolute term for underflow: at most 16 products in one expression here, each off by
-// at most eta = 2^-1075 beyond its relative error, 16 eta = 2^-1071 < 2^-1070.
-inline constexpr double underflow_guard = 0x1p-1070;
+// at most eta = 2^-1075 beyond its relative error, 16 eta = 2^-1071 < 2^-1070. We take the
+// larger 2^-1022 (DBL_MIN) on purpose: it is the smallest *normal* double, so neither the
+// guard nor any multiple of it in a bound is subnormal. Arithmetic that produces a
+// subnormal takes a microcode assist on x86 (tens to hundreds of cycles), and
+// `guard * (1 + sum |u_i|)` in orient3d did so on every call. A larger absolute term is
+// still a valid bound; the filter merely declines |det| < 2^-1022 (1 + ...), which the
+// exact path decides.
+inline constexpr double underflow_guard = 0x1p-1022;
 
 inline void require_finite(const double* v, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i)
@@ -76,19 +82,28 @@ inline void require_finite(const double* v, std::size_t n) {
 // term is representable as long as that grid is no finer than the subnormals: D*G >= -1074.
 // Overflow: |inputs| < 2^(E+1) makes every intermediate smaller than 16 * 2^(D(E+2)),
 // which stays below 2^1023 when E <= 1000/D - 2.
+constexpr double pow2(int k) {
+  double r = 1.0;
+  for (; k > 0; --k) r *= 2.0;
+  for (; k < 0; ++k) r *= 0.5;
+  return r;
+}
+
 template <int D>
 bool expansion_range_ok(const double* v, std::size_t n) noexcept {
-  int min_ulp_exponent = 1 << 20;
-  int max_exponent = -(1 << 20);
+  // The same two conditions, with comparisons instead of ilogb (a libm call per input):
+  //   max exponent <= 1000/D - 2            <=>  |x| < 2^(1000/D - 1);
+  //   D * min ulp exponent >= -1074         <=>  every nonzero |x| >= 2^(52 + ceil(-1074/D))
+  // (for D >= 2 the threshold is normal, so subnormal inputs fail it, as before).
+  static_assert(D >= 2);
+  constexpr double hi = pow2(1000 / D - 1);
+  constexpr double lo = pow2(52 - 1074 / D);
+  bool ok = true;
   for (std::size_t i = 0; i < n; ++i) {
-    if (v[i] == 0.0) continue;
-    const int e = std::ilogb(v[i]);
-    max_exponent = e > max_exponent ? e : max_exponent;
-    const int ulp = e - 52 < -1074 ? -1074 : e - 52;
-    min_ulp_exponent = ulp < min_ulp_exponent ? ulp : min_ulp_exponent;
+    const double a = std::fabs(v[i]);
+    ok &= (a < hi) & ((a == 0.0) | (a >= lo));
   }
-  if (max_exponent == -(1 << 20)) return true;  // all zero
-  return D * min_ulp_exponent >= -1074 && max_exponent <= 1000 / D - 2;
+  return ok;
 }
 
 // The exact sign of poly(inputs...), for a polynomial of degree D.
@@ -109,13 +124,100 @@ Sign exact_sign(const std::array<double, N>& in, Poly poly) {
       in);
 }
 
-inline Sign certified(double value, double bound, bool& decided) noexcept {
-  // Written so that a NaN value or bound certifies nothing.
-  decided = true;
-  if (value > bound) return Sign::positive;
-  if (-value > bound) return Sign::negative;
-  decided = false;
-  return Sign::zero;
+// One branch, on whether the filter decides (always taken on ordinary input, so it is
+// predicted); the sign itself is computed without a branch. Two data-dependent branches
+// (value > bound, then -value > bound) cost a misprediction on every other call when signs
+// are random, ~10 cycles plus the latency of the bound: more than the filter itself.
+// Written so that a NaN value or bound certifies nothing (|NaN| > b is false).
+[[gnu::always_inline]] inline Sign certified(double value, double bound, bool& decided) noexcept {
+  decided = std::fabs(value) > bound;
+  return sign_of(value);
+}
+
+// (a1 + a0) - (b1 + b0) as the four components x[0..3] of a nonoverlapping expansion, in
+// increasing magnitude, zeros kept (Shewchuk's Two_Two_Diff: branch-free, exact when a1 + a0
+// and b1 + b0 are nonoverlapping, e.g. the outputs of TwoProduct).
+inline void two_two_diff(double a1, double a0, double b1, double b0, double* x) noexcept {
+  double i, j, k;
+  expansion::two_diff(a0, b0, i, x[0]);
+  expansion::two_sum(a1, i, j, k);  // (j, k, x[0]) = (a1 + a0) - b0
+  expansion::two_diff(k, b1, i, x[1]);
+  expansion::two_sum(j, i, x[3], x[2]);
+}
+
+// The sign of a nonoverlapping expansion with zeros kept: the sign of its largest nonzero
+// component (selected without branches).
+inline Sign sign_of_top(const double* x) noexcept {
+  double t = x[0];
+  t = x[1] != 0.0 ? x[1] : t;
+  t = x[2] != 0.0 ? x[2] : t;
+  t = x[3] != 0.0 ? x[3] : t;
+  return sign_of(t);
+}
+
+// Exact fallbacks with a short cut (Shewchuk's stage B): when the differences q - p, ... are
+// exact (their TwoDiff tails are zero, as on grid or nearly coincident inputs), the
+// determinant is an exact combination of TwoProducts of single doubles, a handful of
+// components instead of the general expansion of the differences' two-component forms.
+// Kept out of line so that the filter's fast path stays small.
+[[gnu::noinline]] inline Sign orient2d_exact(double px, double py, double qx, double qy, double rx, double ry) {
+  const std::array in{px, py, qx, qy, rx, ry};
+  require_finite(in.data(), 6);
+  if (expansion_range_ok<2>(in.data(), 6)) {
+    double ux, uxt, uy, uyt, vx, vxt, vy, vyt;
+    expansion::two_diff(qx, px, ux, uxt);
+    expansion::two_diff(qy, py, uy, uyt);
+    expansion::two_diff(rx, px, vx, vxt);
+    expansion::two_diff(ry, py, vy, vyt);
+    if (uxt == 0.0 && uyt == 0.0 && vxt == 0.0 && vyt == 0.0) {
+      ++stats.expansion_fallbacks;
+      double l1, l0, r1, r0, x[4];
+      expansion::two_product(ux, vy, l1, l0);
+      expansion::two_product(uy, vx, r1, r0);
+      two_two_diff(l1, l0, r1, r0, x);
+      return sign_of_top(x);
+    }
+  }
+  return exact_sign<2>(in, [](const auto&... x) { return poly::orient2d(x...); });
+}
+
+[[gnu::noinline]] inline Sign orient3d_exact(double px, double py, double pz, double qx, double qy, double qz, double rx,
+                                             double ry, double rz, double sx, double sy, double sz) {
+  using expansion::Expansion;
+  const std::array in{px, py, pz, qx, qy, qz, rx, ry, rz, sx, sy, sz};
+  require_finite(in.data(), 12);
+  if (expansion_range_ok<3>(in.data(), 12)) {
+    double d[9], t[9];
+    expansion::two_diff(qx, px, d[0], t[0]);
+    expansion::two_diff(qy, py, d[1], t[1]);
+    expansion::two_diff(qz, pz, d[2], t[2]);
+    expansion::two_diff(rx, px, d[3], t[3]);
+    expansion::two_diff(ry, py, d[4], t[4]);
+    expansion::two_diff(rz, pz, d[5], t[5]);
+    expansion::two_diff(sx, px, d[6], t[6]);
+    expansion::two_diff(sy, py, d[7], t[7]);
+    expansion::two_diff(sz, pz, d[8], t[8]);
+    bool exact = true;
+    for (double x : t) exact &= (x == 0.0);
+    if (exact) {
+      ++stats.expansion_fallbacks;
+      const double ux = d[0], uy = d[1], uz = d[2], vx = d[3], vy = d[4], vz = d[5], wx = d[6], wy = d[7], wz = d[8];
+      auto minor = [](double a, double b, double c, double d) {  // a b - c d, exactly
+        double p1, p0, q1, q0, x[4];
+        expansion::two_product(a, b, p1, p0);
+        expansion::two_product(c, d, q1, q0);
+        two_two_diff(p1, p0, q1, q0, x);
+        Expansion<4> e;
+        for (double xi : x) e.push(xi);
+        return e;
+      };
+      const Expansion<4> mx = minor(vy, wz, vz, wy);
+      const Expansion<4> my = minor(vz, wx, vx, wz);
+      const Expansion<4> mz = minor(vx, wy, vy, wx);
+      return ((expansion::scale(mx, ux) + expansion::scale(my, uy)) + expansion::scale(mz, uz)).sign();
+    }
+  }
+  return exact_sign<3>(in, [](const auto&... x) { return poly::orient3d(x...); });
 }
 
 }  // namespace detail
@@ -128,7 +230,7 @@ inline Sign certified(double value, double bound, bool& decided) noexcept {
 //   expansion path covers inputs up to 2^498 in magnitude with ulps no finer than 2^-537;
 //   GMP covers everything else.
 // Bound: Shewchuk's ccwerrboundA = (3 + 16u)u times |l| + |r| (l, r the two rounded
-//   products), plus the underflow guard (two products, each off by at most eta).
+//   products), plus the underflow guard (two products, each off by at most eta; 2^-1022 > 2 eta).
 // Source: Shewchuk 1997, orient2d stage A; the underflow term is ours.
 inline Sign orient2d(double px, double py, double qx, double qy, double rx, double ry) {
   detail::count_call();
@@ -139,9 +241,8 @@ inline Sign orient2d(double px, double py, double qx, double qy, double rx, doub
   const double bound = ccwerrboundA * (std::fabs(l) + std::fabs(r)) + detail::underflow_guard;
   bool decided;
   const Sign s = detail::certified(det, bound, decided);
-  if (decided) return s;
-  return detail::exact_sign<2>(std::array{px, py, qx, qy, rx, ry},
-                               [](const auto&... x) { return poly::orient2d(x...); });
+  if (decided) [[likely]] return s;
+  return detail::orient2d_exact(px, py, qx, qy, rx, ry);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -153,7 +254,8 @@ inline Sign orient2d(double px, double py, double qx, double qy, double rx, doub
 // Bound: Shewchuk's o3derrboundA = (7 + 56u)u times the permanent
 //   sum_i |u_i| (|v_j w_k| + |v_k w_j|). Underflow: a product inside a 2x2 minor that
 //   underflows is then multiplied by |u_i|, so the absolute term grows with sum |u_i|:
-//   at most (2 sum|u_i| + 3) eta (1 + O(u)) < 2^-1070 (1 + sum |u_i|).
+//   at most (2 sum|u_i| + 3) eta (1 + O(u)) < 2^-1070 (1 + sum |u_i|); the guard uses the
+//   larger 2^-1022, which keeps the bound's arithmetic out of the subnormals.
 // Source: Shewchuk 1997, orient3d stage A, with the pivot p and the sign of CGAL.
 inline Sign orient3d(double px, double py, double pz, double qx, double qy, double qz, double rx, double ry,
                      double rz, double sx, double sy, double sz) {
@@ -172,9 +274,8 @@ inline Sign orient3d(double px, double py, double pz, double qx, double qy, doub
   const double bound = o3derrboundA * permanent + detail::underflow_guard * (1.0 + aux + auy + auz);
   bool decided;
   const Sign s = detail::certified(det, bound, decided);
-  if (decided) return s;
-  return detail::exact_sign<3>(std::array{px, py, pz, qx, qy, qz, rx, ry, rz, sx, sy, sz},
-                               [](const auto&... x) { return poly::orient3d(x...); });
+  if (decided) [[likely]] return s;
+  return detail::orient3d_exact(px, py, pz, qx, qy, qz, rx, ry, rz, sx, sy, sz);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -190,7 +291,7 @@ inline Sign dot2(double ax, double ay, double bx, double by) {
   const double bound = detail::sum_of_products_bound<2>() * (std::fabs(p0) + std::fabs(p1)) + detail::underflow_guard;
   bool decided;
   const Sign s = detail::certified(v, bound, decided);
-  if (decided) return s;
+  if (decided) [[likely]] return s;
   return detail::exact_sign<2>(std::array{ax, ay, bx, by}, [](const auto&... x) { return poly::dot2(x...); });
 }
 
@@ -202,7 +303,7 @@ inline Sign dot3(double ax, double ay, double az, double bx, double by, double b
       detail::sum_of_products_bound<3>() * ((std::fabs(p0) + std::fabs(p1)) + std::fabs(p2)) + detail::underflow_guard;
   bool decided;
   const Sign s = detail::certified(v, bound, decided);
-  if (decided) return s;
+  if (decided) [[likely]] return s;
   return detail::exact_sign<2>(std::array{ax, ay, az, bx, by, bz}, [](const auto&... x) { return poly::dot3(x...); });
 }
 
@@ -220,7 +321,7 @@ inline Sign plane_side(double nx, double ny, double nz, double d, double sx, dou
                        detail::underflow_guard;
   bool decided;
   const Sign s = detail::certified(v, bound, decided);
-  if (decided) return s;
+  if (decided) [[likely]] return s;
   return detail::exact_sign<2>(std::array{nx, ny, nz, d, sx, sy, sz},
                                [](const auto&... x) { return poly::plane_value(x...); });
 }
@@ -238,7 +339,7 @@ inline Sign compare_squared_distance2(double px, double py, double qx, double qy
   const double bound = detail::sum_of_products_bound<5>() * (a + b) + detail::underflow_guard;
   bool decided;
   const Sign s = detail::certified(v, bound, decided);
-  if (decided) return s;
+  if (decided) [[likely]] return s;
   return detail::exact_sign<2>(std::array{px, py, qx, qy, rx, ry},
                                [](const auto&... x) { return poly::sqdist_difference2(x...); });
 }
@@ -252,7 +353,7 @@ inline Sign compare_squared_distance3(double px, double py, double pz, double qx
   const double bound = detail::sum_of_products_bound<6>() * (a + b) + detail::underflow_guard;
   bool decided;
   const Sign s = detail::certified(v, bound, decided);
-  if (decided) return s;
+  if (decided) [[likely]] return s;
   return detail::exact_sign<2>(std::array{px, py, pz, qx, qy, qz, rx, ry, rz},
                                [](const auto&... x) { return poly::sqdist_difference3(x...); });
 }

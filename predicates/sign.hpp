@@ -15,6 +15,13 @@ using Comparison = Sign;
 
 constexpr int to_int(Sign s) noexcept { return static_cast<int>(s); }
 
+// The sign of a number, computed without a branch. NaN gives zero: callers that can see a
+// NaN must test for it first.
+template <class T>
+constexpr Sign sign_of(T v) noexcept {
+  return static_cast<Sign>(static_cast<int>(v > T(0)) - static_cast<int>(v < T(0)));
+}
+
 constexpr Sign opposite(Sign s) noexcept { return static_cast<Sign>(-static_cast<int>(s)); }
 
 constexpr std::string_view to_string(Sign s) noexcept {

@@ -18,10 +18,8 @@ namespace sightline {
 // (inf - inf): the kernel has no answer, and says so rather than guessing.
 template <class T>
 Sign naive_sign(T v) {
-  if (v > 0) return Sign::positive;
-  if (v < 0) return Sign::negative;
-  if (v == 0) return Sign::zero;
-  throw Error(ErrorCode::non_finite_result, "the evaluation overflowed to NaN");
+  if (v != v) throw Error(ErrorCode::non_finite_result, "the evaluation overflowed to NaN");
+  return sign_of(v);
 }
 
 template <class Derived, class FTType>

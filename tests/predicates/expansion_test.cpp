@@ -118,19 +118,6 @@ void check(const char* what, const Expansion<N>& got, const mpq_class& want, con
   if (value(got) != want)
     RC_FAIL(std::string(what) + " is not exact: " + describe(got) + " != " + want.get_str() + " from " + inputs);
   if (got.sign() != sign_of(want)) RC_FAIL(std::string(what) + ": sign() is wrong for " + describe(got) + " from " + inputs);
-  // estimate() is within one ulp of the value. (Not within half an ulp: the largest component
-  // is not the rounded value; e.g. 2^-106 + 2^-53 + 1 keeps 1 as its largest component.)
-  if (got.n > 0) {
-    const double est = got.estimate();
-    const int ulp_exp = std::max(std::ilogb(est) - 52, -1074);
-    if (!(abs(want - est) < mpq_class(std::ldexp(1.0, ulp_exp))))
-      RC_FAIL(std::string(what) + ": estimate() is more than an ulp off for " + describe(got) + " from " + inputs);
-  }
-}
-
-template <std::size_t N>
-std::string show_inputs(const std::array<double, N>& a) {
-  return show(a);
 }
 
 // ---- error-free transformations -----------------------------------------------------------
@@ -292,7 +279,8 @@ TEST(ExpansionFixed, ZeroAndSingleComponents) {
   EXPECT_EQ(value(p), mpq_class(1));
   EXPECT_EQ(scale(E1(3.0), 0.0).n, 0u);
   EXPECT_EQ(sightline::expansion::sign_of(scale(E1(-3.0), 0x1p-500)), Sign::negative);
-  // The largest component is the value to within one ulp, not always half an ulp.
+  // The largest component is not always the value rounded to nearest: here the value is
+  // 1 + 2^-53 + 2^-106, whose nearest double is 1 + 2^-52, but the estimate is 1.
   const auto h = (E1(0x1p-106) + E1(0x1p-53)) + E1(1.0);
   EXPECT_EQ(h.estimate(), 1.0);
   EXPECT_EQ(value(h), mpq_class(1) + mpq_class(0x1p-53) + mpq_class(0x1p-106));

@@ -9,16 +9,21 @@
 // into the subnormal and the overflow ranges. filtered::stats shows which paths ran.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include <sightline/geom/kernel/double_kernel.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
 #include <sightline/geom/kernel/filtered_kernel.hpp>
+#include <sightline/predicates/expansion.hpp>
 #include <sightline/predicates/filtered.hpp>
+#include <sightline/predicates/polynomials.hpp>
 #include <sightline/predicates/rounding.hpp>
 
 #include "../support/test_support.hpp"
@@ -154,7 +159,11 @@ void make_dot2(Rng& rng, Fam f, Args& a) {
   const auto pts = f == Fam::full_mantissa ? near_collinear_full(rng) : gen::points2(rng, to_gen(f));
   const double ax = pts[1].x - pts[0].x, ay = pts[1].y - pts[0].y;
   double bx = pts[2].x - pts[0].x, by = pts[2].y - pts[0].y;
-  if (f != Fam::random) {  // perpendicular, then a few ulps off
+  if (f == Fam::full_mantissa) {  // a rotated by 90 degrees and scaled by t, rounded
+    const double t = 1.0 + static_cast<double>(rng() >> 12) * 0x1p-52;
+    bx = -ay * t;
+    by = ax * t;
+  } else if (f != Fam::random) {  // perpendicular, then a few ulps off
     bx = -ay;
     by = ax;
     if (f != Fam::degenerate) {
@@ -263,6 +272,135 @@ struct StatsDelta {
   std::uint64_t expansion() const { return filtered::stats.expansion_fallbacks - before.expansion_fallbacks; }
   std::uint64_t gmp() const { return filtered::stats.gmp_fallbacks - before.gmp_fallbacks; }
 };
+
+// ---- mining the naive evaluation's worst cases -------------------------------------------
+//
+// A filter is only as good as its error bound, and random near-degenerate inputs rarely
+// push the rounding error of the naive expression far beyond 1u times its permanent (the
+// sum of the absolute values of its terms): a filter with a bound several times too small
+// would still pass them. So these cases are mined: among many candidates, keep those where
+// the naive double sign is wrong and |naive value| / (u * permanent) is largest, then climb
+// (move one argument by 1-2 ulps while that ratio grows). A filter whose bound is below the
+// ratio reached would certify a wrong sign on them.
+
+Sign sign_of_double(double v) { return v > 0 ? Sign::positive : (v < 0 ? Sign::negative : Sign::zero); }
+
+// The naive value (the filters' own expression tree) and its permanent, per predicate.
+std::pair<double, double> naive_and_permanent(std::size_t pi, const Args& a) {
+  switch (pi) {
+    case 0: {
+      const double ux = a[2] - a[0], uy = a[3] - a[1], vx = a[4] - a[0], vy = a[5] - a[1];
+      const double l = ux * vy, r = uy * vx;
+      return {l - r, std::fabs(l) + std::fabs(r)};
+    }
+    case 1: {
+      const double ux = a[3] - a[0], uy = a[4] - a[1], uz = a[5] - a[2];
+      const double vx = a[6] - a[0], vy = a[7] - a[1], vz = a[8] - a[2];
+      const double wx = a[9] - a[0], wy = a[10] - a[1], wz = a[11] - a[2];
+      const double m[6] = {vy * wz, vz * wy, vz * wx, vx * wz, vx * wy, vy * wx};
+      const double det = (ux * (m[0] - m[1]) + uy * (m[2] - m[3])) + uz * (m[4] - m[5]);
+      const double perm = (std::fabs(m[0]) + std::fabs(m[1])) * std::fabs(ux) +
+                          (std::fabs(m[2]) + std::fabs(m[3])) * std::fabs(uy) + (std::fabs(m[4]) + std::fabs(m[5])) * std::fabs(uz);
+      return {det, perm};
+    }
+    case 2: {
+      const double p0 = a[0] * a[4], p1 = a[1] * a[5], p2 = a[2] * a[6];
+      return {((p0 + p1) + p2) + a[3], std::fabs(p0) + std::fabs(p1) + std::fabs(p2) + std::fabs(a[3])};
+    }
+    case 3: {
+      const double p0 = a[0] * a[2], p1 = a[1] * a[3];
+      return {p0 + p1, std::fabs(p0) + std::fabs(p1)};
+    }
+    case 4: {
+      const double p0 = a[0] * a[3], p1 = a[1] * a[4], p2 = a[2] * a[5];
+      return {(p0 + p1) + p2, std::fabs(p0) + std::fabs(p1) + std::fabs(p2)};
+    }
+    case 5: {
+      const double ax = a[0] - a[2], ay = a[1] - a[3], bx = a[0] - a[4], by = a[1] - a[5];
+      const double x = ax * ax + ay * ay, y = bx * bx + by * by;
+      return {x - y, x + y};
+    }
+    default: {
+      const double ax = a[0] - a[3], ay = a[1] - a[4], az = a[2] - a[5], bx = a[0] - a[6], by = a[1] - a[7], bz = a[2] - a[8];
+      const double x = (ax * ax + ay * ay) + az * az, y = (bx * bx + by * by) + bz * bz;
+      return {x - y, x + y};
+    }
+  }
+}
+
+// The ratio |naive| / (u * permanent) when the naive sign is wrong, else -1. (Candidates come
+// from unit-scale families, inside the expansions' range: their exact sign is cheap there,
+// and the final comparison below is against GMP anyway.)
+double mining_score(std::size_t pi, const Args& a) {
+  const auto [v, perm] = naive_and_permanent(pi, a);
+  if (!(perm > 0) || !std::isfinite(v)) return -1;
+  const double ratio = std::fabs(v) / (perm * 0x1p-53);
+  if (ratio < 0.25) return -1;  // cheap rejection: not a candidate worth an exact sign
+  using E1 = sightline::expansion::Expansion<1>;
+  namespace poly = sightline::poly;
+  Sign exact;
+  switch (pi) {
+    case 0: exact = poly::orient2d(E1(a[0]), E1(a[1]), E1(a[2]), E1(a[3]), E1(a[4]), E1(a[5])).sign(); break;
+    case 1:
+      exact = poly::orient3d(E1(a[0]), E1(a[1]), E1(a[2]), E1(a[3]), E1(a[4]), E1(a[5]), E1(a[6]), E1(a[7]), E1(a[8]),
+                             E1(a[9]), E1(a[10]), E1(a[11]))
+                  .sign();
+      break;
+    case 2: exact = poly::plane_value(E1(a[0]), E1(a[1]), E1(a[2]), E1(a[3]), E1(a[4]), E1(a[5]), E1(a[6])).sign(); break;
+    case 3: exact = poly::dot2(E1(a[0]), E1(a[1]), E1(a[2]), E1(a[3])).sign(); break;
+    case 4: exact = poly::dot3(E1(a[0]), E1(a[1]), E1(a[2]), E1(a[3]), E1(a[4]), E1(a[5])).sign(); break;
+    case 5: exact = poly::sqdist_difference2(E1(a[0]), E1(a[1]), E1(a[2]), E1(a[3]), E1(a[4]), E1(a[5])).sign(); break;
+    default:
+      exact = poly::sqdist_difference3(E1(a[0]), E1(a[1]), E1(a[2]), E1(a[3]), E1(a[4]), E1(a[5]), E1(a[6]), E1(a[7]),
+                                       E1(a[8]))
+                  .sign();
+      break;
+  }
+  return exact == sign_of_double(v) ? -1 : ratio;
+}
+
+TEST(Filtered, MinedWorstCasesOfTheNaiveEvaluationMatchExact) {
+  Failures f;
+  for (std::size_t pi = 0; pi < kPredicates.size(); ++pi) {
+    const Predicate& p = kPredicates[pi];
+    Rng rng = Rng::for_case(108, pi, 0);
+    std::vector<std::pair<double, Args>> pool;
+    for (int i = 0; i < 40000; ++i) {
+      Args a{};
+      p.make(rng, i % 2 ? Fam::full_mantissa : Fam::near_degenerate, a);
+      const double s = mining_score(pi, a);
+      if (s > 0) pool.emplace_back(s, a);
+    }
+    std::sort(pool.begin(), pool.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    if (pool.size() > 60) pool.resize(60);
+    double best = 0;
+    int beyond_one_u = 0;
+    for (auto& [score, a] : pool) {
+      for (int step = 0; step < 400; ++step) {
+        Args b = a;
+        const auto j = rng.uniform_int(0, p.arity - 1);
+        b[j] = double_ulps(b[j], static_cast<int>(rng.uniform_int(-2, 2)));
+        const double s = mining_score(pi, b);
+        if (s > score) {
+          score = s;
+          a = b;
+        }
+      }
+      best = std::max(best, score);
+      beyond_one_u += score > 1.0;
+      compare(f, p, a);
+    }
+    std::cout << "[ measured ] " << p.name << ": worst naive-double ratio |wrong value| / (u * permanent) = " << best
+              << " (" << beyond_one_u << " of " << pool.size() << " mined cases beyond 1u)" << std::endl;
+    EXPECT_FALSE(pool.empty()) << p.name;
+    // orient2d, orient3d and the squared distances (whose subtraction of two large sums
+    // cancels) reach beyond 1u; the sums of products stay just below it.
+    if (pi == 0 || pi == 1 || pi >= 5) {
+      EXPECT_GT(beyond_one_u, 5) << p.name << ": the mining should reach beyond 1u";
+    }
+  }
+  SL_EXPECT_NO_FAILURES(f);
+}
 
 // ---------------------------------------------------------------------------------------
 
