@@ -68,6 +68,31 @@ inline void two_product(double a, double b, double& x, double& y) noexcept {
 }
 #endif
 
+// Product policies, so that hot exact paths can be compiled for a hardware FMA chosen at
+// run time (see filtered.hpp) while the portable build uses the product above.
+struct PortableProduct {
+  [[gnu::always_inline]] static inline void apply(double a, double b, double& x, double& y) noexcept { two_product(a, b, x, y); }
+};
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__FMA__)
+#define SIGHTLINE_RUNTIME_FMA 1
+// Only for code compiled with __attribute__((target("fma"))) (it inlines there into one
+// vfmadd); anywhere else __builtin_fma is the slow library routine.
+struct HardwareFmaProduct {
+  [[gnu::always_inline]] static inline void apply(double a, double b, double& x, double& y) noexcept {
+    x = a * b;
+    y = __builtin_fma(a, b, -x);
+  }
+};
+inline bool cpu_has_fma() noexcept {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("fma") != 0;
+  }();
+  return has;
+}
+#endif
+
 template <std::size_t N>
 struct Expansion {
   static_assert(N >= 1);
@@ -146,16 +171,16 @@ Expansion<N + M> operator-(const Expansion<N>& e, const Expansion<M>& f) noexcep
 }
 
 // h = e * b (Shewchuk's SCALE-EXPANSION with zero elimination, Theorem 19).
-template <std::size_t N>
-Expansion<2 * N> scale(const Expansion<N>& e, double b) noexcept {
+template <std::size_t N, class Product = PortableProduct>
+[[gnu::always_inline]] inline Expansion<2 * N> scale(const Expansion<N>& e, double b) noexcept {
   Expansion<2 * N> h;
   if (e.n == 0 || b == 0.0) return h;
   double q, hh;
-  two_product(e.c[0], b, q, hh);
+  Product::apply(e.c[0], b, q, hh);
   h.push(hh);
   for (std::size_t i = 1; i < e.n; ++i) {
     double p1, p0, sum;
-    two_product(e.c[i], b, p1, p0);
+    Product::apply(e.c[i], b, p1, p0);
     two_sum(q, p0, sum, hh);
     h.push(hh);
     two_sum(p1, sum, q, hh);  // |p1| >= |sum| so Fast-Two-Sum would do; Two-Sum is always safe

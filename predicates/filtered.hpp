@@ -159,6 +159,47 @@ inline Sign sign_of_top(const double* x) noexcept {
 // exact (their TwoDiff tails are zero, as on grid or nearly coincident inputs), the
 // determinant is an exact combination of TwoProducts of single doubles, a handful of
 // components instead of the general expansion of the differences' two-component forms.
+// The short cuts are compiled twice when the build does not assume an FMA: once portable,
+// once for a hardware FMA, picked at run time (TwoProduct is then one instruction).
+template <class Product>
+[[gnu::always_inline]] inline Sign orient2d_stage_b(double ux, double uy, double vx, double vy) noexcept {
+  double l1, l0, r1, r0, x[4];
+  Product::apply(ux, vy, l1, l0);
+  Product::apply(uy, vx, r1, r0);
+  two_two_diff(l1, l0, r1, r0, x);
+  return sign_of_top(x);
+}
+
+// d = (u, v, w), the nine exact differences.
+template <class Product>
+[[gnu::always_inline]] inline Sign orient3d_stage_b(const double* d) noexcept {
+  using expansion::Expansion;
+  const double ux = d[0], uy = d[1], uz = d[2], vx = d[3], vy = d[4], vz = d[5], wx = d[6], wy = d[7], wz = d[8];
+  auto minor = [](double a, double b, double c, double e) {  // a b - c e, exactly
+    double p1, p0, q1, q0, x[4];
+    Product::apply(a, b, p1, p0);
+    Product::apply(c, e, q1, q0);
+    two_two_diff(p1, p0, q1, q0, x);
+    Expansion<4> m;
+    for (double xi : x) m.push(xi);
+    return m;
+  };
+  const Expansion<4> mx = minor(vy, wz, vz, wy);
+  const Expansion<4> my = minor(vz, wx, vx, wz);
+  const Expansion<4> mz = minor(vx, wy, vy, wx);
+  return ((expansion::scale<4, Product>(mx, ux) + expansion::scale<4, Product>(my, uy)) + expansion::scale<4, Product>(mz, uz))
+      .sign();
+}
+
+#if defined(SIGHTLINE_RUNTIME_FMA)
+__attribute__((target("fma"))) inline Sign orient2d_stage_b_fma(double ux, double uy, double vx, double vy) noexcept {
+  return orient2d_stage_b<expansion::HardwareFmaProduct>(ux, uy, vx, vy);
+}
+__attribute__((target("fma"))) inline Sign orient3d_stage_b_fma(const double* d) noexcept {
+  return orient3d_stage_b<expansion::HardwareFmaProduct>(d);
+}
+#endif
+
 // Kept out of line so that the filter's fast path stays small.
 [[gnu::noinline]] inline Sign orient2d_exact(double px, double py, double qx, double qy, double rx, double ry) {
   const std::array in{px, py, qx, qy, rx, ry};
@@ -171,11 +212,10 @@ inline Sign sign_of_top(const double* x) noexcept {
     expansion::two_diff(ry, py, vy, vyt);
     if (uxt == 0.0 && uyt == 0.0 && vxt == 0.0 && vyt == 0.0) {
       ++stats.expansion_fallbacks;
-      double l1, l0, r1, r0, x[4];
-      expansion::two_product(ux, vy, l1, l0);
-      expansion::two_product(uy, vx, r1, r0);
-      two_two_diff(l1, l0, r1, r0, x);
-      return sign_of_top(x);
+#if defined(SIGHTLINE_RUNTIME_FMA)
+      if (expansion::cpu_has_fma()) return orient2d_stage_b_fma(ux, uy, vx, vy);
+#endif
+      return orient2d_stage_b<expansion::PortableProduct>(ux, uy, vx, vy);
     }
   }
   return exact_sign<2>(in, [](const auto&... x) { return poly::orient2d(x...); });
@@ -183,38 +223,19 @@ inline Sign sign_of_top(const double* x) noexcept {
 
 [[gnu::noinline]] inline Sign orient3d_exact(double px, double py, double pz, double qx, double qy, double qz, double rx,
                                              double ry, double rz, double sx, double sy, double sz) {
-  using expansion::Expansion;
   const std::array in{px, py, pz, qx, qy, qz, rx, ry, rz, sx, sy, sz};
   require_finite(in.data(), 12);
   if (expansion_range_ok<3>(in.data(), 12)) {
     double d[9], t[9];
-    expansion::two_diff(qx, px, d[0], t[0]);
-    expansion::two_diff(qy, py, d[1], t[1]);
-    expansion::two_diff(qz, pz, d[2], t[2]);
-    expansion::two_diff(rx, px, d[3], t[3]);
-    expansion::two_diff(ry, py, d[4], t[4]);
-    expansion::two_diff(rz, pz, d[5], t[5]);
-    expansion::two_diff(sx, px, d[6], t[6]);
-    expansion::two_diff(sy, py, d[7], t[7]);
-    expansion::two_diff(sz, pz, d[8], t[8]);
+    for (int i = 0; i < 9; ++i) expansion::two_diff(in[3 + i], in[i % 3], d[i], t[i]);  // q - p, r - p, s - p
     bool exact = true;
     for (double x : t) exact &= (x == 0.0);
     if (exact) {
       ++stats.expansion_fallbacks;
-      const double ux = d[0], uy = d[1], uz = d[2], vx = d[3], vy = d[4], vz = d[5], wx = d[6], wy = d[7], wz = d[8];
-      auto minor = [](double a, double b, double c, double d) {  // a b - c d, exactly
-        double p1, p0, q1, q0, x[4];
-        expansion::two_product(a, b, p1, p0);
-        expansion::two_product(c, d, q1, q0);
-        two_two_diff(p1, p0, q1, q0, x);
-        Expansion<4> e;
-        for (double xi : x) e.push(xi);
-        return e;
-      };
-      const Expansion<4> mx = minor(vy, wz, vz, wy);
-      const Expansion<4> my = minor(vz, wx, vx, wz);
-      const Expansion<4> mz = minor(vx, wy, vy, wx);
-      return ((expansion::scale(mx, ux) + expansion::scale(my, uy)) + expansion::scale(mz, uz)).sign();
+#if defined(SIGHTLINE_RUNTIME_FMA)
+      if (expansion::cpu_has_fma()) return orient3d_stage_b_fma(d);
+#endif
+      return orient3d_stage_b<expansion::PortableProduct>(d);
     }
   }
   return exact_sign<3>(in, [](const auto&... x) { return poly::orient3d(x...); });
