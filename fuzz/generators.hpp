@@ -42,6 +42,11 @@ inline double uniform_coordinate(Rng& rng) {
   return static_cast<double>(rng.uniform_int(-(1 << 24), (1 << 24) - 1)) * 0x1p-24;
 }
 
+// n uniform coordinates.
+inline void uniform_coordinates(Rng& rng, double* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = uniform_coordinate(rng);
+}
+
 // x moved by k float ulps (k may be negative); stays float-representable.
 inline double float_ulps(double x, int k) {
   float f = static_cast<float>(x);

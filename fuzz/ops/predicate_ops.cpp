@@ -50,18 +50,6 @@ bool exactly_float(const mpq_class& q) {
 
 // --- Pictures ------------------------------------------------------------------------------
 
-template <class K>
-Sign run_orient2d(const K& k, const double* c) {
-  using P = Point2<typename K::FT>;
-  return k.orient2d(P{k.number(c[0]), k.number(c[1])}, P{k.number(c[2]), k.number(c[3])}, P{k.number(c[4]), k.number(c[5])});
-}
-template <class K>
-Sign run_orient3d(const K& k, const double* c) {
-  using P = Point3<typename K::FT>;
-  auto pt = [&](int i) { return P{k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}; };
-  return k.orient3d(pt(0), pt(1), pt(2), pt(3));
-}
-
 // Maps model coordinates into a w x h box with a margin, keeping the aspect ratio.
 struct Frame {
   double minx, miny, scale, w, h, margin = 24;
@@ -84,39 +72,48 @@ std::string sign_word(Sign s, const char* neg, const char* zero, const char* pos
   return s == Sign::positive ? pos : (s == Sign::negative ? neg : zero);
 }
 
+// What the picture of a case must say: the exact sign, and what the kernel answered (no
+// answer when it overflowed).
+struct Verdict {
+  Sign exact;
+  std::optional<Sign> answer;
+  std::string kernel;
+};
+
+// The frame, the two caption lines and the footnote every picture shares.
+std::string picture_frame(int w, int h, const Verdict& v, const std::string& subject, const char* neg, const char* zero,
+                          const char* pos, const std::string& body, const std::string& note) {
+  std::string s = svg::open(w, h) + svg::rect(0, 0, w, h, "#fbfbf8", "#ddd") + body;
+  s += svg::text(6, 14, "exact: " + subject + " " + sign_word(v.exact, neg, zero, pos), 11);
+  s += svg::text(6, 28, v.kernel + ": " + (v.answer ? subject + " " + sign_word(*v.answer, neg, zero, pos) : std::string("no answer")), 11,
+                 "#d1242f");
+  s += svg::text(6, h - 6, note, 9, "#777");
+  return s + svg::close();
+}
+
+double side_offset(Sign s, double amount) { return s == Sign::positive ? amount : (s == Sign::negative ? -amount : 0.0); }
+
 // Three points with the line through the first two; r is drawn on its exact side, at a
 // visible distance, since the true distance is usually far below a pixel.
-std::string orient2d_picture(const double* c, const KernelSpec& kernel, int w, int h) {
-  const Sign exact = FilteredKernel{}.orient2d({c[0], c[1]}, {c[2], c[3]}, {c[4], c[5]});
-  std::optional<Sign> answer;
-  try {
-    answer = with_kernel(kernel, [&](const auto& k) { return run_orient2d(k, c); });
-  } catch (const Error&) {
-  }
+std::string orient2d_picture(const double* c, const Verdict& v, int w, int h) {
   // Normalised frame: p at the left, q at the right, r at its projection on pq.
   const double dx = c[2] - c[0], dy = c[3] - c[1];
   const double len2 = dx * dx + dy * dy;
   const double t = len2 > 0 ? ((c[4] - c[0]) * dx + (c[5] - c[1]) * dy) / len2 : 0.5;
-  std::vector<std::array<double, 2>> frame_pts{{0, -0.3}, {1, 0.3}, {std::isfinite(t) ? t : 0.5, 0}};
-  Frame f(frame_pts, w, h);
-  const double off = exact == Sign::positive ? 0.2 : (exact == Sign::negative ? -0.2 : 0.0);
-  const double rt = std::isfinite(t) ? t : 0.5;
-  std::string s = svg::open(w, h) + svg::rect(0, 0, w, h, "#fbfbf8", "#ddd");
-  s += svg::line(f.x(std::min(0.0, rt) - 0.1), f.y(0), f.x(std::max(1.0, rt) + 0.1), f.y(0), "#888", 1, "stroke-dasharray=\"4 3\"");
-  s += svg::circle(f.x(0), f.y(0), 4, "#1f6feb") + svg::text(f.x(0), f.y(0) + 18, "p", 12, "#1f6feb", "middle");
-  s += svg::circle(f.x(1), f.y(0), 4, "#1f6feb") + svg::text(f.x(1), f.y(0) + 18, "q", 12, "#1f6feb", "middle");
-  s += svg::circle(f.x(rt), f.y(off), 5, "#d1242f") + svg::text(f.x(rt), f.y(off) - 9, "r", 12, "#d1242f", "middle");
-  s += svg::text(6, 14, "exact: r " + sign_word(exact, "right of pq", "on pq", "left of pq"), 11);
-  s += svg::text(6, 28, kernel.name() + ": " + (answer ? "r " + sign_word(*answer, "right of pq", "on pq", "left of pq") : "no answer"),
-                 11, "#d1242f");
-  s += svg::text(6, h - 6, "schematic: distance to pq exaggerated", 9, "#777");
-  return s + svg::close();
+  const double rt = std::isfinite(t) ? std::clamp(t, -2.0, 3.0) : 0.5;
+  Frame f({{std::min(0.0, rt) - 0.1, -0.3}, {std::max(1.0, rt) + 0.1, 0.3}}, w, h);
+  const double off = side_offset(v.exact, 0.2);
+  std::string b = svg::line(f.x(std::min(0.0, rt) - 0.1), f.y(0), f.x(std::max(1.0, rt) + 0.1), f.y(0), "#888", 1,
+                            "stroke-dasharray=\"4 3\"");
+  b += svg::circle(f.x(0), f.y(0), 4, "#1f6feb") + svg::text(f.x(0), f.y(0) + 18, "p", 12, "#1f6feb", "middle");
+  b += svg::circle(f.x(1), f.y(0), 4, "#1f6feb") + svg::text(f.x(1), f.y(0) + 18, "q", 12, "#1f6feb", "middle");
+  b += svg::circle(f.x(rt), f.y(off), 5, "#d1242f") + svg::text(f.x(rt), f.y(off) - 9, "r", 12, "#d1242f", "middle");
+  return picture_frame(w, h, v, "r", "right of pq", "on pq", "left of pq", b, "schematic: distance to pq exaggerated");
 }
 
-// The triangle pqr projected along its dominant normal axis, and s coloured by side.
-std::string orient3d_picture(const double* c, const KernelSpec& kernel, int w, int h) {
+// The triangle pqr projected along its dominant normal axis, and s.
+std::string orient3d_picture(const double* c, const Verdict& v, int w, int h) {
   const Point3<double> p{c[0], c[1], c[2]}, q{c[3], c[4], c[5]}, r{c[6], c[7], c[8]}, s3{c[9], c[10], c[11]};
-  const Sign exact = FilteredKernel{}.orient3d(p, q, r, s3);
   const double nx = std::fabs((q.y - p.y) * (r.z - p.z) - (q.z - p.z) * (r.y - p.y));
   const double ny = std::fabs((q.z - p.z) * (r.x - p.x) - (q.x - p.x) * (r.z - p.z));
   const double nz = std::fabs((q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x));
@@ -126,25 +123,49 @@ std::string orient3d_picture(const double* c, const KernelSpec& kernel, int w, i
     if (drop == 1) return {a.x, a.z};
     return {a.x, a.y};
   };
-  std::vector<std::array<double, 2>> pts{proj(p), proj(q), proj(r), proj(s3)};
+  const std::vector<std::array<double, 2>> pts{proj(p), proj(q), proj(r), proj(s3)};
   Frame f(pts, w, h);
   std::string poly;
   for (int i = 0; i < 3; ++i) poly += svg::num(f.x(pts[i][0])) + "," + svg::num(f.y(pts[i][1])) + " ";
-  std::string s = svg::open(w, h) + svg::rect(0, 0, w, h, "#fbfbf8", "#ddd");
-  s += svg::polygon(poly, "#dbe9ff", "#1f6feb");
+  std::string b = svg::polygon(poly, "#dbe9ff", "#1f6feb");
   const char* names[] = {"p", "q", "r"};
-  for (int i = 0; i < 3; ++i) s += svg::text(f.x(pts[i][0]), f.y(pts[i][1]) - 6, names[i], 12, "#1f6feb", "middle");
-  s += svg::circle(f.x(pts[3][0]), f.y(pts[3][1]), 5, "#d1242f") + svg::text(f.x(pts[3][0]) + 8, f.y(pts[3][1]), "s", 12, "#d1242f");
-  std::optional<Sign> answer;
-  try {
-    answer = with_kernel(kernel, [&](const auto& k) { return run_orient3d(k, c); });
-  } catch (const Error&) {
-  }
-  s += svg::text(6, 14, "exact: s " + sign_word(exact, "below plane pqr", "on plane pqr", "above plane pqr"), 11);
-  s += svg::text(6, 28, kernel.name() + ": " + (answer ? "s " + sign_word(*answer, "below plane pqr", "on plane pqr", "above plane pqr") : "no answer"),
-                 11, "#d1242f");
-  s += svg::text(6, h - 6, std::string("projection along ") + "xyz"[drop], 9, "#777");
-  return s + svg::close();
+  for (int i = 0; i < 3; ++i) b += svg::text(f.x(pts[i][0]), f.y(pts[i][1]) - 6, names[i], 12, "#1f6feb", "middle");
+  b += svg::circle(f.x(pts[3][0]), f.y(pts[3][1]), 5, "#d1242f") + svg::text(f.x(pts[3][0]) + 8, f.y(pts[3][1]), "s", 12, "#d1242f");
+  return picture_frame(w, h, v, "s", "below plane pqr", "on plane pqr", "above plane pqr", b,
+                       std::string("projection along ") + "xyz"[drop]);
+}
+
+// Side view of the plane n . x + d = 0 with its normal, and s on its exact side.
+std::string plane_picture(const double*, const Verdict& v, int w, int h) {
+  const double y0 = h / 2.0 + 10, off = side_offset(v.exact, 30);
+  std::string b = svg::line(20, y0, w - 20, y0, "#1f6feb", 2);
+  b += svg::line(w / 2.0, y0, w / 2.0, y0 - 36, "#1f6feb", 1.5) + svg::text(w / 2.0 + 5, y0 - 30, "n", 12, "#1f6feb");
+  b += svg::circle(w * 0.72, y0 - off, 5, "#d1242f") + svg::text(w * 0.72 + 8, y0 - off - 4, "s", 12, "#d1242f");
+  return picture_frame(w, h, v, "s", "behind the plane", "on the plane", "in front of the plane (where n points)", b,
+                       "schematic side view");
+}
+
+// a along the horizontal, b at an acute, right or obtuse angle as the exact sign says.
+std::string dot_picture(const double*, const Verdict& v, int w, int h) {
+  const double ox = w / 2.0 - 20, oy = h - 34, len = 70;
+  const double angle = v.exact == Sign::positive ? 0.9 : (v.exact == Sign::negative ? 2.2 : 1.5707963267948966);
+  std::string b = svg::line(ox, oy, ox + len * 1.4, oy, "#1f6feb", 2) + svg::text(ox + len * 1.4 + 4, oy + 4, "a", 12, "#1f6feb");
+  b += svg::line(ox, oy, ox + len * std::cos(angle), oy - len * std::sin(angle), "#d1242f", 2);
+  b += svg::text(ox + len * std::cos(angle) - 4, oy - len * std::sin(angle) - 6, "b", 12, "#d1242f");
+  return picture_frame(w, h, v, "the angle between a and b is", "obtuse", "right", "acute", b, "schematic, in the plane of a and b");
+}
+
+// p at the centre, q on the circle of radius |p - q|, r inside, on or outside it.
+std::string sqdist_picture(const double*, const Verdict& v, int w, int h) {
+  const double cx = w / 2.0, cy = h / 2.0 + 12, rad = 46;
+  const double rr = v.exact == Sign::positive ? rad * 0.6 : (v.exact == Sign::negative ? rad * 1.4 : rad);
+  std::string b = "<circle cx=\"" + svg::num(cx) + "\" cy=\"" + svg::num(cy) + "\" r=\"" + svg::num(rad) +
+                  "\" fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>";
+  b += svg::circle(cx, cy, 4, "#1f6feb") + svg::text(cx + 6, cy + 4, "p", 12, "#1f6feb");
+  b += svg::circle(cx + rad, cy, 4, "#1f6feb") + svg::text(cx + rad + 6, cy + 4, "q", 12, "#1f6feb");
+  b += svg::circle(cx - rr * 0.6, cy - rr * 0.8, 5, "#d1242f") + svg::text(cx - rr * 0.6 - 14, cy - rr * 0.8, "r", 12, "#d1242f");
+  return picture_frame(w, h, v, "q is", "closer to p than r", "as far from p as r", "farther from p than r", b,
+                       "schematic: the circle through q around p");
 }
 
 // --- Specs ---------------------------------------------------------------------------------
@@ -160,7 +181,8 @@ struct Orient2dSpec {
   }
   template <class K>
   static Sign run(const K& k, const double* c) {
-    return run_orient2d(k, c);
+    using P = Point2<typename K::FT>;
+    return k.orient2d(P{k.number(c[0]), k.number(c[1])}, P{k.number(c[2]), k.number(c[3])}, P{k.number(c[4]), k.number(c[5])});
   }
   template <class K>
   static Sign eval(const json& req, io::Converter<K>& conv) {
@@ -169,7 +191,7 @@ struct Orient2dSpec {
   }
   static json request(const double* c) { return {{"points", json::array({hex_point(c, 2), hex_point(c + 2, 2), hex_point(c + 4, 2)})}}; }
   static json example() { return {{"points", json::array({{0, 0}, {1, 0}, {0, 1}})}}; }
-  static std::string picture(const double* c, const KernelSpec& k, int w, int h) { return orient2d_picture(c, k, w, h); }
+  static std::string picture(const double* c, const Verdict& v, int w, int h) { return orient2d_picture(c, v, w, h); }
 };
 
 struct Orient3dSpec {
@@ -184,7 +206,9 @@ struct Orient3dSpec {
   }
   template <class K>
   static Sign run(const K& k, const double* c) {
-    return run_orient3d(k, c);
+    using P = Point3<typename K::FT>;
+    auto pt = [&](int i) { return P{k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}; };
+    return k.orient3d(pt(0), pt(1), pt(2), pt(3));
   }
   template <class K>
   static Sign eval(const json& req, io::Converter<K>& conv) {
@@ -195,7 +219,7 @@ struct Orient3dSpec {
     return {{"points", json::array({hex_point(c, 3), hex_point(c + 3, 3), hex_point(c + 6, 3), hex_point(c + 9, 3)})}};
   }
   static json example() { return {{"points", json::array({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}})}}; }
-  static std::string picture(const double* c, const KernelSpec& k, int w, int h) { return orient3d_picture(c, k, w, h); }
+  static std::string picture(const double* c, const Verdict& v, int w, int h) { return orient3d_picture(c, v, w, h); }
 };
 
 // side_of_plane with the plane as normal and offset: the case is (nx, ny, nz, d, sx, sy, sz).
@@ -206,10 +230,7 @@ struct SideOfPlaneSpec {
   static constexpr const char* key = "side";
   static constexpr std::size_t size = 7;
   static void generate(Family f, Rng& rng, double* c) {
-    if (f == Family::random) {
-      for (std::size_t i = 0; i < size; ++i) c[i] = gen::uniform_coordinate(rng);
-      return;
-    }
+    if (f == Family::random) return gen::uniform_coordinates(rng, c, size);
     for (;;) {  // s on a multi-scale or grid configuration, n small integers, d = -(n . s) when that is a float
       const auto s = gen::points3(rng, Family::degenerate, false)[0];
       const double n[3] = {double(rng.uniform_int(-31, 31)), double(rng.uniform_int(-31, 31)), double(rng.uniform_int(-31, 31))};
@@ -246,7 +267,7 @@ struct SideOfPlaneSpec {
     return {{"plane", {{"normal", hex_point(c, 3)}, {"offset", hexfloat(c[3])}}}, {"point", hex_point(c + 4, 3)}};
   }
   static json example() { return {{"plane", {{"normal", {0, 0, 1}}, {"offset", -1}}}, {"point", {0, 0, 2}}}; }
-  static std::string picture(const double*, const KernelSpec&, int, int) { return {}; }
+  static std::string picture(const double* c, const Verdict& v, int w, int h) { return plane_picture(c, v, w, h); }
 };
 
 // dot_sign in 3D: the case is (ax, ay, az, bx, by, bz).
@@ -256,10 +277,7 @@ struct DotSignSpec {
   static constexpr const char* key = "sign";
   static constexpr std::size_t size = 6;
   static void generate(Family f, Rng& rng, double* c) {
-    if (f == Family::random) {
-      for (std::size_t i = 0; i < size; ++i) c[i] = gen::uniform_coordinate(rng);
-      return;
-    }
+    if (f == Family::random) return gen::uniform_coordinates(rng, c, size);
     for (;;) {
       const auto a = gen::points3(rng, Family::degenerate, false)[0];
       const double sa = gen::random_scale(rng), sb = gen::random_scale(rng);
@@ -295,7 +313,7 @@ struct DotSignSpec {
   }
   static json request(const double* c) { return {{"a", hex_point(c, 3)}, {"b", hex_point(c + 3, 3)}}; }
   static json example() { return {{"a", {1, 2, 0}}, {"b", {-2, 1, 5}}}; }
-  static std::string picture(const double*, const KernelSpec&, int, int) { return {}; }
+  static std::string picture(const double* c, const Verdict& v, int w, int h) { return dot_picture(c, v, w, h); }
 };
 
 // compare_squared_distance in 3D: the case is (p, q, r).
@@ -305,10 +323,7 @@ struct CompareSquaredDistanceSpec {
   static constexpr const char* key = "sign";
   static constexpr std::size_t size = 9;
   static void generate(Family f, Rng& rng, double* c) {
-    if (f == Family::random) {
-      for (std::size_t i = 0; i < size; ++i) c[i] = gen::uniform_coordinate(rng);
-      return;
-    }
+    if (f == Family::random) return gen::uniform_coordinates(rng, c, size);
     for (;;) {  // r = p + sigma(q - p), sigma a signed permutation of the axes: equidistant exactly
       const auto pts = gen::points3(rng, Family::degenerate, false);
       const auto& p = pts[0];
@@ -350,7 +365,7 @@ struct CompareSquaredDistanceSpec {
   }
   static json request(const double* c) { return {{"p", hex_point(c, 3)}, {"q", hex_point(c + 3, 3)}, {"r", hex_point(c + 6, 3)}}; }
   static json example() { return {{"p", {0, 0, 0}}, {"q", {1, 0, 0}}, {"r", {0, 2, 0}}}; }
-  static std::string picture(const double*, const KernelSpec&, int, int) { return {}; }
+  static std::string picture(const double* c, const Verdict& v, int w, int h) { return sqdist_picture(c, v, w, h); }
 };
 
 // --- The op ----------------------------------------------------------------------------------
@@ -393,7 +408,14 @@ class SignOp final : public Op {
     r["op"] = Spec::name;
     return r;
   }
-  std::string picture(const double* c, const KernelSpec& k, int w, int h) const override { return Spec::picture(c, k, w, h); }
+  std::string picture(const double* c, const KernelSpec& kernel, int w, int h) const override {
+    Verdict v{Spec::run(FilteredKernel{}, c), std::nullopt, kernel.name()};
+    try {
+      v.answer = with_kernel(kernel, [&](const auto& k) { return Spec::run(k, c); });
+    } catch (const Error&) {
+    }
+    return Spec::picture(c, v, w, h);
+  }
 
  private:
   template <class K, class R>
