@@ -17,6 +17,6 @@ cmake -S "$ROOT" -B "$ROOT/build/fuzzers/build" -G Ninja -DCMAKE_BUILD_TYPE=None
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DSIGHTLINE_FUZZERS=ON -DSIGHTLINE_FUZZING_ENGINE="$LIB_FUZZING_ENGINE" \
   -DSIGHTLINE_BUILD_TESTS=OFF -DSIGHTLINE_BUILD_BENCH=OFF -DSIGHTLINE_BUILD_EXAMPLES=OFF -DSIGHTLINE_BUILD_CLI=OFF
-cmake --build "$ROOT/build/fuzzers/build" -j "${JOBS:-$(nproc)}" --target \
-  orient2d_fuzzer orient3d_fuzzer side_of_plane_fuzzer dot_sign_fuzzer compare_squared_distance_fuzzer
+# With the CLI, tests, benchmarks and examples off, this builds the engine and the fuzzers.
+cmake --build "$ROOT/build/fuzzers/build" -j "${JOBS:-$(nproc)}"
 ls "$OUT"
