@@ -21,7 +21,7 @@ inline constexpr TagInfo false_nonzero{"false-nonzero",
                                        "the kernel returned a sign where the input is exactly degenerate (collinear, coplanar)",
                                        "decide with an exact or filtered predicate; degenerate inputs need exact zero tests"};
 inline constexpr TagInfo non_finite{"non-finite",
-                                    "the kernel's evaluation overflowed to infinity or NaN, so it had no answer",
+                                    "the kernel's evaluation overflowed to NaN (inf - inf), or the input did not fit its number type, so it had no answer",
                                     "use a kernel with a certified range that falls back (filtered), or rescale the input"};
 
 inline constexpr TagInfo all[] = {sign_flip, false_zero, false_nonzero, non_finite};

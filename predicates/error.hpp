@@ -17,7 +17,7 @@ enum class ErrorCode {
   non_finite,         // a NaN or infinite coordinate
   out_of_range,       // a finite value that the kernel's number type cannot hold
   degenerate,         // degenerate geometry where it is not allowed
-  non_finite_result,  // an inexact kernel's evaluation overflowed to inf or NaN: it has no answer
+  non_finite_result,  // an inexact kernel's evaluation overflowed to NaN (inf - inf): it has no answer
   io_error,           // a file or directory could not be read or written
 };
 

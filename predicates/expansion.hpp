@@ -115,9 +115,6 @@ struct Expansion {
     return c[n - 1] > 0.0 ? Sign::positive : Sign::negative;
   }
 
-  // The largest component: the value to within one part in 2^53.
-  double estimate() const noexcept { return n == 0 ? 0.0 : c[n - 1]; }
-
   void push(double x) noexcept {
     if (x != 0.0) c[n++] = x;
   }

@@ -280,9 +280,10 @@ TEST(ExpansionFixed, ZeroAndSingleComponents) {
   EXPECT_EQ(scale(E1(3.0), 0.0).n, 0u);
   EXPECT_EQ(sightline::expansion::sign_of(scale(E1(-3.0), 0x1p-500)), Sign::negative);
   // The largest component is not always the value rounded to nearest: here the value is
-  // 1 + 2^-53 + 2^-106, whose nearest double is 1 + 2^-52, but the estimate is 1.
+  // 1 + 2^-53 + 2^-106, whose nearest double is 1 + 2^-52, but the largest component is 1.
   const auto h = (E1(0x1p-106) + E1(0x1p-53)) + E1(1.0);
-  EXPECT_EQ(h.estimate(), 1.0);
+  ASSERT_GT(h.n, 0u);
+  EXPECT_EQ(h.c[h.n - 1], 1.0);
   EXPECT_EQ(value(h), mpq_class(1) + mpq_class(0x1p-53) + mpq_class(0x1p-106));
 }
 

@@ -5,8 +5,11 @@
 // The inputs: random; degenerate and near-degenerate (float-grid points exactly collinear or
 // coplanar, then moved by 1-4 ulps); full-mantissa near-degenerate configurations; every
 // binary magnitude from 2^-1074 (subnormal) to 2^1023 (where naive evaluation overflows);
-// mixtures of subnormal, normal and huge coordinates; and the Kettner et al. grid rescaled
-// into the subnormal and the overflow ranges. filtered::stats shows which paths ran.
+// mixtures of subnormal, normal and huge coordinates; the Kettner et al. grid rescaled
+// into the subnormal and the overflow ranges; the edges of the expansions' certified range;
+// and cases mined (by search) to maximise the naive evaluation's rounding error, which catch
+// an error bound that is too small. filtered::stats shows which paths ran. The stage-B short
+// cuts of the exact path are also checked with each TwoProduct they are compiled for.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -405,6 +408,59 @@ TEST(Filtered, MinedWorstCasesOfTheNaiveEvaluationMatchExact) {
     }
   }
   SL_EXPECT_NO_FAILURES(f);
+}
+
+// The exact fallbacks' stage-B short cuts (taken when the differences q - p, ... are exact)
+// are compiled for a portable TwoProduct and, in x86-64 builds without -mfma, also for a
+// hardware FMA chosen at run time. A given machine takes only one of them through the public
+// predicates, so both are called here directly (white box: filtered::detail).
+TEST(Filtered, StageBShortCutsAreExactWithEveryProduct) {
+  namespace detail = sightline::filtered::detail;
+  using sightline::expansion::PortableProduct;
+  Failures f;
+  SignCounts counts;
+  // The nine (or four) differences, if every one is exact; else nothing.
+  auto exact_differences = [](const double* from, const double* to, int n, double* d) {
+    for (int i = 0; i < n; ++i) {
+      double t;
+      sightline::expansion::two_diff(to[i], from[i % (n == 4 ? 2 : 3)], d[i], t);
+      if (t != 0.0) return false;
+    }
+    return true;
+  };
+  for (int i = 0; i < 20000; ++i) {
+    Rng rng = Rng::for_case(109, 0, static_cast<std::uint64_t>(i));
+    const auto fam = i % 2 ? gen::Family::degenerate : gen::Family::near_degenerate;
+    const auto a = gen::points2(rng, fam);
+    const auto b = gen::points3(rng, fam);
+    const double p2[2] = {a[0].x, a[0].y}, qr2[4] = {a[1].x, a[1].y, a[2].x, a[2].y};
+    const double p3[3] = {b[0].x, b[0].y, b[0].z};
+    const double qrs3[9] = {b[1].x, b[1].y, b[1].z, b[2].x, b[2].y, b[2].z, b[3].x, b[3].y, b[3].z};
+    double d2[4], d3[9];
+    if (exact_differences(p2, qr2, 4, d2)) {
+      const Sign want = ek.orient2d(Point2<mpq_class>{Q(a[0].x), Q(a[0].y)}, Point2<mpq_class>{Q(a[1].x), Q(a[1].y)},
+                                    Point2<mpq_class>{Q(a[2].x), Q(a[2].y)});
+      counts.add(want);
+      const auto at = [&] { return show(a); };
+      f.equal(detail::orient2d_stage_b<PortableProduct>(d2[0], d2[1], d2[2], d2[3]), want, at);
+#if defined(SIGHTLINE_RUNTIME_FMA)
+      if (sightline::expansion::cpu_has_fma()) f.equal(detail::orient2d_stage_b_fma(d2[0], d2[1], d2[2], d2[3]), want, at);
+#endif
+    }
+    if (exact_differences(p3, qrs3, 9, d3)) {
+      const Sign want = ek.orient3d(Q3(Args{b[0].x, b[0].y, b[0].z}, 0), Q3(Args{b[1].x, b[1].y, b[1].z}, 0),
+                                    Q3(Args{b[2].x, b[2].y, b[2].z}, 0), Q3(Args{b[3].x, b[3].y, b[3].z}, 0));
+      counts.add(want);
+      const auto at = [&] { return show(b); };
+      f.equal(detail::orient3d_stage_b<PortableProduct>(d3), want, at);
+#if defined(SIGHTLINE_RUNTIME_FMA)
+      if (sightline::expansion::cpu_has_fma()) f.equal(detail::orient3d_stage_b_fma(d3), want, at);
+#endif
+    }
+  }
+  SL_EXPECT_NO_FAILURES(f);
+  EXPECT_GT(counts.zero, 5000);
+  EXPECT_GT(counts.pos + counts.neg, 5000);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -111,13 +111,34 @@ inline std::string hex(double x) {
   return buf;
 }
 inline std::string show(double x) { return hex(x); }
-inline std::string show(const Point2<double>& p) { return "(" + hex(p.x) + ", " + hex(p.y) + ")"; }
-inline std::string show(const Point3<double>& p) { return "(" + hex(p.x) + ", " + hex(p.y) + ", " + hex(p.z) + ")"; }
+// (Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.)
+inline std::string show(const Point2<double>& p) {
+  std::string s = "(";
+  s += hex(p.x);
+  s += ", ";
+  s += hex(p.y);
+  s += ")";
+  return s;
+}
+inline std::string show(const Point3<double>& p) {
+  std::string s = "(";
+  s += hex(p.x);
+  s += ", ";
+  s += hex(p.y);
+  s += ", ";
+  s += hex(p.z);
+  s += ")";
+  return s;
+}
 template <class T, std::size_t N>
 std::string show(const std::array<T, N>& a) {
   std::string s = "[";
-  for (std::size_t i = 0; i < N; ++i) s += (i ? ", " : "") + show(a[i]);
-  return s + "]";
+  for (std::size_t i = 0; i < N; ++i) {
+    if (i) s += ", ";
+    s += show(a[i]);
+  }
+  s += "]";
+  return s;
 }
 template <class... T>
 std::string show_all(const T&... x) {

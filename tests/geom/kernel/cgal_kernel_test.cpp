@@ -19,7 +19,7 @@ using sightline::ExactKernel;
 using sightline::FilteredKernel;
 
 using CgalKernels = ::testing::Types<CgalEpeckKernel, CgalEpickKernel>;
-INSTANTIATE_TYPED_TEST_SUITE_P(Cgal, KernelLaws, CgalKernels);
+INSTANTIATE_TYPED_TEST_SUITE_P(CgalLaws, KernelLaws, CgalKernels);
 
 // The cases every kernel is compared on: the generator's three families, each rescaled by
 // 2^0, 2^-1000 (subnormal, inexactly), 2^-500, 2^500 and 2^900 (naive overflow); plus

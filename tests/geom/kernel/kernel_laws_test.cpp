@@ -16,7 +16,7 @@ using sightline::FloatKernel;
 using sightline::MpfrKernel;
 
 using ExactKernels = ::testing::Types<ExactKernel, FilteredKernel>;
-INSTANTIATE_TYPED_TEST_SUITE_P(Sightline, KernelLaws, ExactKernels);
+INSTANTIATE_TYPED_TEST_SUITE_P(Laws, KernelLaws, ExactKernels);
 
 // Kernels are cheap values; MpfrKernel defaults to 53 bits.
 template <class K>
