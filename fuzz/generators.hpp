@@ -11,6 +11,8 @@
 //                   line y = a x or plane z = a x + b y through the origin: their differences
 //                   need up to 65 bits, so even double rounds them and the sign is often wrong.
 //   near_degenerate a degenerate configuration with one coordinate moved by 1 to 4 float ulps
+// For the algorithms: coplanar triangle pairs, triangles sharing an edge, rays through a
+// vertex or an edge point of a triangle (exactly, on float coordinates).
 // and all but `random` scaled by a power of two 2^s, s in [-60, 60] (exact: it moves exponents only).
 #pragma once
 
@@ -21,6 +23,7 @@
 
 #include <sightline/fuzz/rng.hpp>
 #include <sightline/geom/point.hpp>
+#include <sightline/predicates/expansion.hpp>
 
 namespace sightline::gen {
 
@@ -67,7 +70,7 @@ template <class P, std::size_t N>
 void nudge(Rng& rng, std::array<P, N>& pts) {
   P& p = pts[static_cast<std::size_t>(rng.uniform_int(0, N - 1))];
   const int k = static_cast<int>(rng.uniform_int(1, 4)) * (rng.coin() ? 1 : -1);
-  constexpr int dim = requires { p.z; } ? 3 : 2;
+  constexpr int dim = requires { p.z; } ? 3 : 2;  // Point2 or Point3
   switch (rng.uniform_int(0, dim - 1)) {
     case 0: p.x = float_ulps(p.x, k); break;
     case 1: p.y = float_ulps(p.y, k); break;
@@ -182,6 +185,106 @@ inline std::array<Point3<double>, 4> points3(Rng& rng, Family family, bool scale
     if (family == Family::near_degenerate) nudge(rng, pts);
   }
   return pts;
+}
+
+// --- Configurations for the algorithms ---------------------------------------------------------
+
+struct TrianglePair {
+  std::array<Point3<double>, 3> a, b;
+};
+
+// Two triangles in one plane: exactly coplanar for `degenerate`, one coordinate moved by 1-4
+// float ulps for `near_degenerate`, uniform for `random`.
+inline TrianglePair coplanar_triangles(Rng& rng, Family family) {
+  std::array<Point3<double>, 6> pts;
+  if (family == Family::random) {
+    for (auto& p : pts) p = {uniform_coordinate(rng), uniform_coordinate(rng), uniform_coordinate(rng)};
+  } else {
+    pts = detail::on_plane<6>(rng);
+    detail::scale_all(pts.data(), pts.size(), random_scale(rng));
+    if (family == Family::near_degenerate) nudge(rng, pts);
+  }
+  return {{pts[0], pts[1], pts[2]}, {pts[3], pts[4], pts[5]}};
+}
+
+// Two triangles sharing the edge pq, traversed in opposite directions as in a closed mesh:
+// a = (p, q, r), b = (q, p, s). For `degenerate` the four points are also coplanar (a flat
+// fold), for `near_degenerate` s is then moved by 1-4 ulps off the plane.
+inline TrianglePair triangles_sharing_edge(Rng& rng, Family family) {
+  const TrianglePair t = coplanar_triangles(rng, family);
+  return {{t.a[0], t.a[1], t.a[2]}, {t.a[1], t.a[0], t.b[0]}};
+}
+
+struct RayCase {
+  Point3<double> origin;
+  Vector3<double> direction;
+  std::array<Point3<double>, 3> triangle;
+  Point3<double> target;  // the vertex or edge point the exact ray passes through
+};
+
+namespace detail {
+
+// A ray from origin = x - 2^m d through x, with every coordinate a float (retried until so).
+inline bool aim_at(Rng& rng, const Point3<double>& x, RayCase& out) {
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    const Vector3<double> d{static_cast<double>(rng.uniform_int(-255, 255)), static_cast<double>(rng.uniform_int(-255, 255)),
+                            static_cast<double>(rng.uniform_int(-255, 255))};
+    if (d.x == 0 && d.y == 0 && d.z == 0) continue;
+    const double t = std::ldexp(1.0, static_cast<int>(rng.uniform_int(-12, 4)));
+    // t d is exact (few bits, a power-of-two scale); x - t d must be exact too (a zero
+    // TwoDiff error) and a float.
+    Point3<double> o;
+    double ex, ey, ez;
+    expansion::two_diff(x.x, t * d.x, o.x, ex);
+    expansion::two_diff(x.y, t * d.y, o.y, ey);
+    expansion::two_diff(x.z, t * d.z, o.z, ez);
+    if (ex == 0 && ey == 0 && ez == 0 && is_float(o.x) && is_float(o.y) && is_float(o.z)) {
+      out.origin = o;
+      out.direction = d;
+      out.target = x;
+      return true;
+    }
+  }
+  return false;
+}
+
+inline Point3<double> grid_point(Rng& rng) {
+  return {static_cast<double>(rng.uniform_int(-4096, 4096)), static_cast<double>(rng.uniform_int(-4096, 4096)),
+          static_cast<double>(rng.uniform_int(-4096, 4096))};
+}
+
+}  // namespace detail
+
+// A ray that passes exactly through a vertex of the triangle (`through_edge` false) or
+// through the midpoint of one of its edges (true). Vertices on an integer grid (edge
+// endpoints of equal parity, so the midpoint is on the grid too), then everything scaled by
+// 2^s, s in [-40, 40]. `near_degenerate` moves the origin by 1-4 ulps.
+inline RayCase ray_through_feature(Rng& rng, bool through_edge, Family family = Family::degenerate) {
+  for (;;) {
+    RayCase r;
+    for (auto& v : r.triangle) v = detail::grid_point(rng);
+    const auto i = static_cast<std::size_t>(rng.uniform_int(0, 2)), j = (i + 1) % 3;
+    Point3<double> x = r.triangle[i];
+    if (through_edge) {
+      auto& b = r.triangle[j];
+      // Same parity per axis, so that (a + b) / 2 is an integer.
+      b = {b.x + (std::fmod(b.x - x.x, 2.0) != 0 ? 1 : 0), b.y + (std::fmod(b.y - x.y, 2.0) != 0 ? 1 : 0),
+           b.z + (std::fmod(b.z - x.z, 2.0) != 0 ? 1 : 0)};
+      x = {(x.x + b.x) / 2, (x.y + b.y) / 2, (x.z + b.z) / 2};
+    }
+    if (!detail::aim_at(rng, x, r)) continue;
+    const double s = std::ldexp(1.0, static_cast<int>(rng.uniform_int(-40, 40)));
+    auto scale = [s](Point3<double>& p) { p = {p.x * s, p.y * s, p.z * s}; };
+    for (auto& v : r.triangle) scale(v);
+    scale(r.origin);
+    scale(r.target);
+    if (family == Family::near_degenerate) {
+      std::array<Point3<double>, 1> o{r.origin};
+      nudge(rng, o);
+      r.origin = o[0];
+    }
+    return r;
+  }
 }
 
 // Convenience names for the common cases (what a user calls from a property test).

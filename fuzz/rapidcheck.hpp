@@ -33,6 +33,18 @@ inline rc::Gen<std::array<Point2<double>, 3>> points2(Family family) {
 inline rc::Gen<std::array<Point3<double>, 4>> points3(Family family) {
   return detail::from_rng([family](Rng& r) { return points3(r, family); });
 }
+inline rc::Gen<TrianglePair> coplanar_triangles(Family family) {
+  return detail::from_rng([family](Rng& r) { return coplanar_triangles(r, family); });
+}
+inline rc::Gen<TrianglePair> triangles_sharing_edge(Family family) {
+  return detail::from_rng([family](Rng& r) { return triangles_sharing_edge(r, family); });
+}
+inline rc::Gen<RayCase> ray_through_vertex(Family family = Family::degenerate) {
+  return detail::from_rng([family](Rng& r) { return ray_through_feature(r, false, family); });
+}
+inline rc::Gen<RayCase> ray_through_edge(Family family = Family::degenerate) {
+  return detail::from_rng([family](Rng& r) { return ray_through_feature(r, true, family); });
+}
 inline rc::Gen<std::array<Point2<double>, 3>> nearly_collinear_2d() { return points2(Family::near_degenerate); }
 inline rc::Gen<std::array<Point2<double>, 3>> collinear_2d() { return points2(Family::degenerate); }
 inline rc::Gen<std::array<Point3<double>, 4>> nearly_coplanar_3d() { return points3(Family::near_degenerate); }

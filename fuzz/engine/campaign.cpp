@@ -29,6 +29,13 @@ struct FailureKeeper {
     bool operator()(const FailureRecord& a, const FailureRecord& b) const { return a.index < b.index; }
   };
   std::map<std::pair<std::size_t, std::size_t>, std::priority_queue<FailureRecord, std::vector<FailureRecord>, ByIndex>> kept;
+  // Whether a failure of this (kernel, tag) at this case index would be kept: checked before
+  // copying the case, so that the common rejected failure costs no allocation.
+  bool wants(std::size_t kernel, std::size_t tag, std::uint64_t index) const {
+    if (limit == 0) return false;
+    const auto it = kept.find({kernel, tag});
+    return it == kept.end() || it->second.size() < limit || index < it->second.top().index;
+  }
   void offer(FailureRecord&& f) {
     auto& q = kept[{f.kernel, f.tag}];
     if (q.size() < limit) q.push(std::move(f));
@@ -135,8 +142,9 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
             for (std::uint32_t m = masks[i], t = 0; m != 0; m >>= 1, ++t) {
               if ((m & 1u) == 0) continue;
               ++cell.tags[t];
-              local_keeper.offer(FailureRecord{index[i], k, fam[i], t,
-                                               std::vector<double>(buf.begin() + i * size, buf.begin() + (i + 1) * size)});
+              if (local_keeper.wants(k, t, index[i]))
+                local_keeper.offer(FailureRecord{index[i], k, fam[i], t,
+                                                 std::vector<double>(buf.begin() + i * size, buf.begin() + (i + 1) * size)});
             }
           }
         }

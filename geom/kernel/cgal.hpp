@@ -18,6 +18,13 @@
 
 namespace sightline {
 
+// Precision block shared by every predicate below.
+//   Tag: Exact: CGAL's filtered predicates (static and interval filters, then exact
+//        arithmetic), for Epick on doubles and for Epeck on lazy exact numbers.
+//   Range: every finite input (CGAL falls back to exact arithmetic where its filters fail).
+//   Preconditions: finite coordinates (k.number() rejects NaN and infinities).
+//   Source: CGAL 5.5 Kernel_23 (orientation, Plane_3::oriented_side, angle, compare_x/y/z,
+//        compare_distance_to_point).
 template <class CK>
 struct CgalKernelBase {
   using FT = typename CK::FT;

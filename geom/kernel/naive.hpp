@@ -22,6 +22,14 @@ Sign naive_sign(T v) {
   return sign_of(v);
 }
 
+// Precision block shared by every predicate below.
+//   Tag: Inexact for float, double and mpfr:N (each operation rounded to nearest in FT);
+//        Exact for exact (GMP rationals, no rounding at all).
+//   Range: every finite input. An evaluation that overflows to +-inf gives that sign
+//        (possibly wrong); one that overflows to NaN (inf - inf) throws
+//        Error(non_finite_result). mpfr:N has MPFR's exponent range: it never overflows.
+//   Preconditions: finite coordinates (k.number() rejects NaN and infinities).
+//   Source: the textbook expressions in predicates/polynomials.hpp, evaluated as written.
 template <class Derived, class FTType>
 struct NaiveKernelBase {
   using FT = FTType;

@@ -70,3 +70,54 @@ TEST(Generators, FloatUlpsMovesByUlps) {
 
 }  // namespace
 }  // namespace sightline
+
+namespace sightline {
+namespace {
+
+Point3<mpq_class> q3x(const Point3<double>& p) { return {mpq_class(p.x), mpq_class(p.y), mpq_class(p.z)}; }
+
+TEST(Generators, CoplanarTrianglesAndSharedEdges) {
+  Rng rng(5);
+  const ExactKernel exact;
+  int near_off_plane = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const auto t = gen::coplanar_triangles(rng, gen::Family::degenerate);
+    for (const auto& p : t.b) ASSERT_EQ(exact.orient3d(q3x(t.a[0]), q3x(t.a[1]), q3x(t.a[2]), q3x(p)), Sign::zero);
+    const auto e = gen::triangles_sharing_edge(rng, gen::Family::near_degenerate);
+    ASSERT_TRUE(e.a[0].x == e.b[1].x && e.a[0].y == e.b[1].y && e.a[0].z == e.b[1].z);  // b = (q, p, s)
+    ASSERT_TRUE(e.a[1].x == e.b[0].x && e.a[1].y == e.b[0].y && e.a[1].z == e.b[0].z);
+    near_off_plane += exact.orient3d(q3x(e.a[0]), q3x(e.a[1]), q3x(e.a[2]), q3x(e.b[2])) != Sign::zero;
+    for (const auto& p : {e.a[0], e.a[1], e.a[2], e.b[2]}) ASSERT_TRUE(gen::is_float(p.x) && gen::is_float(p.y) && gen::is_float(p.z));
+  }
+  EXPECT_GT(near_off_plane, 0);
+}
+
+// The exact ray passes through its target: target - origin is a positive multiple of the
+// direction, and the target is a vertex or lies on an edge of the triangle.
+TEST(Generators, RaysPassExactlyThroughVerticesAndEdges) {
+  Rng rng(6);
+  const ExactKernel exact;
+  for (bool edge : {false, true})
+    for (int i = 0; i < 5000; ++i) {
+      const auto r = gen::ray_through_feature(rng, edge);
+      const Point3<mpq_class> o = q3x(r.origin), x = q3x(r.target);
+      const Vector3<mpq_class> d{mpq_class(r.direction.x), mpq_class(r.direction.y), mpq_class(r.direction.z)};
+      const Vector3<mpq_class> ox{x.x - o.x, x.y - o.y, x.z - o.z};
+      // Parallel: every 2x2 minor of (ox, d) vanishes; same direction: positive dot product.
+      ASSERT_EQ(ox.x * d.y - ox.y * d.x, 0);
+      ASSERT_EQ(ox.y * d.z - ox.z * d.y, 0);
+      ASSERT_EQ(ox.x * d.z - ox.z * d.x, 0);
+      ASSERT_EQ(exact.dot_sign(ox, d), Sign::positive);
+      for (const auto& p : {r.origin, r.target}) ASSERT_TRUE(gen::is_float(p.x) && gen::is_float(p.y) && gen::is_float(p.z));
+      bool on_feature = false;
+      for (int k = 0; k < 3; ++k) {
+        const auto a = q3x(r.triangle[k]), b = q3x(r.triangle[(k + 1) % 3]);
+        if (!edge) on_feature = on_feature || (a.x == x.x && a.y == x.y && a.z == x.z);
+        else on_feature = on_feature || (2 * x.x == a.x + b.x && 2 * x.y == a.y + b.y && 2 * x.z == a.z + b.z);
+      }
+      ASSERT_TRUE(on_feature);
+    }
+}
+
+}  // namespace
+}  // namespace sightline

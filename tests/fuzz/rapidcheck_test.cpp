@@ -20,6 +20,15 @@ RC_GTEST_PROP(RapidCheckGenerators, CoplanarIsCoplanar, ()) {
   RC_ASSERT(FilteredKernel{}.orient3d(c[0], c[1], c[2], c[3]) == Sign::zero);
 }
 
+RC_GTEST_PROP(RapidCheckGenerators, RayThroughVertexHitsAVertex, ()) {
+  const auto r = *gen::ray_through_vertex();
+  bool is_vertex = false;
+  for (const auto& v : r.triangle) is_vertex = is_vertex || (v.x == r.target.x && v.y == r.target.y && v.z == r.target.z);
+  RC_ASSERT(is_vertex);
+  const auto t = *gen::coplanar_triangles(gen::Family::degenerate);
+  RC_ASSERT(FilteredKernel{}.orient3d(t.a[0], t.a[1], t.a[2], t.b[1]) == Sign::zero);
+}
+
 TEST(RapidCheckGenerators, PlainRcCheckPasses) {
   // The way a user calls it from their own test program.
   EXPECT_TRUE(rc::check("dot_sign of a vector with itself is positive unless it is zero", [] {
