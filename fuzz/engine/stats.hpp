@@ -17,7 +17,10 @@ inline Interval wilson95(std::uint64_t k, std::uint64_t n) {
   const double denom = 1 + z * z / nn;
   const double center = (p + z * z / (2 * nn)) / denom;
   const double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / denom;
-  return {p, std::fmax(0.0, center - half), std::fmin(1.0, center + half)};
+  // At k = 0 (or k = n) the bound is exactly 0 (or 1); computed, it would be off by rounding.
+  const double low = k == 0 ? 0.0 : std::fmax(0.0, center - half);
+  const double high = k == n ? 1.0 : std::fmin(1.0, center + half);
+  return {p, low, high};
 }
 
 }  // namespace sightline
