@@ -3,5 +3,5 @@
 # examples) and pass every test.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 bash "$ROOT/.ci/install-deps.sh"
-configure_and_build "$ROOT/build/release"
-ctest --test-dir "$ROOT/build/release" --output-on-failure -j "$JOBS"
+configure_and_build "$ROOT/build/release" -DSIGHTLINE_BUILD_CLI=ON -DSIGHTLINE_BUILD_TESTS=ON -DSIGHTLINE_BUILD_BENCH=ON -DSIGHTLINE_BUILD_EXAMPLES=ON
+ctest --test-dir "$ROOT/build/release" --output-on-failure --no-tests=error -j "$JOBS"
