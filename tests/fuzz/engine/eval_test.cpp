@@ -95,7 +95,9 @@ TEST(Eval, BadInputGetsTypedErrors) {
   for (const auto& [line, code] : cases) {
     const json a = eval_line(line);
     EXPECT_EQ(error_code(a), code) << line << " -> " << a.dump();
-    if (!a.at("ok").get<bool>()) EXPECT_FALSE(a.at("error").at("message").get<std::string>().empty());
+    if (!a.at("ok").get<bool>()) {
+      EXPECT_FALSE(a.at("error").at("message").get<std::string>().empty());
+    }
   }
 }
 
