@@ -36,6 +36,11 @@ struct CgalKernelBase {
   static P2 cgal(const Point2<FT>& p) { return P2(p.x, p.y); }
   static P3 cgal(const Point3<FT>& p) { return P3(p.x, p.y, p.z); }
 
+  // sign, compare — Exact on the stored values (CGAL::sign / CGAL::compare; for Epeck
+  // the lazy value is refined until the sign is certain).
+  Sign sign(const FT& a) const { return from_cgal(CGAL::sign(a)); }
+  Sign compare(const FT& a, const FT& b) const { return from_cgal(CGAL::compare(a, b)); }
+
   // orient2d — Exact (CGAL::orientation): positive when p, q, r turn counter-clockwise.
   Sign orient2d(const Point2<FT>& p, const Point2<FT>& q, const Point2<FT>& r) const {
     return from_cgal(CGAL::orientation(cgal(p), cgal(q), cgal(r)));

@@ -14,6 +14,10 @@
 
 namespace sightline {
 
+// The number type of kernel K (an alias, so that requirements can name FT(expression)).
+template <class K>
+using FieldOf = typename K::FT;
+
 template <class K>
 concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<typename K::FT>& p2,
                           const Point3<typename K::FT>& p3, const Vector2<typename K::FT>& v2,
@@ -32,7 +36,20 @@ concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<type
   { k.number(q, inexact) } -> std::same_as<typename K::FT>;
   { k.to_double(a) } -> std::same_as<double>;
   { k.to_rational(a) } -> std::same_as<mpq_class>;
-  // Predicates.
+  // Constructions: the field operations of FT, rounded to nearest in FT (float, double,
+  // filtered, mpfr:N, cgal-epick) or exact (exact, cgal-epeck). geom/point.hpp composes
+  // them into vector constructions; algorithms never decide on their results except
+  // through the predicates below.
+  { FieldOf<K>(a + a) } -> std::same_as<typename K::FT>;
+  { FieldOf<K>(a - a) } -> std::same_as<typename K::FT>;
+  { FieldOf<K>(a * a) } -> std::same_as<typename K::FT>;
+  { FieldOf<K>(a / a) } -> std::same_as<typename K::FT>;
+  { FieldOf<K>(-a) } -> std::same_as<typename K::FT>;
+  // Decisions on constructed numbers: the sign of a, and of a - b, exact for the values
+  // as stored (so as good as the construction that produced them, no better).
+  { k.sign(a) } -> std::same_as<Sign>;
+  { k.compare(a, a) } -> std::same_as<Sign>;
+  // Predicates on input geometry.
   { k.orient2d(p2, p2, p2) } -> std::same_as<Sign>;
   { k.orient3d(p3, p3, p3, p3) } -> std::same_as<Sign>;
   { k.side_of_plane(plane, p3) } -> std::same_as<Sign>;

@@ -23,6 +23,10 @@ struct FilteredKernel {
   double to_double(double x) const { return x; }
   mpq_class to_rational(double x) const { return mpq_class(x); }
 
+  // sign, compare — Exact on the stored (rounded) doubles.
+  Sign sign(double a) const { return DoubleKernel{}.sign(a); }
+  Sign compare(double a, double b) const { return DoubleKernel{}.compare(a, b); }
+
   // Each predicate's precision block is in predicates/filtered.hpp.
   Sign orient2d(const Point2<double>& p, const Point2<double>& q, const Point2<double>& r) const {
     return filtered::orient2d(p.x, p.y, q.x, q.y, r.x, r.y);

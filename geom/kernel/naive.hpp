@@ -34,6 +34,16 @@ template <class Derived, class FTType>
 struct NaiveKernelBase {
   using FT = FTType;
 
+  // sign, compare — Exact on the stored values: the sign of a, of a - b (no subtraction
+  // is rounded: FT's comparison operators are exact).
+  Sign sign(const FT& a) const { return self().sign_of(a); }
+  Sign compare(const FT& a, const FT& b) const {
+    if (a < b) return Sign::negative;
+    if (b < a) return Sign::positive;
+    if (!(a == b)) throw Error(ErrorCode::non_finite_result, "a constructed number is NaN");
+    return Sign::zero;
+  }
+
   // orient2d — Inexact (float, double, mpfr:N) or Exact (exact): the sign of the rounded
   // (resp. exact) value of det[q - p, r - p]; positive when p, q, r turn counter-clockwise.
   Sign orient2d(const Point2<FT>& p, const Point2<FT>& q, const Point2<FT>& r) const {
@@ -73,12 +83,10 @@ struct NaiveKernelBase {
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
-  static Sign compare(const FT& a, const FT& b, int axis, int dim) {
+  Sign compare(const FT& a, const FT& b, int axis, int dim) const {
     if (axis < 0 || axis >= dim)
       throw Error(ErrorCode::bad_argument, "axis " + std::to_string(axis) + " out of range for dimension " + std::to_string(dim));
-    if (a < b) return Sign::negative;
-    if (b < a) return Sign::positive;
-    return Sign::zero;
+    return compare(a, b);
   }
 };
 

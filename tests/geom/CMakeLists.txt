@@ -1,2 +1,3 @@
 # Tests for geom/ (see tests/CMakeLists.txt for sightline_add_test).
 add_subdirectory(kernel)
+sightline_add_test(geom_point_test SOURCES point_test.cpp)
