@@ -26,6 +26,9 @@ class Rng {
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return z ^ (z >> 31);
   }
+  // A double uniform in [lo, hi) (53 random bits; not float-representable in general:
+  // round it with gen::float_ulps helpers when every kernel must see the same input).
+  double uniform(double lo, double hi) { return lo + (hi - lo) * (static_cast<double>((*this)() >> 11) * 0x1p-53); }
   // Uniform integer in [lo, hi].
   std::int64_t uniform_int(std::int64_t lo, std::int64_t hi) {
     const std::uint64_t span = static_cast<std::uint64_t>(hi - lo) + 1;

@@ -1,3 +1,4 @@
 # Tests for geom/ (see tests/CMakeLists.txt for sightline_add_test).
 add_subdirectory(kernel)
 sightline_add_test(geom_point_test SOURCES point_test.cpp)
+sightline_add_test(geom_clip_cut_test SOURCES clip_cut_test.cpp)
