@@ -6,8 +6,10 @@ add_library(sightline_engine STATIC
   engine/eval.cpp
   engine/json_io.cpp
   engine/kernel_spec.cpp
+  engine/mesh_io.cpp
   engine/op.cpp
   engine/registry.cpp
+  engine/scene_io.cpp
   engine/shrink.cpp
   ops/predicate_ops.cpp)
 target_link_libraries(sightline_engine PUBLIC sightline::sightline nlohmann_json::nlohmann_json CGAL::CGAL Threads::Threads)
