@@ -14,7 +14,13 @@ namespace sightline {
 
 namespace {
 
+// Cases are handed to workers in batches of up to kChunk. A worker's batch size adapts to
+// the op's cost (from 8 cases, doubling while a batch takes under 20 ms, halving above
+// 200 ms), so a time budget is kept for cheap predicates and for ops whose cases take
+// milliseconds alike. Which cases run does not depend on batching: case g is always
+// drawn from Rng::for_case(seed, stream, g).
 constexpr std::uint64_t kChunk = 2048;
+constexpr std::uint64_t kFirstBatch = 8;
 
 std::uint64_t op_stream(const std::string& name) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a
@@ -97,13 +103,12 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
 
   // This shard's cases are the global indices g = shard + shards * j, j in [0, per_shard).
   const std::uint64_t per_shard = cfg.cases / cfg.shards + (cfg.shard < cfg.cases % cfg.shards ? 1 : 0);
-  const std::uint64_t chunks = (per_shard + kChunk - 1) / kChunk;
   const std::size_t size = op.case_size();
   const std::uint64_t stream = op_stream(op.name());
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
-  std::atomic<std::uint64_t> next_chunk{0}, done{0};
+  std::atomic<std::uint64_t> next_case{0}, done{0};
   std::atomic<bool> out_of_time{false};
   std::mutex merge_mutex;
   FailureKeeper keeper{cfg.keep_failures, {}};
@@ -117,15 +122,17 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
       std::vector<std::size_t> fam(kChunk);
       std::vector<std::uint64_t> index(kChunk);
       std::vector<std::uint32_t> masks(kChunk);
+      std::uint64_t batch = kFirstBatch;
       for (;;) {
         if ((cfg.stop && cfg.stop->load()) || out_of_time.load()) break;
         if (cfg.time_budget_seconds > 0 && elapsed() > cfg.time_budget_seconds) {
           out_of_time = true;
           break;
         }
-        const std::uint64_t chunk = next_chunk.fetch_add(1);
-        if (chunk >= chunks) break;
-        const std::uint64_t j0 = chunk * kChunk, n = std::min<std::uint64_t>(kChunk, per_shard - j0);
+        const std::uint64_t j0 = next_case.fetch_add(batch);
+        if (j0 >= per_shard) break;
+        const std::uint64_t n = std::min<std::uint64_t>(batch, per_shard - j0);
+        const double batch_start = elapsed();
         for (std::uint64_t i = 0; i < n; ++i) {
           const std::uint64_t g = cfg.shard + cfg.shards * (j0 + i);
           index[i] = g;
@@ -149,6 +156,9 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
           }
         }
         done += n;
+        const double took = elapsed() - batch_start;
+        if (took < 0.02 && batch < kChunk) batch *= 2;
+        else if (took > 0.2 && batch > 1) batch /= 2;
       }
       std::lock_guard lock(merge_mutex);
       for (std::size_t k = 0; k < nk; ++k)
@@ -193,11 +203,16 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
   r.failures = keeper.sorted();
   if (cfg.shrink) {
     std::map<std::pair<std::size_t, std::size_t>, bool> seen;
+    for (const auto& f : r.failures) seen[{f.kernel, f.tag}] = false;
+    // Shrinking shares a quarter of the time budget (at least 50 ms per counterexample).
+    const double limit = cfg.shrink_seconds > 0 ? cfg.shrink_seconds
+                         : cfg.time_budget_seconds > 0 ? std::max(0.05, cfg.time_budget_seconds / 4 / std::max<std::size_t>(1, seen.size()))
+                                                       : 0.0;
     for (const auto& f : r.failures) {  // sorted by (kernel, tag, index): the first of each key
       if (seen[{f.kernel, f.tag}]) continue;
       seen[{f.kernel, f.tag}] = true;
       FailureRecord m = f;
-      m.input = shrink_case(op, cfg.kernels[f.kernel], 1u << f.tag, f.input);
+      m.input = shrink_case(op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
       r.minimal.push_back(std::move(m));
     }
   }

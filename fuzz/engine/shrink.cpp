@@ -1,5 +1,6 @@
 #include <sightline/fuzz/engine/shrink.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 
@@ -45,10 +46,16 @@ double case_complexity(const std::vector<double>& c) {
 }
 
 std::vector<double> shrink_case(const Op& op, const KernelSpec& kernel, std::uint32_t tag_mask, std::vector<double> c,
-                                int max_evaluations) {
+                                int max_evaluations, double max_seconds) {
   int evaluations = 0;
+  const auto start = std::chrono::steady_clock::now();
   auto fails = [&](const std::vector<double>& x) {
-    if (!usable(x)) return false;
+    if (!usable(x) || evaluations >= max_evaluations) return false;
+    // Out of time: stop evaluating (the loops below then end on max_evaluations).
+    if (max_seconds > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > max_seconds) {
+      evaluations = max_evaluations;
+      return false;
+    }
     ++evaluations;
     std::uint32_t mask = 0;
     op.differential(kernel, x.data(), 1, &mask);

@@ -14,8 +14,9 @@ namespace sightline {
 // eighth of its binary exponent's magnitude (zero costs nothing).
 double case_complexity(const std::vector<double>& c);
 
-// Greedy shrinking; stops at a local minimum or after `max_evaluations` kernel runs.
+// Greedy shrinking; stops at a local minimum, after `max_evaluations` kernel runs, or after
+// `max_seconds` (0: no limit), returning the smallest failing case found so far.
 std::vector<double> shrink_case(const Op& op, const KernelSpec& kernel, std::uint32_t tag_mask, std::vector<double> c,
-                                int max_evaluations = 3000);
+                                int max_evaluations = 3000, double max_seconds = 0);
 
 }  // namespace sightline
