@@ -331,7 +331,10 @@ int run_report(const ReportOptions& o) {
     res.main.merge(campaign(kSlowKernels, per_op * 0.25, {}, "report " + op->name()));
     std::string sweep_kernels;
     for (int b : kSweepBits) sweep_kernels += (sweep_kernels.empty() ? "" : ",") + std::string("mpfr:") + std::to_string(b);
-    res.sweep = campaign(sweep_kernels, per_op * 0.30, {1, 2}, "sweep " + op->name());
+    // The sweep runs on the op's non-random families (where precision matters), or on all.
+    std::vector<std::size_t> sweep_families;
+    for (std::size_t f = 1; f < op->families().size(); ++f) sweep_families.push_back(f);
+    res.sweep = campaign(sweep_kernels, per_op * 0.30, sweep_families, "sweep " + op->name());
     results.push_back(std::move(res));
     if (stop_requested().load()) break;
   }
