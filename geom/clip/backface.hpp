@@ -1,0 +1,84 @@
+// Backface classification of a planar polygon against an eye point: `front` when the eye
+// sees the vertices counter-clockwise, `back` when clockwise, `contour` when the eye lies
+// on the polygon's plane.
+//
+// The classic test is the sign of N·(e − v_i), N the polygon's normal and v_i any vertex;
+// the claim that the answer does not depend on i is exactly true. Here, with v_i the
+// chosen vertex, N·(e − v_i) = Σ_j det[v_j − v_i, v_{j+1} − v_i, e − v_i] (Newell's
+// normal taken about v_i), a sum of orient3d(v_i, v_j, v_{j+1}, e). When those terms
+// never have opposite signs (always, for a convex polygon) the sign of the sum is the sign
+// of any non-zero term: decided by orient3d alone, so exactly under filtered. Otherwise
+// (a non-convex polygon seen from some eyes) the sum is constructed: exact in exact
+// kernels, rounded in the others.
+//
+// In float and double the answer does depend on i, since each i evaluates different
+// rounded determinants (backface-vertex-dependent, measured by the backface op).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <sightline/geom/point.hpp>
+#include <sightline/predicates/error.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline {
+
+enum class Facing { front, back, contour };
+
+inline const char* to_string(Facing f) {
+  return f == Facing::front ? "front" : (f == Facing::back ? "back" : "contour");
+}
+
+// Checks that a polygon has at least 3 vertices, not all collinear, all on one plane:
+// Error(wrong_arity / degenerate / bad_argument) otherwise. Decided by the kernel's
+// predicates (call it with an exact or filtered kernel to validate input exactly).
+template <class K>
+void check_planar_polygon(const K& k, const std::vector<Point3<typename K::FT>>& p) {
+  using P2 = Point2<typename K::FT>;
+  const std::size_t n = p.size();
+  if (n < 3) throw Error(ErrorCode::wrong_arity, "polygon: needs at least 3 vertices, got " + std::to_string(n));
+  // Three points are collinear iff their projections on the three coordinate planes are.
+  auto collinear = [&](const Point3<typename K::FT>& a, const Point3<typename K::FT>& b, const Point3<typename K::FT>& c) {
+    return k.orient2d(P2{a.x, a.y}, P2{b.x, b.y}, P2{c.x, c.y}) == Sign::zero &&
+           k.orient2d(P2{a.y, a.z}, P2{b.y, b.z}, P2{c.y, c.z}) == Sign::zero &&
+           k.orient2d(P2{a.x, a.z}, P2{b.x, b.z}, P2{c.x, c.z}) == Sign::zero;
+  };
+  std::size_t a = n, b = n;
+  for (std::size_t i = 1; i < n && a == n; ++i)
+    for (std::size_t j = i + 1; j < n && a == n; ++j)
+      if (!collinear(p[0], p[i], p[j])) a = i, b = j;
+  if (a == n) throw Error(ErrorCode::degenerate, "polygon: all vertices are collinear");
+  for (std::size_t i = 0; i < n; ++i)
+    if (k.orient3d(p[0], p[a], p[b], p[i]) != Sign::zero)
+      throw Error(ErrorCode::bad_argument, "polygon: not planar (vertex " + std::to_string(i) + " is off the plane of vertices 0, " +
+                                               std::to_string(a) + ", " + std::to_string(b) + ")");
+}
+
+// The facing of a planar polygon (see check_planar_polygon; not re-checked here) seen
+// from `eye`, tested against the plane through vertex `vertex`.
+template <class K>
+Facing backface(const K& k, const std::vector<Point3<typename K::FT>>& p, const Point3<typename K::FT>& eye, std::size_t vertex = 0) {
+  using FT = typename K::FT;
+  const std::size_t n = p.size();
+  if (vertex >= n) throw Error(ErrorCode::bad_argument, "vertex: index " + std::to_string(vertex) + " is not a vertex of the polygon");
+  const auto& o = p[vertex];
+  bool pos = false, neg = false;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t next = (j + 1) % n;
+    if (j == vertex || next == vertex) continue;  // a zero term
+    const Sign s = k.orient3d(o, p[j], p[next], eye);
+    pos = pos || s == Sign::positive;
+    neg = neg || s == Sign::negative;
+  }
+  Sign s = pos ? Sign::positive : (neg ? Sign::negative : Sign::zero);
+  if (pos && neg) {  // mixed fan: the sign of the constructed sum decides
+    Vector3<FT> normal = cross(p[(vertex + 1) % n] - o, p[(vertex + 2) % n] - o);
+    for (std::size_t j = (vertex + 2) % n; (j + 1) % n != vertex; j = (j + 1) % n) normal = normal + cross(p[j] - o, p[(j + 1) % n] - o);
+    s = k.sign(dot(normal, eye - o));
+  }
+  return s == Sign::positive ? Facing::front : (s == Sign::negative ? Facing::back : Facing::contour);
+}
+
+}  // namespace sightline

@@ -1,0 +1,161 @@
+// Sutherland–Hodgman clipping: a polygon against one half-space at a time, each pass
+// keeping the vertices on the inside and cutting every edge that crosses the boundary
+// with the canonical cut (geom/clip/cut.hpp), so neighbours that share an edge get
+// bitwise identical cut points. The pass is generic over the point type and the
+// half-space; clip2d (below), clip_near (near_plane.hpp) and clip_frustum
+// (frustum_clip.hpp) are passes with different half-spaces.
+//
+// Errata of the classic listings (DESIGN.md), corrected here:
+// - the cut parameter is t = f(C) / (f(C) − f(D)) for the affine function f of the
+//   boundary, i.e. t = ((P − C)·n) / ((D − C)·n), never the edge's length;
+// - a vertex exactly on the boundary is neither dropped nor duplicated: an edge is cut
+//   only when its endpoints are *strictly* on opposite sides, so an on-line vertex is
+//   emitted once, as itself. The policy says whether it counts as inside:
+//     closed — every on-line vertex is kept (the result is the closed intersection, and
+//              may contain zero-area parts: a subject touching the line from outside
+//              leaves that vertex);
+//     open   — an on-line vertex is kept only next to a vertex that is not strictly
+//              outside, and a pass with no vertex strictly inside returns empty (the
+//              closure of the intersection with the open half-plane).
+//   Both have the exact intersection area. Optional cleanup removes duplicate vertices and
+//   collinear (180°) vertices by exact predicates.
+//
+// Failure modes in inexact kernels (measured by the clip2d op): a rounded cut lies a hair
+// outside the boundary (outside-boundary), the result shrinks or vanishes (lost-area,
+// spurious-empty), rounded cut points coincide or become collinear (duplicate-vertex,
+// degenerate-edge), interpolated attributes drift (wrong-attribute).
+#pragma once
+
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+#include <sightline/geom/clip/cut.hpp>
+#include <sightline/geom/point.hpp>
+#include <sightline/geom/polygon.hpp>
+#include <sightline/predicates/error.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline {
+
+enum class InsidePolicy { closed, open };
+
+// A polygon vertex with its per-vertex attributes (colours, texture coordinates, depth),
+// which clipping interpolates linearly along the cut edge.
+template <class P, class FT>
+struct ClipVertex {
+  P point;
+  std::vector<FT> attributes;
+};
+
+template <class P, class FT>
+using ClipPolygon = std::vector<ClipVertex<P, FT>>;
+
+// Builds a ClipPolygon from points and (optionally, one list per point) attributes.
+template <class P, class FT>
+ClipPolygon<P, FT> make_clip_polygon(const std::vector<P>& points, const std::vector<std::vector<FT>>& attributes = {}) {
+  if (!attributes.empty() && attributes.size() != points.size())
+    throw Error(ErrorCode::wrong_arity, "attributes: expected one list per vertex");
+  ClipPolygon<P, FT> poly;
+  poly.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    poly.push_back({points[i], attributes.empty() ? std::vector<FT>{} : attributes[i]});
+    if (poly.back().attributes.size() != poly.front().attributes.size())
+      throw Error(ErrorCode::wrong_arity, "attributes: every vertex needs the same number of attributes");
+  }
+  return poly;
+}
+
+// The canonical cut of edge (a, b), where f(a) = fa and f(b) = fb are on strictly opposite
+// sides by the caller's predicate, with every attribute interpolated at the same parameter.
+// If the rounded values fa and fb are equal (an inexact kernel whose predicate saw a
+// crossing its rounded values cannot resolve), the cut is the lexicographically first
+// endpoint: still the same for both polygons that share the edge.
+template <class K, class P>
+ClipVertex<P, typename K::FT> cut_vertex(const K& k, const ClipVertex<P, typename K::FT>& a, const ClipVertex<P, typename K::FT>& b,
+                                         const typename K::FT& fa, const typename K::FT& fb) {
+  if (k.compare(fa, fb) == Sign::zero) return compare_lexicographic(k, a.point, b.point) != Sign::positive ? a : b;
+  const auto c = canonical_cut(k, a.point, b.point, fa, fb);
+  ClipVertex<P, typename K::FT> v{c.apply(a.point, b.point), {}};
+  v.attributes.reserve(a.attributes.size());
+  for (std::size_t j = 0; j < a.attributes.size(); ++j) v.attributes.push_back(c.apply(a.attributes[j], b.attributes[j]));
+  return v;
+}
+
+inline bool strictly_opposite(Sign a, Sign b) {
+  return (a == Sign::positive && b == Sign::negative) || (a == Sign::negative && b == Sign::positive);
+}
+
+// One Sutherland–Hodgman pass against the half-space { side(p) > 0 } (closed: ≥ 0).
+//   side(p)  -> Sign, the exact-as-the-kernel-allows predicate (positive inside);
+//   value(p) -> FT, a function affine along edges with side's sign in exact arithmetic,
+//               evaluated the same way for equal points (the canonical cut needs it);
+//   snap(v)  -> void, puts a cut vertex exactly on the boundary where the boundary is a
+//               coordinate equation (z = zn, x = w), else does nothing.
+template <class K, class P, class Side, class Value, class Snap>
+ClipPolygon<P, typename K::FT> clip_pass(const K& k, const ClipPolygon<P, typename K::FT>& in, Side&& side, Value&& value, Snap&& snap,
+                                         InsidePolicy policy) {
+  using FT = typename K::FT;
+  const std::size_t n = in.size();
+  if (n == 0) return {};
+  std::vector<Sign> s(n);
+  bool any_inside = false, any_kept = false, all_inside = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    s[i] = side(in[i].point);
+    any_inside = any_inside || s[i] == Sign::positive;
+    any_kept = any_kept || s[i] != Sign::negative;
+    all_inside = all_inside && s[i] == Sign::positive;
+  }
+  if (all_inside) return in;
+  if (policy == InsidePolicy::open ? !any_inside : !any_kept) return {};
+  ClipPolygon<P, FT> out;
+  out.reserve(n + 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t prev = (i + n - 1) % n, next = (i + 1) % n;
+    bool keep = s[i] == Sign::positive;
+    if (s[i] == Sign::zero)
+      keep = policy == InsidePolicy::closed || s[prev] != Sign::negative || s[next] != Sign::negative;
+    if (keep) out.push_back(in[i]);
+    if (strictly_opposite(s[i], s[next])) {
+      out.push_back(cut_vertex(k, in[i], in[next], value(in[i].point), value(in[next].point)));
+      snap(out.back());
+    }
+  }
+  return out;
+}
+
+struct Clip2dOptions {
+  InsidePolicy inside = InsidePolicy::closed;
+  bool cleanup = false;  // remove duplicate and collinear (180°) vertices at the end
+};
+
+// Clips a polygon (any simple polygon, convex or not, either orientation) against a
+// strictly convex boundary of either orientation (Error otherwise, see
+// convex_orientation). The result keeps the subject's orientation; with a non-convex
+// subject it may have zero-width bridges along the boundary (Sutherland–Hodgman's
+// single-polygon output).
+template <class K>
+ClipPolygon<Point2<typename K::FT>, typename K::FT> clip2d(const K& k, ClipPolygon<Point2<typename K::FT>, typename K::FT> subject,
+                                                          const std::vector<Point2<typename K::FT>>& boundary, Clip2dOptions options = {}) {
+  using FT = typename K::FT;
+  using P = Point2<FT>;
+  const Sign orientation = convex_orientation(k, boundary);
+  const std::size_t m = boundary.size();
+  for (std::size_t e = 0; e < m && !subject.empty(); ++e) {
+    const P& c = boundary[e];
+    const P& d = boundary[(e + 1) % m];
+    const FT dx = FT(d.x - c.x), dy = FT(d.y - c.y);
+    // Inside is the side the boundary turns to: left of each edge when counter-clockwise.
+    auto side = [&](const P& p) {
+      const Sign s = k.orient2d(c, d, p);
+      return orientation == Sign::positive ? s : Sign(-static_cast<int>(s));
+    };
+    // f(p) = (d − c) × (p − c), the edge function of the line, affine in p.
+    auto value = [&](const P& p) { return FT(dx * FT(p.y - c.y) - dy * FT(p.x - c.x)); };
+    subject = clip_pass(k, subject, side, value, [](auto&) {}, options.inside);
+  }
+  if (options.cleanup) subject = remove_degenerate_vertices(k, std::move(subject));
+  return subject;
+}
+
+}  // namespace sightline
