@@ -499,34 +499,45 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
  public:
   std::string name() const override { return "clip_crack"; }
   std::string summary() const override {
-    return "two triangles sharing an edge clipped by one boundary: their cuts on the shared edge must be bitwise identical";
+    return "two triangles sharing an edge clipped by one boundary: when both keep area, their vertices on the shared edge must be bitwise identical";
   }
   json example_request() const override {
     return {{"a", {-2, 0.25}}, {"b", {3, 0.5}}, {"c", {0, 3}}, {"d", {0.5, -3}}, {"boundary", {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}}};
   }
   template <class K>
-  static std::array<std::vector<Point2<typename K::FT>>, 2> shared_cuts(const K& k, const std::array<Point2<typename K::FT>, 4>& v,
-                                                                       const std::vector<Point2<typename K::FT>>& boundary,
-                                                                       std::array<RatPolygon, 2>* results = nullptr) {
+  struct SharedCuts {
+    std::array<std::vector<Point2<typename K::FT>>, 2> cuts;
+    bool both_faces = true;  // both clipped triangles have area (a zero-area piece cannot open a crack)
+  };
+  template <class K>
+  static SharedCuts<K> shared_cuts(const K& k, const std::array<Point2<typename K::FT>, 4>& v, const std::vector<Point2<typename K::FT>>& boundary,
+                                   std::array<RatPolygon, 2>* results = nullptr) {
     using FT = typename K::FT;
     using P = Point2<FT>;
     const FT zero = FT(v[0].x - v[0].x), one = k.number(1.0);
     const auto t1 = make_clip_polygon<P, FT>({v[0], v[1], v[2]}, {{zero}, {zero}, {one}});
     const auto t2 = make_clip_polygon<P, FT>({v[1], v[0], v[3]}, {{zero}, {zero}, {one}});
-    std::array<std::vector<P>, 2> cuts;
+    SharedCuts<K> out;
     int i = 0;
     for (const auto& t : {t1, t2}) {
       const auto r = clip2d(k, t, boundary);
-      if (results) (*results)[i] = to_rational(k, r);
+      const RatPolygon rr = to_rational(k, r);
+      if (sgn(twice_area(rr)) == 0) out.both_faces = false;
+      if (results) (*results)[i] = rr;
+      auto& cuts = out.cuts[i];
       for (const auto& x : r)
-        if (k.sign(x.attributes[0]) == Sign::zero) cuts[i].push_back(x.point);
-      std::sort(cuts[i].begin(), cuts[i].end(), [&](const P& p, const P& q) { return compare_lexicographic(k, p, q) == Sign::negative; });
+        if (k.sign(x.attributes[0]) == Sign::zero) cuts.push_back(x.point);
+      // As a set: a result may pass through one cut twice (at a boundary corner).
+      std::sort(cuts.begin(), cuts.end(), [&](const P& p, const P& q) { return compare_lexicographic(k, p, q) == Sign::negative; });
+      cuts.erase(std::unique(cuts.begin(), cuts.end(), [&](const P& p, const P& q) { return compare_lexicographic(k, p, q) == Sign::zero; }), cuts.end());
       ++i;
     }
-    return cuts;
+    return out;
   }
   template <class K>
-  static bool identical(const K& k, const std::array<std::vector<Point2<typename K::FT>>, 2>& cuts) {
+  static bool identical(const K& k, const SharedCuts<K>& s) {
+    if (!s.both_faces) return true;
+    const auto& cuts = s.cuts;
     if (cuts[0].size() != cuts[1].size()) return false;
     for (std::size_t i = 0; i < cuts[0].size(); ++i)
       if (compare_lexicographic(k, cuts[0][i], cuts[1][i]) != Sign::zero) return false;
@@ -546,7 +557,7 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
       std::array<RatPolygon, 2> results;
       const auto cuts = shared_cuts(k, p, b, &results);
       json shared = json::array();
-      for (const auto& q : cuts[0]) shared.push_back(json::array({io::coordinate(k.to_rational(q.x)), io::coordinate(k.to_rational(q.y))}));
+      for (const auto& q : cuts.cuts[0]) shared.push_back(json::array({io::coordinate(k.to_rational(q.x)), io::coordinate(k.to_rational(q.y))}));
       json answer = {{"first", polygon_answer(results[0], false)["polygon"]},
                      {"second", polygon_answer(results[1], false)["polygon"]},
                      {"shared_edge_vertices", shared},

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include <sightline/geom/clip/cut.hpp>
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/geom/polygon.hpp>
 #include <sightline/predicates/error.hpp>
@@ -76,6 +77,10 @@ ClipVertex<P, typename K::FT> cut_vertex(const K& k, const ClipVertex<P, typenam
                                          const typename K::FT& fa, const typename K::FT& fb) {
   if (k.compare(fa, fb) == Sign::zero) return compare_lexicographic(k, a.point, b.point) != Sign::positive ? a : b;
   const auto c = canonical_cut(k, a.point, b.point, fa, fb);
+  // A cut at t = 0 or t = 1 (exactly, or by rounding or clamping) is that endpoint itself,
+  // bit for bit: lerp would round c + 1 (d - c) to a point a hair from d.
+  if (k.sign(c.t) == Sign::zero) return c.from_a ? a : b;
+  if (k.compare(c.t, FieldOf<K>(c.t / c.t)) == Sign::zero) return c.from_a ? b : a;
   ClipVertex<P, typename K::FT> v{c.apply(a.point, b.point), {}};
   v.attributes.reserve(a.attributes.size());
   for (std::size_t j = 0; j < a.attributes.size(); ++j) v.attributes.push_back(c.apply(a.attributes[j], b.attributes[j]));
