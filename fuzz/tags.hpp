@@ -24,6 +24,29 @@ inline constexpr TagInfo non_finite{"non-finite",
                                     "the kernel's evaluation overflowed to NaN (inf - inf), or the input did not fit its number type, so it had no answer",
                                     "use a kernel with a certified range that falls back (filtered), or rescale the input"};
 
-inline constexpr TagInfo all[] = {sign_flip, false_zero, false_nonzero, non_finite};
+// Clipping and culling (issue 5).
+inline constexpr TagInfo outside_boundary{"outside-boundary", "an output vertex lies strictly outside the clip boundary (or clip volume), by the exact test",
+                                          "clip with exact constructions, or snap cut coordinates that lie on an axis-aligned plane (x = w), or accept a tolerance downstream"};
+inline constexpr TagInfo behind_near_plane{"behind-near-plane", "an output vertex of near-plane clipping lies behind the near plane (z > zn)",
+                                           "set the cut's z to zn exactly (sightline does), never rely on the rounded interpolation"};
+inline constexpr TagInfo spurious_empty{"spurious-empty", "the clipped polygon is empty although the exact result is not",
+                                        "decide inside/outside with exact predicates (filtered) and keep on-line vertices explicitly"};
+inline constexpr TagInfo lost_area{"lost-area", "the clipped polygon's area differs from the exact one by more than 1 ppm (relative)",
+                                   "use exact constructions where area matters, or measure the error against the exact kernel"};
+inline constexpr TagInfo degenerate_edge{"degenerate-edge", "after cleanup, the output still has a vertex collinear with its neighbours (a 180-degree or zero-area spike), by the exact test",
+                                         "clean up with exact predicates on exact points; rounded cut points defeat rounded collinearity tests"};
+inline constexpr TagInfo duplicate_vertex{"duplicate-vertex", "the output has two consecutive equal vertices where the exact output has none",
+                                          "cut only edges whose endpoints are strictly on opposite sides, and return the endpoint itself for a cut at t = 0 or 1"};
+inline constexpr TagInfo crack{"crack", "two polygons that share an edge, clipped against the same boundary, no longer meet on it: their cut points differ",
+                               "cut every edge from a canonical endpoint (lexicographic order, or outside to inside as Mesa does)"};
+inline constexpr TagInfo wrong_attribute{"wrong-attribute", "an interpolated attribute is off the exact (affine) attribute function at its vertex by more than 1 ppm of its magnitude",
+                                         "interpolate attributes with the same parameter as the point, in clip space for perspective correctness"};
+inline constexpr TagInfo false_cull{"false-cull", "a visible object (not entirely outside any plane, by exact tests) was culled",
+                                    "decide culling with exact predicates; avoid square roots (compare squared distances)"};
+inline constexpr TagInfo backface_vertex_dependent{"backface-vertex-dependent", "the backface answer changed with the vertex chosen to define the polygon's plane",
+                                                   "decide with exact orient3d (filtered); the textbook claim of vertex independence only holds exactly"};
+
+inline constexpr TagInfo all[] = {sign_flip, false_zero, false_nonzero, non_finite, outside_boundary, behind_near_plane, spurious_empty, lost_area,
+                                  degenerate_edge, duplicate_vertex, crack, wrong_attribute, false_cull, backface_vertex_dependent};
 
 }  // namespace sightline::tags

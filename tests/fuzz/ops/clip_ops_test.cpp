@@ -1,0 +1,116 @@
+// fuzz/ops/clip_ops.cpp: the clipping and culling ops answer their documented examples,
+// reject bad input with typed errors, and show no failure under the exact kernels on any
+// input family (the comparisons are themselves exact, so any tag there is a bug).
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include <sightline/fuzz/engine/eval.hpp>
+#include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/rng.hpp>
+
+namespace {
+
+using namespace sightline;
+using nlohmann::json;
+
+const std::vector<std::string> kOps = {"clip2d", "clip_crack", "clip_near", "clip_frustum", "cull_frustum", "backface"};
+
+TEST(ClipOps, RegisteredInTheirSection) {
+  for (const auto& name : kOps) EXPECT_EQ(find_op(name).section(), "Clipping and culling") << name;
+}
+
+TEST(ClipOps, ExamplesAnswerUnderEveryKernel) {
+  for (const auto& name : kOps)
+    for (const char* kernel : {"exact", "filtered", "double", "float", "mpfr:30", "cgal-epick", "cgal-epeck"}) {
+      json req = find_op(name).example_request();
+      req["op"] = name;
+      req["kernel"] = kernel;
+      const json answer = eval_line(req.dump());
+      EXPECT_TRUE(answer.value("ok", false)) << name << " " << kernel << ": " << answer.dump();
+    }
+}
+
+TEST(ClipOps, DocumentedAnswers) {
+  // clip2d: the square [-1, 2]² against the triangle (0,0), (4,0), (0,4), attribute x + y + 2.
+  json a = eval_line(R"({"op":"clip2d","subject":[[-1,-1],[2,-1],[2,2],[-1,2]],"boundary":[[0,0],[4,0],[0,4]],"cleanup":true,"attributes":[[0],[3],[6],[3]]})");
+  EXPECT_EQ(a["polygon"], json::parse("[[2.0,0.0],[2.0,2.0],[0.0,2.0],[0.0,0.0]]")) << a.dump();
+  EXPECT_EQ(a["attributes"], json::parse("[[4.0],[6.0],[4.0],[2.0]]"));
+  // clip_near: DESIGN.md's weights, a = 1/4 on the edge (0,0,0) -> (8,4,-4).
+  a = eval_line(R"({"op":"clip_near","polygon":[[0,0,0],[8,4,-4],[0,4,-4]],"zn":-1,"attributes":[[10],[30],[30]]})");
+  EXPECT_EQ(a["polygon"][0], json::parse("[2.0,1.0,-1.0]")) << a.dump();
+  EXPECT_EQ(a["attributes"][0], json::parse("[15.0]"));
+  // A sphere in front of a camera is kept, one behind it culled.
+  a = eval_line(R"({"op":"cull_frustum","sphere":{"center":[0,0,-5],"radius":1},"frustum":{"eye":[0,0,0],"target":[0,0,-1],"up":[0,1,0],"fov_y_degrees":90,"aspect":1,"near":1,"far":100}})");
+  EXPECT_EQ(a["culled"], false) << a.dump();
+  a = eval_line(R"({"op":"cull_frustum","sphere":{"center":[0,0,5],"radius":1},"frustum":{"eye":[0,0,0],"target":[0,0,-1],"up":[0,1,0],"fov_y_degrees":90,"aspect":1,"near":1,"far":100}})");
+  EXPECT_EQ(a["culled"], true) << a.dump();
+  a = eval_line(R"({"op":"backface","polygon":[[0,0,0],[1,0,0],[1,1,0],[0,1,0]],"eye":[3,-2,0],"vertex":3})");
+  EXPECT_EQ(a["side"], "contour") << a.dump();
+}
+
+TEST(ClipOps, BadInputIsATypedError) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"op":"clip2d","subject":[[0,0],[1,0]],"boundary":[[0,0],[4,0],[0,4]]})", "wrong_arity"},
+      {R"({"op":"clip2d","subject":[[0,0],[1,0],[0,1]],"boundary":[[0,0],[4,0],[1,1],[0,4]]})", "bad_argument"},
+      {R"({"op":"clip2d","subject":[[0,0],[1,0],[0,1]],"boundary":[[0,0],[4,0],[8,0]]})", "degenerate"},
+      {R"({"op":"clip2d","subject":[[0,0],[1,0],["nan",1]],"boundary":[[0,0],[4,0],[0,4]]})", "non_finite"},
+      {R"({"op":"clip2d","subject":[[0,0],[1,0],[0,1]],"boundary":[[0,0],[4,0],[0,4]],"inside":"maybe"})", "bad_argument"},
+      {R"({"op":"clip2d","subject":[[0,0],[1,0],[0,1]],"boundary":[[0,0],[4,0],[0,4]],"attributes":[[1],[2]]})", "wrong_arity"},
+      {R"({"op":"clip2d","subject":[[0,0],[1,0],[0,1]],"boundary":[[0,0],[4,0],[0,4]],"attributes":[[1],[2],[3,4]]})", "wrong_arity"},
+      {R"({"op":"clip_near","polygon":[[0,0,-1],[1,0,-1],[0,1,-1]],"zn":0})", "bad_argument"},
+      {R"({"op":"clip_near","polygon":[[0,0],[1,0],[0,1]],"zn":-1})", "wrong_arity"},
+      {R"({"op":"clip_frustum","polygon":[[0,0,0,1],[1,0,0,1],[0,1,0,1]],"depth":"reverse"})", "bad_argument"},
+      {R"({"op":"cull_frustum","box":[[1,0,0],[0,1,1]],"frustum":{"eye":[0,0,0],"target":[0,0,-1],"up":[0,1,0],"fov_y_degrees":90,"aspect":1,"near":1,"far":100}})", "bad_argument"},
+      {R"({"op":"cull_frustum","sphere":{"center":[0,0,0],"radius":1},"frustum":{"eye":[0,0,0],"target":[0,0,0],"up":[0,1,0],"fov_y_degrees":90,"aspect":1,"near":1,"far":100}})", "degenerate"},
+      {R"({"op":"cull_frustum","sphere":{"center":[0,0,0],"radius":1},"frustum":{"planes":[]}})", "wrong_arity"},
+      {R"({"op":"cull_frustum","sphere":{"center":[0,0,0],"radius":1},"polygon":[[0,0,0]],"frustum":{"eye":[0,0,0],"target":[0,0,-1],"up":[0,1,0],"fov_y_degrees":90,"aspect":1,"near":1,"far":100}})", "bad_argument"},
+      {R"({"op":"cull_frustum","sphere":{"center":[0,0,0],"radius":1},"frustum":{"eye":[0,0,0],"target":[0,0,-1],"up":[0,1,0],"fov_y_degrees":190,"aspect":1,"near":1,"far":100}})", "bad_argument"},
+      {R"({"op":"backface","polygon":[[0,0,0],[1,0,0],[1,1,0],[0,1,1]],"eye":[0,0,5]})", "bad_argument"},
+      {R"({"op":"backface","polygon":[[0,0,0],[1,1,1],[2,2,2]],"eye":[0,0,5]})", "degenerate"},
+      {R"({"op":"backface","polygon":[[0,0,0],[1,0,0],[0,1,0]],"eye":[0,0,5],"vertex":7})", "bad_argument"},
+  };
+  for (const auto& [line, code] : cases) {
+    const json a = eval_line(line);
+    EXPECT_FALSE(a.value("ok", true)) << line;
+    EXPECT_EQ(a["error"]["code"], code) << line << " -> " << a.dump();
+  }
+}
+
+// Exact kernels: no tag on any family (500 cases each), including cgal-epeck on a few.
+TEST(ClipOps, ExactKernelsShowNoFailure) {
+  for (const auto& name : kOps) {
+    const Op& op = find_op(name);
+    for (std::size_t f = 0; f < op.families().size(); ++f) {
+      const std::size_t n = 500;
+      std::vector<double> cases(n * op.case_size());
+      for (std::size_t i = 0; i < n; ++i) {
+        Rng rng = Rng::for_case(7, f, i);
+        op.generate(f, rng, cases.data() + i * op.case_size());
+      }
+      std::vector<std::uint32_t> masks(n, 0);
+      op.differential(KernelSpec{KernelFamily::exact, 0}, cases.data(), n, masks.data());
+      for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(masks[i], 0u) << name << " " << op.families()[f] << ": " << op.case_request(cases.data() + i * op.case_size()).dump();
+      op.differential(KernelSpec{KernelFamily::cgal_epeck, 0}, cases.data(), 20, masks.data());
+      for (std::size_t i = 0; i < 20; ++i) EXPECT_EQ(masks[i], 0u) << name << " cgal-epeck";
+    }
+  }
+}
+
+// A replayed case answers through eval like the op's own run, and draws a picture.
+TEST(ClipOps, CaseRequestsReplayAndDraw) {
+  for (const auto& name : kOps) {
+    const Op& op = find_op(name);
+    std::vector<double> c(op.case_size());
+    Rng rng(3);
+    op.generate(1, rng, c.data());
+    json req = op.case_request(c.data());
+    req["kernel"] = "float";
+    EXPECT_TRUE(eval_line(req.dump()).contains("ok")) << name;
+    const std::string svg = op.picture(c.data(), KernelSpec{KernelFamily::float_, 0}, 320, 240);
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
+  }
+}
+
+}  // namespace
