@@ -20,3 +20,16 @@ target_compile_definitions(predicates_bench PRIVATE
 # the exact answer, generation included). Target: >= 2 million.
 add_executable(fuzz_throughput_bench fuzz_throughput_bench.cpp)
 target_link_libraries(fuzz_throughput_bench PRIVATE sightline_engine benchmark::benchmark)
+
+# 2D clipping: sightline's Sutherland–Hodgman under every kernel against Clipper 1,
+# Boost.Geometry and CGAL's exact Boolean operations (peers for the benchmark only).
+pkg_check_modules(SL_POLYCLIPPING IMPORTED_TARGET polyclipping)
+if(SL_POLYCLIPPING_FOUND)
+  add_executable(clip_bench clip_bench.cpp)
+  target_link_libraries(clip_bench PRIVATE sightline::sightline CGAL::CGAL benchmark::benchmark PkgConfig::SL_POLYCLIPPING)
+  target_compile_definitions(clip_bench PRIVATE
+    SIGHTLINE_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+    SIGHTLINE_BENCH_CXX_FLAGS="${_sl_bench_flags}")
+else()
+  message(STATUS "polyclipping (libpolyclipping-dev) not found: clip_bench is not built")
+endif()
