@@ -141,19 +141,22 @@ void clipper_bench(benchmark::State& state, const InputSet* set) {
   const ClipperLib::Path boundary = path(g_boundary);
   std::vector<double> areas(subjects.size());
   std::size_t sink = 0;
+  auto clip = [&](std::size_t i) {
+    ClipperLib::Clipper c;
+    c.AddPath(subjects[i], ClipperLib::ptSubject, true);
+    c.AddPath(boundary, ClipperLib::ptClip, true);
+    ClipperLib::Paths out;
+    c.Execute(ClipperLib::ctIntersection, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    return out;
+  };
   for (auto _ : state) {
-    for (std::size_t i = 0; i < subjects.size(); ++i) {
-      ClipperLib::Clipper c;
-      c.AddPath(subjects[i], ClipperLib::ptSubject, true);
-      c.AddPath(boundary, ClipperLib::ptClip, true);
-      ClipperLib::Paths out;
-      c.Execute(ClipperLib::ctIntersection, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-      double a = 0;
-      for (const auto& q : out) a += ClipperLib::Area(q);
-      areas[i] = a / (scale * scale);
-      sink += out.size();
-    }
+    for (std::size_t i = 0; i < subjects.size(); ++i) sink += clip(i).size();
     benchmark::DoNotOptimize(sink);
+  }
+  for (std::size_t i = 0; i < subjects.size(); ++i) {  // areas, outside the timing
+    double a = 0;
+    for (const auto& q : clip(i)) a += ClipperLib::Area(q);
+    areas[i] = a / (scale * scale);
   }
   g_areas[set->kind + "/clipper"] = areas;
 }
@@ -172,16 +175,19 @@ void boost_bench(benchmark::State& state, const InputSet* set) {
   const BPoly boundary = poly(g_boundary);
   std::vector<double> areas(subjects.size());
   std::size_t sink = 0;
+  auto clip = [&](std::size_t i) {
+    std::vector<BPoly> out;
+    bg::intersection(subjects[i], boundary, out);
+    return out;
+  };
   for (auto _ : state) {
-    for (std::size_t i = 0; i < subjects.size(); ++i) {
-      std::vector<BPoly> out;
-      bg::intersection(subjects[i], boundary, out);
-      double a = 0;
-      for (const auto& q : out) a += bg::area(q);
-      areas[i] = a;
-      sink += out.size();
-    }
+    for (std::size_t i = 0; i < subjects.size(); ++i) sink += clip(i).size();
     benchmark::DoNotOptimize(sink);
+  }
+  for (std::size_t i = 0; i < subjects.size(); ++i) {
+    double a = 0;
+    for (const auto& q : clip(i)) a += bg::area(q);
+    areas[i] = a;
   }
   g_areas[set->kind + "/boost"] = areas;
 }
@@ -202,19 +208,22 @@ void cgal_bench(benchmark::State& state, const InputSet* set) {
   const CPoly boundary = poly(g_boundary);
   std::vector<double> areas(subjects.size());
   std::size_t sink = 0;
+  auto clip = [&](std::size_t i) {
+    std::vector<CGAL::Polygon_with_holes_2<K>> out;
+    CGAL::intersection(subjects[i], boundary, std::back_inserter(out));
+    return out;
+  };
   for (auto _ : state) {
-    for (std::size_t i = 0; i < subjects.size(); ++i) {
-      std::vector<CGAL::Polygon_with_holes_2<K>> out;
-      CGAL::intersection(subjects[i], boundary, std::back_inserter(out));
-      K::FT a = 0;
-      for (const auto& q : out) {
-        a += q.outer_boundary().area();
-        for (auto h = q.holes_begin(); h != q.holes_end(); ++h) a += h->area();
-      }
-      areas[i] = CGAL::to_double(a);
-      sink += out.size();
-    }
+    for (std::size_t i = 0; i < subjects.size(); ++i) sink += clip(i).size();
     benchmark::DoNotOptimize(sink);
+  }
+  for (std::size_t i = 0; i < subjects.size(); ++i) {
+    K::FT a = 0;
+    for (const auto& q : clip(i)) {
+      a += q.outer_boundary().area();
+      for (auto h = q.holes_begin(); h != q.holes_end(); ++h) a += h->area();  // holes are clockwise: negative
+    }
+    areas[i] = CGAL::to_double(CGAL::exact(a));  // to_double of a lazy number is only its interval's estimate
   }
   g_areas[set->kind + "/cgal-epeck"] = areas;
 }

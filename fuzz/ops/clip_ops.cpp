@@ -485,7 +485,7 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
       if (mask & (1u << i)) which += (which.empty() ? "" : ", ") + tags()[i];
     p.exact_caption = "exact: " + describe(exact);
     p.kernel_caption = k.name() + ": " + describe(got) + (which.empty() ? "" : " — " + which);
-    p.note = "grey: boundary, blue: subject, green: exact result, red dashed: " + k.name() + " (ring: offending vertex)";
+    p.note = "grey boundary, blue subject, green exact, red dashed " + k.name() + ", ring: offending vertex";
     return p.svg(w, h);
   }
 };
