@@ -648,8 +648,9 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
   void generate(std::size_t family, Rng& rng, double* c) const override {
     if (family == 0) {
       gen::uniform_coordinates(rng, c, 12);
-      for (int i = 0; i < 4; ++i) c[3 * i + 2] = c[3 * i + 2] * 2 - 0.5;  // z in [-2.5, 1.5)
-      c[12] = -std::fabs(gen::uniform_coordinate(rng)) - 0x1p-10;
+      // z in [-2.5, 1.5), zn in [-1, 0): rounded to floats, so every kernel sees them alike.
+      for (int i = 0; i < 4; ++i) c[3 * i + 2] = static_cast<float>(c[3 * i + 2] * 2 - 0.5);
+      c[12] = static_cast<float>(-std::fabs(gen::uniform_coordinate(rng)) - 0x1p-10);
       gen::uniform_coordinates(rng, c + 13, 4);
       return;
     }
@@ -769,7 +770,7 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
     c[16] = rng.coin() ? 1 : 0;
     if (family == 0) {
       for (int i = 0; i < 12; ++i) c[i] = 2 * gen::uniform_coordinate(rng);
-      for (int i = 0; i < 3; ++i) c[4 * i + 3] = gen::uniform_coordinate(rng) * 1.5 + 0.5;  // w in [-1, 2)
+      for (int i = 0; i < 3; ++i) c[4 * i + 3] = static_cast<float>(gen::uniform_coordinate(rng) * 1.5 + 0.5);  // w in [-1, 2), a float
       gen::uniform_coordinates(rng, c + 12, 4);
       return;
     }

@@ -98,6 +98,20 @@ TEST(ClipOps, ExactKernelsShowNoFailure) {
   }
 }
 
+// Every generated coordinate is a float, so that every kernel sees the same geometry.
+TEST(ClipOps, GeneratedCasesAreFloats) {
+  for (const auto& name : kOps) {
+    const Op& op = find_op(name);
+    for (std::size_t f = 0; f < op.families().size(); ++f)
+      for (std::size_t i = 0; i < 300; ++i) {
+        std::vector<double> c(op.case_size());
+        Rng rng = Rng::for_case(11, f, i);
+        op.generate(f, rng, c.data());
+        for (double x : c) ASSERT_EQ(x, static_cast<double>(static_cast<float>(x))) << name << " " << op.families()[f] << " case " << i;
+      }
+  }
+}
+
 // A replayed case answers through eval like the op's own run, and draws a picture.
 TEST(ClipOps, CaseRequestsReplayAndDraw) {
   for (const auto& name : kOps) {
