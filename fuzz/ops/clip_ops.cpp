@@ -405,12 +405,13 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
       return;
     }
     convex_quad(rng, c + 8, 1);
-    subject_on_boundary(rng, c + 8, 4, c, family == 2);
+    subject_on_boundary(rng, c + 8, 4, c, false);
     for (int i = 0; i < 3; ++i) c[16 + i] = double(rng.uniform_int(-7, 7));
-    // After the nudge, so every moved value stays a float; the attribute's constant term too.
     const double s = gen::random_scale(rng);
     scale_case(c, 16, s);
-    c[18] *= s;
+    c[18] *= s;  // the attribute's constant term scales with the coordinates
+    // After scaling, so that a moved value (a subnormal float, when it was 0) stays a float.
+    if (family == 2) gen::nudge(rng, c, 8);
   }
   json case_request(const double* c) const override {
     json attrs = json::array();
@@ -576,8 +577,9 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
       return;
     }
     convex_quad(rng, c + 8, 1);
-    subject_on_boundary(rng, c + 8, 4, c, family == 2);
+    subject_on_boundary(rng, c + 8, 4, c, false);
     scale_case(c, 16, gen::random_scale(rng));
+    if (family == 2) gen::nudge(rng, c, 8);  // after scaling: a moved value stays a float
   }
   json case_request(const double* c) const override {
     return {{"op", name()}, {"a", hex_point(c, 2)}, {"b", hex_point(c + 2, 2)}, {"c", hex_point(c + 4, 2)}, {"d", hex_point(c + 6, 2)},
@@ -659,11 +661,14 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
       c[3 * i] = double(rng.uniform_int(-64, 64)), c[3 * i + 1] = double(rng.uniform_int(-64, 64));
       c[3 * i + 2] = rng.coin() ? c[12] : c[12] + double(rng.uniform_int(-64, 64));
     }
-    if (family == 2) gen::nudge(rng, c, 13);
     for (int i = 0; i < 4; ++i) c[13 + i] = double(rng.uniform_int(-7, 7));
     const double s = gen::random_scale(rng);
     scale_case(c, 13, s);
     c[16] *= s;
+    if (family == 2) {  // after scaling, so that a moved value stays a float; zn stays negative
+      gen::nudge(rng, c, 12);
+      if (rng.coin()) c[12] = gen::float_ulps(c[12], rng.coin() ? 1 : -1);
+    }
   }
   static Rat attribute(const double* c, int i) {
     return Rat(c[13]) * Rat(c[3 * i]) + Rat(c[14]) * Rat(c[3 * i + 1]) + Rat(c[15]) * Rat(c[3 * i + 2]) + Rat(c[16]);
@@ -784,9 +789,9 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
         c[4 * i + a] = kind == 0 ? w : (kind == 1 ? -w : double(rng.uniform_int(-48, 48)));
       }
     }
-    if (family == 2) gen::nudge(rng, c, 12);
     for (int i = 0; i < 4; ++i) c[12 + i] = double(rng.uniform_int(-7, 7));
     scale_case(c, 12, gen::random_scale(rng));
+    if (family == 2) gen::nudge(rng, c, 12);  // after scaling: a moved value stays a float
   }
   static Rat attribute(const double* c, int i) {
     Rat s = 0;
@@ -1022,10 +1027,10 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
       }
       break;
     }
-    if (family == 2) gen::nudge(rng, ob, c[0] == 2 ? 4 : (c[0] == 1 ? 6 : 9));
     const double s = gen::random_scale(rng);
     for (int i = 0; i < 6; ++i) pl[4 * i + 3] *= s;
     scale_case(ob, 9, s);
+    if (family == 2) gen::nudge(rng, ob, c[0] == 2 ? 4 : (c[0] == 1 ? 6 : 9));  // after scaling: stays a float
   }
   json case_request(const double* c) const override {
     json planes = json::array();

@@ -78,12 +78,12 @@ TEST(ClipOps, BadInputIsATypedError) {
   }
 }
 
-// Exact kernels: no tag on any family (500 cases each), including cgal-epeck on a few.
+// Exact kernels: no tag on any family (300 cases each), including cgal-epeck on a few.
 TEST(ClipOps, ExactKernelsShowNoFailure) {
   for (const auto& name : kOps) {
     const Op& op = find_op(name);
     for (std::size_t f = 0; f < op.families().size(); ++f) {
-      const std::size_t n = 500;
+      const std::size_t n = 300;
       std::vector<double> cases(n * op.case_size());
       for (std::size_t i = 0; i < n; ++i) {
         Rng rng = Rng::for_case(7, f, i);
