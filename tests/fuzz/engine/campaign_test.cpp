@@ -36,7 +36,11 @@ TEST(Campaign, DoubleFlipsOrient2dSignsAndFilteredNever) {
 
 TEST(Campaign, EveryOpExactKernelsAgree) {
   for (const auto& op : ops()) {
-    auto cfg = config(op->name(), "exact,cgal-epeck,cgal-epick", 6000);
+    // cgal-epick rounds its constructions: only the predicates must agree under it; ops
+    // whose outcomes are constructions (clipping) are held to the exact kernels, on fewer
+    // cases (cgal-epeck constructions are slow).
+    const bool predicates = op->section() == "Predicates";
+    auto cfg = config(op->name(), predicates ? "exact,cgal-epeck,cgal-epick" : "exact,cgal-epeck", predicates ? 6000 : 1500);
     const CampaignResult r = run_campaign(cfg);
     for (std::size_t k = 0; k < r.kernel_names.size(); ++k)
       for (const auto& c : r.counts[k]) EXPECT_EQ(c.failing, 0u) << op->name() << " " << r.kernel_names[k];
@@ -45,7 +49,8 @@ TEST(Campaign, EveryOpExactKernelsAgree) {
 
 TEST(Campaign, EveryOpShowsFloatFailuresOnDegenerateInputs) {
   for (const auto& op : ops()) {
-    const CampaignResult r = run_campaign(config(op->name(), "float", 30000));
+    // Clipping ops compare against exact constructions (costly) and fail often in float.
+    const CampaignResult r = run_campaign(config(op->name(), "float", op->section() == "Predicates" ? 30000 : 3000));
     std::uint64_t failing = 0;
     for (const auto& c : r.counts[0]) failing += c.failing;
     EXPECT_GT(failing, 0u) << op->name();
