@@ -9,6 +9,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <unordered_map>
 
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
@@ -321,6 +322,24 @@ auto attempt(F&& f) -> std::optional<decltype(f())> {
   }
 }
 
+// The exact reference of a case, computed once per thread and case: a campaign runs every
+// kernel on the same chunk of cases, and the exact clip costs more than most kernels.
+template <class OpType, class R>
+std::unordered_map<std::string, std::optional<R>>& exact_cache() {
+  thread_local std::unordered_map<std::string, std::optional<R>> cache;
+  return cache;
+}
+template <class OpType, class F>
+auto exact_reference(const double* c, std::size_t n, F&& f) -> std::optional<decltype(f())> {
+  auto& cache = exact_cache<OpType, decltype(f())>();
+  std::string key(reinterpret_cast<const char*>(c), n * sizeof(double));
+  if (const auto it = cache.find(key); it != cache.end()) return it->second;
+  if (cache.size() >= 8192) cache.clear();
+  auto r = attempt(std::forward<F>(f));
+  cache.emplace(std::move(key), r);
+  return r;
+}
+
 // ---- clip2d ---------------------------------------------------------------------------------
 // Case: subject 4 points (8), boundary 4 points (8), attribute a = αx + βy + γ (3).
 
@@ -438,7 +457,7 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
   template <class K>
   std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {
     const auto t = tags();
-    std::optional<RatPolygon> exact = attempt([&] { return run(ExactKernel{}, c); });
+    std::optional<RatPolygon> exact = exact_reference<Clip2dOp>(c, case_size(), [&] { return run(ExactKernel{}, c); });
     if (!exact) return {0, -1};  // invalid input (a shrunk boundary that is no longer convex)
     std::optional<RatPolygon> got = attempt([&] { return run(k, c); });
     if (!got) return {bit(t, "non-finite"), -1};
@@ -598,7 +617,7 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
   }
   template <class K>
   std::uint32_t compare(const K& k, const double* c) const {
-    if (!run(ExactKernel{}, c)) return 0;  // invalid input
+    if (!exact_reference<ClipCrackOp>(c, case_size(), [&] { return run(ExactKernel{}, c); }).value_or(std::nullopt)) return 0;  // invalid input
     const auto got = run(k, c);
     if (!got) return 2;
     return *got ? 0 : 1;
@@ -689,7 +708,7 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
   template <class K>
   std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {
     const auto t = tags();
-    const auto exact = attempt([&] { return run(ExactKernel{}, c); });
+    const auto exact = exact_reference<ClipNearOp>(c, case_size(), [&] { return run(ExactKernel{}, c); });
     if (!exact) return {0, -1};
     const auto got = attempt([&] { return run(k, c); });
     if (!got) return {bit(t, "non-finite"), -1};
@@ -816,7 +835,7 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
   template <class K>
   std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {
     const auto t = tags();
-    const auto exact = attempt([&] { return run(ExactKernel{}, c); });
+    const auto exact = exact_reference<ClipFrustumOp>(c, case_size(), [&] { return run(ExactKernel{}, c); });
     if (!exact) return {0, -1};
     const auto got = attempt([&] { return run(k, c); });
     if (!got) return {bit(t, "non-finite"), -1};
@@ -1064,7 +1083,7 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
   }
   template <class K>
   std::uint32_t compare(const K& k, const double* c) const {
-    const auto exact = attempt([&] { return run(ExactKernel{}, c); });
+    const auto exact = exact_reference<CullFrustumOp>(c, case_size(), [&] { return run(ExactKernel{}, c); });
     if (!exact) return 0;
     const auto got = attempt([&] { return run(k, c); });
     if (!got) return 2;
@@ -1169,8 +1188,9 @@ class BackfaceOp final : public ClipOp<BackfaceOp> {
   }
   template <class K>
   std::uint32_t compare(const K& k, const double* c) const {
-    if (!valid(c)) return 0;
-    const auto exact = run(ExactKernel{}, c);
+    const auto ref = exact_reference<BackfaceOp>(c, case_size(), [&] { return valid(c) ? std::optional(run(ExactKernel{}, c)) : std::nullopt; });
+    if (!ref || !*ref) return 0;
+    const auto& exact = **ref;
     const auto got = attempt([&] { return run(k, c); });
     if (!got) return 16;
     std::uint32_t m = 0;
