@@ -379,4 +379,23 @@ inline Sign compare_squared_distance3(double px, double py, double pz, double qx
                                [](const auto&... x) { return poly::sqdist_difference3(x...); });
 }
 
+// ---------------------------------------------------------------------------------------
+// det2(a, b) — Filtered.
+// Contract: the sign of ax by - ay bx for four doubles taken as exact values (typically
+//   constructed numbers, such as the sheared vertex coordinates of a watertight ray test):
+//   positive when b lies counter-clockwise of a, zero when they are parallel.
+// Bound: K = 2 (a product, then the difference), plus the underflow guard.
+// Range: every finite double; expansions up to 2^498 with ulps no finer than 2^-537.
+// Source: the generic bound above; the same pairing as orient2d's stage A.
+inline Sign det2(double ax, double ay, double bx, double by) {
+  detail::count_call();
+  const double l = ax * by, r = ay * bx;
+  const double v = l - r;
+  const double bound = detail::sum_of_products_bound<2>() * (std::fabs(l) + std::fabs(r)) + detail::underflow_guard;
+  bool decided;
+  const Sign s = detail::certified(v, bound, decided);
+  if (decided) [[likely]] return s;
+  return detail::exact_sign<2>(std::array{ax, ay, bx, by}, [](const auto&... x) { return poly::det2(x...); });
+}
+
 }  // namespace sightline::filtered

@@ -88,4 +88,10 @@ auto sqdist_difference3(const T& px, const T& py, const T& pz, const T& qx, cons
   return m(dot3(ax, ay, az, ax, ay, az) - dot3(bx, by, bz, bx, by, bz));
 }
 
+// ax by - ay bx: the 2x2 determinant of (a, b), positive when b lies counter-clockwise of a.
+template <class T>
+auto det2(const T& ax, const T& ay, const T& bx, const T& by) {
+  return m(m(ax * by) - m(ay * bx));
+}
+
 }  // namespace sightline::poly

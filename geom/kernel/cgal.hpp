@@ -40,6 +40,13 @@ struct CgalKernelBase {
   // the lazy value is refined until the sign is certain).
   Sign sign(const FT& a) const { return from_cgal(CGAL::sign(a)); }
   Sign compare(const FT& a, const FT& b) const { return from_cgal(CGAL::compare(a, b)); }
+  // det2_sign — Exact: the sign of ax by - ay bx on the stored values. Epick's doubles go
+  // through filtered::det2 (a rounded CGAL product would not be exact); Epeck compares the
+  // two lazy exact products.
+  Sign det2_sign(const FT& ax, const FT& ay, const FT& bx, const FT& by) const {
+    if constexpr (std::is_same_v<FT, double>) return filtered::det2(ax, ay, bx, by);
+    else return from_cgal(CGAL::compare(FT(ax * by), FT(ay * bx)));
+  }
 
   // orient2d — Exact (CGAL::orientation): positive when p, q, r turn counter-clockwise.
   Sign orient2d(const Point2<FT>& p, const Point2<FT>& q, const Point2<FT>& r) const {

@@ -6,6 +6,7 @@
 #include <gmpxx.h>
 
 #include <sightline/geom/kernel/naive.hpp>
+#include <sightline/predicates/filtered.hpp>
 #include <sightline/predicates/rounding.hpp>
 
 namespace sightline {
@@ -24,6 +25,13 @@ struct DoubleKernel : NaiveKernelBase<DoubleKernel, double> {
   double to_double(double x) const { return x; }
   mpq_class to_rational(double x) const { return mpq_class(x); }
   Sign sign_of(double v) const { return naive_sign(v); }
+  // det2_sign — Exact in every kernel: the sign of ax by - ay bx for four constructed numbers
+  // taken as stored; positive when b lies counter-clockwise of a, zero when parallel.
+  //   Tag: Exact (filtered::det2: a static filter, then stack expansions or GMP), even in
+  //   this otherwise naive kernel, because the watertight ray test needs the exact sign of
+  //   its edge functions on the rounded sheared coordinates.
+  //   Range: every finite double (a non-finite operand throws non_finite).
+  Sign det2_sign(double ax, double ay, double bx, double by) const { return filtered::det2(ax, ay, bx, by); }
 };
 
 }  // namespace sightline

@@ -26,6 +26,8 @@ struct FilteredKernel {
   // sign, compare — Exact on the stored (rounded) doubles.
   Sign sign(double a) const { return DoubleKernel{}.sign(a); }
   Sign compare(double a, double b) const { return DoubleKernel{}.compare(a, b); }
+  // det2_sign — Filtered (exact): filtered::det2, precision block in predicates/filtered.hpp.
+  Sign det2_sign(double ax, double ay, double bx, double by) const { return filtered::det2(ax, ay, bx, by); }
 
   // Each predicate's precision block is in predicates/filtered.hpp.
   Sign orient2d(const Point2<double>& p, const Point2<double>& q, const Point2<double>& r) const {

@@ -20,6 +20,17 @@ struct FloatKernel : NaiveKernelBase<FloatKernel, float> {
   double to_double(float x) const { return x; }
   mpq_class to_rational(float x) const { return mpq_class(static_cast<double>(x)); }
   Sign sign_of(float v) const { return naive_sign(v); }
+  // det2_sign — Exact in every kernel: the sign of ax by - ay bx for four constructed numbers
+  // taken as stored; positive when b lies counter-clockwise of a, zero when parallel.
+  //   Tag: Exact. A product of two floats (24-bit mantissas) is exact in double (53 bits,
+  //   and float's exponent range squared stays inside double's normal range), and the
+  //   rounded difference of two doubles has the sign of the exact one.
+  //   Range: finite floats (a NaN or an infinity throws non_finite_result).
+  //   Source: Woop, Benthin, Wald 2013, section 4 (the double fallback), made unconditional.
+  Sign det2_sign(float ax, float ay, float bx, float by) const {
+    const double v = static_cast<double>(ax) * by - static_cast<double>(ay) * bx;
+    return naive_sign(v);
+  }
 };
 
 }  // namespace sightline

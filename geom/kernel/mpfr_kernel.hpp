@@ -34,6 +34,16 @@ class MpfrKernel : public NaiveKernelBase<MpfrKernel, MpfrNumber> {
   MpfrNumber number(const mpq_class& q, bool* inexact = nullptr) const { return MpfrNumber(bits_, q, inexact); }
   double to_double(const MpfrNumber& x) const { return x.to_double(); }
   mpq_class to_rational(const MpfrNumber& x) const { return x.to_rational(); }
+  // det2_sign — Exact in every kernel: the sign of ax by - ay bx for four constructed numbers
+  // taken as stored; positive when b lies counter-clockwise of a, zero when parallel.
+  //   Tag: Exact: the N-bit operands are converted to rationals exactly and the
+  //   determinant is evaluated in GMP. Range: finite values (NaN throws non_finite_result).
+  Sign det2_sign(const MpfrNumber& ax, const MpfrNumber& ay, const MpfrNumber& bx, const MpfrNumber& by) const {
+    for (const MpfrNumber* v : {&ax, &ay, &bx, &by})
+      if (v->is_nan()) throw Error(ErrorCode::non_finite_result, "a constructed number is NaN");
+    const mpq_class d = poly::det2(ax.to_rational(), ay.to_rational(), bx.to_rational(), by.to_rational());
+    return sgn(d) > 0 ? Sign::positive : (sgn(d) < 0 ? Sign::negative : Sign::zero);
+  }
   Sign sign_of(const MpfrNumber& v) const {
     if (v.is_nan()) throw Error(ErrorCode::non_finite_result, "the evaluation produced NaN");
     return v.sign();

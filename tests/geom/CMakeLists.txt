@@ -2,3 +2,4 @@
 add_subdirectory(kernel)
 sightline_add_test(geom_point_test SOURCES point_test.cpp)
 sightline_add_test(geom_clip_cut_test SOURCES clip_cut_test.cpp)
+add_subdirectory(ray)

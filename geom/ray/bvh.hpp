@@ -1,0 +1,159 @@
+// A bounding volume hierarchy over triangles, generic over the kernel: boxes are the exact
+// coordinate-wise min and max of the vertices (k.compare), the split is the median of the
+// centroids along the widest axis (any split is correct; this one is balanced).
+//
+// The box test is the slab test in FT, made conservative for inexact kernels: every slab
+// parameter (x - o) / d carries two roundings, so each entry is lowered and each exit raised
+// by 2 gamma(3) of its magnitude (pbrt's bound, section 6.8.2); a ray parallel to a slab is
+// decided by exact comparisons of its origin. So a box is never rejected when the true ray
+// crosses it, and the BVH finds every hit of the true ray that the array scan finds. (A
+// triangle test that rounds can still accept a ray that truly misses the box by its own
+// rounding error; such a spurious hit can then differ. tests/geom/ray measures it.)
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
+#include <optional>
+#include <vector>
+
+#include <sightline/geom/ray/ray.hpp>
+#include <sightline/geom/scene.hpp>
+
+namespace sightline {
+
+template <class FT>
+struct Box3 {
+  Point3<FT> lo, hi;
+};
+
+template <class K>
+class Bvh {
+ public:
+  using FT = typename K::FT;
+  static constexpr std::size_t leaf_size = 4;
+
+  Bvh(const K& k, const std::vector<Triangle3<FT>>& tris)
+      : k_(k), u_(unit_roundoff(k)), widen_(FT(k.number(2.0) * gamma_bound(k, u_, 3))) {
+    order_.resize(tris.size());
+    std::iota(order_.begin(), order_.end(), std::size_t{0});
+    if (!tris.empty()) build(tris, 0, tris.size());
+  }
+
+  std::size_t node_count() const { return nodes_.size(); }
+
+  // Calls visit(triangle index) for every triangle in a leaf whose box the ray (t in
+  // (0, tmax()), tmax() re-read per node so that a first-hit search can shrink it) may
+  // cross. visit returns false to stop.
+  template <class TMax, class Visit>
+  void traverse(const Ray3<FT>& ray, TMax tmax, Visit visit) const {
+    if (nodes_.empty()) return;
+    std::uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const std::uint32_t ni = stack[--top];
+      const Node& n = nodes_[ni];
+      const std::optional<FT> limit = tmax();
+      if (!crosses(ray, n.box, limit)) continue;
+      if (n.count > 0) {
+        for (std::uint32_t i = 0; i < n.count; ++i)
+          if (!visit(order_[n.first + i])) return;
+      } else {
+        stack[top++] = right_[ni];
+        stack[top++] = n.first;
+      }
+    }
+  }
+
+  // The conservative slab test (see the header comment).
+  bool crosses(const Ray3<FT>& ray, const Box3<FT>& b, const std::optional<FT>& tmax) const {
+    const FT zero = k_.number(0.0);
+    FT tnear = zero;
+    std::optional<FT> tfar = tmax;
+    for (int a = 0; a < 3; ++a) {
+      const FT& o = component(ray.origin, a);
+      const FT& d = component(ray.direction, a);
+      const FT& lo = component(b.lo, a);
+      const FT& hi = component(b.hi, a);
+      const Sign sd = k_.sign(d);
+      if (sd == Sign::zero) {
+        if (k_.compare(o, lo) == Sign::negative || k_.compare(o, hi) == Sign::positive) return false;
+        continue;
+      }
+      FT t0 = FT(FT(lo - o) / d), t1 = FT(FT(hi - o) / d);
+      if (sd == Sign::negative) std::swap(t0, t1);
+      t0 = FT(t0 - FT(widen_ * abs_of(k_, t0)));
+      t1 = FT(t1 + FT(widen_ * abs_of(k_, t1)));
+      if (k_.compare(t0, tnear) == Sign::positive) tnear = t0;
+      if (!tfar || k_.compare(t1, *tfar) == Sign::negative) tfar = t1;
+      if (k_.compare(tnear, *tfar) == Sign::positive) return false;
+    }
+    return !tfar || k_.sign(*tfar) != Sign::negative;
+  }
+
+ private:
+  struct Node {
+    Box3<FT> box;
+    std::uint32_t first;  // leaf: first index into order_; inner: index of the left child
+    std::uint32_t count;  // leaf: number of triangles; inner: 0
+  };
+
+  void grow(Box3<FT>& b, const Point3<FT>& p) const {
+    if (k_.compare(p.x, b.lo.x) == Sign::negative) b.lo.x = p.x;
+    if (k_.compare(p.y, b.lo.y) == Sign::negative) b.lo.y = p.y;
+    if (k_.compare(p.z, b.lo.z) == Sign::negative) b.lo.z = p.z;
+    if (k_.compare(p.x, b.hi.x) == Sign::positive) b.hi.x = p.x;
+    if (k_.compare(p.y, b.hi.y) == Sign::positive) b.hi.y = p.y;
+    if (k_.compare(p.z, b.hi.z) == Sign::positive) b.hi.z = p.z;
+  }
+
+  // Builds the subtree of order_[first, last) as node nodes_.size(); returns its index.
+  std::uint32_t build(const std::vector<Triangle3<FT>>& tris, std::size_t first, std::size_t last) {
+    const auto index = static_cast<std::uint32_t>(nodes_.size());
+    Box3<FT> box{tris[order_[first]].a, tris[order_[first]].a};
+    for (std::size_t i = first; i < last; ++i) {
+      const auto& t = tris[order_[i]];
+      grow(box, t.a), grow(box, t.b), grow(box, t.c);
+    }
+    nodes_.push_back(Node{box, 0, 0});
+    if (last - first <= leaf_size) {
+      nodes_[index].first = static_cast<std::uint32_t>(first);
+      nodes_[index].count = static_cast<std::uint32_t>(last - first);
+      return index;
+    }
+    // Widest axis of the box (a construction: it only steers the split).
+    const Vector3<FT> ext = box.hi - box.lo;
+    int axis = 0;
+    if (k_.compare(ext.y, component(ext, axis)) == Sign::positive) axis = 1;
+    if (k_.compare(ext.z, component(ext, axis)) == Sign::positive) axis = 2;
+    std::vector<FT>& key = key_;
+    if (key.size() != tris.size()) key.assign(tris.size(), k_.number(0.0));
+    for (std::size_t i = first; i < last; ++i) {
+      const auto& t = tris[order_[i]];
+      key[order_[i]] = FT(FT(component(t.a, axis) + component(t.b, axis)) + component(t.c, axis));
+    }
+    const std::size_t mid = first + (last - first) / 2;
+    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(first), order_.begin() + static_cast<std::ptrdiff_t>(mid),
+                     order_.begin() + static_cast<std::ptrdiff_t>(last),
+                     [&](std::size_t a, std::size_t b) { return k_.compare(key[a], key[b]) == Sign::negative; });
+    // An inner node keeps its left child in `first` and its right child in right_.
+    const std::uint32_t left = build(tris, first, mid);
+    const std::uint32_t right = build(tris, mid, last);
+    nodes_[index].first = left;
+    nodes_[index].count = 0;
+    right_.resize(nodes_.size());
+    right_[index] = right;
+    return index;
+  }
+
+  K k_;
+  FT u_, widen_;
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> right_;
+  std::vector<std::size_t> order_;
+  std::vector<FT> key_;  // split keys, reused while building
+};
+
+}  // namespace sightline

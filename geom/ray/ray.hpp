@@ -1,0 +1,116 @@
+// Rays, segments and the result of a ray/triangle test, over a kernel's number type, and
+// the few numeric helpers the ray algorithms share (absolute values, the dominant axis,
+// the unit roundoff of FT, pbrt's gamma(n)). All of them are FT constructions decided
+// through k.sign / k.compare, so they obey the one rule.
+#pragma once
+
+#include <optional>
+
+#include <sightline/geom/point.hpp>
+#include <sightline/predicates/error.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline {
+
+// The ray origin + t direction, t > 0 (open at the origin). A segment (p, q) is the ray
+// from p with direction q - p restricted to 0 < t < 1; `end` keeps q itself, so that the
+// exact method decides on the input endpoint rather than on the rounded p + (q - p).
+template <class FT>
+struct Ray3 {
+  Point3<FT> origin;
+  Vector3<FT> direction;
+  std::optional<Point3<FT>> end;  // set for segments: the open segment (origin, end)
+};
+
+template <class FT>
+Ray3<FT> segment_ray(const Point3<FT>& p, const Point3<FT>& q) {
+  return {p, q - p, q};
+}
+
+// The outcome of one ray/triangle test. `facing` is the sign of direction . n with
+// n = (b - a) x (c - a) the geometric normal: positive for a backface (the normal faces
+// along the ray). b0, b1, b2 are the barycentric weights of a, b, c at the hit.
+template <class FT>
+struct TriangleHit {
+  bool hit;
+  FT t, b0, b1, b2;
+  Sign facing;
+};
+
+// A miss (FT may have no default value: an MPFR number needs its precision).
+template <class K, class FT = typename K::FT>
+TriangleHit<FT> no_hit(const K& k) {
+  const FT zero = k.number(0.0);
+  return {false, zero, zero, zero, zero, Sign::zero};
+}
+
+enum class RayMethod { moller_trumbore, watertight, exact };
+
+// --- numeric helpers -----------------------------------------------------------------------
+
+template <class K, class FT = typename K::FT>
+FT abs_of(const K& k, const FT& x) {
+  return k.sign(x) == Sign::negative ? FT(-x) : x;
+}
+
+template <class K, class FT = typename K::FT>
+const FT& max_of(const K& k, const FT& a, const FT& b) {
+  return k.compare(a, b) == Sign::negative ? b : a;
+}
+
+template <class FT>
+const FT& component(const Vector3<FT>& v, int axis) {
+  return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
+}
+template <class FT>
+const FT& component(const Point3<FT>& v, int axis) {
+  return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
+}
+
+// The axis of the largest |v_i| (the first on ties); throws Error(degenerate) for v = 0.
+template <class K, class FT = typename K::FT>
+int dominant_axis(const K& k, const Vector3<FT>& v) {
+  const FT ax = abs_of(k, v.x), ay = abs_of(k, v.y), az = abs_of(k, v.z);
+  int axis = 0;
+  const FT* best = &ax;
+  if (k.compare(ay, *best) == Sign::positive) axis = 1, best = &ay;
+  if (k.compare(az, *best) == Sign::positive) axis = 2, best = &az;
+  if (k.sign(*best) == Sign::zero) throw Error(ErrorCode::degenerate, "the ray direction is the zero vector");
+  return axis;
+}
+
+// The largest |v_i|, and v divided by it (a unit vector in the max norm: no square root,
+// which is not a field operation). Throws Error(degenerate) for v = 0.
+template <class K, class FT = typename K::FT>
+Vector3<FT> max_norm_unit(const K& k, const Vector3<FT>& v) {
+  const FT m = abs_of(k, component(v, dominant_axis(k, v)));
+  return {FT(v.x / m), FT(v.y / m), FT(v.z / m)};
+}
+
+// The unit roundoff u of FT's arithmetic: the largest power of two with fl(1 + u) == 1,
+// found by halving (53 steps for double); 0 for kernels with exact constructions.
+template <class K, class FT = typename K::FT>
+FT unit_roundoff(const K& k) {
+  const FT zero = k.number(0.0);
+  if constexpr (K::exact_constructions) {
+    return zero;
+  } else {
+    const FT one = k.number(1.0), half = k.number(0.5);
+    FT u = one;
+    for (int i = 0; i < 20000; ++i) {
+      const FT next = FT(u * half);
+      if (k.compare(FT(one + next), one) == Sign::zero) return next;
+      u = next;
+    }
+    return zero;
+  }
+}
+
+// pbrt's gamma(n) = n u / (1 - n u): the relative error bound of n rounded operations.
+template <class K, class FT = typename K::FT>
+FT gamma_bound(const K& k, const FT& u, int n) {
+  const FT nu = FT(k.number(1.0 * n) * u);
+  return FT(nu / FT(k.number(1.0) - nu));
+}
+
+}  // namespace sightline

@@ -1,0 +1,91 @@
+// One entry point for the three ray/triangle methods, and the hit point with its error
+// bound. Each method's header says what it guarantees; this one only dispatches.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <sightline/geom/ray/exact_ray_triangle.hpp>
+#include <sightline/geom/ray/moller_trumbore.hpp>
+#include <sightline/geom/ray/ray.hpp>
+#include <sightline/geom/ray/watertight.hpp>
+#include <sightline/predicates/error.hpp>
+
+namespace sightline {
+
+inline std::string_view to_string(RayMethod m) noexcept {
+  switch (m) {
+    case RayMethod::moller_trumbore: return "moller-trumbore";
+    case RayMethod::watertight: return "watertight";
+    case RayMethod::exact: return "exact";
+  }
+  return "?";
+}
+
+// Parses "moller-trumbore", "watertight" or "exact"; throws Error(bad_argument).
+inline RayMethod parse_ray_method(std::string_view s) {
+  if (s == "moller-trumbore") return RayMethod::moller_trumbore;
+  if (s == "watertight") return RayMethod::watertight;
+  if (s == "exact") return RayMethod::exact;
+  throw Error(ErrorCode::bad_argument,
+              "method: \"" + std::string(s) + "\" is not one of moller-trumbore, watertight, exact");
+}
+
+// A ray prepared once for many triangle tests (the watertight shear).
+template <class FT>
+struct PreparedRay {
+  Ray3<FT> ray;
+  RayMethod method;
+  std::optional<WatertightShear<FT>> shear;
+};
+
+// Throws Error(degenerate) for a zero direction (every method needs a line).
+template <class K, class FT = typename K::FT>
+PreparedRay<FT> prepare_ray(const Ray3<FT>& ray, RayMethod m, const K& k) {
+  PreparedRay<FT> p{ray, m, std::nullopt};
+  const WatertightShear<FT> sh = watertight_shear(ray.direction, k);  // also rejects d = 0
+  if (m == RayMethod::watertight) p.shear = sh;
+  return p;
+}
+
+template <class K, class FT = typename K::FT>
+TriangleHit<FT> intersect(const PreparedRay<FT>& r, const Triangle3<FT>& tri, const K& k) {
+  switch (r.method) {
+    case RayMethod::moller_trumbore: return moller_trumbore(r.ray, tri, k);
+    case RayMethod::watertight: return watertight(r.ray, *r.shear, tri, k);
+    case RayMethod::exact: return exact_ray_triangle(r.ray, tri, k);
+  }
+  return no_hit(k);
+}
+
+template <class K, class FT = typename K::FT>
+TriangleHit<FT> intersect(RayMethod m, const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
+  return intersect(prepare_ray(ray, m, k), tri, k);
+}
+
+// The hit point b0 a + b1 b + b2 c and a bound on its error per coordinate, pbrt's
+// gamma(7) (|b0 a| + |b1 b| + |b2 c|) (Pharr, Jakob, Humphreys, section 6.8.4; zero under
+// exact constructions). u is the kernel's unit roundoff (unit_roundoff(k)).
+template <class FT>
+struct HitPoint {
+  Point3<FT> point;
+  Vector3<FT> error;
+};
+
+template <class K, class FT = typename K::FT>
+HitPoint<FT> hit_point(const TriangleHit<FT>& h, const Triangle3<FT>& tri, const K& k, const FT& u) {
+  auto mix = [&](const FT& a, const FT& b, const FT& c) { return FT(FT(h.b0 * a) + FT(h.b1 * b) + FT(h.b2 * c)); };
+  HitPoint<FT> out{{mix(tri.a.x, tri.b.x, tri.c.x), mix(tri.a.y, tri.b.y, tri.c.y), mix(tri.a.z, tri.b.z, tri.c.z)},
+                   {k.number(0.0), k.number(0.0), k.number(0.0)}};
+  if constexpr (!K::exact_constructions) {
+    const FT g = gamma_bound(k, u, 7);
+    auto err = [&](const FT& a, const FT& b, const FT& c) {
+      return FT(g * FT(FT(abs_of(k, FT(h.b0 * a)) + abs_of(k, FT(h.b1 * b))) + abs_of(k, FT(h.b2 * c))));
+    };
+    out.error = {err(tri.a.x, tri.b.x, tri.c.x), err(tri.a.y, tri.b.y, tri.c.y), err(tri.a.z, tri.b.z, tri.c.z)};
+  }
+  return out;
+}
+
+}  // namespace sightline

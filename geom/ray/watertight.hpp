@@ -1,0 +1,125 @@
+// Watertight ray/triangle intersection (Woop, Benthin, Wald, JCGT 2013), with its known
+// hole closed.
+//
+// The ray is made the +z axis of a sheared frame: kz is the dominant axis of the direction,
+// kx, ky follow it cyclically (swapped when d[kz] < 0, to keep the winding), and each vertex
+// relative to the origin is sheared to x' = A[kx] - Sx A[kz], y' = A[ky] - Sy A[kz] with
+// Sx = d[kx] / d[kz], Sy = d[ky] / d[kz]. These coordinates are rounded constructions, but
+// a vertex shared by two triangles gets bit-identical sheared coordinates in both, since
+// they are computed from the same numbers by the same operations. The 2D edge functions
+// e(P, Q) = P'x Q'y - P'y Q'x are then *decided exactly* on those stored coordinates
+// (k.det2_sign, Exact in every kernel): the paper only falls back to double when a float
+// edge function is exactly 0, and so leaks when one rounds to a tiny value of the wrong sign.
+// With exact signs, e(P, Q) = -e(Q, P) bit for bit, so the two triangles of a shared edge
+// always see the origin on opposite sides of it.
+//
+// Tie-break (a ray through an edge or a vertex). Let s be the common sign of the nonzero
+// edge functions (the triangle's orientation in the sheared plane; s = sign(d . n)). An edge
+// P -> Q whose edge function is exactly 0 belongs to the triangle iff its direction
+// D = s (Q' - P') is "top-left": D'y > 0, or D'y = 0 and D'x < 0 (compared exactly on the
+// stored coordinates). This is the rasterizer rule; it equals moving the origin by the
+// infinitesimal (-1, -delta) in the sheared plane, so a ray through an interior edge or
+// vertex of a closed mesh (its neighbourhood covered once in projection) hits exactly one
+// triangle. A ray lying in the triangle's plane (every edge function 0) is a miss.
+//
+// Depth: t = T / det with det = eA + eB + eC and T = eA A'z + eB B'z + eC C'z, A'z = Sz A[kz]
+// (rounded constructions; the sign of t is decided on the rounded T, as in the paper).
+// Failure modes in inexact kernels: `self-hit` and `wrong-first-hit` (depth rounding), not
+// `edge-leak` or `double-hit`.
+#pragma once
+
+#include <utility>
+
+#include <sightline/geom/ray/ray.hpp>
+#include <sightline/geom/scene.hpp>
+
+namespace sightline {
+
+// The ray's shear, computed once per ray (the paper's precomputation).
+template <class FT>
+struct WatertightShear {
+  int kx, ky, kz;
+  FT sx, sy, sz;
+};
+
+template <class K, class FT = typename K::FT>
+WatertightShear<FT> watertight_shear(const Vector3<FT>& d, const K& k) {
+  const int kz = dominant_axis(k, d);
+  int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+  const FT& dz = component(d, kz);
+  if (k.sign(dz) == Sign::negative) std::swap(kx, ky);
+  return {kx, ky, kz, FT(component(d, kx) / dz), FT(component(d, ky) / dz), FT(k.number(1.0) / dz)};
+}
+
+namespace detail {
+
+// The top-left rule on an edge P -> Q with zero edge function, for orientation s.
+template <class K, class FT>
+bool owns_edge(const K& k, const FT& px, const FT& py, const FT& qx, const FT& qy, Sign s) {
+  const int flip = to_int(s);
+  const int dy = to_int(k.compare(qy, py)) * flip;
+  if (dy != 0) return dy > 0;
+  return to_int(k.compare(qx, px)) * flip < 0;
+}
+
+}  // namespace detail
+
+template <class K, class FT = typename K::FT>
+TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, const Triangle3<FT>& tri, const K& k) {
+  const TriangleHit<FT> miss = no_hit(k);
+  const Vector3<FT> A = tri.a - ray.origin, B = tri.b - ray.origin, C = tri.c - ray.origin;
+  const FT& az = component(A, sh.kz);
+  const FT& bz = component(B, sh.kz);
+  const FT& cz = component(C, sh.kz);
+  const FT ax = FT(component(A, sh.kx) - sh.sx * az), ay = FT(component(A, sh.ky) - sh.sy * az);
+  const FT bx = FT(component(B, sh.kx) - sh.sx * bz), by = FT(component(B, sh.ky) - sh.sy * bz);
+  const FT cx = FT(component(C, sh.kx) - sh.sx * cz), cy = FT(component(C, sh.ky) - sh.sy * cz);
+
+  // Exact signs of the edge functions on the stored sheared coordinates.
+  const Sign su = k.det2_sign(bx, by, cx, cy);  // edge B -> C, weight of a
+  const Sign sv = k.det2_sign(cx, cy, ax, ay);  // edge C -> A, weight of b
+  const Sign sw = k.det2_sign(ax, ay, bx, by);  // edge A -> B, weight of c
+  const bool any_neg = su == Sign::negative || sv == Sign::negative || sw == Sign::negative;
+  const bool any_pos = su == Sign::positive || sv == Sign::positive || sw == Sign::positive;
+  if (any_neg == any_pos) return miss;  // outside (mixed signs), or coplanar (all zero)
+  const Sign s = any_pos ? Sign::positive : Sign::negative;
+  if (su == Sign::zero && !detail::owns_edge(k, bx, by, cx, cy, s)) return miss;
+  if (sv == Sign::zero && !detail::owns_edge(k, cx, cy, ax, ay, s)) return miss;
+  if (sw == Sign::zero && !detail::owns_edge(k, ax, ay, bx, by, s)) return miss;
+
+  // Rounded values; one whose sign disagrees with the exact sign is replaced by 0, so that
+  // det has sign s whenever any value survives.
+  const FT zero = k.number(0.0);
+  auto value = [&](const FT& px, const FT& py, const FT& qx, const FT& qy, Sign exact) {
+    const FT e = FT(px * qy - py * qx);
+    return k.sign(e) == exact ? e : zero;
+  };
+  const FT U = value(bx, by, cx, cy, su), V = value(cx, cy, ax, ay, sv), W = value(ax, ay, bx, by, sw);
+  const FT det = FT(U + V + W);
+  const FT one = k.number(1.0);
+  TriangleHit<FT> hit{true, zero, zero, zero, zero, s};
+  if (k.sign(det) == Sign::zero) {
+    // Every edge function rounded to 0 or to the wrong sign (the ray is nearly in the plane):
+    // the hit stands (its signs were exact); take t from the plane, the weights equal.
+    const Vector3<FT> n = cross(tri.b - tri.a, tri.c - tri.a);
+    const FT dn = dot(ray.direction, n);
+    if (k.sign(dn) == Sign::zero) return miss;
+    hit.t = FT(dot(A, n) / dn);
+    const FT third = FT(one / k.number(3.0));
+    hit.b0 = hit.b1 = hit.b2 = third;
+  } else {
+    const FT T = FT(U * FT(sh.sz * az) + V * FT(sh.sz * bz) + W * FT(sh.sz * cz));
+    hit.t = FT(T / det);
+    hit.b0 = FT(U / det), hit.b1 = FT(V / det), hit.b2 = FT(W / det);
+  }
+  if (k.sign(hit.t) != Sign::positive) return miss;
+  if (ray.end && k.compare(hit.t, one) != Sign::negative) return miss;
+  return hit;
+}
+
+template <class K, class FT = typename K::FT>
+TriangleHit<FT> watertight(const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
+  return watertight(ray, watertight_shear(ray.direction, k), tri, k);
+}
+
+}  // namespace sightline

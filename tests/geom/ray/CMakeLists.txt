@@ -1,0 +1,3 @@
+# Tests for geom/ray/: the ray/triangle methods, scene queries (array scan and BVH) and
+# bumping policies.
+sightline_add_test(geom_ray_triangle_test SOURCES ray_triangle_test.cpp)
