@@ -11,6 +11,7 @@
 
 #include <gmpxx.h>
 
+#include <sightline/fuzz/generators.hpp>
 #include <sightline/fuzz/meshes.hpp>
 #include <sightline/fuzz/rng.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
