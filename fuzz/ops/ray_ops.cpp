@@ -1,0 +1,653 @@
+// Ray casting and bumping as differential-oracle ops. Every op answers eval requests with
+// any kernel and method; the differential ops compare with the exact kernel (not filtered:
+// hit points, t and bumped origins are constructions, which filtered rounds).
+#include <sightline/fuzz/ops/ray_ops.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/scene_io.hpp>
+#include <sightline/fuzz/engine/svg.hpp>
+#include <sightline/fuzz/engine/with_kernel.hpp>
+#include <sightline/fuzz/generators.hpp>
+#include <sightline/fuzz/hexfloat.hpp>
+#include <sightline/fuzz/ray_cases.hpp>
+#include <sightline/fuzz/tags.hpp>
+#include <sightline/geom/ray/scene_queries.hpp>
+
+namespace sightline {
+namespace {
+
+const std::string kSection = "Rays and visibility";
+
+json hex_point(const double* c) { return json::array({hexfloat(c[0]), hexfloat(c[1]), hexfloat(c[2])}); }
+
+template <class K>
+json point_json(const K& k, const Point3<typename K::FT>& p) {
+  return json::array({io::coordinate(k.to_rational(p.x)), io::coordinate(k.to_rational(p.y)), io::coordinate(k.to_rational(p.z))});
+}
+
+RayMethod method_of(const json& req) {
+  if (!req.contains("method")) return RayMethod::watertight;
+  if (!req["method"].is_string()) throw Error(ErrorCode::bad_argument, "method: expected a string");
+  return parse_ray_method(req["method"].get<std::string>());
+}
+
+Backfaces backfaces_of(const json& req) {
+  if (!req.contains("backfaces")) return Backfaces::count;
+  const json& b = req["backfaces"];
+  if (b == "count") return Backfaces::count;
+  if (b == "ignore") return Backfaces::ignore;
+  throw Error(ErrorCode::bad_argument, "backfaces: expected \"count\" or \"ignore\"");
+}
+
+// Every polygon of a scene must be planar and not degenerate (decided exactly on the input).
+void check_scene(const io::SceneInput& in) {
+  const ExactKernel e;
+  for (std::size_t i = 0; i < in.polygons.size(); ++i) {
+    const auto& poly = in.polygons[i];
+    auto P = [&](std::size_t j) { return Point3<mpq_class>{poly[j][0], poly[j][1], poly[j][2]}; };
+    // A vertex pair (1, j) spanning a proper triangle with vertex 0.
+    std::size_t j = 0;
+    for (std::size_t c = 2; c < poly.size() && j == 0; ++c) {
+      const auto n = cross(P(1) - P(0), P(c) - P(0));
+      if (sgn(n.x) != 0 || sgn(n.y) != 0 || sgn(n.z) != 0) j = c;
+    }
+    if (j == 0) throw Error(ErrorCode::degenerate, "scene polygon " + std::to_string(i) + " is degenerate (its vertices are collinear)");
+    for (std::size_t c = 2; c < poly.size(); ++c)
+      if (e.orient3d(P(0), P(1), P(j), P(c)) != Sign::zero)
+        throw Error(ErrorCode::degenerate, "scene polygon " + std::to_string(i) + " is not planar");
+  }
+}
+
+template <class K>
+RayScene<K> scene_of(const json& req, io::Converter<K>& conv) {
+  const io::SceneInput in = io::parse_scene(io::member(req, "scene"));
+  check_scene(in);
+  return RayScene<K>(conv.k, io::to_kernel(conv, in), method_of(req), Traversal::bvh);
+}
+
+template <class K>
+Ray3<typename K::FT> ray_of(const json& req, io::Converter<K>& conv) {
+  return {conv.point3(io::parse_coordinates(io::member(req, "origin"), 3, "origin")),
+          conv.vector3(io::parse_coordinates(io::member(req, "direction"), 3, "direction")),
+          {}};
+}
+
+// Runs f(k) for the kernel and returns its answer with "inexact_input" when conversions rounded.
+template <class F>
+json with_converter(const KernelSpec& kernel, F&& f) {
+  return with_kernel(kernel, [&](const auto& k) {
+    io::Converter<std::decay_t<decltype(k)>> conv{k};
+    json answer = f(conv);
+    if (conv.inexact) answer["inexact_input"] = true;
+    return answer;
+  });
+}
+
+// --- Op base: the shared plumbing --------------------------------------------------------
+
+class RayOp : public Op {
+ public:
+  std::string section() const override { return kSection; }
+  // What libFuzzer asserts: the exact kernel never shows the tags in exact_guarantee().
+  int check_invariants(const double* c) const override {
+    std::uint32_t mask = 0;
+    differential(KernelSpec{KernelFamily::exact, 0}, c, 1, &mask);
+    if ((mask & exact_guarantee(c)) != 0) {
+      std::fprintf(stderr, "sightline invariant violated: %s under exact on %s\n", name().c_str(), case_request(c).dump().c_str());
+      std::abort();
+    }
+    int disagreements = 0;
+    for (const auto k : {KernelFamily::float_, KernelFamily::double_}) {
+      differential(KernelSpec{k, 0}, c, 1, &mask);
+      disagreements += mask != 0;
+    }
+    return disagreements;
+  }
+
+ protected:
+  virtual std::uint32_t exact_guarantee(const double*) const { return 0; }
+};
+
+// --- ray_triangle --------------------------------------------------------------------------
+
+// Case: origin (3), direction (3), triangle (9), method (0, 1, 2).
+class RayTriangleOp final : public RayOp {
+ public:
+  std::string name() const override { return "ray_triangle"; }
+  std::string summary() const override { return "does the ray (t > 0) hit the triangle, and at which t (moller-trumbore, watertight or exact)"; }
+  json eval(const json& req, const KernelSpec& kernel) const override {
+    return with_converter(kernel, [&](auto& conv) {
+      const auto& k = conv.k;
+      using FT = typename std::decay_t<decltype(k)>::FT;
+      const auto ray = ray_of(req, conv);
+      const auto pts = io::parse_points(io::member(req, "triangle"), 3, 3, "triangle");
+      const Triangle3<FT> tri{conv.point3(pts[0]), conv.point3(pts[1]), conv.point3(pts[2])};
+      const auto h = intersect(method_of(req), ray, tri, k);
+      json a = {{"hit", h.hit}, {"t", nullptr}};
+      if (h.hit) a["t"] = io::coordinate(k.to_rational(h.t));
+      return a;
+    });
+  }
+  json example_request() const override {
+    return {{"method", "watertight"}, {"origin", {0.25, 0.25, 1}}, {"direction", {0, 0, -1}}, {"triangle", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}};
+  }
+  std::size_t case_size() const override { return 16; }
+  std::vector<std::string> families() const override { return {"random", "through-vertex", "through-edge"}; }
+  std::vector<std::string> tags() const override { return {std::string(tags::wrong_first_hit.id)}; }
+  void generate(std::size_t family, Rng& rng, double* c) const override {
+    if (family == 0) {
+      gen::uniform_coordinates(rng, c, 15);
+    } else {
+      const gen::RayCase r = gen::ray_through_feature(rng, family == 2);
+      c[0] = r.origin.x, c[1] = r.origin.y, c[2] = r.origin.z, c[3] = r.direction.x, c[4] = r.direction.y, c[5] = r.direction.z;
+      for (int v = 0; v < 3; ++v) c[6 + 3 * v] = r.triangle[v].x, c[7 + 3 * v] = r.triangle[v].y, c[8 + 3 * v] = r.triangle[v].z;
+    }
+    c[15] = static_cast<double>(rng.uniform_int(0, 2));
+  }
+  static RayMethod case_method(const double* c) {
+    return c[15] == 0 ? RayMethod::moller_trumbore : (c[15] == 1 ? RayMethod::watertight : RayMethod::exact);
+  }
+  template <class K>
+  static int run(const K& k, const double* c) {  // -1 no answer, 0 miss, 1 hit
+    using FT = typename K::FT;
+    auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
+    const Ray3<FT> ray{pt(c), Vector3<FT>{k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}};
+    return intersect(case_method(c), ray, Triangle3<FT>{pt(c + 6), pt(c + 9), pt(c + 12)}, k).hit ? 1 : 0;
+  }
+  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
+    with_kernel(kernel, [&](const auto& k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double* c = cases + i * 16;
+        try {
+          masks[i] = run(k, c) != run(ExactKernel{}, c) ? 1u : 0u;
+        } catch (const Error&) {
+          masks[i] = 1u;
+        }
+      }
+    });
+  }
+  json case_request(const double* c) const override {
+    return {{"op", name()}, {"method", std::string(to_string(case_method(c)))}, {"origin", hex_point(c)}, {"direction", hex_point(c + 3)},
+            {"triangle", json::array({hex_point(c + 6), hex_point(c + 9), hex_point(c + 12)})}};
+  }
+  std::uint32_t exact_guarantee(const double*) const override { return 1u; }
+};
+
+// --- closed-mesh leak cases (first_hit, visible, depth_complexity, quantitative_invisibility, leak_*) ---
+
+enum : std::uint32_t { kLeak = 1u, kDouble = 2u };
+
+// The leak-case scene as an eval request scene (the mesh's polygons, hex floats).
+json leak_scene_json(const double* c) {
+  const auto [kind, s] = raycases::leak_mesh_id(c);
+  const auto& m = raycases::leak_mesh(kind, s);
+  json polys = json::array();
+  for (const auto& f : m.faces) {
+    json poly = json::array();
+    for (std::size_t i : f) poly.push_back(hex_point(m.points[i].data()));
+    polys.push_back(poly);
+  }
+  return {{"polygons", polys}};
+}
+
+// The far end of the segment through the mesh: origin + 2^k direction, far past the mesh.
+Point3<double> leak_far_end(const double* c) {
+  const int s = raycases::leak_mesh_id(c).second;
+  const double d = std::max({std::fabs(c[5]), std::fabs(c[6]), std::fabs(c[7])});
+  const double reach = std::ldexp(1.0, s + 5) + 2 * std::max({std::fabs(c[2]), std::fabs(c[3]), std::fabs(c[4])});
+  const double t = std::ldexp(1.0, std::ilogb(reach / d) + 1);
+  return {c[2] + t * c[5], c[3] + t * c[6], c[4] + t * c[7]};
+}
+
+const std::vector<std::string> kLeakFamilies = {"random", "through-vertex", "through-edge"};
+
+// Ops whose differential runs on leak cases (raycases::leak_case_size doubles).
+class LeakCaseOp : public RayOp {
+ public:
+  std::size_t case_size() const override { return raycases::leak_case_size; }
+  std::vector<std::string> families() const override { return kLeakFamilies; }
+  void generate(std::size_t family, Rng& rng, double* c) const override { raycases::generate_leak(rng, static_cast<int>(family), c); }
+  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
+    with_kernel(kernel, [&](const auto& k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double* c = cases + i * raycases::leak_case_size;
+        try {
+          masks[i] = compare(k, c);
+        } catch (const Error&) {
+          masks[i] = kLeak;  // no answer: counted as a leak (the ray got nowhere)
+        }
+      }
+    });
+  }
+  json mesh_request(const double* c) const {
+    return {{"op", name()}, {"scene", leak_scene_json(c)}, {"origin", hex_point(c + 2)}, {"direction", hex_point(c + 5)}};
+  }
+
+ protected:
+  virtual std::uint32_t compare_double(const DoubleKernel& k, const double* c) const = 0;
+  // One dispatch per kernel type (templates cannot be virtual): every op implements run<K>
+  // through this hook.
+  template <class K>
+  std::uint32_t compare(const K& k, const double* c) const;
+  virtual std::uint32_t compare_float(const FloatKernel&, const double*) const = 0;
+  virtual std::uint32_t compare_filtered(const FilteredKernel&, const double*) const = 0;
+  virtual std::uint32_t compare_exact(const ExactKernel&, const double*) const = 0;
+  virtual std::uint32_t compare_mpfr(const MpfrKernel&, const double*) const = 0;
+  virtual std::uint32_t compare_epick(const CgalEpickKernel&, const double*) const = 0;
+  virtual std::uint32_t compare_epeck(const CgalEpeckKernel&, const double*) const = 0;
+};
+
+template <class K>
+std::uint32_t LeakCaseOp::compare(const K& k, const double* c) const {
+  if constexpr (std::is_same_v<K, FloatKernel>) return compare_float(k, c);
+  else if constexpr (std::is_same_v<K, DoubleKernel>) return compare_double(k, c);
+  else if constexpr (std::is_same_v<K, FilteredKernel>) return compare_filtered(k, c);
+  else if constexpr (std::is_same_v<K, ExactKernel>) return compare_exact(k, c);
+  else if constexpr (std::is_same_v<K, MpfrKernel>) return compare_mpfr(k, c);
+  else if constexpr (std::is_same_v<K, CgalEpickKernel>) return compare_epick(k, c);
+  else return compare_epeck(k, c);
+}
+
+// CRTP: Derived::template outcome<K>(k, c) gives the mask; this fills in the virtual hooks.
+template <class Derived>
+class LeakCaseOpT : public LeakCaseOp {
+ protected:
+  std::uint32_t compare_float(const FloatKernel& k, const double* c) const override { return self().mask(k, c); }
+  std::uint32_t compare_double(const DoubleKernel& k, const double* c) const override { return self().mask(k, c); }
+  std::uint32_t compare_filtered(const FilteredKernel& k, const double* c) const override { return self().mask(k, c); }
+  std::uint32_t compare_exact(const ExactKernel& k, const double* c) const override { return self().mask(k, c); }
+  std::uint32_t compare_mpfr(const MpfrKernel& k, const double* c) const override { return self().mask(k, c); }
+  std::uint32_t compare_epick(const CgalEpickKernel& k, const double* c) const override { return self().mask(k, c); }
+  std::uint32_t compare_epeck(const CgalEpeckKernel& k, const double* c) const override { return self().mask(k, c); }
+
+ private:
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+};
+
+std::uint32_t count_mask(std::size_t got, std::size_t want) { return got < want ? kLeak : (got > want ? kDouble : 0u); }
+
+bool convex_kind(const double* c) { return c[0] != 1; }  // every mesh kind but the torus
+
+// leak_<method>: crossings of a closed mesh by a ray through a shared vertex or edge.
+class LeakOp final : public LeakCaseOpT<LeakOp> {
+ public:
+  explicit LeakOp(RayMethod m) : method_(m) {}
+  std::string name() const override {
+    std::string n = "leak_" + std::string(to_string(method_));
+    std::replace(n.begin(), n.end(), '-', '_');
+    return n;
+  }
+  std::string summary() const override {
+    return "crossings of a closed mesh (1e-8..1e8) by rays exactly through shared edges and vertices, " + std::string(to_string(method_)) +
+           " test; fewer is a leak, more a double hit";
+  }
+  std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
+  json eval(const json& req, const KernelSpec& kernel) const override {
+    json r = req;
+    r["method"] = std::string(to_string(method_));
+    return find_op("depth_complexity").eval(r, kernel);
+  }
+  json example_request() const override {
+    json r = mesh_request(example_case().data());
+    r.erase("op");
+    return r;
+  }
+  json case_request(const double* c) const override { return mesh_request(c); }
+  template <class K>
+  std::uint32_t mask(const K& k, const double* c) const {
+    return count_mask(raycases::leak_crossings(k, c, method_), raycases::leak_reference(c));
+  }
+  std::uint32_t exact_guarantee(const double* c) const override {
+    return method_ != RayMethod::moller_trumbore && convex_kind(c) ? (kLeak | kDouble) : 0u;
+  }
+
+ private:
+  static std::array<double, raycases::leak_case_size> example_case() {
+    // A ray through a corner of the box mesh (kind 3, scale 2^0), shared by three quads.
+    std::array<double, raycases::leak_case_size> c{};
+    c[0] = 3, c[1] = 0;
+    const double x[3] = {-1, -0.5, -0.75};
+    c[5] = 2, c[6] = 1, c[7] = 1;
+    for (int i = 0; i < 3; ++i) c[2 + i] = x[i] - 2 * c[5 + i];
+    return c;
+  }
+  RayMethod method_;
+};
+
+// --- first_hit -------------------------------------------------------------------------------
+
+class FirstHitOp final : public LeakCaseOpT<FirstHitOp> {
+ public:
+  std::string name() const override { return "first_hit"; }
+  std::string summary() const override { return "the nearest hit of a ray in a scene: primitive, t, point (and its error bound in inexact kernels)"; }
+  std::vector<std::string> tags() const override { return {std::string(tags::wrong_first_hit.id)}; }
+  json eval(const json& req, const KernelSpec& kernel) const override {
+    return with_converter(kernel, [&](auto& conv) {
+      const auto& k = conv.k;
+      using K = std::decay_t<decltype(k)>;
+      const RayScene<K> scene = scene_of(req, conv);
+      const auto h = scene.first_hit(ray_of(req, conv));
+      json a = {{"hit", h.hit}, {"primitive", nullptr}, {"t", nullptr}, {"point", nullptr}};
+      if (h.hit) {
+        a["primitive"] = h.primitive;
+        a["t"] = io::coordinate(k.to_rational(h.t));
+        a["point"] = point_json(k, h.point);
+        if constexpr (!K::exact_constructions) a["error"] = point_json(k, Point3<typename K::FT>{h.error.x, h.error.y, h.error.z});
+      }
+      return a;
+    });
+  }
+  json example_request() const override {
+    return {{"scene", {{"triangles", {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}}}}},
+            {"origin", {0.25, 0.25, 2}},
+            {"direction", {0, 0, -1}}};
+  }
+  json case_request(const double* c) const override { return mesh_request(c); }
+  template <class K>
+  std::uint32_t mask(const K& k, const double* c) const {
+    const auto& s = raycases::leak_scene(k, c, RayMethod::watertight);
+    const auto h = s.first_hit(ray(k, c));
+    const ExactKernel e;
+    const auto r = raycases::leak_scene(e, c, RayMethod::watertight).first_hit(ray(e, c));
+    return (h.hit != r.hit || (h.hit && h.primitive != r.primitive)) ? 1u : 0u;
+  }
+  template <class K>
+  static Ray3<typename K::FT> ray(const K& k, const double* c) {
+    return {{k.number(c[2]), k.number(c[3]), k.number(c[4])}, {k.number(c[5]), k.number(c[6]), k.number(c[7])}, {}};
+  }
+};
+
+// --- visible ---------------------------------------------------------------------------------
+
+BumpPolicy policy_of(const json& bump) {
+  if (!bump.is_object() || !bump.contains("policy") || !bump["policy"].is_string())
+    throw Error(ErrorCode::bad_argument, "bump: expected {\"policy\": \"none|absolute|relative|normal|error-bound|ulp\", \"epsilon\": e}");
+  return parse_bump_policy(bump["policy"].get<std::string>());
+}
+
+template <class K>
+typename K::FT epsilon_of(const json& bump, BumpPolicy p, io::Converter<K>& conv) {
+  if (!bump.contains("epsilon")) {
+    if (uses_epsilon(p)) throw Error(ErrorCode::bad_argument, "bump.epsilon: the " + std::string(to_string(p)) + " policy needs an epsilon");
+    return conv.k.number(0.0);
+  }
+  const mpq_class e = io::parse_number(bump["epsilon"], "bump.epsilon");
+  if (sgn(e) < 0) throw Error(ErrorCode::bad_argument, "bump.epsilon: must not be negative");
+  return conv(e);
+}
+
+class VisibleOp final : public LeakCaseOpT<VisibleOp> {
+ public:
+  std::string name() const override { return "visible"; }
+  std::string summary() const override { return "V(p, q): no scene point on the open segment between the bumped ends; tested on segments through closed meshes"; }
+  std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id)}; }
+  json eval(const json& req, const KernelSpec& kernel) const override {
+    return with_converter(kernel, [&](auto& conv) {
+      using K = std::decay_t<decltype(conv.k)>;
+      using FT = typename K::FT;
+      const RayScene<K> scene = scene_of(req, conv);
+      const auto p = conv.point3(io::parse_coordinates(io::member(req, "p"), 3, "p"));
+      const auto q = conv.point3(io::parse_coordinates(io::member(req, "q"), 3, "q"));
+      const json bump = req.contains("bump") ? req["bump"] : json{{"policy", "none"}};
+      const BumpPolicy policy = policy_of(bump);
+      SegmentEnd<FT> pe, qe;
+      if (bump.contains("normal_p")) pe.normal = conv.vector3(io::parse_coordinates(bump["normal_p"], 3, "bump.normal_p"));
+      if (bump.contains("normal_q")) qe.normal = conv.vector3(io::parse_coordinates(bump["normal_q"], 3, "bump.normal_q"));
+      if (bump.contains("error_p")) pe.error = conv.vector3(io::parse_coordinates(bump["error_p"], 3, "bump.error_p"));
+      if (bump.contains("error_q")) qe.error = conv.vector3(io::parse_coordinates(bump["error_q"], 3, "bump.error_q"));
+      return json{{"visible", scene.visible(p, q, policy, epsilon_of(bump, policy, conv), pe, qe)}};
+    });
+  }
+  json example_request() const override {
+    return {{"scene", {{"triangles", {{{-1, -1, 1}, {1, -1, 1}, {0, 1, 1}}}}}},
+            {"p", {0, 0, 0}},
+            {"q", {0, 0, 2}},
+            {"bump", {{"policy", "none"}}}};
+  }
+  json case_request(const double* c) const override {
+    const auto q = leak_far_end(c);
+    const double qq[3] = {q.x, q.y, q.z};
+    return {{"op", name()}, {"scene", leak_scene_json(c)}, {"p", hex_point(c + 2)}, {"q", hex_point(qq)}, {"bump", {{"policy", "none"}}}};
+  }
+  template <class K>
+  static bool run(const K& k, const double* c) {
+    const auto q = leak_far_end(c);
+    const auto& s = raycases::leak_scene(k, c, RayMethod::watertight);
+    return s.visible({k.number(c[2]), k.number(c[3]), k.number(c[4])}, {k.number(q.x), k.number(q.y), k.number(q.z)}, BumpPolicy::none,
+                     k.number(0.0));
+  }
+  template <class K>
+  std::uint32_t mask(const K& k, const double* c) const {
+    return run(k, c) && !run(ExactKernel{}, c) ? 1u : 0u;
+  }
+  std::uint32_t exact_guarantee(const double*) const override { return 1u; }
+};
+
+// --- depth_complexity, quantitative_invisibility ----------------------------------------------
+
+class DepthComplexityOp final : public LeakCaseOpT<DepthComplexityOp> {
+ public:
+  std::string name() const override { return "depth_complexity"; }
+  std::string summary() const override { return "how many triangles a ray crosses (backfaces counted or ignored); front faces of rays through closed meshes"; }
+  std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
+  json eval(const json& req, const KernelSpec& kernel) const override {
+    return with_converter(kernel, [&](auto& conv) {
+      const auto scene = scene_of(req, conv);
+      return json{{"count", scene.depth_complexity(ray_of(req, conv), backfaces_of(req))}};
+    });
+  }
+  json example_request() const override {
+    return {{"scene", {{"triangles", {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {0, 1, 1}, {1, 0, 1}}}}}},
+            {"origin", {0.25, 0.25, 2}},
+            {"direction", {0, 0, -1}},
+            {"backfaces", "ignore"}};
+  }
+  json case_request(const double* c) const override {
+    json r = mesh_request(c);
+    r["backfaces"] = "ignore";
+    return r;
+  }
+  template <class K>
+  static std::size_t run(const K& k, const double* c, RayMethod m) {
+    const auto& s = raycases::leak_scene(k, c, m);
+    return s.depth_complexity(FirstHitOp::ray(k, c), Backfaces::ignore);
+  }
+  template <class K>
+  std::uint32_t mask(const K& k, const double* c) const {
+    return count_mask(run(k, c, RayMethod::watertight), run(ExactKernel{}, c, RayMethod::exact));
+  }
+  std::uint32_t exact_guarantee(const double* c) const override { return convex_kind(c) ? (kLeak | kDouble) : 0u; }
+};
+
+class QuantitativeInvisibilityOp final : public LeakCaseOpT<QuantitativeInvisibilityOp> {
+ public:
+  std::string name() const override { return "quantitative_invisibility"; }
+  std::string summary() const override { return "the number of surface crossings strictly between a and b, on segments through closed meshes"; }
+  std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
+  json eval(const json& req, const KernelSpec& kernel) const override {
+    return with_converter(kernel, [&](auto& conv) {
+      const auto scene = scene_of(req, conv);
+      const auto a = conv.point3(io::parse_coordinates(io::member(req, "a"), 3, "a"));
+      const auto b = conv.point3(io::parse_coordinates(io::member(req, "b"), 3, "b"));
+      return json{{"count", scene.quantitative_invisibility(a, b, backfaces_of(req))}};
+    });
+  }
+  json example_request() const override {
+    return {{"scene", {{"triangles", {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}}}}},
+            {"a", {0.25, 0.25, 2}},
+            {"b", {0.25, 0.25, -1}}};
+  }
+  json case_request(const double* c) const override {
+    const auto q = leak_far_end(c);
+    const double qq[3] = {q.x, q.y, q.z};
+    return {{"op", name()}, {"scene", leak_scene_json(c)}, {"a", hex_point(c + 2)}, {"b", hex_point(qq)}};
+  }
+  template <class K>
+  static std::size_t run(const K& k, const double* c, RayMethod m) {
+    const auto q = leak_far_end(c);
+    const auto& s = raycases::leak_scene(k, c, m);
+    return s.quantitative_invisibility({k.number(c[2]), k.number(c[3]), k.number(c[4])}, {k.number(q.x), k.number(q.y), k.number(q.z)});
+  }
+  template <class K>
+  std::uint32_t mask(const K& k, const double* c) const {
+    return count_mask(run(k, c, RayMethod::watertight), run(ExactKernel{}, c, RayMethod::exact));
+  }
+  std::uint32_t exact_guarantee(const double* c) const override { return convex_kind(c) ? (kLeak | kDouble) : 0u; }
+};
+
+// --- spawned rays: bump and spawn_<policy> -------------------------------------------------------
+
+enum : std::uint32_t { kSelfHit = 1u, kSkipped = 2u };
+
+// The epsilon each spawn op uses for the policies that take one (typical scene values).
+double spawn_epsilon(BumpPolicy p) {
+  switch (p) {
+    case BumpPolicy::absolute: return 1e-4;
+    case BumpPolicy::relative: return 0x1p-20;
+    case BumpPolicy::normal: return 1e-4;
+    default: return 0;
+  }
+}
+
+class SpawnCaseOp : public RayOp {
+ public:
+  std::size_t case_size() const override { return raycases::spawn_case_size; }
+  std::vector<std::string> families() const override { return {"multiscale", "far-from-origin"}; }
+  std::vector<std::string> tags() const override { return {std::string(tags::self_hit.id), std::string(tags::occluder_skipped.id)}; }
+  void generate(std::size_t family, Rng& rng, double* c) const override { raycases::generate_spawn(rng, static_cast<int>(family), c); }
+  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
+    with_kernel(kernel, [&](const auto& k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double* c = cases + i * raycases::spawn_case_size;
+        masks[i] = 0;
+        if (!raycases::spawn_case_ok(c)) continue;
+        try {
+          const auto ref = raycases::spawn_reference(c);
+          if (!ref.valid) continue;
+          const auto got = raycases::run_spawn(k, c, policy_, spawn_epsilon(policy_));
+          if (!got.valid) continue;  // the kernel's primary ray missed: nothing was spawned
+          if (got.self_hit) masks[i] |= kSelfHit;
+          if (ref.occluder_hit && !got.occluder_hit) masks[i] |= kSkipped;
+        } catch (const Error&) {
+          masks[i] = kSelfHit;
+        }
+      }
+    });
+  }
+  std::uint32_t exact_guarantee(const double*) const override { return kSelfHit; }
+
+ protected:
+  explicit SpawnCaseOp(BumpPolicy p) : policy_(p) {}
+  json spawn_request(const double* c) const {
+    const auto occ = raycases::spawn_occluder(c);
+    return {{"op", name()},
+            {"triangle", json::array({hex_point(c), hex_point(c + 3), hex_point(c + 6)})},
+            {"origin", hex_point(c + 9)},
+            {"direction", hex_point(c + 12)},
+            {"spawn_direction", hex_point(c + 15)},
+            {"occluder", json::array({hex_point(occ.data()), hex_point(occ.data() + 3), hex_point(occ.data() + 6)})}};
+  }
+  BumpPolicy policy_;
+};
+
+// spawn_<policy>: pbrt's Reintersect test for one policy, plus a parallel occluder.
+class SpawnOp final : public SpawnCaseOp {
+ public:
+  explicit SpawnOp(BumpPolicy p) : SpawnCaseOp(p) {}
+  std::string name() const override {
+    std::string n = "spawn_" + std::string(to_string(policy_));
+    std::replace(n.begin(), n.end(), '-', '_');
+    return n;
+  }
+  std::string summary() const override {
+    std::string s = "rays spawned from hit points (coordinates 1e-8..1e8) with the " + std::string(to_string(policy_)) + " bump";
+    if (uses_epsilon(policy_)) s += " (epsilon " + json(spawn_epsilon(policy_)).dump() + ")";
+    return s + ": do they hit their own triangle, or skip a parallel occluder a few ulps away";
+  }
+  // Eval: the primary hit, the bumped origin, and whether the spawned ray hits the triangle
+  // and the occluder.
+  json eval(const json& req, const KernelSpec& kernel) const override {
+    return with_converter(kernel, [&](auto& conv) {
+      const auto& k = conv.k;
+      using K = std::decay_t<decltype(k)>;
+      using FT = typename K::FT;
+      const auto tp = io::parse_points(io::member(req, "triangle"), 3, 3, "triangle");
+      const auto op = io::parse_points(io::member(req, "occluder"), 3, 3, "occluder");
+      const Triangle3<FT> tri{conv.point3(tp[0]), conv.point3(tp[1]), conv.point3(tp[2])};
+      const Triangle3<FT> occ{conv.point3(op[0]), conv.point3(op[1]), conv.point3(op[2])};
+      const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, RayMethod::watertight, Traversal::scan);
+      const auto h = scene.first_hit(ray_of(req, conv));
+      json a = {{"hit", h.hit}};
+      if (!h.hit) return a;
+      const auto w = conv.vector3(io::parse_coordinates(io::member(req, "spawn_direction"), 3, "spawn_direction"));
+      const Point3<FT> o = bump_origin(k, policy_, SurfacePoint<FT>{h.point, h.normal, h.error}, w, k.number(spawn_epsilon(policy_)), scene.unit_roundoff());
+      const Ray3<FT> spawned{o, w, {}};
+      a["point"] = point_json(k, h.point);
+      a["origin"] = point_json(k, o);
+      a["self_hit"] = intersect(RayMethod::watertight, spawned, tri, k).hit;
+      a["occluder_hit"] = intersect(RayMethod::watertight, spawned, occ, k).hit;
+      return a;
+    });
+  }
+  json example_request() const override {
+    json r = spawn_request(example_case().data());
+    r.erase("op");
+    return r;
+  }
+  json case_request(const double* c) const override { return spawn_request(c); }
+
+ private:
+  static std::array<double, raycases::spawn_case_size> example_case() {
+    return {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.25, 0.25, 1, 0, 0, -1, 0.5, 0.25, 1, 4};
+  }
+};
+
+// bump: the bumped origin of a point (eval); its differential is the error-bound spawn test.
+class BumpOp final : public SpawnCaseOp {
+ public:
+  BumpOp() : SpawnCaseOp(BumpPolicy::error_bound) {}
+  std::string name() const override { return "bump"; }
+  std::string summary() const override { return "the origin of a ray leaving a surface point, offset by a bumping policy (differential: error-bound on spawned rays)"; }
+  json eval(const json& req, const KernelSpec& kernel) const override {
+    return with_converter(kernel, [&](auto& conv) {
+      const auto& k = conv.k;
+      using FT = typename std::decay_t<decltype(k)>::FT;
+      const BumpPolicy policy = policy_of(req);
+      const auto p = conv.point3(io::parse_coordinates(io::member(req, "point"), 3, "point"));
+      const auto n = conv.vector3(io::parse_coordinates(io::member(req, "normal"), 3, "normal"));
+      const auto w = req.contains("direction") ? conv.vector3(io::parse_coordinates(req["direction"], 3, "direction")) : n;
+      const Vector3<FT> zero{k.number(0.0), k.number(0.0), k.number(0.0)};
+      const auto err = req.contains("error") ? conv.vector3(io::parse_coordinates(req["error"], 3, "error")) : zero;
+      FT eps = k.number(0.0);
+      if (req.contains("epsilon")) eps = epsilon_of(json{{"epsilon", req["epsilon"]}}, policy, conv);
+      else if (uses_epsilon(policy)) throw Error(ErrorCode::bad_argument, "epsilon: the " + std::string(to_string(policy)) + " policy needs an epsilon");
+      return json{{"point", point_json(k, bump_origin(k, policy, SurfacePoint<FT>{p, n, err}, w, eps, unit_roundoff(k)))}};
+    });
+  }
+  json example_request() const override { return {{"policy", "normal"}, {"point", {1, 2, 3}}, {"normal", {0, 0, 2}}, {"epsilon", 0.125}}; }
+  json case_request(const double* c) const override {
+    // The error-bound spawn of the case, as the spawn_error_bound op replays it.
+    json r = spawn_request(c);
+    r["op"] = "spawn_error_bound";
+    return r;
+  }
+};
+
+}  // namespace
+
+void add_ray_ops(std::vector<OpPtr>& ops) {
+  ops.push_back(std::make_unique<RayTriangleOp>());
+  ops.push_back(std::make_unique<FirstHitOp>());
+  ops.push_back(std::make_unique<VisibleOp>());
+  ops.push_back(std::make_unique<DepthComplexityOp>());
+  ops.push_back(std::make_unique<QuantitativeInvisibilityOp>());
+  ops.push_back(std::make_unique<BumpOp>());
+  for (RayMethod m : {RayMethod::moller_trumbore, RayMethod::watertight, RayMethod::exact}) ops.push_back(std::make_unique<LeakOp>(m));
+  for (BumpPolicy p : all_bump_policies) ops.push_back(std::make_unique<SpawnOp>(p));
+}
+
+}  // namespace sightline

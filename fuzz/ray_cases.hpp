@@ -1,0 +1,247 @@
+// Adversarial cases for ray casting and bumping, shared by the ray ops, the tests and the
+// benchmark: each is a fixed-length array of doubles (an op's case layout), generated from
+// an Rng, and run under any kernel.
+//
+// Leak cases (8 doubles: mesh kind, scale exponent, origin, direction). A closed mesh
+// (icosphere, torus, icosphere quantized to an integer grid, box), scaled by 2^s with s in
+// [-26, 26] (about 1e-8 to 1e8), and a ray whose exact line passes through one of its
+// vertices or edge midpoints (or, for `random`, a random face point) toward the mesh centre.
+// The origin is x - 2^m d, exact in double (not in float: the float kernel sees the ray
+// rounded, which is the realistic near-edge case). The observable is the number of
+// crossings; fewer than the exact count is `edge-leak`, more is `double-hit`.
+//
+// Spawn cases (19 doubles: triangle, ray origin, ray direction, spawn direction w, gap
+// exponent). A random triangle at scale 2^s (s in [-27, 27]) offset from the origin, a ray
+// aimed at a random point of it, and a ray spawned from the hit point in direction w with
+// the origin bumped by a policy. `self-hit`: the spawned ray hits the triangle again.
+// `occluder-skipped`: a copy of the triangle translated by g along its dominant normal axis
+// (toward w; g = 2^j ulps of float at the largest vertex coordinate of that axis, exact in
+// float) is hit by the exact spawned ray but not by the kernel's bumped one.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gmpxx.h>
+
+#include <sightline/fuzz/generators.hpp>
+#include <sightline/fuzz/meshes.hpp>
+#include <sightline/fuzz/rng.hpp>
+#include <sightline/geom/kernel/exact_kernel.hpp>
+#include <sightline/geom/ray/scene_queries.hpp>
+#include <sightline/predicates/expansion.hpp>
+
+namespace sightline::raycases {
+
+// --- Leaks ---------------------------------------------------------------------------------
+
+enum class MeshKind { icosphere = 0, torus = 1, grid_icosphere = 2, box = 3 };
+inline constexpr int mesh_kinds = 4;
+inline constexpr const char* mesh_names[] = {"icosphere", "torus", "grid-icosphere", "box"};
+inline constexpr std::size_t leak_case_size = 8;
+
+inline meshes::Mesh make_mesh(int kind, int scale_exp) {
+  meshes::Mesh m;
+  switch (kind) {
+    case 0: m = meshes::icosphere(1); break;
+    case 1: m = meshes::torus(10, 6, 1.0, 0.4); break;
+    case 2: m = meshes::icosphere(1), meshes::quantize(m, 256); break;
+    default: m = meshes::box({-1, -0.5, -0.75}, {1.25, 0.5, 0.5}); break;
+  }
+  meshes::scale(m, std::ldexp(1.0, scale_exp));  // a power of two: exact
+  return m;
+}
+
+// The mesh of a case, built once per thread.
+inline const meshes::Mesh& leak_mesh(int kind, int scale_exp) {
+  thread_local std::map<std::pair<int, int>, meshes::Mesh> cache;
+  auto [it, fresh] = cache.try_emplace({kind, scale_exp});
+  if (fresh) it->second = make_mesh(kind, scale_exp);
+  return it->second;
+}
+
+// Validates the case's mesh fields (a case replayed from a file may hold anything).
+inline std::pair<int, int> leak_mesh_id(const double* c) {
+  const double kind = c[0], s = c[1];
+  if (!(kind >= 0 && kind < mesh_kinds && kind == std::floor(kind)) || !(s >= -60 && s <= 60 && s == std::floor(s)))
+    throw Error(ErrorCode::bad_argument, "leak case: mesh kind must be 0..3 and the scale exponent an integer in [-60, 60]");
+  return {static_cast<int>(kind), static_cast<int>(s)};
+}
+
+// A ray from x - 2^m d through x toward c (every coordinate exact in double).
+inline bool aim_through(Rng& rng, const std::array<double, 3>& x, const std::array<double, 3>& c, double* out) {
+  const double span = std::max({std::fabs(x[0] - c[0]), std::fabs(x[1] - c[1]), std::fabs(x[2] - c[2]), 1e-300});
+  const int e = std::ilogb(span);
+  double d[3];
+  for (int i = 0; i < 3; ++i)
+    d[i] = std::round((c[i] - x[i]) / std::ldexp(1.0, e - 5)) + static_cast<double>(rng.uniform_int(-4, 4));
+  if (d[0] == 0 && d[1] == 0 && d[2] == 0) return false;
+  const double t = std::ldexp(1.0, e - 3);
+  for (int i = 0; i < 3; ++i) {
+    double o, err;
+    expansion::two_diff(x[i], t * d[i], o, err);
+    if (err != 0) return false;
+    out[i] = o, out[3 + i] = d[i];
+  }
+  return true;
+}
+
+// family 0: random face point, 1: a vertex, 2: an edge midpoint.
+inline void generate_leak(Rng& rng, int family, double* c) {
+  for (;;) {
+    const int kind = static_cast<int>(rng.uniform_int(0, mesh_kinds - 1));
+    const int s = static_cast<int>(rng.uniform_int(-26, 26));
+    const meshes::Mesh& m = leak_mesh(kind, s);
+    std::array<double, 3> centre{0, 0, 0};
+    for (const auto& p : m.points)
+      for (int i = 0; i < 3; ++i) centre[i] += p[i];
+    for (double& v : centre) v = static_cast<double>(static_cast<float>(v / static_cast<double>(m.points.size())));
+    const auto& f = m.faces[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(m.faces.size()) - 1))];
+    const std::size_t i = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(f.size()) - 1));
+    const auto& a = m.points[f[i]];
+    const auto& b = m.points[f[(i + 1) % f.size()]];
+    const auto& cc = m.points[f[(i + 2) % f.size()]];
+    std::array<double, 3> x;
+    if (family == 1) x = a;
+    else if (family == 2) x = {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2};
+    else {
+      const double u = rng.uniform(0.05, 0.9), v = rng.uniform(0.05, 0.9) * (1 - u);
+      for (int j = 0; j < 3; ++j) x[j] = static_cast<double>(static_cast<float>(a[j] + u * (b[j] - a[j]) + v * (cc[j] - a[j])));
+    }
+    c[0] = kind, c[1] = s;
+    if (aim_through(rng, x, centre, c + 2)) return;
+  }
+}
+
+// The fan triangles of the case's mesh in k's numbers, cached per thread and kernel.
+template <class K>
+const RayScene<K>& leak_scene(const K& k, const double* c, RayMethod method) {
+  const auto [kind, s] = leak_mesh_id(c);
+  using Key = std::tuple<std::string, int, int, int>;
+  thread_local std::map<Key, std::unique_ptr<RayScene<K>>> cache;
+  auto& slot = cache[Key{k.name(), kind, s, static_cast<int>(method)}];
+  if (!slot) {
+    const meshes::Mesh& m = leak_mesh(kind, s);
+    Scene<typename K::FT> scene;
+    for (const auto& f : m.faces) {
+      Polygon3<typename K::FT> poly;
+      for (std::size_t i : f) poly.push_back({k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])});
+      scene.polygons.push_back(std::move(poly));
+    }
+    slot = std::make_unique<RayScene<K>>(k, scene, method, Traversal::bvh);
+  }
+  return *slot;
+}
+
+template <class K>
+std::size_t leak_crossings(const K& k, const double* c, RayMethod method) {
+  const RayScene<K>& scene = leak_scene(k, c, method);
+  const Ray3<typename K::FT> ray{{k.number(c[2]), k.number(c[3]), k.number(c[4])}, {k.number(c[5]), k.number(c[6]), k.number(c[7])}, {}};
+  return scene.depth_complexity(ray);
+}
+
+// The exact number of crossings (exact kernel, exact method).
+inline std::size_t leak_reference(const double* c) { return leak_crossings(ExactKernel{}, c, RayMethod::exact); }
+
+// --- Spawned rays ------------------------------------------------------------------------
+
+inline constexpr std::size_t spawn_case_size = 19;
+
+inline void generate_spawn(Rng& rng, int family, double* c) {
+  // family 0: coordinates 2^-27..2^27 (about 1e-8..1e8); 1: unit scale, far from the origin.
+  const int e = family == 0 ? static_cast<int>(rng.uniform_int(-27, 27)) : 0;
+  const int off = family == 0 ? static_cast<int>(rng.uniform_int(0, 8)) : 10;
+  const double s = std::ldexp(1.0, e), so = std::ldexp(1.0, e + off);
+  double o[3];
+  for (double& v : o) v = gen::uniform_coordinate(rng) * so;
+  auto f = [](double x) { return static_cast<double>(static_cast<float>(x)); };
+  for (;;) {
+    for (int v = 0; v < 3; ++v)
+      for (int i = 0; i < 3; ++i) c[3 * v + i] = f(o[i] + gen::uniform_coordinate(rng) * s);
+    // Reject slivers: the normal must be well away from zero.
+    const double ux = c[3] - c[0], uy = c[4] - c[1], uz = c[5] - c[2], vx = c[6] - c[0], vy = c[7] - c[1], vz = c[8] - c[2];
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    if (std::sqrt(nx * nx + ny * ny + nz * nz) > 0.05 * s * s) break;
+  }
+  const double u = rng.uniform(0.02, 0.96), v = rng.uniform(0.02, 0.96) * (1 - u);
+  double target[3];
+  for (int i = 0; i < 3; ++i) target[i] = c[i] + u * (c[3 + i] - c[i]) + v * (c[6 + i] - c[i]);
+  for (int i = 0; i < 3; ++i) {
+    c[9 + i] = f(target[i] + gen::uniform_coordinate(rng) * 4 * s);  // ray origin
+    c[12 + i] = f(target[i] - c[9 + i]);                              // direction
+  }
+  do {
+    for (int i = 0; i < 3; ++i) c[15 + i] = gen::uniform_coordinate(rng);  // spawn direction
+  } while (c[15] == 0 && c[16] == 0 && c[17] == 0);
+  c[18] = static_cast<double>(rng.uniform_int(0, 23));  // occluder gap: 2^j float ulps
+}
+
+struct SpawnOutcome {
+  bool valid = false;         // the primary ray hit the triangle
+  bool self_hit = false;      // the spawned ray hit the triangle again
+  bool occluder_hit = false;  // the spawned ray hit the occluder
+  mpq_class offset = 0;       // |bumped origin - hit point|, max norm, exact
+  mpq_class scale = 0;        // the hit point's largest coordinate magnitude
+};
+
+inline bool spawn_case_ok(const double* c) {
+  for (std::size_t i = 0; i < spawn_case_size; ++i)
+    if (!std::isfinite(c[i])) return false;
+  return c[18] >= 0 && c[18] <= 60 && c[18] == std::floor(c[18]);
+}
+
+// The occluder: the triangle translated by g along its dominant normal axis, toward w.
+inline std::array<double, 9> spawn_occluder(const double* c) {
+  const double ux = c[3] - c[0], uy = c[4] - c[1], uz = c[5] - c[2], vx = c[6] - c[0], vy = c[7] - c[1], vz = c[8] - c[2];
+  const double n[3] = {uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx};
+  const int axis = (std::fabs(n[0]) >= std::fabs(n[1]) && std::fabs(n[0]) >= std::fabs(n[2])) ? 0 : (std::fabs(n[1]) >= std::fabs(n[2]) ? 1 : 2);
+  const double wn = n[0] * c[15] + n[1] * c[16] + n[2] * c[17];
+  const double side = (wn >= 0) == (n[axis] >= 0) ? 1.0 : -1.0;
+  const double big = std::max({std::fabs(c[axis]), std::fabs(c[3 + axis]), std::fabs(c[6 + axis]), 0x1p-126});
+  const double ulp = std::ldexp(1.0, std::ilogb(big) - 23);
+  const double g = ulp * std::ldexp(1.0, static_cast<int>(c[18]));
+  std::array<double, 9> occ;
+  for (int i = 0; i < 9; ++i) occ[i] = c[i] + (i % 3 == axis ? side * g : 0.0);
+  return occ;
+}
+
+// Runs one spawn case under k with the given policy (eps for absolute, relative, normal).
+template <class K>
+SpawnOutcome run_spawn(const K& k, const double* c, BumpPolicy policy, double eps, RayMethod method = RayMethod::watertight) {
+  using FT = typename K::FT;
+  SpawnOutcome out;
+  auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
+  const Triangle3<FT> tri{pt(c), pt(c + 3), pt(c + 6)};
+  std::vector<SceneTriangle<FT>> one{{tri, 0}};
+  const RayScene<K> scene(k, one, method, Traversal::scan);
+  const Point3<FT> o = pt(c + 9);
+  const Ray3<FT> primary{o, Vector3<FT>{k.number(c[12]), k.number(c[13]), k.number(c[14])}, {}};
+  const FirstHit<FT> h = scene.first_hit(primary);
+  if (!h.hit) return out;
+  out.valid = true;
+  const Vector3<FT> w{k.number(c[15]), k.number(c[16]), k.number(c[17])};
+  const Point3<FT> start = bump_origin(k, policy, SurfacePoint<FT>{h.point, h.normal, h.error}, w, k.number(eps), scene.unit_roundoff());
+  const Ray3<FT> spawned{start, w, {}};
+  out.self_hit = intersect(method, spawned, tri, k).hit;
+  const auto occ = spawn_occluder(c);
+  const Triangle3<FT> otri{pt(occ.data()), pt(occ.data() + 3), pt(occ.data() + 6)};
+  out.occluder_hit = intersect(method, spawned, otri, k).hit;
+  const mpq_class dx = abs(k.to_rational(start.x) - k.to_rational(h.point.x)), dy = abs(k.to_rational(start.y) - k.to_rational(h.point.y)),
+                  dz = abs(k.to_rational(start.z) - k.to_rational(h.point.z));
+  out.offset = std::max({dx, dy, dz});
+  out.scale = std::max({abs(k.to_rational(h.point.x)), abs(k.to_rational(h.point.y)), abs(k.to_rational(h.point.z))});
+  return out;
+}
+
+// The exact reference: whether the primary ray hits, and whether the spawned ray from the
+// exact hit point hits the occluder.
+inline SpawnOutcome spawn_reference(const double* c) { return run_spawn(ExactKernel{}, c, BumpPolicy::none, 0.0, RayMethod::exact); }
+
+}  // namespace sightline::raycases
