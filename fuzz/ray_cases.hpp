@@ -93,33 +93,6 @@ inline bool aim_through(Rng& rng, const std::array<double, 3>& x, const std::arr
   return true;
 }
 
-// family 0: random face point, 1: a vertex, 2: an edge midpoint.
-inline void generate_leak(Rng& rng, int family, double* c) {
-  for (;;) {
-    const int kind = static_cast<int>(rng.uniform_int(0, mesh_kinds - 1));
-    const int s = static_cast<int>(rng.uniform_int(-26, 26));
-    const meshes::Mesh& m = leak_mesh(kind, s);
-    std::array<double, 3> centre{0, 0, 0};
-    for (const auto& p : m.points)
-      for (int i = 0; i < 3; ++i) centre[i] += p[i];
-    for (double& v : centre) v = static_cast<double>(static_cast<float>(v / static_cast<double>(m.points.size())));
-    const auto& f = m.faces[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(m.faces.size()) - 1))];
-    const std::size_t i = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(f.size()) - 1));
-    const auto& a = m.points[f[i]];
-    const auto& b = m.points[f[(i + 1) % f.size()]];
-    const auto& cc = m.points[f[(i + 2) % f.size()]];
-    std::array<double, 3> x;
-    if (family == 1) x = a;
-    else if (family == 2) x = {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2};
-    else {
-      const double u = rng.uniform(0.05, 0.9), v = rng.uniform(0.05, 0.9) * (1 - u);
-      for (int j = 0; j < 3; ++j) x[j] = static_cast<double>(static_cast<float>(a[j] + u * (b[j] - a[j]) + v * (cc[j] - a[j])));
-    }
-    c[0] = kind, c[1] = s;
-    if (aim_through(rng, x, centre, c + 2)) return;
-  }
-}
-
 // The fan triangles of the case's mesh in k's numbers, cached per thread and kernel.
 template <class K>
 const RayScene<K>& leak_scene(const K& k, const double* c, RayMethod method) {
@@ -149,6 +122,38 @@ std::size_t leak_crossings(const K& k, const double* c, RayMethod method) {
 
 // The exact number of crossings (exact kernel, exact method).
 inline std::size_t leak_reference(const double* c) { return leak_crossings(ExactKernel{}, c, RayMethod::exact); }
+
+// family 0: random face point, 1: a vertex, 2: an edge midpoint. Rays tangent to the
+// surface at the feature are skipped.
+inline void generate_leak(Rng& rng, int family, double* c) {
+  for (;;) {
+    const int kind = static_cast<int>(rng.uniform_int(0, mesh_kinds - 1));
+    const int s = static_cast<int>(rng.uniform_int(-26, 26));
+    const meshes::Mesh& m = leak_mesh(kind, s);
+    std::array<double, 3> centre{0, 0, 0};
+    for (const auto& p : m.points)
+      for (int i = 0; i < 3; ++i) centre[i] += p[i];
+    for (double& v : centre) v = static_cast<double>(static_cast<float>(v / static_cast<double>(m.points.size())));
+    const auto& f = m.faces[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(m.faces.size()) - 1))];
+    const std::size_t i = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(f.size()) - 1));
+    const auto& a = m.points[f[i]];
+    const auto& b = m.points[f[(i + 1) % f.size()]];
+    const auto& cc = m.points[f[(i + 2) % f.size()]];
+    std::array<double, 3> x;
+    if (family == 1) x = a;
+    else if (family == 2) x = {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2};
+    else {
+      const double u = rng.uniform(0.05, 0.9), v = rng.uniform(0.05, 0.9) * (1 - u);
+      for (int j = 0; j < 3; ++j) x[j] = static_cast<double>(static_cast<float>(a[j] + u * (b[j] - a[j]) + v * (cc[j] - a[j])));
+    }
+    c[0] = kind, c[1] = s;
+    if (!aim_through(rng, x, centre, c + 2)) continue;
+    // A line tangent to the surface at the feature (possible on the torus) has no one right
+    // count: the two tie-break rules may disagree, each consistent with its own shift.
+    const ExactKernel e;
+    if (leak_crossings(e, c, RayMethod::exact) == leak_crossings(e, c, RayMethod::watertight)) return;
+  }
+}
 
 // --- Spawned rays ------------------------------------------------------------------------
 

@@ -22,7 +22,6 @@
 // the kernel's own test does not send back into the surface.
 #pragma once
 
-#include <functional>
 #include <string>
 #include <string_view>
 
@@ -122,9 +121,10 @@ Point3<FT> bump_origin(const K& k, BumpPolicy policy, const SurfacePoint<FT>& s,
 // The exact minimal safe offset along n~ (to the side of w): the smallest lambda >= 0 found
 // by exact bisection (`steps` halvings of a bracket) such that self_hit(origin) is false for
 // origin = p + lambda n~ rounded in FT. Returns -1 when no lambda below 2^64 |p| + 1 is safe.
-template <class K, class FT = typename K::FT>
-mpq_class minimal_safe_offset(const K& k, const SurfacePoint<FT>& s, const Vector3<FT>& w,
-                              const std::function<bool(const Point3<FT>&)>& self_hit, int steps = 64) {
+template <class K, class SelfHit>
+mpq_class minimal_safe_offset(const K& k, const SurfacePoint<typename K::FT>& s, const Vector3<typename K::FT>& w, SelfHit self_hit,
+                              int steps = 64) {
+  using FT = typename K::FT;
   Vector3<FT> n = max_norm_unit(k, s.normal);
   if (k.dot_sign(n, w) == Sign::negative) n = -n;
   auto at = [&](const mpq_class& lambda) { return s.point + k.number(lambda) * n; };
