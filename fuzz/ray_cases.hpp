@@ -124,7 +124,8 @@ std::size_t leak_crossings(const K& k, const double* c, RayMethod method) {
 inline std::size_t leak_reference(const double* c) { return leak_crossings(ExactKernel{}, c, RayMethod::exact); }
 
 // family 0: random face point, 1: a vertex, 2: an edge midpoint. Rays tangent to the
-// surface at the feature are skipped.
+// surface (whose exact count depends on the tie-break or on an arbitrarily small shift of
+// the line) are skipped: no count is right for them.
 inline void generate_leak(Rng& rng, int family, double* c) {
   for (;;) {
     const int kind = static_cast<int>(rng.uniform_int(0, mesh_kinds - 1));
@@ -150,8 +151,20 @@ inline void generate_leak(Rng& rng, int family, double* c) {
     if (!aim_through(rng, x, centre, c + 2)) continue;
     // A line tangent to the surface at the feature (possible on the torus) has no one right
     // count: the two tie-break rules may disagree, each consistent with its own shift.
+    // Tangent lines are also recognised by a count that changes when the line is shifted by
+    // 2^-14 of the mesh size (far more than any kernel's rounding of it) along any axis.
     const ExactKernel e;
-    if (leak_crossings(e, c, RayMethod::exact) == leak_crossings(e, c, RayMethod::watertight)) return;
+    const std::size_t n = leak_crossings(e, c, RayMethod::exact);
+    if (n != leak_crossings(e, c, RayMethod::watertight)) continue;
+    bool stable = true;
+    for (int axis = 0; axis < 3 && stable; ++axis)
+      for (double sign : {-1.0, 1.0}) {
+        double shifted[leak_case_size];
+        std::copy(c, c + leak_case_size, shifted);
+        shifted[2 + axis] += sign * std::ldexp(1.0, s - 14);
+        if (leak_crossings(e, shifted, RayMethod::exact) != n) stable = false;
+      }
+    if (stable) return;
   }
 }
 
