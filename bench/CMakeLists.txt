@@ -20,3 +20,13 @@ target_compile_definitions(predicates_bench PRIVATE
 # the exact answer, generation included). Target: >= 2 million.
 add_executable(fuzz_throughput_bench fuzz_throughput_bench.cpp)
 target_link_libraries(fuzz_throughput_bench PRIVATE sightline_engine benchmark::benchmark)
+
+# Rays: leak, self-hit, offset and gap counts (--sightline_measure) and costs, with Embree 3
+# in robust mode as the peer when it is installed (bench only: the library does not use it).
+add_executable(ray_bench ray_bench.cpp)
+target_link_libraries(ray_bench PRIVATE sightline::sightline benchmark::benchmark)
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  target_compile_definitions(ray_bench PRIVATE SIGHTLINE_HAVE_EMBREE=1)
+  target_link_libraries(ray_bench PRIVATE embree)
+endif()

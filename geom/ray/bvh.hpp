@@ -51,24 +51,37 @@ class Bvh {
     if (nodes_.empty()) return;
     std::uint32_t stack[128];
     int top = 0;
+    if (!entry(ray, nodes_[0].box, tmax())) return;
     stack[top++] = 0;
     while (top > 0) {
       const std::uint32_t ni = stack[--top];
       const Node& n = nodes_[ni];
-      const std::optional<FT> limit = tmax();
-      if (!crosses(ray, n.box, limit)) continue;
       if (n.count > 0) {
         for (std::uint32_t i = 0; i < n.count; ++i)
           if (!visit(order_[n.first + i])) return;
-      } else {
-        stack[top++] = right_[ni];
-        stack[top++] = n.first;
+        continue;
+      }
+      // Children whose box the ray may cross, the nearer entry visited first.
+      const std::optional<FT> limit = tmax();
+      const std::uint32_t l = n.first, r = right_[ni];
+      const std::optional<FT> tl = entry(ray, nodes_[l].box, limit), tr = entry(ray, nodes_[r].box, limit);
+      if (tl && tr) {
+        const bool left_first = k_.compare(*tl, *tr) != Sign::positive;
+        stack[top++] = left_first ? r : l;
+        stack[top++] = left_first ? l : r;
+      } else if (tl) {
+        stack[top++] = l;
+      } else if (tr) {
+        stack[top++] = r;
       }
     }
   }
 
-  // The conservative slab test (see the header comment).
-  bool crosses(const Ray3<FT>& ray, const Box3<FT>& b, const std::optional<FT>& tmax) const {
+  bool crosses(const Ray3<FT>& ray, const Box3<FT>& b, const std::optional<FT>& tmax) const { return entry(ray, b, tmax).has_value(); }
+
+  // The conservative slab test (see the header comment): the widened entry parameter, or
+  // nothing when the ray (t in (0, tmax)) cannot cross the box.
+  std::optional<FT> entry(const Ray3<FT>& ray, const Box3<FT>& b, const std::optional<FT>& tmax) const {
     const FT zero = k_.number(0.0);
     FT tnear = zero;
     std::optional<FT> tfar = tmax;
@@ -79,7 +92,7 @@ class Bvh {
       const FT& hi = component(b.hi, a);
       const Sign sd = k_.sign(d);
       if (sd == Sign::zero) {
-        if (k_.compare(o, lo) == Sign::negative || k_.compare(o, hi) == Sign::positive) return false;
+        if (k_.compare(o, lo) == Sign::negative || k_.compare(o, hi) == Sign::positive) return std::nullopt;
         continue;
       }
       FT t0 = FT(FT(lo - o) / d), t1 = FT(FT(hi - o) / d);
@@ -88,9 +101,10 @@ class Bvh {
       t1 = FT(t1 + FT(widen_ * abs_of(k_, t1)));
       if (k_.compare(t0, tnear) == Sign::positive) tnear = t0;
       if (!tfar || k_.compare(t1, *tfar) == Sign::negative) tfar = t1;
-      if (k_.compare(tnear, *tfar) == Sign::positive) return false;
+      if (k_.compare(tnear, *tfar) == Sign::positive) return std::nullopt;
     }
-    return !tfar || k_.sign(*tfar) != Sign::negative;
+    if (tfar && k_.sign(*tfar) == Sign::negative) return std::nullopt;
+    return tnear;
   }
 
  private:

@@ -1,0 +1,373 @@
+// Ray casting and bumping, measured.
+//
+//   ray_bench --sightline_measure [--rays=N] [--spawns=N] [--offsets=N] [--gaps=N]
+//       counts, not times: edge leaks and double hits on closed convex meshes (rays exactly
+//       through shared vertices and edges, scales 2^-26..2^26), self-hit rates and offsets
+//       per bumping policy (pbrt's Reintersect), the exact minimal safe offset, and the
+//       smallest occluder gap each policy resolves. Prints markdown.
+//   ray_bench [Google Benchmark flags]
+//       costs: one ray/triangle test per method and kernel, BVH first hit (double, filtered)
+//       and Embree 3 in robust mode on the same scene (when built with Embree).
+// bench/run_rays.sh runs both and turns the costs into ratios.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <sightline/fuzz/meshes.hpp>
+#include <sightline/fuzz/ray_cases.hpp>
+#include <sightline/geom/kernel/kernels.hpp>
+#include <sightline/geom/ray/scene_queries.hpp>
+
+#if defined(SIGHTLINE_HAVE_EMBREE)
+#include <embree3/rtcore.h>
+#endif
+
+using namespace sightline;
+
+namespace {
+
+// --- leak counts -----------------------------------------------------------------------------
+
+// Closed convex meshes: a line through an interior point crosses each exactly twice.
+std::vector<meshes::Mesh> convex_meshes(int scale_exp) {
+  std::vector<meshes::Mesh> v;
+  for (int kind : {0, 2, 3}) v.push_back(raycases::make_mesh(kind, scale_exp));
+  return v;
+}
+
+template <class K>
+RayScene<K> scene_of(const K& k, const meshes::Mesh& m, RayMethod method) {
+  Scene<typename K::FT> s;
+  for (const auto& f : m.faces) {
+    Polygon3<typename K::FT> poly;
+    for (std::size_t i : f) poly.push_back({k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])});
+    s.polygons.push_back(std::move(poly));
+  }
+  return RayScene<K>(k, s, method, Traversal::bvh);
+}
+
+struct LeakCount {
+  long long rays = 0, leaks = 0, doubles = 0;
+  double seconds = 0;
+};
+
+template <class K>
+LeakCount count_leaks(const K& k, RayMethod method, long long rays) {
+  LeakCount out;
+  const auto start = std::chrono::steady_clock::now();
+  Rng rng(2026);
+  const long long per_scale = std::max(1LL, rays / 53);
+  for (int s = -26; s <= 26 && out.rays < rays; ++s) {
+    const auto ms = convex_meshes(s);
+    std::vector<RayScene<K>> scenes;
+    for (const auto& m : ms) scenes.push_back(scene_of(k, m, method));
+    for (long long i = 0; i < per_scale && out.rays < rays; ++i) {
+      const std::size_t which = static_cast<std::size_t>(i % 3);
+      const auto& m = ms[which];
+      std::array<double, 3> centre{0, 0, 0};
+      for (const auto& p : m.points)
+        for (int a = 0; a < 3; ++a) centre[a] += p[a] / static_cast<double>(m.points.size());
+      const auto& f = m.faces[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(m.faces.size()) - 1))];
+      const std::size_t j = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(f.size()) - 1));
+      const auto& a = m.points[f[j]];
+      const auto& b = m.points[f[(j + 1) % f.size()]];
+      std::array<double, 3> x = a;
+      if (i % 2) x = {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2};
+      double c[6];
+      if (!raycases::aim_through(rng, x, centre, c)) continue;
+      const Ray3<typename K::FT> ray{{k.number(c[0]), k.number(c[1]), k.number(c[2])}, {k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}};
+      const std::size_t n = scenes[which].depth_complexity(ray);
+      ++out.rays;
+      out.leaks += n < 2;
+      out.doubles += n > 2;
+    }
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+// --- spawned rays --------------------------------------------------------------------------
+
+struct SpawnStats {
+  long long spawned = 0, self_hits = 0;
+  std::vector<double> offset_ulps;  // offset in ulps of FT at the point's largest coordinate
+};
+
+template <class K>
+double ulps_of(const K& k, const mpq_class& offset, const mpq_class& scale) {
+  // ulp(scale) = 2^(floor(log2 scale)) * 2u.
+  const double u = k.to_double(unit_roundoff(k));
+  const double sc = scale.get_d();
+  if (sc == 0) return 0;
+  const double ulp = std::ldexp(1.0, std::ilogb(sc)) * 2 * u;
+  return offset.get_d() / ulp;
+}
+
+template <class K>
+SpawnStats spawn_stats(const K& k, BumpPolicy p, long long n) {
+  SpawnStats st;
+  Rng rng(99);
+  double c[raycases::spawn_case_size];
+  for (long long i = 0; i < n; ++i) {
+    raycases::generate_spawn(rng, static_cast<int>(i % 2), c);
+    const auto r = raycases::run_spawn(k, c, p, p == BumpPolicy::relative ? 0x1p-20 : 1e-4);
+    if (!r.valid) continue;
+    ++st.spawned;
+    st.self_hits += r.self_hit;
+    if (st.offset_ulps.size() < 200000) st.offset_ulps.push_back(ulps_of(k, r.offset, r.scale));
+  }
+  return st;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The ratio of the error-bound offset to the exact minimal safe offset (median, p90).
+template <class K>
+std::pair<double, double> minimal_offset_ratio(const K& k, long long n) {
+  using FT = typename K::FT;
+  Rng rng(7);
+  double c[raycases::spawn_case_size];
+  std::vector<double> ratios;
+  const FT u = unit_roundoff(k);
+  for (long long i = 0; i < n; ++i) {
+    raycases::generate_spawn(rng, static_cast<int>(i % 2), c);
+    auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
+    const Triangle3<FT> tri{pt(c), pt(c + 3), pt(c + 6)};
+    const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, RayMethod::watertight, Traversal::scan);
+    const auto h = scene.first_hit(Ray3<FT>{pt(c + 9), {k.number(c[12]), k.number(c[13]), k.number(c[14])}, {}});
+    if (!h.hit) continue;
+    const Vector3<FT> w{k.number(c[15]), k.number(c[16]), k.number(c[17])};
+    const SurfacePoint<FT> s{h.point, h.normal, h.error};
+    auto self_hit = [&](const Point3<FT>& o) { return watertight(Ray3<FT>{o, w, {}}, tri, k).hit; };
+    const mpq_class lambda = minimal_safe_offset(k, s, w, self_hit, 40);
+    if (lambda <= 0) continue;  // no offset needed: the ratio is undefined
+    const Point3<FT> eb = bump_origin(k, BumpPolicy::error_bound, s, w, k.number(0.0), u);
+    const mpq_class off = std::max({abs(k.to_rational(eb.x) - k.to_rational(h.point.x)), abs(k.to_rational(eb.y) - k.to_rational(h.point.y)),
+                                    abs(k.to_rational(eb.z) - k.to_rational(h.point.z))});
+    ratios.push_back(mpq_class(off / lambda).get_d());
+  }
+  std::sort(ratios.begin(), ratios.end());
+  if (ratios.empty()) return {0, 0};
+  return {ratios[ratios.size() / 2], ratios[ratios.size() * 9 / 10]};
+}
+
+// The smallest gap (in float ulps at the coordinate, 2^j) with no occluder-skipped case.
+template <class K>
+int smallest_gap(const K& k, BumpPolicy p, long long n) {
+  for (int j = 0; j <= 23; ++j) {
+    Rng rng(31);
+    double c[raycases::spawn_case_size];
+    bool clean = true;
+    for (long long i = 0; i < n && clean; ++i) {
+      raycases::generate_spawn(rng, static_cast<int>(i % 2), c);
+      c[18] = j;
+      const auto ref = raycases::spawn_reference(c);
+      if (!ref.valid || !ref.occluder_hit) continue;
+      const auto r = raycases::run_spawn(k, c, p, p == BumpPolicy::relative ? 0x1p-20 : 1e-4);
+      if (r.valid && !r.occluder_hit) clean = false;
+    }
+    if (clean) return j;
+  }
+  return -1;
+}
+
+long long flag(int argc, char** argv, const char* name, long long dflt) {
+  const std::string prefix = std::string("--") + name + "=";
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], prefix.c_str(), prefix.size()) == 0) return std::atoll(argv[i] + prefix.size());
+  return dflt;
+}
+
+int measure(int argc, char** argv) {
+  const long long rays = flag(argc, argv, "rays", 1000000), spawns = flag(argc, argv, "spawns", 200000);
+  const long long offsets = flag(argc, argv, "offsets", 2000), gaps = flag(argc, argv, "gaps", 2000);
+  std::printf("### Leaks (closed convex meshes, rays exactly through shared vertices and edge midpoints, scales 2^-26..2^26)\n\n");
+  std::printf("| method | kernel | rays | edge-leak | double-hit | rays/s |\n|---|---|---:|---:|---:|---:|\n");
+  auto leak_row = [&](const char* kname, RayMethod m, const LeakCount& r) {
+    std::printf("| %s | %s | %lld | %lld | %lld | %.0f |\n", std::string(to_string(m)).c_str(), kname, r.rays, r.leaks, r.doubles, r.rays / r.seconds);
+    std::fflush(stdout);
+  };
+  for (RayMethod m : {RayMethod::moller_trumbore, RayMethod::watertight, RayMethod::exact}) {
+    const long long n = m == RayMethod::moller_trumbore ? std::min(rays, 1000000LL) : rays;
+    leak_row("float", m, count_leaks(FloatKernel{}, m, n));
+    leak_row("double", m, count_leaks(DoubleKernel{}, m, n));
+    if (m != RayMethod::moller_trumbore) leak_row("filtered", m, count_leaks(FilteredKernel{}, m, n / 4));
+  }
+  std::printf("\n### Self-hits per bumping policy (pbrt Reintersect, coordinates 2^-27..2^27; absolute/normal eps 1e-4, relative 2^-20)\n\n");
+  std::printf("| policy | kernel | spawned | self-hit | rate | median offset (ulps of max coord) |\n|---|---|---:|---:|---:|---:|\n");
+  for (BumpPolicy p : all_bump_policies) {
+    auto row = [&](const char* kname, const SpawnStats& s) {
+      std::printf("| %s | %s | %lld | %lld | %.4g%% | %.3g |\n", std::string(to_string(p)).c_str(), kname, s.spawned, s.self_hits,
+                  100.0 * static_cast<double>(s.self_hits) / static_cast<double>(std::max(1LL, s.spawned)), median(s.offset_ulps));
+      std::fflush(stdout);
+    };
+    row("float", spawn_stats(FloatKernel{}, p, spawns));
+    row("double", spawn_stats(DoubleKernel{}, p, spawns));
+  }
+  std::printf("\n### error-bound offset / exact minimal safe offset (bisection, %lld spawns)\n\n", offsets);
+  std::printf("| kernel | median ratio | 90th percentile |\n|---|---:|---:|\n");
+  const auto rf = minimal_offset_ratio(FloatKernel{}, offsets), rd = minimal_offset_ratio(DoubleKernel{}, offsets);
+  std::printf("| float | %.3g | %.3g |\n| double | %.3g | %.3g |\n", rf.first, rf.second, rd.first, rd.second);
+  std::printf("\n### Smallest occluder gap resolved (2^j float ulps at the coordinate; none skipped over %lld cases)\n\n", gaps);
+  std::printf("| policy | float | double |\n|---|---:|---:|\n");
+  for (BumpPolicy p : all_bump_policies) {
+    const int gf = smallest_gap(FloatKernel{}, p, gaps), gd = smallest_gap(DoubleKernel{}, p, gaps);
+    auto cell = [](int j) { return j < 0 ? std::string("> 2^23") : "2^" + std::to_string(j); };
+    std::printf("| %s | %s | %s |\n", std::string(to_string(p)).c_str(), cell(gf).c_str(), cell(gd).c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+// --- costs -------------------------------------------------------------------------------------
+
+struct TriangleCases {
+  std::vector<std::array<double, 15>> cases;  // origin, direction, triangle
+  TriangleCases() {
+    Rng rng(3);
+    for (int i = 0; i < 4096; ++i) {
+      std::array<double, 15> c;
+      gen::uniform_coordinates(rng, c.data(), 15);
+      // Aim half of the rays at the triangle's centroid, so that half of them hit.
+      if (i % 2)
+        for (int a = 0; a < 3; ++a) c[3 + a] = (c[6 + a] + c[9 + a] + c[12 + a]) / 3 - c[a];
+      cases.push_back(c);
+    }
+  }
+};
+const TriangleCases& triangle_cases() {
+  static const TriangleCases t;
+  return t;
+}
+
+template <class K, RayMethod M>
+void BM_RayTriangle(benchmark::State& state) {
+  const K k;
+  using FT = typename K::FT;
+  struct Prepared {
+    PreparedRay<FT> ray;
+    Triangle3<FT> tri;
+  };
+  std::vector<Prepared> in;
+  for (const auto& c : triangle_cases().cases) {
+    auto P = [&](int i) { return Point3<FT>{k.number(c[i]), k.number(c[i + 1]), k.number(c[i + 2])}; };
+    const Ray3<FT> ray{P(0), {k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}};
+    in.push_back({prepare_ray(ray, M, k), {P(6), P(9), P(12)}});
+  }
+  std::size_t hits = 0;
+  for (auto _ : state)
+    for (const auto& p : in) hits += intersect(p.ray, p.tri, k).hit;
+  benchmark::DoNotOptimize(hits);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * in.size()));
+}
+BENCHMARK(BM_RayTriangle<DoubleKernel, RayMethod::moller_trumbore>)->Name("ray_triangle/moller-trumbore/double");
+BENCHMARK(BM_RayTriangle<DoubleKernel, RayMethod::watertight>)->Name("ray_triangle/watertight/double");
+BENCHMARK(BM_RayTriangle<DoubleKernel, RayMethod::exact>)->Name("ray_triangle/exact/double");
+BENCHMARK(BM_RayTriangle<FloatKernel, RayMethod::moller_trumbore>)->Name("ray_triangle/moller-trumbore/float");
+BENCHMARK(BM_RayTriangle<FloatKernel, RayMethod::watertight>)->Name("ray_triangle/watertight/float");
+BENCHMARK(BM_RayTriangle<FilteredKernel, RayMethod::moller_trumbore>)->Name("ray_triangle/moller-trumbore/filtered");
+BENCHMARK(BM_RayTriangle<FilteredKernel, RayMethod::watertight>)->Name("ray_triangle/watertight/filtered");
+BENCHMARK(BM_RayTriangle<FilteredKernel, RayMethod::exact>)->Name("ray_triangle/exact/filtered");
+
+// The first-hit scene: an icosphere of 20,480 triangles and a torus around it.
+meshes::Mesh bench_mesh() {
+  auto m = meshes::icosphere(5);
+  auto t = meshes::torus(96, 48, 2.0, 0.35);
+  const std::size_t base = m.points.size();
+  for (auto p : t.points) m.points.push_back(p);
+  for (auto f : t.faces) {
+    for (auto& i : f) i += base;
+    m.faces.push_back(f);
+  }
+  return m;
+}
+std::vector<std::array<float, 6>> bench_rays() {
+  Rng rng(12);
+  std::vector<std::array<float, 6>> rays;
+  for (int i = 0; i < 8192; ++i) {
+    std::array<float, 6> r;
+    for (int a = 0; a < 3; ++a) r[a] = static_cast<float>(gen::uniform_coordinate(rng) * 4);
+    for (int a = 0; a < 3; ++a) r[3 + a] = static_cast<float>(gen::uniform_coordinate(rng) * 0.5) - r[a] / 4;
+    rays.push_back(r);
+  }
+  return rays;
+}
+
+template <class K>
+void BM_BvhFirstHit(benchmark::State& state) {
+  const K k;
+  using FT = typename K::FT;
+  const auto scene = scene_of(k, bench_mesh(), RayMethod::watertight);
+  std::vector<Ray3<FT>> rays;
+  for (const auto& r : bench_rays()) rays.push_back({{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, {}});
+  std::size_t hits = 0;
+  for (auto _ : state)
+    for (const auto& r : rays) hits += scene.first_hit(r).hit;
+  benchmark::DoNotOptimize(hits);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * rays.size()));
+  state.counters["hits"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_BvhFirstHit<DoubleKernel>)->Name("bvh_first_hit/watertight/double")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BvhFirstHit<FilteredKernel>)->Name("bvh_first_hit/watertight/filtered")->Unit(benchmark::kMillisecond);
+
+#if defined(SIGHTLINE_HAVE_EMBREE)
+void BM_EmbreeFirstHit(benchmark::State& state) {
+  const auto m = bench_mesh();
+  RTCDevice device = rtcNewDevice(nullptr);
+  RTCScene scene = rtcNewScene(device);
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.points.size()));
+  for (std::size_t i = 0; i < m.points.size(); ++i)
+    for (int a = 0; a < 3; ++a) v[3 * i + a] = static_cast<float>(m.points[i][a]);
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.faces.size()));
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    for (int a = 0; a < 3; ++a) idx[3 * f + a] = static_cast<unsigned>(m.faces[f][a]);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);
+  rtcCommitScene(scene);
+  const auto rays = bench_rays();
+  RTCIntersectContext ctx;
+  std::size_t hits = 0;
+  for (auto _ : state) {
+    for (const auto& r : rays) {
+      rtcInitIntersectContext(&ctx);
+      RTCRayHit rh{};
+      rh.ray.org_x = r[0], rh.ray.org_y = r[1], rh.ray.org_z = r[2];
+      rh.ray.dir_x = r[3], rh.ray.dir_y = r[4], rh.ray.dir_z = r[5];
+      rh.ray.tnear = 0, rh.ray.tfar = INFINITY, rh.ray.mask = ~0u, rh.ray.flags = 0;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &ctx, &rh);
+      hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    }
+  }
+  benchmark::DoNotOptimize(hits);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * rays.size()));
+  state.counters["hits"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+  rtcReleaseScene(scene);
+  rtcReleaseDevice(device);
+}
+BENCHMARK(BM_EmbreeFirstHit)->Name("bvh_first_hit/embree3-robust/float")->Unit(benchmark::kMillisecond);
+#endif
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--sightline_measure") == 0) return measure(argc, argv);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
