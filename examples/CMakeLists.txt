@@ -29,3 +29,9 @@ if(TARGET rapidcheck OR SIGHTLINE_BUILD_TESTS)
   target_link_libraries(example_property_test PRIVATE sightline::sightline rapidcheck)
   add_test(NAME example.property_test COMMAND example_property_test)
 endif()
+
+# shadow_acne [out.png]: a sphere on a plane, shadow rays under each bumping policy, float
+# and double side by side (docs/shadow-acne.png).
+add_executable(example_shadow_acne shadow_acne.cpp)
+set_target_properties(example_shadow_acne PROPERTIES OUTPUT_NAME shadow_acne)
+target_link_libraries(example_shadow_acne PRIVATE sightline::sightline PNG::PNG)

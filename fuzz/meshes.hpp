@@ -5,6 +5,7 @@
 // float-representable, so every kernel sees the same mesh.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
