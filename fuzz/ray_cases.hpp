@@ -123,6 +123,38 @@ std::size_t leak_crossings(const K& k, const double* c, RayMethod method) {
 // The exact number of crossings (exact kernel, exact method).
 inline std::size_t leak_reference(const double* c) { return leak_crossings(ExactKernel{}, c, RayMethod::exact); }
 
+// Whether a leak case is well formed (a known mesh, a finite nonzero direction) and its ray
+// is not tangent to the surface: what the exact-kernel invariants of the leak ops assume.
+inline bool leak_case_valid(const double* c) {
+  for (std::size_t i = 0; i < leak_case_size; ++i)
+    if (!std::isfinite(c[i])) return false;
+  try {
+    leak_mesh_id(c);
+  } catch (const Error&) {
+    return false;
+  }
+  return c[5] != 0 || c[6] != 0 || c[7] != 0;
+}
+
+inline bool leak_case_stable(const double* c) {
+  if (!leak_case_valid(c)) return false;
+  try {
+    const ExactKernel e;
+    const std::size_t n = leak_crossings(e, c, RayMethod::exact);
+    if (n != leak_crossings(e, c, RayMethod::watertight)) return false;
+    for (int axis = 0; axis < 3; ++axis)
+      for (double sign : {-1.0, 1.0}) {
+        double shifted[leak_case_size];
+        std::copy(c, c + leak_case_size, shifted);
+        shifted[2 + axis] += sign * std::ldexp(1.0, static_cast<int>(c[1]) - 14);
+        if (leak_crossings(e, shifted, RayMethod::exact) != n) return false;
+      }
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
 // family 0: random face point, 1: a vertex, 2: an edge midpoint. Rays tangent to the
 // surface (whose exact count depends on the tie-break or on an arbitrarily small shift of
 // the line) are skipped: no count is right for them.
@@ -153,18 +185,7 @@ inline void generate_leak(Rng& rng, int family, double* c) {
     // count: the two tie-break rules may disagree, each consistent with its own shift.
     // Tangent lines are also recognised by a count that changes when the line is shifted by
     // 2^-14 of the mesh size (far more than any kernel's rounding of it) along any axis.
-    const ExactKernel e;
-    const std::size_t n = leak_crossings(e, c, RayMethod::exact);
-    if (n != leak_crossings(e, c, RayMethod::watertight)) continue;
-    bool stable = true;
-    for (int axis = 0; axis < 3 && stable; ++axis)
-      for (double sign : {-1.0, 1.0}) {
-        double shifted[leak_case_size];
-        std::copy(c, c + leak_case_size, shifted);
-        shifted[2 + axis] += sign * std::ldexp(1.0, s - 14);
-        if (leak_crossings(e, shifted, RayMethod::exact) != n) stable = false;
-      }
-    if (stable) return;
+    if (leak_case_stable(c)) return;
   }
 }
 

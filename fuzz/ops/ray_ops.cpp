@@ -162,8 +162,15 @@ class RayTriangleOp final : public RayOp {
     with_kernel(kernel, [&](const auto& k) {
       for (std::size_t i = 0; i < n; ++i) {
         const double* c = cases + i * 16;
+        int want;
         try {
-          masks[i] = run(k, c) != run(ExactKernel{}, c) ? 1u : 0u;
+          want = run(ExactKernel{}, c);
+        } catch (const Error&) {
+          masks[i] = 0;  // no exact answer (a zero direction): nothing to compare
+          continue;
+        }
+        try {
+          masks[i] = run(k, c) != want ? 1u : 0u;
         } catch (const Error&) {
           masks[i] = 1u;
         }
@@ -215,6 +222,8 @@ class LeakCaseOp : public RayOp {
     with_kernel(kernel, [&](const auto& k) {
       for (std::size_t i = 0; i < n; ++i) {
         const double* c = cases + i * raycases::leak_case_size;
+        masks[i] = 0;
+        if (!raycases::leak_case_valid(c)) continue;  // a malformed replayed case: no answer to compare
         try {
           masks[i] = compare(k, c);
         } catch (const Error&) {
@@ -270,8 +279,6 @@ class LeakCaseOpT : public LeakCaseOp {
 
 std::uint32_t count_mask(std::size_t got, std::size_t want) { return got < want ? kLeak : (got > want ? kDouble : 0u); }
 
-bool convex_kind(const double* c) { return c[0] != 1; }  // every mesh kind but the torus
-
 // leak_<method>: crossings of a closed mesh by a ray through a shared vertex or edge.
 class LeakOp final : public LeakCaseOpT<LeakOp> {
  public:
@@ -302,7 +309,7 @@ class LeakOp final : public LeakCaseOpT<LeakOp> {
     return count_mask(raycases::leak_crossings(k, c, method_), raycases::leak_reference(c));
   }
   std::uint32_t exact_guarantee(const double* c) const override {
-    return method_ != RayMethod::moller_trumbore && convex_kind(c) ? (kLeak | kDouble) : 0u;
+    return method_ != RayMethod::moller_trumbore && raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u;
   }
 
  private:
@@ -424,7 +431,7 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
   std::uint32_t mask(const K& k, const double* c) const {
     return run(k, c) && !run(ExactKernel{}, c) ? 1u : 0u;
   }
-  std::uint32_t exact_guarantee(const double*) const override { return 1u; }
+  std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? 1u : 0u; }
 };
 
 // --- depth_complexity, quantitative_invisibility ----------------------------------------------
@@ -460,7 +467,7 @@ class DepthComplexityOp final : public LeakCaseOpT<DepthComplexityOp> {
   std::uint32_t mask(const K& k, const double* c) const {
     return count_mask(run(k, c, RayMethod::watertight), run(ExactKernel{}, c, RayMethod::exact));
   }
-  std::uint32_t exact_guarantee(const double* c) const override { return convex_kind(c) ? (kLeak | kDouble) : 0u; }
+  std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u; }
 };
 
 class QuantitativeInvisibilityOp final : public LeakCaseOpT<QuantitativeInvisibilityOp> {
@@ -496,7 +503,7 @@ class QuantitativeInvisibilityOp final : public LeakCaseOpT<QuantitativeInvisibi
   std::uint32_t mask(const K& k, const double* c) const {
     return count_mask(run(k, c, RayMethod::watertight), run(ExactKernel{}, c, RayMethod::exact));
   }
-  std::uint32_t exact_guarantee(const double* c) const override { return convex_kind(c) ? (kLeak | kDouble) : 0u; }
+  std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u; }
 };
 
 // --- spawned rays: bump and spawn_<policy> -------------------------------------------------------
@@ -525,9 +532,14 @@ class SpawnCaseOp : public RayOp {
         const double* c = cases + i * raycases::spawn_case_size;
         masks[i] = 0;
         if (!raycases::spawn_case_ok(c)) continue;
+        raycases::SpawnOutcome ref;
         try {
-          const auto ref = raycases::spawn_reference(c);
-          if (!ref.valid) continue;
+          ref = raycases::spawn_reference(c);
+        } catch (const Error&) {
+          continue;  // no exact answer (a zero direction): nothing to compare
+        }
+        if (!ref.valid) continue;
+        try {
           const auto got = raycases::run_spawn(k, c, policy_, spawn_epsilon(policy_));
           if (!got.valid) continue;  // the kernel's primary ray missed: nothing was spawned
           if (got.self_hit) masks[i] |= kSelfHit;

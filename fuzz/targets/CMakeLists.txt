@@ -1,6 +1,8 @@
 # One libFuzzer target per op (built by fuzz/build.sh, OSS-Fuzz style, with clang).
 set(SIGHTLINE_FUZZING_ENGINE "-fsanitize=fuzzer" CACHE STRING "Flags that link the fuzzing engine ($LIB_FUZZING_ENGINE)")
 set(SIGHTLINE_FUZZ_OPS orient2d orient3d side_of_plane dot_sign compare_squared_distance)
+list(APPEND SIGHTLINE_FUZZ_OPS ray_triangle first_hit visible depth_complexity quantitative_invisibility bump
+  leak_moller_trumbore leak_watertight leak_exact spawn_none spawn_absolute spawn_relative spawn_normal spawn_error_bound spawn_ulp)
 foreach(op IN LISTS SIGHTLINE_FUZZ_OPS)
   add_executable(${op}_fuzzer op_fuzzer.cpp)
   target_compile_definitions(${op}_fuzzer PRIVATE SIGHTLINE_FUZZ_OP="${op}")

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
@@ -89,20 +90,29 @@ Vector3<FT> max_norm_unit(const K& k, const Vector3<FT>& v) {
 
 // The unit roundoff u of FT's arithmetic: the largest power of two with fl(1 + u) == 1,
 // found by halving (53 steps for double); 0 for kernels with exact constructions.
+// Cached per thread and kernel name (mpfr:N kernels differ by name).
 template <class K, class FT = typename K::FT>
 FT unit_roundoff(const K& k) {
-  const FT zero = k.number(0.0);
   if constexpr (K::exact_constructions) {
-    return zero;
+    return k.number(0.0);
   } else {
+    thread_local std::string cached_name;
+    thread_local std::optional<FT> cached;
+    const std::string name = k.name();
+    if (cached && cached_name == name) return *cached;
     const FT one = k.number(1.0), half = k.number(0.5);
-    FT u = one;
+    FT u = one, result = k.number(0.0);
     for (int i = 0; i < 20000; ++i) {
       const FT next = FT(u * half);
-      if (k.compare(FT(one + next), one) == Sign::zero) return next;
+      if (k.compare(FT(one + next), one) == Sign::zero) {
+        result = next;
+        break;
+      }
       u = next;
     }
-    return zero;
+    cached_name = name;
+    cached = result;
+    return result;
   }
 }
 

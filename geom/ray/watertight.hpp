@@ -23,9 +23,13 @@
 // triangle. A ray lying in the triangle's plane (every edge function 0) is a miss.
 //
 // Depth: t = T / det with det = eA + eB + eC and T = eA A'z + eB B'z + eC C'z, A'z = Sz A[kz]
-// (rounded constructions; the sign of t is decided on the rounded T, as in the paper).
-// Failure modes in inexact kernels: `self-hit` and `wrong-first-hit` (depth rounding), not
-// `edge-leak` or `double-hit`.
+// (rounded constructions). As in pbrt-v4 (Pharr, Jakob, Humphreys, section 6.8.7), a hit is
+// kept only when t exceeds its own rounding error bound deltaT (gamma(n) terms of the
+// sheared coordinates and edge functions); deltaT = 0 under exact constructions, so there
+// the test is exactly t > 0. A spawned ray then cannot re-hit its surface through the
+// rounding of t alone, which is what the error-bound bump (bump.hpp) relies on.
+// Failure modes in inexact kernels: `wrong-first-hit` (depth rounding), and `self-hit` only
+// when the origin is not bumped past the hit point's error; not `edge-leak` or `double-hit`.
 #pragma once
 
 #include <utility>
@@ -40,6 +44,7 @@ template <class FT>
 struct WatertightShear {
   int kx, ky, kz;
   FT sx, sy, sz;
+  FT g2, g3, g5;  // gamma(2), gamma(3), gamma(5) of the kernel (zero when exact)
 };
 
 template <class K, class FT = typename K::FT>
@@ -48,7 +53,9 @@ WatertightShear<FT> watertight_shear(const Vector3<FT>& d, const K& k) {
   int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
   const FT& dz = component(d, kz);
   if (k.sign(dz) == Sign::negative) std::swap(kx, ky);
-  return {kx, ky, kz, FT(component(d, kx) / dz), FT(component(d, ky) / dz), FT(k.number(1.0) / dz)};
+  const FT u = unit_roundoff(k);
+  return {kx, ky, kz, FT(component(d, kx) / dz), FT(component(d, ky) / dz), FT(k.number(1.0) / dz),
+          gamma_bound(k, u, 2), gamma_bound(k, u, 3), gamma_bound(k, u, 5)};
 }
 
 namespace detail {
@@ -108,9 +115,19 @@ TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, c
     const FT third = FT(one / k.number(3.0));
     hit.b0 = hit.b1 = hit.b2 = third;
   } else {
-    const FT T = FT(U * FT(sh.sz * az) + V * FT(sh.sz * bz) + W * FT(sh.sz * cz));
+    const FT z0 = FT(sh.sz * az), z1 = FT(sh.sz * bz), z2 = FT(sh.sz * cz);
+    const FT T = FT(FT(FT(U * z0) + FT(V * z1)) + FT(W * z2));
     hit.t = FT(T / det);
     hit.b0 = FT(U / det), hit.b1 = FT(V / det), hit.b2 = FT(W / det);
+    if constexpr (!K::exact_constructions) {
+      // pbrt's conservative t > 0: t must exceed the bound on its own rounding error.
+      auto amax = [&](const FT& a, const FT& b, const FT& c) { return max_of(k, max_of(k, abs_of(k, a), abs_of(k, b)), abs_of(k, c)); };
+      const FT mz = amax(z0, z1, z2), mx = amax(ax, bx, cx), my = amax(ay, by, cy), me = amax(U, V, W);
+      const FT dzb = FT(sh.g3 * mz), dxb = FT(sh.g5 * FT(mx + mz)), dyb = FT(sh.g5 * FT(my + mz));
+      const FT de = FT(k.number(2.0) * FT(FT(FT(sh.g2 * mx) * my) + FT(FT(dyb * mx) + FT(dxb * my))));
+      const FT dt = FT(FT(k.number(3.0) * FT(FT(FT(sh.g3 * me) * mz) + FT(FT(de * mz) + FT(dzb * me)))) / abs_of(k, det));
+      if (k.compare(hit.t, dt) != Sign::positive) return miss;
+    }
   }
   if (k.sign(hit.t) != Sign::positive) return miss;
   if (ray.end && k.compare(hit.t, one) != Sign::negative) return miss;
