@@ -122,8 +122,10 @@ TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, c
     if constexpr (!K::exact_constructions) {
       // pbrt's conservative t > 0: t must exceed the bound on its own rounding error.
       auto amax = [&](const FT& a, const FT& b, const FT& c) { return max_of(k, max_of(k, abs_of(k, a), abs_of(k, b)), abs_of(k, c)); };
-      const FT mz = amax(z0, z1, z2), mx = amax(ax, bx, cx), my = amax(ay, by, cy), me = amax(U, V, W);
-      const FT dzb = FT(sh.g3 * mz), dxb = FT(sh.g5 * FT(mx + mz)), dyb = FT(sh.g5 * FT(my + mz));
+      // pbrt adds the scaled z (units of t) to x and y (units of length), which only works for
+      // directions of length ~1; the shear's error is in length units, so the unscaled z is used.
+      const FT mz = amax(z0, z1, z2), mzl = amax(az, bz, cz), mx = amax(ax, bx, cx), my = amax(ay, by, cy), me = amax(U, V, W);
+      const FT dzb = FT(sh.g3 * mz), dxb = FT(sh.g5 * FT(mx + mzl)), dyb = FT(sh.g5 * FT(my + mzl));
       const FT de = FT(k.number(2.0) * FT(FT(FT(sh.g2 * mx) * my) + FT(FT(dyb * mx) + FT(dxb * my))));
       const FT dt = FT(FT(k.number(3.0) * FT(FT(FT(sh.g3 * me) * mz) + FT(FT(de * mz) + FT(dzb * me)))) / abs_of(k, det));
       if (k.compare(hit.t, dt) != Sign::positive) return miss;

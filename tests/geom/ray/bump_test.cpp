@@ -32,7 +32,7 @@ TYPED_TEST(Bump, ErrorBoundNeverSelfHits) {
     EXPECT_FALSE(r.self_hit) << "case " << i;
     none_self_hits += raycases::run_spawn(this->k, c, BumpPolicy::none, 0.0).self_hit;
   }
-  EXPECT_GT(spawned, 15000);
+  EXPECT_GT(spawned, 19900);  // the conservative t test must not reject ordinary primary hits
   // Measured, not asserted: without bumping, rounding sends a share of the rays back.
   this->RecordProperty("none_self_hits", none_self_hits);
   this->RecordProperty("spawned", spawned);
