@@ -35,6 +35,7 @@
 #include <sightline/fuzz/meshes.hpp>
 #include <sightline/fuzz/rng.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
+#include <sightline/geom/kernel/filtered_kernel.hpp>
 #include <sightline/geom/ray/scene_queries.hpp>
 #include <sightline/predicates/expansion.hpp>
 
@@ -120,8 +121,15 @@ std::size_t leak_crossings(const K& k, const double* c, RayMethod method) {
   return scene.depth_complexity(ray);
 }
 
-// The exact number of crossings (exact kernel, exact method).
-inline std::size_t leak_reference(const double* c) { return leak_crossings(ExactKernel{}, c, RayMethod::exact); }
+// The exact number of crossings of a stable case (see leak_case_stable): exact predicates
+// on a line within 2^-53 of the case's, so the same count. Möller–Trumbore's closed bounds
+// count shared features more than once even in exact arithmetic; its reference is itself
+// under the exact kernel, so that its leak op measures rounding (the benchmark and
+// tests/geom/ray measure the exact double hits).
+inline std::size_t leak_reference(const double* c, RayMethod method = RayMethod::exact) {
+  if (method == RayMethod::moller_trumbore) return leak_crossings(ExactKernel{}, c, method);
+  return leak_crossings(FilteredKernel{}, c, RayMethod::exact);
+}
 
 // Whether a leak case is well formed (a known mesh, a finite nonzero direction) and its ray
 // is not tangent to the surface: what the exact-kernel invariants of the leak ops assume.
@@ -136,18 +144,22 @@ inline bool leak_case_valid(const double* c) {
   return c[5] != 0 || c[6] != 0 || c[7] != 0;
 }
 
+// A line is tangent to the surface (no count is right for it) when its count changes under
+// a shift of 2^-14 of the mesh size along any axis: far more than any kernel's rounding of
+// the line, so for a stable case every line the kernels see has the same exact count. The
+// check runs with exact predicates (filtered kernel, exact method; its q = o + d rounds,
+// which moves the line by 2^-53, far inside the shift).
 inline bool leak_case_stable(const double* c) {
   if (!leak_case_valid(c)) return false;
   try {
-    const ExactKernel e;
-    const std::size_t n = leak_crossings(e, c, RayMethod::exact);
-    if (n != leak_crossings(e, c, RayMethod::watertight)) return false;
+    const FilteredKernel f;
+    const std::size_t n = leak_crossings(f, c, RayMethod::exact);
     for (int axis = 0; axis < 3; ++axis)
       for (double sign : {-1.0, 1.0}) {
         double shifted[leak_case_size];
         std::copy(c, c + leak_case_size, shifted);
         shifted[2 + axis] += sign * std::ldexp(1.0, static_cast<int>(c[1]) - 14);
-        if (leak_crossings(e, shifted, RayMethod::exact) != n) return false;
+        if (leak_crossings(f, shifted, RayMethod::exact) != n) return false;
       }
     return true;
   } catch (const Error&) {
@@ -279,8 +291,11 @@ SpawnOutcome run_spawn(const K& k, const double* c, BumpPolicy policy, double ep
   return out;
 }
 
-// The exact reference: whether the primary ray hits, and whether the spawned ray from the
-// exact hit point hits the occluder.
-inline SpawnOutcome spawn_reference(const double* c) { return run_spawn(ExactKernel{}, c, BumpPolicy::none, 0.0, RayMethod::exact); }
+// The exact reference: the same policy in exact arithmetic (the exact hit point, the exact
+// offset). Its occluder_hit says whether the policy itself skips the occluder; a kernel that
+// misses an occluder the exact policy hits skipped it by rounding.
+inline SpawnOutcome spawn_reference(const double* c, BumpPolicy policy = BumpPolicy::none, double eps = 0.0) {
+  return run_spawn(ExactKernel{}, c, policy, eps, RayMethod::exact);
+}
 
 }  // namespace sightline::raycases

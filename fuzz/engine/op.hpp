@@ -52,6 +52,9 @@ class Op {
     (void)c, (void)kernel, (void)width, (void)height;
     return {};
   }
+  // True for ops whose algorithm is designed to show no failure in any kernel (watertight ray
+  // casting): the campaign tests then expect none from float instead of some.
+  virtual bool exact_in_every_kernel() const { return false; }
   // libFuzzer: the invariants that must hold under exact kernels (a violation is a bug in
   // sightline and aborts). Returns the number of inexact kernels that disagreed (counted).
   virtual int check_invariants(const double* c) const;

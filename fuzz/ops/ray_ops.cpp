@@ -306,11 +306,12 @@ class LeakOp final : public LeakCaseOpT<LeakOp> {
   json case_request(const double* c) const override { return mesh_request(c); }
   template <class K>
   std::uint32_t mask(const K& k, const double* c) const {
-    return count_mask(raycases::leak_crossings(k, c, method_), raycases::leak_reference(c));
+    return count_mask(raycases::leak_crossings(k, c, method_), raycases::leak_reference(c, method_));
   }
   std::uint32_t exact_guarantee(const double* c) const override {
-    return method_ != RayMethod::moller_trumbore && raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u;
+    return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u;
   }
+  bool exact_in_every_kernel() const override { return method_ == RayMethod::watertight; }
 
  private:
   static std::array<double, raycases::leak_case_size> example_case() {
@@ -354,13 +355,28 @@ class FirstHitOp final : public LeakCaseOpT<FirstHitOp> {
             {"direction", {0, 0, -1}}};
   }
   json case_request(const double* c) const override { return mesh_request(c); }
+  // Wrong when hit and miss differ, or when the chosen triangle's plane meets the exact line
+  // at another t than the exact first hit (triangles around a shared vertex or edge meet it
+  // at the same t, so any of them is right there).
   template <class K>
   std::uint32_t mask(const K& k, const double* c) const {
-    const auto& s = raycases::leak_scene(k, c, RayMethod::watertight);
-    const auto h = s.first_hit(ray(k, c));
+    const auto h = raycases::leak_scene(k, c, RayMethod::watertight).first_hit(ray(k, c));
+    const FilteredKernel f;
+    const auto& ref_scene = raycases::leak_scene(f, c, RayMethod::exact);
+    const auto r = ref_scene.first_hit(ray(f, c));
+    if (h.hit != r.hit) return 1u;
+    if (!h.hit) return 0u;
+    const auto& tris = ref_scene.triangles();
+    return exact_t(tris[h.triangle], c) == exact_t(tris[r.triangle], c) ? 0u : 1u;
+  }
+  static mpq_class exact_t(const Triangle3<double>& t, const double* c) {
     const ExactKernel e;
-    const auto r = raycases::leak_scene(e, c, RayMethod::watertight).first_hit(ray(e, c));
-    return (h.hit != r.hit || (h.hit && h.primitive != r.primitive)) ? 1u : 0u;
+    const Point3<mpq_class> a{t.a.x, t.a.y, t.a.z}, b{t.b.x, t.b.y, t.b.z}, cc{t.c.x, t.c.y, t.c.z}, o{c[2], c[3], c[4]};
+    const Vector3<mpq_class> d{c[5], c[6], c[7]};
+    const auto n = cross(b - a, cc - a);
+    const mpq_class dn = dot(d, n);
+    if (e.sign(dn) == Sign::zero) return -1;
+    return mpq_class(dot(a - o, n) / dn);
   }
   template <class K>
   static Ray3<typename K::FT> ray(const K& k, const double* c) {
@@ -389,6 +405,7 @@ typename K::FT epsilon_of(const json& bump, BumpPolicy p, io::Converter<K>& conv
 
 class VisibleOp final : public LeakCaseOpT<VisibleOp> {
  public:
+  bool exact_in_every_kernel() const override { return true; }  // watertight in every kernel
   std::string name() const override { return "visible"; }
   std::string summary() const override { return "V(p, q): no scene point on the open segment between the bumped ends; tested on segments through closed meshes"; }
   std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id)}; }
@@ -420,6 +437,12 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
     const double qq[3] = {q.x, q.y, q.z};
     return {{"op", name()}, {"scene", leak_scene_json(c)}, {"p", hex_point(c + 2)}, {"q", hex_point(qq)}, {"bump", {{"policy", "none"}}}};
   }
+  // Exact predicates on the stable case (see raycases::leak_reference).
+  static bool run_reference(const double* c) {
+    const FilteredKernel f;
+    const auto q = leak_far_end(c);
+    return !raycases::leak_scene(f, c, RayMethod::exact).any_hit(segment_ray(Point3<double>{c[2], c[3], c[4]}, q));
+  }
   template <class K>
   static bool run(const K& k, const double* c) {
     const auto q = leak_far_end(c);
@@ -429,7 +452,7 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
   }
   template <class K>
   std::uint32_t mask(const K& k, const double* c) const {
-    return run(k, c) && !run(ExactKernel{}, c) ? 1u : 0u;
+    return run(k, c) && !run_reference(c) ? 1u : 0u;
   }
   std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? 1u : 0u; }
 };
@@ -438,6 +461,7 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
 
 class DepthComplexityOp final : public LeakCaseOpT<DepthComplexityOp> {
  public:
+  bool exact_in_every_kernel() const override { return true; }  // watertight in every kernel
   std::string name() const override { return "depth_complexity"; }
   std::string summary() const override { return "how many triangles a ray crosses (backfaces counted or ignored); front faces of rays through closed meshes"; }
   std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
@@ -465,13 +489,14 @@ class DepthComplexityOp final : public LeakCaseOpT<DepthComplexityOp> {
   }
   template <class K>
   std::uint32_t mask(const K& k, const double* c) const {
-    return count_mask(run(k, c, RayMethod::watertight), run(ExactKernel{}, c, RayMethod::exact));
+    return count_mask(run(k, c, RayMethod::watertight), run(FilteredKernel{}, c, RayMethod::exact));
   }
   std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u; }
 };
 
 class QuantitativeInvisibilityOp final : public LeakCaseOpT<QuantitativeInvisibilityOp> {
  public:
+  bool exact_in_every_kernel() const override { return true; }  // watertight in every kernel
   std::string name() const override { return "quantitative_invisibility"; }
   std::string summary() const override { return "the number of surface crossings strictly between a and b, on segments through closed meshes"; }
   std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
@@ -501,7 +526,7 @@ class QuantitativeInvisibilityOp final : public LeakCaseOpT<QuantitativeInvisibi
   }
   template <class K>
   std::uint32_t mask(const K& k, const double* c) const {
-    return count_mask(run(k, c, RayMethod::watertight), run(ExactKernel{}, c, RayMethod::exact));
+    return count_mask(run(k, c, RayMethod::watertight), run(FilteredKernel{}, c, RayMethod::exact));
   }
   std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u; }
 };
@@ -534,7 +559,7 @@ class SpawnCaseOp : public RayOp {
         if (!raycases::spawn_case_ok(c)) continue;
         raycases::SpawnOutcome ref;
         try {
-          ref = raycases::spawn_reference(c);
+          ref = raycases::spawn_reference(c, policy_, spawn_epsilon(policy_));
         } catch (const Error&) {
           continue;  // no exact answer (a zero direction): nothing to compare
         }

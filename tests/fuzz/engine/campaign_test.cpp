@@ -34,9 +34,13 @@ TEST(Campaign, DoubleFlipsOrient2dSignsAndFilteredNever) {
   for (std::size_t t = 0; t < r.tag_names.size(); ++t) EXPECT_EQ(r.counts[0][0].tags[t], 0u);
 }
 
+// Ops built on constructions (hit points, offsets) round them under cgal-epick as filtered
+// does, so only the kernels with exact constructions must agree there; their cases also
+// cost more, so fewer of them run.
 TEST(Campaign, EveryOpExactKernelsAgree) {
   for (const auto& op : ops()) {
-    auto cfg = config(op->name(), "exact,cgal-epeck,cgal-epick", 6000);
+    const bool predicate = op->section() == "Predicates";
+    auto cfg = config(op->name(), predicate ? "exact,cgal-epeck,cgal-epick" : "exact,cgal-epeck", predicate ? 6000 : 300);
     const CampaignResult r = run_campaign(cfg);
     for (std::size_t k = 0; k < r.kernel_names.size(); ++k)
       for (const auto& c : r.counts[k]) EXPECT_EQ(c.failing, 0u) << op->name() << " " << r.kernel_names[k];
@@ -45,10 +49,11 @@ TEST(Campaign, EveryOpExactKernelsAgree) {
 
 TEST(Campaign, EveryOpShowsFloatFailuresOnDegenerateInputs) {
   for (const auto& op : ops()) {
-    const CampaignResult r = run_campaign(config(op->name(), "float", 30000));
+    const CampaignResult r = run_campaign(config(op->name(), "float", op->section() == "Predicates" ? 30000 : 3000));
     std::uint64_t failing = 0;
     for (const auto& c : r.counts[0]) failing += c.failing;
-    EXPECT_GT(failing, 0u) << op->name();
+    if (op->exact_in_every_kernel()) EXPECT_EQ(failing, 0u) << op->name();
+    else EXPECT_GT(failing, 0u) << op->name();
   }
 }
 
