@@ -115,7 +115,7 @@ SpawnStats spawn_stats(const K& k, BumpPolicy p, long long n) {
   Rng rng(99);
   double c[raycases::spawn_case_size];
   for (long long i = 0; i < n; ++i) {
-    raycases::generate_spawn(rng, static_cast<int>(i % 2), c);
+    raycases::generate_spawn(rng, 1 + static_cast<int>(i % 2), c);
     const auto r = raycases::run_spawn(k, c, p, p == BumpPolicy::relative ? 0x1p-20 : 1e-4);
     if (!r.valid) continue;
     ++st.spawned;
@@ -140,7 +140,7 @@ std::pair<double, double> minimal_offset_ratio(const K& k, long long n) {
   std::vector<double> ratios;
   const FT u = unit_roundoff(k);
   for (long long i = 0; i < n; ++i) {
-    raycases::generate_spawn(rng, static_cast<int>(i % 2), c);
+    raycases::generate_spawn(rng, 1 + static_cast<int>(i % 2), c);
     auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
     const Triangle3<FT> tri{pt(c), pt(c + 3), pt(c + 6)};
     const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, RayMethod::watertight, Traversal::scan);
@@ -169,7 +169,7 @@ int smallest_gap(const K& k, BumpPolicy p, long long n) {
     double c[raycases::spawn_case_size];
     bool clean = true;
     for (long long i = 0; i < n && clean; ++i) {
-      raycases::generate_spawn(rng, static_cast<int>(i % 2), c);
+      raycases::generate_spawn(rng, 1 + static_cast<int>(i % 2), c);
       c[18] = j;
       const auto ref = raycases::spawn_reference(c);
       if (!ref.valid || !ref.occluder_hit) continue;

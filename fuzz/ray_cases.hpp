@@ -206,9 +206,10 @@ inline void generate_leak(Rng& rng, int family, double* c) {
 inline constexpr std::size_t spawn_case_size = 19;
 
 inline void generate_spawn(Rng& rng, int family, double* c) {
-  // family 0: coordinates 2^-27..2^27 (about 1e-8..1e8); 1: unit scale, far from the origin.
-  const int e = family == 0 ? static_cast<int>(rng.uniform_int(-27, 27)) : 0;
-  const int off = family == 0 ? static_cast<int>(rng.uniform_int(0, 8)) : 10;
+  // family 0 (random): unit scale near the origin; 1 (multiscale): coordinates 2^-27..2^27
+  // (about 1e-8..1e8); 2 (far-from-origin): unit scale, 2^10 away from the origin.
+  const int e = family == 1 ? static_cast<int>(rng.uniform_int(-27, 27)) : 0;
+  const int off = family == 1 ? static_cast<int>(rng.uniform_int(0, 8)) : (family == 2 ? 10 : 0);
   const double s = std::ldexp(1.0, e), so = std::ldexp(1.0, e + off);
   double o[3];
   for (double& v : o) v = gen::uniform_coordinate(rng) * so;

@@ -548,7 +548,7 @@ double spawn_epsilon(BumpPolicy p) {
 class SpawnCaseOp : public RayOp {
  public:
   std::size_t case_size() const override { return raycases::spawn_case_size; }
-  std::vector<std::string> families() const override { return {"multiscale", "far-from-origin"}; }
+  std::vector<std::string> families() const override { return {"random", "multiscale", "far-from-origin"}; }
   std::vector<std::string> tags() const override { return {std::string(tags::self_hit.id), std::string(tags::occluder_skipped.id)}; }
   void generate(std::size_t family, Rng& rng, double* c) const override { raycases::generate_spawn(rng, static_cast<int>(family), c); }
   void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {

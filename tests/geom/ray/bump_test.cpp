@@ -25,7 +25,7 @@ TYPED_TEST(Bump, ErrorBoundNeverSelfHits) {
   int spawned = 0, none_self_hits = 0;
   double c[raycases::spawn_case_size];
   for (int i = 0; i < 20000; ++i) {
-    raycases::generate_spawn(rng, i % 2, c);
+    raycases::generate_spawn(rng, 1 + i % 2, c);
     const auto r = raycases::run_spawn(this->k, c, BumpPolicy::error_bound, 0.0);
     if (!r.valid) continue;
     ++spawned;
@@ -43,7 +43,7 @@ TEST(BumpExact, NoPolicySelfHitsUnderExactConstructions) {
   double c[raycases::spawn_case_size];
   int spawned = 0;
   for (int i = 0; i < 300; ++i) {
-    raycases::generate_spawn(rng, i % 2, c);
+    raycases::generate_spawn(rng, 1 + i % 2, c);
     for (BumpPolicy p : all_bump_policies) {
       const auto r = raycases::run_spawn(ExactKernel{}, c, p, 1e-4);
       if (!r.valid) continue;
@@ -66,7 +66,7 @@ TEST(BumpMinimalOffset, NeverAboveTheErrorBoundOffset) {
   double c[raycases::spawn_case_size];
   int measured = 0;
   for (int i = 0; i < 300; ++i) {
-    raycases::generate_spawn(rng, i % 2, c);
+    raycases::generate_spawn(rng, 1 + i % 2, c);
     const Triangle3<double> tri{{c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}};
     const RayScene<DoubleKernel> scene(k, std::vector<SceneTriangle<double>>{{tri, 0}}, RayMethod::watertight, Traversal::scan);
     const auto h = scene.first_hit(Ray3<double>{{c[9], c[10], c[11]}, {c[12], c[13], c[14]}, {}});
@@ -91,7 +91,7 @@ TEST(BumpOccluder, EpsilonLargerThanTheGapSkipsIt) {
   double c[raycases::spawn_case_size];
   int skipped = 0, kept = 0;
   for (int i = 0; i < 200; ++i) {
-    raycases::generate_spawn(rng, 1, c);  // unit-scale triangles far from the origin
+    raycases::generate_spawn(rng, 2, c);  // unit-scale triangles far from the origin
     c[18] = 0;                            // a gap of one float ulp (at 2^10: 2^-13)
     const auto ref = raycases::spawn_reference(c);
     if (!ref.valid || !ref.occluder_hit) continue;
