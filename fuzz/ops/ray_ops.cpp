@@ -59,6 +59,17 @@ void check_scene(const io::SceneInput& in) {
     for (std::size_t c = 2; c < poly.size(); ++c)
       if (e.orient3d(P(0), P(1), P(j), P(c)) != Sign::zero)
         throw Error(ErrorCode::degenerate, "scene polygon " + std::to_string(i) + " is not planar");
+    // Convex (the fan triangulation needs it): no turn against the polygon's normal.
+    const auto n = cross(P(1) - P(0), P(j) - P(0));
+    const std::size_t m = poly.size();
+    Sign turn = Sign::zero;
+    for (std::size_t c = 0; c < m; ++c) {
+      const Sign t = e.dot_sign(n, cross(P((c + 1) % m) - P(c), P((c + 2) % m) - P((c + 1) % m)));
+      if (t == Sign::zero) continue;
+      if (turn != Sign::zero && t != turn)
+        throw Error(ErrorCode::degenerate, "scene polygon " + std::to_string(i) + " is not convex (the fan triangulation needs convex polygons)");
+      turn = t;
+    }
   }
 }
 

@@ -3,3 +3,4 @@ sightline_add_test(engine_test SOURCES engine/eval_test.cpp engine/json_io_test.
   LIBS sightline_engine)
 sightline_add_test(counterexamples_test SOURCES counterexamples_test.cpp LIBS sightline_engine)
 target_compile_definitions(counterexamples_test PRIVATE SIGHTLINE_COUNTEREXAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/data/counterexamples.jsonl")
+sightline_add_test(ray_ops_test SOURCES ops/ray_ops_test.cpp LIBS sightline_engine)

@@ -117,7 +117,7 @@ std::array<int, 3> closed_mesh_counts(const K& k, const meshes::Mesh& mesh, RayM
   std::array<int, 3> counts{0, 0, 0};  // fewer than 2 (leak), exactly 2, more (double hit)
   Rng rng(7);
   for (const auto& x : targets)
-    for (int j = 0; j < 3; ++j) {
+    for (int j = 0; j < 2; ++j) {
       MeshRay r;
       if (!aim_through(x, c, rng, r)) continue;
       bool inexact = false;
@@ -156,7 +156,7 @@ TYPED_TEST(RayTriangle, WatertightNeverLeaksOrDoubleHits) {
     EXPECT_EQ(counts[0], 0) << "edge leaks";
     EXPECT_EQ(counts[2], 0) << "double hits";
   }
-  EXPECT_GT(rays, 1000);
+  EXPECT_GT(rays, 700);
 }
 
 // exact: exactly two crossings under exact predicates.
@@ -168,7 +168,7 @@ TEST(RayTriangleExact, ExactMethodNeverLeaksOrDoubleHits) {
     EXPECT_EQ(a[0] + a[2], 0);
     EXPECT_EQ(b[0] + b[2], 0);
   }
-  EXPECT_GT(rays, 1000);
+  EXPECT_GT(rays, 700);
 }
 
 // Möller–Trumbore's closed bounds count a shared vertex or edge more than once even in

@@ -1,0 +1,81 @@
+// fuzz/ops/ray_ops.cpp through the eval protocol: known answers of every ray op, typed
+// errors for bad scenes and arguments, and the leak/spawn differentials' guarantees.
+#include <gtest/gtest.h>
+
+#include <sightline/fuzz/engine/eval.hpp>
+#include <sightline/fuzz/engine/op.hpp>
+
+namespace sightline {
+namespace {
+
+using nlohmann::json;
+
+std::string code(const json& a) { return a.at("ok").get<bool>() ? "" : a.at("error").at("code").get<std::string>(); }
+
+const char* kTwo = R"("scene":{"triangles":[[[0,0,0],[1,0,0],[0,1,0]],[[0,0,1],[1,0,1],[0,1,1]]]})";
+
+TEST(RayOps, KnownAnswers) {
+  const json rt = eval_line(R"({"op":"ray_triangle","origin":["1/3","1/3",1],"direction":[0,0,-1],"triangle":[[0,0,0],[1,0,0],[0,1,0]]})");
+  EXPECT_EQ(rt["hit"], true);
+  EXPECT_EQ(rt["t"], 1.0);
+  const json fh = eval_line(std::string(R"({"op":"first_hit",)") + kTwo + R"(,"origin":["1/3","1/3",2],"direction":[0,0,-3]})");
+  EXPECT_EQ(fh["primitive"], 1);
+  EXPECT_EQ(fh["t"], "1/3");
+  EXPECT_EQ(fh["point"], json::parse(R"(["1/3","1/3",1.0])"));
+  EXPECT_FALSE(fh.contains("error"));  // exact constructions: no error bound
+  EXPECT_TRUE(eval_line(std::string(R"({"op":"first_hit","kernel":"double",)") + kTwo + R"(,"origin":[0.25,0.25,2],"direction":[0,0,-1]})")
+                  .contains("error"));
+  const std::string vis = R"({"op":"visible","scene":{"triangles":[[[-1,-1,1],[1,-1,1],[0,1,1]]]},"p":[0,0,0],"q":[0,0,2],"bump":)";
+  EXPECT_EQ(eval_line(vis + R"({"policy":"none"}})")["visible"], false);
+  EXPECT_EQ(eval_line(vis + R"({"policy":"absolute","epsilon":1.5}})")["visible"], true);  // jumps the occluder
+  EXPECT_EQ(eval_line(std::string(R"({"op":"depth_complexity",)") + kTwo + R"(,"origin":[0.25,0.25,2],"direction":[0,0,-1]})")["count"], 2);
+  EXPECT_EQ(eval_line(std::string(R"({"op":"depth_complexity",)") + kTwo +
+                      R"(,"origin":[0.25,0.25,-2],"direction":[0,0,1],"backfaces":"ignore"})")["count"], 0);
+  EXPECT_EQ(eval_line(std::string(R"({"op":"quantitative_invisibility",)") + kTwo + R"(,"a":[0.25,0.25,2],"b":[0.25,0.25,0.5]})")["count"], 1);
+  EXPECT_EQ(eval_line(R"({"op":"bump","policy":"normal","point":[1,2,3],"normal":[0,0,2],"epsilon":"1/8"})")["point"],
+            json::parse("[1.0,2.0,3.125]"));
+}
+
+TEST(RayOps, TypedErrors) {
+  EXPECT_EQ(code(eval_line(R"({"op":"ray_triangle","origin":[0,0,1],"direction":[0,0,0],"triangle":[[0,0,0],[1,0,0],[0,1,0]]})")), "degenerate");
+  EXPECT_EQ(code(eval_line(R"({"op":"ray_triangle","origin":[0,0,1],"direction":[0,0,1],"triangle":[[0,0,0],[1,0,0]]})")), "wrong_arity");
+  EXPECT_EQ(code(eval_line(R"({"op":"ray_triangle","method":"x","origin":[0,0,1],"direction":[0,0,1],"triangle":[[0,0,0],[1,0,0],[0,1,0]]})")),
+            "bad_argument");
+  const std::string fh = R"({"op":"first_hit","origin":[0,0,1],"direction":[0,0,-1],"scene":)";
+  EXPECT_EQ(code(eval_line(fh + R"({"polygons":[[[0,0,0],[1,0,0],[1,1,1],[0,1,0]]]}})")), "degenerate");       // not planar
+  EXPECT_EQ(code(eval_line(fh + R"({"polygons":[[[0,0,0],[2,0,0],[1,1,0],[2,2,0],[0,2,0]]]}})")), "degenerate");  // not convex
+  EXPECT_EQ(code(eval_line(fh + R"({"triangles":[[[0,0,0],[1,1,1],[2,2,2]]]}})")), "degenerate");               // collinear
+  EXPECT_EQ(code(eval_line(fh + R"({"mesh":"/nonexistent.off"}})")), "io_error");
+  EXPECT_EQ(code(eval_line(R"({"op":"visible","scene":{"triangles":[]},"p":[0,0,0],"q":[0,0,0]})")), "degenerate");
+  EXPECT_EQ(code(eval_line(R"({"op":"bump","policy":"normal","point":[1,2,3],"normal":[0,0,2]})")), "bad_argument");  // no epsilon
+  EXPECT_EQ(code(eval_line(R"({"op":"bump","policy":"ulp","point":[1,2,"nan"],"normal":[0,0,2]})")), "non_finite");
+}
+
+// The differential guarantees: watertight never leaks in float and double, error-bound never
+// self-hits; Möller–Trumbore does show failures.
+TEST(RayOps, DifferentialGuarantees) {
+  const auto run = [](const std::string& name, KernelFamily kf, std::size_t family, int n) {
+    const Op& op = find_op(name);
+    std::vector<double> cases(op.case_size() * static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      Rng rng = Rng::for_case(3, 4, static_cast<std::uint64_t>(i));
+      op.generate(family, rng, cases.data() + op.case_size() * static_cast<std::size_t>(i));
+    }
+    std::vector<std::uint32_t> masks(static_cast<std::size_t>(n));
+    op.differential(KernelSpec{kf, 0}, cases.data(), static_cast<std::size_t>(n), masks.data());
+    std::array<int, 2> tags{0, 0};
+    for (auto m : masks) tags[0] += (m & 1u) != 0, tags[1] += (m & 2u) != 0;
+    return tags;
+  };
+  for (auto kf : {KernelFamily::float_, KernelFamily::double_})
+    for (std::size_t f : {1u, 2u}) {
+      const auto w = run("leak_watertight", kf, f, 300);
+      EXPECT_EQ(w[0] + w[1], 0);
+      EXPECT_EQ(run("spawn_error_bound", kf, f, 500)[0], 0);
+    }
+  EXPECT_GT(run("leak_moller_trumbore", KernelFamily::float_, 1, 300)[0] + run("leak_moller_trumbore", KernelFamily::float_, 1, 300)[1], 0);
+  EXPECT_GT(run("spawn_none", KernelFamily::double_, 1, 300)[0], 0);
+}
+
+}  // namespace
+}  // namespace sightline
