@@ -69,6 +69,21 @@ bool owns_edge(const K& k, const FT& px, const FT& py, const FT& qx, const FT& q
   return to_int(k.compare(qx, px)) * flip < 0;
 }
 
+// The bound on the rounding error of the computed t (pbrt-v4, section 6.8.7), out of line
+// since it runs only for hits. It costs more than the rest of the test (docs/rays.md).
+template <class K, class FT>
+[[gnu::noinline]] FT watertight_t_error(const K& k, const WatertightShear<FT>& sh, const FT& ax, const FT& ay, const FT& bx, const FT& by,
+                                        const FT& cx, const FT& cy, const FT& az, const FT& bz, const FT& cz, const FT& z0, const FT& z1,
+                                        const FT& z2, const FT& U, const FT& V, const FT& W, const FT& det) {
+  auto amax = [&](const FT& a, const FT& b, const FT& c) { return max_of(k, max_of(k, abs_of(k, a), abs_of(k, b)), abs_of(k, c)); };
+  // pbrt adds the scaled z (units of t) to x and y (units of length), which only works for
+  // directions of length ~1; the shear's error is in length units, so the unscaled z is used.
+  const FT mz = amax(z0, z1, z2), mzl = amax(az, bz, cz), mx = amax(ax, bx, cx), my = amax(ay, by, cy), me = amax(U, V, W);
+  const FT dzb = FT(sh.g3 * mz), dxb = FT(sh.g5 * FT(mx + mzl)), dyb = FT(sh.g5 * FT(my + mzl));
+  const FT de = FT(k.number(2.0) * FT(FT(FT(sh.g2 * mx) * my) + FT(FT(dyb * mx) + FT(dxb * my))));
+  return FT(FT(k.number(3.0) * FT(FT(FT(sh.g3 * me) * mz) + FT(FT(de * mz) + FT(dzb * me)))) / abs_of(k, det));
+}
+
 }  // namespace detail
 
 template <class K, class FT = typename K::FT>
@@ -121,14 +136,9 @@ TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, c
     hit.b0 = FT(U / det), hit.b1 = FT(V / det), hit.b2 = FT(W / det);
     if constexpr (!K::exact_constructions) {
       // pbrt's conservative t > 0: t must exceed the bound on its own rounding error.
-      auto amax = [&](const FT& a, const FT& b, const FT& c) { return max_of(k, max_of(k, abs_of(k, a), abs_of(k, b)), abs_of(k, c)); };
-      // pbrt adds the scaled z (units of t) to x and y (units of length), which only works for
-      // directions of length ~1; the shear's error is in length units, so the unscaled z is used.
-      const FT mz = amax(z0, z1, z2), mzl = amax(az, bz, cz), mx = amax(ax, bx, cx), my = amax(ay, by, cy), me = amax(U, V, W);
-      const FT dzb = FT(sh.g3 * mz), dxb = FT(sh.g5 * FT(mx + mzl)), dyb = FT(sh.g5 * FT(my + mzl));
-      const FT de = FT(k.number(2.0) * FT(FT(FT(sh.g2 * mx) * my) + FT(FT(dyb * mx) + FT(dxb * my))));
-      const FT dt = FT(FT(k.number(3.0) * FT(FT(FT(sh.g3 * me) * mz) + FT(FT(de * mz) + FT(dzb * me)))) / abs_of(k, det));
-      if (k.compare(hit.t, dt) != Sign::positive) return miss;
+      if (k.compare(hit.t, detail::watertight_t_error(k, sh, ax, ay, bx, by, cx, cy, az, bz, cz, z0, z1, z2, U, V, W, det)) !=
+          Sign::positive)
+        return miss;
     }
   }
   if (k.sign(hit.t) != Sign::positive) return miss;
