@@ -33,3 +33,13 @@ if(SL_POLYCLIPPING_FOUND)
 else()
   message(STATUS "polyclipping (libpolyclipping-dev) not found: clip_bench is not built")
 endif()
+
+# Rays: leak, self-hit, offset and gap counts (--sightline_measure) and costs, with Embree 3
+# in robust mode as the peer when it is installed (bench only: the library does not use it).
+add_executable(ray_bench ray_bench.cpp)
+target_link_libraries(ray_bench PRIVATE sightline::sightline benchmark::benchmark)
+find_package(embree 3 QUIET)
+if(embree_FOUND)
+  target_compile_definitions(ray_bench PRIVATE SIGHTLINE_HAVE_EMBREE=1)
+  target_link_libraries(ray_bench PRIVATE embree)
+endif()

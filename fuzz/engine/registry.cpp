@@ -3,6 +3,7 @@
 #include <sightline/fuzz/engine/op.hpp>
 #include <sightline/fuzz/ops/predicate_ops.hpp>
 #include <sightline/fuzz/ops/clip_ops.hpp>
+#include <sightline/fuzz/ops/ray_ops.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -12,6 +13,7 @@ const std::vector<OpPtr>& ops() {
     std::vector<OpPtr> v;
     add_predicate_ops(v);
     add_clip_ops(v);
+    add_ray_ops(v);
     return v;
   }();
   return all;
