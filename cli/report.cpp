@@ -178,6 +178,7 @@ table{border-collapse:collapse;margin:8px 0 16px;font-size:13px}th,td{border:1px
 th{background:#f6f8fa}td.k,th.k{text-align:left}td small{color:#666}
 td.zero{background:#eefbf0}td.low{background:#fff8e1}td.mid{background:#ffe9cc}td.high{background:#ffd7d5}td.na{color:#aaa}
 .cx{border:1px solid #ddd;border-radius:6px;padding:10px;margin:10px 0;display:flex;gap:14px;align-items:flex-start}
+.cx>svg{flex:none}.cx>div{min-width:0}
 .cx pre{white-space:pre-wrap;word-break:break-all;font-size:12px;background:#f6f8fa;padding:6px;margin:4px 0}
 .meta{color:#555;font-size:13px}.maps{display:flex;gap:18px;flex-wrap:wrap}.maps figure{margin:0}
 figcaption{font-size:13px;text-align:center}code{font-size:12px}
