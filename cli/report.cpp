@@ -218,7 +218,7 @@ std::string counterexamples_html(const Op& op, const CampaignResult& r) {
     json request = op.case_request(m.input.data());
     request["kernel"] = kernel.name();
     const json outcome = op.outcome(kernel, m.input.data());
-    const json exact = op.outcome(kernel.reference(), m.input.data());
+    const json exact = op.outcome(op.reference(kernel), m.input.data());
     s += "<div class=\"cx\">";
     const std::string pic = op.picture(m.input.data(), kernel, 260, 170);
     if (!pic.empty()) s += pic;
@@ -261,8 +261,10 @@ std::string failure_catalogue(const Results& results, const ReportOptions& o, do
           const auto& c = r.counts[k][f];
           const Interval iv = wilson95(c.tags[tag], c.cases);
           any = any || c.tags[tag] > 0;
-          cells += " " + percent(iv.rate) + " [" + percent(iv.low) + ", " + percent(iv.high) + "] |";
+          cells += (cells.empty() ? " " : "; ") + r.family_names[f] + " " + percent(iv.rate) + " [" + percent(iv.low) + ", " +
+                   percent(iv.high) + "]";
         }
+        cells += " |";
         if (any) rows += "| " + r.op + " | " + r.kernel_names[k] + " |" + cells + "\n";
       }
       for (const auto& m : r.minimal) {
@@ -271,17 +273,15 @@ std::string failure_catalogue(const Results& results, const ReportOptions& o, do
         request["kernel"] = r.kernel_names[m.kernel];
         examples += "- " + r.op + " under `" + r.kernel_names[m.kernel] + "` answers `" +
                     res.op->outcome(parse_kernel(r.kernel_names[m.kernel]), m.input.data()).dump() + "`, exactly `" +
-                    res.op->outcome(parse_kernel(r.kernel_names[m.kernel]).reference(), m.input.data()).dump() +
+                    res.op->outcome(res.op->reference(parse_kernel(r.kernel_names[m.kernel])), m.input.data()).dump() +
                     "`:\n\n  ```sh\n  echo '" + request.dump() + "' | sightline eval\n  ```\n";
       }
     }
     if (rows.empty()) {
       md << "Not seen in this run by any kernel.\n\n";
     } else {
-      md << "Where it showed (ops and kernels with at least one case):\n\n| op | kernel |";
-      for (const auto& f : results.front().main.family_names) md << " " << f << " |";
-      md << "\n|---|---|";
-      for (std::size_t f = 0; f < results.front().main.family_names.size(); ++f) md << "---|";
+      md << "Where it showed (ops and kernels with at least one case):\n\n| op | kernel | rate per input family, 95% interval |";
+      md << "\n|---|---|---|";
       md << "\n" << rows << "\nKernels not listed showed none. Minimal counterexamples (shrunk, hex-float, bit-exact):\n\n"
          << examples << "\n";
     }
@@ -382,16 +382,18 @@ int run_report(const ReportOptions& o) {
     << " s, " << jobs << " jobs, seed " << o.seed << ", " << std::setprecision(1) << total_seconds << " s in all.</p>";
   h << "<p>Every op is run on the same float-representable inputs under each kernel and compared with the exact answer "
        "(the <code>filtered</code> kernel, itself checked against <code>exact</code>). Rates are of failing cases, with 95% "
-       "Wilson intervals; hover a cell for the counts. Input families: <b>random</b> (uniform coordinates), <b>degenerate</b> "
-       "(exactly collinear, coplanar, orthogonal or equidistant), <b>near-degenerate</b> (those moved by 1 to 4 float ulps); "
-       "all but random are scaled by 2<sup>s</sup>, s in [-60, 60].</p>";
+       "Wilson intervals; hover a cell for the counts. Each op has its own input families (named in its tables); for the predicates they are "
+       "<b>random</b> (uniform coordinates), <b>degenerate</b> (exactly collinear, coplanar, orthogonal or equidistant) and "
+       "<b>near-degenerate</b> (those moved by 1 to 4 float ulps), all but random scaled by 2<sup>s</sup>, s in [-60, 60]. "
+       "Ops that construct geometry (clipping, rays, BSP trees) are compared with the <code>exact</code> kernel.</p>";
 
-  h << "<h2>Summary</h2><table><tr><th class=\"k\">op</th><th class=\"k\">kernel</th>";
-  if (!results.empty())
-    for (const auto& f : results.front().main.family_names) h << "<th>" << f << "</th>";
-  h << "</tr>";
+  // Each op has its own input families: a header row per op names them.
+  h << "<h2>Summary</h2><table>";
   for (const auto& res : results) {
     const auto& r = res.main;
+    h << "<tr><th class=\"k\">op</th><th class=\"k\">kernel</th>";
+    for (const auto& f : r.family_names) h << "<th>" << f << "</th>";
+    h << "</tr>";
     for (std::size_t k = 0; k < r.kernel_names.size(); ++k) {
       h << "<tr><td class=\"k\"><a href=\"#op-" << r.op << "\">" << r.op << "</a></td><td class=\"k\">" << r.kernel_names[k] << "</td>";
       for (std::size_t f = 0; f < r.family_names.size(); ++f) h << rate_cell(r.counts[k][f].failing, r.counts[k][f].cases);

@@ -328,7 +328,7 @@ nlohmann::json failure_json(const Op& op, const CampaignResult& r, const Failure
           {"index", f.index},
           {"input", request},
           {"outcome", op.outcome(kernel, f.input.data())},
-          {"exact_outcome", op.outcome(kernel.reference(), f.input.data())}};
+          {"exact_outcome", op.outcome(op.reference(kernel), f.input.data())}};
 }
 
 }  // namespace sightline

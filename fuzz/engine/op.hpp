@@ -47,6 +47,13 @@ class Op {
   virtual json case_request(const double* c) const = 0;
   // What `kernel` answers on the case, as eval would answer it.
   json outcome(const KernelSpec& kernel, const double* c) const;
+  // The kernel whose answer is shown as the exact one next to `kernel`'s (failure records,
+  // the report): `exact` by default, since most ops construct geometry that `filtered`
+  // rounds; predicate ops answer with `kernel.reference()` (filtered decides exactly).
+  virtual KernelSpec reference(const KernelSpec& kernel) const {
+    (void)kernel;
+    return KernelSpec{KernelFamily::exact, 0};
+  }
   // An SVG picture of a case and of what `kernel` answered (width x height), or empty.
   virtual std::string picture(const double* c, const KernelSpec& kernel, int width, int height) const {
     (void)c, (void)kernel, (void)width, (void)height;

@@ -376,6 +376,7 @@ class SignOp final : public Op {
   std::string name() const override { return Spec::name; }
   std::string summary() const override { return Spec::summary; }
   std::string section() const override { return "Predicates"; }
+  KernelSpec reference(const KernelSpec& kernel) const override { return kernel.reference(); }
 
   json eval(const json& request, const KernelSpec& kernel) const override {
     return with_kernel(kernel, [&](const auto& k) {
