@@ -11,7 +11,8 @@ add_library(sightline_engine STATIC
   engine/registry.cpp
   engine/scene_io.cpp
   engine/shrink.cpp
-  ops/predicate_ops.cpp)
+  ops/predicate_ops.cpp
+  ops/bsp_ops.cpp)
 target_link_libraries(sightline_engine PUBLIC sightline::sightline nlohmann_json::nlohmann_json CGAL::CGAL Threads::Threads)
 
 if(SIGHTLINE_FUZZERS)

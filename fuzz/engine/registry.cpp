@@ -2,6 +2,7 @@
 // then find it without any other change.
 #include <sightline/fuzz/engine/op.hpp>
 #include <sightline/fuzz/ops/predicate_ops.hpp>
+#include <sightline/fuzz/ops/bsp_ops.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -10,6 +11,7 @@ const std::vector<OpPtr>& ops() {
   static const std::vector<OpPtr> all = [] {
     std::vector<OpPtr> v;
     add_predicate_ops(v);
+    add_bsp_ops(v);
     return v;
   }();
   return all;

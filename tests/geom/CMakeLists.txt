@@ -2,3 +2,5 @@
 add_subdirectory(kernel)
 sightline_add_test(geom_point_test SOURCES point_test.cpp)
 sightline_add_test(geom_clip_cut_test SOURCES clip_cut_test.cpp)
+sightline_add_test(geom_bsp_tree_test SOURCES bsp/bsp_tree_test.cpp)
+sightline_add_test(geom_depth_sort_test SOURCES depth_sort/newell_test.cpp)

@@ -1,0 +1,166 @@
+// Splitting convex polygons by the plane of another polygon, the step shared by BSP trees
+// and Newell's depth sort.
+//
+// Precision: a fragment keeps its source polygon's plane (the source's own input points,
+// never its constructed vertices), and vertices are classified against a splitting plane
+// with k.side_of_plane(PlaneThroughPoints of the splitter's source). Cut points come from
+// geom/clip/cut.hpp, so the two fragments of a split (and every neighbour cut by the same
+// plane along a shared edge) get bitwise identical cut vertices. Under exact kernels all of
+// this is exact. Under inexact kernels a rounded cut vertex can land a hair on the wrong
+// side of a later splitting plane (failure mode `wrong-side-fragment`) and the fragments
+// of a polygon no longer cover exactly its area (`crack`).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <sightline/geom/clip/cut.hpp>
+#include <sightline/geom/plane.hpp>
+#include <sightline/geom/point.hpp>
+#include <sightline/geom/scene.hpp>
+#include <sightline/predicates/error.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline {
+
+// The plane of a source polygon: three of its input vertices (what predicates decide on)
+// and the equation n·x + d = 0 constructed from them (what cut points are computed from).
+// `axis` is a coordinate axis along which the polygon projects to a non-degenerate
+// polygon, and `orientation` the sign of its projection's turn there.
+template <class FT>
+struct SourcePlane {
+  PlaneThroughPoints<FT> through;
+  Plane3<FT> equation;
+  int axis;
+  Sign orientation;
+};
+
+// A convex piece of a source polygon.
+template <class FT>
+struct Fragment {
+  std::size_t source;
+  Polygon3<FT> polygon;
+};
+
+// The projection of a 3D point dropping coordinate `axis` (keeping the other two in
+// cyclic order, so orientations are consistent).
+template <class FT>
+Point2<FT> drop_axis(const Point3<FT>& p, int axis) {
+  if (axis == 0) return {p.y, p.z};
+  if (axis == 1) return {p.z, p.x};
+  return {p.x, p.y};
+}
+
+// Whether three points are collinear in 3D: all three coordinate projections degenerate.
+template <class K>
+bool collinear3(const K& k, const Point3<typename K::FT>& a, const Point3<typename K::FT>& b, const Point3<typename K::FT>& c) {
+  for (int axis = 0; axis < 3; ++axis)
+    if (k.orient2d(drop_axis(a, axis), drop_axis(b, axis), drop_axis(c, axis)) != Sign::zero) return false;
+  return true;
+}
+
+// The plane of polygon `poly` (index `index`, for messages). Checks what the scene formats
+// promise: at least three vertices, not all collinear, planar, convex (non-strictly).
+// Throws Error(wrong_arity | degenerate | bad_argument) naming the polygon otherwise.
+template <class K>
+SourcePlane<typename K::FT> source_plane(const K& k, const Polygon3<typename K::FT>& poly, std::size_t index) {
+  using FT = typename K::FT;
+  const std::string name = "polygon " + std::to_string(index);
+  if (poly.size() < 3) throw Error(ErrorCode::wrong_arity, name + " has fewer than three vertices");
+  std::size_t j = 0;
+  for (std::size_t i = 2; i < poly.size() && j == 0; ++i)
+    if (!collinear3(k, poly[0], poly[1], poly[i])) j = i;
+  std::size_t i1 = 1;
+  if (j == 0) {  // v0, v1 may coincide: try v0, vi, vj
+    for (std::size_t a = 1; a < poly.size() && j == 0; ++a)
+      for (std::size_t b = a + 1; b < poly.size() && j == 0; ++b)
+        if (!collinear3(k, poly[0], poly[a], poly[b])) i1 = a, j = b;
+  }
+  if (j == 0) throw Error(ErrorCode::degenerate, name + " is degenerate (all its vertices are collinear)");
+  SourcePlane<FT> s;
+  s.through = {poly[0], poly[i1], poly[j]};
+  for (const auto& v : poly)
+    if (k.side_of_plane(s.through, v) != Sign::zero) throw Error(ErrorCode::degenerate, name + " is not planar");
+  const Vector3<FT> n = cross(poly[i1] - poly[0], poly[j] - poly[0]);
+  s.equation = {n, FT(-dot(n, Vector3<FT>{poly[0].x, poly[0].y, poly[0].z}))};
+  s.axis = 2;
+  for (int axis = 2; axis >= 0; --axis) {
+    const Sign o = k.orient2d(drop_axis(poly[0], axis), drop_axis(poly[i1], axis), drop_axis(poly[j], axis));
+    if (o != Sign::zero) {
+      s.axis = axis, s.orientation = o;
+      break;
+    }
+  }
+  // Convex: no turn of the projected boundary against the polygon's orientation.
+  const std::size_t n_v = poly.size();
+  for (std::size_t i = 0; i < n_v; ++i) {
+    const Sign t = k.orient2d(drop_axis(poly[i], s.axis), drop_axis(poly[(i + 1) % n_v], s.axis),
+                              drop_axis(poly[(i + 2) % n_v], s.axis));
+    if (t != Sign::zero && t != s.orientation) throw Error(ErrorCode::degenerate, name + " is not convex");
+  }
+  return s;
+}
+
+// Every polygon's plane, in scene order.
+template <class K>
+std::vector<SourcePlane<typename K::FT>> source_planes(const K& k, const Scene<typename K::FT>& scene) {
+  std::vector<SourcePlane<typename K::FT>> out;
+  out.reserve(scene.polygons.size());
+  for (std::size_t i = 0; i < scene.polygons.size(); ++i) out.push_back(source_plane(k, scene.polygons[i], i));
+  return out;
+}
+
+// Where a polygon lies with respect to a plane.
+enum class PlaneSide { front, back, coplanar, straddling };
+
+// Classifies `poly` against plane `h` (exact predicates on the stored vertices); the
+// vertex signs go to `signs` for split().
+template <class K>
+PlaneSide classify(const K& k, const PlaneThroughPoints<typename K::FT>& h, const Polygon3<typename K::FT>& poly,
+                   std::vector<Sign>& signs) {
+  signs.resize(poly.size());
+  bool pos = false, neg = false;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    signs[i] = k.side_of_plane(h, poly[i]);
+    pos = pos || signs[i] == Sign::positive;
+    neg = neg || signs[i] == Sign::negative;
+  }
+  if (pos && neg) return PlaneSide::straddling;
+  if (pos) return PlaneSide::front;
+  if (neg) return PlaneSide::back;
+  return PlaneSide::coplanar;
+}
+
+// Splits a straddling polygon with vertex signs `signs` against plane `h` into its front
+// and back parts. Vertices on the plane go to both; each crossing edge gets its canonical
+// cut (the same bits from both sides and from every polygon sharing the edge).
+template <class K>
+void split_polygon(const K& k, const Plane3<typename K::FT>& h, const Polygon3<typename K::FT>& poly,
+                   const std::vector<Sign>& signs, Polygon3<typename K::FT>& front, Polygon3<typename K::FT>& back) {
+  using FT = typename K::FT;
+  front.clear(), back.clear();
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = (i + 1) % n;
+    const Sign si = signs[i], sj = signs[j];
+    if (si != Sign::negative) front.push_back(poly[i]);
+    if (si != Sign::positive) back.push_back(poly[i]);
+    if ((si == Sign::positive && sj == Sign::negative) || (si == Sign::negative && sj == Sign::positive)) {
+      const FT fa = plane_value(h, poly[i]), fb = plane_value(h, poly[j]);
+      Point3<FT> x;
+      if (k.compare(fa, fb) == Sign::zero) {
+        // The rounded plane values cannot tell where the edge crosses (an inexact kernel
+        // only): cut at the canonical endpoint, still the same bits from both sides.
+        x = compare_lexicographic(k, poly[i], poly[j]) != Sign::positive ? poly[i] : poly[j];
+      } else {
+        x = canonical_cut(k, poly[i], poly[j], fa, fb).apply(poly[i], poly[j]);
+      }
+      front.push_back(x);
+      back.push_back(x);
+    }
+  }
+}
+
+}  // namespace sightline
