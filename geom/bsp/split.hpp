@@ -79,20 +79,17 @@ SourcePlane<typename K::FT> source_plane(const K& k, const Polygon3<typename K::
         if (!collinear3(k, poly[0], poly[a], poly[b])) i1 = a, j = b;
   }
   if (j == 0) throw Error(ErrorCode::degenerate, name + " is degenerate (all its vertices are collinear)");
-  SourcePlane<FT> s;
-  s.through = {poly[0], poly[i1], poly[j]};
-  for (const auto& v : poly)
-    if (k.side_of_plane(s.through, v) != Sign::zero) throw Error(ErrorCode::degenerate, name + " is not planar");
+  const PlaneThroughPoints<FT> through{poly[0], poly[i1], poly[j]};
+  for (std::size_t v = 1; v < poly.size(); ++v)  // the defining points are on it by definition
+    if (v != i1 && v != j && k.side_of_plane(through, poly[v]) != Sign::zero) throw Error(ErrorCode::degenerate, name + " is not planar");
   const Vector3<FT> n = cross(poly[i1] - poly[0], poly[j] - poly[0]);
-  s.equation = {n, FT(-dot(n, Vector3<FT>{poly[0].x, poly[0].y, poly[0].z}))};
-  s.axis = 2;
-  for (int axis = 2; axis >= 0; --axis) {
-    const Sign o = k.orient2d(drop_axis(poly[0], axis), drop_axis(poly[i1], axis), drop_axis(poly[j], axis));
-    if (o != Sign::zero) {
-      s.axis = axis, s.orientation = o;
-      break;
-    }
+  int axis = 2;
+  Sign orientation = Sign::zero;
+  for (int a = 2; a >= 0 && orientation == Sign::zero; --a) {
+    orientation = k.orient2d(drop_axis(poly[0], a), drop_axis(poly[i1], a), drop_axis(poly[j], a));
+    axis = a;
   }
+  const SourcePlane<FT> s{through, Plane3<FT>{n, FT(-dot(n, Vector3<FT>{poly[0].x, poly[0].y, poly[0].z}))}, axis, orientation};
   // Convex: no turn of the projected boundary against the polygon's orientation.
   const std::size_t n_v = poly.size();
   for (std::size_t i = 0; i < n_v; ++i) {
@@ -149,14 +146,11 @@ void split_polygon(const K& k, const Plane3<typename K::FT>& h, const Polygon3<t
     if (si != Sign::positive) back.push_back(poly[i]);
     if ((si == Sign::positive && sj == Sign::negative) || (si == Sign::negative && sj == Sign::positive)) {
       const FT fa = plane_value(h, poly[i]), fb = plane_value(h, poly[j]);
-      Point3<FT> x;
-      if (k.compare(fa, fb) == Sign::zero) {
-        // The rounded plane values cannot tell where the edge crosses (an inexact kernel
-        // only): cut at the canonical endpoint, still the same bits from both sides.
-        x = compare_lexicographic(k, poly[i], poly[j]) != Sign::positive ? poly[i] : poly[j];
-      } else {
-        x = canonical_cut(k, poly[i], poly[j], fa, fb).apply(poly[i], poly[j]);
-      }
+      // When the rounded plane values cannot tell where the edge crosses (an inexact kernel
+      // only), cut at the canonical endpoint: still the same bits from both sides.
+      const Point3<FT> x = k.compare(fa, fb) == Sign::zero
+                               ? (compare_lexicographic(k, poly[i], poly[j]) != Sign::positive ? poly[i] : poly[j])
+                               : canonical_cut(k, poly[i], poly[j], fa, fb).apply(poly[i], poly[j]);
       front.push_back(x);
       back.push_back(x);
     }

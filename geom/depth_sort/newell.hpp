@@ -22,6 +22,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <deque>
+#include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -82,12 +84,10 @@ class NewellSort {
           continue;
         }
         // Undecided, or a cycle: split a straddling one by the other's plane.
-        const SourcePlane<FT>& hp = planes_->at(p.fragment.source);
-        const SourcePlane<FT>& hq = planes_->at(q.fragment.source);
-        if (classify(k_, hp.through, q.fragment.polygon, signs) == PlaneSide::straddling) {
-          replace_by_split(list, j, hp, signs, out, live, frag_limit);
-        } else if (classify(k_, hq.through, p.fragment.polygon, signs) == PlaneSide::straddling) {
-          replace_by_split(list, 0, hq, signs, out, live, frag_limit);
+        if (straddles(q, p.fragment.source, signs)) {
+          replace_by_split(list, j, p.fragment.source, signs, out, live, frag_limit);
+        } else if (straddles(p, q.fragment.source, signs)) {
+          replace_by_split(list, 0, q.fragment.source, signs, out, live, frag_limit);
         } else {
           fallback(list, out);
           return out;
@@ -107,22 +107,28 @@ class NewellSort {
     FT zmin, zmax, xmin, xmax, ymin, ymax;
     Sign eye;  // the eye's side of the fragment's plane
     bool moved = false;
+    // The planes (by source) that cut this fragment out, and its side of each: known by
+    // construction, so a rounded cut vertex cannot make the piece straddle that plane
+    // again (which would split it forever in inexact kernels).
+    std::vector<std::pair<std::size_t, Sign>> cut_by{};
   };
+  static std::optional<Sign> known_side(const Item& it, std::size_t plane) {
+    for (const auto& [p, s] : it.cut_by)
+      if (p == plane) return s;
+    return std::nullopt;
+  }
 
   Item make_item(Fragment<FT> f) {
-    Item it{std::move(f), {}, {}, {}, {}, {}, {}, Sign::zero, false};
-    bool first = true;
-    for (const auto& v : it.fragment.polygon) {
+    const Sign eye = eye_side(k_, view_, planes_->at(f.source));
+    const FT z0 = view_depth(view_, f.polygon.at(0));
+    const Point2<FT> s0 = screen_point(k_, view_, f.polygon[0]);
+    Item it{std::move(f), z0, z0, s0.x, s0.x, s0.y, s0.y, eye, false};
+    for (std::size_t i = 1; i < it.fragment.polygon.size(); ++i) {
+      const auto& v = it.fragment.polygon[i];
       const FT z = view_depth(view_, v);
       const Point2<FT> s = screen_point(k_, view_, v);
-      if (first) {
-        it.zmin = it.zmax = z, it.xmin = it.xmax = s.x, it.ymin = it.ymax = s.y;
-        first = false;
-        continue;
-      }
       widen(it.zmin, it.zmax, z), widen(it.xmin, it.xmax, s.x), widen(it.ymin, it.ymax, s.y);
     }
-    it.eye = eye_side(k_, view_, planes_->at(it.fragment.source));
     return it;
   }
   void widen(FT& lo, FT& hi, const FT& v) const {
@@ -143,11 +149,14 @@ class NewellSort {
   // Tests 4 and 5: P entirely on the far side of Q's plane, or Q entirely on the eye's
   // side of P's plane (closed sides).
   bool plane_tests(const Item& p, const Item& q) const {
-    if (all_on_side(planes_->at(q.fragment.source), p.fragment.polygon, negate(q.eye))) return true;
-    return all_on_side(planes_->at(p.fragment.source), q.fragment.polygon, p.eye);
+    if (all_on_side(q.fragment.source, p, negate(q.eye))) return true;
+    return all_on_side(p.fragment.source, q, p.eye);
   }
-  bool all_on_side(const SourcePlane<FT>& h, const Polygon3<FT>& poly, Sign side) const {
-    for (const auto& v : poly) {
+  bool all_on_side(std::size_t plane, const Item& it, Sign side) const {
+    if (it.fragment.source == plane) return true;  // in the plane
+    if (const auto known = known_side(it, plane)) return *known == side;
+    const SourcePlane<FT>& h = planes_->at(plane);
+    for (const auto& v : it.fragment.polygon) {
       const Sign s = k_.side_of_plane(h.through, v);
       if (s != Sign::zero && s != side) return false;
     }
@@ -184,15 +193,24 @@ class NewellSort {
     return pos ? Sign::positive : (neg ? Sign::negative : Sign::zero);
   }
 
-  void replace_by_split(std::deque<Item>& list, std::size_t index, const SourcePlane<FT>& h, const std::vector<Sign>& signs,
+  bool straddles(const Item& it, std::size_t plane, std::vector<Sign>& signs) const {
+    if (it.fragment.source == plane || known_side(it, plane)) return false;
+    return classify(k_, planes_->at(plane).through, it.fragment.polygon, signs) == PlaneSide::straddling;
+  }
+
+  void replace_by_split(std::deque<Item>& list, std::size_t index, std::size_t plane, const std::vector<Sign>& signs,
                         DepthSortResult<FT>& out, std::size_t& live, std::size_t limit) {
     Fragment<FT> a{list[index].fragment.source, {}}, b{list[index].fragment.source, {}};
-    split_polygon(k_, h.equation, list[index].fragment.polygon, signs, a.polygon, b.polygon);
+    split_polygon(k_, planes_->at(plane).equation, list[index].fragment.polygon, signs, a.polygon, b.polygon);
+    auto cut_a = list[index].cut_by, cut_b = cut_a;
+    cut_a.push_back({plane, Sign::positive}), cut_b.push_back({plane, Sign::negative});
     ++out.splits;
     if (++live > limit)
       throw Error(ErrorCode::out_of_range, "depth sort: more than " + std::to_string(limit) + " fragments (the fragment limit)");
     list[index] = make_item(std::move(a));
+    list[index].cut_by = std::move(cut_a);
     list.insert(list.begin() + static_cast<std::ptrdiff_t>(index) + 1, make_item(std::move(b)));
+    list[index + 1].cut_by = std::move(cut_b);
     // Keep the farthest-first start order among the two pieces and the head.
     if (index == 0 && k_.compare(list[1].zmax, list[0].zmax) == Sign::positive) std::swap(list[0], list[1]);
   }

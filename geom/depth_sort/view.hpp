@@ -22,27 +22,25 @@ namespace sightline {
 template <class FT>
 struct View {
   bool at_infinity = false;
-  Point3<FT> eye{};      // the eye (perspective views)
-  Vector3<FT> axis{};    // depth grows along it; for views at infinity, the rays' direction
-  Vector3<FT> right{}, up{};  // the screen frame: axis, right, up are linearly independent
+  Point3<FT> eye;           // the eye (perspective views)
+  Vector3<FT> axis;         // depth grows along it; for views at infinity, the rays' direction
+  Vector3<FT> right, up;    // the screen frame: axis, right, up are linearly independent
 };
 
 inline Sign negate(Sign s) { return s == Sign::positive ? Sign::negative : (s == Sign::negative ? Sign::positive : Sign::zero); }
 
 namespace detail {
-// right = axis × e for the first coordinate axis e not parallel to `axis`, up = right × axis.
+// The view of `axis` with right = axis × e for the first coordinate axis e not parallel to
+// it, and up = right × axis.
 template <class K>
-void screen_frame(const K& k, View<typename K::FT>& v) {
+View<typename K::FT> with_frame(const K& k, bool at_infinity, const Point3<typename K::FT>& eye, const Vector3<typename K::FT>& axis) {
   using FT = typename K::FT;
-  const FT zero = FT(v.axis.x - v.axis.x), one = FT(zero + k.number(1));
+  const FT zero = FT(axis.x - axis.x), one = FT(zero + k.number(1));
   const Vector3<FT> axes[3] = {{zero, zero, one}, {zero, one, zero}, {one, zero, zero}};
   for (const auto& e : axes) {
-    const Vector3<FT> r = cross(v.axis, e);
-    if (k.sign(r.x) != Sign::zero || k.sign(r.y) != Sign::zero || k.sign(r.z) != Sign::zero) {
-      v.right = r;
-      v.up = cross(r, v.axis);
-      return;
-    }
+    const Vector3<FT> r = cross(axis, e);
+    if (k.sign(r.x) != Sign::zero || k.sign(r.y) != Sign::zero || k.sign(r.z) != Sign::zero)
+      return View<FT>{at_infinity, eye, axis, r, cross(r, axis)};
   }
   throw Error(ErrorCode::degenerate, "view: the view direction is zero");
 }
@@ -60,15 +58,12 @@ FT view_depth(const View<FT>& v, const Point3<FT>& p) {
 template <class K>
 View<typename K::FT> view_from_eye(const K& k, const Scene<typename K::FT>& scene, const Point3<typename K::FT>& eye) {
   using FT = typename K::FT;
-  View<FT> v;
-  v.eye = eye;
   Vector3<FT> sum{FT(eye.x - eye.x), FT(eye.x - eye.x), FT(eye.x - eye.x)};
   std::size_t count = 0;
   for (const auto& poly : scene.polygons)
     for (const auto& p : poly) sum = sum + (p - eye), ++count;
   if (count == 0) throw Error(ErrorCode::degenerate, "view: the scene is empty");
-  v.axis = sum;
-  detail::screen_frame(k, v);
+  const View<FT> v = detail::with_frame(k, false, eye, sum);
   for (const auto& poly : scene.polygons)
     for (const auto& p : poly)
       if (k.sign(view_depth(v, p)) != Sign::positive)
@@ -79,12 +74,7 @@ View<typename K::FT> view_from_eye(const K& k, const Scene<typename K::FT>& scen
 // A view along direction d at infinity. Throws Error(degenerate) for d = 0.
 template <class K>
 View<typename K::FT> view_from_direction(const K& k, const Vector3<typename K::FT>& d) {
-  View<typename K::FT> v;
-  v.at_infinity = true;
-  v.axis = d;
-  v.eye = {d.x, d.y, d.z};
-  detail::screen_frame(k, v);
-  return v;
+  return detail::with_frame(k, true, Point3<typename K::FT>{d.x, d.y, d.z}, d);
 }
 
 // The side of the plane the eye is on (zero: the eye is in the plane, which it sees edge-on).
