@@ -10,6 +10,7 @@
 #include <sightline/predicates/error.hpp>
 
 #include "fuzz_command.hpp"
+#include "render.hpp"
 #include "report.hpp"
 
 int main(int argc, char** argv) {
@@ -49,6 +50,23 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--seed", report.seed, "seed")->capture_default_str();
   report_cmd->add_option("--markdown", report.markdown, "also write the failure-mode catalogue (markdown) to this file");
 
+  RenderOptions render;
+  std::string render_eye, render_target, render_up, render_size = "800x600";
+  auto* render_cmd = app.add_subcommand("render", "draw a mesh (OFF, OBJ, STL, PLY) as an SVG of its visible surfaces (docs/bsp.md)");
+  render_cmd->add_option("mesh", render.mesh, "the mesh file")->required();
+  render_cmd->add_option("-o,--out", render.out, "the SVG to write (default: the mesh's name with .svg)");
+  render_cmd->add_option("--eye", render_eye, "eye point x,y,z (default: framing the bounding box)");
+  render_cmd->add_option("--target", render_target, "point looked at x,y,z (default: the bounding box's centre)");
+  render_cmd->add_option("--up", render_up, "up direction x,y,z (default 0,1,0)");
+  render_cmd->add_option("--fov", render.fov, "vertical field of view in degrees")->capture_default_str();
+  render_cmd->add_flag("--ortho", render.ortho, "orthographic projection along target - eye");
+  render_cmd->add_option("--method", render.method, "bsp, newell or painter")->capture_default_str();
+  render_cmd->add_option("--key", render.painter_key, "painter's depth key: centroid, min or max")->capture_default_str();
+  render_cmd->add_option("--kernel", render.kernel, "the kernel that orders the polygons")->capture_default_str();
+  render_cmd->add_option("--size", render_size, "picture size WxH in pixels")->capture_default_str();
+  render_cmd->add_flag("--outline", render.outline, "draw polygon outlines");
+  render_cmd->add_option("--color-by", render.color_by, "normal (flat shading) or id (a colour per face)")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -57,6 +75,20 @@ int main(int argc, char** argv) {
 
   try {
     if (eval->parsed()) return eval_stream(std::cin, std::cout);
+    if (render_cmd->parsed()) {
+      if (!render_eye.empty()) render.eye = parse_triple(render_eye, "--eye");
+      if (!render_target.empty()) render.target = parse_triple(render_target, "--target");
+      if (!render_up.empty()) render.up = parse_triple(render_up, "--up");
+      parse_size(render_size, render.width, render.height);
+      if (render.out.empty()) {
+        const auto dot = render.mesh.find_last_of('.');
+        render.out = (dot == std::string::npos ? render.mesh : render.mesh.substr(0, dot)) + ".svg";
+      }
+      std::string log;
+      const int rc = run_render(render, &log);
+      std::cerr << log << "\n";
+      return rc;
+    }
     if (kernels->parsed()) {
       std::cout << "kernels:\n";
       for (const auto& k : kernel_catalogue())

@@ -1,0 +1,274 @@
+// sightline render: read a mesh with CGAL's polygon-soup reader, order its faces back to
+// front with the chosen method in the chosen kernel, and write flat-shaded SVG polygons.
+// The order is computed on the input coordinates; the camera projection to the picture
+// (a drawing, not a decision) is done in double here.
+#include "render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/kernel_spec.hpp>
+#include <sightline/fuzz/engine/scene_io.hpp>
+#include <sightline/fuzz/engine/with_kernel.hpp>
+#include <sightline/geom/bsp/bsp_tree.hpp>
+#include <sightline/geom/depth_sort/newell.hpp>
+#include <sightline/geom/depth_sort/painter.hpp>
+#include <sightline/predicates/error.hpp>
+
+namespace sightline {
+namespace {
+
+using V3 = std::array<double, 3>;
+V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+V3 add(V3 a, V3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+V3 mul(double s, V3 a) { return {s * a[0], s * a[1], s * a[2]}; }
+double dotd(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V3 crossd(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+double norm(V3 a) { return std::sqrt(dotd(a, a)); }
+
+struct Camera {
+  V3 eye, forward, right, up;
+  bool ortho;
+  double focal;       // pixels per unit of x/z (perspective) or per unit of x (ortho)
+  double cx, cy;
+  std::array<double, 2> project(V3 p) const {
+    const V3 d = sub(p, eye);
+    const double x = dotd(d, right), y = dotd(d, up), z = dotd(d, forward);
+    if (ortho) return {cx + focal * x, cy - focal * y};
+    return {cx + focal * x / z, cy - focal * y / z};
+  }
+};
+
+std::string hex_color(double r, double g, double b) {
+  char buf[8];
+  auto c = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c(r), c(g), c(b));
+  return buf;
+}
+
+// A distinct colour per polygon id (for tests and debugging): the id's bits spread over
+// the three channels, 3 bits each, 512 colours.
+std::string id_color(std::size_t id) {
+  const std::size_t v = (id * 2654435761u) % 512;
+  return hex_color(((v >> 6) & 7) / 7.0, ((v >> 3) & 7) / 7.0, (v & 7) / 7.0);
+}
+
+struct Face {
+  std::vector<V3> points;
+  std::size_t id;  // the face's index in the file
+};
+
+// Faces that the scene model accepts: triangles as they are, other faces fanned into
+// triangles when they are not planar and convex; faces with all vertices collinear are
+// dropped (counted).
+template <class K>
+std::vector<Face> usable_faces(const K& k, const io::PolygonSoup& soup, std::size_t& dropped, std::size_t& fanned) {
+  std::vector<Face> out;
+  for (std::size_t f = 0; f < soup.faces.size(); ++f) {
+    std::vector<V3> pts;
+    for (std::size_t i : soup.faces[f]) pts.push_back(soup.points[i]);
+    Polygon3<typename K::FT> poly;
+    for (const auto& p : pts) poly.push_back({k.number(p[0]), k.number(p[1]), k.number(p[2])});
+    try {
+      source_plane(k, poly, f);
+      out.push_back({pts, f});
+    } catch (const Error&) {
+      if (pts.size() == 3) {
+        ++dropped;
+        continue;
+      }
+      ++fanned;
+      for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+        Polygon3<typename K::FT> tri{poly[0], poly[i], poly[i + 1]};
+        try {
+          source_plane(k, tri, f);
+          out.push_back({{pts[0], pts[i], pts[i + 1]}, f});
+        } catch (const Error&) {
+          ++dropped;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+struct Painted {
+  std::size_t face;  // index into the usable faces
+  std::vector<V3> points;
+};
+
+template <class K>
+std::vector<Painted> order_faces(const K& k, const std::vector<Face>& faces, const RenderOptions& o, const Camera& cam,
+                                 std::size_t& splits) {
+  using FT = typename K::FT;
+  Scene<FT> scene;
+  for (const auto& f : faces) {
+    Polygon3<FT> poly;
+    for (const auto& p : f.points) poly.push_back({k.number(p[0]), k.number(p[1]), k.number(p[2])});
+    scene.polygons.push_back(std::move(poly));
+  }
+  const Point3<FT> eye{k.number(cam.eye[0]), k.number(cam.eye[1]), k.number(cam.eye[2])};
+  const Vector3<FT> dir{k.number(cam.forward[0]), k.number(cam.forward[1]), k.number(cam.forward[2])};
+  auto to_double = [&](const Polygon3<FT>& poly) {
+    std::vector<V3> pts;
+    for (const auto& p : poly) pts.push_back({k.to_double(p.x), k.to_double(p.y), k.to_double(p.z)});
+    return pts;
+  };
+  std::vector<Painted> out;
+  if (o.method == "bsp") {
+    BspTree<K> tree(k, scene, BspOptions{});
+    splits = tree.stats().splits;
+    const auto order = o.ortho ? tree.back_to_front_direction(dir) : tree.back_to_front(eye);
+    for (std::size_t f : order) out.push_back({tree.fragments()[f].source, to_double(tree.fragments()[f].polygon)});
+    return out;
+  }
+  const View<FT> view = o.ortho ? view_from_direction(k, dir) : view_from_eye(k, scene, eye);
+  if (o.method == "newell") {
+    const auto r = newell_sort(k, scene, view);
+    splits = r.splits;
+    for (const auto& f : r.fragments) out.push_back({f.source, to_double(f.polygon)});
+    return out;
+  }
+  const PainterKey key = o.painter_key == "min" ? PainterKey::min : o.painter_key == "max" ? PainterKey::max : PainterKey::centroid;
+  for (std::size_t i : painter_order(k, scene, view, key)) out.push_back({i, to_double(scene.polygons[i])});
+  return out;
+}
+
+}  // namespace
+
+std::array<double, 3> parse_triple(const std::string& text, const std::string& what) {
+  std::array<double, 3> v{};
+  std::stringstream ss(text);
+  std::string part;
+  int n = 0;
+  while (std::getline(ss, part, ',')) {
+    if (n == 3) throw Error(ErrorCode::wrong_arity, what + " \"" + text + "\": expected three numbers x,y,z");
+    std::size_t used = 0;
+    try {
+      v[n] = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != part.size()) throw Error(ErrorCode::bad_argument, what + " \"" + text + "\": \"" + part + "\" is not a number");
+    if (!std::isfinite(v[n])) throw Error(ErrorCode::non_finite, what + " \"" + text + "\": coordinates must be finite");
+    ++n;
+  }
+  if (n != 3) throw Error(ErrorCode::wrong_arity, what + " \"" + text + "\": expected three numbers x,y,z");
+  return v;
+}
+
+void parse_size(const std::string& text, int& width, int& height) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 8 || h < 8 || w > 16384 ||
+      h > 16384)
+    throw Error(ErrorCode::bad_argument, "--size \"" + text + "\": expected WxH, each between 8 and 16384 pixels");
+  width = w, height = h;
+}
+
+int run_render(const RenderOptions& o, std::string* log) {
+  if (o.method != "bsp" && o.method != "newell" && o.method != "painter")
+    throw Error(ErrorCode::bad_argument, "--method \"" + o.method + "\": expected bsp, newell or painter");
+  if (o.painter_key != "centroid" && o.painter_key != "min" && o.painter_key != "max")
+    throw Error(ErrorCode::bad_argument, "--key \"" + o.painter_key + "\": expected centroid, min or max");
+  if (o.color_by != "normal" && o.color_by != "id") throw Error(ErrorCode::bad_argument, "--color-by \"" + o.color_by + "\": expected normal or id");
+  if (!(o.fov > 0 && o.fov < 179)) throw Error(ErrorCode::bad_argument, "--fov must be between 0 and 179 degrees");
+  const KernelSpec spec = parse_kernel(o.kernel);
+  const io::PolygonSoup soup = io::read_polygon_soup_file(o.mesh);
+
+  std::size_t dropped = 0, fanned = 0;
+  const std::vector<Face> faces = with_kernel(spec, [&](const auto& k) { return usable_faces(k, soup, dropped, fanned); });
+  if (faces.empty()) throw Error(ErrorCode::degenerate, "mesh \"" + o.mesh + "\": every face is degenerate; nothing to draw");
+
+  // The camera: by default it looks at the bounding box's centre from above-front-right,
+  // far enough that the bounding sphere fills the picture.
+  V3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (const auto& f : faces)
+    for (const auto& p : f.points)
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  const V3 centre = mul(0.5, add(lo, hi));
+  const double radius = std::max(0.5 * norm(sub(hi, lo)), 1e-300);
+  const V3 target = o.target ? *o.target : centre;
+  V3 up = o.up ? *o.up : V3{0, 1, 0};
+  const double half_fov = o.fov * 3.14159265358979323846 / 360;
+  V3 eye;
+  if (o.eye) {
+    eye = *o.eye;
+  } else {
+    const V3 dir = mul(1 / norm(V3{0.9, 0.7, 1.3}), V3{0.9, 0.7, 1.3});
+    eye = add(target, mul(1.15 * radius / std::sin(half_fov), dir));
+  }
+  const V3 view = sub(target, eye);
+  if (!(norm(view) > 0)) throw Error(ErrorCode::degenerate, "camera: the eye and the target coincide");
+  Camera cam;
+  cam.eye = eye, cam.ortho = o.ortho;
+  cam.forward = mul(1 / norm(view), view);
+  V3 right = crossd(cam.forward, up);
+  if (!o.up && norm(right) < 1e-9) up = V3{0, 0, 1}, right = crossd(cam.forward, up);
+  if (!(norm(right) > 1e-12 * norm(up))) throw Error(ErrorCode::degenerate, "camera: the up vector is parallel to the view direction");
+  cam.right = mul(1 / norm(right), right);
+  cam.up = crossd(cam.right, cam.forward);
+  cam.cx = o.width / 2.0, cam.cy = o.height / 2.0;
+  if (o.ortho) {
+    cam.focal = 0.5 * std::min(o.width, o.height) / (1.1 * radius);
+  } else {
+    cam.focal = 0.5 * o.height / std::tan(half_fov);
+    for (const auto& f : faces)
+      for (const auto& p : f.points)
+        if (!(dotd(sub(p, eye), cam.forward) > 0))
+          throw Error(ErrorCode::degenerate,
+                      "camera: part of the mesh is behind the eye (perspective rendering needs the whole mesh in front); move --eye back or use --ortho");
+  }
+
+  std::size_t splits = 0;
+  const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, faces, o, cam, splits); });
+
+  std::ostringstream svg;
+  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height << "\" viewBox=\"0 0 "
+      << o.width << " " << o.height << "\">\n";
+  svg << "<!-- sightline render: " << faces.size() << " faces, " << painted.size() << " fragments painted back to front by "
+      << o.method << " in kernel " << spec.name() << " -->\n";
+  svg << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  const V3 light = mul(-1, cam.forward);
+  char buf[64];
+  for (const auto& p : painted) {
+    const Face& face = faces[p.face];
+    // Flat shading by the source face's normal (two-sided: the side facing the eye).
+    const V3 n = crossd(sub(face.points[1], face.points[0]), sub(face.points[2], face.points[0]));
+    const V3 to_eye = o.ortho ? light : sub(eye, face.points[0]);
+    const double ln = norm(n);
+    const double lambert = ln > 0 ? std::fabs(dotd(n, to_eye)) / (ln * norm(to_eye)) : 0;
+    if (!o.ortho && ln > 0 && dotd(n, to_eye) == 0) continue;  // edge-on: no area
+    const double s = 0.25 + 0.75 * lambert;
+    const std::string fill = o.color_by == "id" ? id_color(face.id) : hex_color(0.55 * s + 0.05, 0.68 * s + 0.05, 0.85 * s + 0.05);
+    svg << "<polygon points=\"";
+    for (std::size_t i = 0; i < p.points.size(); ++i) {
+      const auto q = cam.project(p.points[i]);
+      std::snprintf(buf, sizeof buf, "%s%.3f,%.3f", i ? " " : "", q[0], q[1]);
+      svg << buf;
+    }
+    // A hairline stroke in the fill colour hides anti-aliasing seams between neighbours.
+    svg << "\" fill=\"" << fill << "\" stroke=\"" << (o.outline ? std::string("#1a1a1a") : fill) << "\" stroke-width=\""
+        << (o.outline ? "0.6" : "0.35") << "\" stroke-linejoin=\"round\" data-face=\"" << face.id << "\"/>\n";
+  }
+  svg << "</svg>\n";
+
+  std::ofstream out(o.out, std::ios::binary);
+  if (!out) throw Error(ErrorCode::io_error, "cannot write \"" + o.out + "\"");
+  out << svg.str();
+  if (!out) throw Error(ErrorCode::io_error, "cannot write \"" + o.out + "\"");
+  if (log) {
+    *log = "sightline render: " + std::to_string(faces.size()) + " faces (" + std::to_string(dropped) + " degenerate dropped, " +
+           std::to_string(fanned) + " non-planar fanned), " + std::to_string(painted.size()) + " fragments (" + std::to_string(splits) +
+           " splits) by " + o.method + " in " + spec.name() + " -> " + o.out;
+  }
+  return 0;
+}
+
+}  // namespace sightline

@@ -1,0 +1,33 @@
+// `sightline render MESH -o out.svg`: hidden-surface removal by list priority (a BSP tree,
+// Newell's depth sort or a painter's sort, in any kernel), written as an SVG of flat-shaded
+// polygons painted back to front.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace sightline {
+
+struct RenderOptions {
+  std::string mesh;
+  std::string out;
+  std::optional<std::array<double, 3>> eye, target, up;
+  double fov = 40;  // vertical field of view, degrees
+  bool ortho = false;
+  std::string method = "bsp";  // bsp | newell | painter
+  std::string painter_key = "centroid";
+  std::string kernel = "exact";
+  int width = 800, height = 600;
+  bool outline = false;
+  std::string color_by = "normal";  // normal | id
+};
+
+// Parses "x,y,z" and "WxH" (Error(bad_argument) otherwise).
+std::array<double, 3> parse_triple(const std::string& text, const std::string& what);
+void parse_size(const std::string& text, int& width, int& height);
+
+// Renders; prints one line of statistics to `log`. Throws sightline::Error.
+int run_render(const RenderOptions& options, std::string* log);
+
+}  // namespace sightline
