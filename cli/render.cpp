@@ -54,7 +54,7 @@ std::string hex_color(double r, double g, double b) {
 // A distinct colour per polygon id (for tests and debugging): the id's bits spread over
 // the three channels, 3 bits each, 512 colours.
 std::string id_color(std::size_t id) {
-  const std::size_t v = (id * 2654435761u) % 512;
+  const std::size_t v = ((id + 1) * 2654435761u) % 511 + 1;  // never black
   return hex_color(((v >> 6) & 7) / 7.0, ((v >> 3) & 7) / 7.0, (v & 7) / 7.0);
 }
 
@@ -234,6 +234,16 @@ int run_render(const RenderOptions& o, std::string* log) {
       << o.width << " " << o.height << "\">\n";
   svg << "<!-- sightline render: " << faces.size() << " faces, " << painted.size() << " fragments painted back to front by "
       << o.method << " in kernel " << spec.name() << " -->\n";
+  // The camera, so that a reader (or the tests) can cast the picture's rays again.
+  auto triple = [](const V3& v) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%.17g,%.17g,%.17g", v[0], v[1], v[2]);
+    return std::string(b);
+  };
+  char cam_buf[160];
+  std::snprintf(cam_buf, sizeof cam_buf, "focal=\"%.17g\" cx=\"%.17g\" cy=\"%.17g\" ortho=\"%d\"", cam.focal, cam.cx, cam.cy, o.ortho ? 1 : 0);
+  svg << "<metadata id=\"sightline-camera\" eye=\"" << triple(cam.eye) << "\" forward=\"" << triple(cam.forward) << "\" right=\""
+      << triple(cam.right) << "\" up=\"" << triple(cam.up) << "\" " << cam_buf << "/>\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
   const V3 light = mul(-1, cam.forward);
   char buf[64];

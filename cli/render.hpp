@@ -17,7 +17,7 @@ struct RenderOptions {
   bool ortho = false;
   std::string method = "bsp";  // bsp | newell | painter
   std::string painter_key = "centroid";
-  std::string kernel = "exact";
+  std::string kernel = "filtered";  // exact decisions at double speed; "exact" also makes cut points exact
   int width = 800, height = 600;
   bool outline = false;
   std::string color_by = "normal";  // normal | id

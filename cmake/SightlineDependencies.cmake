@@ -17,3 +17,7 @@ endif()
 if(SIGHTLINE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+# The render test parses SVG with a real XML parser (Debian libtinyxml2-dev).
+if(SIGHTLINE_BUILD_TESTS)
+  pkg_check_modules(SL_TINYXML2 IMPORTED_TARGET tinyxml2)
+endif()

@@ -10,3 +10,12 @@ if(CHROMIUM)
   add_dependencies(report_browser_test sightline_cli)
   gtest_discover_tests(report_browser_test TEST_PREFIX browser. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()
+# sightline render: the SVG parsed with tinyxml2, rasterized with rsvg-convert, its pixels
+# checked against exact ray casts.
+if(SL_TINYXML2_FOUND)
+  find_program(RSVG_CONVERT rsvg-convert)
+  sightline_add_test(render_test SOURCES render_test.cpp LIBS PkgConfig::SL_TINYXML2 PNG::PNG)
+  target_compile_definitions(render_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>"
+    SIGHTLINE_SCENES="${PROJECT_SOURCE_DIR}/docs/bsp" RSVG_CONVERT="${RSVG_CONVERT}")
+  add_dependencies(render_test sightline_cli)
+endif()
