@@ -20,3 +20,8 @@ target_compile_definitions(predicates_bench PRIVATE
 # the exact answer, generation included). Target: >= 2 million.
 add_executable(fuzz_throughput_bench fuzz_throughput_bench.cpp)
 target_link_libraries(fuzz_throughput_bench PRIVATE sightline_engine benchmark::benchmark)
+
+# BSP trees and depth sorts: fragments per polygon per heuristic, speed per kernel
+# (bench/run_bsp.sh).
+add_executable(bsp_bench bsp_bench.cpp)
+target_link_libraries(bsp_bench PRIVATE sightline::sightline benchmark::benchmark)

@@ -20,6 +20,7 @@
 #include <sightline/geom/bsp/split.hpp>
 #include <sightline/geom/depth_sort/view.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
+#include <sightline/geom/kernel/filtered_kernel.hpp>
 #include <sightline/geom/scene.hpp>
 
 namespace sightline::oracle {
@@ -67,6 +68,36 @@ inline Cover line_cover(const ExactKernel& k, const QPoint& o, const QPoint& t, 
   }
   if (pos && neg) return Cover::outside;
   return zero ? Cover::boundary : Cover::inside;
+}
+
+// The same test on doubles with the filtered kernel's exact predicates (a fast path for
+// rays and polygons whose coordinates are all doubles).
+inline Cover line_cover(const FilteredKernel& k, const Point3<double>& o, const Point3<double>& t, const std::vector<Point3<double>>& poly) {
+  bool pos = false, neg = false, zero = false;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Sign s = k.orient3d(o, t, poly[i], poly[(i + 1) % poly.size()]);
+    pos = pos || s == Sign::positive;
+    neg = neg || s == Sign::negative;
+    zero = zero || s == Sign::zero;
+  }
+  if (pos && neg) return Cover::outside;
+  return zero ? Cover::boundary : Cover::inside;
+}
+
+// A point's coordinates as doubles when each is exactly one.
+inline std::optional<Point3<double>> exact_double(const QPoint& p) {
+  const Point3<double> d{p.x.get_d(), p.y.get_d(), p.z.get_d()};
+  if (Q(d.x) != p.x || Q(d.y) != p.y || Q(d.z) != p.z) return std::nullopt;
+  return d;
+}
+inline std::optional<std::vector<Point3<double>>> exact_doubles(const QPolygon& poly) {
+  std::vector<Point3<double>> out;
+  for (const auto& p : poly) {
+    const auto d = exact_double(p);
+    if (!d) return std::nullopt;
+    out.push_back(*d);
+  }
+  return out;
 }
 
 inline Q fraction(long a, long b) {
@@ -128,6 +159,11 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
   std::vector<detail::Box> source_boxes, painted_boxes;
   for (const auto& poly : scene.polygons) source_boxes.push_back(detail::screen_box(k, view, poly, slack));
   for (const auto& f : painted) painted_boxes.push_back(detail::screen_box(k, view, f.polygon, slack));
+  std::vector<std::optional<std::vector<Point3<double>>>> source_d, painted_d;
+  for (const auto& poly : scene.polygons) source_d.push_back(detail::exact_doubles(poly));
+  for (const auto& f : painted) painted_d.push_back(detail::exact_doubles(f.polygon));
+  const FilteredKernel fk;
+  const auto eye_d = view.at_infinity ? std::nullopt : detail::exact_double(view.eye);
   for (int j = 0; j < grid; ++j)
     for (int i = 0; i < grid; ++i) {
       ++r.samples;
@@ -145,18 +181,26 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
       } else {
         o = view.eye;
         t = view.eye + (a_unit + offset);
+        // Any point on the sample's ray will do: one with double coordinates lets the
+        // filtered predicates decide (the ray stays exact, the sample moves a hair).
+        t = QPoint{Q(t.x.get_d()), Q(t.y.get_d()), Q(t.z.get_d())};
       }
+      const auto t_d = eye_d ? detail::exact_double(t) : std::nullopt;
+      auto cover = [&](const QPolygon& poly, const std::optional<std::vector<Point3<double>>>& poly_d) {
+        if (eye_d && t_d && poly_d) return detail::line_cover(fk, *eye_d, *t_d, *poly_d);
+        return detail::line_cover(k, o, t, poly);
+      };
       // The exact first hit.
       std::optional<std::size_t> hit;
       Q best_t;
       bool ambiguous = false, hit_on_boundary = false;
       for (std::size_t s = 0; s < scene.polygons.size(); ++s) {
         if (source_boxes[s].excludes(dx, dy)) continue;
+        const detail::Cover c = cover(scene.polygons[s], source_d[s]);
+        if (c == detail::Cover::outside) continue;
         const auto& h = planes[s].through;
         const Q fo = detail::plane_value(h.p, h.q, h.r, o), ft = detail::plane_value(h.p, h.q, h.r, t);
         if (fo == ft) continue;  // parallel to the plane: edge-on, no area
-        const detail::Cover c = detail::line_cover(k, o, t, scene.polygons[s]);
-        if (c == detail::Cover::outside) continue;
         const Q tt = fo / (fo - ft);
         if (!view.at_infinity && sgn(tt) <= 0) continue;
         if (!hit || tt < best_t) {
@@ -170,7 +214,7 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
       std::optional<std::size_t> last;
       for (std::size_t f = 0; f < painted.size() && !ambiguous; ++f) {
         if (painted_boxes[f].excludes(dx, dy)) continue;
-        const detail::Cover c = detail::line_cover(k, o, t, painted[f].polygon);
+        const detail::Cover c = cover(painted[f].polygon, painted_d[f]);
         if (c == detail::Cover::boundary) ambiguous = true;
         else if (c == detail::Cover::inside) last = f;
       }

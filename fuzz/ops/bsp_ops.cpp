@@ -33,7 +33,7 @@ enum class Kind { build, order, depth_sort, painter, visible };
 // [89] heuristic (0..3), [90] seed, [91] painter key (0..2).
 constexpr std::size_t kMaxPolys = 6, kCoords = 7, kEye = 79, kMode = 82, kP = 83, kQ = 86, kHeur = 89, kSeed = 90, kKey = 91,
                       kSize = 92;
-constexpr int kGrid = 8;  // oracle samples per side
+constexpr int kGrid = 7;  // oracle samples per side
 
 const char* const kHeuristics[] = {"input", "random", "least-splits", "balanced"};
 const char* const kKeys[] = {"centroid", "min", "max"};

@@ -1,6 +1,7 @@
 # One libFuzzer target per op (built by fuzz/build.sh, OSS-Fuzz style, with clang).
 set(SIGHTLINE_FUZZING_ENGINE "-fsanitize=fuzzer" CACHE STRING "Flags that link the fuzzing engine ($LIB_FUZZING_ENGINE)")
 set(SIGHTLINE_FUZZ_OPS orient2d orient3d side_of_plane dot_sign compare_squared_distance)
+list(APPEND SIGHTLINE_FUZZ_OPS bsp_build bsp_order depth_sort painter bsp_visible)
 foreach(op IN LISTS SIGHTLINE_FUZZ_OPS)
   add_executable(${op}_fuzzer op_fuzzer.cpp)
   target_compile_definitions(${op}_fuzzer PRIVATE SIGHTLINE_FUZZ_OP="${op}")

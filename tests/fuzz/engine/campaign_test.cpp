@@ -17,6 +17,12 @@ CampaignConfig config(const std::string& op, const std::string& kernels, std::ui
   return c;
 }
 
+// Ops whose cases build and judge whole scenes (BSP trees, depth sorts) cost milliseconds a
+// case: fewer cases. Their outcomes are constructions, so only kernels with exact
+// constructions must agree; and the painter's sort is a heuristic that misorders under
+// exact kernels too (what its op measures).
+bool scene_op(const Op& op) { return op.section() == "BSP trees and depth sort"; }
+
 std::size_t tag_index(const CampaignResult& r, const std::string& tag) {
   return static_cast<std::size_t>(std::find(r.tag_names.begin(), r.tag_names.end(), tag) - r.tag_names.begin());
 }
@@ -36,7 +42,8 @@ TEST(Campaign, DoubleFlipsOrient2dSignsAndFilteredNever) {
 
 TEST(Campaign, EveryOpExactKernelsAgree) {
   for (const auto& op : ops()) {
-    auto cfg = config(op->name(), "exact,cgal-epeck,cgal-epick", 6000);
+    if (op->name() == "painter") continue;
+    auto cfg = scene_op(*op) ? config(op->name(), "exact,cgal-epeck", 120) : config(op->name(), "exact,cgal-epeck,cgal-epick", 6000);
     const CampaignResult r = run_campaign(cfg);
     for (std::size_t k = 0; k < r.kernel_names.size(); ++k)
       for (const auto& c : r.counts[k]) EXPECT_EQ(c.failing, 0u) << op->name() << " " << r.kernel_names[k];
@@ -45,7 +52,7 @@ TEST(Campaign, EveryOpExactKernelsAgree) {
 
 TEST(Campaign, EveryOpShowsFloatFailuresOnDegenerateInputs) {
   for (const auto& op : ops()) {
-    const CampaignResult r = run_campaign(config(op->name(), "float", 30000));
+    const CampaignResult r = run_campaign(config(op->name(), "float", scene_op(*op) ? 300 : 30000));
     std::uint64_t failing = 0;
     for (const auto& c : r.counts[0]) failing += c.failing;
     EXPECT_GT(failing, 0u) << op->name();

@@ -1,0 +1,173 @@
+// BSP trees and depth sorts, measured.
+//   bsp_bench --sightline_fragments   markdown table: fragments per input polygon for each
+//                                     split heuristic on random triangles, standard meshes
+//                                     and adversarial scenes (exact kernel: exact trees)
+//   bsp_bench [Google Benchmark flags] speed: BSP build + back-to-front order of 10^4 small
+//                                     random triangles in double, filtered (and exact on a
+//                                     smaller scene, see docs/bsp.md), ratios to double
+// Quote ratios from one run, not seconds: the machines are shared.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <sightline/fuzz/bsp_scenes.hpp>
+#include <sightline/fuzz/meshes.hpp>
+#include <sightline/geom/bsp/bsp_tree.hpp>
+#include <sightline/geom/depth_sort/newell.hpp>
+#include <sightline/geom/kernel/kernels.hpp>
+
+namespace sightline {
+namespace {
+
+// n small triangles (edge ≈ 2/√n·scale) at random positions in [-1, 1]³, floats.
+gen::ScenePoints small_triangles(std::size_t n, std::uint64_t seed, double size) {
+  Rng rng(seed);
+  gen::ScenePoints s(n);
+  for (auto& t : s) {
+    double c[3];
+    for (double& x : c) x = gen::uniform_coordinate(rng);
+    for (int v = 0; v < 3; ++v)
+      t.push_back({float(c[0] + size * gen::uniform_coordinate(rng)), float(c[1] + size * gen::uniform_coordinate(rng)),
+                   float(c[2] + size * gen::uniform_coordinate(rng))});
+  }
+  return s;
+}
+
+gen::ScenePoints from_mesh(const meshes::Mesh& m) {
+  gen::ScenePoints s;
+  for (const auto& f : m.faces) {
+    std::vector<std::array<double, 3>> poly;
+    for (std::size_t i : f) poly.push_back(m.points[i]);
+    s.push_back(poly);
+  }
+  return s;
+}
+
+template <class K>
+Scene<typename K::FT> to_scene(const K& k, const gen::ScenePoints& s) {
+  Scene<typename K::FT> out;
+  for (const auto& poly : s) {
+    Polygon3<typename K::FT> p;
+    for (const auto& v : poly) p.push_back({k.number(v[0]), k.number(v[1]), k.number(v[2])});
+    out.polygons.push_back(p);
+  }
+  return out;
+}
+
+gen::ScenePoints many_sticks(std::size_t copies, std::uint64_t seed) {
+  Rng rng(seed);
+  gen::ScenePoints s;
+  for (std::size_t i = 0; i < copies; ++i) {
+    auto c = gen::cyclic_sticks(rng);
+    for (auto& p : c) s.push_back(p);
+  }
+  return s;
+}
+
+void fragments_table() {
+  struct Input {
+    std::string name;
+    gen::ScenePoints scene;
+  };
+  meshes::Mesh ico = meshes::icosphere(3), tor = meshes::torus(24, 12);
+  meshes::round_to_float(ico), meshes::round_to_float(tor);
+  Rng rng(7);
+  const std::vector<Input> inputs = {
+      {"200 random triangles (edge ~0.2)", small_triangles(200, 1, 0.1)},
+      {"100 random triangles (edge ~1, crossing)", gen::random_triangles(rng, 100)},
+      {"icosphere(3), 1280 triangles", from_mesh(ico)},
+      {"torus 24x12, 576 triangles", from_mesh(tor)},
+      {"10 x 3 cyclic sticks, overlapping", many_sticks(10, 3)},
+      {"40 interpenetrating triangles", gen::interpenetrating(rng, 40)},
+  };
+  struct H {
+    const char* name;
+    BspOptions opt;
+  };
+  std::vector<H> hs = {{"input order", {SplitHeuristic::input, 1, 1, 8, 0}},
+                       {"random order", {SplitHeuristic::random, 1, 1, 8, 0}},
+                       {"least splits of 10 (gl2ps)", {SplitHeuristic::least_splits, 1, 10, 8, 0}},
+                       {"least splits of 32", {SplitHeuristic::least_splits, 1, 32, 8, 0}},
+                       {"balanced (8 x splits + imbalance) of 10", {SplitHeuristic::balanced, 1, 10, 8, 0}}};
+  std::printf("| scene | n |");
+  for (auto& h : hs) std::printf(" %s |", h.name);
+  std::printf("\n|---|---|");
+  for (std::size_t i = 0; i < hs.size(); ++i) std::printf("---|");
+  std::printf("\n");
+  const FilteredKernel fk;
+  const ExactKernel ek;
+  for (const auto& in : inputs) {
+    std::printf("| %s | %zu |", in.name.c_str(), in.scene.size());
+    for (auto& h : hs) {
+      // Exact trees (the fragment counts of the geometry, not of rounding); filtered for the
+      // larger scenes, where exact cut points cost too much, marked with *.
+      const bool exact = in.scene.size() <= 200;
+      std::size_t frags = 0, depth = 0;
+      try {
+        if (exact) {
+          BspTree<ExactKernel> t(ek, to_scene(ek, in.scene), h.opt);
+          frags = t.stats().fragments, depth = t.stats().depth;
+        } else {
+          BspTree<FilteredKernel> t(fk, to_scene(fk, in.scene), h.opt);
+          frags = t.stats().fragments, depth = t.stats().depth;
+        }
+        std::printf(" %.2f (depth %zu)%s |", double(frags) / in.scene.size(), depth, exact ? "" : "*");
+      } catch (const Error& e) {
+        std::printf(" limit |");
+      }
+    }
+    std::printf("\n");
+  }
+  std::printf("\nfragments per input polygon (tree depth); * = filtered kernel (exact decisions, rounded cut points)\n");
+}
+
+template <class K>
+void BM_BspBuildOrder(benchmark::State& state) {
+  const K k;
+  const auto pts = small_triangles(std::size_t(state.range(0)), 11, 0.5 / std::sqrt(double(state.range(0))));
+  const auto scene = to_scene(k, pts);
+  const Point3<typename K::FT> eye{k.number(3), k.number(2), k.number(5)};
+  std::size_t frags = 0;
+  for (auto _ : state) {
+    BspTree<K> tree(k, scene, BspOptions{SplitHeuristic::least_splits, 1, 10, 8, 0});
+    auto order = tree.back_to_front(eye);
+    benchmark::DoNotOptimize(order.data());
+    frags = tree.stats().fragments;
+  }
+  state.counters["fragments"] = double(frags);
+}
+BENCHMARK_TEMPLATE(BM_BspBuildOrder, DoubleKernel)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_BspBuildOrder, FilteredKernel)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_BspBuildOrder, ExactKernel)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+template <class K>
+void BM_NewellSort(benchmark::State& state) {
+  const K k;
+  const auto pts = small_triangles(std::size_t(state.range(0)), 12, 0.5 / std::sqrt(double(state.range(0))));
+  const auto scene = to_scene(k, pts);
+  const auto view = view_from_eye(k, scene, Point3<typename K::FT>{k.number(3), k.number(2), k.number(5)});
+  for (auto _ : state) {
+    auto r = newell_sort(k, scene, view);
+    benchmark::DoNotOptimize(r.fragments.data());
+  }
+}
+BENCHMARK_TEMPLATE(BM_NewellSort, DoubleKernel)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_NewellSort, FilteredKernel)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_NewellSort, ExactKernel)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace sightline
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--sightline_fragments") == 0) {
+      sightline::fragments_table();
+      return 0;
+    }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  return 0;
+}
