@@ -15,6 +15,11 @@ namespace sightline {
 namespace {
 
 constexpr std::uint64_t kChunk = 2048;
+// Under a time budget, a worker claims cases in batches that grow from 8 while a batch takes
+// under 20 ms, so that ops costing milliseconds a case (whole scenes: BSP trees, depth
+// sorts) stop near the budget. Which cases run does not depend on the batch sizes.
+constexpr std::uint64_t kFirstBudgetedBatch = 8;
+constexpr double kBatchSeconds = 0.02;
 
 std::uint64_t op_stream(const std::string& name) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a
@@ -97,13 +102,12 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
 
   // This shard's cases are the global indices g = shard + shards * j, j in [0, per_shard).
   const std::uint64_t per_shard = cfg.cases / cfg.shards + (cfg.shard < cfg.cases % cfg.shards ? 1 : 0);
-  const std::uint64_t chunks = (per_shard + kChunk - 1) / kChunk;
   const std::size_t size = op.case_size();
   const std::uint64_t stream = op_stream(op.name());
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
-  std::atomic<std::uint64_t> next_chunk{0}, done{0};
+  std::atomic<std::uint64_t> next_case{0}, done{0};
   std::atomic<bool> out_of_time{false};
   std::mutex merge_mutex;
   FailureKeeper keeper{cfg.keep_failures, {}};
@@ -117,15 +121,17 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
       std::vector<std::size_t> fam(kChunk);
       std::vector<std::uint64_t> index(kChunk);
       std::vector<std::uint32_t> masks(kChunk);
+      std::uint64_t batch = cfg.time_budget_seconds > 0 ? kFirstBudgetedBatch : kChunk;
       for (;;) {
         if ((cfg.stop && cfg.stop->load()) || out_of_time.load()) break;
         if (cfg.time_budget_seconds > 0 && elapsed() > cfg.time_budget_seconds) {
           out_of_time = true;
           break;
         }
-        const std::uint64_t chunk = next_chunk.fetch_add(1);
-        if (chunk >= chunks) break;
-        const std::uint64_t j0 = chunk * kChunk, n = std::min<std::uint64_t>(kChunk, per_shard - j0);
+        const std::uint64_t j0 = next_case.fetch_add(batch);
+        if (j0 >= per_shard) break;
+        const std::uint64_t n = std::min<std::uint64_t>(batch, per_shard - j0);
+        const double batch_start = elapsed();
         for (std::uint64_t i = 0; i < n; ++i) {
           const std::uint64_t g = cfg.shard + cfg.shards * (j0 + i);
           index[i] = g;
@@ -149,6 +155,7 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
           }
         }
         done += n;
+        if (batch < kChunk && elapsed() - batch_start < kBatchSeconds) batch = std::min(kChunk, batch * 2);
       }
       std::lock_guard lock(merge_mutex);
       for (std::size_t k = 0; k < nk; ++k)

@@ -245,6 +245,7 @@ CaseView parse_request(const json& req, Kind kind) {
     if (e == d) throw Error(ErrorCode::bad_argument, "give exactly one of \"eye\" (a point) or \"direction\" (a view direction)");
     v.direction = d;
     v.eye = as_double_point(req[d ? "direction" : "eye"], d ? "direction" : "eye");
+    if (d && v.eye[0] == 0 && v.eye[1] == 0 && v.eye[2] == 0) throw Error(ErrorCode::degenerate, "direction: the view direction is zero");
   }
   if (kind == Kind::painter && req.contains("key")) {
     const json& k = req["key"];

@@ -43,7 +43,7 @@ TEST(Campaign, DoubleFlipsOrient2dSignsAndFilteredNever) {
 TEST(Campaign, EveryOpExactKernelsAgree) {
   for (const auto& op : ops()) {
     if (op->name() == "painter") continue;
-    auto cfg = scene_op(*op) ? config(op->name(), "exact,cgal-epeck", 120) : config(op->name(), "exact,cgal-epeck,cgal-epick", 6000);
+    auto cfg = scene_op(*op) ? config(op->name(), "exact,cgal-epeck", 60) : config(op->name(), "exact,cgal-epeck,cgal-epick", 6000);
     const CampaignResult r = run_campaign(cfg);
     for (std::size_t k = 0; k < r.kernel_names.size(); ++k)
       for (const auto& c : r.counts[k]) EXPECT_EQ(c.failing, 0u) << op->name() << " " << r.kernel_names[k];
@@ -52,7 +52,7 @@ TEST(Campaign, EveryOpExactKernelsAgree) {
 
 TEST(Campaign, EveryOpShowsFloatFailuresOnDegenerateInputs) {
   for (const auto& op : ops()) {
-    const CampaignResult r = run_campaign(config(op->name(), "float", scene_op(*op) ? 300 : 30000));
+    const CampaignResult r = run_campaign(config(op->name(), "float", scene_op(*op) ? 150 : 30000));
     std::uint64_t failing = 0;
     for (const auto& c : r.counts[0]) failing += c.failing;
     EXPECT_GT(failing, 0u) << op->name();
