@@ -9,6 +9,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <unordered_map>
 
 #include <sightline/fuzz/bsp_scenes.hpp>
 #include <sightline/fuzz/engine/json_io.hpp>
@@ -409,19 +410,39 @@ class BspOp final : public Op {
     return 0;
   }
 
+  // The exact outcome and reference of a case, computed once per case and thread: the engine
+  // runs one batch of cases per kernel in turn, so every kernel after the first reuses them.
+  struct Expected {
+    bool valid = false;
+    Outcome exact;
+    Reference ref;
+  };
+  const Expected& expected(const double* c, const CaseView& v) const {
+    thread_local std::unordered_map<std::string, Expected> cache;
+    std::string key(reinterpret_cast<const char*>(c), kSize * sizeof(double));
+    key += static_cast<char>(kind_);
+    if (auto it = cache.find(key); it != cache.end()) return it->second;
+    if (cache.size() > 8192) cache.clear();
+    Expected e;
+    try {
+      e.exact = run(ExactKernel{}, kind_, v);
+      if (kind_ != Kind::build && kind_ != Kind::visible) e.ref = reference_of(v);
+      e.valid = true;
+    } catch (const Error&) {
+      e.valid = false;  // not a valid case (degenerate polygon, eye inside the scene, ...)
+    }
+    return cache.emplace(std::move(key), std::move(e)).first->second;
+  }
+
   // The tags that apply to kernel k on case c (0 for cases the exact kernel rejects).
   template <class K>
   std::uint32_t compare(const K& k, const double* c) const {
     const auto v = decode(c);
     if (!v) return 0;
-    Outcome exact;
-    Reference ref;
-    try {
-      exact = run(ExactKernel{}, kind_, *v);
-      if (kind_ != Kind::build && kind_ != Kind::visible) ref = reference_of(*v);
-    } catch (const Error&) {
-      return 0;  // not a valid case (degenerate polygon, eye inside the scene, ...)
-    }
+    const Expected& e = expected(c, *v);
+    if (!e.valid) return 0;
+    const Outcome& exact = e.exact;
+    const Reference& ref = e.ref;
     Outcome got;
     try {
       got = run(k, kind_, *v);
