@@ -163,7 +163,10 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
   for (const auto& poly : scene.polygons) source_d.push_back(detail::exact_doubles(poly));
   for (const auto& f : painted) painted_d.push_back(detail::exact_doubles(f.polygon));
   const FilteredKernel fk;
-  const auto eye_d = view.at_infinity ? std::nullopt : detail::exact_double(view.eye);
+  // Plain values and flags (not optionals) keep GCC's maybe-uninitialized analysis quiet.
+  const auto eye_opt = view.at_infinity ? std::nullopt : detail::exact_double(view.eye);
+  const bool have_eye_d = eye_opt.has_value();
+  const Point3<double> eye_d = have_eye_d ? *eye_opt : Point3<double>{0, 0, 0};
   for (int j = 0; j < grid; ++j)
     for (int i = 0; i < grid; ++i) {
       ++r.samples;
@@ -185,9 +188,11 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
         // filtered predicates decide (the ray stays exact, the sample moves a hair).
         t = QPoint{Q(t.x.get_d()), Q(t.y.get_d()), Q(t.z.get_d())};
       }
-      const auto t_d = eye_d ? detail::exact_double(t) : std::nullopt;
+      const auto t_opt = have_eye_d ? detail::exact_double(t) : std::nullopt;
+      const bool have_t_d = t_opt.has_value();
+      const Point3<double> t_d = have_t_d ? *t_opt : Point3<double>{0, 0, 0};
       auto cover = [&](const QPolygon& poly, const std::optional<std::vector<Point3<double>>>& poly_d) {
-        if (eye_d && t_d && poly_d) return detail::line_cover(fk, *eye_d, *t_d, *poly_d);
+        if (have_eye_d && have_t_d && poly_d) return detail::line_cover(fk, eye_d, t_d, *poly_d);
         return detail::line_cover(k, o, t, poly);
       };
       // The exact first hit.
