@@ -482,6 +482,7 @@ std::string BspOp::picture(const double* c, const KernelSpec& kernel, int w, int
   try {
     const Reference ref = reference_of(*v);
     Outcome got = with_kernel(kernel, [&](const auto& k) { return run(k, kind_ == Kind::build ? Kind::order : kind_, *v); });
+    if (got.painted.empty()) return {};  // bsp_visible: nothing painted to draw
     const ExactKernel ek;
     std::vector<std::vector<std::array<double, 2>>> polys;
     double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
