@@ -426,7 +426,10 @@ class BspOp final : public Op {
     Expected e;
     try {
       e.exact = run(ExactKernel{}, kind_, v);
-      if (kind_ != Kind::build && kind_ != Kind::visible) e.ref = reference_of(v);
+      if (kind_ != Kind::build && kind_ != Kind::visible) {
+        e.ref = reference_of(v);
+        source_planes(ExactKernel{}, e.ref.scene);  // the painter's sort itself checks no polygon
+      }
       e.valid = true;
     } catch (const Error&) {
       e.valid = false;  // not a valid case (degenerate polygon, eye inside the scene, ...)
