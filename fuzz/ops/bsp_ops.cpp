@@ -154,6 +154,7 @@ Outcome run(const K& k, Kind kind, const CaseView& v) {
   }
   const View<FT> view = v.direction ? view_from_direction(k, Vector3<FT>{eye.x, eye.y, eye.z}) : view_from_eye(k, scene, eye);
   if (kind == Kind::painter) {
+    source_planes(k, scene);  // reject degenerate, non-planar, non-convex polygons like the other ops
     for (std::size_t i : painter_order(k, scene, view, v.key)) out.painted.push_back({i, oracle::rational(k, scene.polygons[i])});
     out.fragments = out.painted.size();
     return out;
