@@ -43,3 +43,7 @@ if(embree_FOUND)
   target_compile_definitions(ray_bench PRIVATE SIGHTLINE_HAVE_EMBREE=1)
   target_link_libraries(ray_bench PRIVATE embree)
 endif()
+# BSP trees and depth sorts: fragments per polygon per heuristic, speed per kernel
+# (bench/run_bsp.sh).
+add_executable(bsp_bench bsp_bench.cpp)
+target_link_libraries(bsp_bench PRIVATE sightline::sightline benchmark::benchmark)

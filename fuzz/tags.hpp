@@ -54,8 +54,9 @@ inline constexpr TagInfo degenerate_edge{"degenerate-edge", "after cleanup, the 
                                          "clean up with exact predicates on exact points; rounded cut points defeat rounded collinearity tests"};
 inline constexpr TagInfo duplicate_vertex{"duplicate-vertex", "the output has two consecutive equal vertices where the exact output has none",
                                           "cut only edges whose endpoints are strictly on opposite sides, and return the endpoint itself for a cut at t = 0 or 1"};
-inline constexpr TagInfo crack{"crack", "two polygons that share an edge, clipped against the same boundary, no longer meet on it: their cut points differ",
-                               "cut every edge from a canonical endpoint (lexicographic order, or outside to inside as Mesa does)"};
+inline constexpr TagInfo crack{"crack",
+                               "neighbours no longer meet: two polygons sharing an edge were cut at different points on it, or a polygon's fragments do not cover exactly its area (a sample meeting it is painted by none)",
+                               "cut every edge from a canonical endpoint (geom/clip/cut.hpp: lexicographic order, or outside to inside as Mesa does), and construct cut points exactly where coverage must be exact"};
 inline constexpr TagInfo wrong_attribute{"wrong-attribute", "an interpolated attribute is off the exact (affine) attribute function at its vertex by more than 1 ppm of its magnitude",
                                          "interpolate attributes with the same parameter as the point, in clip space for perspective correctness"};
 inline constexpr TagInfo false_cull{"false-cull", "a visible object (not entirely outside any plane, by exact tests) was culled",
@@ -63,9 +64,31 @@ inline constexpr TagInfo false_cull{"false-cull", "a visible object (not entirel
 inline constexpr TagInfo backface_vertex_dependent{"backface-vertex-dependent", "the backface answer changed with the vertex chosen to define the polygon's plane",
                                                    "decide with exact orient3d (filtered); the textbook claim of vertex independence only holds exactly"};
 
-inline constexpr TagInfo all[] = {sign_flip,        false_zero,      false_nonzero,    non_finite,     edge_leak,
-                                  double_hit,       self_hit,        occluder_skipped, wrong_first_hit, outside_boundary,
-                                  behind_near_plane, spurious_empty, lost_area,        degenerate_edge, duplicate_vertex,
-                                  crack,            wrong_attribute, false_cull,       backface_vertex_dependent};
+// BSP trees and depth sorts.
+inline constexpr TagInfo misordered_sample{"misordered-sample",
+                                           "a sample ray is painted last by a polygon that is not the one it meets first (exact oracle)",
+                                           "order by an exact BSP tree or Newell's sort under an exact kernel; a sort by one depth key per polygon is a heuristic"};
+inline constexpr TagInfo wrong_side_fragment{"wrong-side-fragment",
+                                             "a rounded cut vertex lies strictly on the wrong side of a splitting plane above its fragment",
+                                             "construct cut points exactly, or classify with the source polygon's plane and tolerate on-plane cut points"};
+inline constexpr TagInfo fragment_blowup{"fragment-blowup",
+                                         "the kernel made more fragments than the exact tree or sort, or hit the fragment limit",
+                                         "decide sides with exact predicates so rounding does not split polygons that lie on one side"};
+inline constexpr TagInfo nontermination{"nontermination",
+                                        "the depth sort did not reach an order within its step limit (contradictory rounded decisions)",
+                                        "decide every depth-sort test with exact predicates; keep a step limit"};
+inline constexpr TagInfo wrong_visibility{"wrong-visibility",
+                                          "visible(P, Q) differs from the exact answer",
+                                          "search both children when P or Q lies on a splitting plane, and decide with exact predicates"};
+inline constexpr TagInfo rejected_input{"rejected-input",
+                                        "the kernel rejected valid input (a polygon judged non-planar, non-convex or degenerate by rounded predicates)",
+                                        "validate input with exact predicates (the filtered kernel)"};
+
+inline constexpr TagInfo all[] = {
+    sign_flip,         false_zero,        false_nonzero,      non_finite,      edge_leak,        double_hit,
+    self_hit,          occluder_skipped,  wrong_first_hit,    outside_boundary, behind_near_plane, spurious_empty,
+    lost_area,         degenerate_edge,   duplicate_vertex,   crack,           wrong_attribute,  false_cull,
+    backface_vertex_dependent, misordered_sample, wrong_side_fragment, fragment_blowup, nontermination, wrong_visibility,
+    rejected_input};
 
 }  // namespace sightline::tags

@@ -4,6 +4,7 @@
 #include <sightline/fuzz/ops/predicate_ops.hpp>
 #include <sightline/fuzz/ops/clip_ops.hpp>
 #include <sightline/fuzz/ops/ray_ops.hpp>
+#include <sightline/fuzz/ops/bsp_ops.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -14,6 +15,7 @@ const std::vector<OpPtr>& ops() {
     add_predicate_ops(v);
     add_clip_ops(v);
     add_ray_ops(v);
+    add_bsp_ops(v);
     return v;
   }();
   return all;

@@ -4,6 +4,7 @@ set(SIGHTLINE_FUZZ_OPS orient2d orient3d side_of_plane dot_sign compare_squared_
 list(APPEND SIGHTLINE_FUZZ_OPS clip2d clip_crack clip_near clip_frustum cull_frustum backface)
 list(APPEND SIGHTLINE_FUZZ_OPS ray_triangle first_hit visible depth_complexity quantitative_invisibility bump
   leak_moller_trumbore leak_watertight leak_exact spawn_none spawn_absolute spawn_relative spawn_normal spawn_error_bound spawn_ulp)
+list(APPEND SIGHTLINE_FUZZ_OPS bsp_build bsp_order depth_sort painter bsp_visible)
 foreach(op IN LISTS SIGHTLINE_FUZZ_OPS)
   add_executable(${op}_fuzzer op_fuzzer.cpp)
   target_compile_definitions(${op}_fuzzer PRIVATE SIGHTLINE_FUZZ_OP="${op}")

@@ -17,6 +17,12 @@ CampaignConfig config(const std::string& op, const std::string& kernels, std::ui
   return c;
 }
 
+// Ops whose cases build and judge whole scenes (BSP trees, depth sorts) cost milliseconds a
+// case: fewer cases. Their outcomes are constructions, so only kernels with exact
+// constructions must agree; and the painter's sort is a heuristic that misorders under
+// exact kernels too (what its op measures).
+bool scene_op(const Op& op) { return op.section() == "BSP trees and depth sort"; }
+
 std::size_t tag_index(const CampaignResult& r, const std::string& tag) {
   return static_cast<std::size_t>(std::find(r.tag_names.begin(), r.tag_names.end(), tag) - r.tag_names.begin());
 }
@@ -39,8 +45,11 @@ TEST(Campaign, DoubleFlipsOrient2dSignsAndFilteredNever) {
 // cost more, so fewer of them run.
 TEST(Campaign, EveryOpExactKernelsAgree) {
   for (const auto& op : ops()) {
+    // painter is a heuristic: it misorders samples even in exact arithmetic (measured, not a bug).
+    if (op->name() == "painter") continue;
     const bool predicates = op->section() == "Predicates";
-    auto cfg = config(op->name(), predicates ? "exact,cgal-epeck,cgal-epick" : "exact,cgal-epeck", predicates ? 6000 : 300);
+    const char* kernels = predicates ? "exact,cgal-epeck,cgal-epick" : "exact,cgal-epeck";
+    auto cfg = config(op->name(), kernels, predicates ? 6000 : scene_op(*op) ? 60 : 300);
     const CampaignResult r = run_campaign(cfg);
     for (std::size_t k = 0; k < r.kernel_names.size(); ++k)
       for (const auto& c : r.counts[k]) EXPECT_EQ(c.failing, 0u) << op->name() << " " << r.kernel_names[k];
@@ -49,8 +58,9 @@ TEST(Campaign, EveryOpExactKernelsAgree) {
 
 TEST(Campaign, EveryOpShowsFloatFailuresOnDegenerateInputs) {
   for (const auto& op : ops()) {
-    // Construction ops compare against exact constructions (costly); 3000 cases suffice.
-    const CampaignResult r = run_campaign(config(op->name(), "float", op->section() == "Predicates" ? 30000 : 3000));
+    // Construction ops compare against exact constructions (costly): fewer cases suffice.
+    const std::uint64_t n = op->section() == "Predicates" ? 30000 : scene_op(*op) ? 150 : 3000;
+    const CampaignResult r = run_campaign(config(op->name(), "float", n));
     std::uint64_t failing = 0;
     for (const auto& c : r.counts[0]) failing += c.failing;
     if (op->exact_in_every_kernel()) EXPECT_EQ(failing, 0u) << op->name();
