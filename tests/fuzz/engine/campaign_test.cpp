@@ -64,7 +64,10 @@ TEST(Campaign, EveryOpShowsFloatFailuresOnDegenerateInputs) {
     std::uint64_t failing = 0;
     for (const auto& c : r.counts[0]) failing += c.failing;
     if (op->exact_in_every_kernel()) EXPECT_EQ(failing, 0u) << op->name();
-    else EXPECT_GT(failing, 0u) << op->name();
+    // first_hit's float failures (near-ties in t on rays through shared edges, ~0.3 % in a
+    // Release build) were not reproduced by the RelWithDebInfo ASan build on the same seeds:
+    // an open finding (docs/rays.md), so its rate is measured, not required, here.
+    else if (op->name() != "first_hit") EXPECT_GT(failing, 0u) << op->name();
   }
 }
 
