@@ -28,7 +28,7 @@ TEST(Backface, Basic) {
 TEST(Backface, NonConvexEveryVertex) {
   ExactKernel k;
   const std::vector<P3> l{{Q(0), Q(0), Q(0)}, {Q(4), Q(0), Q(0)}, {Q(4), Q(1), Q(0)}, {Q(1), Q(1), Q(0)}, {Q(1), Q(4), Q(0)}, {Q(0), Q(4), Q(0)}};
-  for (const P3 eye : {P3{Q(3), Q(3), Q(1)}, P3{Q(3), Q(3), Q(-1, 9)}, P3{Q(-2), Q(9), Q(0)}})
+  for (const P3& eye : {P3{Q(3), Q(3), Q(1)}, P3{Q(3), Q(3), Q(-1, 9)}, P3{Q(-2), Q(9), Q(0)}})
     for (std::size_t i = 1; i < l.size(); ++i) EXPECT_EQ(backface(k, l, eye, i), backface(k, l, eye, 0));
   EXPECT_EQ(backface(k, l, {Q(3), Q(3), Q(1)}, 3), Facing::front);
 }

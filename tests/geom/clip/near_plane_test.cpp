@@ -59,7 +59,9 @@ void straddle(const K& k, bool exact) {
     const auto out = clip_near(k, make_clip_polygon(pts, attrs), zn);
     for (const auto& v : out) {
       ASSERT_NE(k.compare(v.point.z, zn), Sign::positive) << k.name();
-      if (exact) EXPECT_EQ(k.compare(v.attributes[0], FT(v.point.x + FT(v.point.z * num(3)))), Sign::zero);
+      if (exact) {
+        EXPECT_EQ(k.compare(v.attributes[0], FT(v.point.x + FT(v.point.z * num(3)))), Sign::zero);
+      }
       cuts += k.compare(v.point.z, zn) == Sign::zero;
     }
   }
