@@ -58,21 +58,10 @@ namespace detail {
 enum class Cover { outside, boundary, inside };
 
 // Whether the line o→t passes through the closed convex polygon, strictly or on its boundary.
-inline Cover line_cover(const ExactKernel& k, const QPoint& o, const QPoint& t, const QPolygon& poly) {
-  bool pos = false, neg = false, zero = false;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Sign s = k.orient3d(o, t, poly[i], poly[(i + 1) % poly.size()]);
-    pos = pos || s == Sign::positive;
-    neg = neg || s == Sign::negative;
-    zero = zero || s == Sign::zero;
-  }
-  if (pos && neg) return Cover::outside;
-  return zero ? Cover::boundary : Cover::inside;
-}
-
-// The same test on doubles with the filtered kernel's exact predicates (a fast path for
-// rays and polygons whose coordinates are all doubles).
-inline Cover line_cover(const FilteredKernel& k, const Point3<double>& o, const Point3<double>& t, const std::vector<Point3<double>>& poly) {
+// Used with the exact kernel on rationals, and with the filtered kernel (exact predicates)
+// as a fast path for rays and polygons whose coordinates are all doubles.
+template <class K, class P>
+Cover line_cover(const K& k, const P& o, const P& t, const std::vector<P>& poly) {
   bool pos = false, neg = false, zero = false;
   for (std::size_t i = 0; i < poly.size(); ++i) {
     const Sign s = k.orient3d(o, t, poly[i], poly[(i + 1) % poly.size()]);
