@@ -1,10 +1,13 @@
 // Ray casting and bumping, measured.
 //
 //   ray_bench --sightline_measure [--rays=N] [--spawns=N] [--offsets=N] [--gaps=N]
+//             [--sections=leaks,spawns,offsets,gaps] [--methods=...] [--policies=...] [--kernels=...]
 //       counts, not times: edge leaks and double hits on closed convex meshes (rays exactly
 //       through shared vertices and edges, scales 2^-26..2^26), self-hit rates and offsets
 //       per bumping policy (pbrt's Reintersect), the exact minimal safe offset, and the
 //       smallest occluder gap each policy resolves. Prints markdown.
+//   ray_bench --sightline_costs [--rounds=N]
+//       cost ratios per ray/triangle test, each from paired passes in the same run.
 //   ray_bench [Google Benchmark flags]
 //       costs: one ray/triangle test per method and kernel, BVH first hit (double, filtered)
 //       and Embree 3 in robust mode on the same scene (when built with Embree).
@@ -17,6 +20,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <sightline/fuzz/meshes.hpp>
@@ -188,43 +192,68 @@ long long flag(int argc, char** argv, const char* name, long long dflt) {
   return dflt;
 }
 
+// A comma-separated list flag (--name=a,b,c); `all` when absent.
+std::string list_flag(int argc, char** argv, const char* name) {
+  const std::string prefix = std::string("--") + name + "=";
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], prefix.c_str(), prefix.size()) == 0) return std::string(",") + (argv[i] + prefix.size()) + ",";
+  return "all";
+}
+bool selected(const std::string& list, std::string_view item) {
+  return list == "all" || list.find("," + std::string(item) + ",") != std::string::npos;
+}
+
 int measure(int argc, char** argv) {
   const long long rays = flag(argc, argv, "rays", 1000000), spawns = flag(argc, argv, "spawns", 200000);
   const long long offsets = flag(argc, argv, "offsets", 2000), gaps = flag(argc, argv, "gaps", 2000);
-  std::printf("### Leaks (closed convex meshes, rays exactly through shared vertices and edge midpoints, scales 2^-26..2^26)\n\n");
-  std::printf("| method | kernel | rays | edge-leak | double-hit | rays/s |\n|---|---|---:|---:|---:|---:|\n");
-  auto leak_row = [&](const char* kname, RayMethod m, const LeakCount& r) {
-    std::printf("| %s | %s | %lld | %lld | %lld | %.0f |\n", std::string(to_string(m)).c_str(), kname, r.rays, r.leaks, r.doubles, r.rays / r.seconds);
-    std::fflush(stdout);
-  };
-  for (RayMethod m : {RayMethod::moller_trumbore, RayMethod::watertight, RayMethod::exact}) {
-    const long long n = m == RayMethod::moller_trumbore ? std::min(rays, 1000000LL) : rays;
-    leak_row("float", m, count_leaks(FloatKernel{}, m, n));
-    leak_row("double", m, count_leaks(DoubleKernel{}, m, n));
-    if (m != RayMethod::moller_trumbore) leak_row("filtered", m, count_leaks(FilteredKernel{}, m, n / 4));
-  }
-  std::printf("\n### Self-hits per bumping policy (pbrt Reintersect, coordinates 2^-27..2^27; absolute/normal eps 1e-4, relative 2^-20)\n\n");
-  std::printf("| policy | kernel | spawned | self-hit | rate | median offset (ulps of max coord) |\n|---|---|---:|---:|---:|---:|\n");
-  for (BumpPolicy p : all_bump_policies) {
-    auto row = [&](const char* kname, const SpawnStats& s) {
-      std::printf("| %s | %s | %lld | %lld | %.4g%% | %.3g |\n", std::string(to_string(p)).c_str(), kname, s.spawned, s.self_hits,
-                  100.0 * static_cast<double>(s.self_hits) / static_cast<double>(std::max(1LL, s.spawned)), median(s.offset_ulps));
+  // --sections=leaks,spawns,offsets,gaps; --methods=moller-trumbore,watertight,exact;
+  // --policies=none,...,ulp; --kernels=float,double,filtered (long runs of one row).
+  const std::string sections = list_flag(argc, argv, "sections"), methods = list_flag(argc, argv, "methods");
+  const std::string policies = list_flag(argc, argv, "policies"), kernels = list_flag(argc, argv, "kernels");
+  if (selected(sections, "leaks")) {
+    std::printf("### Leaks (closed convex meshes, rays exactly through shared vertices and edge midpoints, scales 2^-26..2^26)\n\n");
+    std::printf("| method | kernel | rays | edge-leak | double-hit | rays/s |\n|---|---|---:|---:|---:|---:|\n");
+    auto leak_row = [&](const char* kname, RayMethod m, const LeakCount& r) {
+      std::printf("| %s | %s | %lld | %lld | %lld | %.0f |\n", std::string(to_string(m)).c_str(), kname, r.rays, r.leaks, r.doubles, r.rays / r.seconds);
       std::fflush(stdout);
     };
-    row("float", spawn_stats(FloatKernel{}, p, spawns));
-    row("double", spawn_stats(DoubleKernel{}, p, spawns));
+    for (RayMethod m : {RayMethod::moller_trumbore, RayMethod::watertight, RayMethod::exact}) {
+      if (!selected(methods, to_string(m))) continue;
+      const long long n = m == RayMethod::moller_trumbore ? std::min(rays, 1000000LL) : rays;
+      if (selected(kernels, "float")) leak_row("float", m, count_leaks(FloatKernel{}, m, n));
+      if (selected(kernels, "double")) leak_row("double", m, count_leaks(DoubleKernel{}, m, n));
+      if (m != RayMethod::moller_trumbore && selected(kernels, "filtered")) leak_row("filtered", m, count_leaks(FilteredKernel{}, m, n / 4));
+    }
   }
-  std::printf("\n### error-bound offset / exact minimal safe offset (bisection, %lld spawns)\n\n", offsets);
-  std::printf("| kernel | median ratio | 90th percentile |\n|---|---:|---:|\n");
-  const auto rf = minimal_offset_ratio(FloatKernel{}, offsets), rd = minimal_offset_ratio(DoubleKernel{}, offsets);
-  std::printf("| float | %.3g | %.3g |\n| double | %.3g | %.3g |\n", rf.first, rf.second, rd.first, rd.second);
-  std::printf("\n### Smallest occluder gap resolved (2^j float ulps at the coordinate; none skipped over %lld cases)\n\n", gaps);
-  std::printf("| policy | float | double |\n|---|---:|---:|\n");
-  for (BumpPolicy p : all_bump_policies) {
-    const int gf = smallest_gap(FloatKernel{}, p, gaps), gd = smallest_gap(DoubleKernel{}, p, gaps);
-    auto cell = [](int j) { return j < 0 ? std::string("> 2^23") : "2^" + std::to_string(j); };
-    std::printf("| %s | %s | %s |\n", std::string(to_string(p)).c_str(), cell(gf).c_str(), cell(gd).c_str());
-    std::fflush(stdout);
+  if (selected(sections, "spawns")) {
+    std::printf("\n### Self-hits per bumping policy (pbrt Reintersect, coordinates 2^-27..2^27; absolute/normal eps 1e-4, relative 2^-20)\n\n");
+    std::printf("| policy | kernel | spawned | self-hit | rate | median offset (ulps of max coord) |\n|---|---|---:|---:|---:|---:|\n");
+    for (BumpPolicy p : all_bump_policies) {
+      if (!selected(policies, to_string(p))) continue;
+      auto row = [&](const char* kname, const SpawnStats& s) {
+        std::printf("| %s | %s | %lld | %lld | %.4g%% | %.3g |\n", std::string(to_string(p)).c_str(), kname, s.spawned, s.self_hits,
+                    100.0 * static_cast<double>(s.self_hits) / static_cast<double>(std::max(1LL, s.spawned)), median(s.offset_ulps));
+        std::fflush(stdout);
+      };
+      if (selected(kernels, "float")) row("float", spawn_stats(FloatKernel{}, p, spawns));
+      if (selected(kernels, "double")) row("double", spawn_stats(DoubleKernel{}, p, spawns));
+    }
+  }
+  if (selected(sections, "offsets")) {
+    std::printf("\n### error-bound offset / exact minimal safe offset (bisection, %lld spawns)\n\n", offsets);
+    std::printf("| kernel | median ratio | 90th percentile |\n|---|---:|---:|\n");
+    const auto rf = minimal_offset_ratio(FloatKernel{}, offsets), rd = minimal_offset_ratio(DoubleKernel{}, offsets);
+    std::printf("| float | %.3g | %.3g |\n| double | %.3g | %.3g |\n", rf.first, rf.second, rd.first, rd.second);
+  }
+  if (selected(sections, "gaps")) {
+    std::printf("\n### Smallest occluder gap resolved (2^j float ulps at the coordinate; none skipped over %lld cases)\n\n", gaps);
+    std::printf("| policy | float | double |\n|---|---:|---:|\n");
+    for (BumpPolicy p : all_bump_policies) {
+      const int gf = smallest_gap(FloatKernel{}, p, gaps), gd = smallest_gap(DoubleKernel{}, p, gaps);
+      auto cell = [](int j) { return j < 0 ? std::string("> 2^23") : "2^" + std::to_string(j); };
+      std::printf("| %s | %s | %s |\n", std::string(to_string(p)).c_str(), cell(gf).c_str(), cell(gd).c_str());
+      std::fflush(stdout);
+    }
   }
   return 0;
 }
@@ -250,25 +279,81 @@ const TriangleCases& triangle_cases() {
   return t;
 }
 
+template <class FT>
+struct PreparedCase {
+  PreparedRay<FT> ray;
+  Triangle3<FT> tri;
+};
 template <class K, RayMethod M>
-void BM_RayTriangle(benchmark::State& state) {
-  const K k;
+std::vector<PreparedCase<typename K::FT>> prepared_cases(const K& k) {
   using FT = typename K::FT;
-  struct Prepared {
-    PreparedRay<FT> ray;
-    Triangle3<FT> tri;
-  };
-  std::vector<Prepared> in;
+  std::vector<PreparedCase<FT>> in;
   for (const auto& c : triangle_cases().cases) {
     auto P = [&](int i) { return Point3<FT>{k.number(c[i]), k.number(c[i + 1]), k.number(c[i + 2])}; };
     const Ray3<FT> ray{P(0), {k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}};
     in.push_back({prepare_ray(ray, M, k), {P(6), P(9), P(12)}});
   }
+  return in;
+}
+
+template <class K, RayMethod M>
+void BM_RayTriangle(benchmark::State& state) {
+  const K k;
+  const auto in = prepared_cases<K, M>(k);
   std::size_t hits = 0;
   for (auto _ : state)
     for (const auto& p : in) hits += intersect(p.ray, p.tri, k).hit;
   benchmark::DoNotOptimize(hits);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * in.size()));
+}
+
+// One pass of the 4096 ray/triangle tests, in seconds.
+template <class K>
+double time_pass(const K& k, const std::vector<PreparedCase<typename K::FT>>& in) {
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t hits = 0;
+  for (const auto& p : in) hits += intersect(p.ray, p.tri, k).hit;
+  benchmark::DoNotOptimize(hits);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The cost ratio B / A per test, paired: each round times one pass of A and one of B back
+// to back (alternating which goes first), and the median of the per-round ratios is
+// reported with its quartiles. On a shared machine whose speed drifts between states,
+// this is far steadier than a ratio of two separately timed medians.
+template <class KA, RayMethod MA, class KB, RayMethod MB>
+void paired_ratio_row(const char* label, int rounds) {
+  const KA ka;
+  const KB kb;
+  const auto a = prepared_cases<KA, MA>(ka);
+  const auto b = prepared_cases<KB, MB>(kb);
+  std::vector<double> ratios;
+  for (int r = 0; r < rounds + 5; ++r) {
+    double ta, tb;
+    if (r % 2) ta = time_pass(ka, a), tb = time_pass(kb, b);
+    else tb = time_pass(kb, b), ta = time_pass(ka, a);
+    if (r >= 5) ratios.push_back(tb / ta);  // the first rounds warm caches and predictors
+  }
+  std::sort(ratios.begin(), ratios.end());
+  const auto q = [&](double f) { return ratios[static_cast<std::size_t>(f * static_cast<double>(ratios.size() - 1))]; };
+  std::printf("| %s | %.2fx | %.2fx - %.2fx |\n", label, q(0.5), q(0.25), q(0.75));
+  std::fflush(stdout);
+}
+
+int paired_costs(int rounds) {
+  std::printf("### Costs per ray/triangle test, paired (%d rounds of 4096 tests; median and quartiles of the per-round ratio)\n\n", rounds);
+  std::printf("| comparison | median | quartiles |\n|---|---:|---:|\n");
+  paired_ratio_row<DoubleKernel, RayMethod::moller_trumbore, DoubleKernel, RayMethod::watertight>(
+      "watertight / moller-trumbore, double", rounds);
+  paired_ratio_row<FloatKernel, RayMethod::moller_trumbore, FloatKernel, RayMethod::watertight>(
+      "watertight / moller-trumbore, float", rounds);
+  paired_ratio_row<FilteredKernel, RayMethod::moller_trumbore, FilteredKernel, RayMethod::watertight>(
+      "watertight / moller-trumbore, filtered", rounds);
+  paired_ratio_row<DoubleKernel, RayMethod::moller_trumbore, DoubleKernel, RayMethod::exact>("exact / moller-trumbore, double",
+                                                                                               rounds);
+  paired_ratio_row<DoubleKernel, RayMethod::watertight, FilteredKernel, RayMethod::watertight>("filtered / double, watertight",
+                                                                                                 rounds);
+  return 0;
 }
 BENCHMARK(BM_RayTriangle<DoubleKernel, RayMethod::moller_trumbore>)->Name("ray_triangle/moller-trumbore/double");
 BENCHMARK(BM_RayTriangle<DoubleKernel, RayMethod::watertight>)->Name("ray_triangle/watertight/double");
@@ -366,6 +451,8 @@ BENCHMARK(BM_EmbreeFirstHit)->Name("bvh_first_hit/embree3-robust/float")->Unit(b
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--sightline_measure") == 0) return measure(argc, argv);
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--sightline_costs") == 0) return paired_costs(static_cast<int>(flag(argc, argv, "rounds", 401)));
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

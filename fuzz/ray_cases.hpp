@@ -121,14 +121,63 @@ std::size_t leak_crossings(const K& k, const double* c, RayMethod method) {
   return scene.depth_complexity(ray);
 }
 
-// The exact number of crossings of a stable case (see leak_case_stable): exact predicates
-// on a line within 2^-53 of the case's, so the same count. Möller–Trumbore's closed bounds
-// count shared features more than once even in exact arithmetic; its reference is itself
-// under the exact kernel, so that its leak op measures rounding (the benchmark and
-// tests/geom/ray measure the exact double hits).
+// The filtered reference decides with exact predicates, but on its own line: the exact
+// method builds q = fl(o + d). Generated directions are small integers (|d| ~ 32) next to
+// |o| ~ 5 |mesh|, so that q keeps only 2^-52 |o| / |d| of the direction; at scale 2^24 on
+// the integer-grid mesh its line misses the case's by 2^12, more than the stability shift.
+// The reference therefore runs on the same ray with d scaled by a power of two (exact)
+// past the mesh, |d'| >= reach = 2^(s+9) + 2 |o| (the grid mesh has radius 2^(s+8)).
+inline std::array<double, leak_case_size> reference_case(const double* c) {
+  std::array<double, leak_case_size> r;
+  std::copy(c, c + leak_case_size, r.begin());
+  const double omax = std::max({std::fabs(c[2]), std::fabs(c[3]), std::fabs(c[4])});
+  const double dmax = std::max({std::fabs(c[5]), std::fabs(c[6]), std::fabs(c[7])});
+  const double reach = std::ldexp(1.0, static_cast<int>(c[1]) + 9) + 2 * omax;
+  if (!(dmax > 0) || !std::isfinite(dmax) || !std::isfinite(reach)) return r;  // invalid: left as it is
+  const int e = std::ilogb(reach) - std::ilogb(dmax) + 1;
+  for (int i = 5; i < 8; ++i) r[static_cast<std::size_t>(i)] = std::ldexp(c[i], e);
+  return r;
+}
+
+// Whether the filtered reference's line (that of reference_case) is close to the case's:
+// q = fl(o + d') is off by at most 2^-53 |q| per axis; the mesh lies within |x| <= 2^(s+9),
+// so the parameters that reach it are t <= (|o| + 2^(s+9)) / |d'| (max norms), and there
+// the two lines are at most t 2^-52 |q| apart. Requiring that to be at most 2^(s-22) keeps
+// it 256 times inside the stability shift below (a generated case's is about 2^-50 |o|).
+// A scaled direction that underflowed or overflowed fails it: such cases (and any where
+// the check fails) take the exact kernel, which decides on the case's own line.
+inline bool leak_reference_line_close(const double* c) {
+  const auto r = reference_case(c);
+  const double scale = std::ldexp(1.0, static_cast<int>(c[1]));
+  double omax = 0, dmax = 0, qmax = 0, dmin = INFINITY;
+  for (std::size_t i = 0; i < 3; ++i) {
+    omax = std::max(omax, std::fabs(r[2 + i]));
+    dmax = std::max(dmax, std::fabs(r[5 + i]));
+    qmax = std::max(qmax, std::fabs(r[2 + i] + r[5 + i]));
+    // A component scaled into the subnormals lost bits: the direction changed.
+    if (r[5 + i] != 0) dmin = std::min(dmin, std::fabs(r[5 + i]));
+  }
+  if (!std::isfinite(dmax) || !(dmin >= 0x1p-1022)) return false;
+  const double tmax = (omax + 512 * scale) / dmax;
+  return tmax * qmax * 0x1p-52 <= scale * 0x1p-22;
+}
+
+// The exact number of crossings of a stable case (see leak_case_stable), by the exact
+// method with exact predicates: in the filtered kernel on reference_case when its line is
+// close enough to have the same count (fast), else in the exact kernel on the case itself
+// (rational q = o + d, the case's own line). with_reference_kernel makes that choice for
+// every leak-case op: fn(kernel, case) with the case that kernel should run.
+template <class Fn>
+auto with_reference_kernel(const double* c, Fn&& fn) {
+  if (leak_reference_line_close(c)) {
+    const auto r = reference_case(c);
+    return fn(FilteredKernel{}, r.data());
+  }
+  return fn(ExactKernel{}, c);
+}
 inline std::size_t leak_reference(const double* c, RayMethod method = RayMethod::exact) {
   if (method == RayMethod::moller_trumbore) return leak_crossings(ExactKernel{}, c, method);
-  return leak_crossings(FilteredKernel{}, c, RayMethod::exact);
+  return with_reference_kernel(c, [&](const auto& k, const double* rc) { return leak_crossings(k, rc, RayMethod::exact); });
 }
 
 // Whether a leak case is well formed (a known mesh, a finite nonzero direction) and its ray
@@ -145,21 +194,24 @@ inline bool leak_case_valid(const double* c) {
 }
 
 // A line is tangent to the surface (no count is right for it) when its count changes under
-// a shift of 2^-14 of the mesh size along any axis: far more than any kernel's rounding of
-// the line, so for a stable case every line the kernels see has the same exact count. The
-// check runs with exact predicates (filtered kernel, exact method; its q = o + d rounds,
-// which moves the line by 2^-53, far inside the shift).
+// a shift of 2^-14 of the mesh size along any axis: far more than the reference's rounding
+// of the line, so for a stable case every line the kernels see has the same exact count.
+// The shifted origins must be exact in double (with |o| = 2^61 a shift of 2^-14 rounds
+// away, and a "shifted" line equal to the case's would prove nothing): otherwise the case
+// is not known to be stable.
 inline bool leak_case_stable(const double* c) {
   if (!leak_case_valid(c)) return false;
   try {
-    const FilteredKernel f;
-    const std::size_t n = leak_crossings(f, c, RayMethod::exact);
+    const std::size_t n = leak_reference(c);
+    const double shift = std::ldexp(1.0, static_cast<int>(c[1]) - 14);
     for (int axis = 0; axis < 3; ++axis)
       for (double sign : {-1.0, 1.0}) {
         double shifted[leak_case_size];
         std::copy(c, c + leak_case_size, shifted);
-        shifted[2 + axis] += sign * std::ldexp(1.0, static_cast<int>(c[1]) - 14);
-        if (leak_crossings(f, shifted, RayMethod::exact) != n) return false;
+        double err;
+        expansion::two_sum(c[2 + axis], sign * shift, shifted[2 + axis], err);
+        if (err != 0 || !std::isfinite(shifted[2 + axis])) return false;
+        if (leak_reference(shifted) != n) return false;
       }
     return true;
   } catch (const Error&) {

@@ -43,8 +43,18 @@ inline double round_rational(const mpq_class& q, int bits, mpfr_exp_t emin, mpfr
 
 }  // namespace detail
 
+// The throws are out of line and cold, so that the checks inline into hot loops (kernels
+// convert constants such as 1.0 with number() inside ray tests).
+[[noreturn, gnu::cold, gnu::noinline]] inline void throw_non_finite_coordinate(double x) {
+  throw Error(ErrorCode::non_finite, "non-finite coordinate " + std::to_string(x));
+}
+[[noreturn, gnu::cold, gnu::noinline]] inline void throw_float_overflow(double x) {
+  throw Error(ErrorCode::out_of_range, "coordinate " + std::to_string(x) + " overflows the float range");
+}
+
 inline void require_finite(double x) {
-  if (!std::isfinite(x)) throw Error(ErrorCode::non_finite, "non-finite coordinate " + std::to_string(x));
+  if (!std::isfinite(x)) [[unlikely]]
+    throw_non_finite_coordinate(x);
 }
 
 inline double round_to_double(const mpq_class& q, bool* inexact = nullptr) {
@@ -58,7 +68,8 @@ inline float round_to_float(const mpq_class& q, bool* inexact = nullptr) {
 inline float round_to_float(double x, bool* inexact = nullptr) {
   require_finite(x);
   const float f = static_cast<float>(x);  // IEEE conversion: round to nearest even
-  if (std::isinf(f)) throw Error(ErrorCode::out_of_range, "coordinate " + std::to_string(x) + " overflows the float range");
+  if (std::isinf(f)) [[unlikely]]
+    throw_float_overflow(x);
   if (inexact) *inexact = (static_cast<double>(f) != x);
   return f;
 }

@@ -217,8 +217,20 @@ Point3<double> leak_far_end(const double* c) {
   const int s = raycases::leak_mesh_id(c).second;
   const double d = std::max({std::fabs(c[5]), std::fabs(c[6]), std::fabs(c[7])});
   const double reach = std::ldexp(1.0, s + 5) + 2 * std::max({std::fabs(c[2]), std::fabs(c[3]), std::fabs(c[4])});
-  const double t = std::ldexp(1.0, std::ilogb(reach / d) + 1);
+  // For a tiny d the quotient overflows, and ilogb(inf) + 1 would overflow an int.
+  const double ratio = reach / d;
+  const int e = std::isfinite(ratio) ? std::ilogb(ratio) : std::ilogb(reach) - std::ilogb(d);
+  const double t = std::ldexp(1.0, e + 1);
   return {c[2] + t * c[5], c[3] + t * c[6], c[4] + t * c[7]};
+}
+
+// Whether the segment (o, leak_far_end) stays on the case's line to within 2^(s-22) over
+// the mesh: between o and q it is at most |fl(q) - q| <= 2^-53 |q| away, so the stability
+// of the case's line (raycases::leak_case_stable) carries over to the segment's.
+bool leak_far_end_close(const double* c) {
+  const auto q = leak_far_end(c);
+  const double m = std::max({std::fabs(q.x), std::fabs(q.y), std::fabs(q.z)});
+  return std::isfinite(m) && m * 0x1p-52 <= std::ldexp(1.0, raycases::leak_mesh_id(c).second - 22);
 }
 
 const std::vector<std::string> kLeakFamilies = {"random", "through-vertex", "through-edge"};
@@ -372,17 +384,20 @@ class FirstHitOp final : public LeakCaseOpT<FirstHitOp> {
   template <class K>
   std::uint32_t mask(const K& k, const double* c) const {
     const auto h = raycases::leak_scene(k, c, RayMethod::watertight).first_hit(ray(k, c));
-    const FilteredKernel f;
-    const auto& ref_scene = raycases::leak_scene(f, c, RayMethod::exact);
-    const auto r = ref_scene.first_hit(ray(f, c));
-    if (h.hit != r.hit) return 1u;
-    if (!h.hit) return 0u;
-    const auto& tris = ref_scene.triangles();
-    return exact_t(tris[h.triangle], c) == exact_t(tris[r.triangle], c) ? 0u : 1u;
+    return raycases::with_reference_kernel(c, [&](const auto& rk, const double* rc) {
+      const auto& ref_scene = raycases::leak_scene(rk, rc, RayMethod::exact);
+      const auto r = ref_scene.first_hit(ray(rk, rc));
+      if (h.hit != r.hit) return 1u;
+      if (!h.hit) return 0u;
+      const auto& tris = ref_scene.triangles();
+      return exact_t(tris[h.triangle], c) == exact_t(tris[r.triangle], c) ? 0u : 1u;
+    });
   }
-  static mpq_class exact_t(const Triangle3<double>& t, const double* c) {
+  template <class FT>
+  static mpq_class exact_t(const Triangle3<FT>& t, const double* c) {
     const ExactKernel e;
-    const Point3<mpq_class> a{t.a.x, t.a.y, t.a.z}, b{t.b.x, t.b.y, t.b.z}, cc{t.c.x, t.c.y, t.c.z}, o{c[2], c[3], c[4]};
+    const auto q = [](const Point3<FT>& p) { return Point3<mpq_class>{mpq_class(p.x), mpq_class(p.y), mpq_class(p.z)}; };
+    const Point3<mpq_class> a = q(t.a), b = q(t.b), cc = q(t.c), o{c[2], c[3], c[4]};
     const Vector3<mpq_class> d{c[5], c[6], c[7]};
     const auto n = cross(b - a, cc - a);
     const mpq_class dn = dot(d, n);
@@ -465,7 +480,9 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
   std::uint32_t mask(const K& k, const double* c) const {
     return run(k, c) && !run_reference(c) ? 1u : 0u;
   }
-  std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? 1u : 0u; }
+  std::uint32_t exact_guarantee(const double* c) const override {
+    return raycases::leak_case_stable(c) && leak_far_end_close(c) ? 1u : 0u;
+  }
 };
 
 // --- depth_complexity, quantitative_invisibility ----------------------------------------------
@@ -500,7 +517,8 @@ class DepthComplexityOp final : public LeakCaseOpT<DepthComplexityOp> {
   }
   template <class K>
   std::uint32_t mask(const K& k, const double* c) const {
-    return count_mask(run(k, c, RayMethod::watertight), run(FilteredKernel{}, c, RayMethod::exact));
+    return count_mask(run(k, c, RayMethod::watertight),
+                      raycases::with_reference_kernel(c, [&](const auto& rk, const double* rc) { return run(rk, rc, RayMethod::exact); }));
   }
   std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u; }
 };
@@ -539,7 +557,9 @@ class QuantitativeInvisibilityOp final : public LeakCaseOpT<QuantitativeInvisibi
   std::uint32_t mask(const K& k, const double* c) const {
     return count_mask(run(k, c, RayMethod::watertight), run(FilteredKernel{}, c, RayMethod::exact));
   }
-  std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u; }
+  std::uint32_t exact_guarantee(const double* c) const override {
+    return raycases::leak_case_stable(c) && leak_far_end_close(c) ? (kLeak | kDouble) : 0u;
+  }
 };
 
 // --- spawned rays: bump and spawn_<policy> -------------------------------------------------------

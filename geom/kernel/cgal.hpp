@@ -40,6 +40,9 @@ struct CgalKernelBase {
   // the lazy value is refined until the sign is certain).
   Sign sign(const FT& a) const { return from_cgal(CGAL::sign(a)); }
   Sign compare(const FT& a, const FT& b) const { return from_cgal(CGAL::compare(a, b)); }
+  // abs, max — exact constructions (CGAL::abs; the larger by CGAL::compare).
+  FT abs(const FT& a) const { return CGAL::abs(a); }
+  FT max(const FT& a, const FT& b) const { return CGAL::compare(a, b) == CGAL::SMALLER ? b : a; }
   // det2_sign — Exact: the sign of ax by - ay bx on the stored values. Epick's doubles go
   // through filtered::det2 (a rounded CGAL product would not be exact); Epeck compares the
   // two lazy exact products.

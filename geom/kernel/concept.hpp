@@ -47,6 +47,8 @@ concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<type
   { FieldOf<K>(-a) } -> std::same_as<typename K::FT>;
   // Decisions on constructed numbers: the sign of a, and of a - b, exact for the values
   // as stored (so as good as the construction that produced them, no better).
+  { k.abs(a) } -> std::same_as<typename K::FT>;
+  { k.max(a, a) } -> std::same_as<typename K::FT>;
   { k.sign(a) } -> std::same_as<Sign>;
   { k.compare(a, a) } -> std::same_as<Sign>;
   // The sign of ax by - ay bx on four constructed numbers as stored, Exact in every kernel

@@ -26,6 +26,9 @@ struct FilteredKernel {
   // sign, compare — Exact on the stored (rounded) doubles.
   Sign sign(double a) const { return DoubleKernel{}.sign(a); }
   Sign compare(double a, double b) const { return DoubleKernel{}.compare(a, b); }
+  // abs, max — exact constructions, as the double kernel's.
+  double abs(double a) const { return DoubleKernel{}.abs(a); }
+  double max(double a, double b) const { return DoubleKernel{}.max(a, b); }
   // det2_sign — Filtered (exact): filtered::det2, precision block in predicates/filtered.hpp.
   Sign det2_sign(double ax, double ay, double bx, double by) const { return filtered::det2(ax, ay, bx, by); }
 

@@ -4,7 +4,9 @@
 // number type, its conversions and `sign_of`.
 #pragma once
 
+#include <cmath>
 #include <string>
+#include <type_traits>
 
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
@@ -14,11 +16,19 @@
 
 namespace sightline {
 
+// The throw is out of line and cold so that naive_sign and compare stay small enough to be
+// inlined into the algorithms' loops (with the throw inline, GCC kept them as calls, which
+// cost watertight ray/triangle tests about half their time).
+[[noreturn, gnu::cold, gnu::noinline]] inline void throw_non_finite(const char* what) {
+  throw Error(ErrorCode::non_finite_result, what);
+}
+
 // The sign of a rounded float or double value. A NaN means the evaluation overflowed
 // (inf - inf): the kernel has no answer, and says so rather than guessing.
 template <class T>
 Sign naive_sign(T v) {
-  if (v != v) throw Error(ErrorCode::non_finite_result, "the evaluation overflowed to NaN");
+  if (v != v) [[unlikely]]
+    throw_non_finite("the evaluation overflowed to NaN");
   return sign_of(v);
 }
 
@@ -40,8 +50,21 @@ struct NaiveKernelBase {
   Sign compare(const FT& a, const FT& b) const {
     if (a < b) return Sign::negative;
     if (b < a) return Sign::positive;
-    if (!(a == b)) throw Error(ErrorCode::non_finite_result, "a constructed number is NaN");
+    if (!(a == b)) [[unlikely]]
+      throw_non_finite("a constructed number is NaN");
     return Sign::zero;
+  }
+
+  // abs, max — exact constructions (no rounding in any FT). A NaN argument gives NaN (or
+  // Error(non_finite_result) for mpfr:N), so the decision that consumes it throws. Branch
+  // free for float and double: the ray tests take several per call.
+  FT abs(const FT& a) const {
+    if constexpr (std::is_floating_point_v<FT>) return std::fabs(a);
+    else return self().sign_of(a) == Sign::negative ? FT(-a) : a;
+  }
+  FT max(const FT& a, const FT& b) const {
+    if constexpr (std::is_floating_point_v<FT>) return ((b > a) | (b != b)) ? b : a;
+    else return compare(a, b) == Sign::negative ? b : a;
   }
 
   // orient2d — Inexact (float, double, mpfr:N) or Exact (exact): the sign of the rounded

@@ -74,7 +74,7 @@ namespace detail {
 // x moved by `steps` ulps (taken as |x| 2u) in the direction of `side`.
 template <class K, class FT>
 FT ulp_step(const K& k, const FT& x, const FT& steps, const FT& u) {
-  return FT(x + FT(FT(steps * abs_of(k, x)) * FT(k.number(2.0) * u)));
+  return FT(x + FT(FT(steps * k.abs(x)) * FT(k.number(2.0) * u)));
 }
 
 }  // namespace detail
@@ -88,14 +88,14 @@ Point3<FT> bump_origin(const K& k, BumpPolicy policy, const SurfacePoint<FT>& s,
   if (policy == BumpPolicy::none) return p;
   if (policy == BumpPolicy::absolute) return p + eps * max_norm_unit(k, w);
   if (policy == BumpPolicy::relative) {
-    const FT m = max_of(k, max_of(k, abs_of(k, p.x), abs_of(k, p.y)), abs_of(k, p.z));
+    const FT m = k.max(k.max(k.abs(p.x), k.abs(p.y)), k.abs(p.z));
     return p + FT(eps * m) * max_norm_unit(k, w);
   }
   Vector3<FT> n = max_norm_unit(k, s.normal);
   if (k.dot_sign(n, w) == Sign::negative) n = -n;
   if (policy == BumpPolicy::normal) return p + eps * n;
   if (policy == BumpPolicy::error_bound) {
-    const FT d = FT(FT(FT(abs_of(k, n.x) * s.error.x) + FT(abs_of(k, n.y) * s.error.y)) + FT(abs_of(k, n.z) * s.error.z));
+    const FT d = FT(FT(FT(k.abs(n.x) * s.error.x) + FT(k.abs(n.y) * s.error.y)) + FT(k.abs(n.z) * s.error.z));
     Point3<FT> o = p + d * n;
     if constexpr (!K::exact_constructions) {
       // One more step away from the surface per coordinate (pbrt's NextFloatUp/Down).
@@ -112,7 +112,7 @@ Point3<FT> bump_origin(const K& k, BumpPolicy policy, const SurfacePoint<FT>& s,
   // ulp (Wächter and Binder): integer offsets of 256 n_i ulps, a fixed 1/65536 n_i near 0.
   const FT scale = k.number(256.0), origin_band = k.number(1.0 / 32), float_scale = k.number(1.0 / 65536);
   auto move = [&](const FT& x, const FT& ni) {
-    if (k.compare(abs_of(k, x), origin_band) == Sign::negative) return FT(x + FT(float_scale * ni));
+    if (k.compare(k.abs(x), origin_band) == Sign::negative) return FT(x + FT(float_scale * ni));
     return detail::ulp_step(k, x, FT(scale * ni), u);
   };
   return {move(p.x, n.x), move(p.y, n.y), move(p.z, n.z)};

@@ -97,8 +97,8 @@ class Bvh {
       }
       FT t0 = FT(FT(lo - o) / d), t1 = FT(FT(hi - o) / d);
       if (sd == Sign::negative) std::swap(t0, t1);
-      t0 = FT(t0 - FT(widen_ * abs_of(k_, t0)));
-      t1 = FT(t1 + FT(widen_ * abs_of(k_, t1)));
+      t0 = FT(t0 - FT(widen_ * k_.abs(t0)));
+      t1 = FT(t1 + FT(widen_ * k_.abs(t1)));
       if (k_.compare(t0, tnear) == Sign::positive) tnear = t0;
       if (!tfar || k_.compare(t1, *tfar) == Sign::negative) tfar = t1;
       if (k_.compare(tnear, *tfar) == Sign::positive) return std::nullopt;

@@ -1,7 +1,7 @@
 // Rays, segments and the result of a ray/triangle test, over a kernel's number type, and
-// the few numeric helpers the ray algorithms share (absolute values, the dominant axis,
-// the unit roundoff of FT, pbrt's gamma(n)). All of them are FT constructions decided
-// through k.sign / k.compare, so they obey the one rule.
+// the few numeric helpers the ray algorithms share (the dominant axis, the unit roundoff
+// of FT, pbrt's gamma(n)). All of them are FT constructions decided through k.sign /
+// k.compare, so they obey the one rule.
 #pragma once
 
 #include <optional>
@@ -49,16 +49,6 @@ enum class RayMethod { moller_trumbore, watertight, exact };
 
 // --- numeric helpers -----------------------------------------------------------------------
 
-template <class K, class FT = typename K::FT>
-FT abs_of(const K& k, const FT& x) {
-  return k.sign(x) == Sign::negative ? FT(-x) : x;
-}
-
-template <class K, class FT = typename K::FT>
-const FT& max_of(const K& k, const FT& a, const FT& b) {
-  return k.compare(a, b) == Sign::negative ? b : a;
-}
-
 template <class FT>
 const FT& component(const Vector3<FT>& v, int axis) {
   return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
@@ -71,7 +61,7 @@ const FT& component(const Point3<FT>& v, int axis) {
 // The axis of the largest |v_i| (the first on ties); throws Error(degenerate) for v = 0.
 template <class K, class FT = typename K::FT>
 int dominant_axis(const K& k, const Vector3<FT>& v) {
-  const FT ax = abs_of(k, v.x), ay = abs_of(k, v.y), az = abs_of(k, v.z);
+  const FT ax = k.abs(v.x), ay = k.abs(v.y), az = k.abs(v.z);
   int axis = 0;
   const FT* best = &ax;
   if (k.compare(ay, *best) == Sign::positive) axis = 1, best = &ay;
@@ -84,7 +74,7 @@ int dominant_axis(const K& k, const Vector3<FT>& v) {
 // which is not a field operation). Throws Error(degenerate) for v = 0.
 template <class K, class FT = typename K::FT>
 Vector3<FT> max_norm_unit(const K& k, const Vector3<FT>& v) {
-  const FT m = abs_of(k, component(v, dominant_axis(k, v)));
+  const FT m = k.abs(component(v, dominant_axis(k, v)));
   return {FT(v.x / m), FT(v.y / m), FT(v.z / m)};
 }
 

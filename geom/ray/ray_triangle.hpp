@@ -81,7 +81,7 @@ HitPoint<FT> hit_point(const TriangleHit<FT>& h, const Triangle3<FT>& tri, const
   if constexpr (!K::exact_constructions) {
     const FT g = gamma_bound(k, u, 7);
     auto err = [&](const FT& a, const FT& b, const FT& c) {
-      return FT(g * FT(FT(abs_of(k, FT(h.b0 * a)) + abs_of(k, FT(h.b1 * b))) + abs_of(k, FT(h.b2 * c))));
+      return FT(g * FT(FT(k.abs(FT(h.b0 * a)) + k.abs(FT(h.b1 * b))) + k.abs(FT(h.b2 * c))));
     };
     out.error = {err(tri.a.x, tri.b.x, tri.c.x), err(tri.a.y, tri.b.y, tri.c.y), err(tri.a.z, tri.b.z, tri.c.z)};
   }

@@ -94,7 +94,7 @@ class RayScene {
       // Boxes are pruned beyond the best t so far, widened like the box test (bvh.hpp).
       const FT widen = FT(k_.number(4.0) * gamma_bound(k_, u_, 3));
       bvh_->traverse(ray, [&]() -> std::optional<FT> {
-        if (best_hit) return FT(best_hit->t + FT(widen * abs_of(k_, best_hit->t)));
+        if (best_hit) return FT(best_hit->t + FT(widen * k_.abs(best_hit->t)));
         if (ray.end) return k_.number(1.0);
         return std::nullopt;
       }, visit);

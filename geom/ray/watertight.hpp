@@ -24,9 +24,10 @@
 //
 // Depth: t = T / det with det = eA + eB + eC and T = eA A'z + eB B'z + eC C'z, A'z = Sz A[kz]
 // (rounded constructions). As in pbrt-v4 (Pharr, Jakob, Humphreys, section 6.8.7), a hit is
-// kept only when t exceeds its own rounding error bound deltaT (gamma(n) terms of the
-// sheared coordinates and edge functions); deltaT = 0 under exact constructions, so there
-// the test is exactly t > 0. A spawned ray then cannot re-hit its surface through the
+// kept only when t exceeds its own rounding error bound; here the test is done on the
+// numerator, s T > |det| deltaT (no division), and deltaT = 0 under exact constructions,
+// so there it is exactly t > 0. One reciprocal of det then gives t and the weights (as
+// Moller-Trumbore does). A spawned ray cannot re-hit its surface through the
 // rounding of t alone, which is what the error-bound bump (bump.hpp) relies on.
 // Failure modes in inexact kernels: `wrong-first-hit` (depth rounding), and `self-hit` only
 // when the origin is not bumped past the hit point's error; not `edge-leak` or `double-hit`.
@@ -39,12 +40,13 @@
 
 namespace sightline {
 
-// The ray's shear, computed once per ray (the paper's precomputation).
+// The ray's shear, computed once per ray (the paper's precomputation), and the constants of
+// the bound on T's rounding error (see watertight_depth_error), which fold in |Sz|.
 template <class FT>
 struct WatertightShear {
   int kx, ky, kz;
   FT sx, sy, sz;
-  FT g2, g3, g5;  // gamma(2), gamma(3), gamma(5) of the kernel (zero when exact)
+  FT c_e, c_xy, c_z;  // |Sz| 6 gamma(4), |Sz| 6 (gamma(3) + 2 gamma(6)), |Sz| 6 gamma(6); 0 when exact
 };
 
 template <class K, class FT = typename K::FT>
@@ -53,9 +55,17 @@ WatertightShear<FT> watertight_shear(const Vector3<FT>& d, const K& k) {
   int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
   const FT& dz = component(d, kz);
   if (k.sign(dz) == Sign::negative) std::swap(kx, ky);
-  const FT u = unit_roundoff(k);
-  return {kx, ky, kz, FT(component(d, kx) / dz), FT(component(d, ky) / dz), FT(k.number(1.0) / dz),
-          gamma_bound(k, u, 2), gamma_bound(k, u, 3), gamma_bound(k, u, 5)};
+  const FT u = unit_roundoff(k), sz = FT(k.number(1.0) / dz);
+  const FT six_sz = FT(k.number(6.0) * k.abs(sz)), g6 = gamma_bound(k, u, 6);
+  return {kx,
+          ky,
+          kz,
+          FT(component(d, kx) / dz),
+          FT(component(d, ky) / dz),
+          sz,
+          FT(six_sz * gamma_bound(k, u, 4)),
+          FT(six_sz * FT(gamma_bound(k, u, 3) + FT(k.number(2.0) * g6))),
+          FT(six_sz * g6)};
 }
 
 namespace detail {
@@ -69,19 +79,30 @@ bool owns_edge(const K& k, const FT& px, const FT& py, const FT& qx, const FT& q
   return to_int(k.compare(qx, px)) * flip < 0;
 }
 
-// The bound on the rounding error of the computed t (pbrt-v4, section 6.8.7), out of line
-// since it runs only for hits. It costs more than the rest of the test (docs/rays.md).
 template <class K, class FT>
-[[gnu::noinline]] FT watertight_t_error(const K& k, const WatertightShear<FT>& sh, const FT& ax, const FT& ay, const FT& bx, const FT& by,
-                                        const FT& cx, const FT& cy, const FT& az, const FT& bz, const FT& cz, const FT& z0, const FT& z1,
-                                        const FT& z2, const FT& U, const FT& V, const FT& W, const FT& det) {
-  auto amax = [&](const FT& a, const FT& b, const FT& c) { return max_of(k, max_of(k, abs_of(k, a), abs_of(k, b)), abs_of(k, c)); };
-  // pbrt adds the scaled z (units of t) to x and y (units of length), which only works for
-  // directions of length ~1; the shear's error is in length units, so the unscaled z is used.
-  const FT mz = amax(z0, z1, z2), mzl = amax(az, bz, cz), mx = amax(ax, bx, cx), my = amax(ay, by, cy), me = amax(U, V, W);
-  const FT dzb = FT(sh.g3 * mz), dxb = FT(sh.g5 * FT(mx + mzl)), dyb = FT(sh.g5 * FT(my + mzl));
-  const FT de = FT(k.number(2.0) * FT(FT(FT(sh.g2 * mx) * my) + FT(FT(dyb * mx) + FT(dxb * my))));
-  return FT(FT(k.number(3.0) * FT(FT(FT(sh.g3 * me) * mz) + FT(FT(de * mz) + FT(dzb * me)))) / abs_of(k, det));
+FT max_abs3(const K& k, const FT& a, const FT& b, const FT& c) {
+  return k.max(k.max(k.abs(a), k.abs(b)), k.abs(c));
+}
+
+// A bound on |T - T~|, the rounding error of the numerator of t = T / det, so that a hit is
+// kept only when s T > bound (then the exact t of the rounded sheared triangle is > 0).
+// It is pbrt-v4's deltaT (section 6.8.7) multiplied through by |det|, so neither the bound
+// nor the test divides:
+//   deltaT |det| = 3 (gamma(3) mE mZ + deltaE mZ + deltaZ mE),  deltaZ = gamma(3) mZ,
+//   deltaE = 2 (gamma(2) mX mY + deltaY mX + deltaX mY),  deltaX = gamma(5) (mX + mZl), ...
+// which expands to mZ (6 gamma(3) mE + 6 (gamma(2) + 2 gamma(5)) mX mY + 6 gamma(5) mZl (mX + mY)),
+// mX, mY, mZ, mE the largest |x'|, |y'|, |z'|, |e| and mZl the largest unscaled |z|. pbrt
+// adds the scaled z (units of t) to x and y (units of length), which only holds for
+// directions of length ~1; the shear's error is in length units, so mZl is used there.
+// Two cheaper upper bounds replace maxima the test would otherwise compute: mZ <= |Sz| mZl
+// (1 + u) (z' = Sz z rounded), with |Sz| folded into the shear's constants, and
+// mE <= |det| (det is the rounded sum of three values of one sign, and rounding is
+// monotonic, so it is at least each of them). This evaluation is itself rounded (about 10
+// operations, relative error < 12u); each gamma(n) is raised to gamma(n + 1) in the
+// constants (gamma(n+1)/gamma(n) > 1 + 1/n), which covers it and the (1 + u).
+template <class FT>
+FT watertight_depth_error(const WatertightShear<FT>& sh, const FT& mx, const FT& my, const FT& mzl, const FT& abs_det) {
+  return FT(mzl * FT(FT(sh.c_e * abs_det) + FT(FT(sh.c_xy * FT(mx * my)) + FT(sh.c_z * FT(mzl * FT(mx + my))))));
 }
 
 }  // namespace detail
@@ -100,6 +121,7 @@ TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, c
   // Exact signs of the edge functions on the stored sheared coordinates.
   const Sign su = k.det2_sign(bx, by, cx, cy);  // edge B -> C, weight of a
   const Sign sv = k.det2_sign(cx, cy, ax, ay);  // edge C -> A, weight of b
+  if (to_int(su) * to_int(sv) < 0) return miss;  // early out, as Moller-Trumbore's on u
   const Sign sw = k.det2_sign(ax, ay, bx, by);  // edge A -> B, weight of c
   const bool any_neg = su == Sign::negative || sv == Sign::negative || sw == Sign::negative;
   const bool any_pos = su == Sign::positive || sv == Sign::positive || sw == Sign::positive;
@@ -132,14 +154,20 @@ TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, c
   } else {
     const FT z0 = FT(sh.sz * az), z1 = FT(sh.sz * bz), z2 = FT(sh.sz * cz);
     const FT T = FT(FT(FT(U * z0) + FT(V * z1)) + FT(W * z2));
-    hit.t = FT(T / det);
-    hit.b0 = FT(U / det), hit.b1 = FT(V / det), hit.b2 = FT(W / det);
-    if constexpr (!K::exact_constructions) {
-      // pbrt's conservative t > 0: t must exceed the bound on its own rounding error.
-      if (k.compare(hit.t, detail::watertight_t_error(k, sh, ax, ay, bx, by, cx, cy, az, bz, cz, z0, z1, z2, U, V, W, det)) !=
-          Sign::positive)
-        return miss;
+    // t > 0 and t < 1 decided on T and det (same sign s), before any division.
+    const FT sT = s == Sign::positive ? T : FT(-T), sdet = s == Sign::positive ? det : FT(-det);
+    if constexpr (K::exact_constructions) {
+      if (k.sign(sT) != Sign::positive) return miss;
+    } else {
+      // pbrt's conservative t > 0: T must exceed the bound on its own rounding error.
+      const FT bound = detail::watertight_depth_error(sh, detail::max_abs3(k, ax, bx, cx), detail::max_abs3(k, ay, by, cy),
+                                                      detail::max_abs3(k, az, bz, cz), sdet);
+      if (k.compare(sT, bound) != Sign::positive) return miss;
     }
+    if (ray.end && k.compare(sT, sdet) != Sign::negative) return miss;
+    const FT inv = FT(one / det);
+    hit.t = FT(T * inv);
+    hit.b0 = FT(U * inv), hit.b1 = FT(V * inv), hit.b2 = FT(W * inv);
   }
   if (k.sign(hit.t) != Sign::positive) return miss;
   if (ray.end && k.compare(hit.t, one) != Sign::negative) return miss;

@@ -4,6 +4,7 @@
 
 #include <sightline/fuzz/engine/eval.hpp>
 #include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/ray_cases.hpp>
 
 namespace sightline {
 namespace {
@@ -75,6 +76,39 @@ TEST(RayOps, DifferentialGuarantees) {
     }
   EXPECT_GT(run("leak_moller_trumbore", KernelFamily::float_, 1, 300)[0] + run("leak_moller_trumbore", KernelFamily::float_, 1, 300)[1], 0);
   EXPECT_GT(run("spawn_none", KernelFamily::double_, 1, 300)[0], 0);
+}
+
+// Cases libFuzzer found: the box mesh (kind 3, scale 2^0) and rays with a tiny direction or
+// a far origin, for which the filtered reference's q = fl(o + d) was o itself. The
+// reference must count the case's own line (tiny directions are scaled up exactly; the far
+// origin takes the exact kernel), and the exact kernel must then agree with it.
+TEST(RayOps, ReferenceCountsTheCaseLineForTinyDirectionsAndFarOrigins) {
+  struct Case {
+    const char* op;
+    std::array<double, raycases::leak_case_size> c;
+    std::size_t crossings;  // of the exact line through the box: it enters and leaves once
+  };
+  const Case cases[] = {
+      {"leak_exact", {3, 0, 0x1.01p-135, 0, -0x1.01814p+1, 0, 0, 0x1.814p-126}, 2},
+      {"leak_watertight", {3, 0, 0x1.8p-128, 0x1.8p-142, -0x1.8ecp+61, 0x1p-136, 0x1.1d8p-135, 0x1.01804p+0}, 2},
+      {"depth_complexity", {3, 0, -0x1.00006p+1, 0x1p-127, 0x1.fc0118p-128, 0x1.fcp-128, 0x1.01p-135, 0}, 2},
+  };
+  for (const auto& x : cases) {
+    SCOPED_TRACE(x.op);
+    EXPECT_EQ(raycases::leak_reference(x.c.data()), x.crossings);
+    std::uint32_t mask = 0;
+    find_op(x.op).differential(KernelSpec{KernelFamily::exact, 0}, x.c.data(), 1, &mask);
+    EXPECT_EQ(mask, 0u);
+  }
+  EXPECT_FALSE(raycases::leak_reference_line_close(cases[1].c.data()));  // |o| = 2^61
+  // Generated cases keep the fast filtered reference (its line is close) at every scale.
+  const Op& op = find_op("leak_exact");
+  for (int i = 0; i < 200; ++i) {
+    Rng rng = Rng::for_case(5, 1, static_cast<std::uint64_t>(i));
+    std::array<double, raycases::leak_case_size> c;
+    op.generate(static_cast<std::size_t>(i % 3), rng, c.data());
+    EXPECT_TRUE(raycases::leak_reference_line_close(c.data())) << "scale 2^" << c[1];
+  }
 }
 
 }  // namespace
