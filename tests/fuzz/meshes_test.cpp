@@ -1,8 +1,11 @@
 // fuzz/meshes.hpp: the test meshes are closed and consistently oriented (every edge is used
-// exactly twice, once in each direction) and enclose a positive volume.
+// exactly twice, once in each direction) and enclose a positive volume, and their
+// coordinates are floats (so every kernel sees the same mesh).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <map>
+#include <vector>
 
 #include <gmpxx.h>
 
@@ -43,6 +46,36 @@ TEST(Meshes, ClosedAndOutward) {
   auto s = meshes::torus(6, 5);
   meshes::scale(s, 1e-8);
   expect_closed_outward(s);
+}
+
+// The round trip through float is checked through a volatile, so that the check cannot be
+// folded the way GCC 12's SLP vectorizer dropped the round trip in meshes::round_to_float
+// itself (two of each point's three coordinates kept their double values at -O2 and -O3;
+// CMakeLists.txt turns that pass off).
+bool is_float(double x) {
+  volatile float f = static_cast<float>(x);
+  return static_cast<double>(f) == x;
+}
+
+void expect_float_coordinates(const meshes::Mesh& m, const char* name) {
+  int off_grid = 0;
+  for (const auto& p : m.points)
+    for (double c : p) off_grid += !is_float(c);
+  EXPECT_EQ(off_grid, 0) << name << ": " << off_grid << " of " << 3 * m.points.size() << " coordinates are not floats";
+}
+
+TEST(Meshes, CoordinatesAreFloats) {
+  expect_float_coordinates(meshes::icosphere(1), "icosphere(1)");
+  expect_float_coordinates(meshes::icosphere(3), "icosphere(3)");
+  expect_float_coordinates(meshes::torus(10, 6, 1.0, 0.4), "torus");
+  auto s = meshes::icosphere(2);
+  meshes::scale(s, 0x1p-20);
+  expect_float_coordinates(s, "scaled icosphere");
+  std::vector<std::array<double, 3>> v;
+  for (int i = 0; i < 42; ++i) v.push_back({1.0 / (i + 3), -1.0 / (i + 7), 1.0 / (i + 11)});
+  meshes::Mesh raw{v, {}};
+  meshes::round_to_float(raw);
+  expect_float_coordinates(raw, "round_to_float");
 }
 
 }  // namespace
