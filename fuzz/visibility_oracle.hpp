@@ -144,6 +144,16 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
     }
   const Q rr = dot(view.right, view.right), uu = dot(view.up, view.up), aa = dot(view.axis, view.axis);
   const Vector3<Q> a_unit = Q(1 / aa) * view.axis;
+  // The mean depth of the scene's vertices (positive: screen_point above threw otherwise).
+  // A perspective sample ray is aimed through its point at that depth, so the point lies
+  // among the scene's coordinates and rounding it to doubles moves the sample by a hair
+  // relative to the scene (at depth 1 it would be lost in the rounding of a far eye).
+  Q mean_depth = 0;
+  std::size_t vertices = 0;
+  if (!view.at_infinity)
+    for (const auto& poly : scene.polygons)
+      for (const auto& p : poly) mean_depth += view_depth(view, p), ++vertices;
+  if (vertices > 0) mean_depth /= Q(static_cast<unsigned long>(vertices));
   const double slack = 1e-9 * std::max(std::fabs(Q(x1 - x0).get_d()), std::fabs(Q(y1 - y0).get_d()));
   std::vector<detail::Box> source_boxes, painted_boxes;
   for (const auto& poly : scene.polygons) source_boxes.push_back(detail::screen_box(k, view, poly, slack));
@@ -163,8 +173,7 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
       // sample exactly on an edge.
       const Q fx = detail::fraction(2 * i + 1, 2 * grid) + detail::fraction(1, 7919 * grid);
       const Q fy = detail::fraction(2 * j + 1, 2 * grid) + detail::fraction(1, 7933 * grid);
-      const Q sx = x0 + (x1 - x0) * fx, sy = y0 + (y1 - y0) * fy;
-      const double dx = sx.get_d(), dy = sy.get_d();
+      Q sx = x0 + (x1 - x0) * fx, sy = y0 + (y1 - y0) * fy;
       const Vector3<Q> offset = Q(sx / rr) * view.right + Q(sy / uu) * view.up;
       QPoint o, t;
       if (view.at_infinity) {
@@ -172,11 +181,24 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
         t = o + view.axis;
       } else {
         o = view.eye;
-        t = view.eye + (a_unit + offset);
+        t = view.eye + mean_depth * (a_unit + offset);  // at depth mean_depth, on screen at (sx, sy)
         // Any point on the sample's ray will do: one with double coordinates lets the
-        // filtered predicates decide (the ray stays exact, the sample moves a hair).
-        t = QPoint{Q(t.x.get_d()), Q(t.y.get_d()), Q(t.z.get_d())};
+        // filtered predicates decide. The rounded point defines the ray actually cast, so
+        // the sample becomes its exact screen position; it is used only when it stays in
+        // front of the eye and within a thousandth of a grid cell of the intended sample
+        // (else the exact point is cast: a far eye or huge exponent spreads could
+        // otherwise turn the ray, or pile every sample onto one).
+        const QPoint tr{Q(t.x.get_d()), Q(t.y.get_d()), Q(t.z.get_d())};
+        const Vector3<Q> w = tr - view.eye;
+        const Q z = dot(w, view.axis);
+        if (sgn(z) > 0) {
+          const Q rx = dot(w, view.right) / z, ry = dot(w, view.up) / z;
+          const Q ex = abs(Q(rx - sx)) * (1024 * grid), ey = abs(Q(ry - sy)) * (1024 * grid);
+          if (ex <= x1 - x0 && ey <= y1 - y0) t = tr, sx = rx, sy = ry;
+        }
       }
+      // The box tests below use the screen position of the ray actually cast.
+      const double dx = sx.get_d(), dy = sy.get_d();
       const auto t_opt = have_eye_d ? detail::exact_double(t) : std::nullopt;
       const bool have_t_d = t_opt.has_value();
       const Point3<double> t_d = have_t_d ? *t_opt : Point3<double>{0, 0, 0};
