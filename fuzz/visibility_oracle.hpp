@@ -185,7 +185,7 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
         // Any point on the sample's ray will do: one with double coordinates lets the
         // filtered predicates decide. The rounded point defines the ray actually cast, so
         // the sample becomes its exact screen position; it is used only when it stays in
-        // front of the eye and within a thousandth of a grid cell of the intended sample
+        // front of the eye and within 1/1024 of a grid cell of the intended sample
         // (else the exact point is cast: a far eye or huge exponent spreads could
         // otherwise turn the ray, or pile every sample onto one).
         const QPoint tr{Q(t.x.get_d()), Q(t.y.get_d()), Q(t.z.get_d())};

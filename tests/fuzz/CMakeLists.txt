@@ -5,4 +5,5 @@ sightline_add_test(counterexamples_test SOURCES counterexamples_test.cpp LIBS si
 target_compile_definitions(counterexamples_test PRIVATE SIGHTLINE_COUNTEREXAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/data/counterexamples.jsonl")
 sightline_add_test(clip_ops_test SOURCES ops/clip_ops_test.cpp LIBS sightline_engine)
 sightline_add_test(ray_ops_test SOURCES ops/ray_ops_test.cpp LIBS sightline_engine)
+sightline_add_test(bsp_ops_test SOURCES ops/bsp_ops_test.cpp LIBS sightline_engine)
 sightline_add_test(visibility_oracle_test SOURCES visibility_oracle_test.cpp)
