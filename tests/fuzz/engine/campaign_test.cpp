@@ -64,9 +64,10 @@ TEST(Campaign, EveryOpShowsFloatFailuresOnDegenerateInputs) {
     std::uint64_t failing = 0;
     for (const auto& c : r.counts[0]) failing += c.failing;
     if (op->exact_in_every_kernel()) EXPECT_EQ(failing, 0u) << op->name();
-    // first_hit's float failures (near-ties in t on rays through shared edges, ~0.3 % in a
-    // Release build) were not reproduced by the RelWithDebInfo ASan build on the same seeds:
-    // an open finding (docs/rays.md), so its rate is measured, not required, here.
+    // first_hit is not exact in every kernel (rounded depths can swap two surfaces closer
+    // than their error bound), but its families, rays through shared features of closed
+    // meshes, have no such pair: watertight decides them exactly, and 0 of 30,000 fail in
+    // float (docs/rays.md). Its rate is measured here, neither required nor forbidden.
     else if (op->name() != "first_hit") EXPECT_GT(failing, 0u) << op->name();
   }
 }
