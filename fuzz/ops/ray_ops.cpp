@@ -334,7 +334,9 @@ class LeakOp final : public LeakCaseOpT<LeakOp> {
   std::uint32_t exact_guarantee(const double* c) const override {
     return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u;
   }
-  bool exact_in_every_kernel() const override { return method_ == RayMethod::watertight; }
+  // watertight and exact decide with exact predicates in every kernel (det2_sign,
+  // orient3d_exact); Möller–Trumbore does not.
+  bool exact_in_every_kernel() const override { return method_ != RayMethod::moller_trumbore; }
 
  private:
   static std::array<double, raycases::leak_case_size> example_case() {

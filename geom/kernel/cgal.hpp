@@ -59,6 +59,10 @@ struct CgalKernelBase {
   Sign orient3d(const Point3<FT>& p, const Point3<FT>& q, const Point3<FT>& r, const Point3<FT>& s) const {
     return from_cgal(CGAL::orientation(cgal(p), cgal(q), cgal(r), cgal(s)));
   }
+  // orient3d_exact — orient3d, already Exact.
+  Sign orient3d_exact(const Point3<FT>& p, const Point3<FT>& q, const Point3<FT>& r, const Point3<FT>& s) const {
+    return orient3d(p, q, r, s);
+  }
   // side_of_plane — Exact: CGAL's Plane_3(a, b, c, d).oriented_side, positive where the
   // normal (a, b, c) points.
   Sign side_of_plane(const Plane3<FT>& h, const Point3<FT>& s) const {

@@ -54,6 +54,8 @@ concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<type
   // The sign of ax by - ay bx on four constructed numbers as stored, Exact in every kernel
   // (the watertight ray test's edge functions on its rounded sheared coordinates).
   { k.det2_sign(a, a, a, a) } -> std::same_as<Sign>;
+  // orient3d's sign, Exact in every kernel (the exact ray/triangle method's decisions).
+  { k.orient3d_exact(p3, p3, p3, p3) } -> std::same_as<Sign>;
   // Predicates on input geometry.
   { k.orient2d(p2, p2, p2) } -> std::same_as<Sign>;
   { k.orient3d(p3, p3, p3, p3) } -> std::same_as<Sign>;

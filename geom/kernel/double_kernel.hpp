@@ -32,6 +32,11 @@ struct DoubleKernel : NaiveKernelBase<DoubleKernel, double> {
   //   its edge functions on the rounded sheared coordinates.
   //   Range: every finite double (a non-finite operand throws non_finite).
   Sign det2_sign(double ax, double ay, double bx, double by) const { return filtered::det2(ax, ay, bx, by); }
+  // orient3d_exact — Exact in every kernel (filtered::orient3d, precision block there), for
+  //   the exact ray/triangle method in this otherwise naive kernel. Range: finite doubles.
+  Sign orient3d_exact(const Point3<double>& p, const Point3<double>& q, const Point3<double>& r, const Point3<double>& s) const {
+    return filtered::orient3d(p.x, p.y, p.z, q.x, q.y, q.z, r.x, r.y, r.z, s.x, s.y, s.z);
+  }
 };
 
 }  // namespace sightline

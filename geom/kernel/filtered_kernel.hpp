@@ -39,6 +39,9 @@ struct FilteredKernel {
   Sign orient3d(const Point3<double>& p, const Point3<double>& q, const Point3<double>& r, const Point3<double>& s) const {
     return filtered::orient3d(p.x, p.y, p.z, q.x, q.y, q.z, r.x, r.y, r.z, s.x, s.y, s.z);
   }
+  Sign orient3d_exact(const Point3<double>& p, const Point3<double>& q, const Point3<double>& r, const Point3<double>& s) const {
+    return orient3d(p, q, r, s);  // already exact
+  }
   Sign side_of_plane(const Plane3<double>& h, const Point3<double>& s) const {
     return filtered::plane_side(h.normal.x, h.normal.y, h.normal.z, h.offset, s.x, s.y, s.z);
   }

@@ -6,6 +6,7 @@
 #include <gmpxx.h>
 
 #include <sightline/geom/kernel/naive.hpp>
+#include <sightline/predicates/filtered.hpp>
 #include <sightline/predicates/rounding.hpp>
 
 namespace sightline {
@@ -30,6 +31,12 @@ struct FloatKernel : NaiveKernelBase<FloatKernel, float> {
   Sign det2_sign(float ax, float ay, float bx, float by) const {
     const double v = static_cast<double>(ax) * by - static_cast<double>(ay) * bx;
     return naive_sign(v);
+  }
+  // orient3d_exact — Exact in every kernel: floats are doubles exactly, so the filtered
+  //   double predicate decides (precision block in predicates/filtered.hpp).
+  //   Range: finite floats.
+  Sign orient3d_exact(const Point3<float>& p, const Point3<float>& q, const Point3<float>& r, const Point3<float>& s) const {
+    return filtered::orient3d(p.x, p.y, p.z, q.x, q.y, q.z, r.x, r.y, r.z, s.x, s.y, s.z);
   }
 };
 

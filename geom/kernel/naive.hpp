@@ -8,6 +8,8 @@
 #include <string>
 #include <type_traits>
 
+#include <gmpxx.h>
+
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
@@ -75,6 +77,25 @@ struct NaiveKernelBase {
   // orient3d — as orient2d, for det[q - p, r - p, s - p].
   Sign orient3d(const Point3<FT>& p, const Point3<FT>& q, const Point3<FT>& r, const Point3<FT>& s) const {
     return self().sign_of(poly::orient3d(p.x, p.y, p.z, q.x, q.y, q.z, r.x, r.y, r.z, s.x, s.y, s.z));
+  }
+  // orient3d_exact — Exact in every kernel: the sign of det[q - p, r - p, s - p] for the
+  //   points as stored. The exact kernel evaluates it as orient3d; mpfr:N converts its
+  //   N-bit values to rationals exactly and evaluates in GMP; float and double override it
+  //   with the filtered predicate (their values are doubles, exactly).
+  //   Range: finite values (NaN throws non_finite_result). Source: as orient3d.
+  Sign orient3d_exact(const Point3<FT>& p, const Point3<FT>& q, const Point3<FT>& r, const Point3<FT>& s) const {
+    if constexpr (Derived::predicate_tag == PrecisionTag::exact) {
+      return orient3d(p, q, r, s);
+    } else {
+      const Derived& d = self();
+      auto rat = [&](const Point3<FT>& a) {
+        for (const FT* c : {&a.x, &a.y, &a.z}) compare(*c, *c);  // a NaN throws non_finite_result
+        return Point3<mpq_class>{d.to_rational(a.x), d.to_rational(a.y), d.to_rational(a.z)};
+      };
+      const auto a = rat(p), b = rat(q), c = rat(r), e = rat(s);
+      const mpq_class v = poly::orient3d(a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z, e.x, e.y, e.z);
+      return sgn(v) > 0 ? Sign::positive : (sgn(v) < 0 ? Sign::negative : Sign::zero);
+    }
   }
   // side_of_plane — the sign of n . s + d, positive on the side the normal points to.
   Sign side_of_plane(const Plane3<FT>& h, const Point3<FT>& s) const {

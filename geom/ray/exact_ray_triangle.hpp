@@ -1,5 +1,6 @@
-// Ray/triangle intersection decided by orient3d signs alone, with no division: exact in
-// every kernel with exact predicates (filtered, exact, cgal-*), given the ray as two points.
+// Ray/triangle intersection decided by orient3d signs alone, with no division. The signs
+// come from k.orient3d_exact, Exact in every kernel (float and double included, as the
+// watertight test's det2_sign), so the decisions are exact for the ray as two points.
 //
 // With q the second point of the line (the segment's end, or origin + direction, a
 // construction that rounds in inexact kernels), the line pierces the triangle iff the three
@@ -14,9 +15,10 @@
 // first nonzero component of d x (Q - P) (each a k.det2_sign on d and Q - P). The two
 // triangles of a shared edge see opposite signs, and around a shared vertex exactly one
 // triangle contains the translated line, so a ray through an edge or a vertex of a closed
-// mesh hits exactly one triangle (exactly under exact constructions; under rounded ones, d
-// and Q - P are rounded, which keeps edges exact and vertices nearly so). A line lying in
-// the triangle's plane (all three signs 0) is a miss.
+// mesh hits exactly one triangle (exactly under exact constructions; under rounded ones, q,
+// d and Q - P are rounded: every triangle sees the same rounded line, and fl(Q - P) =
+// -fl(P - Q), which keeps edges exact and vertices nearly so). A line lying in the
+// triangle's plane (all three signs 0) is a miss.
 //
 // t and the barycentric weights are constructions (exact in exact kernels), computed only
 // after the decision: t = ((a - o) . n) / (d . n).
@@ -41,12 +43,37 @@ Sign perturbed_edge_sign(const K& k, Sign s, const Vector3<FT>& d, const Point3<
 
 }  // namespace detail
 
+// The second point of the ray's line: the segment's end, or o + 2^j d with the smallest
+// j >= 0 that makes |2^j d| >= |o| (max norms). Doubling is exact, and it keeps the
+// rounding of q (half an ulp of |q|) small against |q - o|: with q = o + d, a direction of
+// 32 at |o| = 2^28 in float (ulp 16) kept almost nothing of its own direction, and 5.6 % of
+// the rays through a mesh vertex or edge then missed the mesh. Computed once per ray.
 template <class K, class FT = typename K::FT>
-TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
+Point3<FT> exact_line_point(const Ray3<FT>& ray, const K& k) {
+  if (ray.end) return *ray.end;
+  Vector3<FT> d = ray.direction;
+  if constexpr (!K::exact_constructions) {
+    const Point3<FT>& o = ray.origin;
+    const FT reach = k.max(k.max(k.abs(o.x), k.abs(o.y)), k.abs(o.z));
+    for (int i = 0; i < 4200; ++i) {  // 2^-1074 -> 2^1023 takes 2097 doublings (double)
+      const FT dm = k.max(k.max(k.abs(d.x), k.abs(d.y)), k.abs(d.z));
+      if (k.compare(dm, reach) != Sign::negative) break;
+      const Vector3<FT> twice{FT(d.x + d.x), FT(d.y + d.y), FT(d.z + d.z)};
+      if (k.compare(k.max(k.max(k.abs(twice.x), k.abs(twice.y)), k.abs(twice.z)), dm) != Sign::positive) break;  // overflow
+      d = twice;
+    }
+  }
+  return ray.origin + d;
+}
+
+// q is exact_line_point(ray, k) (prepared once per ray by prepare_ray).
+template <class K, class FT = typename K::FT>
+TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Point3<FT>& q, const Triangle3<FT>& tri, const K& k) {
   const TriangleHit<FT> miss = no_hit(k);
   const Point3<FT>& o = ray.origin;
-  const Point3<FT> q = ray.end ? *ray.end : o + ray.direction;
-  const Sign sab = k.orient3d(o, q, tri.a, tri.b), sbc = k.orient3d(o, q, tri.b, tri.c), sca = k.orient3d(o, q, tri.c, tri.a);
+  const Sign sab = k.orient3d_exact(o, q, tri.a, tri.b);
+  const Sign sbc = k.orient3d_exact(o, q, tri.b, tri.c);
+  const Sign sca = k.orient3d_exact(o, q, tri.c, tri.a);
   if (sab == Sign::zero && sbc == Sign::zero && sca == Sign::zero) return miss;  // the line lies in the plane
   const Vector3<FT> d = q - o;
   const Sign pab = detail::perturbed_edge_sign(k, sab, d, tri.a, tri.b);
@@ -54,8 +81,8 @@ TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Triangle3<FT>& tri
   const Sign pca = detail::perturbed_edge_sign(k, sca, d, tri.c, tri.a);
   if (pab == Sign::zero || pab != pbc || pbc != pca) return miss;
   const Sign s = pab;
-  if (k.orient3d(tri.a, tri.b, tri.c, o) != opposite(s)) return miss;     // t > 0
-  if (ray.end && k.orient3d(tri.a, tri.b, tri.c, q) != s) return miss;     // t < 1
+  if (k.orient3d_exact(tri.a, tri.b, tri.c, o) != opposite(s)) return miss;     // t > 0
+  if (ray.end && k.orient3d_exact(tri.a, tri.b, tri.c, q) != s) return miss;     // t < 1
 
   // Constructions, after the decision.
   const FT zero = k.number(0.0);
@@ -74,6 +101,11 @@ TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Triangle3<FT>& tri
     hit.b0 = hit.b1 = hit.b2 = third;
   }
   return hit;
+}
+
+template <class K, class FT = typename K::FT>
+TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
+  return exact_ray_triangle(ray, exact_line_point(ray, k), tri, k);
 }
 
 }  // namespace sightline

@@ -32,20 +32,23 @@ inline RayMethod parse_ray_method(std::string_view s) {
               "method: \"" + std::string(s) + "\" is not one of moller-trumbore, watertight, exact");
 }
 
-// A ray prepared once for many triangle tests (the watertight shear).
+// A ray prepared once for many triangle tests (the watertight shear, the exact method's
+// second point).
 template <class FT>
 struct PreparedRay {
   Ray3<FT> ray;
   RayMethod method;
   std::optional<WatertightShear<FT>> shear;
+  std::optional<Point3<FT>> line_point;
 };
 
 // Throws Error(degenerate) for a zero direction (every method needs a line).
 template <class K, class FT = typename K::FT>
 PreparedRay<FT> prepare_ray(const Ray3<FT>& ray, RayMethod m, const K& k) {
-  PreparedRay<FT> p{ray, m, std::nullopt};
+  PreparedRay<FT> p{ray, m, std::nullopt, std::nullopt};
   const WatertightShear<FT> sh = watertight_shear(ray.direction, k);  // also rejects d = 0
   if (m == RayMethod::watertight) p.shear = sh;
+  if (m == RayMethod::exact) p.line_point = exact_line_point(ray, k);
   return p;
 }
 
@@ -54,7 +57,7 @@ TriangleHit<FT> intersect(const PreparedRay<FT>& r, const Triangle3<FT>& tri, co
   switch (r.method) {
     case RayMethod::moller_trumbore: return moller_trumbore(r.ray, tri, k);
     case RayMethod::watertight: return watertight(r.ray, *r.shear, tri, k);
-    case RayMethod::exact: return exact_ray_triangle(r.ray, tri, k);
+    case RayMethod::exact: return exact_ray_triangle(r.ray, *r.line_point, tri, k);
   }
   return no_hit(k);
 }

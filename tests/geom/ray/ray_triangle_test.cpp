@@ -200,5 +200,30 @@ TEST(Det2Sign, ExactInEveryKernel) {
   }
 }
 
+// orient3d_exact (the exact method's predicate) is exact in every kernel, the naive ones
+// included, on coplanar and nearly coplanar float points where their orient3d is not.
+TEST(Orient3dExact, ExactInEveryKernel) {
+  Rng rng(12);
+  int naive_double_wrong = 0;
+  for (int i = 0; i < 6000; ++i) {
+    const auto family = i % 2 ? sightline::gen::Family::degenerate : sightline::gen::Family::near_degenerate;
+    const auto p = sightline::gen::points3(rng, family);
+    const ExactKernel e;
+    auto E = [&](int j) { return Point3<mpq_class>{mpq_class(p[j].x), mpq_class(p[j].y), mpq_class(p[j].z)}; };
+    const Sign want = e.orient3d(E(0), E(1), E(2), E(3));
+    auto F = [&](int j) { return Point3<float>{float(p[j].x), float(p[j].y), float(p[j].z)}; };
+    auto D = [&](int j) { return Point3<double>{p[j].x, p[j].y, p[j].z}; };
+    const MpfrKernel m(24);
+    auto M = [&](int j) { return Point3<MpfrNumber>{m.number(p[j].x), m.number(p[j].y), m.number(p[j].z)}; };
+    EXPECT_EQ(FloatKernel{}.orient3d_exact(F(0), F(1), F(2), F(3)), want);
+    EXPECT_EQ(DoubleKernel{}.orient3d_exact(D(0), D(1), D(2), D(3)), want);
+    EXPECT_EQ(FilteredKernel{}.orient3d_exact(D(0), D(1), D(2), D(3)), want);
+    EXPECT_EQ(e.orient3d_exact(E(0), E(1), E(2), E(3)), want);
+    EXPECT_EQ(m.orient3d_exact(M(0), M(1), M(2), M(3)), want);
+    naive_double_wrong += DoubleKernel{}.orient3d(D(0), D(1), D(2), D(3)) != want;
+  }
+  EXPECT_GT(naive_double_wrong, 0);  // the inputs are hard: the naive predicate does fail
+}
+
 }  // namespace
 }  // namespace sltest
