@@ -121,12 +121,13 @@ std::size_t leak_crossings(const K& k, const double* c, RayMethod method) {
   return scene.depth_complexity(ray);
 }
 
-// The filtered reference decides with exact predicates, but on its own line: the exact
-// method builds q = fl(o + d). Generated directions are small integers (|d| ~ 32) next to
-// |o| ~ 5 |mesh|, so that q keeps only 2^-52 |o| / |d| of the direction; at scale 2^24 on
-// the integer-grid mesh its line misses the case's by 2^12, more than the stability shift.
-// The reference therefore runs on the same ray with d scaled by a power of two (exact)
-// past the mesh, |d'| >= reach = 2^(s+9) + 2 |o| (the grid mesh has radius 2^(s+8)).
+// The filtered reference decides with exact predicates, but on its own line, through o and
+// a rounded second point. reference_case scales d by a power of two (exact) past the mesh,
+// |d'| >= reach = 2^(s+9) + 2 |o| (the grid mesh has radius 2^(s+8)), so that point's
+// rounding is 2^-52 of |q|, small against |q - o| and the stability shift. (With
+// q = fl(o + d), generated directions of |d| ~ 32 next to |o| ~ 5 |mesh| kept only
+// 2^-52 |o| / |d| of the direction: at scale 2^24 on the grid mesh the reference's line
+// missed the case's by 2^12, more than the stability shift.)
 inline std::array<double, leak_case_size> reference_case(const double* c) {
   std::array<double, leak_case_size> r;
   std::copy(c, c + leak_case_size, r.begin());
