@@ -52,6 +52,14 @@ inline double round_rational(const mpq_class& q, int bits, mpfr_exp_t emin, mpfr
   throw Error(ErrorCode::out_of_range, "coordinate " + std::to_string(x) + " overflows the float range");
 }
 
+// A constructed number as an exact rational. An overflowed (inf) or NaN construction has
+// none: GMP would abort (SIGFPE) on it, so it is a typed error instead.
+inline mpq_class finite_to_rational(double x) {
+  if (!std::isfinite(x)) [[unlikely]]
+    throw Error(ErrorCode::non_finite_result, "a constructed number is not finite (" + std::to_string(x) + ")");
+  return mpq_class(x);
+}
+
 inline void require_finite(double x) {
   if (!std::isfinite(x)) [[unlikely]]
     throw_non_finite_coordinate(x);

@@ -108,7 +108,7 @@ struct CgalEpickKernel : CgalKernelBase<CGAL::Epick> {
   double number(double x, bool* inexact = nullptr) const { return DoubleKernel{}.number(x, inexact); }
   double number(const mpq_class& q, bool* inexact = nullptr) const { return DoubleKernel{}.number(q, inexact); }
   double to_double(double x) const { return x; }
-  mpq_class to_rational(double x) const { return mpq_class(x); }
+  mpq_class to_rational(double x) const { return finite_to_rational(x); }
 };
 
 // CGAL's exact rational is mpq_class or Boost's gmp_rational, as CGAL was configured.

@@ -23,7 +23,7 @@ struct DoubleKernel : NaiveKernelBase<DoubleKernel, double> {
   }
   double number(const mpq_class& q, bool* inexact = nullptr) const { return round_to_double(q, inexact); }
   double to_double(double x) const { return x; }
-  mpq_class to_rational(double x) const { return mpq_class(x); }
+  mpq_class to_rational(double x) const { return finite_to_rational(x); }
   Sign sign_of(double v) const { return naive_sign(v); }
   // det2_sign — Exact in every kernel: the sign of ax by - ay bx for four constructed numbers
   // taken as stored; positive when b lies counter-clockwise of a, zero when parallel.

@@ -21,7 +21,7 @@ struct FilteredKernel {
   double number(double x, bool* inexact = nullptr) const { return DoubleKernel{}.number(x, inexact); }
   double number(const mpq_class& q, bool* inexact = nullptr) const { return DoubleKernel{}.number(q, inexact); }
   double to_double(double x) const { return x; }
-  mpq_class to_rational(double x) const { return mpq_class(x); }
+  mpq_class to_rational(double x) const { return finite_to_rational(x); }
 
   // sign, compare — Exact on the stored (rounded) doubles.
   Sign sign(double a) const { return DoubleKernel{}.sign(a); }

@@ -19,7 +19,7 @@ struct FloatKernel : NaiveKernelBase<FloatKernel, float> {
   float number(double x, bool* inexact = nullptr) const { return round_to_float(x, inexact); }
   float number(const mpq_class& q, bool* inexact = nullptr) const { return round_to_float(q, inexact); }
   double to_double(float x) const { return x; }
-  mpq_class to_rational(float x) const { return mpq_class(static_cast<double>(x)); }
+  mpq_class to_rational(float x) const { return finite_to_rational(static_cast<double>(x)); }
   Sign sign_of(float v) const { return naive_sign(v); }
   // det2_sign — Exact in every kernel: the sign of ax by - ay bx for four constructed numbers
   // taken as stored; positive when b lies counter-clockwise of a, zero when parallel.
