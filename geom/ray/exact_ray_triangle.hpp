@@ -44,23 +44,24 @@ Sign perturbed_edge_sign(const K& k, Sign s, const Vector3<FT>& d, const Point3<
 }  // namespace detail
 
 // The second point of the ray's line: the segment's end, or o + 2^j d with the smallest
-// j >= 0 that makes |2^j d| >= |o| (max norms). Doubling is exact, and it keeps the
-// rounding of q (half an ulp of |q|) small against |q - o|: with q = o + d, a direction of
-// 32 at |o| = 2^28 in float (ulp 16) kept almost nothing of its own direction, and 5.6 % of
-// the rays through a mesh vertex or edge then missed the mesh. Computed once per ray.
+// j >= 0 that makes |2^j d| >= |o| / 2 (max norms). Doubling is exact, and stopping below
+// |o| cannot overflow. It keeps the rounding of q (half an ulp of |q|) small against
+// |q - o|: with q = o + d, a direction of 32 at |o| = 2^28 in float (ulp 16) kept almost
+// nothing of its own direction, and 5.6 % of the rays through a mesh vertex or edge then
+// missed the mesh. The loop ends after at most the exponent range of FT steps, since |d|
+// doubles each time. Computed once per ray.
 template <class K, class FT = typename K::FT>
 Point3<FT> exact_line_point(const Ray3<FT>& ray, const K& k) {
   if (ray.end) return *ray.end;
   Vector3<FT> d = ray.direction;
   if constexpr (!K::exact_constructions) {
     const Point3<FT>& o = ray.origin;
-    const FT reach = k.max(k.max(k.abs(o.x), k.abs(o.y)), k.abs(o.z));
-    for (int i = 0; i < 4200; ++i) {  // 2^-1074 -> 2^1023 takes 2097 doublings (double)
-      const FT dm = k.max(k.max(k.abs(d.x), k.abs(d.y)), k.abs(d.z));
-      if (k.compare(dm, reach) != Sign::negative) break;
-      const Vector3<FT> twice{FT(d.x + d.x), FT(d.y + d.y), FT(d.z + d.z)};
-      if (k.compare(k.max(k.max(k.abs(twice.x), k.abs(twice.y)), k.abs(twice.z)), dm) != Sign::positive) break;  // overflow
-      d = twice;
+    const FT half_reach = FT(k.max(k.max(k.abs(o.x), k.abs(o.y)), k.abs(o.z)) * k.number(0.5));
+    FT dm = k.max(k.max(k.abs(d.x), k.abs(d.y)), k.abs(d.z));
+    if (k.sign(dm) == Sign::zero) return o + d;  // no line: the caller's tests see q = o
+    while (k.compare(dm, half_reach) == Sign::negative) {
+      d = {FT(d.x + d.x), FT(d.y + d.y), FT(d.z + d.z)};
+      dm = FT(dm + dm);
     }
   }
   return ray.origin + d;
