@@ -19,6 +19,9 @@ enum class ErrorCode {
   degenerate,         // degenerate geometry where it is not allowed
   non_finite_result,  // an inexact kernel's evaluation overflowed to NaN (inf - inf): it has no answer
   io_error,           // a file or directory could not be read or written
+  limit_exceeded,     // input larger than the op's documented limits (vertex, polygon, fragment counts)
+  no_convergence,     // an algorithm that may not terminate on this input stopped at its bound
+  internal,           // a bug in sightline: an exception that no input should cause
 };
 
 constexpr std::string_view to_string(ErrorCode c) noexcept {
@@ -33,6 +36,9 @@ constexpr std::string_view to_string(ErrorCode c) noexcept {
     case ErrorCode::degenerate: return "degenerate";
     case ErrorCode::non_finite_result: return "non_finite_result";
     case ErrorCode::io_error: return "io_error";
+    case ErrorCode::limit_exceeded: return "limit_exceeded";
+    case ErrorCode::no_convergence: return "no_convergence";
+    case ErrorCode::internal: return "internal";
   }
   return "unknown";
 }
