@@ -2,7 +2,7 @@
 //
 // Written by hand, thinly, over MPFR's C API because Boost 1.74's variable-precision
 // mpfr_float sets its precision in decimal digits and cannot land on an exact bit count
-// (see NOTES.md); a precision sweep needs exactly N bits.
+// (docs/design.md, "Dependencies"); a precision sweep needs exactly N bits.
 //
 // Every operation rounds to nearest at the larger precision of its operands, so a value
 // built from N-bit inputs stays N-bit: this models N-bit hardware. MPFR's exponent range

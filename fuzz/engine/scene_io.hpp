@@ -1,4 +1,4 @@
-// Scenes in the eval protocol and from mesh files (DESIGN.md, "Scenes and files"):
+// Scenes in the eval protocol and from mesh files (docs/design.md, "Scenes and files"):
 //   {"triangles": [[p, q, r], ...]}, {"polygons": [[p, ...], ...]} or {"mesh": "file"}.
 // Coordinates are held exactly (as the protocol reads them) until a kernel converts them.
 // Mesh files (OFF, OBJ, STL, PLY) are read with CGAL's IO::read_polygon_soup, never by a

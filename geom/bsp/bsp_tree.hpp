@@ -113,7 +113,7 @@ class BspTree {
   // Whether the open segment (p, q) meets no fragment (closed polygons). Exact also when p
   // or q lies on a splitting plane: a child is skipped only when the open segment lies in
   // the open half-space opposite to it, so a segment in a node's plane searches both
-  // children (the textbook listing assumes p strictly on one side: DESIGN.md errata).
+  // children (the textbook listing assumes p strictly on one side: docs/design.md, errata).
   bool visible(const Point3<FT>& p, const Point3<FT>& q) const {
     if (nodes_.empty()) return true;
     std::vector<std::size_t> stack{0};

@@ -7,7 +7,7 @@
 //
 // The cut of edge (a, b) against a function f that is affine along the edge (the plane
 // value n·x + d, or the edge function of a clip line) is a + t (b − a) with
-// t = f(a) / (f(a) − f(b)) — the corrected Sutherland–Hodgman parameter of DESIGN.md's
+// t = f(a) / (f(a) − f(b)) — the corrected Sutherland–Hodgman parameter of docs/design.md's
 // errata, t = ((P − C)·n) / ((D − C)·n) with f(X) = (X − C)·n — taken from the canonical
 // first endpoint. Rounded in inexact kernels (then the cut may lie a hair off the plane;
 // the differential ops measure how often), exact in exact kernels.

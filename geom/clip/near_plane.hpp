@@ -3,7 +3,7 @@
 // (sutherland_hodgman.hpp) with the side decided by an exact comparison of z with zn, in
 // every kernel, and the cut taken canonically (crack-free), attributes along.
 //
-// Erratum (DESIGN.md): with a = (zn − s.z) / (e.z − s.z), the clipped point is
+// Erratum (docs/design.md): with a = (zn − s.z) / (e.z − s.z), the clipped point is
 // s·(1 − a) + e·a; the listing swaps the weights. Here the cut is s + a (e − s) from the
 // canonical endpoint s, and its z is then set to zn exactly (it is zn in exact arithmetic),
 // so no cut vertex lands behind the near plane in any kernel. x, y and the attributes

@@ -5,7 +5,7 @@
 // half-space; clip2d (below), clip_near (near_plane.hpp) and clip_frustum
 // (frustum_clip.hpp) are passes with different half-spaces.
 //
-// Errata of the classic listings (DESIGN.md), corrected here:
+// Errata of the classic listings (docs/design.md), corrected here:
 // - the cut parameter is t = f(C) / (f(C) − f(D)) for the affine function f of the
 //   boundary, i.e. t = ((P − C)·n) / ((D − C)·n), never the edge's length;
 // - a vertex exactly on the boundary is neither dropped nor duplicated: an edge is cut

@@ -37,7 +37,7 @@ TEST(ClipOps, DocumentedAnswers) {
   json a = eval_line(R"({"op":"clip2d","subject":[[-1,-1],[2,-1],[2,2],[-1,2]],"boundary":[[0,0],[4,0],[0,4]],"cleanup":true,"attributes":[[0],[3],[6],[3]]})");
   EXPECT_EQ(a["polygon"], json::parse("[[2.0,0.0],[2.0,2.0],[0.0,2.0],[0.0,0.0]]")) << a.dump();
   EXPECT_EQ(a["attributes"], json::parse("[[4.0],[6.0],[4.0],[2.0]]"));
-  // clip_near: DESIGN.md's weights, a = 1/4 on the edge (0,0,0) -> (8,4,-4).
+  // clip_near: the corrected weights of docs/design.md, a = 1/4 on the edge (0,0,0) -> (8,4,-4).
   a = eval_line(R"({"op":"clip_near","polygon":[[0,0,0],[8,4,-4],[0,4,-4]],"zn":-1,"attributes":[[10],[30],[30]]})");
   EXPECT_EQ(a["polygon"][0], json::parse("[2.0,1.0,-1.0]")) << a.dump();
   EXPECT_EQ(a["attributes"][0], json::parse("[15.0]"));

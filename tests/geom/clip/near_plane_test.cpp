@@ -1,4 +1,4 @@
-// geom/clip/near_plane.hpp: exact cuts on z = zn with the DESIGN.md weights, attributes
+// geom/clip/near_plane.hpp: exact cuts on z = zn with the corrected weights (docs/design.md, errata), attributes
 // along, no vertex behind the near plane in any kernel.
 #include <gtest/gtest.h>
 

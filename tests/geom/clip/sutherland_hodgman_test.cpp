@@ -1,5 +1,5 @@
 // geom/clip/sutherland_hodgman.hpp and geom/polygon.hpp: exact results under the exact
-// kernel (inside the boundary, area partition, attributes), the DESIGN.md errata, the
+// kernel (inside the boundary, area partition, attributes), the errata of docs/design.md, the
 // boundary errors, and crack-free shared edges in every kernel.
 #include <gtest/gtest.h>
 
