@@ -8,13 +8,13 @@ add_library(sightline_engine STATIC
   engine/kernel_spec.cpp
   engine/mesh_io.cpp
   engine/op.cpp
-  engine/registry.cpp
   engine/scene_io.cpp
   engine/shrink.cpp
   ops/predicate_ops.cpp
   ops/clip_ops.cpp
   ops/ray_ops.cpp
-  ops/bsp_ops.cpp)
+  ops/bsp_ops.cpp
+  ops/registry.cpp)
 target_link_libraries(sightline_engine PUBLIC sightline::sightline nlohmann_json::nlohmann_json CGAL::CGAL Threads::Threads)
 
 if(SIGHTLINE_FUZZERS)

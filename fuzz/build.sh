@@ -19,4 +19,10 @@ cmake -S "$ROOT" -B "$ROOT/build/fuzzers/build" -G Ninja -DCMAKE_BUILD_TYPE=None
   -DSIGHTLINE_BUILD_TESTS=OFF -DSIGHTLINE_BUILD_BENCH=OFF -DSIGHTLINE_BUILD_EXAMPLES=OFF -DSIGHTLINE_BUILD_CLI=OFF
 # With the CLI, tests, benchmarks and examples off, this builds the engine and the fuzzers.
 cmake --build "$ROOT/build/fuzzers/build" -j "${JOBS:-$(nproc)}"
+# One name per op of the registry: <op>_fuzzer is a hard link to sightline-op-fuzz, which picks its
+# op from its own name.
+rm -f "$OUT"/*_fuzzer
+for op in $(SIGHTLINE_FUZZ_LIST_OPS=1 "$OUT/sightline-op-fuzz"); do
+  ln -f "$OUT/sightline-op-fuzz" "$OUT/${op}_fuzzer"
+done
 ls "$OUT"

@@ -1,17 +1,12 @@
-# One libFuzzer target per op (built by fuzz/build.sh, OSS-Fuzz style, with clang).
+# One libFuzzer program for every op of the registry (built by fuzz/build.sh, OSS-Fuzz style,
+# with clang). The op is chosen by the program's name, <op>_fuzzer: build.sh asks the program
+# for the registry's op list (SIGHTLINE_FUZZ_LIST_OPS=1) and links one name per op, so a new
+# op gets its target without any change here.
 set(SIGHTLINE_FUZZING_ENGINE "-fsanitize=fuzzer" CACHE STRING "Flags that link the fuzzing engine ($LIB_FUZZING_ENGINE)")
-set(SIGHTLINE_FUZZ_OPS orient2d orient3d side_of_plane dot_sign compare_squared_distance)
-list(APPEND SIGHTLINE_FUZZ_OPS clip2d clip_crack clip_near clip_frustum cull_frustum backface)
-list(APPEND SIGHTLINE_FUZZ_OPS ray_triangle first_hit visible depth_complexity quantitative_invisibility bump
-  leak_moller_trumbore leak_watertight leak_exact spawn_none spawn_absolute spawn_relative spawn_normal spawn_error_bound spawn_ulp)
-list(APPEND SIGHTLINE_FUZZ_OPS bsp_build bsp_order depth_sort painter bsp_visible)
-foreach(op IN LISTS SIGHTLINE_FUZZ_OPS)
-  add_executable(${op}_fuzzer op_fuzzer.cpp)
-  target_compile_definitions(${op}_fuzzer PRIVATE SIGHTLINE_FUZZ_OP="${op}")
-  target_link_libraries(${op}_fuzzer PRIVATE sightline_engine)
-  separate_arguments(engine_flags UNIX_COMMAND "${SIGHTLINE_FUZZING_ENGINE}")
-  target_link_options(${op}_fuzzer PRIVATE ${engine_flags})
-  if(DEFINED ENV{OUT})
-    set_target_properties(${op}_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY $ENV{OUT})
-  endif()
-endforeach()
+add_executable(sightline-op-fuzz op_fuzzer.cpp)
+target_link_libraries(sightline-op-fuzz PRIVATE sightline_engine)
+separate_arguments(engine_flags UNIX_COMMAND "${SIGHTLINE_FUZZING_ENGINE}")
+target_link_options(sightline-op-fuzz PRIVATE ${engine_flags})
+if(DEFINED ENV{OUT})
+  set_target_properties(sightline-op-fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY $ENV{OUT})
+endif()

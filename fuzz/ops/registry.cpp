@@ -1,4 +1,5 @@
-// The registry of ops. Each op family adds itself here, once; eval, fuzz and the report
+// The registry of ops, beside the ops (the engine declares ops() and includes none of them).
+// Each op family adds itself here, once; eval, fuzz, the libFuzzer targets and the report
 // then find it without any other change.
 #include <sightline/fuzz/engine/op.hpp>
 #include <sightline/fuzz/ops/predicate_ops.hpp>
