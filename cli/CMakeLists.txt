@@ -1,9 +1,10 @@
 # The sightline command: eval, fuzz, fuzz merge, report.
-add_library(sightline_cli_support STATIC png.cpp report.cpp fuzz_command.cpp table.cpp render.cpp)
+add_library(sightline_cli_support STATIC png.cpp report.cpp fuzz_command.cpp table.cpp render.cpp usage.cpp)
 target_include_directories(sightline_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sightline_cli_support PUBLIC sightline_engine PNG::PNG)
+target_link_libraries(sightline_cli_support PUBLIC sightline_engine PNG::PNG CLI11::CLI11)
 
 add_executable(sightline_cli main.cpp)
 set_target_properties(sightline_cli PROPERTIES OUTPUT_NAME sightline)
 target_link_libraries(sightline_cli PRIVATE sightline_cli_support CLI11::CLI11)
+target_compile_definitions(sightline_cli PRIVATE SIGHTLINE_VERSION="${PROJECT_VERSION}")
 install(TARGETS sightline_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -12,11 +12,19 @@
 #include "fuzz_command.hpp"
 #include "render.hpp"
 #include "report.hpp"
+#include "usage.hpp"
+
+namespace {
+constexpr std::uint64_t kMaxCases = 1000000000000000;  // 10^15: years of fuzzing
+constexpr std::uint64_t kMaxJobs = 1024;
+constexpr std::uint64_t kMaxKeep = 1000000;
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace sightline;
   CLI::App app{"sightline: visibility determination that is honest about numbers"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("sightline ") + SIGHTLINE_VERSION, "print the version and exit");
 
   auto* eval = app.add_subcommand("eval", "answer JSON requests, one per line on standard input (see docs/eval.md)");
 
@@ -27,13 +35,13 @@ int main(int argc, char** argv) {
   fuzz_cmd->add_option("--op", fuzz.op, "the op to fuzz (sightline kernels lists them)");
   fuzz_cmd->add_option("--kernel,--kernels", fuzz.kernels, "comma-separated kernels to test against the exact answer")
       ->capture_default_str();
-  fuzz_cmd->add_option("--cases", fuzz.cases, "number of cases over all shards")->capture_default_str()->check(CLI::PositiveNumber);
+  fuzz_cmd->add_option("--cases", fuzz.cases, "number of cases over all shards")->capture_default_str()->check(whole_number(1, kMaxCases));
   fuzz_cmd->add_option("--seed", fuzz.seed, "campaign seed")->capture_default_str();
-  fuzz_cmd->add_option("--jobs", fuzz.jobs, "worker threads (0: all cores)")->capture_default_str();
+  fuzz_cmd->add_option("--jobs", fuzz.jobs, "worker threads (0: all cores)")->capture_default_str()->check(whole_number(0, kMaxJobs));
   fuzz_cmd->add_option("--shard", fuzz.shard, "run shard i of n (i/n): the cases g with g mod n = i")->capture_default_str();
   fuzz_cmd->add_option("--families", fuzz.families, "comma-separated input families (default: all)");
   fuzz_cmd->add_option("--out", fuzz.out, "directory for failures.jsonl, minimal.jsonl and summary.json");
-  fuzz_cmd->add_option("--keep", fuzz.keep, "failure records kept per (kernel, tag)")->capture_default_str();
+  fuzz_cmd->add_option("--keep", fuzz.keep, "failure records kept per (kernel, tag)")->capture_default_str()->check(whole_number(0, kMaxKeep));
   fuzz_cmd->add_flag("!--no-shrink", fuzz.shrink, "do not shrink counterexamples");
   std::vector<std::string> merge_dirs;
   std::string merge_out;
@@ -46,7 +54,7 @@ int main(int argc, char** argv) {
   std::string budget_text = "60";
   report_cmd->add_option("--budget", budget_text, "time budget in seconds")->capture_default_str();
   report_cmd->add_option("--out", report.out, "output directory (gets index.html)")->capture_default_str();
-  report_cmd->add_option("--jobs", report.jobs, "worker threads (0: all cores)")->capture_default_str();
+  report_cmd->add_option("--jobs", report.jobs, "worker threads (0: all cores)")->capture_default_str()->check(whole_number(0, kMaxJobs));
   report_cmd->add_option("--seed", report.seed, "seed")->capture_default_str();
   report_cmd->add_option("--markdown", report.markdown, "also write the failure-mode catalogue (markdown) to this file");
 
@@ -70,7 +78,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return usage_error(app, e);
   }
 
   try {

@@ -1,6 +1,6 @@
 # The sightline command run as a user runs it: a process, standard input and output, files.
 sightline_add_test(cli_test SOURCES cli_test.cpp)
-target_compile_definitions(cli_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")
+target_compile_definitions(cli_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>" SIGHTLINE_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_test sightline_cli)
 find_program(CHROMIUM NAMES chromium chromium-browser)
 if(CHROMIUM)

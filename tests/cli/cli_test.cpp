@@ -124,9 +124,45 @@ TEST(Cli, BadArgumentsAreClearErrors) {
   };
   for (const auto& [args, message] : cases) {
     const ProcessResult r = run(cli + args);
-    EXPECT_NE(r.status, 0) << args;
+    EXPECT_EQ(r.status, 2) << args;
     EXPECT_NE(r.out.find(message), std::string::npos) << args << " -> " << r.out;
   }
+}
+
+TEST(Cli, VersionPrintsTheProjectVersion) {
+  const ProcessResult r = run(cli + " --version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out, std::string("sightline ") + SIGHTLINE_VERSION + "\n");
+}
+
+// Usage errors name what was wrong and exit 2, like every other error (not CLI11's 105-114).
+TEST(Cli, UsageErrorsNameTheProblemAndExitTwo) {
+  const std::pair<std::string, std::vector<std::string>> cases[] = {
+      {" rendr x.off", {"unknown subcommand \"rendr\"", "did you mean render?"}},
+      {" render --bogus", {"unknown option \"--bogus\"", "sightline render"}},
+      {" render --bogus x.off", {"unknown option \"--bogus\""}},
+      {" render a.off b.off", {"unexpected argument \"b.off\""}},
+      {" report --budgte 3", {"unknown option \"--budgte\"", "did you mean --budget?"}},
+      {" fuzz merge /tmp --nope", {"sightline fuzz merge", "unknown option \"--nope\""}},
+      {" --bogus", {"unknown option \"--bogus\""}},
+      {"", {"a subcommand is required", "render"}},
+      {" render", {"mesh is required"}},
+      {" fuzz --op orient2d --cases", {"--cases needs a value"}},
+      {" fuzz --op orient2d --cases 0", {"--cases", "\"0\" is not a whole number from 1 to 1000000000000000"}},
+      {" fuzz --op orient2d --cases -3", {"--cases", "\"-3\" is not a whole number"}},
+      {" fuzz --op orient2d --jobs 99999999999", {"--jobs", "from 0 to 1024"}},
+      {" fuzz --op orient2d --seed x", {"--seed"}},
+  };
+  for (const auto& [args, needles] : cases) {
+    const ProcessResult r = run(cli + args);
+    EXPECT_EQ(r.status, 2) << args << " -> " << r.out;
+    for (const auto& needle : needles) EXPECT_NE(r.out.find(needle), std::string::npos) << args << " -> " << r.out;
+    EXPECT_EQ(r.out.find("A subcommand is required"), std::string::npos) << args << " -> " << r.out;
+    // Readable numbers: no bound of hundreds of digits.
+    EXPECT_LT(r.out.size(), 400u) << args << " -> " << r.out;
+  }
+  EXPECT_EQ(run(cli + " --help").status, 0);
+  EXPECT_EQ(run(cli + " render --help").status, 0);
 }
 
 TEST(Cli, ReportWritesThePageAndTheCatalogue) {
