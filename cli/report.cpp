@@ -20,6 +20,7 @@
 #include <sightline/predicates/error.hpp>
 
 #include "fuzz_command.hpp"
+#include "heat_map.hpp"
 #include "png.hpp"
 #include "table.hpp"
 
@@ -182,6 +183,7 @@ td.zero{background:#eefbf0}td.low{background:#fff8e1}td.mid{background:#ffe9cc}t
 .cx pre{white-space:pre-wrap;word-break:break-all;font-size:12px;background:#f6f8fa;padding:6px;margin:4px 0}
 .meta{color:#555;font-size:13px}.maps{display:flex;gap:18px;flex-wrap:wrap}.maps figure{margin:0}
 figcaption{font-size:13px;text-align:center}code{font-size:12px}
+.heat{margin:12px 0}.heat figcaption{text-align:left;max-width:820px}
 )";
 
 // Checks that every picture rendered; the browser test reads the attribute it sets.
@@ -292,85 +294,115 @@ std::string failure_catalogue(const Results& results, const ReportOptions& o, do
 
 }  // namespace
 
-int run_report(const ReportOptions& o) {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+struct OpResult {
+  const Op* op;
+  CampaignResult main;   // the fast and the slow kernels
+  CampaignResult sweep;  // mpfr:N over kSweepBits
+};
+
+// Everything the page and the summary show.
+struct ReportData {
+  unsigned jobs = 1;
+  std::vector<OpResult> results;
+  std::vector<MapPanel> maps;
+  std::vector<FilterStats> filter_stats;
+  double seconds = 0;
+};
+
+void check_options(const ReportOptions& o) {
   if (!std::isfinite(o.budget_seconds) || o.budget_seconds <= 0 || o.budget_seconds > 7 * 24 * 3600)
     throw Error(ErrorCode::bad_argument, "--budget must be a number of seconds greater than 0 (and at most a week)");
-  prepare_output_directory(o.out);
-  const auto start = std::chrono::steady_clock::now();
-  const unsigned jobs = o.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.jobs;
+}
+
+// One campaign of the report: `seconds` of the budget, one failure kept per (kernel, tag).
+CampaignResult report_campaign(const Op& op, const std::string& kernels, double seconds, std::vector<std::size_t> families,
+                               const std::string& label, const ReportOptions& o, unsigned jobs, Clock::time_point start) {
+  CampaignConfig cfg;
+  cfg.op = &op;
+  cfg.kernels = parse_kernel_list(kernels);
+  cfg.families = std::move(families);
+  cfg.cases = 200000000;  // the budget decides
+  cfg.seed = o.seed;
+  cfg.jobs = jobs;
+  cfg.time_budget_seconds = seconds;
+  cfg.keep_failures = 1;
+  cfg.stop = &stop_requested();
+  ProgressBar bar(label);
+  cfg.progress = [&](std::uint64_t, std::uint64_t) {
+    const double t = seconds_since(start);
+    bar.update(static_cast<std::uint64_t>(std::min(t, o.budget_seconds) * 1000), static_cast<std::uint64_t>(o.budget_seconds * 1000));
+  };
+  CampaignResult r = run_campaign(cfg);
+  bar.finish();
+  return r;
+}
+
+// An op's share of the budget: 45 % to the fast kernels, 25 % to the slow ones, 30 % to
+// the precision sweep (on the op's non-random families, where precision matters).
+OpResult measure_op(const Op& op, double per_op, const ReportOptions& o, unsigned jobs, Clock::time_point start) {
+  OpResult res{&op, report_campaign(op, kFastKernels, per_op * 0.45, {}, "report " + op.name(), o, jobs, start), {}};
+  res.main.merge(report_campaign(op, kSlowKernels, per_op * 0.25, {}, "report " + op.name(), o, jobs, start));
+  std::string sweep_kernels;
+  for (int b : kSweepBits) {
+    if (!sweep_kernels.empty()) sweep_kernels.push_back(',');
+    sweep_kernels.append("mpfr:").append(std::to_string(b));
+  }
+  std::vector<std::size_t> sweep_families;
+  for (std::size_t f = 1; f < op.families().size(); ++f) sweep_families.push_back(f);
+  res.sweep = report_campaign(op, sweep_kernels, per_op * 0.30, sweep_families, "sweep " + op.name(), o, jobs, start);
+  return res;
+}
+
+ReportData measure(const ReportOptions& o) {
+  const auto start = Clock::now();
+  ReportData d;
+  d.jobs = o.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.jobs;
   const auto& all_ops = ops();
   const double per_op = o.budget_seconds * 0.92 / static_cast<double>(all_ops.size());
-
-  struct OpResult {
-    const Op* op;
-    CampaignResult main;
-    CampaignResult sweep;
-  };
-  std::vector<OpResult> results;
   for (const auto& op : all_ops) {
-    auto campaign = [&](const std::string& kernels, double seconds, std::vector<std::size_t> families, const std::string& label) {
-      CampaignConfig cfg;
-      cfg.op = op.get();
-      cfg.kernels = parse_kernel_list(kernels);
-      cfg.families = std::move(families);
-      cfg.cases = 200000000;  // the budget decides
-      cfg.seed = o.seed;
-      cfg.jobs = jobs;
-      cfg.time_budget_seconds = seconds;
-      cfg.keep_failures = 1;
-      cfg.stop = &stop_requested();
-      ProgressBar bar(label);
-      cfg.progress = [&](std::uint64_t, std::uint64_t) {
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        bar.update(static_cast<std::uint64_t>(std::min(t, o.budget_seconds) * 1000), static_cast<std::uint64_t>(o.budget_seconds * 1000));
-      };
-      CampaignResult r = run_campaign(cfg);
-      bar.finish();
-      return r;
-    };
-    OpResult res{op.get(), campaign(kFastKernels, per_op * 0.45, {}, "report " + op->name()), {}};
-    res.main.merge(campaign(kSlowKernels, per_op * 0.25, {}, "report " + op->name()));
-    std::string sweep_kernels;
-    for (int b : kSweepBits) sweep_kernels += (sweep_kernels.empty() ? "" : ",") + std::string("mpfr:") + std::to_string(b);
-    // The sweep runs on the op's non-random families (where precision matters), or on all.
-    std::vector<std::size_t> sweep_families;
-    for (std::size_t f = 1; f < op->families().size(); ++f) sweep_families.push_back(f);
-    res.sweep = campaign(sweep_kernels, per_op * 0.30, sweep_families, "sweep " + op->name());
-    results.push_back(std::move(res));
+    d.results.push_back(measure_op(*op, per_op, o, d.jobs, start));
     if (stop_requested().load()) break;
   }
+  d.maps = {map_panel(FloatKernel{}, 0x1p-24, "2^-24"), map_panel(DoubleKernel{}, 0x1p-53, "2^-53"),
+            map_panel(FilteredKernel{}, 0x1p-53, "2^-53")};
+  d.filter_stats = orient2d_filter_stats(o.seed);
+  d.seconds = seconds_since(start);
+  return d;
+}
 
-  const std::vector<MapPanel> maps = {map_panel(FloatKernel{}, 0x1p-24, "2^-24"), map_panel(DoubleKernel{}, 0x1p-53, "2^-53"),
-                                      map_panel(FilteredKernel{}, 0x1p-53, "2^-53")};
-  const auto filter_stats = orient2d_filter_stats(o.seed);
-  const double total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  // ---- Summary on standard output.
-  std::cout << "sightline report: " << results.size() << " ops, budget " << o.budget_seconds << " s, " << std::fixed
-            << std::setprecision(1) << total_seconds << " s\n";
-  std::cout << "rate of failing cases (any tag) per kernel and input family, 95% interval\n";
-  for (const auto& res : results) {
+void print_summary(std::ostream& out, const ReportData& d, const ReportOptions& o) {
+  out << "sightline report: " << d.results.size() << " ops, budget " << o.budget_seconds << " s, " << std::fixed << std::setprecision(1)
+      << d.seconds << " s\n";
+  out << "rate of failing cases (any tag) per kernel and input family, 95% interval\n";
+  for (const auto& res : d.results) {
     const auto& r = res.main;
-    std::cout << "\n" << r.op << "\n";
-    std::cout << std::left << std::setw(14) << "  kernel";
-    for (const auto& f : r.family_names) std::cout << std::setw(36) << f;
-    std::cout << "\n";
+    out << "\n" << r.op << "\n";
+    out << std::left << std::setw(14) << "  kernel";
+    for (const auto& f : r.family_names) out << std::setw(36) << f;
+    out << "\n";
     for (std::size_t k = 0; k < r.kernel_names.size(); ++k) {
-      std::cout << "  " << std::setw(12) << r.kernel_names[k];
+      out << "  " << std::setw(12) << r.kernel_names[k];
       for (std::size_t f = 0; f < r.family_names.size(); ++f) {
         const auto& c = r.counts[k][f];
         const Interval iv = wilson95(c.failing, c.cases);
         std::ostringstream cell;
         cell << percent(iv.rate) << " [" << percent(iv.low) << ", " << percent(iv.high) << "] n=" << c.cases;
-        std::cout << std::setw(36) << cell.str();
+        out << std::setw(36) << cell.str();
       }
-      std::cout << "\n";
+      out << "\n";
     }
   }
-  std::cout << std::right;
-  for (const auto& m : maps) std::cout << "orientation map " << m.kernel << " (step " << m.step << "): " << m.wrong << " of 65536 cells wrong\n";
+  out << std::right;
+  for (const auto& m : d.maps) out << "orientation map " << m.kernel << " (step " << m.step << "): " << m.wrong << " of 65536 cells wrong\n";
+}
 
-  // ---- The page.
+std::string page_header(const ReportData& d, const ReportOptions& o) {
   std::ostringstream h;
   const std::time_t now = std::time(nullptr);
   char date[64];
@@ -378,18 +410,34 @@ int run_report(const ReportOptions& o) {
   h << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>sightline report</title><style>" << kStyle
     << "</style></head><body>";
   h << "<h1>sightline: precision failure modes</h1><p class=\"meta\">Generated " << date << " by <code>"
-    << html_escape(o.command_line.empty() ? "sightline report" : o.command_line) << "</code>; budget " << o.budget_seconds
-    << " s, " << jobs << " jobs, seed " << o.seed << ", " << std::setprecision(1) << total_seconds << " s in all.</p>";
-  h << "<p>Every op is run on the same float-representable inputs under each kernel and compared with the exact answer "
-       "(the <code>filtered</code> kernel, itself checked against <code>exact</code>). Rates are of failing cases, with 95% "
-       "Wilson intervals; hover a cell for the counts. Each op has its own input families (named in its tables); for the predicates they are "
-       "<b>random</b> (uniform coordinates), <b>degenerate</b> (exactly collinear, coplanar, orthogonal or equidistant) and "
-       "<b>near-degenerate</b> (those moved by 1 to 4 float ulps), all but random scaled by 2<sup>s</sup>, s in [-60, 60]. "
-       "Ops that construct geometry (clipping, rays, BSP trees) are compared with the <code>exact</code> kernel.</p>";
+    << html_escape(o.command_line.empty() ? "sightline report" : o.command_line) << "</code>; budget " << o.budget_seconds << " s, "
+    << d.jobs << " jobs, seed " << o.seed << ", " << std::fixed << std::setprecision(1) << d.seconds << " s in all.</p>";
+  return h.str();
+}
 
-  // Each op has its own input families: a header row per op names them.
+// The picture the page opens with.
+std::string heat_map_section(const ReportData& d) {
+  std::vector<const CampaignResult*> mains;
+  for (const auto& res : d.results) mains.push_back(&res.main);
+  return "<figure id=\"heat-map\" class=\"heat\">" + failure_heat_map(mains) +
+         "<figcaption>The rate of failing cases (any failure tag, all input families) of each op under each kernel. "
+         "Green: no case failed; hatched: not run.</figcaption></figure>";
+}
+
+std::string introduction() {
+  return "<p>Every op is run on the same float-representable inputs under each kernel and compared with the exact answer "
+         "(the <code>filtered</code> kernel, itself checked against <code>exact</code>). Rates are of failing cases, with 95% "
+         "Wilson intervals; hover a cell for the counts. Each op has its own input families (named in its tables); for the "
+         "predicates they are <b>random</b> (uniform coordinates), <b>degenerate</b> (exactly collinear, coplanar, orthogonal or "
+         "equidistant) and <b>near-degenerate</b> (those moved by 1 to 4 float ulps), all but random scaled by 2<sup>s</sup>, s in "
+         "[-60, 60]. Ops that construct geometry (clipping, rays, BSP trees) are compared with the <code>exact</code> kernel.</p>";
+}
+
+// Each op has its own input families: a header row per op names them.
+std::string summary_section(const ReportData& d) {
+  std::ostringstream h;
   h << "<h2>Summary</h2><table>";
-  for (const auto& res : results) {
+  for (const auto& res : d.results) {
     const auto& r = res.main;
     h << "<tr><th class=\"k\">op</th><th class=\"k\">kernel</th>";
     for (const auto& f : r.family_names) h << "<th>" << f << "</th>";
@@ -401,9 +449,13 @@ int run_report(const ReportOptions& o) {
     }
   }
   h << "</table>";
+  return h.str();
+}
 
+std::string op_sections(const ReportData& d) {
+  std::ostringstream h;
   std::string section;
-  for (const auto& res : results) {
+  for (const auto& res : d.results) {
     if (res.op->section() != section) {
       section = res.op->section();
       h << "<h2>" << html_escape(section) << "</h2>";
@@ -415,39 +467,64 @@ int run_report(const ReportOptions& o) {
          "(inputs are rounded to N bits too, so below 24 bits the geometry itself moves). "
       << html_escape(sweep_threshold_text(res.sweep)) << "</p>" << sweep_chart(res.sweep);
   }
+  return h.str();
+}
 
+std::string orientation_maps_section(const ReportData& d) {
+  std::ostringstream h;
   h << "<h2>Orientation maps</h2><p>The sign of orient2d(p, q, r) for q = (12, 12), r = (24, 24) and p = (0.5 + X·step, "
        "0.5 + Y·step), X, Y in 0..255 (Kettner, Mehlhorn, Pion, Schirra, Yap 2008): blue left, yellow right, black on the "
        "line. Exactly, the diagonal y = x splits the grid.</p><div class=\"maps\">";
-  for (const auto& m : maps)
+  for (const auto& m : d.maps)
     h << "<figure><img width=\"512\" height=\"512\" alt=\"orientation map " << m.kernel << "\" src=\"data:image/png;base64,"
       << m.png_base64 << "\"><figcaption><b>" << m.kernel << "</b>, step " << m.step << ": " << m.wrong
       << " of 65,536 cells wrong</figcaption></figure>";
   h << "</div>";
+  return h.str();
+}
 
+std::string filter_section(const ReportData& d) {
+  std::ostringstream h;
   h << "<h2>The filter at work</h2><p>How often the <code>filtered</code> kernel's floating-point filter could not decide "
        "orient2d and fell back to exact arithmetic (20,000 cases per family):</p><table><tr><th class=\"k\">inputs</th>"
        "<th>stack expansions</th><th>GMP</th></tr>";
-  for (const auto& fs : filter_stats)
+  for (const auto& fs : d.filter_stats)
     h << "<tr><td class=\"k\">" << fs.family << "</td><td>" << percent(static_cast<double>(fs.expansion) / fs.calls) << "</td><td>"
       << percent(static_cast<double>(fs.gmp) / fs.calls) << "</td></tr>";
   h << "</table>";
+  return h.str();
+}
 
+std::string failure_modes_section() {
+  std::ostringstream h;
   h << "<h2>Failure modes</h2><table><tr><th class=\"k\">tag</th><th class=\"k\">meaning</th><th class=\"k\">how to avoid it</th></tr>";
   for (const auto& t : tags::all)
     h << "<tr><td class=\"k\"><code>" << t.id << "</code></td><td class=\"k\">" << html_escape(std::string(t.meaning))
       << "</td><td class=\"k\">" << html_escape(std::string(t.avoid)) << "</td></tr>";
-  h << "</table>" << kRenderCheck << "</body></html>\n";
+  h << "</table>";
+  return h.str();
+}
 
-  const std::string path = (std::filesystem::path(o.out) / "index.html").string();
+std::string page_html(const ReportData& d, const ReportOptions& o) {
+  return page_header(d, o) + heat_map_section(d) + introduction() + summary_section(d) + op_sections(d) +
+         orientation_maps_section(d) + filter_section(d) + failure_modes_section() + kRenderCheck + "</body></html>\n";
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
   std::ofstream f(path);
-  if (!f || !(f << h.str())) throw Error(ErrorCode::io_error, "cannot write " + path);
+  if (!f || !(f << text)) throw Error(ErrorCode::io_error, "cannot write " + path);
   std::cout << "wrote " << path << "\n";
-  if (!o.markdown.empty()) {
-    std::ofstream md(o.markdown);
-    if (!md || !(md << failure_catalogue(results, o, total_seconds))) throw Error(ErrorCode::io_error, "cannot write " + o.markdown);
-    std::cout << "wrote " << o.markdown << "\n";
-  }
+}
+
+}  // namespace
+
+int run_report(const ReportOptions& o) {
+  check_options(o);
+  prepare_output_directory(o.out);
+  const ReportData d = measure(o);
+  print_summary(std::cout, d, o);
+  write_text_file((std::filesystem::path(o.out) / "index.html").string(), page_html(d, o));
+  if (!o.markdown.empty()) write_text_file(o.markdown, failure_catalogue(d.results, o, d.seconds));
   return 0;
 }
 

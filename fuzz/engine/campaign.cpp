@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <map>
 #include <mutex>
 #include <queue>
@@ -15,12 +16,12 @@ namespace sightline {
 namespace {
 
 // Cases are handed to workers in batches of up to kChunk. A worker's batch size adapts to
-// the op's cost (from 8 cases, doubling while a batch takes under 20 ms, halving above
-// 200 ms), so a time budget is kept for cheap predicates and for ops whose cases take
-// milliseconds alike. Which cases run does not depend on batching: case g is always
-// drawn from Rng::for_case(seed, stream, g).
+// the op's cost (from one case per input family, so that the first batch already sees
+// every family; doubling while a batch takes under 20 ms, halving above 200 ms), so a time
+// budget is kept for cheap predicates and for ops whose cases take milliseconds alike.
+// Which cases run does not depend on batching: case g is always drawn from
+// Rng::for_case(seed, stream, g).
 constexpr std::uint64_t kChunk = 2048;
-constexpr std::uint64_t kFirstBatch = 8;
 
 std::uint64_t op_stream(const std::string& name) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a
@@ -122,10 +123,12 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
       std::vector<std::size_t> fam(kChunk);
       std::vector<std::uint64_t> index(kChunk);
       std::vector<std::uint32_t> masks(kChunk);
-      std::uint64_t batch = kFirstBatch;
+      std::uint64_t batch = std::clamp<std::uint64_t>(nf, 1, kChunk);
       for (;;) {
         if ((cfg.stop && cfg.stop->load()) || out_of_time.load()) break;
-        if (cfg.time_budget_seconds > 0 && elapsed() > cfg.time_budget_seconds) {
+        // The first batch always runs (a loaded machine may start the workers late), so
+        // that every kernel and family of a timed campaign sees cases.
+        if (cfg.time_budget_seconds > 0 && next_case.load() > 0 && elapsed() > cfg.time_budget_seconds) {
           out_of_time = true;
           break;
         }
@@ -157,7 +160,7 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
         }
         done += n;
         const double took = elapsed() - batch_start;
-        if (took < 0.02 && batch < kChunk) batch *= 2;
+        if (took < 0.02 && batch < kChunk) batch = std::min(2 * batch, kChunk);
         else if (took > 0.2 && batch > 1) batch /= 2;
       }
       std::lock_guard lock(merge_mutex);
@@ -175,18 +178,23 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
   };
 
   const unsigned jobs = std::max(1u, cfg.jobs);
-  std::atomic<unsigned> finished{0};
+  unsigned finished = 0;  // guarded by finished_mutex
+  std::mutex finished_mutex;
+  std::condition_variable all_finished;
   auto run_worker = [&] {
     worker();
-    ++finished;
+    std::lock_guard lock(finished_mutex);
+    if (++finished == jobs) all_finished.notify_all();
   };
   if (cfg.progress) {
-    // All workers on threads; the calling thread reports progress until they finish.
+    // All workers on threads; the calling thread reports progress every 100 ms until they
+    // finish (woken at once when they do: a short campaign does not wait out the period).
     std::vector<std::thread> threads;
     for (unsigned j = 0; j < jobs; ++j) threads.emplace_back(run_worker);
-    while (finished.load() < jobs) {
+    for (;;) {
       cfg.progress(done.load(), per_shard);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      std::unique_lock lock(finished_mutex);
+      if (all_finished.wait_for(lock, std::chrono::milliseconds(100), [&] { return finished == jobs; })) break;
     }
     for (auto& t : threads) t.join();
     cfg.progress(done.load(), per_shard);
@@ -204,13 +212,18 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
   if (cfg.shrink) {
     std::map<std::pair<std::size_t, std::size_t>, bool> seen;
     for (const auto& f : r.failures) seen[{f.kernel, f.tag}] = false;
-    // Shrinking shares a quarter of the time budget (at least 50 ms per counterexample).
-    const double limit = cfg.shrink_seconds > 0 ? cfg.shrink_seconds
-                         : cfg.time_budget_seconds > 0 ? std::max(0.05, cfg.time_budget_seconds / 4 / std::max<std::size_t>(1, seen.size()))
-                                                       : 0.0;
+    // With a time budget, the shrinks share a quarter of it: each gets an equal part of
+    // what the ones before it left (at least 1 ms).
+    const double share = cfg.time_budget_seconds / 4;
+    const double shrink_start = elapsed();
+    std::size_t left = seen.size();
     for (const auto& f : r.failures) {  // sorted by (kernel, tag, index): the first of each key
       if (seen[{f.kernel, f.tag}]) continue;
       seen[{f.kernel, f.tag}] = true;
+      const double limit = cfg.shrink_seconds > 0 ? cfg.shrink_seconds
+                           : cfg.time_budget_seconds > 0 ? std::max(0.001, (share - (elapsed() - shrink_start)) / static_cast<double>(left))
+                                                         : 0.0;
+      --left;
       FailureRecord m = f;
       m.input = shrink_case(op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
       r.minimal.push_back(std::move(m));

@@ -28,7 +28,7 @@ struct CampaignConfig {
   std::size_t keep_failures = 100;  // failure records kept per (kernel, tag), smallest case index first
   bool shrink = true;
   // Wall-clock limit for shrinking each kept failure (0: none). With a time budget and no
-  // explicit limit, all shrinks share a quarter of the budget (at least 50 ms each).
+  // explicit limit, all shrinks share a quarter of the budget (at least 1 ms each).
   double shrink_seconds = 0;
   const std::atomic<bool>* stop = nullptr;        // set (e.g. by SIGINT) to stop cleanly
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;  // called from the calling thread

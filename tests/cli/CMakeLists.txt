@@ -2,6 +2,8 @@
 sightline_add_test(cli_test SOURCES cli_test.cpp)
 target_compile_definitions(cli_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>" SIGHTLINE_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_test sightline_cli)
+# The report's pieces, in process.
+sightline_add_test(heat_map_test SOURCES heat_map_test.cpp LIBS sightline_cli_support)
 find_program(CHROMIUM NAMES chromium chromium-browser)
 if(CHROMIUM)
   add_executable(report_browser_test report_browser_test.cpp)

@@ -165,6 +165,44 @@ TEST(Cli, UsageErrorsNameTheProblemAndExitTwo) {
   EXPECT_EQ(run(cli + " render --help").status, 0);
 }
 
+// The op names `sightline kernels` lists.
+std::vector<std::string> listed_ops() {
+  const ProcessResult r = run(cli + " kernels");
+  std::vector<std::string> names;
+  std::istringstream lines(r.out.substr(r.out.find("ops:\n") + 5));
+  std::string line;
+  while (std::getline(lines, line))
+    if (line.rfind("  ", 0) == 0) names.push_back(line.substr(2, line.find(' ', 2) - 2));
+  return names;
+}
+
+// A one-second budget still measures every op under every kernel and writes every section.
+TEST(Cli, ReportOnATinyBudgetHasEverySection) {
+  const auto dir = temp_dir("report-tiny");
+  const ProcessResult r = run(cli + " report --budget 1 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string html = read_file(dir / "index.html");
+  const auto ops = listed_ops();
+  ASSERT_GT(ops.size(), 5u);
+  // The heat map comes first: before any table or other picture.
+  const auto heat = html.find("<figure id=\"heat-map\"");
+  ASSERT_NE(heat, std::string::npos);
+  EXPECT_LT(heat, html.find("<table"));
+  EXPECT_LT(heat, html.find("<svg"));
+  EXPECT_EQ(html.find("data-cases=\"0\""), std::string::npos) << "a cell of the heat map was not run";
+  for (const auto& op : ops) {
+    EXPECT_NE(html.find("<h3 id=\"op-" + op + "\">"), std::string::npos) << op;
+    EXPECT_NE(html.find("<g data-op=\"" + op + "\""), std::string::npos) << op;
+    EXPECT_NE(r.out.find("\n" + op + "\n"), std::string::npos) << op;  // in the summary on standard output
+  }
+  for (const char* needle : {"<h2>Summary</h2>", "<h2>Orientation maps</h2>", "<h2>The filter at work</h2>", "<h2>Failure modes</h2>"})
+    EXPECT_NE(html.find(needle), std::string::npos) << needle;
+  std::size_t maps = 0;
+  for (auto at = html.find("data:image/png;base64,"); at != std::string::npos; at = html.find("data:image/png;base64,", at + 1)) ++maps;
+  EXPECT_EQ(maps, 3u);
+  EXPECT_NE(html.find("</body></html>"), std::string::npos);
+}
+
 TEST(Cli, ReportWritesThePageAndTheCatalogue) {
   const auto dir = temp_dir("report");
   const ProcessResult r = run(cli + " report --budget 6 --out " + dir.string() + " --markdown " + (dir / "failure-modes.md").string());
