@@ -1,4 +1,4 @@
-// Uses the installed headers: the Kettner configuration, double against filtered.
+// Uses the installed headers: the README's Kettner configuration, double against filtered.
 #include <sightline/fuzz/generators.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
 
@@ -7,8 +7,12 @@
 int main() {
   using namespace sightline;
   const FilteredKernel filtered;
-  const Point2<double> p{0.5, 0.5}, q{12, 12}, r{24, 24};
-  if (filtered.orient2d(p, q, r) != Sign::zero) return 1;
+  // Cell (50, 41) of Kettner et al.'s orientation map: p, q, r turn clockwise, and naive
+  // double arithmetic says counter-clockwise (the README's example).
+  const Point2<double> p{0.5 + 50 * 0x1p-53, 0.5 + 41 * 0x1p-53}, q{12, 12}, r{24, 24};
+  const Sign naive = DoubleKernel{}.orient2d(p, q, r);
+  std::printf("consumer: Kettner cell (50, 41): double %d, filtered %d (exactly -1)\n", to_int(naive), to_int(filtered.orient2d(p, q, r)));
+  if (filtered.orient2d(p, q, r) != Sign::negative) return 1;
   Rng rng(42);
   const auto pts = gen::nearly_collinear_2d(rng);
   const Sign s = filtered.orient2d(pts[0], pts[1], pts[2]);
