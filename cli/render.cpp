@@ -171,22 +171,33 @@ void parse_size(const std::string& text, int& width, int& height) {
   width = w, height = h;
 }
 
-int run_render(const RenderOptions& o, std::string* log) {
+namespace {
+
+void check_render_options(const RenderOptions& o) {
   if (o.method != "bsp" && o.method != "newell" && o.method != "painter")
     throw Error(ErrorCode::bad_argument, "--method \"" + o.method + "\": expected bsp, newell or painter");
   if (o.painter_key != "centroid" && o.painter_key != "min" && o.painter_key != "max")
     throw Error(ErrorCode::bad_argument, "--key \"" + o.painter_key + "\": expected centroid, min or max");
   if (o.color_by != "normal" && o.color_by != "id") throw Error(ErrorCode::bad_argument, "--color-by \"" + o.color_by + "\": expected normal or id");
   if (!(o.fov > 0 && o.fov < 179)) throw Error(ErrorCode::bad_argument, "--fov must be between 0 and 179 degrees");
-  const KernelSpec spec = parse_kernel(o.kernel);
-  const io::PolygonSoup soup = io::read_polygon_soup_file(o.mesh);
+}
 
+struct Mesh {
+  std::vector<Face> faces;
   std::size_t dropped = 0, fanned = 0;
-  const std::vector<Face> faces = with_kernel(spec, [&](const auto& k) { return usable_faces(k, soup, dropped, fanned); });
-  if (faces.empty()) throw Error(ErrorCode::degenerate, "mesh \"" + o.mesh + "\": every face is degenerate; nothing to draw");
+};
 
-  // The camera: by default it looks at the bounding box's centre from above-front-right,
-  // far enough that the bounding sphere fills the picture.
+Mesh read_mesh(const RenderOptions& o, const KernelSpec& spec) {
+  const io::PolygonSoup soup = io::read_polygon_soup_file(o.mesh);
+  Mesh m;
+  m.faces = with_kernel(spec, [&](const auto& k) { return usable_faces(k, soup, m.dropped, m.fanned); });
+  if (m.faces.empty()) throw Error(ErrorCode::degenerate, "mesh \"" + o.mesh + "\": every face is degenerate; nothing to draw");
+  return m;
+}
+
+// The camera: by default it looks at the bounding box's centre from above-front-right,
+// far enough that the bounding sphere fills the picture.
+Camera frame_camera(const std::vector<Face>& faces, const RenderOptions& o) {
   V3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
   for (const auto& f : faces)
     for (const auto& p : f.points)
@@ -224,58 +235,80 @@ int run_render(const RenderOptions& o, std::string* log) {
           throw Error(ErrorCode::degenerate,
                       "camera: part of the mesh is behind the eye (perspective rendering needs the whole mesh in front); move --eye back or use --ortho");
   }
+  return cam;
+}
 
-  std::size_t splits = 0;
-  const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, faces, o, cam, splits); });
-
-  std::ostringstream svg;
-  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height << "\" viewBox=\"0 0 "
-      << o.width << " " << o.height << "\">\n";
-  svg << "<!-- sightline render: " << faces.size() << " faces, " << painted.size() << " fragments painted back to front by "
-      << o.method << " in kernel " << spec.name() << " -->\n";
-  // The camera, so that a reader (or the tests) can cast the picture's rays again.
+// The camera, so that a reader (or the tests) can cast the picture's rays again.
+std::string camera_metadata(const Camera& cam) {
   auto triple = [](const V3& v) {
     char b[96];
     std::snprintf(b, sizeof b, "%.17g,%.17g,%.17g", v[0], v[1], v[2]);
     return std::string(b);
   };
   char cam_buf[160];
-  std::snprintf(cam_buf, sizeof cam_buf, "focal=\"%.17g\" cx=\"%.17g\" cy=\"%.17g\" ortho=\"%d\"", cam.focal, cam.cx, cam.cy, o.ortho ? 1 : 0);
-  svg << "<metadata id=\"sightline-camera\" eye=\"" << triple(cam.eye) << "\" forward=\"" << triple(cam.forward) << "\" right=\""
-      << triple(cam.right) << "\" up=\"" << triple(cam.up) << "\" " << cam_buf << "/>\n";
-  svg << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
-  const V3 light = mul(-1, cam.forward);
-  char buf[64];
-  for (const auto& p : painted) {
-    const Face& face = faces[p.face];
-    // Flat shading by the source face's normal (two-sided: the side facing the eye).
-    const V3 n = crossd(sub(face.points[1], face.points[0]), sub(face.points[2], face.points[0]));
-    const V3 to_eye = o.ortho ? light : sub(eye, face.points[0]);
-    const double ln = norm(n);
-    const double lambert = ln > 0 ? std::fabs(dotd(n, to_eye)) / (ln * norm(to_eye)) : 0;
-    if (!o.ortho && ln > 0 && dotd(n, to_eye) == 0) continue;  // edge-on: no area
-    const double s = 0.25 + 0.75 * lambert;
-    const std::string fill = o.color_by == "id" ? id_color(face.id) : hex_color(0.55 * s + 0.05, 0.68 * s + 0.05, 0.85 * s + 0.05);
-    svg << "<polygon points=\"";
-    for (std::size_t i = 0; i < p.points.size(); ++i) {
-      const auto q = cam.project(p.points[i]);
-      std::snprintf(buf, sizeof buf, "%s%.3f,%.3f", i ? " " : "", q[0], q[1]);
-      svg << buf;
-    }
-    // A hairline stroke in the fill colour hides anti-aliasing seams between neighbours.
-    svg << "\" fill=\"" << fill << "\" stroke=\"" << (o.outline ? std::string("#1a1a1a") : fill) << "\" stroke-width=\""
-        << (o.outline ? "0.6" : "0.35") << "\" stroke-linejoin=\"round\" data-face=\"" << face.id << "\"/>\n";
-  }
-  svg << "</svg>\n";
+  std::snprintf(cam_buf, sizeof cam_buf, "focal=\"%.17g\" cx=\"%.17g\" cy=\"%.17g\" ortho=\"%d\"", cam.focal, cam.cx, cam.cy, cam.ortho ? 1 : 0);
+  return "<metadata id=\"sightline-camera\" eye=\"" + triple(cam.eye) + "\" forward=\"" + triple(cam.forward) + "\" right=\"" +
+         triple(cam.right) + "\" up=\"" + triple(cam.up) + "\" " + cam_buf + "/>\n";
+}
 
-  std::ofstream out(o.out, std::ios::binary);
-  if (!out) throw Error(ErrorCode::io_error, "cannot write \"" + o.out + "\"");
-  out << svg.str();
-  if (!out) throw Error(ErrorCode::io_error, "cannot write \"" + o.out + "\"");
+// One painted fragment, flat-shaded by its source face's normal (two-sided: the side
+// facing the eye); empty for a face seen edge-on (no area).
+std::string polygon_element(const Painted& p, const Face& face, const Camera& cam, const RenderOptions& o) {
+  const V3 n = crossd(sub(face.points[1], face.points[0]), sub(face.points[2], face.points[0]));
+  const V3 to_eye = o.ortho ? mul(-1, cam.forward) : sub(cam.eye, face.points[0]);
+  const double ln = norm(n);
+  const double lambert = ln > 0 ? std::fabs(dotd(n, to_eye)) / (ln * norm(to_eye)) : 0;
+  if (!o.ortho && ln > 0 && dotd(n, to_eye) == 0) return {};
+  const double s = 0.25 + 0.75 * lambert;
+  const std::string fill = o.color_by == "id" ? id_color(face.id) : hex_color(0.55 * s + 0.05, 0.68 * s + 0.05, 0.85 * s + 0.05);
+  std::string e = "<polygon points=\"";
+  char buf[64];
+  for (std::size_t i = 0; i < p.points.size(); ++i) {
+    const auto q = cam.project(p.points[i]);
+    std::snprintf(buf, sizeof buf, "%s%.3f,%.3f", i ? " " : "", q[0], q[1]);
+    e += buf;
+  }
+  // A hairline stroke in the fill colour hides anti-aliasing seams between neighbours.
+  e += "\" fill=\"" + fill + "\" stroke=\"" + (o.outline ? std::string("#1a1a1a") : fill) + "\" stroke-width=\"" +
+       (o.outline ? "0.6" : "0.35") + "\" stroke-linejoin=\"round\" data-face=\"" + std::to_string(face.id) + "\"/>\n";
+  return e;
+}
+
+std::string svg_document(const std::vector<Face>& faces, const std::vector<Painted>& painted, const Camera& cam, const RenderOptions& o,
+                         const KernelSpec& spec) {
+  std::ostringstream svg;
+  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height << "\" viewBox=\"0 0 "
+      << o.width << " " << o.height << "\">\n";
+  svg << "<!-- sightline render: " << faces.size() << " faces, " << painted.size() << " fragments painted back to front by "
+      << o.method << " in kernel " << spec.name() << " -->\n";
+  svg << camera_metadata(cam);
+  svg << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  for (const auto& p : painted) svg << polygon_element(p, faces[p.face], cam, o);
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw Error(ErrorCode::io_error, "cannot write \"" + path + "\"");
+  out << text;
+  if (!out) throw Error(ErrorCode::io_error, "cannot write \"" + path + "\"");
+}
+
+}  // namespace
+
+int run_render(const RenderOptions& o, std::string* log) {
+  check_render_options(o);
+  const KernelSpec spec = parse_kernel(o.kernel);
+  const Mesh mesh = read_mesh(o, spec);
+  const Camera cam = frame_camera(mesh.faces, o);
+  std::size_t splits = 0;
+  const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, mesh.faces, o, cam, splits); });
+  write_file(o.out, svg_document(mesh.faces, painted, cam, o, spec));
   if (log) {
-    *log = "sightline render: " + std::to_string(faces.size()) + " faces (" + std::to_string(dropped) + " degenerate dropped, " +
-           std::to_string(fanned) + " non-planar fanned), " + std::to_string(painted.size()) + " fragments (" + std::to_string(splits) +
+    *log = "sightline render: " + std::to_string(mesh.faces.size()) + " faces (" + std::to_string(mesh.dropped) + " degenerate dropped, " +
+           std::to_string(mesh.fanned) + " non-planar fanned), " + std::to_string(painted.size()) + " fragments (" + std::to_string(splits) +
            " splits) by " + o.method + " in " + spec.name() + " -> " + o.out;
   }
   return 0;
