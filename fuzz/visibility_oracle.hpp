@@ -125,6 +125,171 @@ inline Q plane_value(const QPoint& a, const QPoint& b, const QPoint& c, const QP
 }
 }  // namespace detail
 
+namespace detail {
+
+// The screen box of the scene and what it takes to aim sample rays through it.
+struct SampleFrame {
+  Q x0, x1, y0, y1;   // the scene's exact screen box
+  Q rr, uu;           // |right|^2, |up|^2
+  Vector3<Q> a_unit;  // axis / |axis|^2
+  Q mean_depth = 0;   // of the scene's vertices (perspective views)
+  double slack = 0;   // widening of the polygons' double screen boxes
+};
+
+inline SampleFrame sample_frame(const ExactKernel& k, const Scene<Q>& scene, const View<Q>& view) {
+  SampleFrame fr;
+  bool first = true;
+  for (const auto& poly : scene.polygons)
+    for (const auto& p : poly) {
+      const Point2<Q> s = screen_point(k, view, p);
+      if (first) fr.x0 = fr.x1 = s.x, fr.y0 = fr.y1 = s.y, first = false;
+      fr.x0 = s.x < fr.x0 ? s.x : fr.x0, fr.x1 = s.x > fr.x1 ? s.x : fr.x1;  // exact rationals: comparisons are exact
+      fr.y0 = s.y < fr.y0 ? s.y : fr.y0, fr.y1 = s.y > fr.y1 ? s.y : fr.y1;
+    }
+  fr.rr = dot(view.right, view.right), fr.uu = dot(view.up, view.up);
+  const Q aa = dot(view.axis, view.axis);
+  fr.a_unit = Q(1 / aa) * view.axis;
+  // The mean depth of the scene's vertices (positive: screen_point above threw otherwise).
+  // A perspective sample ray is aimed through its point at that depth, so the point lies
+  // among the scene's coordinates and rounding it to doubles moves the sample by a hair
+  // relative to the scene (at depth 1 it would be lost in the rounding of a far eye).
+  std::size_t vertices = 0;
+  if (!view.at_infinity)
+    for (const auto& poly : scene.polygons)
+      for (const auto& p : poly) fr.mean_depth += view_depth(view, p), ++vertices;
+  if (vertices > 0) fr.mean_depth /= Q(static_cast<unsigned long>(vertices));
+  fr.slack = 1e-9 * std::max(std::fabs(Q(fr.x1 - fr.x0).get_d()), std::fabs(Q(fr.y1 - fr.y0).get_d()));
+  return fr;
+}
+
+// Polygons ready for sample tests: exact, their screen boxes, and their double coordinates
+// when every one is exactly a double (for the filtered fast path).
+struct Targets {
+  std::vector<const QPolygon*> polygons;
+  std::vector<Box> boxes;
+  std::vector<std::optional<std::vector<Point3<double>>>> doubles;
+};
+
+inline void add_target(Targets& t, const ExactKernel& k, const View<Q>& view, const QPolygon& poly, double slack) {
+  t.polygons.push_back(&poly);
+  t.boxes.push_back(screen_box(k, view, poly, slack));
+  t.doubles.push_back(exact_doubles(poly));
+}
+
+// One sample ray o→t and the screen position (sx, sy) it passes through.
+struct SampleRay {
+  QPoint o, t;
+  Q sx, sy;
+};
+
+inline SampleRay sample_ray(const SampleFrame& fr, const View<Q>& view, int grid, int i, int j) {
+  // Cell centres, nudged by an odd fraction so that symmetric scenes rarely put a sample
+  // exactly on an edge.
+  const Q fx = fraction(2 * i + 1, 2 * grid) + fraction(1, 7919 * grid);
+  const Q fy = fraction(2 * j + 1, 2 * grid) + fraction(1, 7933 * grid);
+  SampleRay ray;
+  ray.sx = fr.x0 + (fr.x1 - fr.x0) * fx, ray.sy = fr.y0 + (fr.y1 - fr.y0) * fy;
+  const Vector3<Q> offset = Q(ray.sx / fr.rr) * view.right + Q(ray.sy / fr.uu) * view.up;
+  if (view.at_infinity) {
+    ray.o = QPoint{0, 0, 0} + offset;
+    ray.t = ray.o + view.axis;
+    return ray;
+  }
+  ray.o = view.eye;
+  ray.t = view.eye + fr.mean_depth * (fr.a_unit + offset);  // at depth mean_depth, on screen at (sx, sy)
+  // Any point on the sample's ray will do: one with double coordinates lets the filtered
+  // predicates decide. The rounded point defines the ray actually cast, so the sample
+  // becomes its exact screen position; it is used only when it stays in front of the eye
+  // and within 1/1024 of a grid cell of the intended sample (else the exact point is cast:
+  // a far eye or huge exponent spreads could otherwise turn the ray, or pile every sample
+  // onto one).
+  const QPoint tr{Q(ray.t.x.get_d()), Q(ray.t.y.get_d()), Q(ray.t.z.get_d())};
+  const Vector3<Q> w = tr - view.eye;
+  const Q z = dot(w, view.axis);
+  if (sgn(z) > 0) {
+    const Q rx = dot(w, view.right) / z, ry = dot(w, view.up) / z;
+    const Q ex = abs(Q(rx - ray.sx)) * (1024 * grid), ey = abs(Q(ry - ray.sy)) * (1024 * grid);
+    if (ex <= fr.x1 - fr.x0 && ey <= fr.y1 - fr.y0) ray.t = tr, ray.sx = rx, ray.sy = ry;
+  }
+  return ray;
+}
+
+// Exact cover tests of one sample ray, through the filtered kernel when the eye, the ray's
+// second point and the polygon are all exact doubles.
+class RayCover {
+ public:
+  RayCover(const View<Q>& view, const SampleRay& ray) : ray_(ray), dx_(ray.sx.get_d()), dy_(ray.sy.get_d()) {
+    // Plain values and flags (not optionals) keep GCC's maybe-uninitialized analysis quiet.
+    const auto eye_opt = view.at_infinity ? std::nullopt : exact_double(view.eye);
+    const auto t_opt = eye_opt ? exact_double(ray.t) : std::nullopt;
+    have_d_ = eye_opt.has_value() && t_opt.has_value();
+    if (have_d_) eye_d_ = *eye_opt, t_d_ = *t_opt;
+  }
+  // Outside for certain when the ray's screen position is outside the polygon's box.
+  Cover operator()(const Targets& targets, std::size_t i) const {
+    if (targets.boxes[i].excludes(dx_, dy_)) return Cover::outside;
+    if (have_d_ && targets.doubles[i]) return line_cover(fk_, eye_d_, t_d_, *targets.doubles[i]);
+    return line_cover(k_, ray_.o, ray_.t, *targets.polygons[i]);
+  }
+
+ private:
+  const SampleRay& ray_;
+  double dx_, dy_;
+  bool have_d_ = false;
+  Point3<double> eye_d_{0, 0, 0}, t_d_{0, 0, 0};
+  ExactKernel k_;
+  FilteredKernel fk_;
+};
+
+// The source polygon the ray meets first; nullopt when it meets none; `usable` false when
+// the first hit is on a polygon's boundary or two polygons are first at the same depth.
+struct FirstHit {
+  std::optional<std::size_t> polygon;
+  bool usable = true;
+};
+
+inline FirstHit exact_first_hit(const Targets& sources, const std::vector<SourcePlane<Q>>& planes, const View<Q>& view,
+                                const SampleRay& ray, const RayCover& cover) {
+  FirstHit hit;
+  Q best_t;
+  bool ambiguous = false, on_boundary = false;
+  for (std::size_t s = 0; s < sources.polygons.size(); ++s) {
+    const Cover c = cover(sources, s);
+    if (c == Cover::outside) continue;
+    const auto& h = planes[s].through;
+    const Q fo = plane_value(h.p, h.q, h.r, ray.o), ft = plane_value(h.p, h.q, h.r, ray.t);
+    if (fo == ft) continue;  // parallel to the plane: edge-on, no area
+    const Q tt = fo / (fo - ft);
+    if (!view.at_infinity && sgn(tt) <= 0) continue;
+    if (!hit.polygon || tt < best_t) {
+      hit.polygon = s, best_t = tt, on_boundary = c == Cover::boundary, ambiguous = false;
+    } else if (tt == best_t) {
+      ambiguous = true;
+    }
+  }
+  hit.usable = !ambiguous && !on_boundary;
+  return hit;
+}
+
+// The fragment painted last at the sample; `usable` false when the ray passes through a
+// painted fragment's boundary.
+struct LastPainted {
+  std::optional<std::size_t> fragment;
+  bool usable = true;
+};
+
+inline LastPainted last_painted(const Targets& fragments, const RayCover& cover) {
+  LastPainted last;
+  for (std::size_t f = 0; f < fragments.polygons.size(); ++f) {
+    const Cover c = cover(fragments, f);
+    if (c == Cover::boundary) return {std::nullopt, false};
+    if (c == Cover::inside) last.fragment = f;
+  }
+  return last;
+}
+
+}  // namespace detail
+
 // Casts grid × grid sample rays over the screen box of `scene` seen from `view` and
 // checks the painted order (back to front) against the exact first hits.
 inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Painted>& painted, const View<Q>& view, int grid) {
@@ -132,118 +297,26 @@ inline SampleReport check_samples(const Scene<Q>& scene, const std::vector<Paint
   SampleReport r;
   if (scene.polygons.empty() || grid <= 0) return r;
   const auto planes = source_planes(k, scene);
-  // The screen box of the scene.
-  bool first = true;
-  Q x0, x1, y0, y1;
-  for (const auto& poly : scene.polygons)
-    for (const auto& p : poly) {
-      const Point2<Q> s = screen_point(k, view, p);
-      if (first) x0 = x1 = s.x, y0 = y1 = s.y, first = false;
-      x0 = s.x < x0 ? s.x : x0, x1 = s.x > x1 ? s.x : x1;  // exact rationals: comparisons are exact
-      y0 = s.y < y0 ? s.y : y0, y1 = s.y > y1 ? s.y : y1;
-    }
-  const Q rr = dot(view.right, view.right), uu = dot(view.up, view.up), aa = dot(view.axis, view.axis);
-  const Vector3<Q> a_unit = Q(1 / aa) * view.axis;
-  // The mean depth of the scene's vertices (positive: screen_point above threw otherwise).
-  // A perspective sample ray is aimed through its point at that depth, so the point lies
-  // among the scene's coordinates and rounding it to doubles moves the sample by a hair
-  // relative to the scene (at depth 1 it would be lost in the rounding of a far eye).
-  Q mean_depth = 0;
-  std::size_t vertices = 0;
-  if (!view.at_infinity)
-    for (const auto& poly : scene.polygons)
-      for (const auto& p : poly) mean_depth += view_depth(view, p), ++vertices;
-  if (vertices > 0) mean_depth /= Q(static_cast<unsigned long>(vertices));
-  const double slack = 1e-9 * std::max(std::fabs(Q(x1 - x0).get_d()), std::fabs(Q(y1 - y0).get_d()));
-  std::vector<detail::Box> source_boxes, painted_boxes;
-  for (const auto& poly : scene.polygons) source_boxes.push_back(detail::screen_box(k, view, poly, slack));
-  for (const auto& f : painted) painted_boxes.push_back(detail::screen_box(k, view, f.polygon, slack));
-  std::vector<std::optional<std::vector<Point3<double>>>> source_d, painted_d;
-  for (const auto& poly : scene.polygons) source_d.push_back(detail::exact_doubles(poly));
-  for (const auto& f : painted) painted_d.push_back(detail::exact_doubles(f.polygon));
-  const FilteredKernel fk;
-  // Plain values and flags (not optionals) keep GCC's maybe-uninitialized analysis quiet.
-  const auto eye_opt = view.at_infinity ? std::nullopt : detail::exact_double(view.eye);
-  const bool have_eye_d = eye_opt.has_value();
-  const Point3<double> eye_d = have_eye_d ? *eye_opt : Point3<double>{0, 0, 0};
+  const detail::SampleFrame frame = detail::sample_frame(k, scene, view);
+  detail::Targets sources, fragments;
+  for (const auto& poly : scene.polygons) detail::add_target(sources, k, view, poly, frame.slack);
+  for (const auto& f : painted) detail::add_target(fragments, k, view, f.polygon, frame.slack);
   for (int j = 0; j < grid; ++j)
     for (int i = 0; i < grid; ++i) {
       ++r.samples;
-      // Cell centres, nudged by an odd fraction so that symmetric scenes rarely put a
-      // sample exactly on an edge.
-      const Q fx = detail::fraction(2 * i + 1, 2 * grid) + detail::fraction(1, 7919 * grid);
-      const Q fy = detail::fraction(2 * j + 1, 2 * grid) + detail::fraction(1, 7933 * grid);
-      Q sx = x0 + (x1 - x0) * fx, sy = y0 + (y1 - y0) * fy;
-      const Vector3<Q> offset = Q(sx / rr) * view.right + Q(sy / uu) * view.up;
-      QPoint o, t;
-      if (view.at_infinity) {
-        o = QPoint{0, 0, 0} + offset;
-        t = o + view.axis;
-      } else {
-        o = view.eye;
-        t = view.eye + mean_depth * (a_unit + offset);  // at depth mean_depth, on screen at (sx, sy)
-        // Any point on the sample's ray will do: one with double coordinates lets the
-        // filtered predicates decide. The rounded point defines the ray actually cast, so
-        // the sample becomes its exact screen position; it is used only when it stays in
-        // front of the eye and within 1/1024 of a grid cell of the intended sample
-        // (else the exact point is cast: a far eye or huge exponent spreads could
-        // otherwise turn the ray, or pile every sample onto one).
-        const QPoint tr{Q(t.x.get_d()), Q(t.y.get_d()), Q(t.z.get_d())};
-        const Vector3<Q> w = tr - view.eye;
-        const Q z = dot(w, view.axis);
-        if (sgn(z) > 0) {
-          const Q rx = dot(w, view.right) / z, ry = dot(w, view.up) / z;
-          const Q ex = abs(Q(rx - sx)) * (1024 * grid), ey = abs(Q(ry - sy)) * (1024 * grid);
-          if (ex <= x1 - x0 && ey <= y1 - y0) t = tr, sx = rx, sy = ry;
-        }
-      }
-      // The box tests below use the screen position of the ray actually cast.
-      const double dx = sx.get_d(), dy = sy.get_d();
-      const auto t_opt = have_eye_d ? detail::exact_double(t) : std::nullopt;
-      const bool have_t_d = t_opt.has_value();
-      const Point3<double> t_d = have_t_d ? *t_opt : Point3<double>{0, 0, 0};
-      auto cover = [&](const QPolygon& poly, const std::optional<std::vector<Point3<double>>>& poly_d) {
-        if (have_eye_d && have_t_d && poly_d) return detail::line_cover(fk, eye_d, t_d, *poly_d);
-        return detail::line_cover(k, o, t, poly);
-      };
-      // The exact first hit.
-      std::optional<std::size_t> hit;
-      Q best_t;
-      bool ambiguous = false, hit_on_boundary = false;
-      for (std::size_t s = 0; s < scene.polygons.size(); ++s) {
-        if (source_boxes[s].excludes(dx, dy)) continue;
-        const detail::Cover c = cover(scene.polygons[s], source_d[s]);
-        if (c == detail::Cover::outside) continue;
-        const auto& h = planes[s].through;
-        const Q fo = detail::plane_value(h.p, h.q, h.r, o), ft = detail::plane_value(h.p, h.q, h.r, t);
-        if (fo == ft) continue;  // parallel to the plane: edge-on, no area
-        const Q tt = fo / (fo - ft);
-        if (!view.at_infinity && sgn(tt) <= 0) continue;
-        if (!hit || tt < best_t) {
-          hit = s, best_t = tt, hit_on_boundary = c == detail::Cover::boundary, ambiguous = false;
-        } else if (tt == best_t) {
-          ambiguous = true;
-        }
-      }
-      if (ambiguous || hit_on_boundary) continue;
-      // The fragment painted last.
-      std::optional<std::size_t> last;
-      for (std::size_t f = 0; f < painted.size() && !ambiguous; ++f) {
-        if (painted_boxes[f].excludes(dx, dy)) continue;
-        const detail::Cover c = cover(painted[f].polygon, painted_d[f]);
-        if (c == detail::Cover::boundary) ambiguous = true;
-        else if (c == detail::Cover::inside) last = f;
-      }
-      if (ambiguous) continue;
+      const detail::SampleRay ray = detail::sample_ray(frame, view, grid, i, j);
+      const detail::RayCover cover(view, ray);
+      const detail::FirstHit hit = detail::exact_first_hit(sources, planes, view, ray, cover);
+      if (!hit.usable) continue;
+      const detail::LastPainted last = detail::last_painted(fragments, cover);
+      if (!last.usable) continue;
       ++r.checked;
       const std::size_t index = static_cast<std::size_t>(j) * grid + i;
-      if (hit && !last) {
-        ++r.uncovered;
-        if (!r.first_bad) r.first_bad = index;
-      } else if (last && (!hit || painted[*last].source != *hit)) {
-        ++r.misordered;
-        if (!r.first_bad) r.first_bad = index;
-      }
+      const bool uncovered = hit.polygon && !last.fragment;
+      const bool misordered = last.fragment && (!hit.polygon || painted[*last.fragment].source != *hit.polygon);
+      r.uncovered += uncovered ? 1 : 0;
+      r.misordered += misordered ? 1 : 0;
+      if ((uncovered || misordered) && !r.first_bad) r.first_bad = index;
     }
   return r;
 }
