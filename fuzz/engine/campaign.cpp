@@ -80,17 +80,34 @@ std::uint64_t CampaignResult::tag_total(std::size_t kernel, std::size_t tag) con
   return n;
 }
 
-CampaignResult run_campaign(const CampaignConfig& cfg) {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Counts = std::vector<std::vector<TagCounts>>;  // [kernel][family]
+
+Counts zero_counts(std::size_t kernels, std::size_t families, std::size_t tags) {
+  return Counts(kernels, std::vector<TagCounts>(families, TagCounts{0, std::vector<std::uint64_t>(tags, 0), 0}));
+}
+
+void check_config(const CampaignConfig& cfg) {
   if (cfg.op == nullptr) throw Error(ErrorCode::bad_argument, "campaign without an op");
   if (cfg.kernels.empty()) throw Error(ErrorCode::bad_argument, "campaign without kernels");
   if (cfg.shards == 0 || cfg.shard >= cfg.shards)
     throw Error(ErrorCode::bad_argument, "shard " + std::to_string(cfg.shard) + "/" + std::to_string(cfg.shards) + " is not valid");
-  const Op& op = *cfg.op;
-  const auto all_families = op.families();
+}
+
+// The op's families the campaign draws from (all when the configuration names none).
+std::vector<std::size_t> campaign_families(const CampaignConfig& cfg) {
   std::vector<std::size_t> families = cfg.families;
   if (families.empty())
-    for (std::size_t i = 0; i < all_families.size(); ++i) families.push_back(i);
+    for (std::size_t i = 0; i < cfg.op->families().size(); ++i) families.push_back(i);
+  return families;
+}
 
+// A result with the campaign's names and all counts zero.
+CampaignResult empty_result(const CampaignConfig& cfg, const std::vector<std::size_t>& families) {
+  const Op& op = *cfg.op;
+  const auto all_families = op.families();
   CampaignResult r;
   r.op = op.name();
   r.seed = cfg.seed;
@@ -99,137 +116,207 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
   for (const auto& k : cfg.kernels) r.kernel_names.push_back(k.name());
   for (auto f : families) r.family_names.push_back(all_families.at(f));
   r.tag_names = op.tags();
-  const std::size_t ntags = r.tag_names.size(), nk = cfg.kernels.size(), nf = families.size();
-  r.counts.assign(nk, std::vector<TagCounts>(nf, TagCounts{0, std::vector<std::uint64_t>(ntags, 0), 0}));
+  r.counts = zero_counts(cfg.kernels.size(), families.size(), r.tag_names.size());
+  return r;
+}
 
+// What the workers share: the case counter, the clock, and the totals they merge into.
+struct Shared {
+  Shared(const CampaignConfig& c, const std::vector<std::size_t>& f, CampaignResult& r) : cfg(c), families(f), result(r) {}
+
+  const CampaignConfig& cfg;
+  const std::vector<std::size_t>& families;
+  CampaignResult& result;
   // This shard's cases are the global indices g = shard + shards * j, j in [0, per_shard).
-  const std::uint64_t per_shard = cfg.cases / cfg.shards + (cfg.shard < cfg.cases % cfg.shards ? 1 : 0);
-  const std::size_t size = op.case_size();
-  const std::uint64_t stream = op_stream(op.name());
-  const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-
+  std::uint64_t per_shard = cfg.cases / cfg.shards + (cfg.shard < cfg.cases % cfg.shards ? 1 : 0);
+  std::uint64_t stream = op_stream(cfg.op->name());
+  Clock::time_point start = Clock::now();
   std::atomic<std::uint64_t> next_case{0}, done{0};
   std::atomic<bool> out_of_time{false};
   std::mutex merge_mutex;
   FailureKeeper keeper{cfg.keep_failures, {}};
-  std::exception_ptr worker_error;
+  std::exception_ptr error;
 
-  auto worker = [&] {
-    try {
-      std::vector<std::vector<TagCounts>> local(nk, std::vector<TagCounts>(nf, TagCounts{0, std::vector<std::uint64_t>(ntags, 0), 0}));
-      FailureKeeper local_keeper{cfg.keep_failures, {}};
-      std::vector<double> buf(kChunk * size);
-      std::vector<std::size_t> fam(kChunk);
-      std::vector<std::uint64_t> index(kChunk);
-      std::vector<std::uint32_t> masks(kChunk);
-      std::uint64_t batch = std::clamp<std::uint64_t>(nf, 1, kChunk);
-      for (;;) {
-        if ((cfg.stop && cfg.stop->load()) || out_of_time.load()) break;
-        // The first batch always runs (a loaded machine may start the workers late), so
-        // that every kernel and family of a timed campaign sees cases.
-        if (cfg.time_budget_seconds > 0 && next_case.load() > 0 && elapsed() > cfg.time_budget_seconds) {
-          out_of_time = true;
-          break;
-        }
-        const std::uint64_t j0 = next_case.fetch_add(batch);
-        if (j0 >= per_shard) break;
-        const std::uint64_t n = std::min<std::uint64_t>(batch, per_shard - j0);
-        const double batch_start = elapsed();
-        for (std::uint64_t i = 0; i < n; ++i) {
-          const std::uint64_t g = cfg.shard + cfg.shards * (j0 + i);
-          index[i] = g;
-          fam[i] = static_cast<std::size_t>(g % nf);
-          Rng rng = Rng::for_case(cfg.seed, stream, g);
-          op.generate(families[fam[i]], rng, buf.data() + i * size);
-        }
-        for (std::size_t k = 0; k < nk; ++k) {
-          op.differential(cfg.kernels[k], buf.data(), n, masks.data());
-          for (std::uint64_t i = 0; i < n; ++i) {
-            auto& cell = local[k][fam[i]];
-            ++cell.cases;
-            cell.failing += masks[i] != 0;
-            for (std::uint32_t m = masks[i], t = 0; m != 0; m >>= 1, ++t) {
-              if ((m & 1u) == 0) continue;
-              ++cell.tags[t];
-              if (local_keeper.wants(k, t, index[i]))
-                local_keeper.offer(FailureRecord{index[i], k, fam[i], t,
-                                                 std::vector<double>(buf.begin() + i * size, buf.begin() + (i + 1) * size)});
-            }
-          }
-        }
-        done += n;
-        const double took = elapsed() - batch_start;
-        if (took < 0.02 && batch < kChunk) batch = std::min(2 * batch, kChunk);
-        else if (took > 0.2 && batch > 1) batch /= 2;
-      }
-      std::lock_guard lock(merge_mutex);
-      for (std::size_t k = 0; k < nk; ++k)
-        for (std::size_t f = 0; f < nf; ++f) {
-          r.counts[k][f].cases += local[k][f].cases;
-          r.counts[k][f].failing += local[k][f].failing;
-          for (std::size_t t = 0; t < ntags; ++t) r.counts[k][f].tags[t] += local[k][f].tags[t];
-        }
-      keeper.absorb(local_keeper);
-    } catch (...) {
-      std::lock_guard lock(merge_mutex);
-      worker_error = std::current_exception();
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
+};
+
+// One worker: takes batches of cases until they run out, the budget is spent or a stop is
+// requested, tallying locally; then merges its tallies into the shared result.
+class Worker {
+ public:
+  explicit Worker(Shared& sh)
+      : sh_(sh),
+        op_(*sh.cfg.op),
+        size_(op_.case_size()),
+        nf_(sh.families.size()),
+        local_(zero_counts(sh.cfg.kernels.size(), nf_, sh.result.tag_names.size())),
+        keeper_{sh.cfg.keep_failures, {}},
+        buf_(kChunk * size_),
+        fam_(kChunk),
+        index_(kChunk),
+        masks_(kChunk),
+        batch_(std::clamp<std::uint64_t>(nf_, 1, kChunk)) {}
+
+  void run() {
+    for (;;) {
+      if (should_stop()) break;
+      const std::uint64_t j0 = sh_.next_case.fetch_add(batch_);
+      if (j0 >= sh_.per_shard) break;
+      const std::uint64_t n = std::min<std::uint64_t>(batch_, sh_.per_shard - j0);
+      const double batch_start = sh_.elapsed();
+      generate(j0, n);
+      for (std::size_t k = 0; k < sh_.cfg.kernels.size(); ++k) judge(k, n);
+      sh_.done += n;
+      adapt(sh_.elapsed() - batch_start);
     }
-  };
+    merge();
+  }
 
+ private:
+  bool should_stop() {
+    const CampaignConfig& cfg = sh_.cfg;
+    if ((cfg.stop && cfg.stop->load()) || sh_.out_of_time.load()) return true;
+    // The first batch always runs (a loaded machine may start the workers late), so that
+    // every kernel and family of a timed campaign sees cases.
+    if (cfg.time_budget_seconds > 0 && sh_.next_case.load() > 0 && sh_.elapsed() > cfg.time_budget_seconds) {
+      sh_.out_of_time = true;
+      return true;
+    }
+    return false;
+  }
+
+  void generate(std::uint64_t j0, std::uint64_t n) {
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const std::uint64_t g = sh_.cfg.shard + sh_.cfg.shards * (j0 + i);
+      index_[i] = g;
+      fam_[i] = static_cast<std::size_t>(g % nf_);
+      Rng rng = Rng::for_case(sh_.cfg.seed, sh_.stream, g);
+      op_.generate(sh_.families[fam_[i]], rng, buf_.data() + i * size_);
+    }
+  }
+
+  // Runs the batch under kernel k and counts its tags; keeps the failures the keeper wants.
+  void judge(std::size_t k, std::uint64_t n) {
+    op_.differential(sh_.cfg.kernels[k], buf_.data(), n, masks_.data());
+    for (std::uint64_t i = 0; i < n; ++i) {
+      auto& cell = local_[k][fam_[i]];
+      ++cell.cases;
+      cell.failing += masks_[i] != 0;
+      for (std::uint32_t m = masks_[i], t = 0; m != 0; m >>= 1, ++t) {
+        if ((m & 1u) == 0) continue;
+        ++cell.tags[t];
+        if (keeper_.wants(k, t, index_[i]))
+          keeper_.offer(FailureRecord{index_[i], k, fam_[i], t, std::vector<double>(buf_.begin() + i * size_, buf_.begin() + (i + 1) * size_)});
+      }
+    }
+  }
+
+  void adapt(double took) {
+    if (took < 0.02 && batch_ < kChunk) batch_ = std::min(2 * batch_, kChunk);
+    else if (took > 0.2 && batch_ > 1) batch_ /= 2;
+  }
+
+  void merge() {
+    std::lock_guard lock(sh_.merge_mutex);
+    auto& counts = sh_.result.counts;
+    for (std::size_t k = 0; k < counts.size(); ++k)
+      for (std::size_t f = 0; f < nf_; ++f) {
+        counts[k][f].cases += local_[k][f].cases;
+        counts[k][f].failing += local_[k][f].failing;
+        for (std::size_t t = 0; t < counts[k][f].tags.size(); ++t) counts[k][f].tags[t] += local_[k][f].tags[t];
+      }
+    sh_.keeper.absorb(keeper_);
+  }
+
+  Shared& sh_;
+  const Op& op_;
+  std::size_t size_, nf_;
+  Counts local_;
+  FailureKeeper keeper_;
+  std::vector<double> buf_;
+  std::vector<std::size_t> fam_;
+  std::vector<std::uint64_t> index_;
+  std::vector<std::uint32_t> masks_;
+  std::uint64_t batch_;
+};
+
+void work(Shared& sh) {
+  try {
+    Worker(sh).run();
+  } catch (...) {
+    std::lock_guard lock(sh.merge_mutex);
+    sh.error = std::current_exception();
+  }
+}
+
+// Runs cfg.jobs workers. With a progress callback all of them are threads and the calling
+// thread reports progress every 100 ms until they finish (woken at once when they do: a
+// short campaign does not wait out the period); else the calling thread is one of them.
+void run_workers(Shared& sh) {
+  const CampaignConfig& cfg = sh.cfg;
   const unsigned jobs = std::max(1u, cfg.jobs);
   unsigned finished = 0;  // guarded by finished_mutex
   std::mutex finished_mutex;
   std::condition_variable all_finished;
   auto run_worker = [&] {
-    worker();
+    work(sh);
     std::lock_guard lock(finished_mutex);
     if (++finished == jobs) all_finished.notify_all();
   };
+  std::vector<std::thread> threads;
   if (cfg.progress) {
-    // All workers on threads; the calling thread reports progress every 100 ms until they
-    // finish (woken at once when they do: a short campaign does not wait out the period).
-    std::vector<std::thread> threads;
     for (unsigned j = 0; j < jobs; ++j) threads.emplace_back(run_worker);
     for (;;) {
-      cfg.progress(done.load(), per_shard);
+      cfg.progress(sh.done.load(), sh.per_shard);
       std::unique_lock lock(finished_mutex);
       if (all_finished.wait_for(lock, std::chrono::milliseconds(100), [&] { return finished == jobs; })) break;
     }
     for (auto& t : threads) t.join();
-    cfg.progress(done.load(), per_shard);
+    cfg.progress(sh.done.load(), sh.per_shard);
   } else {
-    std::vector<std::thread> threads;
     for (unsigned j = 1; j < jobs; ++j) threads.emplace_back(run_worker);
     run_worker();
     for (auto& t : threads) t.join();
   }
-  if (worker_error) std::rethrow_exception(worker_error);
+}
 
-  r.cases_run = done.load();
-  r.interrupted = (cfg.stop && cfg.stop->load()) || (r.cases_run < per_shard && cfg.time_budget_seconds <= 0);
-  r.failures = keeper.sorted();
-  if (cfg.shrink) {
-    std::map<std::pair<std::size_t, std::size_t>, bool> seen;
-    for (const auto& f : r.failures) seen[{f.kernel, f.tag}] = false;
-    // With a time budget, the shrinks share a quarter of it: each gets an equal part of
-    // what the ones before it left (at least 1 ms).
-    const double share = cfg.time_budget_seconds / 4;
-    const double shrink_start = elapsed();
-    std::size_t left = seen.size();
-    for (const auto& f : r.failures) {  // sorted by (kernel, tag, index): the first of each key
-      if (seen[{f.kernel, f.tag}]) continue;
-      seen[{f.kernel, f.tag}] = true;
-      const double limit = cfg.shrink_seconds > 0 ? cfg.shrink_seconds
-                           : cfg.time_budget_seconds > 0 ? std::max(0.001, (share - (elapsed() - shrink_start)) / static_cast<double>(left))
-                                                         : 0.0;
-      --left;
-      FailureRecord m = f;
-      m.input = shrink_case(op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
-      r.minimal.push_back(std::move(m));
-    }
+// One shrunk counterexample per (kernel, tag): the kept failure with the smallest index.
+// With a time budget, the shrinks share a quarter of it: each gets an equal part of what
+// the ones before it left (at least 1 ms).
+void shrink_counterexamples(CampaignResult& r, const Shared& sh) {
+  const CampaignConfig& cfg = sh.cfg;
+  std::map<std::pair<std::size_t, std::size_t>, bool> seen;
+  for (const auto& f : r.failures) seen[{f.kernel, f.tag}] = false;
+  const double share = cfg.time_budget_seconds / 4;
+  const double shrink_start = sh.elapsed();
+  std::size_t left = seen.size();
+  for (const auto& f : r.failures) {  // sorted by (kernel, tag, index): the first of each key
+    if (seen[{f.kernel, f.tag}]) continue;
+    seen[{f.kernel, f.tag}] = true;
+    const double limit = cfg.shrink_seconds > 0 ? cfg.shrink_seconds
+                         : cfg.time_budget_seconds > 0 ? std::max(0.001, (share - (sh.elapsed() - shrink_start)) / static_cast<double>(left))
+                                                       : 0.0;
+    --left;
+    FailureRecord m = f;
+    m.input = shrink_case(*cfg.op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
+    r.minimal.push_back(std::move(m));
   }
-  r.seconds = elapsed();
+}
+
+}  // namespace
+
+CampaignResult run_campaign(const CampaignConfig& cfg) {
+  check_config(cfg);
+  const std::vector<std::size_t> families = campaign_families(cfg);
+  CampaignResult r = empty_result(cfg, families);
+  Shared sh(cfg, families, r);
+  run_workers(sh);
+  if (sh.error) std::rethrow_exception(sh.error);
+  r.cases_run = sh.done.load();
+  r.interrupted = (cfg.stop && cfg.stop->load()) || (r.cases_run < sh.per_shard && cfg.time_budget_seconds <= 0);
+  r.failures = sh.keeper.sorted();
+  if (cfg.shrink) shrink_counterexamples(r, sh);
+  r.seconds = sh.elapsed();
   return r;
 }
 
