@@ -98,8 +98,16 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
   return best;
 }
 
+std::string readable_number(std::uint64_t v) {
+  int exponent = 0;
+  std::uint64_t rest = v;
+  while (rest >= 10 && rest % 10 == 0) rest /= 10, ++exponent;
+  if (rest == 1 && exponent >= 6) return "10^" + std::to_string(exponent);
+  return std::to_string(v);
+}
+
 CLI::Validator whole_number(std::uint64_t min, std::uint64_t max) {
-  const std::string range = "a whole number from " + std::to_string(min) + " to " + std::to_string(max);
+  const std::string range = "a whole number from " + readable_number(min) + " to " + readable_number(max);
   return CLI::Validator(
       [=](std::string& text) -> std::string {
         const bool digits = !text.empty() && text.size() <= 20 && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
@@ -114,7 +122,7 @@ CLI::Validator whole_number(std::uint64_t min, std::uint64_t max) {
         if (!fits || v < min || v > max) return "\"" + text + "\" is not " + range;
         return {};
       },
-      "INT in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+      "[" + readable_number(min) + ", " + readable_number(max) + "]");
 }
 
 std::string usage_message(const CLI::App& app, const CLI::ParseError& e) {

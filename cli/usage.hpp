@@ -11,8 +11,11 @@
 
 namespace sightline {
 
-// A whole number in [min, max] ("--cases 0: expected a whole number from 1 to ...").
+// A whole number in [min, max] ("--cases: \"0\" is not a whole number from 1 to 10^15").
 CLI::Validator whole_number(std::uint64_t min, std::uint64_t max);
+
+// v in decimal, or as 10^k for powers of ten from a million up.
+std::string readable_number(std::uint64_t v);
 
 // The message for a parse error; empty for --help and --version (which are not errors).
 std::string usage_message(const CLI::App& app, const CLI::ParseError& e);

@@ -148,7 +148,7 @@ TEST(Cli, UsageErrorsNameTheProblemAndExitTwo) {
       {"", {"a subcommand is required", "render"}},
       {" render", {"mesh is required"}},
       {" fuzz --op orient2d --cases", {"--cases needs a value"}},
-      {" fuzz --op orient2d --cases 0", {"--cases", "\"0\" is not a whole number from 1 to 1000000000000000"}},
+      {" fuzz --op orient2d --cases 0", {"--cases", "\"0\" is not a whole number from 1 to 10^15"}},
       {" fuzz --op orient2d --cases -3", {"--cases", "\"-3\" is not a whole number"}},
       {" fuzz --op orient2d --jobs 99999999999", {"--jobs", "from 0 to 1024"}},
       {" fuzz --op orient2d --seed x", {"--seed"}},
