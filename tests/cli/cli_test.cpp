@@ -124,9 +124,83 @@ TEST(Cli, BadArgumentsAreClearErrors) {
   };
   for (const auto& [args, message] : cases) {
     const ProcessResult r = run(cli + args);
-    EXPECT_NE(r.status, 0) << args;
+    EXPECT_EQ(r.status, 2) << args;
     EXPECT_NE(r.out.find(message), std::string::npos) << args << " -> " << r.out;
   }
+}
+
+TEST(Cli, VersionPrintsTheProjectVersion) {
+  const ProcessResult r = run(cli + " --version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out, std::string("sightline ") + SIGHTLINE_VERSION + "\n");
+}
+
+// Usage errors name what was wrong and exit 2, like every other error (not CLI11's 105-114).
+TEST(Cli, UsageErrorsNameTheProblemAndExitTwo) {
+  const std::pair<std::string, std::vector<std::string>> cases[] = {
+      {" rendr x.off", {"unknown subcommand \"rendr\"", "did you mean render?"}},
+      {" render --bogus", {"unknown option \"--bogus\"", "sightline render"}},
+      {" render --bogus x.off", {"unknown option \"--bogus\""}},
+      {" render a.off b.off", {"unexpected argument \"b.off\""}},
+      {" report --budgte 3", {"unknown option \"--budgte\"", "did you mean --budget?"}},
+      {" fuzz merge /tmp --nope", {"sightline fuzz merge", "unknown option \"--nope\""}},
+      {" --bogus", {"unknown option \"--bogus\""}},
+      {"", {"a subcommand is required", "render"}},
+      {" render", {"mesh is required"}},
+      {" fuzz --op orient2d --cases", {"--cases needs a value"}},
+      {" fuzz --op orient2d --cases 0", {"--cases", "\"0\" is not a whole number from 1 to 10^15"}},
+      {" fuzz --op orient2d --cases -3", {"--cases", "\"-3\" is not a whole number"}},
+      {" fuzz --op orient2d --jobs 99999999999", {"--jobs", "from 0 to 1024"}},
+      {" fuzz --op orient2d --seed x", {"--seed"}},
+  };
+  for (const auto& [args, needles] : cases) {
+    const ProcessResult r = run(cli + args);
+    EXPECT_EQ(r.status, 2) << args << " -> " << r.out;
+    for (const auto& needle : needles) EXPECT_NE(r.out.find(needle), std::string::npos) << args << " -> " << r.out;
+    EXPECT_EQ(r.out.find("A subcommand is required"), std::string::npos) << args << " -> " << r.out;
+    // Readable numbers: no bound of hundreds of digits.
+    EXPECT_LT(r.out.size(), 400u) << args << " -> " << r.out;
+  }
+  EXPECT_EQ(run(cli + " --help").status, 0);
+  EXPECT_EQ(run(cli + " render --help").status, 0);
+}
+
+// The op names `sightline kernels` lists.
+std::vector<std::string> listed_ops() {
+  const ProcessResult r = run(cli + " kernels");
+  std::vector<std::string> names;
+  std::istringstream lines(r.out.substr(r.out.find("ops:\n") + 5));
+  std::string line;
+  while (std::getline(lines, line))
+    if (line.rfind("  ", 0) == 0) names.push_back(line.substr(2, line.find(' ', 2) - 2));
+  return names;
+}
+
+// A one-second budget still measures every op under every kernel and writes every section.
+TEST(Cli, ReportOnATinyBudgetHasEverySection) {
+  const auto dir = temp_dir("report-tiny");
+  const ProcessResult r = run(cli + " report --budget 1 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string html = read_file(dir / "index.html");
+  const auto ops = listed_ops();
+  ASSERT_GT(ops.size(), 5u);
+  // The heat map comes first: before any table or other picture.
+  const auto heat = html.find("<figure id=\"heat-map\"");
+  ASSERT_NE(heat, std::string::npos);
+  EXPECT_LT(heat, html.find("<table"));
+  EXPECT_LT(heat, html.find("<svg"));
+  EXPECT_EQ(html.find("data-cases=\"0\""), std::string::npos) << "a cell of the heat map was not run";
+  for (const auto& op : ops) {
+    EXPECT_NE(html.find("<h3 id=\"op-" + op + "\">"), std::string::npos) << op;
+    EXPECT_NE(html.find("<g data-op=\"" + op + "\""), std::string::npos) << op;
+    EXPECT_NE(r.out.find("\n" + op + "\n"), std::string::npos) << op;  // in the summary on standard output
+  }
+  for (const char* needle : {"<h2>Summary</h2>", "<h2>Orientation maps</h2>", "<h2>The filter at work</h2>", "<h2>Failure modes</h2>"})
+    EXPECT_NE(html.find(needle), std::string::npos) << needle;
+  std::size_t maps = 0;
+  for (auto at = html.find("data:image/png;base64,"); at != std::string::npos; at = html.find("data:image/png;base64,", at + 1)) ++maps;
+  EXPECT_EQ(maps, 3u);
+  EXPECT_NE(html.find("</body></html>"), std::string::npos);
 }
 
 TEST(Cli, ReportWritesThePageAndTheCatalogue) {
