@@ -1,0 +1,505 @@
+// Indirect predicates: exact signs of predicates on implicit points (implicit_point.hpp),
+// evaluated on the *defining input* doubles, never on rounded constructed coordinates
+// (Attene 2020, "Indirect predicates for geometric constructions", CAD 126).
+//
+// A predicate on implicit points P_i = o + (X_i, Y_i[, Z_i]) / W_i is the sign of a
+// rational function; multiplying out the denominators gives a polynomial N in the input
+// differences, and
+//     sign(predicate) = sign(N) * prod_i sign(W_i)^(k_i),
+// k_i the power of W_i cleared (always 1 here: every predicate below is linear in each
+// point's homogeneous coordinates). sign(W_i) is itself an indirect predicate (degree 2,
+// 3 or 6); W_i = 0 exactly means the point does not exist: ErrorCode::degenerate.
+//
+// Stages, in order, each exact where it answers:
+//  (a) double evaluation with a certified *semi-static* bound (below);
+//  (b) stack expansions (expansion.hpp), when the expression's compile-time expansion
+//      capacity is at most kMaxExpansionDoubles (32 KiB) and the inputs lie in the
+//      expansions' certified range — in practice the W signs, orient2d of one Ssi2 and
+//      compare_coordinate of an Ssi2 with an explicit point; the larger ones (capacity
+//      grows as 2NM per product) skip to (c);
+//  (c) GMP rationals, for everything else (any finite input).
+// Non-finite inputs are ErrorCode::non_finite (the filter never certifies on them).
+//
+// ---------------------------------------------------------------------------------------
+// The semi-static bound of stage (a), derived once for every predicate.
+//
+// Every polynomial is written once (implicit_point.hpp, and the predicates below) over a
+// generic number type. Stage (a) evaluates it over `detail::F<K, D, S, NP>`: a double value
+// plus, at run time, the largest magnitude m of the rounded input differences it depends
+// on, and at compile time
+//   K  the number of rounding factors on any monomial (a rounded difference of two inputs
+//      has 1; a product has K1 + K2 + 1; a sum or difference max(K1, K2) + 1),
+//   D  the degree in the input differences (sums require equal degrees: the compiler
+//      checks homogeneity),
+//   S  the number of monomials once the expression is expanded over the differences, with
+//      multiplicity (an atom 1; a sum S1 + S2; a product S1 S2),
+//   NP the number of product nodes of the expression tree (with multiplicity).
+// Input coordinates enter only as `Raw`, and the only operation on Raw is the difference
+// of two Raws: the bound depends on differences only, so it is translation invariant.
+//
+// Claim: with M the largest |fl(d)| over the differences d, and E the exact value,
+//   |fl(E) - E| <= C_K S M^D + 2^-1022 (1 + M)^(D-2),   C_K = K u (1 + 2^-30),  u = 2^-53,
+// and the bound computed in double (C_K * S as one constant, M^D by D - 1 products, one
+// product and one sum) is still >= that, for K, D <= 1000 and NP * S <= 2^50.
+// Proof sketch.
+//  * Without underflow, fl(E) is the sum of E's monomials each times a product of at most
+//    K factors (1 + delta), |delta| <= u, so |fl(E) - E| <= gamma_K P, P the sum of the
+//    monomials' absolute values (Higham, Lemma 3.1 and 3.3; gamma_K = K u / (1 - K u)).
+//    Each monomial is a product of D exact differences, |d| <= |fl(d)| / (1 - u) <= M / (1 - u),
+//    so P <= S M^D (1 - u)^-D. gamma_K (1 - u)^-D, times (1 - u)^-(D + 2) for computing the
+//    bound itself, is K u (1 + (K + 2D + 3) u + O(u^2)) <= K u (1 + 2^-30) for K, D <= 1000.
+//  * Underflow: a product may add an absolute error eta <= 2^-1075 beyond its relative one
+//    (sums never do: a sum that lands below the normals is exact). That error is then
+//    multiplied by the cofactors above its node, whose values are bounded by their own
+//    S' M^(D - d) (1 + O(K u)) <= S max(1, M)^(D - 2) (1 + O(K u)) since product nodes
+//    have degree d >= 2. Summed over at most NP nodes: <= 2 eta NP S (1 + M)^(D - 2)
+//    <= 2^-1022 (1 + M)^(D - 2) when NP S <= 2^50. (2^-1022 is the smallest normal: as in
+//    filtered.hpp, no arithmetic of the bound goes subnormal.) If M^D underflows, the C_K
+//    term is below C_K S 2^-1022 << 2^-1022, covered by the same term.
+//  * Overflow: an overflowing intermediate makes fl(E) infinite or NaN (there is no
+//    division), and the filter certifies only a finite |fl(E)| above a finite bound; a
+//    bound that overflows is infinite and certifies nothing.
+// The filter therefore decides sign(fl(E)) = sign(E) whenever |fl(E)| > bound, for every
+// finite input: its certified range is all finite doubles.
+// It is coarser than a running permanent (it bounds every monomial by M^D), and cheaper:
+// one max per operation and about 2D multiplications for the bound, the choice of
+// Attene's semi-static filters. Inputs whose differences have very different magnitudes
+// (a short segment against a long one) are decided a little less often.
+#pragma once
+
+#include <array>
+#include <cfloat>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <type_traits>
+
+#include <gmpxx.h>
+
+#include <sightline/predicates/config.hpp>
+#include <sightline/predicates/error.hpp>
+#include <sightline/predicates/expansion.hpp>
+#include <sightline/predicates/implicit_point.hpp>
+#include <sightline/predicates/polynomials.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline::indirect {
+
+using implicit::Lpi3;
+using implicit::P2;
+using implicit::P3;
+using implicit::Ssi2;
+using implicit::Tpi3;
+
+// Per-thread counts of how often stage (a) could not decide, as filtered::stats counts
+// them (W signs included). `calls` only with SIGHTLINE_FILTER_STATS.
+struct Stats {
+  std::uint64_t calls = 0;
+  std::uint64_t expansion_fallbacks = 0;  // decided by stage (b)
+  std::uint64_t gmp_fallbacks = 0;        // decided by stage (c)
+};
+inline thread_local Stats stats;
+
+namespace detail {
+
+#if defined(SIGHTLINE_FILTER_STATS)
+inline void count_call() noexcept { ++stats.calls; }
+#else
+inline void count_call() noexcept {}
+#endif
+
+// ---- stage (a): the tracked filter type -----------------------------------------------
+struct Raw {
+  double v;
+};
+
+template <int K, int D, double S, double NP>
+struct F {
+  double v;  // the rounded value
+  double m;  // the largest |rounded input difference| it depends on
+};
+
+[[gnu::always_inline]] inline double max2(double a, double b) noexcept { return a > b ? a : b; }
+
+[[gnu::always_inline]] inline F<1, 1, 1.0, 0.0> operator-(Raw a, Raw b) noexcept {
+  const double d = a.v - b.v;
+  return {d, std::fabs(d)};
+}
+
+template <int K1, int D1, double S1, double N1, int K2, int D2, double S2, double N2>
+[[gnu::always_inline]] inline auto operator+(const F<K1, D1, S1, N1>& a, const F<K2, D2, S2, N2>& b) noexcept {
+  static_assert(D1 == D2, "indirect predicates: a sum of terms of different degree (the polynomial is not homogeneous)");
+  return F<(K1 > K2 ? K1 : K2) + 1, D1, S1 + S2, N1 + N2>{a.v + b.v, max2(a.m, b.m)};
+}
+template <int K1, int D1, double S1, double N1, int K2, int D2, double S2, double N2>
+[[gnu::always_inline]] inline auto operator-(const F<K1, D1, S1, N1>& a, const F<K2, D2, S2, N2>& b) noexcept {
+  static_assert(D1 == D2, "indirect predicates: a difference of terms of different degree (the polynomial is not homogeneous)");
+  return F<(K1 > K2 ? K1 : K2) + 1, D1, S1 + S2, N1 + N2>{a.v - b.v, max2(a.m, b.m)};
+}
+template <int K1, int D1, double S1, double N1, int K2, int D2, double S2, double N2>
+[[gnu::always_inline]] inline auto operator*(const F<K1, D1, S1, N1>& a, const F<K2, D2, S2, N2>& b) noexcept {
+  return F<K1 + K2 + 1, D1 + D2, S1 * S2, N1 + N2 + 1>{a.v * b.v, max2(a.m, b.m)};
+}
+
+template <class X>
+struct FTraits;
+template <int K_, int D_, double S_, double NP_>
+struct FTraits<F<K_, D_, S_, NP_>> {
+  static constexpr int K = K_, D = D_;
+  static constexpr double S = S_, NP = NP_;
+};
+
+template <int N>
+[[gnu::always_inline]] inline double powi(double x) noexcept {
+  if constexpr (N <= 0) return 1.0;
+  else if constexpr (N == 1) return x;
+  else {
+    const double h = powi<N / 2>(x);
+    if constexpr (N % 2 == 0) return h * h;
+    else return (h * h) * x;
+  }
+}
+
+inline constexpr double underflow_guard = 0x1p-1022;
+
+// The bound of the claim above, for the expression type F<K, D, S, NP>.
+template <class X>
+[[gnu::always_inline]] inline double semi_static_bound(double m) noexcept {
+  using T = FTraits<X>;
+  static_assert(T::K >= 1 && T::K <= 1000 && T::D >= 2 && T::D <= 1000);
+  static_assert(T::NP * T::S <= 0x1p50, "the underflow term assumes NP * S <= 2^50");
+  constexpr double c = T::K * T::S * 0x1p-53 * (1.0 + 0x1p-30);
+  // (powi's rounding error, D - 1 factors (1 - u), is inside the 2^-30 margin.)
+  return c * powi<T::D>(m) + underflow_guard * powi<T::D - 2>(1.0 + m);
+}
+
+template <class X>
+[[gnu::always_inline]] inline bool certify(const X& f, Sign& s) noexcept {
+  const double bound = semi_static_bound<X>(f.m);
+  const double a = std::fabs(f.v);
+  s = sign_of(f.v);
+  return (a > bound) & (a <= DBL_MAX);
+}
+
+// ---- stages (b) and (c) ------------------------------------------------------------------
+inline constexpr std::size_t kMaxExpansionDoubles = 4096;
+
+inline void require_finite(const double* v, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(v[i]))
+      throw Error(ErrorCode::non_finite, "non-finite coordinate " + std::to_string(v[i]) + " passed to an indirect predicate");
+}
+
+// The expansions' certified range for a homogeneous polynomial of degree D in the input
+// differences with S < 2^20 monomials.
+// Underflow (as filtered.hpp): every nonzero input is a multiple of 2^G, G the smallest
+//   ulp exponent; every intermediate of degree d is a multiple of 2^(dG), and TwoProduct's
+//   error term is representable when D G >= -1074: nonzero |x| >= 2^(52 + ceil(-1074/D)).
+// Overflow: |x| < 2^(960/D - 1) makes every difference < 2^(960/D) and every intermediate
+//   < S 2^960 < 2^980, below both 2^1023 and the 2^995 under which Dekker's split of
+//   TwoProduct (the x86-64 baseline build) is exact.
+template <int D>
+bool expansion_range_ok(const double* v, std::size_t n) noexcept {
+  static_assert(D >= 2);
+  auto pow2 = [](int k) {
+    double r = 1.0;
+    for (; k > 0; --k) r *= 2.0;
+    for (; k < 0; ++k) r *= 0.5;
+    return r;
+  };
+  const double hi = pow2(960 / D - 1);
+  const double lo = pow2(52 - 1074 / D);
+  bool ok = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = std::fabs(v[i]);
+    ok &= (a < hi) & ((a == 0.0) | (a >= lo));
+  }
+  return ok;
+}
+
+struct LiftRaw {
+  Raw operator()(double x) const noexcept { return Raw{x}; }
+};
+struct LiftExpansion {
+  expansion::Expansion<1> operator()(double x) const noexcept { return expansion::Expansion<1>(x); }
+};
+struct LiftRational {
+  mpq_class operator()(double x) const { return mpq_class(x); }
+};
+
+inline Sign sign_of_mpq(const mpq_class& v) {
+  const int s = sgn(v);
+  return s > 0 ? Sign::positive : (s < 0 ? Sign::negative : Sign::zero);
+}
+
+// Stages (b) and (c), out of line so that stage (a) stays small.
+template <class Poly, std::size_t N>
+[[gnu::noinline]] Sign exact_stages(const std::array<double, N>& in, const Poly& poly) {
+  require_finite(in.data(), N);
+  using FT = FTraits<decltype(poly(LiftRaw{}))>;
+  using E = decltype(poly(LiftExpansion{}));
+  if constexpr (sizeof(E) <= kMaxExpansionDoubles * sizeof(double) + 64) {
+    static_assert(FT::S < 0x1p20);
+    if (expansion_range_ok<FT::D>(in.data(), N)) {
+      ++stats.expansion_fallbacks;
+      return poly(LiftExpansion{}).sign();
+    }
+  }
+  ++stats.gmp_fallbacks;
+  return sign_of_mpq(poly(LiftRational{}));
+}
+
+// The sign of one polynomial: stage (a), then the exact stages.
+template <class Poly, std::size_t N>
+[[gnu::always_inline]] inline Sign sign_of_poly(const std::array<double, N>& in, const Poly& poly) {
+  const auto f = poly(LiftRaw{});
+  Sign s;
+  if (certify(f, s)) [[likely]] return s;
+  return exact_stages(in, poly);
+}
+
+template <std::size_t A, std::size_t B>
+std::array<double, A + B> cat(const std::array<double, A>& a, const std::array<double, B>& b) {
+  std::array<double, A + B> r{};
+  for (std::size_t i = 0; i < A; ++i) r[i] = a[i];
+  for (std::size_t i = 0; i < B; ++i) r[A + i] = b[i];
+  return r;
+}
+
+constexpr Sign mul(Sign a, Sign b) noexcept { return static_cast<Sign>(to_int(a) * to_int(b)); }
+
+[[noreturn, gnu::cold, gnu::noinline]] inline void throw_degenerate(const char* what) {
+  throw Error(ErrorCode::degenerate, std::string(what) + " does not exist (its homogeneous denominator W is exactly 0)");
+}
+
+// sign(W) of each kind of implicit point, nonzero or a typed error.
+inline Sign w_sign(const Ssi2& s) {
+  const Sign r = sign_of_poly(s.coords(), [&](auto lift) { return implicit::hom::ssi_w(s, lift); });
+  if (r == Sign::zero) throw_degenerate("Ssi2: the intersection of two parallel lines");
+  return r;
+}
+inline Sign w_sign(const Lpi3& l) {
+  const Sign r = sign_of_poly(l.coords(), [&](auto lift) { return implicit::hom::lpi_w(l, lift); });
+  if (r == Sign::zero) throw_degenerate("Lpi3: the intersection of a line with a parallel plane");
+  return r;
+}
+inline Sign w_sign(const Tpi3& t) {
+  const Sign r = sign_of_poly(t.coords(), [&](auto lift) { return implicit::hom::tpi_w(t, lift); });
+  if (r == Sign::zero) throw_degenerate("Tpi3: the intersection of three planes without a single common point");
+  return r;
+}
+
+inline auto hom_of(const Ssi2& s, const P2& o, auto lift) { return implicit::hom::ssi(s, o, lift); }
+inline auto hom_of(const Lpi3& l, const P3& o, auto lift) { return implicit::hom::lpi(l, o, lift); }
+inline auto hom_of(const Tpi3& t, const P3& o, auto lift) { return implicit::hom::tpi(t, o, lift); }
+
+template <class H>
+auto coord_of(const H& h, int axis) {
+  if constexpr (requires { h.z; }) return axis == 0 ? h.x : (axis == 1 ? h.y : h.z);
+  else return axis == 0 ? h.x : h.y;
+}
+
+// det[r1; r2; r3] = r1 . (r2 x r3), with the pairing of poly::det3 but mixed types
+// (rows of homogeneous coordinates have entries of different degrees).
+template <class A, class B, class C, class D, class E, class G, class H, class I, class J>
+auto det3(const A& ux, const B& uy, const C& uz, const D& vx, const E& vy, const G& vz, const H& wx, const I& wy,
+          const J& wz) {
+  using poly::m;
+  auto mx = m(m(vy * wz) - m(vz * wy));
+  auto my = m(m(vz * wx) - m(vx * wz));
+  auto mz = m(m(vx * wy) - m(vy * wx));
+  return m(m(m(ux * mx) + m(uy * my)) + m(uz * mz));
+}
+
+
+// ---- the numerators N, each written once (the precision blocks below give their degrees) --
+using poly::m;
+
+template <class Lift>
+auto n_orient2d(const Ssi2& p, const P2& q, const P2& r, Lift lift) {  // o = q
+  const auto h = hom_of(p, q, lift);
+  auto rx = m(lift(r[0]) - lift(q[0])), ry = m(lift(r[1]) - lift(q[1]));
+  return m(m(rx * h.y) - m(ry * h.x));
+}
+template <class Lift>
+auto n_orient2d(const Ssi2& p, const Ssi2& q, const P2& r, Lift lift) {  // o = r
+  const auto hp = hom_of(p, r, lift);
+  const auto hq = hom_of(q, r, lift);
+  return m(m(hp.x * hq.y) - m(hp.y * hq.x));
+}
+template <class Lift>
+auto n_orient2d(const Ssi2& p, const Ssi2& q, const Ssi2& r, Lift lift) {  // o = p.a
+  const P2 o = p.anchor();
+  const auto hp = hom_of(p, o, lift);
+  const auto hq = hom_of(q, o, lift);
+  const auto hr = hom_of(r, o, lift);
+  return det3(hp.x, hp.y, hp.w, hq.x, hq.y, hq.w, hr.x, hr.y, hr.w);
+}
+template <class PP, class Lift>
+auto n_orient3d(const P3& a, const P3& b, const P3& c, const PP& p, Lift lift) {  // o = a
+  const auto h = hom_of(p, a, lift);
+  auto ux = m(lift(b[0]) - lift(a[0])), uy = m(lift(b[1]) - lift(a[1])), uz = m(lift(b[2]) - lift(a[2]));
+  auto vx = m(lift(c[0]) - lift(a[0])), vy = m(lift(c[1]) - lift(a[1])), vz = m(lift(c[2]) - lift(a[2]));
+  return det3(ux, uy, uz, vx, vy, vz, h.x, h.y, h.z);
+}
+template <class PP, class QQ, class Lift>
+  requires(!std::is_same_v<QQ, P2> && !std::is_same_v<QQ, P3>)
+auto n_compare(const PP& p, const QQ& q, int axis, Lift lift) {  // o = p's anchor
+  const auto o = p.anchor();
+  const auto hp = hom_of(p, o, lift);
+  const auto hq = hom_of(q, o, lift);
+  return m(m(coord_of(hp, axis) * hq.w) - m(coord_of(hq, axis) * hp.w));
+}
+template <class PP, std::size_t Dim, class Lift>
+auto n_compare(const PP& p, const std::array<double, Dim>& q, int axis, Lift lift) {  // o = q
+  return coord_of(hom_of(p, q, lift), axis);
+}
+
+// For tests and measurements: stage (a)'s value and bound of a numerator.
+struct FilterReport {
+  double value, bound;
+};
+template <class Poly>
+FilterReport filter_report(const Poly& poly) {
+  const auto f = poly(LiftRaw{});
+  return {f.v, semi_static_bound<decltype(f)>(f.m)};
+}
+
+}  // namespace detail
+
+using poly::m;
+
+// =======================================================================================
+// orient2d with implicit points — Exact.
+// Contract: the sign of orient2d of the three points, as filtered::orient2d on the exact
+//   intersection points: positive when they turn counter-clockwise, zero when collinear
+//   (coincident points included). Any cyclic rotation of the arguments is the same
+//   predicate; the overloads below cover every placement of the implicit points.
+// Precision: Exact (tag exact): stage (a) with the semi-static bound above, then (b), (c).
+// Range: every finite double. Expansions (stage b) for one Ssi2 (degree 4) with inputs
+//   below 2^239 in magnitude and ulps no finer than 2^-216 (expansion_range_ok<4>); GMP
+//   otherwise.
+// Preconditions: every Ssi2 exists (its lines are not parallel and each has two distinct
+//   points); otherwise ErrorCode::degenerate. Non-finite input: ErrorCode::non_finite.
+// Polynomials (o the origin of the homogeneous coordinates, W the denominators):
+//   (P, q, r)  o = q, N = (r - q)_x Y_P - (r - q)_y X_P; degree 4; sign N * sign W_P.
+//   (P, Q, r)  o = r, N = X_P Y_Q - Y_P X_Q;            degree 6; sign N * sign W_P W_Q.
+//   (P, Q, R)  o = P.a, N = det[X Y W] of the three;    degree 8; sign N * sign W_P W_Q W_R.
+//   Stage (a)'s constants (K, S) follow from these trees at compile time: (P, q, r)
+//   K = 10, S = 8, bound 80 u M^4 + 2^-1022 (1 + M)^2.
+// Source: Attene 2020, "Indirect predicates for geometric constructions" (orient2d with
+//   implicit points; the bound is this file's semi-static one).
+inline Sign orient2d(const Ssi2& p, const P2& q, const P2& r) {
+  detail::count_call();
+  const Sign w = detail::w_sign(p);
+  const Sign n = detail::sign_of_poly(detail::cat(p.coords(), std::array{q[0], q[1], r[0], r[1]}),
+                                      [&](auto lift) { return detail::n_orient2d(p, q, r, lift); });
+  return detail::mul(n, w);
+}
+inline Sign orient2d(const P2& q, const Ssi2& p, const P2& r) { return orient2d(p, r, q); }
+inline Sign orient2d(const P2& q, const P2& r, const Ssi2& p) { return orient2d(p, q, r); }
+
+inline Sign orient2d(const Ssi2& p, const Ssi2& q, const P2& r) {
+  detail::count_call();
+  const Sign w = detail::mul(detail::w_sign(p), detail::w_sign(q));
+  const Sign n =
+      detail::sign_of_poly(detail::cat(detail::cat(p.coords(), q.coords()), std::array{r[0], r[1]}),
+                           [&](auto lift) { return detail::n_orient2d(p, q, r, lift); });
+  return detail::mul(n, w);
+}
+inline Sign orient2d(const Ssi2& p, const P2& r, const Ssi2& q) { return orient2d(q, p, r); }
+inline Sign orient2d(const P2& r, const Ssi2& p, const Ssi2& q) { return orient2d(p, q, r); }
+
+inline Sign orient2d(const Ssi2& p, const Ssi2& q, const Ssi2& r) {
+  detail::count_call();
+  const Sign w = detail::mul(detail::mul(detail::w_sign(p), detail::w_sign(q)), detail::w_sign(r));
+  const Sign n = detail::sign_of_poly(detail::cat(detail::cat(p.coords(), q.coords()), r.coords()),
+                                      [&](auto lift) { return detail::n_orient2d(p, q, r, lift); });
+  return detail::mul(n, w);
+}
+
+// =======================================================================================
+// orient3d(a, b, c, P) with P an Lpi3 or a Tpi3 — Exact.
+// Contract: the sign of det[b - a, c - a, P - a], as filtered::orient3d(a, b, c, P) on the
+//   exact point: positive when P lies on the side of the plane (a, b, c) from which a, b, c
+//   appear counter-clockwise (CGAL's orientation), zero when P lies on that plane. (Other
+//   argument orders: swapping two arguments flips the sign.)
+// Precision: Exact (tag exact): stage (a), then GMP (the expansion capacity of these
+//   degrees exceeds the stack budget; the W signs still use expansions).
+// Range: every finite double.
+// Preconditions: P exists; otherwise ErrorCode::degenerate. a, b, c may be collinear (the
+//   answer is then zero). Non-finite input: ErrorCode::non_finite.
+// Polynomials: o = a, N = det[b - a; c - a; (X, Y, Z)]; degree 6 for Lpi3 (X deg 4),
+//   9 for Tpi3 (X deg 7); sign N * sign W.
+// Source: Attene 2020 (orient3d with an LPI or TPI point).
+inline Sign orient3d(const P3& a, const P3& b, const P3& c, const Lpi3& p) {
+  detail::count_call();
+  const Sign w = detail::w_sign(p);
+  const std::array<double, 9> abc{a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]};
+  const Sign n = detail::sign_of_poly(detail::cat(p.coords(), abc),
+                                      [&](auto lift) { return detail::n_orient3d(a, b, c, p, lift); });
+  return detail::mul(n, w);
+}
+
+inline Sign orient3d(const P3& a, const P3& b, const P3& c, const Tpi3& p) {
+  detail::count_call();
+  const Sign w = detail::w_sign(p);
+  const std::array<double, 9> abc{a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]};
+  const Sign n = detail::sign_of_poly(detail::cat(p.coords(), abc),
+                                      [&](auto lift) { return detail::n_orient3d(a, b, c, p, lift); });
+  return detail::mul(n, w);
+}
+
+// =======================================================================================
+// compare_coordinate(P, Q, axis) — Exact.
+// Contract: the sign of P[axis] - Q[axis] (axis 0 = x, 1 = y, 2 = z) of the exact points:
+//   negative when P comes first along the axis, zero when the coordinates are equal.
+//   P and Q are implicit points of the same dimension (any mix of Lpi3 and Tpi3 in 3D), or
+//   one of them is an explicit point.
+// Precision: Exact (tag exact): stage (a), then (b) for an Ssi2 against an explicit point
+//   (degree 3) and the W signs, GMP otherwise.
+// Range: every finite double. Preconditions: the implicit points exist (else
+//   ErrorCode::degenerate); 0 <= axis < dimension (else ErrorCode::bad_argument).
+// Polynomials: implicit against implicit: o = P's anchor, N = X_P W_Q - X_Q W_P, degree
+//   5 (Ssi2), 7 (Lpi3), 10 (Lpi3/Tpi3), 13 (Tpi3), sign N * sign W_P W_Q; implicit P
+//   against explicit q: o = q, N = X_P (degree 3, 4, 7), sign N * sign W_P.
+// Source: Attene 2020 (lessThan on implicit points).
+namespace detail {
+inline void check_axis(int axis, int dim) {
+  if (axis < 0 || axis >= dim)
+    throw Error(ErrorCode::bad_argument, "compare_coordinate: axis " + std::to_string(axis) + " outside 0.." + std::to_string(dim - 1));
+}
+template <class PP, class QQ>
+Sign compare_implicit(const PP& p, const QQ& q, int axis) {
+  static_assert(PP::dim == QQ::dim);
+  check_axis(axis, PP::dim);
+  count_call();
+  const Sign w = mul(w_sign(p), w_sign(q));
+  const Sign n = sign_of_poly(cat(p.coords(), q.coords()), [&](auto lift) { return n_compare(p, q, axis, lift); });
+  return mul(n, w);
+}
+template <class PP, std::size_t Dim>
+Sign compare_explicit(const PP& p, const std::array<double, Dim>& q, int axis) {
+  static_assert(PP::dim == static_cast<int>(Dim));
+  check_axis(axis, PP::dim);
+  count_call();
+  const Sign w = w_sign(p);
+  const Sign n = sign_of_poly(cat(p.coords(), q), [&](auto lift) { return n_compare(p, q, axis, lift); });
+  return mul(n, w);
+}
+}  // namespace detail
+
+inline Sign compare_coordinate(const Ssi2& p, const Ssi2& q, int axis) { return detail::compare_implicit(p, q, axis); }
+inline Sign compare_coordinate(const Lpi3& p, const Lpi3& q, int axis) { return detail::compare_implicit(p, q, axis); }
+inline Sign compare_coordinate(const Lpi3& p, const Tpi3& q, int axis) { return detail::compare_implicit(p, q, axis); }
+inline Sign compare_coordinate(const Tpi3& p, const Lpi3& q, int axis) { return detail::compare_implicit(p, q, axis); }
+inline Sign compare_coordinate(const Tpi3& p, const Tpi3& q, int axis) { return detail::compare_implicit(p, q, axis); }
+inline Sign compare_coordinate(const Ssi2& p, const P2& q, int axis) { return detail::compare_explicit(p, q, axis); }
+inline Sign compare_coordinate(const Lpi3& p, const P3& q, int axis) { return detail::compare_explicit(p, q, axis); }
+inline Sign compare_coordinate(const Tpi3& p, const P3& q, int axis) { return detail::compare_explicit(p, q, axis); }
+inline Sign compare_coordinate(const P2& q, const Ssi2& p, int axis) { return opposite(compare_coordinate(p, q, axis)); }
+inline Sign compare_coordinate(const P3& q, const Lpi3& p, int axis) { return opposite(compare_coordinate(p, q, axis)); }
+inline Sign compare_coordinate(const P3& q, const Tpi3& p, int axis) { return opposite(compare_coordinate(p, q, axis)); }
+
+}  // namespace sightline::indirect
