@@ -2,3 +2,4 @@
 sightline_add_test(predicates_filtered_test SOURCES filtered_test.cpp)
 sightline_add_test(predicates_expansion_test SOURCES expansion_test.cpp)
 sightline_add_test(predicates_rounding_test SOURCES rounding_test.cpp)
+sightline_add_test(predicates_indirect_test SOURCES indirect_test.cpp)
