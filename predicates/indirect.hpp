@@ -363,7 +363,7 @@ struct FilterReport {
 template <class Poly>
 FilterReport filter_report(const Poly& poly) {
   const auto f = poly(LiftRaw{});
-  return {f.v, semi_static_bound<decltype(f)>(f.m)};
+  return {f.v, semi_static_bound<std::remove_cvref_t<decltype(f)>>(f.m)};
 }
 
 }  // namespace detail

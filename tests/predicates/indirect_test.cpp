@@ -159,7 +159,8 @@ struct Counters {
   }
 };
 
-const std::vector<int> kScales = {-1000, -700, -400, -100, -30, 30, 100, 200, 300, 500, 900};
+const std::vector<int> kScales = {-1000, -700, -400, -300, -280, -270, -260, -250, -200, -100, -30,
+                                  30,    100,  200,  250,  254,  255,  256,  300,  500,  900};
 
 // ---- orient2d with Ssi2 -----------------------------------------------------------------
 void check_orient2d_1(const Ssi2& p, const P2& q, const P2& r) {
