@@ -254,6 +254,23 @@ TEST(IndirectOrient2d, RescaledFromSubnormalToOverflow) {
   }
 }
 
+// The window where only the underflow term of the bound protects the filter: inputs near
+// 2^-257, where N ~ M^4 ~ 2^-1028 is subnormal (its computed products carry a rounding error
+// of up to 2^-1075 that no relative bound sees) while C_K S M^4 rounds to zero. Without the
+// term, exactly degenerate inputs come out with the sign of a rounding error.
+TEST(IndirectOrient2d, UnderflowWindow) {
+  Gen g;
+  for (int k = -262; k <= -250; ++k) {
+    for (int i = 0; i < 100; ++i) {
+      Ssi2 p = g.ssi_on_diagonal(), q = g.ssi_on_diagonal();
+      P2 d1 = g.on_diagonal(), d2 = g.on_diagonal();
+      if (!scale_pt(p, k) || !scale_pt(q, k) || !scale_all(d1, k) || !scale_all(d2, k)) continue;
+      check_orient2d_1(p, d1, d2);
+      check_orient2d_2(p, q, d1);
+    }
+  }
+}
+
 TEST(IndirectOrient2d, WhichExactStageDecides) {
   // Degree 4 at unit scale: stage (b), the stack expansions; at 2^300 (outside their range,
   // 2^239): GMP. Degree 6 and 8: GMP (their expansion capacity exceeds the stack budget).
