@@ -47,3 +47,7 @@ endif()
 # (bench/run_bsp.sh).
 add_executable(bsp_bench bsp_bench.cpp)
 target_link_libraries(bsp_bench PRIVATE sightline::sightline benchmark::benchmark)
+# Indirect predicates on implicit points (predicates/indirect.hpp) against naive double on
+# rounded constructed points and against exact GMP construction; prints a ratio table.
+add_executable(indirect_bench indirect_bench.cpp)
+target_link_libraries(indirect_bench PRIVATE sightline::sightline benchmark::benchmark)

@@ -19,11 +19,19 @@ struct is_gmp_expr : std::false_type {};
 template <class T, class U>
 struct is_gmp_expr<__gmp_expr<T, U>> : std::true_type {};
 
-// Materialise: a GMP expression (or mpq_class) becomes an mpq_class value, anything else
-// passes through unchanged.
+// Materialise: a GMP expression becomes a value of its own type (mpq_class for rationals,
+// mpz_class for integers), anything else passes through unchanged.
+template <class X>
+struct gmp_value;
+template <class T, class U>
+struct gmp_value<__gmp_expr<T, U>> {
+  using type = __gmp_expr<T, T>;  // mpz_class for integer expressions, mpq_class for rational ones
+};
+
 template <class X>
 auto m(X&& x) {
-  if constexpr (is_gmp_expr<std::remove_cvref_t<X>>::value) return mpq_class(std::forward<X>(x));
+  if constexpr (is_gmp_expr<std::remove_cvref_t<X>>::value)
+    return typename gmp_value<std::remove_cvref_t<X>>::type(std::forward<X>(x));
   else return std::remove_cvref_t<X>(std::forward<X>(x));
 }
 
