@@ -449,6 +449,37 @@ TEST(IndirectCompare, Rescaled) {
   }
 }
 
+// ---- mixed magnitudes ------------------------------------------------------------------
+// Short segments next to long ones, far from the origin: the semi-static bound takes the
+// largest difference, so the short ones are where it is coarsest; the answers must still
+// be exact (the filter declines more often, never wrongly).
+TEST(IndirectMixed, ShortAndLongFarFromOrigin) {
+  Gen g;
+  auto near = [&](const P3& c, int k) { return P3{c[0] + std::ldexp(g.uni(), -k), c[1] + std::ldexp(g.uni(), -k), c[2] + std::ldexp(g.uni(), -k)}; };
+  auto near2 = [&](const P2& c, int k) { return P2{c[0] + std::ldexp(g.uni(), -k), c[1] + std::ldexp(g.uni(), -k)}; };
+  for (int i = 0; i < 600; ++i) {
+    const int k1 = 10 * (i % 5), k2 = 10 * ((i / 5) % 5);
+    const double far = std::ldexp(1.0, (i % 7) * 5);
+    const P2 c2{far * 0.75, -far * 0.5};
+    const P3 c3{far * 0.75, -far * 0.5, far * 0.25};
+    const Ssi2 s{near2(c2, k1), near2(c2, k1), near2(c2, k2), near2(c2, k2)};
+    check_orient2d_1(s, near2(c2, k2), near2(c2, k1));
+    check_orient2d_2(s, Ssi2{near2(c2, k2), near2(c2, k1), near2(c2, 0), near2(c2, k2)}, near2(c2, k1));
+    const Lpi3 l{near(c3, k1), near(c3, k1), near(c3, k2), near(c3, k2), near(c3, k2)};
+    check_orient3d(near(c3, k1), near(c3, k2), near(c3, 0), l);
+    check_orient3d(l.r, l.s, l.t, l);
+    const Tpi3 t{{{{near(c3, k1), near(c3, k1), near(c3, k2)}, {near(c3, k2), near(c3, 0), near(c3, k1)}, {near(c3, k2), near(c3, k2), near(c3, k2)}}}};
+    check_orient3d(near(c3, k1), near(c3, k2), near(c3, k2), t);
+    check_orient3d(t.planes[2].p, t.planes[2].q, t.planes[2].r, t);
+    Q3 x, z;
+    if (ref_lpi(l, x) && ref_tpi(t, z))
+      for (int ax = 0; ax < 3; ++ax) {
+        EXPECT_EQ(indirect::compare_coordinate(l, t, ax), sgnq(x[ax] - z[ax]));
+        EXPECT_EQ(indirect::compare_coordinate(t, c3, ax), sgnq(z[ax] - c3[ax]));
+      }
+  }
+}
+
 // ---- errors -----------------------------------------------------------------------------
 template <class F>
 void expect_code(F f, ErrorCode code) {
