@@ -267,8 +267,12 @@ Sign sign_of_mpq(const G& v) {
 }
 
 // Stages (b) and (c), out of line so that stage (a) stays small.
-template <class Poly, std::size_t N>
-[[gnu::noinline]] Sign exact_stages(const std::array<double, N>& in, const Poly& poly) {
+// `inputs` returns every input double of the predicate (a superset of those the
+// polynomial reads is harmless): built only here, off the fast path.
+template <class Inputs, class Poly>
+[[gnu::noinline]] Sign exact_stages(const Inputs& inputs, const Poly& poly) {
+  const auto in = inputs();
+  constexpr std::size_t N = std::tuple_size_v<std::remove_cvref_t<decltype(in)>>;
   require_finite(in.data(), N);
   using FT = FTraits<decltype(poly(LiftRaw{}))>;
   using E = decltype(poly(LiftExpansion{}));
@@ -284,12 +288,12 @@ template <class Poly, std::size_t N>
 }
 
 // The sign of one polynomial: stage (a), then the exact stages.
-template <class Poly, std::size_t N>
-[[gnu::always_inline]] inline Sign sign_of_poly(const std::array<double, N>& in, const Poly& poly) {
+template <class Inputs, class Poly>
+[[gnu::always_inline]] inline Sign sign_of_poly(const Inputs& inputs, const Poly& poly) {
   const auto f = poly(LiftRaw{});
   Sign s;
   if (certify(f, s)) [[likely]] return s;
-  return exact_stages(in, poly);
+  return exact_stages(inputs, poly);
 }
 
 template <std::size_t A, std::size_t B>
@@ -308,17 +312,17 @@ constexpr Sign mul(Sign a, Sign b) noexcept { return static_cast<Sign>(to_int(a)
 
 // sign(W) of each kind of implicit point, nonzero or a typed error.
 inline Sign w_sign(const Ssi2& s) {
-  const Sign r = sign_of_poly(s.coords(), [&](auto lift) { return implicit::hom::ssi_w(s, lift); });
+  const Sign r = sign_of_poly([&] { return s.coords(); }, [&](auto lift) { return implicit::hom::ssi_w(s, lift); });
   if (r == Sign::zero) throw_degenerate("Ssi2: the intersection of two parallel lines");
   return r;
 }
 inline Sign w_sign(const Lpi3& l) {
-  const Sign r = sign_of_poly(l.coords(), [&](auto lift) { return implicit::hom::lpi_w(l, lift); });
+  const Sign r = sign_of_poly([&] { return l.coords(); }, [&](auto lift) { return implicit::hom::lpi_w(l, lift); });
   if (r == Sign::zero) throw_degenerate("Lpi3: the intersection of a line with a parallel plane");
   return r;
 }
 inline Sign w_sign(const Tpi3& t) {
-  const Sign r = sign_of_poly(t.coords(), [&](auto lift) { return implicit::hom::tpi_w(t, lift); });
+  const Sign r = sign_of_poly([&] { return t.coords(); }, [&](auto lift) { return implicit::hom::tpi_w(t, lift); });
   if (r == Sign::zero) throw_degenerate("Tpi3: the intersection of three planes without a single common point");
   return r;
 }
@@ -426,7 +430,7 @@ using poly::m;
 inline Sign orient2d(const Ssi2& p, const P2& q, const P2& r) {
   detail::count_call();
   const Sign w = detail::w_sign(p);
-  const Sign n = detail::sign_of_poly(detail::cat(p.coords(), std::array{q[0], q[1], r[0], r[1]}),
+  const Sign n = detail::sign_of_poly([&] { return detail::cat(p.coords(), std::array{q[0], q[1], r[0], r[1]}); },
                                       [&](auto lift) { return detail::n_orient2d(p, q, r, lift); });
   return detail::mul(n, w);
 }
@@ -437,7 +441,7 @@ inline Sign orient2d(const Ssi2& p, const Ssi2& q, const P2& r) {
   detail::count_call();
   const Sign w = detail::mul(detail::w_sign(p), detail::w_sign(q));
   const Sign n =
-      detail::sign_of_poly(detail::cat(detail::cat(p.coords(), q.coords()), std::array{r[0], r[1]}),
+      detail::sign_of_poly([&] { return detail::cat(detail::cat(p.coords(), q.coords()), std::array{r[0], r[1]}); },
                            [&](auto lift) { return detail::n_orient2d(p, q, r, lift); });
   return detail::mul(n, w);
 }
@@ -447,7 +451,7 @@ inline Sign orient2d(const P2& r, const Ssi2& p, const Ssi2& q) { return orient2
 inline Sign orient2d(const Ssi2& p, const Ssi2& q, const Ssi2& r) {
   detail::count_call();
   const Sign w = detail::mul(detail::mul(detail::w_sign(p), detail::w_sign(q)), detail::w_sign(r));
-  const Sign n = detail::sign_of_poly(detail::cat(detail::cat(p.coords(), q.coords()), r.coords()),
+  const Sign n = detail::sign_of_poly([&] { return detail::cat(detail::cat(p.coords(), q.coords()), r.coords()); },
                                       [&](auto lift) { return detail::n_orient2d(p, q, r, lift); });
   return detail::mul(n, w);
 }
@@ -469,8 +473,8 @@ inline Sign orient2d(const Ssi2& p, const Ssi2& q, const Ssi2& r) {
 inline Sign orient3d(const P3& a, const P3& b, const P3& c, const Lpi3& p) {
   detail::count_call();
   const Sign w = detail::w_sign(p);
-  const std::array<double, 9> abc{a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]};
-  const Sign n = detail::sign_of_poly(detail::cat(p.coords(), abc),
+  const Sign n = detail::sign_of_poly(
+      [&] { return detail::cat(p.coords(), std::array{a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]}); },
                                       [&](auto lift) { return detail::n_orient3d(a, b, c, p, lift); });
   return detail::mul(n, w);
 }
@@ -478,8 +482,8 @@ inline Sign orient3d(const P3& a, const P3& b, const P3& c, const Lpi3& p) {
 inline Sign orient3d(const P3& a, const P3& b, const P3& c, const Tpi3& p) {
   detail::count_call();
   const Sign w = detail::w_sign(p);
-  const std::array<double, 9> abc{a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]};
-  const Sign n = detail::sign_of_poly(detail::cat(p.coords(), abc),
+  const Sign n = detail::sign_of_poly(
+      [&] { return detail::cat(p.coords(), std::array{a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]}); },
                                       [&](auto lift) { return detail::n_orient3d(a, b, c, p, lift); });
   return detail::mul(n, w);
 }
@@ -509,7 +513,7 @@ Sign compare_implicit(const PP& p, const QQ& q, int axis) {
   check_axis(axis, PP::dim);
   count_call();
   const Sign w = mul(w_sign(p), w_sign(q));
-  const Sign n = sign_of_poly(cat(p.coords(), q.coords()), [&](auto lift) { return n_compare(p, q, axis, lift); });
+  const Sign n = sign_of_poly([&] { return cat(p.coords(), q.coords()); }, [&](auto lift) { return n_compare(p, q, axis, lift); });
   return mul(n, w);
 }
 template <class PP, std::size_t Dim>
@@ -518,7 +522,7 @@ Sign compare_explicit(const PP& p, const std::array<double, Dim>& q, int axis) {
   check_axis(axis, PP::dim);
   count_call();
   const Sign w = w_sign(p);
-  const Sign n = sign_of_poly(cat(p.coords(), q), [&](auto lift) { return n_compare(p, q, axis, lift); });
+  const Sign n = sign_of_poly([&] { return cat(p.coords(), q); }, [&](auto lift) { return n_compare(p, q, axis, lift); });
   return mul(n, w);
 }
 }  // namespace detail
