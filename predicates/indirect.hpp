@@ -74,7 +74,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include <gmpxx.h>
 
@@ -349,49 +351,101 @@ auto det3(const A& ux, const B& uy, const C& uz, const D& vx, const E& vy, const
   return m(m(m(ux * mx) + m(uy * my)) + m(uz * mz));
 }
 
-
-// ---- the numerators N, each written once (the precision blocks below give their degrees) --
+// ---- the numerators N and the denominators W, each written once ---------------------------
+// (the precision blocks below give their degrees). Stage (a) of N and of the W signs comes
+// from one evaluation, so that their common sub-expressions (W is a factor inside X, Y, Z)
+// are computed once; each is certified on its own, and only what the filter leaves open
+// goes to the exact stages.
 using poly::m;
 
+template <class TN, class... TW>
+struct NW {
+  TN n;
+  std::tuple<TW...> w;
+};
+template <class TN, class... TW>
+NW<TN, TW...> nw(const TN& n, const TW&... w) {
+  return {n, std::tuple<TW...>{w...}};
+}
+
+// prod sign(W_i), each exact where its filter fails; ErrorCode::degenerate on W = 0.
+template <class... Pts>
+[[gnu::noinline]] Sign w_signs_exact(const Pts&... pts) {
+  Sign w = Sign::positive;
+  ((w = mul(w, w_sign(pts))), ...);
+  return w;
+}
+
+// sign(N) * prod sign(W_i) for the implicit points pts...; npoly(lift) returns nw(N, W_i...).
+template <class Inputs, class NPoly, class... Pts>
+[[gnu::always_inline]] inline Sign sign_times_w(const Inputs& inputs, const NPoly& npoly, const Pts&... pts) {
+  const auto f = npoly(LiftRaw{});
+  Sign n;
+  const bool n_ok = certify(f.n, n);
+  Sign w = Sign::positive;
+  bool all_ok = true;
+  [&]<std::size_t... I>(std::index_sequence<I...>) [[gnu::always_inline]] {
+    Sign s[sizeof...(I)];
+    all_ok = (certify(std::get<I>(f.w), s[I]) & ...);
+    ((w = mul(w, s[I])), ...);
+  }(std::index_sequence_for<Pts...>{});
+  if (!all_ok) [[unlikely]] w = w_signs_exact(pts...);
+  if (!n_ok) [[unlikely]] n = exact_stages(inputs, [&](auto lift) { return npoly(lift).n; });
+  return mul(n, w);
+}
+
+template <class PP, class Lift>
+auto nw_orient3d(const P3& a, const P3& b, const P3& c, const PP& p, Lift lift) {  // o = a
+  const auto h = hom_of(p, a, lift);
+  auto ux = m(lift(b[0]) - lift(a[0])), uy = m(lift(b[1]) - lift(a[1])), uz = m(lift(b[2]) - lift(a[2]));
+  auto vx = m(lift(c[0]) - lift(a[0])), vy = m(lift(c[1]) - lift(a[1])), vz = m(lift(c[2]) - lift(a[2]));
+  return nw(det3(ux, uy, uz, vx, vy, vz, h.x, h.y, h.z), h.w);
+}
 template <class Lift>
-auto n_orient2d(const Ssi2& p, const P2& q, const P2& r, Lift lift) {  // o = q
+auto nw_orient2d(const Ssi2& p, const P2& q, const P2& r, Lift lift) {  // o = q
   const auto h = hom_of(p, q, lift);
   auto rx = m(lift(r[0]) - lift(q[0])), ry = m(lift(r[1]) - lift(q[1]));
-  return m(m(rx * h.y) - m(ry * h.x));
+  return nw(m(m(rx * h.y) - m(ry * h.x)), h.w);
 }
 template <class Lift>
-auto n_orient2d(const Ssi2& p, const Ssi2& q, const P2& r, Lift lift) {  // o = r
+auto nw_orient2d(const Ssi2& p, const Ssi2& q, const P2& r, Lift lift) {  // o = r
   const auto hp = hom_of(p, r, lift);
   const auto hq = hom_of(q, r, lift);
-  return m(m(hp.x * hq.y) - m(hp.y * hq.x));
+  return nw(m(m(hp.x * hq.y) - m(hp.y * hq.x)), hp.w, hq.w);
 }
 template <class Lift>
-auto n_orient2d(const Ssi2& p, const Ssi2& q, const Ssi2& r, Lift lift) {  // o = p.a
+auto nw_orient2d(const Ssi2& p, const Ssi2& q, const Ssi2& r, Lift lift) {  // o = p.a
   const P2 o = p.anchor();
   const auto hp = hom_of(p, o, lift);
   const auto hq = hom_of(q, o, lift);
   const auto hr = hom_of(r, o, lift);
-  return det3(hp.x, hp.y, hp.w, hq.x, hq.y, hq.w, hr.x, hr.y, hr.w);
-}
-template <class PP, class Lift>
-auto n_orient3d(const P3& a, const P3& b, const P3& c, const PP& p, Lift lift) {  // o = a
-  const auto h = hom_of(p, a, lift);
-  auto ux = m(lift(b[0]) - lift(a[0])), uy = m(lift(b[1]) - lift(a[1])), uz = m(lift(b[2]) - lift(a[2]));
-  auto vx = m(lift(c[0]) - lift(a[0])), vy = m(lift(c[1]) - lift(a[1])), vz = m(lift(c[2]) - lift(a[2]));
-  return det3(ux, uy, uz, vx, vy, vz, h.x, h.y, h.z);
+  return nw(det3(hp.x, hp.y, hp.w, hq.x, hq.y, hq.w, hr.x, hr.y, hr.w), hp.w, hq.w, hr.w);
 }
 template <class PP, class QQ, class Lift>
   requires(!std::is_same_v<QQ, P2> && !std::is_same_v<QQ, P3>)
-auto n_compare(const PP& p, const QQ& q, int axis, Lift lift) {  // o = p's anchor
+auto nw_compare(const PP& p, const QQ& q, int axis, Lift lift) {  // o = p's anchor
   const auto o = p.anchor();
   const auto hp = hom_of(p, o, lift);
   const auto hq = hom_of(q, o, lift);
-  return m(m(coord_of(hp, axis) * hq.w) - m(coord_of(hq, axis) * hp.w));
+  return nw(m(m(coord_of(hp, axis) * hq.w) - m(coord_of(hq, axis) * hp.w)), hp.w, hq.w);
 }
 template <class PP, std::size_t Dim, class Lift>
-auto n_compare(const PP& p, const std::array<double, Dim>& q, int axis, Lift lift) {  // o = q
-  return coord_of(hom_of(p, q, lift), axis);
+auto nw_compare(const PP& p, const std::array<double, Dim>& q, int axis, Lift lift) {  // o = q
+  const auto h = hom_of(p, q, lift);
+  return nw(coord_of(h, axis), h.w);
 }
+
+// The numerators alone (tests and measurements).
+template <class Lift>
+auto n_orient2d(const Ssi2& p, const P2& q, const P2& r, Lift lift) { return nw_orient2d(p, q, r, lift).n; }
+template <class Lift>
+auto n_orient2d(const Ssi2& p, const Ssi2& q, const P2& r, Lift lift) { return nw_orient2d(p, q, r, lift).n; }
+template <class Lift>
+auto n_orient2d(const Ssi2& p, const Ssi2& q, const Ssi2& r, Lift lift) { return nw_orient2d(p, q, r, lift).n; }
+template <class PP, class Lift>
+auto n_orient3d(const P3& a, const P3& b, const P3& c, const PP& p, Lift lift) { return nw_orient3d(a, b, c, p, lift).n; }
+template <class PP, class QQ, class Lift>
+auto n_compare(const PP& p, const QQ& q, int axis, Lift lift) { return nw_compare(p, q, axis, lift).n; }
 
 // For tests and measurements: stage (a)'s value and bound of a numerator.
 struct FilterReport {
@@ -429,6 +483,8 @@ using poly::m;
 //   implicit points; the bound is this file's semi-static one).
 inline Sign orient2d(const Ssi2& p, const P2& q, const P2& r) {
   detail::count_call();
+  // W separately: for this smallest predicate that measured faster (8.7 against 15 ns per
+  // call in bench/indirect_bench) than sharing W with N as the others do.
   const Sign w = detail::w_sign(p);
   const Sign n = detail::sign_of_poly([&] { return detail::cat(p.coords(), std::array{q[0], q[1], r[0], r[1]}); },
                                       [&](auto lift) { return detail::n_orient2d(p, q, r, lift); });
@@ -439,21 +495,17 @@ inline Sign orient2d(const P2& q, const P2& r, const Ssi2& p) { return orient2d(
 
 inline Sign orient2d(const Ssi2& p, const Ssi2& q, const P2& r) {
   detail::count_call();
-  const Sign w = detail::mul(detail::w_sign(p), detail::w_sign(q));
-  const Sign n =
-      detail::sign_of_poly([&] { return detail::cat(detail::cat(p.coords(), q.coords()), std::array{r[0], r[1]}); },
-                           [&](auto lift) { return detail::n_orient2d(p, q, r, lift); });
-  return detail::mul(n, w);
+  return detail::sign_times_w(
+      [&] { return detail::cat(detail::cat(p.coords(), q.coords()), std::array{r[0], r[1]}); },
+      [&](auto lift) { return detail::nw_orient2d(p, q, r, lift); }, p, q);
 }
 inline Sign orient2d(const Ssi2& p, const P2& r, const Ssi2& q) { return orient2d(q, p, r); }
 inline Sign orient2d(const P2& r, const Ssi2& p, const Ssi2& q) { return orient2d(p, q, r); }
 
 inline Sign orient2d(const Ssi2& p, const Ssi2& q, const Ssi2& r) {
   detail::count_call();
-  const Sign w = detail::mul(detail::mul(detail::w_sign(p), detail::w_sign(q)), detail::w_sign(r));
-  const Sign n = detail::sign_of_poly([&] { return detail::cat(detail::cat(p.coords(), q.coords()), r.coords()); },
-                                      [&](auto lift) { return detail::n_orient2d(p, q, r, lift); });
-  return detail::mul(n, w);
+  return detail::sign_times_w([&] { return detail::cat(detail::cat(p.coords(), q.coords()), r.coords()); },
+                              [&](auto lift) { return detail::nw_orient2d(p, q, r, lift); }, p, q, r);
 }
 
 // =======================================================================================
@@ -472,20 +524,16 @@ inline Sign orient2d(const Ssi2& p, const Ssi2& q, const Ssi2& r) {
 // Source: Attene 2020 (orient3d with an LPI or TPI point).
 inline Sign orient3d(const P3& a, const P3& b, const P3& c, const Lpi3& p) {
   detail::count_call();
-  const Sign w = detail::w_sign(p);
-  const Sign n = detail::sign_of_poly(
+  return detail::sign_times_w(
       [&] { return detail::cat(p.coords(), std::array{a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]}); },
-                                      [&](auto lift) { return detail::n_orient3d(a, b, c, p, lift); });
-  return detail::mul(n, w);
+      [&](auto lift) { return detail::nw_orient3d(a, b, c, p, lift); }, p);
 }
 
 inline Sign orient3d(const P3& a, const P3& b, const P3& c, const Tpi3& p) {
   detail::count_call();
-  const Sign w = detail::w_sign(p);
-  const Sign n = detail::sign_of_poly(
+  return detail::sign_times_w(
       [&] { return detail::cat(p.coords(), std::array{a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2]}); },
-                                      [&](auto lift) { return detail::n_orient3d(a, b, c, p, lift); });
-  return detail::mul(n, w);
+      [&](auto lift) { return detail::nw_orient3d(a, b, c, p, lift); }, p);
 }
 
 // =======================================================================================
@@ -512,18 +560,15 @@ Sign compare_implicit(const PP& p, const QQ& q, int axis) {
   static_assert(PP::dim == QQ::dim);
   check_axis(axis, PP::dim);
   count_call();
-  const Sign w = mul(w_sign(p), w_sign(q));
-  const Sign n = sign_of_poly([&] { return cat(p.coords(), q.coords()); }, [&](auto lift) { return n_compare(p, q, axis, lift); });
-  return mul(n, w);
+  return sign_times_w([&] { return cat(p.coords(), q.coords()); }, [&](auto lift) { return nw_compare(p, q, axis, lift); },
+                      p, q);
 }
 template <class PP, std::size_t Dim>
 Sign compare_explicit(const PP& p, const std::array<double, Dim>& q, int axis) {
   static_assert(PP::dim == static_cast<int>(Dim));
   check_axis(axis, PP::dim);
   count_call();
-  const Sign w = w_sign(p);
-  const Sign n = sign_of_poly([&] { return cat(p.coords(), q); }, [&](auto lift) { return n_compare(p, q, axis, lift); });
-  return mul(n, w);
+  return sign_times_w([&] { return cat(p.coords(), q); }, [&](auto lift) { return nw_compare(p, q, axis, lift); }, p);
 }
 }  // namespace detail
 
