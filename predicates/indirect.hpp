@@ -469,8 +469,8 @@ using poly::m;
 //   predicate; the overloads below cover every placement of the implicit points.
 // Precision: Exact (tag exact): stage (a) with the semi-static bound above, then (b), (c).
 // Range: every finite double. Expansions (stage b) for one Ssi2 (degree 4) with inputs
-//   below 2^239 in magnitude and ulps no finer than 2^-216 (expansion_range_ok<4>); GMP
-//   otherwise.
+//   below 2^239 in magnitude and nonzero ones at least 2^-216 (ulps no finer than 2^-268;
+//   expansion_range_ok<4>); GMP otherwise.
 // Preconditions: every Ssi2 exists (its lines are not parallel and each has two distinct
 //   points); otherwise ErrorCode::degenerate. Non-finite input: ErrorCode::non_finite.
 // Polynomials (o the origin of the homogeneous coordinates, W the denominators):
