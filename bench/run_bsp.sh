@@ -9,7 +9,7 @@
 # Environment: CASES (cases per campaign, default 600), MIN_TIME (default 0.2).
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$top/build}
+build=${1:-$top/build/release}
 cmake --build "$build" --target bsp_bench sightline_cli >&2
 echo "## Fragments per input polygon"
 "$build/bench/bsp_bench" --sightline_fragments

@@ -2,6 +2,7 @@
 // fuzz merge, report (the main job) and kernels.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 
 #include <sightline/fuzz/engine/eval.hpp>
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   auto* eval = app.add_subcommand("eval", "answer JSON requests, one per line on standard input (see docs/eval.md)");
+  std::vector<std::string> allow_files;
+  eval->add_option("--allow-files", allow_files, "a directory whose files requests may open, besides the current one (repeatable)");
 
   auto* kernels = app.add_subcommand("kernels", "list the kernels and the ops");
 
@@ -74,7 +77,12 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (eval->parsed()) return eval_stream(std::cin, std::cout);
+    if (eval->parsed()) {
+      EvalOptions options;
+      options.files.allowed.push_back(std::filesystem::current_path());
+      for (const auto& d : allow_files) options.files.allowed.push_back(d);
+      return eval_stream(std::cin, std::cout, options);
+    }
     if (render_cmd->parsed()) {
       if (!render_eye.empty()) render.eye = parse_triple(render_eye, "--eye");
       if (!render_target.empty()) render.target = parse_triple(render_target, "--target");

@@ -9,6 +9,7 @@ add_library(sightline_engine STATIC
   engine/mesh_io.cpp
   engine/op.cpp
   engine/registry.cpp
+  engine/request.cpp
   engine/scene_io.cpp
   engine/shrink.cpp
   ops/predicate_ops.cpp

@@ -1,5 +1,6 @@
 // Polygon helpers shared by the clippers: twice the signed area (a construction), the
-// orientation and strict convexity of a boundary (decided by orient2d only), and the
+// orientation and strict convexity of a boundary (decided by orient2d and coordinate
+// comparisons, in linear time), and the
 // cleanup that removes duplicate vertices and degenerate (collinear, 180°) vertices.
 #pragma once
 
@@ -27,30 +28,47 @@ FT twice_signed_area(const std::vector<Point2<FT>>& p) {
   return s;
 }
 
-// The orientation of a strictly convex polygon (positive: counter-clockwise). Every vertex
-// must lie strictly on the same side of every edge it is not on, which rejects repeated
-// vertices, collinear vertices, reflex vertices and polygons that wind more than once
-// (pentagrams): Error(degenerate) for fewer than 3 vertices or a zero-area boundary,
-// Error(bad_argument) for a non-convex one. O(n²) orient2d calls.
+// The orientation of a strictly convex polygon (positive: counter-clockwise), in O(n)
+// exact decisions: every turn (orient2d of consecutive vertices) is strict and of one sign,
+// and the polygon turns around once (the x-direction of its edges changes sign exactly
+// twice around it: a polygon winding w times changes it 2w times, so a pentagram is
+// rejected). Together these reject repeated vertices, collinear vertices, reflex vertices
+// and polygons that wind more than once: Error(degenerate) for fewer than 3 vertices or a
+// zero turn (repeated or collinear vertices), Error(bad_argument) for a non-convex one.
 template <class K>
 Sign convex_orientation(const K& k, const std::vector<Point2<typename K::FT>>& b) {
   const std::size_t n = b.size();
   if (n < 3) throw Error(ErrorCode::degenerate, "boundary: a convex polygon needs at least 3 vertices, got " + std::to_string(n));
-  Sign orientation = Sign::zero;
+  std::size_t positive = 0, first_negative = n, first_positive = n;
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i || j == (i + 1) % n) continue;
-      const Sign s = k.orient2d(b[i], b[(i + 1) % n], b[j]);
-      if (s == Sign::zero)
-        throw Error(ErrorCode::degenerate, "boundary: vertex " + std::to_string(j) + " lies on the line of edge " + std::to_string(i) +
-                                               " (repeated or collinear vertices)");
-      if (orientation == Sign::zero) orientation = s;
-      else if (s != orientation)
-        throw Error(ErrorCode::bad_argument, "boundary: not convex (vertex " + std::to_string(j) + " is on the outer side of edge " +
-                                                 std::to_string(i) + ")");
+    const Sign s = k.orient2d(b[(i + n - 1) % n], b[i], b[(i + 1) % n]);
+    if (s == Sign::zero)
+      throw Error(ErrorCode::degenerate, "boundary: vertex " + std::to_string(i) + " is on the line of its neighbours (repeated or collinear vertices)");
+    if (s == Sign::positive) {
+      ++positive;
+      if (first_positive == n) first_positive = i;
+    } else if (first_negative == n) {
+      first_negative = i;
     }
   }
-  return orientation;
+  if (positive != 0 && positive != n) {
+    const std::size_t odd = 2 * positive < n ? first_positive : first_negative;  // a vertex of the minority turn
+    throw Error(ErrorCode::bad_argument, "boundary: not convex (vertex " + std::to_string(odd) + " turns against the others)");
+  }
+  // Sign changes of the edges' x-direction around the polygon, zeros (vertical edges) skipped.
+  std::size_t changes = 0;
+  Sign last = Sign::zero, first = Sign::zero;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Sign dx = k.compare(b[(i + 1) % n].x, b[i].x);
+    if (dx == Sign::zero) continue;
+    if (first == Sign::zero) first = dx;
+    if (last != Sign::zero && dx != last) ++changes;
+    last = dx;
+  }
+  if (last != first) ++changes;  // the wrap from the last edge to the first
+  if (changes != 2)
+    throw Error(ErrorCode::bad_argument, "boundary: not convex (it winds " + std::to_string(changes / 2) + " times around its inside)");
+  return positive == n ? Sign::positive : Sign::negative;
 }
 
 // Removes, until none is left, vertices equal to their successor and vertices collinear

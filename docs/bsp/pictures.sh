@@ -1,9 +1,9 @@
 #!/bin/sh
 # Draws docs/bsp/*.svg|png: the cyclic sticks and the interpenetrating triangles by painter,
 # newell and bsp (sightline render), and by matplotlib's mplot3d (mplot3d.py), side by side.
-# Usage: docs/bsp/pictures.sh build/cli/sightline
+# Usage: docs/bsp/pictures.sh build/release/cli/sightline
 set -e
-cli=${1:-build/cli/sightline}
+cli=${1:-build/release/cli/sightline}
 here=$(dirname "$0")
 for method in painter newell bsp; do
   "$cli" render "$here/cyclic.off" -o "$here/cyclic_$method.svg" --method "$method" --eye 10,-15,1100 --fov 34 \

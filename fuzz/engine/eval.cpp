@@ -39,12 +39,18 @@ json ops_answer() {
 
 }  // namespace
 
-json eval_line(std::string_view line) {
+json eval_line(std::string_view line, const EvalOptions& options) {
   json id;
+  auto with_id = [&](json answer) {
+    if (!id.is_null()) answer["id"] = id;
+    return answer;
+  };
   try {
+    if (line.size() > kMaxRequestBytes)
+      throw Error(ErrorCode::limit_exceeded, "request: " + std::to_string(line.size()) + " bytes, at most " + std::to_string(kMaxRequestBytes));
     json request;
     try {
-      request = json::parse(line);
+      request = io::parse_strict(line);
     } catch (const json::exception& e) {  // parse errors and number overflow
       return error_answer("invalid_json", std::string("the line is not valid JSON: ") + e.what());
     }
@@ -54,52 +60,45 @@ json eval_line(std::string_view line) {
         return error_answer("bad_argument", "id: expected a string or a number");
       id = *it;
     }
-    auto with_id = [&](json answer) {
-      if (!id.is_null()) answer["id"] = id;
-      return answer;
-    };
-    const auto op_it = request.find("op");
-    if (op_it == request.end() || !op_it->is_string()) return with_id(error_answer("bad_argument", "op: missing or not a string"));
-    const std::string op_name = op_it->get<std::string>();
-    std::string kernel_name = "exact";
-    if (const auto k = request.find("kernel"); k != request.end()) {
-      if (!k->is_string()) return with_id(error_answer("bad_argument", "kernel: expected a string"));
-      kernel_name = k->get<std::string>();
-    }
+    io::Args args(request, {}, &options.files);
+    args.consume("id");
+    const json& op_value = args.input("op");
+    if (!op_value.is_string()) throw Error(ErrorCode::bad_argument, "op: not a string");
+    const std::string op_name = op_value.get<std::string>();
     json answer;
-    if (op_name == "kernels") {
-      answer = kernels_answer();
-    } else if (op_name == "ops") {
-      answer = ops_answer();
+    if (op_name == "kernels" || op_name == "ops") {  // no kernel, no parameters
+      args.finish();
+      answer = op_name == "kernels" ? kernels_answer() : ops_answer();
     } else {
+      std::string kernel_name = "exact";
+      if (const json* k = args.optional_input("kernel")) {
+        if (!k->is_string()) throw Error(ErrorCode::bad_argument, "kernel: expected a string");
+        kernel_name = k->get<std::string>();
+      }
       const Op& op = find_op(op_name);
       const KernelSpec kernel = parse_kernel(kernel_name);
-      answer = op.eval(request, kernel);
+      answer = op.eval(args, kernel);
+      args.finish();
       answer["kernel"] = kernel.name();
     }
+    answer["params"] = args.params();
     json ok = {{"ok", true}};
     ok.update(answer);
     return with_id(ok);
   } catch (const Error& e) {
-    json a = error_answer(to_string(e.code()), e.what());
-    if (!id.is_null()) a["id"] = id;
-    return a;
+    return with_id(error_answer(to_string(e.code()), e.what()));
   } catch (const json::exception& e) {
-    json a = error_answer("bad_argument", e.what());
-    if (!id.is_null()) a["id"] = id;
-    return a;
+    return with_id(error_answer("bad_argument", e.what()));
   } catch (const std::exception& e) {
-    json a = error_answer("internal", e.what());
-    if (!id.is_null()) a["id"] = id;
-    return a;
+    return with_id(error_answer("internal", e.what()));
   }
 }
 
-int eval_stream(std::istream& in, std::ostream& out) {
+int eval_stream(std::istream& in, std::ostream& out, const EvalOptions& options) {
   std::string line;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    json answer = eval_line(line);
+    json answer = eval_line(line, options);
     // Invalid UTF-8 in an echoed string must not make the dump throw.
     out << answer.dump(-1, ' ', false, json::error_handler_t::replace) << '\n';
     out.flush();

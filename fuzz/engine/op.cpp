@@ -10,7 +10,9 @@ namespace sightline {
 json Op::outcome(const KernelSpec& kernel, const double* c) const {
   json request = case_request(c);
   try {
-    json answer = eval(request, kernel);
+    io::Args args(request);
+    args.consume("op");
+    json answer = eval(args, kernel);
     answer.erase("inexact_input");
     return answer;
   } catch (const Error& e) {

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <sightline/fuzz/engine/kernel_spec.hpp>
+#include <sightline/fuzz/engine/request.hpp>
 #include <sightline/fuzz/rng.hpp>
 
 namespace sightline {
@@ -29,9 +30,11 @@ class Op {
   virtual std::string section() const = 0;  // report section, e.g. "Predicates"
 
   // --- eval ---
-  // Answers one request (already checked to be an object with this op's name); throws
-  // sightline::Error for bad input.
-  virtual json eval(const json& request, const KernelSpec& kernel) const = 0;
+  // Answers one request (already checked to be an object with this op's name), reading
+  // every argument through `args` (so that unknown keys are errors and the parameters used
+  // are echoed, docs/eval.md); throws sightline::Error for bad input and for input beyond
+  // the op's documented limits (limit_exceeded).
+  virtual json eval(io::Args& args, const KernelSpec& kernel) const = 0;
   // A documented example request, without "op" and "kernel".
   virtual json example_request() const = 0;
 

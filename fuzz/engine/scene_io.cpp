@@ -1,6 +1,8 @@
 #include <sightline/fuzz/engine/scene_io.hpp>
 
+#include <filesystem>
 #include <string>
+#include <system_error>
 
 namespace sightline::io {
 
@@ -37,29 +39,57 @@ std::vector<std::vector<mpq_class>> parse_polygon(const json& v, std::size_t fix
 
 }  // namespace
 
-SceneInput parse_scene(const json& v, std::string_view what, std::size_t max_polygons) {
-  const std::string w(what);
-  if (!v.is_object()) throw Error(ErrorCode::bad_argument, w + ": expected an object with \"triangles\", \"polygons\" or \"mesh\"");
-  const int forms = int(v.contains("triangles")) + int(v.contains("polygons")) + int(v.contains("mesh"));
-  if (forms != 1) throw Error(ErrorCode::bad_argument, w + ": give exactly one of \"triangles\", \"polygons\" or \"mesh\"");
+namespace {
+
+SceneInput parse_scene_object(Args& a, std::size_t max_polygons) {
+  const std::string w = a.name("");
+  const std::string base = w.substr(0, w.size() - 1);  // the reader's path, without the trailing "."
+  const int forms = int(a.has("triangles")) + int(a.has("polygons")) + int(a.has("mesh"));
+  if (forms != 1) throw Error(ErrorCode::bad_argument, base + ": give exactly one of \"triangles\", \"polygons\" or \"mesh\"");
   SceneInput s;
-  if (v.contains("mesh")) {
-    const json& m = v["mesh"];
-    if (!m.is_string()) throw Error(ErrorCode::bad_argument, w + ".mesh: expected a file name");
-    s = scene_from_soup(read_polygon_soup_file(m.get<std::string>()));
+  if (a.has("mesh")) {
+    const json& m = a.input("mesh");
+    if (!m.is_string()) throw Error(ErrorCode::bad_argument, a.name("mesh") + ": expected a file name");
+    const std::string path = m.get<std::string>();
+    a.files().check(path, a.name("mesh"));
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (!ec && bytes > limits::mesh_file_bytes)
+      throw Error(ErrorCode::limit_exceeded, a.name("mesh") + ": " + std::to_string(bytes) + " bytes, at most " +
+                                                 std::to_string(limits::mesh_file_bytes) + " (docs/eval.md, Limits)");
+    s = scene_from_soup(read_polygon_soup_file(path));
   } else {
-    const bool triangles = v.contains("triangles");
-    const json& list = triangles ? v["triangles"] : v["polygons"];
-    const std::string key = w + (triangles ? ".triangles" : ".polygons");
+    const bool triangles = a.has("triangles");
+    const std::string key = a.name(triangles ? "triangles" : "polygons");
+    const json& list = a.input(triangles ? "triangles" : "polygons");
     if (!list.is_array()) throw Error(ErrorCode::bad_argument, key + ": expected an array");
-    if (list.size() > max_polygons)
-      throw Error(ErrorCode::out_of_range, key + ": " + std::to_string(list.size()) + " polygons, at most " + std::to_string(max_polygons));
+    limits::check(list.size(), max_polygons, key, "polygons");
+    std::size_t vertices = 0;
+    for (const auto& poly : list) vertices += poly.is_array() ? poly.size() : 0;
+    limits::check(vertices, limits::scene_vertices, key, "vertices");
     for (std::size_t i = 0; i < list.size(); ++i)
       s.polygons.push_back(parse_polygon(list[i], triangles ? 3 : 0, key + "[" + std::to_string(i) + "]"));
   }
-  if (s.polygons.size() > max_polygons)
-    throw Error(ErrorCode::out_of_range, w + ": " + std::to_string(s.polygons.size()) + " polygons, at most " + std::to_string(max_polygons));
+  limits::check(s.polygons.size(), max_polygons, base, "polygons");
+  limits::check(s.vertex_count(), limits::scene_vertices, base, "vertices");
   return s;
+}
+
+}  // namespace
+
+SceneInput parse_scene(const json& v, std::string_view what, std::size_t max_polygons, const FileAccess& files) {
+  const std::string w(what);
+  if (!v.is_object()) throw Error(ErrorCode::bad_argument, w + ": expected an object with \"triangles\", \"polygons\" or \"mesh\"");
+  Args a(v, w, &files);
+  SceneInput s = parse_scene_object(a, max_polygons);
+  a.finish();
+  return s;
+}
+
+SceneInput parse_scene(Args& request, std::string_view key, std::size_t max_polygons) {
+  if (!request.input(key).is_object())
+    throw Error(ErrorCode::bad_argument, request.name(key) + ": expected an object with \"triangles\", \"polygons\" or \"mesh\"");
+  return parse_scene_object(request.object(key), max_polygons);
 }
 
 }  // namespace sightline::io

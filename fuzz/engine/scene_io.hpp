@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/limits.hpp>
+#include <sightline/fuzz/engine/request.hpp>
 #include <sightline/geom/scene.hpp>
 
 namespace sightline::io {
@@ -39,8 +41,14 @@ struct SceneInput {
 
 SceneInput scene_from_soup(const PolygonSoup& soup);
 // Parses a scene object; throws Error(bad_argument | wrong_arity | non_finite | io_error |
-// degenerate) naming the offending polygon. `max_polygons` bounds what a request may ask.
-SceneInput parse_scene(const json& v, std::string_view what = "scene", std::size_t max_polygons = 1u << 22);
+// degenerate) naming the offending polygon, Error(limit_exceeded) beyond `max_polygons`
+// polygons, limits::scene_vertices vertices or (a mesh file) limits::mesh_file_bytes. A
+// {"mesh": PATH} is opened only when `files` allows it (FileAccess::check); an unknown key
+// in the scene object is Error(bad_argument).
+SceneInput parse_scene(const json& v, std::string_view what = "scene", std::size_t max_polygons = limits::scene_polygons,
+                       const FileAccess& files = {});
+// The scene that is the member `key` of a request (its file access is the request's).
+SceneInput parse_scene(Args& request, std::string_view key, std::size_t max_polygons);
 
 // The scene in kernel k's numbers (the converter records inexact conversions).
 template <class K>

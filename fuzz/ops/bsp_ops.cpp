@@ -13,6 +13,7 @@
 
 #include <sightline/fuzz/bsp_scenes.hpp>
 #include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/limits.hpp>
 #include <sightline/fuzz/engine/scene_io.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
 #include <sightline/fuzz/engine/with_kernel.hpp>
@@ -22,6 +23,7 @@
 #include <sightline/geom/bsp/bsp_tree.hpp>
 #include <sightline/geom/depth_sort/newell.hpp>
 #include <sightline/geom/depth_sort/painter.hpp>
+#include <sightline/geom/ray/scene_queries.hpp>
 
 namespace sightline {
 namespace {
@@ -209,55 +211,44 @@ std::array<double, 3> as_double_point(const json& v, const char* what) {
   return p;
 }
 
-SplitHeuristic parse_heuristic(const json& req, BspOptions& o) {
-  if (req.contains("heuristic")) {
-    const json& h = req["heuristic"];
-    if (!h.is_string()) throw Error(ErrorCode::bad_argument, "heuristic: expected input, random, least-splits or balanced");
-    const std::string s = h.get<std::string>();
-    if (s == "input") o.heuristic = SplitHeuristic::input;
-    else if (s == "random") o.heuristic = SplitHeuristic::random;
-    else if (s == "least-splits") o.heuristic = SplitHeuristic::least_splits;
-    else if (s == "balanced") o.heuristic = SplitHeuristic::balanced;
-    else throw Error(ErrorCode::bad_argument, "heuristic \"" + s + "\": expected input, random, least-splits or balanced");
-  }
-  auto count = [&](const char* key, std::size_t& dst, std::size_t lo) {
-    if (!req.contains(key)) return;
-    const json& x = req[key];
-    if (!x.is_number_integer() || x.get<long long>() < static_cast<long long>(lo))
-      throw Error(ErrorCode::bad_argument, std::string(key) + ": expected an integer >= " + std::to_string(lo));
-    dst = x.get<std::size_t>();
-  };
-  std::size_t seed = o.seed;
-  count("seed", seed, 0);
-  o.seed = seed;
-  count("candidates", o.candidates, 1);
-  count("max_fragments", o.max_fragments, 1);
-  return o.heuristic;
+void parse_bsp_options(io::Args& req, BspOptions& o, std::size_t polygons) {
+  const std::string h = req.choice("heuristic", "least-splits", {"input", "random", "least-splits", "balanced"});
+  o.heuristic = h == "input" ? SplitHeuristic::input
+                : h == "random" ? SplitHeuristic::random
+                : h == "balanced" ? SplitHeuristic::balanced
+                                  : SplitHeuristic::least_splits;
+  o.seed = static_cast<std::uint64_t>(req.integer("seed", 1, 0, (1ll << 53)));
+  o.candidates = static_cast<std::size_t>(req.integer("candidates", 10, 1, limits::bsp_candidates, true));
+  const auto fallback = static_cast<long long>(std::min<std::size_t>(64 * polygons + 4096, limits::bsp_fragments));
+  o.max_fragments = static_cast<std::size_t>(req.integer("max_fragments", fallback, 1, limits::bsp_fragments, true));
 }
 
 // The request's scene, viewpoint and options as a CaseView (eval shares the runner).
-CaseView parse_request(const json& req, Kind kind) {
+CaseView parse_request(io::Args& req, Kind kind) {
   CaseView v;
-  v.scene = io::parse_scene(io::member(req, "scene"), "scene", 1u << 16);
+  const std::size_t max_polygons = kind == Kind::depth_sort ? limits::depth_sort_polygons
+                                   : kind == Kind::painter  ? limits::scene_polygons
+                                                            : limits::bsp_polygons;
+  v.scene = io::parse_scene(req, "scene", max_polygons);
   v.eye = {0, 0, 0}, v.p = v.eye, v.q = v.eye, v.direction = false;
-  parse_heuristic(req, v.bsp);
+  if (kind == Kind::build || kind == Kind::order || kind == Kind::visible) parse_bsp_options(req, v.bsp, v.scene.polygons.size());
   v.key = PainterKey::centroid;
   if (kind == Kind::order || kind == Kind::depth_sort || kind == Kind::painter) {
-    const bool e = req.contains("eye"), d = req.contains("direction");
+    const bool e = req.has("eye"), d = req.has("direction");
     if (e == d) throw Error(ErrorCode::bad_argument, "give exactly one of \"eye\" (a point) or \"direction\" (a view direction)");
     v.direction = d;
-    v.eye = as_double_point(req[d ? "direction" : "eye"], d ? "direction" : "eye");
+    v.eye = as_double_point(req.input(d ? "direction" : "eye"), d ? "direction" : "eye");
     if (d && v.eye[0] == 0 && v.eye[1] == 0 && v.eye[2] == 0) throw Error(ErrorCode::degenerate, "direction: the view direction is zero");
   }
-  if (kind == Kind::painter && req.contains("key")) {
-    const json& k = req["key"];
-    const std::string s = k.is_string() ? k.get<std::string>() : "";
-    if (s == "centroid") v.key = PainterKey::centroid;
-    else if (s == "min") v.key = PainterKey::min;
-    else if (s == "max") v.key = PainterKey::max;
-    else throw Error(ErrorCode::bad_argument, "key: expected centroid, min or max");
+  if (kind == Kind::painter) {
+    const std::string k = req.choice("key", "centroid", {"centroid", "min", "max"});
+    v.key = k == "min" ? PainterKey::min : k == "max" ? PainterKey::max : PainterKey::centroid;
   }
-  if (kind == Kind::visible) v.p = as_double_point(io::member(req, "p"), "p"), v.q = as_double_point(io::member(req, "q"), "q");
+  if (kind == Kind::visible) {
+    v.p = as_double_point(req.input("p"), "p"), v.q = as_double_point(req.input("q"), "q");
+    // As the visible op: the open segment between equal points is empty, not a question.
+    if (v.p == v.q) throw Error(ErrorCode::degenerate, "the two points coincide: the segment between them is empty");
+  }
   return v;
 }
 
@@ -291,7 +282,7 @@ class BspOp final : public Op {
   }
   std::string section() const override { return "BSP trees and depth sort"; }
 
-  json eval(const json& request, const KernelSpec& kernel) const override {
+  json eval(io::Args& request, const KernelSpec& kernel) const override {
     const CaseView v = parse_request(request, kind_);
     return with_kernel(kernel, [&](const auto& k) {
       const Outcome o = run(k, kind_, v);
@@ -390,6 +381,18 @@ class BspOp final : public Op {
       if (m != 0) {
         std::fprintf(stderr, "sightline invariant violated: %s exact fails the oracle on %s\n", name().c_str(), case_request(c).dump().c_str());
         std::abort();
+      }
+    }
+    if (kind_ == Kind::visible) {  // bsp_visible and visible agree under exact (same V, two algorithms)
+      if (const auto v = decode(c); v && v->p != v->q && expected(c, *v).valid) {
+        const ExactKernel k;
+        io::Converter<ExactKernel> conv{k};
+        const RayScene<ExactKernel> rays(k, io::to_kernel(conv, v->scene), RayMethod::exact);
+        const Point3<mpq_class> p{v->p[0], v->p[1], v->p[2]}, q{v->q[0], v->q[1], v->q[2]};
+        if (rays.visible(p, q, BumpPolicy::none, mpq_class(0)) != expected(c, *v).exact.visible) {
+          std::fprintf(stderr, "sightline invariant violated: bsp_visible != visible under exact on %s\n", case_request(c).dump().c_str());
+          std::abort();
+        }
       }
     }
     int disagreements = 0;

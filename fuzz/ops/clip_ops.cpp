@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/limits.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
 #include <sightline/fuzz/engine/with_kernel.hpp>
 #include <sightline/fuzz/generators.hpp>
@@ -53,6 +54,7 @@ using RatPoints = std::vector<std::vector<Rat>>;
 
 RatPoints parse_polygon(const json& v, std::size_t dim, const std::string& what, std::size_t min_count) {
   if (!v.is_array()) throw Error(ErrorCode::bad_argument, what + ": expected an array of points");
+  limits::check(v.size(), limits::polygon_vertices, what, "vertices");
   if (v.size() < min_count)
     throw Error(ErrorCode::wrong_arity, what + ": expected at least " + std::to_string(min_count) + " points, got " + std::to_string(v.size()));
   RatPoints r;
@@ -61,9 +63,10 @@ RatPoints parse_polygon(const json& v, std::size_t dim, const std::string& what,
 }
 
 // Optional "attributes": one list per vertex, all of the same length.
-RatPoints parse_attributes(const json& req, std::size_t count) {
-  if (!req.contains("attributes") || req["attributes"].is_null()) return {};
-  const json& a = req["attributes"];
+RatPoints parse_attributes(io::Args& req, std::size_t count) {
+  const json* ap = req.optional_input("attributes");
+  if (!ap) return {};
+  const json& a = *ap;
   if (!a.is_array()) throw Error(ErrorCode::bad_argument, "attributes: expected an array of arrays");
   if (a.size() != count)
     throw Error(ErrorCode::wrong_arity, "attributes: expected one list per vertex (" + std::to_string(count) + "), got " + std::to_string(a.size()));
@@ -71,6 +74,7 @@ RatPoints parse_attributes(const json& req, std::size_t count) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!a[i].is_array()) throw Error(ErrorCode::bad_argument, "attributes[" + std::to_string(i) + "]: expected an array of numbers");
     if (a[i].size() != a[0].size()) throw Error(ErrorCode::wrong_arity, "attributes: every vertex needs the same number of attributes");
+    limits::check(a[i].size(), limits::attributes, "attributes[" + std::to_string(i) + "]", "attributes");
     std::vector<Rat> v;
     for (std::size_t j = 0; j < a[i].size(); ++j) v.push_back(io::parse_number(a[i][j], "attributes[" + std::to_string(i) + "]"));
     r.push_back(std::move(v));
@@ -126,18 +130,8 @@ json polygon_answer(const RatPolygon& poly, bool with_attributes) {
   return answer;
 }
 
-InsidePolicy parse_policy(const json& req) {
-  if (!req.contains("inside")) return InsidePolicy::closed;
-  const json& v = req["inside"];
-  if (v == "closed") return InsidePolicy::closed;
-  if (v == "open") return InsidePolicy::open;
-  throw Error(ErrorCode::bad_argument, "inside: expected \"closed\" or \"open\"");
-}
-
-bool parse_bool(const json& req, const char* key, bool fallback) {
-  if (!req.contains(key)) return fallback;
-  if (!req[key].is_boolean()) throw Error(ErrorCode::bad_argument, std::string(key) + ": expected true or false");
-  return req[key].get<bool>();
+InsidePolicy parse_policy(io::Args& req) {
+  return req.choice("inside", "closed", {"closed", "open"}) == "open" ? InsidePolicy::open : InsidePolicy::closed;
 }
 
 // --- Exact measurements on rational outputs ------------------------------------------------
@@ -393,11 +387,12 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
     return {{"subject", {{-1, -1}, {2, -1}, {2, 2}, {-1, 2}}}, {"boundary", {{0, 0}, {4, 0}, {0, 4}}}, {"inside", "closed"}, {"cleanup", true},
             {"attributes", {{0}, {3}, {6}, {3}}}};
   }
-  json eval(const json& req, const KernelSpec& kernel) const override {
-    const auto subject = parse_polygon(io::member(req, "subject"), 2, "subject", 3);
-    const auto boundary = parse_polygon(io::member(req, "boundary"), 2, "boundary", 3);
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    const auto subject = parse_polygon(req.input("subject"), 2, "subject", 3);
+    const auto boundary = parse_polygon(req.input("boundary"), 2, "boundary", 3);
     const auto attrs = parse_attributes(req, subject.size());
-    const Clip2dOptions opt{parse_policy(req), parse_bool(req, "cleanup", false)};
+    Clip2dOptions opt{parse_policy(req), req.flag("cleanup", false)};
+    opt.max_work = limits::clip2d_work;
     return with_kernel(kernel, [&](const auto& k) {
       using K = std::decay_t<decltype(k)>;
       using FT = typename K::FT;
@@ -563,11 +558,12 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
       if (compare_lexicographic(k, cuts[0][i], cuts[1][i]) != Sign::zero) return false;
     return true;
   }
-  json eval(const json& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
     std::array<std::vector<Rat>, 4> v;
     const char* names[] = {"a", "b", "c", "d"};
-    for (int i = 0; i < 4; ++i) v[i] = io::parse_coordinates(io::member(req, names[i]), 2, names[i]);
-    const auto boundary = parse_polygon(io::member(req, "boundary"), 2, "boundary", 3);
+    for (int i = 0; i < 4; ++i) v[i] = io::parse_coordinates(req.input(names[i]), 2, names[i]);
+    const auto boundary = parse_polygon(req.input("boundary"), 2, "boundary", 3);
+    limits::check(boundary.size(), limits::clip_crack_boundary, "boundary", "vertices");
     return with_kernel(kernel, [&](const auto& k) {
       using K = std::decay_t<decltype(k)>;
       io::Converter<K> conv{k};
@@ -648,16 +644,17 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
   json example_request() const override {
     return {{"polygon", {{0, 0, 0}, {8, 4, -4}, {0, 4, -4}}}, {"zn", -1}, {"attributes", {{10}, {30}, {30}}}};
   }
-  json eval(const json& req, const KernelSpec& kernel) const override {
-    const auto poly = parse_polygon(io::member(req, "polygon"), 3, "polygon", 3);
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    const auto poly = parse_polygon(req.input("polygon"), 3, "polygon", 3);
     const auto attrs = parse_attributes(req, poly.size());
-    const Rat zn = io::parse_number(io::member(req, "zn"), "zn");
+    const Rat zn = io::parse_number(req.input("zn"), "zn");
+    const InsidePolicy inside = parse_policy(req);
     return with_kernel(kernel, [&](const auto& k) {
       using K = std::decay_t<decltype(k)>;
       io::Converter<K> conv{k};
       std::vector<Point3<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(conv.point3(p));
-      const auto out = clip_near(k, make_clip_polygon(pts, convert_all(conv, attrs)), conv(zn), parse_policy(req));
+      const auto out = clip_near(k, make_clip_polygon(pts, convert_all(conv, attrs)), conv(zn), inside);
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -767,21 +764,20 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
   json example_request() const override {
     return {{"polygon", {{0, 0, 0.5, 1}, {0.5, 0, 0.5, 1}, {0, 0, -3, -2}}}, {"depth", "gl"}, {"attributes", {{1}, {2}, {3}}}};
   }
-  static DepthRange parse_depth(const json& req) {
-    if (!req.contains("depth") || req["depth"] == "gl") return DepthRange::gl;
-    if (req["depth"] == "zero-to-one") return DepthRange::zero_to_one;
-    throw Error(ErrorCode::bad_argument, "depth: expected \"gl\" or \"zero-to-one\"");
+  static DepthRange parse_depth(io::Args& req) {
+    return req.choice("depth", "gl", {"gl", "zero-to-one"}) == "gl" ? DepthRange::gl : DepthRange::zero_to_one;
   }
-  json eval(const json& req, const KernelSpec& kernel) const override {
-    const auto poly = parse_polygon(io::member(req, "polygon"), 4, "polygon", 3);
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    const auto poly = parse_polygon(req.input("polygon"), 4, "polygon", 3);
     const auto attrs = parse_attributes(req, poly.size());
     const DepthRange depth = parse_depth(req);
+    const InsidePolicy inside = parse_policy(req);
     return with_kernel(kernel, [&](const auto& k) {
       using K = std::decay_t<decltype(k)>;
       io::Converter<K> conv{k};
       std::vector<Point4<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(point4(conv, p));
-      const auto out = clip_frustum(k, make_clip_polygon(pts, convert_all(conv, attrs)), depth, parse_policy(req));
+      const auto out = clip_frustum(k, make_clip_polygon(pts, convert_all(conv, attrs)), depth, inside);
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -890,12 +886,12 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
 
 // The six inward planes of a camera, computed in double (tan, sqrt) before any kernel sees
 // them: every kernel then receives the same plane coefficients.
-std::array<std::array<double, 4>, 6> camera_planes(const json& f) {
+std::array<std::array<double, 4>, 6> camera_planes(io::Args& f) {
   auto vec = [&](const char* key) {
-    const auto v = io::parse_coordinates(io::member(f, key), 3, std::string("frustum.") + key);
+    const auto v = io::parse_coordinates(f.input(key), 3, std::string("frustum.") + key);
     return std::array<double, 3>{v[0].get_d(), v[1].get_d(), v[2].get_d()};
   };
-  auto scalar = [&](const char* key) { return io::parse_number(io::member(f, key), std::string("frustum.") + key).get_d(); };
+  auto scalar = [&](const char* key) { return io::parse_number(f.input(key), std::string("frustum.") + key).get_d(); };
   const auto eye = vec("eye"), target = vec("target"), up = vec("up");
   const double fov = scalar("fov_y_degrees"), aspect = scalar("aspect"), znear = scalar("near"), zfar = scalar("far");
   if (!(fov > 0 && fov < 180)) throw Error(ErrorCode::bad_argument, "frustum.fov_y_degrees: expected 0 < fov < 180");
@@ -935,34 +931,36 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
     return {{"sphere", {{"center", {0, 0, -5}}, {"radius", 1}}},
             {"frustum", {{"eye", {0, 0, 0}}, {"target", {0, 0, -1}}, {"up", {0, 1, 0}}, {"fov_y_degrees", 90}, {"aspect", 1}, {"near", 1}, {"far", 100}}}};
   }
-  json eval(const json& req, const KernelSpec& kernel) const override {
-    const json& f = io::member(req, "frustum");
-    if (!f.is_object()) throw Error(ErrorCode::bad_argument, "frustum: expected {\"planes\": [...]} or a camera");
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    if (!req.input("frustum").is_object()) throw Error(ErrorCode::bad_argument, "frustum: expected {\"planes\": [...]} or a camera");
+    io::Args& f = req.object("frustum");
     std::array<std::array<Rat, 4>, 6> planes;
-    if (f.contains("planes")) {
-      const json& ps = f["planes"];
+    if (f.has("planes")) {
+      const json& ps = f.input("planes");
       if (!ps.is_array() || ps.size() != 6) throw Error(ErrorCode::wrong_arity, "frustum.planes: expected 6 planes");
       for (int i = 0; i < 6; ++i) {
-        const auto nrm = io::parse_coordinates(io::member(ps[i], "normal"), 3, "frustum.planes.normal");
-        planes[i] = {nrm[0], nrm[1], nrm[2], io::parse_number(io::member(ps[i], "offset"), "frustum.planes.offset")};
+        io::Args plane(ps[i], "frustum.planes[" + std::to_string(i) + "]");
+        const auto nrm = io::parse_coordinates(plane.input("normal"), 3, "frustum.planes.normal");
+        planes[i] = {nrm[0], nrm[1], nrm[2], io::parse_number(plane.input("offset"), "frustum.planes.offset")};
+        plane.finish();
       }
     } else {
       const auto cam = camera_planes(f);
       for (int i = 0; i < 6; ++i)
         for (int j = 0; j < 4; ++j) planes[i][j] = Rat(cam[i][j]);
     }
-    const int kinds = req.contains("polygon") + req.contains("box") + req.contains("sphere");
+    const int kinds = req.has("polygon") + req.has("box") + req.has("sphere");
     if (kinds != 1) throw Error(ErrorCode::bad_argument, "expected exactly one of \"polygon\", \"box\", \"sphere\"");
     RatPoints object;
     int kind = 0;
-    if (req.contains("polygon")) object = parse_polygon(req["polygon"], 3, "polygon", 1);
-    else if (req.contains("box")) kind = 1, object = parse_polygon(req["box"], 3, "box", 2);
+    if (req.has("polygon")) object = parse_polygon(req.input("polygon"), 3, "polygon", 1);
+    else if (req.has("box")) kind = 1, object = parse_polygon(req.input("box"), 3, "box", 2);
     else {
       kind = 2;
-      const json& s = req["sphere"];
-      if (!s.is_object()) throw Error(ErrorCode::bad_argument, "sphere: expected {\"center\": c, \"radius\": r}");
-      object.push_back(io::parse_coordinates(io::member(s, "center"), 3, "sphere.center"));
-      object.push_back({io::parse_number(io::member(s, "radius"), "sphere.radius")});
+      if (!req.input("sphere").is_object()) throw Error(ErrorCode::bad_argument, "sphere: expected {\"center\": c, \"radius\": r}");
+      io::Args& s = req.object("sphere");
+      object.push_back(io::parse_coordinates(s.input("center"), 3, "sphere.center"));
+      object.push_back({io::parse_number(s.input("radius"), "sphere.radius")});
     }
     if (kind == 1 && object.size() != 2) throw Error(ErrorCode::wrong_arity, "box: expected [min, max]");
     return with_kernel(kernel, [&](const auto& k) {
@@ -1003,7 +1001,8 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
                         {"near", rng.uniform(0.01, 0.5)}, {"far", rng.uniform(5, 50)}};
       std::array<std::array<double, 4>, 6> planes{};
       try {
-        planes = camera_planes(cam);
+        io::Args cam_args(cam, "frustum");
+        planes = camera_planes(cam_args);
       } catch (const Error&) {
         planes = {{{0, 0, -1, -1}, {0, 0, 1, 10}, {1, 0, -1, 0}, {-1, 0, -1, 0}, {0, 1, -1, 0}, {0, -1, -1, 0}}};
       }
@@ -1118,15 +1117,10 @@ class BackfaceOp final : public ClipOp<BackfaceOp> {
     return "front, back or contour of a planar polygon seen from an eye, tested against the plane through a chosen vertex";
   }
   json example_request() const override { return {{"polygon", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}}, {"eye", {0, 0, 5}}, {"vertex", 2}}; }
-  json eval(const json& req, const KernelSpec& kernel) const override {
-    const auto poly = parse_polygon(io::member(req, "polygon"), 3, "polygon", 3);
-    const auto eye = io::parse_coordinates(io::member(req, "eye"), 3, "eye");
-    std::size_t vertex = 0;
-    if (req.contains("vertex")) {
-      if (!req["vertex"].is_number_integer() || req["vertex"].get<long long>() < 0)
-        throw Error(ErrorCode::bad_argument, "vertex: expected a vertex index");
-      vertex = static_cast<std::size_t>(req["vertex"].get<long long>());
-    }
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    const auto poly = parse_polygon(req.input("polygon"), 3, "polygon", 3);
+    const auto eye = io::parse_coordinates(req.input("eye"), 3, "eye");
+    const auto vertex = static_cast<std::size_t>(req.integer("vertex", 0, 0, static_cast<long long>(poly.size()) - 1));
     // The input is validated exactly (planarity), whatever kernel answers.
     {
       io::Converter<ExactKernel> conv{ExactKernel{}};

@@ -185,8 +185,8 @@ struct Orient2dSpec {
     return k.orient2d(P{k.number(c[0]), k.number(c[1])}, P{k.number(c[2]), k.number(c[3])}, P{k.number(c[4]), k.number(c[5])});
   }
   template <class K>
-  static Sign eval(const json& req, io::Converter<K>& conv) {
-    const auto pts = io::parse_points(io::member(req, "points"), 3, 2, "points");
+  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+    const auto pts = io::parse_points(req.input("points"), 3, 2, "points");
     return conv.k.orient2d(conv.point2(pts[0]), conv.point2(pts[1]), conv.point2(pts[2]));
   }
   static json request(const double* c) { return {{"points", json::array({hex_point(c, 2), hex_point(c + 2, 2), hex_point(c + 4, 2)})}}; }
@@ -211,8 +211,8 @@ struct Orient3dSpec {
     return k.orient3d(pt(0), pt(1), pt(2), pt(3));
   }
   template <class K>
-  static Sign eval(const json& req, io::Converter<K>& conv) {
-    const auto pts = io::parse_points(io::member(req, "points"), 4, 3, "points");
+  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+    const auto pts = io::parse_points(req.input("points"), 4, 3, "points");
     return conv.k.orient3d(conv.point3(pts[0]), conv.point3(pts[1]), conv.point3(pts[2]), conv.point3(pts[3]));
   }
   static json request(const double* c) {
@@ -250,17 +250,17 @@ struct SideOfPlaneSpec {
     return k.side_of_plane(plane, Point3<typename K::FT>{k.number(c[4]), k.number(c[5]), k.number(c[6])});
   }
   template <class K>
-  static Sign eval(const json& req, io::Converter<K>& conv) {
-    const json& plane = io::member(req, "plane");
-    if (!plane.is_object())
+  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+    if (!req.input("plane").is_object())
       throw Error(ErrorCode::bad_argument, "plane: expected {\"points\": [p, q, r]} or {\"normal\": [a, b, c], \"offset\": d}");
-    const auto s = conv.point3(io::parse_coordinates(io::member(req, "point"), 3, "point"));
-    if (plane.contains("points")) {
-      const auto pts = io::parse_points(plane["points"], 3, 3, "plane.points");
+    io::Args& plane = req.object("plane");
+    const auto s = conv.point3(io::parse_coordinates(req.input("point"), 3, "point"));
+    if (plane.has("points")) {
+      const auto pts = io::parse_points(plane.input("points"), 3, 3, "plane.points");
       return conv.k.side_of_plane(PlaneThroughPoints<typename K::FT>{conv.point3(pts[0]), conv.point3(pts[1]), conv.point3(pts[2])}, s);
     }
-    const auto n = conv.vector3(io::parse_coordinates(io::member(plane, "normal"), 3, "plane.normal"));
-    const auto d = conv(io::parse_number(io::member(plane, "offset"), "plane.offset"));
+    const auto n = conv.vector3(io::parse_coordinates(plane.input("normal"), 3, "plane.normal"));
+    const auto d = conv(io::parse_number(plane.input("offset"), "plane.offset"));
     return conv.k.side_of_plane(Plane3<typename K::FT>{n, d}, s);
   }
   static json request(const double* c) {
@@ -303,11 +303,11 @@ struct DotSignSpec {
     return k.dot_sign(V{k.number(c[0]), k.number(c[1]), k.number(c[2])}, V{k.number(c[3]), k.number(c[4]), k.number(c[5])});
   }
   template <class K>
-  static Sign eval(const json& req, io::Converter<K>& conv) {
-    const json& a = io::member(req, "a");
+  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+    const json& a = req.input("a");
     const std::size_t dim = a.is_array() && a.size() == 2 ? 2 : 3;
     const auto av = io::parse_coordinates(a, dim, "a");
-    const auto bv = io::parse_coordinates(io::member(req, "b"), dim, "b");
+    const auto bv = io::parse_coordinates(req.input("b"), dim, "b");
     if (dim == 2) return conv.k.dot_sign(conv.vector2(av), conv.vector2(bv));
     return conv.k.dot_sign(conv.vector3(av), conv.vector3(bv));
   }
@@ -354,12 +354,12 @@ struct CompareSquaredDistanceSpec {
     return k.compare_squared_distance(pt(0), pt(1), pt(2));
   }
   template <class K>
-  static Sign eval(const json& req, io::Converter<K>& conv) {
-    const json& p = io::member(req, "p");
+  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+    const json& p = req.input("p");
     const std::size_t dim = p.is_array() && p.size() == 2 ? 2 : 3;
     const auto pv = io::parse_coordinates(p, dim, "p");
-    const auto qv = io::parse_coordinates(io::member(req, "q"), dim, "q");
-    const auto rv = io::parse_coordinates(io::member(req, "r"), dim, "r");
+    const auto qv = io::parse_coordinates(req.input("q"), dim, "q");
+    const auto rv = io::parse_coordinates(req.input("r"), dim, "r");
     if (dim == 2) return conv.k.compare_squared_distance(conv.point2(pv), conv.point2(qv), conv.point2(rv));
     return conv.k.compare_squared_distance(conv.point3(pv), conv.point3(qv), conv.point3(rv));
   }
@@ -378,7 +378,7 @@ class SignOp final : public Op {
   std::string section() const override { return "Predicates"; }
   KernelSpec reference(const KernelSpec& kernel) const override { return kernel.reference(); }
 
-  json eval(const json& request, const KernelSpec& kernel) const override {
+  json eval(io::Args& request, const KernelSpec& kernel) const override {
     return with_kernel(kernel, [&](const auto& k) {
       io::Converter<std::decay_t<decltype(k)>> conv{k};
       const Sign s = Spec::eval(request, conv);

@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/limits.hpp>
 #include <sightline/fuzz/engine/scene_io.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
 #include <sightline/fuzz/engine/with_kernel.hpp>
@@ -15,6 +17,7 @@
 #include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/fuzz/ray_cases.hpp>
 #include <sightline/fuzz/tags.hpp>
+#include <sightline/geom/bsp/bsp_tree.hpp>
 #include <sightline/geom/ray/scene_queries.hpp>
 
 namespace sightline {
@@ -29,18 +32,12 @@ json point_json(const K& k, const Point3<typename K::FT>& p) {
   return json::array({io::coordinate(k.to_rational(p.x)), io::coordinate(k.to_rational(p.y)), io::coordinate(k.to_rational(p.z))});
 }
 
-RayMethod method_of(const json& req) {
-  if (!req.contains("method")) return RayMethod::watertight;
-  if (!req["method"].is_string()) throw Error(ErrorCode::bad_argument, "method: expected a string");
-  return parse_ray_method(req["method"].get<std::string>());
+RayMethod method_of(io::Args& req) {
+  return parse_ray_method(req.choice("method", "watertight", {"moller-trumbore", "watertight", "exact"}));
 }
 
-Backfaces backfaces_of(const json& req) {
-  if (!req.contains("backfaces")) return Backfaces::count;
-  const json& b = req["backfaces"];
-  if (b == "count") return Backfaces::count;
-  if (b == "ignore") return Backfaces::ignore;
-  throw Error(ErrorCode::bad_argument, "backfaces: expected \"count\" or \"ignore\"");
+Backfaces backfaces_of(io::Args& req) {
+  return req.choice("backfaces", "count", {"count", "ignore"}) == "ignore" ? Backfaces::ignore : Backfaces::count;
 }
 
 // Every polygon of a scene must be planar and not degenerate (decided exactly on the input).
@@ -73,18 +70,28 @@ void check_scene(const io::SceneInput& in) {
   }
 }
 
-template <class K>
-RayScene<K> scene_of(const json& req, io::Converter<K>& conv) {
-  const io::SceneInput in = io::parse_scene(io::member(req, "scene"));
+// The request's scene (at most limits::scene_polygons polygons), checked exactly.
+io::SceneInput scene_input(io::Args& req) {
+  io::SceneInput in = io::parse_scene(req, "scene", limits::scene_polygons);
   check_scene(in);
-  return RayScene<K>(conv.k, io::to_kernel(conv, in), method_of(req), Traversal::bvh);
+  return in;
 }
 
 template <class K>
-Ray3<typename K::FT> ray_of(const json& req, io::Converter<K>& conv) {
-  return {conv.point3(io::parse_coordinates(io::member(req, "origin"), 3, "origin")),
-          conv.vector3(io::parse_coordinates(io::member(req, "direction"), 3, "direction")),
-          {}};
+RayScene<K> scene_of(const io::SceneInput& in, RayMethod method, io::Converter<K>& conv) {
+  return RayScene<K>(conv.k, io::to_kernel(conv, in), method, Traversal::bvh);
+}
+
+// The ray's coordinates, parsed (before any kernel runs).
+struct RayInput {
+  std::vector<mpq_class> origin, direction;
+};
+RayInput ray_input(io::Args& req) {
+  return {io::parse_coordinates(req.input("origin"), 3, "origin"), io::parse_coordinates(req.input("direction"), 3, "direction")};
+}
+template <class K>
+Ray3<typename K::FT> ray_of(const RayInput& r, io::Converter<K>& conv) {
+  return {conv.point3(r.origin), conv.vector3(r.direction), {}};
 }
 
 // Runs f(k) for the kernel and returns its answer with "inexact_input" when conversions rounded.
@@ -130,14 +137,16 @@ class RayTriangleOp final : public RayOp {
  public:
   std::string name() const override { return "ray_triangle"; }
   std::string summary() const override { return "does the ray (t > 0) hit the triangle, and at which t (moller-trumbore, watertight or exact)"; }
-  json eval(const json& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    const RayInput ri = ray_input(req);
+    const auto pts = io::parse_points(req.input("triangle"), 3, 3, "triangle");
+    const RayMethod method = method_of(req);
     return with_converter(kernel, [&](auto& conv) {
       const auto& k = conv.k;
       using FT = typename std::decay_t<decltype(k)>::FT;
-      const auto ray = ray_of(req, conv);
-      const auto pts = io::parse_points(io::member(req, "triangle"), 3, 3, "triangle");
+      const auto ray = ray_of(ri, conv);
       const Triangle3<FT> tri{conv.point3(pts[0]), conv.point3(pts[1]), conv.point3(pts[2])};
-      const auto h = intersect(method_of(req), ray, tri, k);
+      const auto h = intersect(method, ray, tri, k);
       json a = {{"hit", h.hit}, {"t", nullptr}};
       if (h.hit) a["t"] = io::coordinate(k.to_rational(h.t));
       return a;
@@ -302,6 +311,25 @@ class LeakCaseOpT : public LeakCaseOp {
 
 std::uint32_t count_mask(std::size_t got, std::size_t want) { return got < want ? kLeak : (got > want ? kDouble : 0u); }
 
+// depth_complexity's answer; the leak_<method> ops fix the method (then "method" is not one
+// of their keys, and the params echo the fixed one).
+json depth_complexity_answer(io::Args& req, const KernelSpec& kernel, std::optional<RayMethod> fixed) {
+  const io::SceneInput in = scene_input(req);
+  const RayInput ri = ray_input(req);
+  const Backfaces backfaces = backfaces_of(req);
+  RayMethod method;
+  if (fixed) {
+    method = *fixed;
+    req.echo("method", std::string(to_string(method)));
+  } else {
+    method = method_of(req);
+  }
+  return with_converter(kernel, [&](auto& conv) {
+    const auto scene = scene_of(in, method, conv);
+    return json{{"count", scene.depth_complexity(ray_of(ri, conv), backfaces)}};
+  });
+}
+
 // leak_<method>: crossings of a closed mesh by a ray through a shared vertex or edge.
 class LeakOp final : public LeakCaseOpT<LeakOp> {
  public:
@@ -316,10 +344,8 @@ class LeakOp final : public LeakCaseOpT<LeakOp> {
            " test; fewer is a leak, more a double hit";
   }
   std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
-  json eval(const json& req, const KernelSpec& kernel) const override {
-    json r = req;
-    r["method"] = std::string(to_string(method_));
-    return find_op("depth_complexity").eval(r, kernel);
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    return depth_complexity_answer(req, kernel, method_);
   }
   json example_request() const override {
     json r = mesh_request(example_case().data());
@@ -358,12 +384,15 @@ class FirstHitOp final : public LeakCaseOpT<FirstHitOp> {
   std::string name() const override { return "first_hit"; }
   std::string summary() const override { return "the nearest hit of a ray in a scene: primitive, t, point (and its error bound in inexact kernels)"; }
   std::vector<std::string> tags() const override { return {std::string(tags::wrong_first_hit.id)}; }
-  json eval(const json& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    const io::SceneInput in = scene_input(req);
+    const RayInput ri = ray_input(req);
+    const RayMethod method = method_of(req);
     return with_converter(kernel, [&](auto& conv) {
       const auto& k = conv.k;
       using K = std::decay_t<decltype(k)>;
-      const RayScene<K> scene = scene_of(req, conv);
-      const auto h = scene.first_hit(ray_of(req, conv));
+      const RayScene<K> scene = scene_of(in, method, conv);
+      const auto h = scene.first_hit(ray_of(ri, conv));
       json a = {{"hit", h.hit}, {"primitive", nullptr}, {"t", nullptr}, {"point", nullptr}};
       if (h.hit) {
         a["primitive"] = h.primitive;
@@ -414,21 +443,28 @@ class FirstHitOp final : public LeakCaseOpT<FirstHitOp> {
 
 // --- visible ---------------------------------------------------------------------------------
 
-BumpPolicy policy_of(const json& bump) {
-  if (!bump.is_object() || !bump.contains("policy") || !bump["policy"].is_string())
-    throw Error(ErrorCode::bad_argument, "bump: expected {\"policy\": \"none|absolute|relative|normal|error-bound|ulp\", \"epsilon\": e}");
-  return parse_bump_policy(bump["policy"].get<std::string>());
+BumpPolicy policy_of(io::Args& a) {
+  const json& p = a.param("policy");
+  if (!p.is_string()) throw Error(ErrorCode::bad_argument, a.name("policy") + ": expected none, absolute, relative, normal, error-bound or ulp");
+  return parse_bump_policy(p.get<std::string>());
 }
 
-template <class K>
-typename K::FT epsilon_of(const json& bump, BumpPolicy p, io::Converter<K>& conv) {
-  if (!bump.contains("epsilon")) {
-    if (uses_epsilon(p)) throw Error(ErrorCode::bad_argument, "bump.epsilon: the " + std::string(to_string(p)) + " policy needs an epsilon");
-    return conv.k.number(0.0);
+// The epsilon of a bump policy: required by the policies that use one, 0 otherwise.
+mpq_class epsilon_of(io::Args& a, BumpPolicy p) {
+  if (!a.has("epsilon")) {
+    if (uses_epsilon(p)) throw Error(ErrorCode::bad_argument, a.name("epsilon") + ": the " + std::string(to_string(p)) + " policy needs an epsilon");
+    a.consume("epsilon");
+    return 0;
   }
-  const mpq_class e = io::parse_number(bump["epsilon"], "bump.epsilon");
-  if (sgn(e) < 0) throw Error(ErrorCode::bad_argument, "bump.epsilon: must not be negative");
-  return conv(e);
+  const mpq_class e = io::parse_number(a.param("epsilon"), a.name("epsilon"));
+  if (sgn(e) < 0) throw Error(ErrorCode::bad_argument, a.name("epsilon") + ": must not be negative");
+  return e;
+}
+
+std::optional<std::vector<mpq_class>> optional_vector(io::Args& a, std::string_view key) {
+  const json* v = a.optional_input(key);
+  if (!v) return std::nullopt;
+  return io::parse_coordinates(*v, 3, a.name(key));
 }
 
 class VisibleOp final : public LeakCaseOpT<VisibleOp> {
@@ -437,21 +473,37 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
   std::string name() const override { return "visible"; }
   std::string summary() const override { return "V(p, q): no scene point on the open segment between the bumped ends; tested on segments through closed meshes"; }
   std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id)}; }
-  json eval(const json& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    // V(p, q) is decided by closed segment-triangle tests (RayScene::visible): no ray
+    // method applies, and "method" is not a key of this op.
+    const io::SceneInput in = scene_input(req);
+    const auto pc = io::parse_coordinates(req.input("p"), 3, "p");
+    const auto qc = io::parse_coordinates(req.input("q"), 3, "q");
+    BumpPolicy policy = BumpPolicy::none;
+    mpq_class eps = 0;
+    std::optional<std::vector<mpq_class>> normal_p, normal_q, error_p, error_q;
+    if (req.has("bump")) {
+      if (!req.input("bump").is_object())
+        throw Error(ErrorCode::bad_argument, "bump: expected {\"policy\": \"none|absolute|relative|normal|error-bound|ulp\", \"epsilon\": e}");
+      io::Args& bump = req.object("bump");
+      policy = policy_of(bump);
+      eps = epsilon_of(bump, policy);
+      normal_p = optional_vector(bump, "normal_p"), normal_q = optional_vector(bump, "normal_q");
+      error_p = optional_vector(bump, "error_p"), error_q = optional_vector(bump, "error_q");
+    } else {
+      req.consume("bump");
+      req.echo("bump", {{"policy", "none"}});
+    }
     return with_converter(kernel, [&](auto& conv) {
       using K = std::decay_t<decltype(conv.k)>;
       using FT = typename K::FT;
-      const RayScene<K> scene = scene_of(req, conv);
-      const auto p = conv.point3(io::parse_coordinates(io::member(req, "p"), 3, "p"));
-      const auto q = conv.point3(io::parse_coordinates(io::member(req, "q"), 3, "q"));
-      const json bump = req.contains("bump") ? req["bump"] : json{{"policy", "none"}};
-      const BumpPolicy policy = policy_of(bump);
+      const RayScene<K> scene = scene_of(in, RayMethod::exact, conv);
       SegmentEnd<FT> pe, qe;
-      if (bump.contains("normal_p")) pe.normal = conv.vector3(io::parse_coordinates(bump["normal_p"], 3, "bump.normal_p"));
-      if (bump.contains("normal_q")) qe.normal = conv.vector3(io::parse_coordinates(bump["normal_q"], 3, "bump.normal_q"));
-      if (bump.contains("error_p")) pe.error = conv.vector3(io::parse_coordinates(bump["error_p"], 3, "bump.error_p"));
-      if (bump.contains("error_q")) qe.error = conv.vector3(io::parse_coordinates(bump["error_q"], 3, "bump.error_q"));
-      return json{{"visible", scene.visible(p, q, policy, epsilon_of(bump, policy, conv), pe, qe)}};
+      if (normal_p) pe.normal = conv.vector3(*normal_p);
+      if (normal_q) qe.normal = conv.vector3(*normal_q);
+      if (error_p) pe.error = conv.vector3(*error_p);
+      if (error_q) qe.error = conv.vector3(*error_q);
+      return json{{"visible", scene.visible(conv.point3(pc), conv.point3(qc), policy, conv(eps), pe, qe)}};
     });
   }
   json example_request() const override {
@@ -465,11 +517,34 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
     const double qq[3] = {q.x, q.y, q.z};
     return {{"op", name()}, {"scene", leak_scene_json(c)}, {"p", hex_point(c + 2)}, {"q", hex_point(qq)}, {"bump", {{"policy", "none"}}}};
   }
-  // Exact predicates on the stable case (see raycases::leak_reference).
+  // V by exact predicates on the case as given (closed triangles; see RayScene::visible).
   static bool run_reference(const double* c) {
     const FilteredKernel f;
     const auto q = leak_far_end(c);
-    return !raycases::leak_scene(f, c, RayMethod::exact).any_hit(segment_ray(Point3<double>{c[2], c[3], c[4]}, q));
+    return raycases::leak_scene(f, c, RayMethod::exact).visible(Point3<double>{c[2], c[3], c[4]}, q, BumpPolicy::none, 0.0);
+  }
+  // The same V through a BSP tree of the mesh's polygons under the exact kernel (what
+  // bsp_visible answers): an independent algorithm for the same definition.
+  static bool bsp_reference(const double* c) {
+    const auto [kind, sc] = raycases::leak_mesh_id(c);
+    const auto& m = raycases::leak_mesh(kind, sc);
+    Scene<mpq_class> scene;
+    for (const auto& f : m.faces) {
+      Polygon3<mpq_class> poly;
+      for (std::size_t i : f) poly.push_back({m.points[i][0], m.points[i][1], m.points[i][2]});
+      scene.polygons.push_back(std::move(poly));
+    }
+    const auto q = leak_far_end(c);
+    const BspTree<ExactKernel> tree(ExactKernel{}, scene, BspOptions{});
+    return tree.visible({c[2], c[3], c[4]}, {q.x, q.y, q.z});
+  }
+  // libFuzzer: besides the generic invariants, visible and bsp_visible agree under exact.
+  int check_invariants(const double* c) const override {
+    if (raycases::leak_case_valid(c) && run_reference(c) != bsp_reference(c)) {
+      std::fprintf(stderr, "sightline invariant violated: visible != bsp_visible under exact on %s\n", case_request(c).dump().c_str());
+      std::abort();
+    }
+    return RayOp::check_invariants(c);
   }
   template <class K>
   static bool run(const K& k, const double* c) {
@@ -495,11 +570,8 @@ class DepthComplexityOp final : public LeakCaseOpT<DepthComplexityOp> {
   std::string name() const override { return "depth_complexity"; }
   std::string summary() const override { return "how many triangles a ray crosses (backfaces counted or ignored); front faces of rays through closed meshes"; }
   std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
-  json eval(const json& req, const KernelSpec& kernel) const override {
-    return with_converter(kernel, [&](auto& conv) {
-      const auto scene = scene_of(req, conv);
-      return json{{"count", scene.depth_complexity(ray_of(req, conv), backfaces_of(req))}};
-    });
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    return depth_complexity_answer(req, kernel, std::nullopt);
   }
   json example_request() const override {
     return {{"scene", {{"triangles", {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {0, 1, 1}, {1, 0, 1}}}}}},
@@ -531,12 +603,15 @@ class QuantitativeInvisibilityOp final : public LeakCaseOpT<QuantitativeInvisibi
   std::string name() const override { return "quantitative_invisibility"; }
   std::string summary() const override { return "the number of surface crossings strictly between a and b, on segments through closed meshes"; }
   std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
-  json eval(const json& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    const io::SceneInput in = scene_input(req);
+    const auto ac = io::parse_coordinates(req.input("a"), 3, "a");
+    const auto bc = io::parse_coordinates(req.input("b"), 3, "b");
+    const Backfaces backfaces = backfaces_of(req);
+    const RayMethod method = method_of(req);
     return with_converter(kernel, [&](auto& conv) {
-      const auto scene = scene_of(req, conv);
-      const auto a = conv.point3(io::parse_coordinates(io::member(req, "a"), 3, "a"));
-      const auto b = conv.point3(io::parse_coordinates(io::member(req, "b"), 3, "b"));
-      return json{{"count", scene.quantitative_invisibility(a, b, backfaces_of(req))}};
+      const auto scene = scene_of(in, method, conv);
+      return json{{"count", scene.quantitative_invisibility(conv.point3(ac), conv.point3(bc), backfaces)}};
     });
   }
   json example_request() const override {
@@ -640,20 +715,22 @@ class SpawnOp final : public SpawnCaseOp {
   }
   // Eval: the primary hit, the bumped origin, and whether the spawned ray hits the triangle
   // and the occluder.
-  json eval(const json& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    const auto tp = io::parse_points(req.input("triangle"), 3, 3, "triangle");
+    const auto op = io::parse_points(req.input("occluder"), 3, 3, "occluder");
+    const RayInput ri = ray_input(req);
+    const auto wc = io::parse_coordinates(req.input("spawn_direction"), 3, "spawn_direction");
     return with_converter(kernel, [&](auto& conv) {
       const auto& k = conv.k;
       using K = std::decay_t<decltype(k)>;
       using FT = typename K::FT;
-      const auto tp = io::parse_points(io::member(req, "triangle"), 3, 3, "triangle");
-      const auto op = io::parse_points(io::member(req, "occluder"), 3, 3, "occluder");
       const Triangle3<FT> tri{conv.point3(tp[0]), conv.point3(tp[1]), conv.point3(tp[2])};
       const Triangle3<FT> occ{conv.point3(op[0]), conv.point3(op[1]), conv.point3(op[2])};
       const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, RayMethod::watertight, Traversal::scan);
-      const auto h = scene.first_hit(ray_of(req, conv));
+      const auto h = scene.first_hit(ray_of(ri, conv));
       json a = {{"hit", h.hit}};
       if (!h.hit) return a;
-      const auto w = conv.vector3(io::parse_coordinates(io::member(req, "spawn_direction"), 3, "spawn_direction"));
+      const auto w = conv.vector3(wc);
       const Point3<FT> o = bump_origin(k, policy_, SurfacePoint<FT>{h.point, h.normal, h.error}, w, k.number(spawn_epsilon(policy_)), scene.unit_roundoff());
       const Ray3<FT> spawned{o, w, {}};
       a["point"] = point_json(k, h.point);
@@ -682,20 +759,21 @@ class BumpOp final : public SpawnCaseOp {
   BumpOp() : SpawnCaseOp(BumpPolicy::error_bound) {}
   std::string name() const override { return "bump"; }
   std::string summary() const override { return "the origin of a ray leaving a surface point, offset by a bumping policy (differential: error-bound on spawned rays)"; }
-  json eval(const json& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const override {
+    const BumpPolicy policy = policy_of(req);
+    const auto pc = io::parse_coordinates(req.input("point"), 3, "point");
+    const auto nc = io::parse_coordinates(req.input("normal"), 3, "normal");
+    const auto wc = optional_vector(req, "direction"), ec = optional_vector(req, "error");
+    const mpq_class eps = epsilon_of(req, policy);
     return with_converter(kernel, [&](auto& conv) {
       const auto& k = conv.k;
       using FT = typename std::decay_t<decltype(k)>::FT;
-      const BumpPolicy policy = policy_of(req);
-      const auto p = conv.point3(io::parse_coordinates(io::member(req, "point"), 3, "point"));
-      const auto n = conv.vector3(io::parse_coordinates(io::member(req, "normal"), 3, "normal"));
-      const auto w = req.contains("direction") ? conv.vector3(io::parse_coordinates(req["direction"], 3, "direction")) : n;
+      const auto p = conv.point3(pc);
+      const auto n = conv.vector3(nc);
+      const auto w = wc ? conv.vector3(*wc) : n;
       const Vector3<FT> zero{k.number(0.0), k.number(0.0), k.number(0.0)};
-      const auto err = req.contains("error") ? conv.vector3(io::parse_coordinates(req["error"], 3, "error")) : zero;
-      FT eps = k.number(0.0);
-      if (req.contains("epsilon")) eps = epsilon_of(json{{"epsilon", req["epsilon"]}}, policy, conv);
-      else if (uses_epsilon(policy)) throw Error(ErrorCode::bad_argument, "epsilon: the " + std::string(to_string(policy)) + " policy needs an epsilon");
-      return json{{"point", point_json(k, bump_origin(k, policy, SurfacePoint<FT>{p, n, err}, w, eps, unit_roundoff(k)))}};
+      const auto err = ec ? conv.vector3(*ec) : zero;
+      return json{{"point", point_json(k, bump_origin(k, policy, SurfacePoint<FT>{p, n, err}, w, conv(eps), unit_roundoff(k)))}};
     });
   }
   json example_request() const override { return {{"policy", "normal"}, {"point", {1, 2, 3}}, {"normal", {0, 0, 2}}, {"epsilon", 0.125}}; }

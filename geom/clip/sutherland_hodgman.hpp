@@ -132,6 +132,10 @@ ClipPolygon<P, typename K::FT> clip_pass(const K& k, const ClipPolygon<P, typena
 struct Clip2dOptions {
   InsidePolicy inside = InsidePolicy::closed;
   bool cleanup = false;  // remove duplicate and collinear (180°) vertices at the end
+  // The most vertex visits (the sum of the polygon sizes the passes clip: from m n up to
+  // m (n + m) for n subject and m boundary vertices) before Error(limit_exceeded); 0: no
+  // bound.
+  std::size_t max_work = 0;
 };
 
 // Clips a polygon (any simple polygon, convex or not, either orientation) against a
@@ -146,7 +150,12 @@ ClipPolygon<Point2<typename K::FT>, typename K::FT> clip2d(const K& k, ClipPolyg
   using P = Point2<FT>;
   const Sign orientation = convex_orientation(k, boundary);
   const std::size_t m = boundary.size();
+  std::size_t work = 0;
   for (std::size_t e = 0; e < m && !subject.empty(); ++e) {
+    work += subject.size();
+    if (options.max_work != 0 && work > options.max_work)
+      throw Error(ErrorCode::limit_exceeded, "clip2d: more than " + std::to_string(options.max_work) + " vertex visits (at boundary edge " +
+                                                 std::to_string(e) + " of " + std::to_string(m) + ")");
     const P& c = boundary[e];
     const P& d = boundary[(e + 1) % m];
     const FT dx = FT(d.x - c.x), dy = FT(d.y - c.y);

@@ -4,8 +4,12 @@
 //   first_hit(ray)        the nearest hit: smallest t, ties to the smallest triangle index;
 //                         its triangle and polygon, t, the point and (inexact kernels) a
 //                         bound on the point's error, per coordinate.
-//   visible(P, Q, bump)   V(P, Q): 1 when no triangle meets the open segment between the two
-//                         bumped ends; stops at the first intersection found. occluded = !V.
+//   visible(P, Q, bump)   V(P, Q): 1 when no point of any closed triangle (vertices and edges
+//                         included) lies on the open segment between the two bumped ends,
+//                         coplanar segments included; decided by orient3d_exact (exact in
+//                         every kernel), whatever the scene's ray method: the methods'
+//                         tie-breaks are for counting and first hits, not for V. Stops at the
+//                         first intersection found. occluded = !V.
 //   depth_complexity(ray) the number of triangles the ray (t > 0) crosses;
 //   quantitative_invisibility(A, B)
 //                         the number of surface crossings strictly between A and B.
@@ -17,6 +21,7 @@
 // tie-break), possibly zero or twice with `moller-trumbore`.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -156,8 +161,87 @@ class RayScene {
     const Point3<FT> q2 = bump_origin(k_, policy, SurfacePoint<FT>{q, qe.normal.value_or(qp), qe.error.value_or(zero)}, qp, eps, u_);
     // Bumped past each other (or onto each other): nothing lies strictly between them.
     if (k_.dot_sign(q2 - p2, pq) != Sign::positive) return true;
-    return !any_hit(segment_ray(p2, q2));
+    bool found = false;
+    for_each_candidate(segment_ray(p2, q2), [&](std::size_t i) {
+      found = segment_meets_closed_triangle(p2, q2, plain_[i]);
+      return !found;
+    });
+    return !found;
   }
+
+  // Whether the open segment (p, q), p != q, meets the closed triangle t. Exact in every
+  // kernel: orient3d_exact and coordinate comparisons on the stored values only. A
+  // degenerate (collinear) triangle is skipped: in a fan of a non-degenerate convex polygon
+  // its points lie on the polygon's other triangles.
+  bool segment_meets_closed_triangle(const Point3<FT>& p, const Point3<FT>& q, const Triangle3<FT>& t) const {
+    const Sign sp = k_.orient3d_exact(t.a, t.b, t.c, p), sq = k_.orient3d_exact(t.a, t.b, t.c, q);
+    if (sp != Sign::zero || sq != Sign::zero) {
+      // The open segment meets the plane only where it crosses it strictly.
+      if (sp == Sign::zero || sq == Sign::zero || sp == sq) return false;
+      // The crossing point is in the closed triangle iff the line pq does not pass strictly
+      // on both sides of its edges.
+      bool pos = false, neg = false;
+      for (const Sign s : {k_.orient3d_exact(p, q, t.a, t.b), k_.orient3d_exact(p, q, t.b, t.c), k_.orient3d_exact(p, q, t.c, t.a)}) {
+        pos = pos || s == Sign::positive;
+        neg = neg || s == Sign::negative;
+      }
+      return !(pos && neg);
+    }
+    return coplanar_segment_meets(p, q, t);
+  }
+
+ private:
+  // p, q and t in one plane. Orientation in the plane is orient3d_exact against a point w
+  // off it: p moved along an axis the plane is not parallel to (a stored point, so every
+  // decision stays exact).
+  bool coplanar_segment_meets(const Point3<FT>& p, const Point3<FT>& q, const Triangle3<FT>& t) const {
+    std::optional<Point3<FT>> w;
+    for (int axis = 0; axis < 3 && !w; ++axis) {
+      Point3<FT> c = p;
+      FT& x = axis == 0 ? c.x : (axis == 1 ? c.y : c.z);
+      x = k_.sign(x) == Sign::zero ? k_.number(1.0) : FT(x / k_.number(2.0));
+      if (k_.orient3d_exact(t.a, t.b, t.c, c) != Sign::zero) w = c;
+    }
+    if (!w) return false;  // a degenerate triangle (see segment_meets_closed_triangle)
+    auto O = [&](const Point3<FT>& a, const Point3<FT>& b, const Point3<FT>& c) { return k_.orient3d_exact(a, b, c, *w); };
+    // Vertices in the order that makes the inside positive.
+    const std::array<Point3<FT>, 3> v = O(t.a, t.b, t.c) == Sign::positive ? std::array<Point3<FT>, 3>{t.a, t.b, t.c}
+                                                                          : std::array<Point3<FT>, 3>{t.a, t.c, t.b};
+    auto inside = [&](const Point3<FT>& x) {
+      for (int i = 0; i < 3; ++i)
+        if (O(v[i], v[(i + 1) % 3], x) == Sign::negative) return false;
+      return true;
+    };
+    // x in the triangle: does the segment leave x into it (x + e (y - x) inside for small e)?
+    // The edge functions are affine in x, so only the edges through x can exclude it.
+    auto into = [&](const Point3<FT>& x, const Point3<FT>& y) {
+      for (int i = 0; i < 3; ++i)
+        if (O(v[i], v[(i + 1) % 3], x) == Sign::zero && O(v[i], v[(i + 1) % 3], y) == Sign::negative) return false;
+      return true;
+    };
+    const bool pin = inside(p), qin = inside(q);
+    if (pin && qin) return true;
+    if (pin) return into(p, q);
+    if (qin) return into(q, p);
+    // Neither end inside: the closed segment meets the triangle iff it meets a closed edge,
+    // and then not only at an end.
+    auto between = [&](const Point3<FT>& a, const Point3<FT>& b, const Point3<FT>& x) {  // x on line ab
+      for (int axis = 0; axis < 3; ++axis)
+        if (static_cast<int>(k_.compare_coordinate(x, a, axis)) * static_cast<int>(k_.compare_coordinate(x, b, axis)) > 0) return false;
+      return true;
+    };
+    for (int i = 0; i < 3; ++i) {
+      const Point3<FT>& e0 = v[i];
+      const Point3<FT>& e1 = v[(i + 1) % 3];
+      const Sign o1 = O(p, q, e0), o2 = O(p, q, e1), o3 = O(e0, e1, p), o4 = O(e0, e1, q);
+      if (o1 != Sign::zero && o2 != Sign::zero && o1 != o2 && o3 != Sign::zero && o4 != Sign::zero && o3 != o4) return true;
+      if ((o1 == Sign::zero && between(p, q, e0)) || (o2 == Sign::zero && between(p, q, e1))) return true;
+      if ((o3 == Sign::zero && between(e0, e1, p)) || (o4 == Sign::zero && between(e0, e1, q))) return true;
+    }
+    return false;
+  }
+
+ public:
   bool occluded(const Point3<FT>& p, const Point3<FT>& q, BumpPolicy policy, const FT& eps, const SegmentEnd<FT>& pe = {},
                 const SegmentEnd<FT>& qe = {}) const {
     return !visible(p, q, policy, eps, pe, qe);

@@ -27,6 +27,7 @@ json answer(json request, const std::string& kernel) {
   a.erase("kernel");
   a.erase("ok");
   a.erase("inexact_input");
+  a.erase("params");
   if (a.contains("error")) return json{{"error", a["error"]["code"]}};
   return a;
 }

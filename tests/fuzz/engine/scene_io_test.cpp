@@ -13,9 +13,13 @@ namespace {
 using namespace sightline;
 using nlohmann::json;
 
+// Files named by these tests are in the temporary directory: no restriction here (eval's
+// restriction is tested in eval_test.cpp).
+const io::FileAccess kAnyFile{{}, true};
+
 std::optional<ErrorCode> code_of(const json& scene) {
   try {
-    io::parse_scene(scene);
+    io::parse_scene(scene, "scene", limits::scene_polygons, kAnyFile);
   } catch (const Error& e) {
     return e.code();
   }
@@ -51,6 +55,7 @@ TEST(SceneIo, BadScenesAreTypedErrors) {
   EXPECT_EQ(code_of(json::parse(R"({"triangles": 3})")), ErrorCode::bad_argument);
   EXPECT_EQ(code_of(json::parse(R"({"triangles": [], "polygons": []})")), ErrorCode::bad_argument);
   EXPECT_EQ(code_of(json::parse(R"([1,2])")), ErrorCode::bad_argument);
+  EXPECT_EQ(code_of(json::parse(R"({"triangles": [], "triangels": []})")), ErrorCode::bad_argument);  // an unknown key
   EXPECT_EQ(code_of(json::parse(R"({"mesh": "/nonexistent/x.off"})")), ErrorCode::io_error);
   EXPECT_EQ(code_of(json{{"mesh", temp_file("bad.xyz", "1 2 3")}}), ErrorCode::io_error);
   EXPECT_EQ(code_of(json{{"mesh", temp_file("garbage.off", "OFF\nthis is not a mesh\n")}}), ErrorCode::io_error);
@@ -59,10 +64,12 @@ TEST(SceneIo, BadScenesAreTypedErrors) {
 }
 
 TEST(SceneIo, ReadsOffAndObj) {
-  const auto off = io::parse_scene(json{{"mesh", temp_file("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n")}});
+  const auto off = io::parse_scene(json{{"mesh", temp_file("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n")}}, "scene",
+                                   limits::scene_polygons, kAnyFile);
   ASSERT_EQ(off.polygons.size(), 1u);
   EXPECT_EQ(off.polygons[0].size(), 4u);
-  const auto obj = io::parse_scene(json{{"mesh", temp_file("tri.obj", "v 0 0 0\nv 2 0 0\nv 0 0.5 0\nf 1 2 3\n")}});
+  const auto obj = io::parse_scene(json{{"mesh", temp_file("tri.obj", "v 0 0 0\nv 2 0 0\nv 0 0.5 0\nf 1 2 3\n")}}, "scene",
+                                   limits::scene_polygons, kAnyFile);
   ASSERT_EQ(obj.polygons.size(), 1u);
   EXPECT_EQ(obj.polygons[0][1][0], mpq_class(2));
   EXPECT_EQ(obj.polygons[0][2][1], mpq_class(1, 2));

@@ -46,7 +46,7 @@ TEST(RayOps, TypedErrors) {
   EXPECT_EQ(code(eval_line(fh + R"({"polygons":[[[0,0,0],[1,0,0],[1,1,1],[0,1,0]]]}})")), "degenerate");       // not planar
   EXPECT_EQ(code(eval_line(fh + R"({"polygons":[[[0,0,0],[2,0,0],[1,1,0],[2,2,0],[0,2,0]]]}})")), "degenerate");  // not convex
   EXPECT_EQ(code(eval_line(fh + R"({"triangles":[[[0,0,0],[1,1,1],[2,2,2]]]}})")), "degenerate");               // collinear
-  EXPECT_EQ(code(eval_line(fh + R"({"mesh":"/nonexistent.off"}})")), "io_error");
+  EXPECT_EQ(code(eval_line(fh + R"({"mesh":"/nonexistent.off"}})")), "bad_argument");  // outside the allowed directories
   EXPECT_EQ(code(eval_line(R"({"op":"visible","scene":{"triangles":[]},"p":[0,0,0],"q":[0,0,0]})")), "degenerate");
   EXPECT_EQ(code(eval_line(R"({"op":"bump","policy":"normal","point":[1,2,3],"normal":[0,0,2]})")), "bad_argument");  // no epsilon
   EXPECT_EQ(code(eval_line(R"({"op":"bump","policy":"ulp","point":[1,2,"nan"],"normal":[0,0,2]})")), "non_finite");
