@@ -31,6 +31,26 @@ TEST(Cli, EvalAnswersEveryLineAndExitsZero) {
   EXPECT_EQ(answers[1]["error"]["code"], "invalid_json");
   EXPECT_EQ(answers[2]["error"]["code"], "non_finite");
   EXPECT_EQ(answers[3]["kernels"].size(), 7u);
+  EXPECT_FALSE(answers[3].contains("kernel"));  // kernels uses no kernel
+}
+
+TEST(Cli, EvalOpensMeshesOnlyUnderAllowedDirectories) {
+  const auto dir = temp_dir("allow");
+  const auto mesh = dir / "mesh";
+  std::filesystem::create_directories(mesh);
+  std::ofstream(mesh / "quad.off") << "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+  {
+    std::ofstream f(dir / "in.jsonl");
+    f << R"({"op":"depth_complexity","scene":{"mesh":")" << (mesh / "quad.off").string() << R"("},"origin":[0.5,0.5,1],"direction":[0,0,-1]})"
+      << "\n";
+  }
+  // Run from the root directory: the mesh is outside the current one unless allowed.
+  const std::string in = " < " + (dir / "in.jsonl").string();
+  const auto refused = nlohmann::json::parse(run("cd / && " + cli + " eval" + in).out);
+  EXPECT_EQ(refused["error"]["code"], "bad_argument") << refused.dump();
+  const ProcessResult r = run("cd / && " + cli + " eval --allow-files " + dir.string() + " --allow-files /nonexistent-dir" + in);
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["count"], 1) << r.out;
 }
 
 TEST(Cli, EvalSurvivesBinaryGarbage) {

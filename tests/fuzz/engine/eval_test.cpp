@@ -398,5 +398,21 @@ TEST(EvalVisible, ClosedTrianglesOccludeAsTheReferenceSaysAndBspAgrees) {
   EXPECT_GT(occluded, 100);
 }
 
+// The ops' invariants (what libFuzzer asserts) include: visible and bsp_visible agree
+// under the exact kernel. check_invariants aborts on a violation.
+TEST(EvalVisible, VisibleAndBspVisibleInvariantsHoldOnGeneratedCases) {
+  for (const char* name : {"visible", "bsp_visible"}) {
+    const Op& op = find_op(name);
+    std::vector<double> c(op.case_size());
+    for (std::size_t f = 0; f < op.families().size(); ++f) {
+      Rng rng(100 + f);
+      for (int i = 0; i < 20; ++i) {
+        op.generate(f, rng, c.data());
+        op.check_invariants(c.data());
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sightline
