@@ -19,10 +19,10 @@ inline constexpr std::size_t clip_crack_boundary = std::size_t(1) << 11;  // cli
 inline constexpr std::size_t attributes = 64;                          // attributes per vertex
 inline constexpr std::size_t scene_polygons = std::size_t(1) << 16;    // ray ops and painter: polygons of a scene
 inline constexpr std::size_t scene_vertices = std::size_t(1) << 20;    // every scene: vertices over all polygons
-inline constexpr std::size_t bsp_polygons = std::size_t(1) << 12;      // bsp_build, bsp_order, bsp_visible
-inline constexpr std::size_t depth_sort_polygons = std::size_t(1) << 9;  // depth_sort (Newell: quadratic)
-inline constexpr std::size_t bsp_candidates = 64;                        // bsp "candidates"
-inline constexpr std::size_t bsp_fragments = std::size_t(1) << 20;      // bsp "max_fragments"
+inline constexpr std::size_t bsp_polygons = 256;                       // bsp_build, bsp_order, bsp_visible
+inline constexpr std::size_t depth_sort_polygons = 256;                  // depth_sort (Newell: quadratic)
+inline constexpr std::size_t bsp_candidates = 16;                        // bsp "candidates"
+inline constexpr std::size_t bsp_fragments = 4096;                     // bsp "max_fragments" (and its default's ceiling)
 inline constexpr std::uintmax_t mesh_file_bytes = std::uintmax_t(64) << 20;  // a {"mesh": PATH} file
 
 // Throws Error(limit_exceeded) when n > limit: "WHAT: N UNIT, at most LIMIT".

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -527,16 +528,20 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
   // bsp_visible answers): an independent algorithm for the same definition.
   static bool bsp_reference(const double* c) {
     const auto [kind, sc] = raycases::leak_mesh_id(c);
-    const auto& m = raycases::leak_mesh(kind, sc);
-    Scene<mpq_class> scene;
-    for (const auto& f : m.faces) {
-      Polygon3<mpq_class> poly;
-      for (std::size_t i : f) poly.push_back({m.points[i][0], m.points[i][1], m.points[i][2]});
-      scene.polygons.push_back(std::move(poly));
+    thread_local std::map<std::pair<int, int>, BspTree<ExactKernel>> trees;  // one tree per mesh
+    auto it = trees.find({kind, sc});
+    if (it == trees.end()) {
+      const auto& m = raycases::leak_mesh(kind, sc);
+      Scene<mpq_class> scene;
+      for (const auto& f : m.faces) {
+        Polygon3<mpq_class> poly;
+        for (std::size_t i : f) poly.push_back({m.points[i][0], m.points[i][1], m.points[i][2]});
+        scene.polygons.push_back(std::move(poly));
+      }
+      it = trees.emplace(std::pair<int, int>{kind, sc}, BspTree<ExactKernel>(ExactKernel{}, scene, BspOptions{})).first;
     }
     const auto q = leak_far_end(c);
-    const BspTree<ExactKernel> tree(ExactKernel{}, scene, BspOptions{});
-    return tree.visible({c[2], c[3], c[4]}, {q.x, q.y, q.z});
+    return it->second.visible({c[2], c[3], c[4]}, {q.x, q.y, q.z});
   }
   // libFuzzer: besides the generic invariants, visible and bsp_visible agree under exact.
   int check_invariants(const double* c) const override {

@@ -44,11 +44,12 @@ TEST(Cli, EvalOpensMeshesOnlyUnderAllowedDirectories) {
     f << R"({"op":"depth_complexity","scene":{"mesh":")" << (mesh / "quad.off").string() << R"("},"origin":[0.5,0.5,1],"direction":[0,0,-1]})"
       << "\n";
   }
-  // Run from the root directory: the mesh is outside the current one unless allowed.
-  const std::string in = " < " + (dir / "in.jsonl").string();
-  const auto refused = nlohmann::json::parse(run("cd / && " + cli + " eval" + in).out);
+  // Run from a sibling directory: the mesh is outside the current one unless allowed.
+  std::filesystem::create_directories(dir / "cwd");
+  const std::string in = " < " + (dir / "in.jsonl").string(), cd = "cd " + (dir / "cwd").string() + " && ";
+  const auto refused = nlohmann::json::parse(run(cd + cli + " eval" + in).out);
   EXPECT_EQ(refused["error"]["code"], "bad_argument") << refused.dump();
-  const ProcessResult r = run("cd / && " + cli + " eval --allow-files " + dir.string() + " --allow-files /nonexistent-dir" + in);
+  const ProcessResult r = run(cd + cli + " eval --allow-files " + mesh.string() + " --allow-files /nonexistent-dir" + in);
   EXPECT_EQ(r.status, 0);
   EXPECT_EQ(nlohmann::json::parse(r.out)["count"], 1) << r.out;
 }

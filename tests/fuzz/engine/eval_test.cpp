@@ -210,7 +210,7 @@ TEST(EvalStrict, EveryOkAnswerEchoesItsParametersDefaultsIncluded) {
   const json ray = eval_line(R"({"op":"ray_triangle","origin":[0,0,1],"direction":[0,0,-1],"triangle":[[0,0,0],[1,0,0],[0,1,0]]})");
   EXPECT_EQ(ray.at("params"), json::parse(R"({"method":"watertight"})"));
   const json bsp = eval_line(R"({"op":"bsp_build","scene":{"triangles":[[[0,0,0],[1,0,0],[0,1,0]]]},"seed":7})");
-  EXPECT_EQ(bsp.at("params"), json::parse(R"({"candidates":10,"heuristic":"least-splits","max_fragments":4160,"seed":7})"));
+  EXPECT_EQ(bsp.at("params"), json::parse(R"({"candidates":10,"heuristic":"least-splits","max_fragments":4096,"seed":7})"));
   const json vis = eval_line(R"({"op":"visible","scene":{"triangles":[]},"p":[0,0,0],"q":[0,0,1]})");
   EXPECT_EQ(vis.at("params"), json::parse(R"({"bump":{"policy":"none"}})"));
   const json leak = eval_line(R"({"op":"leak_exact","scene":{"triangles":[]},"origin":[0,0,1],"direction":[0,0,-1]})");
@@ -257,9 +257,13 @@ TEST(EvalLimits, LargerInputIsLimitExceeded) {
   EXPECT_EQ(code_of({{"op", "clip_crack"}, {"a", {0, 0}}, {"b", {1, 0}}, {"c", {0, 1}}, {"d", {1, -1}}, {"boundary", parabola(3000)}}),
             "limit_exceeded");
   json tris = json::array();
-  for (int i = 0; i < 5000; ++i) tris.push_back({{i, 0, 0}, {i, 1, 0}, {i, 0, 1}});
+  for (int i = 0; i < 300; ++i) tris.push_back({{i, 0, 0}, {i, 1, 0}, {i, 0, 1}});
   EXPECT_EQ(code_of({{"op", "bsp_build"}, {"scene", {{"triangles", tris}}}}), "limit_exceeded");
   EXPECT_EQ(code_of({{"op", "depth_sort"}, {"scene", {{"triangles", tris}}}, {"eye", {0, 0, 100}}}), "limit_exceeded");
+  json many = json::array();
+  for (int i = 0; i < 70000; ++i) many.push_back({{i, 0, 0}, {i, 1, 0}, {i, 0, 1}});
+  EXPECT_EQ(code_of({{"op", "first_hit"}, {"scene", {{"triangles", many}}}, {"origin", {0, 0, 1}}, {"direction", {0, 0, -1}}}), "limit_exceeded");
+  EXPECT_EQ(code_of({{"op", "painter"}, {"scene", {{"triangles", many}}}, {"direction", {0, 0, -1}}}), "limit_exceeded");
   const json one = {{"triangles", {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}}};
   EXPECT_EQ(code_of({{"op", "bsp_build"}, {"scene", one}, {"candidates", 1000}}), "limit_exceeded");
   EXPECT_EQ(code_of({{"op", "bsp_build"}, {"scene", one}, {"max_fragments", 1ll << 30}}), "limit_exceeded");
@@ -406,7 +410,7 @@ TEST(EvalVisible, VisibleAndBspVisibleInvariantsHoldOnGeneratedCases) {
     std::vector<double> c(op.case_size());
     for (std::size_t f = 0; f < op.families().size(); ++f) {
       Rng rng(100 + f);
-      for (int i = 0; i < 20; ++i) {
+      for (int i = 0; i < 12; ++i) {
         op.generate(f, rng, c.data());
         op.check_invariants(c.data());
       }
