@@ -8,6 +8,7 @@ add_library(sightline_engine STATIC
   engine/kernel_spec.cpp
   engine/mesh_io.cpp
   engine/op.cpp
+  engine/request.cpp
   engine/scene_io.cpp
   engine/shrink.cpp
   ops/predicate_ops.cpp
