@@ -19,8 +19,8 @@ struct OrientationMap {
   Sign at(int x, int y) const { return cells[static_cast<std::size_t>(y) * size + x]; }
 };
 
-// `step` is 2^-53 for double and 2^-24 for float (so that every p is a float there).
-// `to_ft` converts a double coordinate to the kernel's number type.
+// `step` is 2^-53 for double and 2^-24 for float (so that every p is a float there); each
+// coordinate reaches the kernel through k.number.
 template <class K>
 OrientationMap orientation_map(const K& k, double step) {
   OrientationMap map;

@@ -8,10 +8,8 @@ namespace sightline {
 // A predicate answers with a sign, never with a raw number (CGAL's convention).
 enum class Sign : signed char { negative = -1, zero = 0, positive = 1 };
 
-// Domain aliases, as CGAL has them; they are the same type.
+// A domain alias, as CGAL has it; the same type.
 using Orientation = Sign;
-using OrientedSide = Sign;
-using Comparison = Sign;
 
 constexpr int to_int(Sign s) noexcept { return static_cast<int>(s); }
 

@@ -3,7 +3,6 @@
 #include <cctype>
 #include <cmath>
 
-#include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/predicates/rounding.hpp>
 
 namespace sightline::io {
@@ -159,6 +158,5 @@ json coordinate(const mpq_class& q) {
   return q.get_str();
 }
 
-json hex(double x) { return hexfloat(x); }
 
 }  // namespace sightline::io

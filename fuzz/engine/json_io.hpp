@@ -37,8 +37,6 @@ std::vector<std::vector<mpq_class>> parse_points(const json& v, std::size_t coun
 // A coordinate as the protocol writes it: a JSON number when it is exactly a double,
 // a rational string otherwise.
 json coordinate(const mpq_class& q);
-// A double as a bit-exact hex-float string, for counterexamples.
-json hex(double x);
 
 // Converts parsed coordinates into a kernel's points, recording inexact conversions.
 template <class K>

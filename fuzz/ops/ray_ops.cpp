@@ -261,8 +261,8 @@ class LeakCaseOp : public RayOp {
 
  protected:
   virtual std::uint32_t compare_double(const DoubleKernel& k, const double* c) const = 0;
-  // One dispatch per kernel type (templates cannot be virtual): every op implements run<K>
-  // through this hook.
+  // One dispatch per kernel type (templates cannot be virtual): run<K> calls compare(k, c),
+  // which calls the compare_* override for K.
   template <class K>
   std::uint32_t compare(const K& k, const double* c) const;
   virtual std::uint32_t compare_float(const FloatKernel&, const double*) const = 0;
@@ -284,7 +284,7 @@ std::uint32_t LeakCaseOp::compare(const K& k, const double* c) const {
   else return compare_epeck(k, c);
 }
 
-// CRTP: Derived::template outcome<K>(k, c) gives the mask; this fills in the virtual hooks.
+// CRTP: Derived::mask(k, c) gives the outcome mask; this fills in the compare_* overrides.
 template <class Derived>
 class LeakCaseOpT : public LeakCaseOp {
  protected:

@@ -26,7 +26,8 @@ struct FloatKernel : NaiveKernelBase<FloatKernel, float> {
   //   Tag: Exact. A product of two floats (24-bit mantissas) is exact in double (53 bits,
   //   and float's exponent range squared stays inside double's normal range), and the
   //   rounded difference of two doubles has the sign of the exact one.
-  //   Range: finite floats (a NaN or an infinity throws non_finite_result).
+  //   Range: finite floats. A NaN operand throws non_finite_result; an infinite one gives
+  //   the sign of the double expression (inf - inf is NaN and throws, otherwise +-inf's sign).
   //   Source: Woop, Benthin, Wald 2013, section 4 (the double fallback), made unconditional.
   Sign det2_sign(float ax, float ay, float bx, float by) const {
     const double v = static_cast<double>(ax) * by - static_cast<double>(ay) * bx;

@@ -77,8 +77,6 @@ class Bvh {
     }
   }
 
-  bool crosses(const Ray3<FT>& ray, const Box3<FT>& b, const std::optional<FT>& tmax) const { return entry(ray, b, tmax).has_value(); }
-
   // The conservative slab test (see the header comment): the widened entry parameter, or
   // nothing when the ray (t in (0, tmax)) cannot cross the box.
   std::optional<FT> entry(const Ray3<FT>& ray, const Box3<FT>& b, const std::optional<FT>& tmax) const {

@@ -72,7 +72,6 @@ class RayScene {
   const FT& unit_roundoff() const { return u_; }
   RayMethod method() const { return method_; }
   const std::vector<Triangle3<FT>>& triangles() const { return plain_; }
-  const std::vector<SceneTriangle<FT>>& scene_triangles() const { return tris_; }
 
   FirstHit<FT> first_hit(const Ray3<FT>& ray) const {
     const PreparedRay<FT> r = prepare_ray(ray, method_, k_);
