@@ -106,7 +106,7 @@ struct SpawnStats {
 template <class K>
 double ulps_of(const K& k, const mpq_class& offset, const mpq_class& scale) {
   // ulp(scale) = 2^(floor(log2 scale)) * 2u.
-  const double u = k.to_double(unit_roundoff(k));
+  const double u = k.to_double(k.unit_roundoff());
   const double sc = scale.get_d();
   if (sc == 0) return 0;
   const double ulp = std::ldexp(1.0, std::ilogb(sc)) * 2 * u;
@@ -142,7 +142,7 @@ std::pair<double, double> minimal_offset_ratio(const K& k, long long n) {
   Rng rng(7);
   double c[raycases::spawn_case_size];
   std::vector<double> ratios;
-  const FT u = unit_roundoff(k);
+  const FT u = k.unit_roundoff();
   for (long long i = 0; i < n; ++i) {
     raycases::generate_spawn(rng, 1 + static_cast<int>(i % 2), c);
     auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };

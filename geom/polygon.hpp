@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
 #include <sightline/predicates/sign.hpp>
@@ -15,10 +16,10 @@ namespace sightline {
 
 // Twice the signed area of a polygon (shoelace), positive when counter-clockwise. A
 // construction: exact in exact kernels, rounded in the others.
-template <class FT>
-FT twice_signed_area(const std::vector<Point2<FT>>& p) {
+template <Kernel K, class FT = typename K::FT>
+FT twice_signed_area(const K& k, const std::vector<Point2<FT>>& p) {
   if (p.empty()) throw Error(ErrorCode::degenerate, "twice_signed_area: empty polygon");
-  FT s = FT(p[0].x - p[0].x);  // zero of FT's own precision (an mpfr:N zero needs its N)
+  FT s = k.zero();
   for (std::size_t i = 0, n = p.size(); i < n; ++i) {
     const auto& a = p[i];
     const auto& b = p[(i + 1) % n];
@@ -32,7 +33,7 @@ FT twice_signed_area(const std::vector<Point2<FT>>& p) {
 // vertices, collinear vertices, reflex vertices and polygons that wind more than once
 // (pentagrams): Error(degenerate) for fewer than 3 vertices or a zero-area boundary,
 // Error(bad_argument) for a non-convex one. O(n²) orient2d calls.
-template <class K>
+template <Kernel K>
 Sign convex_orientation(const K& k, const std::vector<Point2<typename K::FT>>& b) {
   const std::size_t n = b.size();
   if (n < 3) throw Error(ErrorCode::degenerate, "boundary: a convex polygon needs at least 3 vertices, got " + std::to_string(n));
@@ -58,7 +59,7 @@ Sign convex_orientation(const K& k, const std::vector<Point2<typename K::FT>>& b
 // the area. Decided by exact comparisons of the stored coordinates and by orient2d on the
 // stored points. Fewer than 3 remaining vertices means the polygon had no area: returns
 // empty. V has a member `point` (a Point2) and is otherwise carried along.
-template <class K, class V>
+template <Kernel K, class V>
 std::vector<V> remove_degenerate_vertices(const K& k, std::vector<V> poly) {
   auto same = [&](const V& a, const V& b) {
     return k.compare(a.point.x, b.point.x) == Sign::zero && k.compare(a.point.y, b.point.y) == Sign::zero;

@@ -534,7 +534,7 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
                                    std::array<RatPolygon, 2>* results = nullptr) {
     using FT = typename K::FT;
     using P = Point2<FT>;
-    const FT zero = FT(v[0].x - v[0].x), one = k.number(1.0);
+    const FT zero = k.zero(), one = k.one();
     const auto t1 = make_clip_polygon<P, FT>({v[0], v[1], v[2]}, {{zero}, {zero}, {one}});
     const auto t2 = make_clip_polygon<P, FT>({v[1], v[0], v[3]}, {{zero}, {zero}, {one}});
     SharedCuts<K> out;

@@ -695,7 +695,7 @@ class BumpOp final : public SpawnCaseOp {
       FT eps = k.number(0.0);
       if (req.contains("epsilon")) eps = epsilon_of(json{{"epsilon", req["epsilon"]}}, policy, conv);
       else if (uses_epsilon(policy)) throw Error(ErrorCode::bad_argument, "epsilon: the " + std::string(to_string(policy)) + " policy needs an epsilon");
-      return json{{"point", point_json(k, bump_origin(k, policy, SurfacePoint<FT>{p, n, err}, w, eps, unit_roundoff(k)))}};
+      return json{{"point", point_json(k, bump_origin(k, policy, SurfacePoint<FT>{p, n, err}, w, eps, k.unit_roundoff()))}};
     });
   }
   json example_request() const override { return {{"policy", "normal"}, {"point", {1, 2, 3}}, {"normal", {0, 0, 2}}, {"epsilon", 0.125}}; }

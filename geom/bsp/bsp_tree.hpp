@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/bsp/split.hpp>
 #include <sightline/geom/scene.hpp>
 #include <sightline/predicates/error.hpp>
@@ -54,7 +55,7 @@ struct BspCell {
   Sign side;
 };
 
-template <class K>
+template <Kernel K>
 class BspTree {
  public:
   using FT = typename K::FT;
@@ -264,9 +265,8 @@ class BspTree {
   }
 
   Sign eye_side_direction(std::size_t node, const Vector3<FT>& d) const {
-    return negate(k_.dot_sign(planes_[nodes_[node].plane].equation.normal, d));
+    return opposite(k_.dot_sign(planes_[nodes_[node].plane].equation.normal, d));
   }
-  static Sign negate(Sign s) { return s == Sign::positive ? Sign::negative : (s == Sign::negative ? Sign::positive : Sign::zero); }
 
   // In-order traversal: the far side, the node, the near side (reversed for front to back).
   template <class EyeSide>

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/clip/cut.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
@@ -39,7 +40,7 @@ struct SegmentBspStats {
   std::size_t nodes = 0, fragments = 0, depth = 0, splits = 0;
 };
 
-template <class K>
+template <Kernel K>
 class SegmentBsp {
  public:
   using FT = typename K::FT;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/clip/cut.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
@@ -54,7 +55,7 @@ Point2<FT> drop_axis(const Point3<FT>& p, int axis) {
 }
 
 // Whether three points are collinear in 3D: all three coordinate projections degenerate.
-template <class K>
+template <Kernel K>
 bool collinear3(const K& k, const Point3<typename K::FT>& a, const Point3<typename K::FT>& b, const Point3<typename K::FT>& c) {
   for (int axis = 0; axis < 3; ++axis)
     if (k.orient2d(drop_axis(a, axis), drop_axis(b, axis), drop_axis(c, axis)) != Sign::zero) return false;
@@ -64,7 +65,7 @@ bool collinear3(const K& k, const Point3<typename K::FT>& a, const Point3<typena
 // The plane of polygon `poly` (index `index`, for messages). Checks what the scene formats
 // promise: at least three vertices, not all collinear, planar, convex (non-strictly).
 // Throws Error(wrong_arity | degenerate | bad_argument) naming the polygon otherwise.
-template <class K>
+template <Kernel K>
 SourcePlane<typename K::FT> source_plane(const K& k, const Polygon3<typename K::FT>& poly, std::size_t index) {
   using FT = typename K::FT;
   const std::string name = "polygon " + std::to_string(index);
@@ -101,7 +102,7 @@ SourcePlane<typename K::FT> source_plane(const K& k, const Polygon3<typename K::
 }
 
 // Every polygon's plane, in scene order.
-template <class K>
+template <Kernel K>
 std::vector<SourcePlane<typename K::FT>> source_planes(const K& k, const Scene<typename K::FT>& scene) {
   std::vector<SourcePlane<typename K::FT>> out;
   out.reserve(scene.polygons.size());
@@ -114,7 +115,7 @@ enum class PlaneSide { front, back, coplanar, straddling };
 
 // Classifies `poly` against plane `h` (exact predicates on the stored vertices); the
 // vertex signs go to `signs` for split().
-template <class K>
+template <Kernel K>
 PlaneSide classify(const K& k, const PlaneThroughPoints<typename K::FT>& h, const Polygon3<typename K::FT>& poly,
                    std::vector<Sign>& signs) {
   signs.resize(poly.size());
@@ -133,7 +134,7 @@ PlaneSide classify(const K& k, const PlaneThroughPoints<typename K::FT>& h, cons
 // Splits a straddling polygon with vertex signs `signs` against plane `h` into its front
 // and back parts. Vertices on the plane go to both; each crossing edge gets its canonical
 // cut (the same bits from both sides and from every polygon sharing the edge).
-template <class K>
+template <Kernel K>
 void split_polygon(const K& k, const Plane3<typename K::FT>& h, const Polygon3<typename K::FT>& poly,
                    const std::vector<Sign>& signs, Polygon3<typename K::FT>& front, Polygon3<typename K::FT>& back) {
   using FT = typename K::FT;

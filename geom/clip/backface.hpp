@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
 #include <sightline/predicates/sign.hpp>
@@ -34,7 +35,7 @@ inline const char* to_string(Facing f) {
 // Checks that a polygon has at least 3 vertices, not all collinear, all on one plane:
 // Error(wrong_arity / degenerate / bad_argument) otherwise. Decided by the kernel's
 // predicates (call it with an exact or filtered kernel to validate input exactly).
-template <class K>
+template <Kernel K>
 void check_planar_polygon(const K& k, const std::vector<Point3<typename K::FT>>& p) {
   using P2 = Point2<typename K::FT>;
   const std::size_t n = p.size();
@@ -58,7 +59,7 @@ void check_planar_polygon(const K& k, const std::vector<Point3<typename K::FT>>&
 
 // The facing of a planar polygon (see check_planar_polygon; not re-checked here) seen
 // from `eye`, tested against the plane through vertex `vertex`.
-template <class K>
+template <Kernel K>
 Facing backface(const K& k, const std::vector<Point3<typename K::FT>>& p, const Point3<typename K::FT>& eye, std::size_t vertex = 0) {
   using FT = typename K::FT;
   const std::size_t n = p.size();

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstddef>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
@@ -30,7 +31,7 @@ template <class FT> std::array<const FT*, 4> coords(const Point4<FT>& p) { retur
 }  // namespace detail
 
 // Lexicographic comparison of two points by exact comparisons of their stored coordinates.
-template <class K, class P>
+template <Kernel K, class P>
 Sign compare_lexicographic(const K& k, const P& a, const P& b) {
   const auto ca = detail::coords(a), cb = detail::coords(b);
   for (std::size_t i = 0; i < ca.size(); ++i)
@@ -80,7 +81,7 @@ struct CanonicalCut {
 // signs as decided by the caller's predicates (which, for an inexact kernel, may disagree
 // with the signs of the rounded fa, fb: then t is clamped to [0, 1], so the cut stays on
 // the edge). Throws Error(degenerate) if fa − fb is zero (no crossing to cut).
-template <class K, class P>
+template <Kernel K, class P>
 CanonicalCut<typename K::FT> canonical_cut(const K& k, const P& a, const P& b, const typename K::FT& fa,
                                            const typename K::FT& fb) {
   using FT = typename K::FT;
@@ -90,8 +91,8 @@ CanonicalCut<typename K::FT> canonical_cut(const K& k, const P& a, const P& b, c
   const FT den = FT(f0 - f1);
   if (k.sign(den) == Sign::zero) throw Error(ErrorCode::degenerate, "canonical_cut: the edge does not cross the plane");
   FT t = FT(f0 / den);
-  if (k.sign(t) == Sign::negative) t = FT(f0 - f0);  // 0
-  else if (k.compare(t, FT(den / den)) == Sign::positive) t = FT(den / den);  // 1
+  if (k.sign(t) == Sign::negative) t = k.zero();
+  else if (k.compare(t, k.one()) == Sign::positive) t = k.one();
   return {from_a, t};
 }
 

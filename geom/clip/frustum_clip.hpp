@@ -12,6 +12,7 @@
 // outside-boundary, spurious-empty, wrong-attribute, duplicate-vertex).
 #pragma once
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/clip/sutherland_hodgman.hpp>
 
 namespace sightline {
@@ -20,7 +21,7 @@ enum class DepthRange { gl, zero_to_one };  // −w ≤ z ≤ w, or 0 ≤ z ≤ 
 
 // The sign of a homogeneous point against plane `plane` (0..5 as listed above): positive
 // inside. Exact in every kernel (a comparison of stored numbers; negation is exact).
-template <class K>
+template <Kernel K>
 Sign frustum_side(const K& k, const Point4<typename K::FT>& p, int plane, DepthRange depth) {
   using FT = typename K::FT;
   switch (plane) {
@@ -33,7 +34,7 @@ Sign frustum_side(const K& k, const Point4<typename K::FT>& p, int plane, DepthR
   }
 }
 
-template <class K>
+template <Kernel K>
 ClipPolygon<Point4<typename K::FT>, typename K::FT> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, typename K::FT> polygon,
                                                                 DepthRange depth = DepthRange::gl,
                                                                 InsidePolicy policy = InsidePolicy::closed) {

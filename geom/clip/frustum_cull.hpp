@@ -13,6 +13,7 @@
 #include <array>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/clip/cut.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
@@ -38,7 +39,7 @@ struct Sphere3 {
   FT radius;
 };
 
-template <class K>
+template <Kernel K>
 bool cull_polygon(const K& k, const Frustum<typename K::FT>& f, const std::vector<Point3<typename K::FT>>& polygon) {
   if (polygon.empty()) throw Error(ErrorCode::wrong_arity, "polygon: no vertices");
   for (const auto& h : f.planes) {
@@ -55,7 +56,7 @@ bool cull_polygon(const K& k, const Frustum<typename K::FT>& f, const std::vecto
 
 // The box is outside a plane iff its corner farthest along the normal (the "p-vertex")
 // is: choose each coordinate of that corner by the sign of the normal's component.
-template <class K>
+template <Kernel K>
 bool cull_box(const K& k, const Frustum<typename K::FT>& f, const Box3<typename K::FT>& box) {
   for (int axis = 0; axis < 3; ++axis)
     if (k.compare_coordinate(box.min, box.max, axis) == Sign::positive)
@@ -69,7 +70,7 @@ bool cull_box(const K& k, const Frustum<typename K::FT>& f, const Box3<typename 
   return false;
 }
 
-template <class K>
+template <Kernel K>
 bool cull_sphere(const K& k, const Frustum<typename K::FT>& f, const Sphere3<typename K::FT>& s) {
   using FT = typename K::FT;
   if (k.sign(s.radius) == Sign::negative) throw Error(ErrorCode::bad_argument, "sphere: negative radius");
@@ -83,7 +84,7 @@ bool cull_sphere(const K& k, const Frustum<typename K::FT>& f, const Sphere3<typ
 }
 
 // A frustum's planes must have non-zero normals.
-template <class K>
+template <Kernel K>
 void check_frustum(const K& k, const Frustum<typename K::FT>& f) {
   for (std::size_t i = 0; i < f.planes.size(); ++i) {
     const auto& n = f.planes[i].normal;

@@ -11,11 +11,12 @@
 // duplicate-vertex, spurious-empty; behind-near-plane counts vertices with z > zn).
 #pragma once
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/clip/sutherland_hodgman.hpp>
 
 namespace sightline {
 
-template <class K>
+template <Kernel K>
 ClipPolygon<Point3<typename K::FT>, typename K::FT> clip_near(const K& k, const ClipPolygon<Point3<typename K::FT>, typename K::FT>& polygon,
                                                              const typename K::FT& zn, InsidePolicy policy = InsidePolicy::closed) {
   using FT = typename K::FT;

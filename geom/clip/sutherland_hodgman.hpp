@@ -72,7 +72,7 @@ ClipPolygon<P, FT> make_clip_polygon(const std::vector<P>& points, const std::ve
 // If the rounded values fa and fb are equal (an inexact kernel whose predicate saw a
 // crossing its rounded values cannot resolve), the cut is the lexicographically first
 // endpoint: still the same for both polygons that share the edge.
-template <class K, class P>
+template <Kernel K, class P>
 ClipVertex<P, typename K::FT> cut_vertex(const K& k, const ClipVertex<P, typename K::FT>& a, const ClipVertex<P, typename K::FT>& b,
                                          const typename K::FT& fa, const typename K::FT& fb) {
   if (k.compare(fa, fb) == Sign::zero) return compare_lexicographic(k, a.point, b.point) != Sign::positive ? a : b;
@@ -97,7 +97,7 @@ inline bool strictly_opposite(Sign a, Sign b) {
 //               evaluated the same way for equal points (the canonical cut needs it);
 //   snap(v)  -> void, puts a cut vertex exactly on the boundary where the boundary is a
 //               coordinate equation (z = zn, x = w), else does nothing.
-template <class K, class P, class Side, class Value, class Snap>
+template <Kernel K, class P, class Side, class Value, class Snap>
 ClipPolygon<P, typename K::FT> clip_pass(const K& k, const ClipPolygon<P, typename K::FT>& in, Side&& side, Value&& value, Snap&& snap,
                                          InsidePolicy policy) {
   using FT = typename K::FT;
@@ -139,7 +139,7 @@ struct Clip2dOptions {
 // convex_orientation). The result keeps the subject's orientation; with a non-convex
 // subject it may have zero-width bridges along the boundary (Sutherland–Hodgman's
 // single-polygon output).
-template <class K>
+template <Kernel K>
 ClipPolygon<Point2<typename K::FT>, typename K::FT> clip2d(const K& k, ClipPolygon<Point2<typename K::FT>, typename K::FT> subject,
                                                           const std::vector<Point2<typename K::FT>>& boundary, Clip2dOptions options = {}) {
   using FT = typename K::FT;

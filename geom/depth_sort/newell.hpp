@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/bsp/bsp_tree.hpp>
 #include <sightline/geom/bsp/split.hpp>
 #include <sightline/geom/depth_sort/view.hpp>
@@ -46,7 +47,7 @@ struct DepthSortOptions {
   std::size_t max_steps = 0;      // 0: 64 n² + 65536 pair tests
 };
 
-template <class K>
+template <Kernel K>
 class NewellSort {
  public:
   using FT = typename K::FT;
@@ -149,7 +150,7 @@ class NewellSort {
   // Tests 4 and 5: P entirely on the far side of Q's plane, or Q entirely on the eye's
   // side of P's plane (closed sides).
   bool plane_tests(const Item& p, const Item& q) const {
-    if (all_on_side(q.fragment.source, p, negate(q.eye))) return true;
+    if (all_on_side(q.fragment.source, p, opposite(q.eye))) return true;
     return all_on_side(p.fragment.source, q, p.eye);
   }
   bool all_on_side(std::size_t plane, const Item& it, Sign side) const {
@@ -232,7 +233,7 @@ class NewellSort {
 };
 
 // Convenience: Newell's sort of `scene` for `view`.
-template <class K>
+template <Kernel K>
 DepthSortResult<typename K::FT> newell_sort(const K& k, const Scene<typename K::FT>& scene, const View<typename K::FT>& view,
                                             const DepthSortOptions& opt = {}) {
   return NewellSort<K>(k, view).run(scene, opt);

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/bsp/split.hpp>
 #include <sightline/geom/depth_sort/view.hpp>
 #include <sightline/geom/scene.hpp>
@@ -18,7 +19,7 @@ namespace sightline {
 enum class PainterKey { centroid, min, max };
 
 // Polygon indices of `scene` painted back to front (decreasing key; ties keep scene order).
-template <class K>
+template <Kernel K>
 std::vector<std::size_t> painter_order(const K& k, const Scene<typename K::FT>& scene, const View<typename K::FT>& view,
                                        PainterKey key) {
   using FT = typename K::FT;

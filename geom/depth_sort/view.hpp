@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/bsp/split.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/geom/scene.hpp>
@@ -27,15 +28,13 @@ struct View {
   Vector3<FT> right, up;    // the screen frame: axis, right, up are linearly independent
 };
 
-inline Sign negate(Sign s) { return s == Sign::positive ? Sign::negative : (s == Sign::negative ? Sign::positive : Sign::zero); }
-
 namespace detail {
 // The view of `axis` with right = axis × e for the first coordinate axis e not parallel to
 // it, and up = right × axis.
-template <class K>
+template <Kernel K>
 View<typename K::FT> with_frame(const K& k, bool at_infinity, const Point3<typename K::FT>& eye, const Vector3<typename K::FT>& axis) {
   using FT = typename K::FT;
-  const FT zero = FT(axis.x - axis.x), one = FT(zero + k.number(1));
+  const FT zero = k.zero(), one = k.one();
   const Vector3<FT> axes[3] = {{zero, zero, one}, {zero, one, zero}, {one, zero, zero}};
   for (const auto& e : axes) {
     const Vector3<FT> r = cross(axis, e);
@@ -55,10 +54,10 @@ FT view_depth(const View<FT>& v, const Point3<FT>& p) {
 // A view from eye point `eye` looking at the scene's centroid (the axis is N times the
 // centroid minus the eye, so no division is needed). Throws Error(degenerate) when some
 // vertex is not strictly in front of the eye, or the scene is empty.
-template <class K>
+template <Kernel K>
 View<typename K::FT> view_from_eye(const K& k, const Scene<typename K::FT>& scene, const Point3<typename K::FT>& eye) {
   using FT = typename K::FT;
-  Vector3<FT> sum{FT(eye.x - eye.x), FT(eye.x - eye.x), FT(eye.x - eye.x)};
+  Vector3<FT> sum{k.zero(), k.zero(), k.zero()};
   std::size_t count = 0;
   for (const auto& poly : scene.polygons)
     for (const auto& p : poly) sum = sum + (p - eye), ++count;
@@ -72,27 +71,27 @@ View<typename K::FT> view_from_eye(const K& k, const Scene<typename K::FT>& scen
 }
 
 // A view along direction d at infinity. Throws Error(degenerate) for d = 0.
-template <class K>
+template <Kernel K>
 View<typename K::FT> view_from_direction(const K& k, const Vector3<typename K::FT>& d) {
   return detail::with_frame(k, true, Point3<typename K::FT>{d.x, d.y, d.z}, d);
 }
 
 // The side of the plane the eye is on (zero: the eye is in the plane, which it sees edge-on).
-template <class K>
+template <Kernel K>
 Sign eye_side(const K& k, const View<typename K::FT>& v, const SourcePlane<typename K::FT>& h) {
   if (!v.at_infinity) return k.side_of_plane(h.through, v.eye);
-  return negate(k.dot_sign(h.equation.normal, v.axis));
+  return opposite(k.dot_sign(h.equation.normal, v.axis));
 }
 
 // The side of the plane through the eye (or parallel to the rays) and the points a, b on
 // which x lies; zero when the plane is degenerate (check edge_plane_is_proper first).
-template <class K>
+template <Kernel K>
 Sign edge_plane_side(const K& k, const View<typename K::FT>& v, const Point3<typename K::FT>& a,
                      const Point3<typename K::FT>& b, const Point3<typename K::FT>& x) {
   if (!v.at_infinity) return k.orient3d(v.eye, a, b, x);
   return k.orient3d(a, b, a + v.axis, x);
 }
-template <class K>
+template <Kernel K>
 bool edge_plane_is_proper(const K& k, const View<typename K::FT>& v, const Point3<typename K::FT>& a,
                           const Point3<typename K::FT>& b) {
   if (!v.at_infinity) return !collinear3(k, v.eye, a, b);
@@ -101,7 +100,7 @@ bool edge_plane_is_proper(const K& k, const View<typename K::FT>& v, const Point
 
 // Screen coordinates of p (central projection onto the plane at depth 1, or the parallel
 // projection). Throws Error(degenerate) for a point not in front of the eye.
-template <class K>
+template <Kernel K>
 Point2<typename K::FT> screen_point(const K& k, const View<typename K::FT>& v, const Point3<typename K::FT>& p) {
   using FT = typename K::FT;
   if (v.at_infinity) {

@@ -32,6 +32,10 @@ struct CgalKernelBase {
   using P3 = typename CK::Point_3;
   static constexpr PrecisionTag predicate_tag = PrecisionTag::exact;
 
+  // zero, one — the constants in FT.
+  FT zero() const { return FT(0); }
+  FT one() const { return FT(1); }
+
   static Sign from_cgal(CGAL::Sign s) { return s == CGAL::POSITIVE ? Sign::positive : (s == CGAL::NEGATIVE ? Sign::negative : Sign::zero); }
   static P2 cgal(const Point2<FT>& p) { return P2(p.x, p.y); }
   static P3 cgal(const Point3<FT>& p) { return P3(p.x, p.y, p.z); }
@@ -107,17 +111,20 @@ struct CgalEpickKernel : CgalKernelBase<CGAL::Epick> {
   std::string name() const { return "cgal-epick"; }
   double number(double x, bool* inexact = nullptr) const { return DoubleKernel{}.number(x, inexact); }
   double number(const mpq_class& q, bool* inexact = nullptr) const { return DoubleKernel{}.number(q, inexact); }
+  double unit_roundoff() const { return DoubleKernel{}.unit_roundoff(); }  // double constructions
   double to_double(double x) const { return x; }
   mpq_class to_rational(double x) const { return finite_to_rational(x); }
 };
 
 // CGAL's exact rational is mpq_class or Boost's gmp_rational, as CGAL was configured.
+namespace detail {
 template <class To, class From>
-To convert(const From& x) {
+To convert_rational(const From& x) {
   if constexpr (std::is_same_v<To, From>) return x;
   else if constexpr (std::is_same_v<From, mpq_class>) return To(x.get_mpq_t());
   else return mpq_class(x.backend().data());
 }
+}  // namespace detail
 
 // Epeck: lazy exact rationals (mpq_class underneath when CGAL uses gmpxx).
 struct CgalEpeckKernel : CgalKernelBase<CGAL::Epeck> {
@@ -131,11 +138,12 @@ struct CgalEpeckKernel : CgalKernelBase<CGAL::Epeck> {
   }
   FT number(const mpq_class& q, bool* inexact = nullptr) const {
     if (inexact) *inexact = false;
-    return FT(convert<CGAL::Epeck::FT::ET>(q));
+    return FT(detail::convert_rational<CGAL::Epeck::FT::ET>(q));
   }
+  FT unit_roundoff() const { return FT(0); }  // exact constructions
   double to_double(const FT& x) const { return round_to_double(to_rational(x)); }
   mpq_class to_rational(const FT& x) const {
-    return convert<mpq_class>(x.exact());
+    return detail::convert_rational<mpq_class>(x.exact());
   }
 };
 

@@ -1,5 +1,5 @@
-// What a kernel provides. Algorithms in geom/ take a kernel object (last, with a default)
-// and decide only through these predicates; a kernel that misses one fails to compile at
+// What a kernel provides. Algorithms in geom/ take the kernel object first (then their
+// inputs, then an options struct) and decide only through these predicates; a kernel that misses one fails to compile at
 // the algorithm that needs it, naming the missing requirement.
 #pragma once
 
@@ -36,6 +36,12 @@ concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<type
   { k.number(q, inexact) } -> std::same_as<typename K::FT>;
   { k.to_double(a) } -> std::same_as<double>;
   { k.to_rational(a) } -> std::same_as<mpq_class>;
+  // Constants of FT's own precision (an mpfr:N zero needs its N): 0, 1, and the unit
+  // roundoff u of the constructions (the largest power of two with fl(1 + u) == 1: 2^-24
+  // for float, 2^-53 for double, 2^-N for mpfr:N; 0 when constructions are exact).
+  { k.zero() } -> std::same_as<typename K::FT>;
+  { k.one() } -> std::same_as<typename K::FT>;
+  { k.unit_roundoff() } -> std::same_as<typename K::FT>;
   // Constructions: the field operations of FT, rounded to nearest in FT (float, double,
   // filtered, mpfr:N, cgal-epick) or exact (exact, cgal-epeck). geom/point.hpp composes
   // them into vector constructions; algorithms never decide on their results except

@@ -22,6 +22,7 @@ struct DoubleKernel : NaiveKernelBase<DoubleKernel, double> {
     return x;
   }
   double number(const mpq_class& q, bool* inexact = nullptr) const { return round_to_double(q, inexact); }
+  double unit_roundoff() const { return 0x1p-53; }  // 53-bit mantissa, round to nearest
   double to_double(double x) const { return x; }
   mpq_class to_rational(double x) const { return finite_to_rational(x); }
   Sign sign_of(double v) const { return naive_sign(v); }

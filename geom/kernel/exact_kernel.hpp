@@ -24,6 +24,7 @@ struct ExactKernel : NaiveKernelBase<ExactKernel, mpq_class> {
     if (inexact) *inexact = false;
     return q;
   }
+  mpq_class unit_roundoff() const { return mpq_class(0); }  // exact constructions
   double to_double(const mpq_class& x) const { return round_to_double(x); }
   mpq_class to_rational(const mpq_class& x) const { return x; }
   // det2_sign — Exact in every kernel: the sign of ax by - ay bx for four constructed numbers

@@ -20,6 +20,9 @@ struct FilteredKernel {
   // Conversions are the double kernel's: same coordinates, same rounding.
   double number(double x, bool* inexact = nullptr) const { return DoubleKernel{}.number(x, inexact); }
   double number(const mpq_class& q, bool* inexact = nullptr) const { return DoubleKernel{}.number(q, inexact); }
+  double zero() const { return 0.0; }
+  double one() const { return 1.0; }
+  double unit_roundoff() const { return DoubleKernel{}.unit_roundoff(); }  // double constructions
   double to_double(double x) const { return x; }
   mpq_class to_rational(double x) const { return finite_to_rational(x); }
 

@@ -18,6 +18,7 @@ struct FloatKernel : NaiveKernelBase<FloatKernel, float> {
 
   float number(double x, bool* inexact = nullptr) const { return round_to_float(x, inexact); }
   float number(const mpq_class& q, bool* inexact = nullptr) const { return round_to_float(q, inexact); }
+  float unit_roundoff() const { return 0x1p-24f; }  // 24-bit mantissa, round to nearest
   double to_double(float x) const { return x; }
   mpq_class to_rational(float x) const { return finite_to_rational(static_cast<double>(x)); }
   Sign sign_of(float v) const { return naive_sign(v); }

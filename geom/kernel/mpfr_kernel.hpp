@@ -32,6 +32,12 @@ class MpfrKernel : public NaiveKernelBase<MpfrKernel, MpfrNumber> {
     return MpfrNumber(bits_, x, inexact);
   }
   MpfrNumber number(const mpq_class& q, bool* inexact = nullptr) const { return MpfrNumber(bits_, q, inexact); }
+  // 2^-N: N-bit mantissas rounded to nearest (exact in N bits; MPFR's exponent range holds it).
+  MpfrNumber unit_roundoff() const {
+    mpz_class den;
+    mpz_ui_pow_ui(den.get_mpz_t(), 2, static_cast<unsigned long>(bits_));
+    return MpfrNumber(bits_, mpq_class(mpz_class(1), den));
+  }
   double to_double(const MpfrNumber& x) const { return x.to_double(); }
   mpq_class to_rational(const MpfrNumber& x) const { return x.to_rational(); }
   // det2_sign — Exact in every kernel: the sign of ax by - ay bx for four constructed numbers

@@ -46,6 +46,17 @@ template <class Derived, class FTType>
 struct NaiveKernelBase {
   using FT = FTType;
 
+  // zero, one — the constants in FT (through the derived kernel's number(), so an mpfr:N
+  // constant has N bits).
+  FT zero() const {
+    if constexpr (std::is_floating_point_v<FT>) return FT(0);
+    else return self().number(0.0);
+  }
+  FT one() const {
+    if constexpr (std::is_floating_point_v<FT>) return FT(1);
+    else return self().number(1.0);
+  }
+
   // sign, compare — Exact on the stored values: the sign of a, of a - b (no subtraction
   // is rounded: FT's comparison operators are exact).
   Sign sign(const FT& a) const { return self().sign_of(a); }

@@ -27,6 +27,7 @@
 
 #include <gmpxx.h>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/ray/ray.hpp>
 #include <sightline/predicates/error.hpp>
 
@@ -72,7 +73,7 @@ struct SurfacePoint {
 namespace detail {
 
 // x moved by `steps` ulps (taken as |x| 2u) in the direction of `side`.
-template <class K, class FT>
+template <Kernel K, class FT>
 FT ulp_step(const K& k, const FT& x, const FT& steps, const FT& u) {
   return FT(x + FT(FT(steps * k.abs(x)) * FT(k.number(2.0) * u)));
 }
@@ -80,8 +81,8 @@ FT ulp_step(const K& k, const FT& x, const FT& steps, const FT& u) {
 }  // namespace detail
 
 // The bumped origin of a ray leaving s in direction w. eps is read by absolute, relative and
-// normal; u is the kernel's unit roundoff (unit_roundoff(k)).
-template <class K, class FT = typename K::FT>
+// normal; u is the kernel's unit roundoff (k.unit_roundoff()).
+template <Kernel K, class FT = typename K::FT>
 Point3<FT> bump_origin(const K& k, BumpPolicy policy, const SurfacePoint<FT>& s, const Vector3<FT>& w, const FT& eps,
                        const FT& u) {
   const Point3<FT>& p = s.point;
@@ -99,7 +100,7 @@ Point3<FT> bump_origin(const K& k, BumpPolicy policy, const SurfacePoint<FT>& s,
     Point3<FT> o = p + d * n;
     if constexpr (!K::exact_constructions) {
       // One more step away from the surface per coordinate (pbrt's NextFloatUp/Down).
-      const FT one = k.number(1.0);
+      const FT one = k.one();
       auto away = [&](const FT& x, const FT& ni) {
         const Sign sn = k.sign(ni);
         if (sn == Sign::zero || k.sign(d) == Sign::zero) return x;
@@ -121,7 +122,7 @@ Point3<FT> bump_origin(const K& k, BumpPolicy policy, const SurfacePoint<FT>& s,
 // The exact minimal safe offset along n~ (to the side of w): the smallest lambda >= 0 found
 // by exact bisection (`steps` halvings of a bracket) such that self_hit(origin) is false for
 // origin = p + lambda n~ rounded in FT. Returns -1 when no lambda below 2^64 |p| + 1 is safe.
-template <class K, class SelfHit>
+template <Kernel K, class SelfHit>
 mpq_class minimal_safe_offset(const K& k, const SurfacePoint<typename K::FT>& s, const Vector3<typename K::FT>& w, SelfHit self_hit,
                               int steps = 64) {
   using FT = typename K::FT;

@@ -18,6 +18,7 @@
 #include <optional>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/ray/ray.hpp>
 #include <sightline/geom/scene.hpp>
 
@@ -28,14 +29,14 @@ struct Box3 {
   Point3<FT> lo, hi;
 };
 
-template <class K>
+template <Kernel K>
 class Bvh {
  public:
   using FT = typename K::FT;
   static constexpr std::size_t leaf_size = 4;
 
   Bvh(const K& k, const std::vector<Triangle3<FT>>& tris)
-      : k_(k), u_(unit_roundoff(k)), widen_(FT(k.number(2.0) * gamma_bound(k, u_, 3))) {
+      : k_(k), u_(k.unit_roundoff()), widen_(FT(k.number(2.0) * gamma_bound(k, u_, 3))) {
     order_.resize(tris.size());
     std::iota(order_.begin(), order_.end(), std::size_t{0});
     if (!tris.empty()) build(tris, 0, tris.size());
@@ -80,7 +81,7 @@ class Bvh {
   // The conservative slab test (see the header comment): the widened entry parameter, or
   // nothing when the ray (t in (0, tmax)) cannot cross the box.
   std::optional<FT> entry(const Ray3<FT>& ray, const Box3<FT>& b, const std::optional<FT>& tmax) const {
-    const FT zero = k_.number(0.0);
+    const FT zero = k_.zero();
     FT tnear = zero;
     std::optional<FT> tfar = tmax;
     for (int a = 0; a < 3; ++a) {
@@ -141,7 +142,7 @@ class Bvh {
     if (k_.compare(ext.y, component(ext, axis)) == Sign::positive) axis = 1;
     if (k_.compare(ext.z, component(ext, axis)) == Sign::positive) axis = 2;
     std::vector<FT>& key = key_;
-    if (key.size() != tris.size()) key.assign(tris.size(), k_.number(0.0));
+    if (key.size() != tris.size()) key.assign(tris.size(), k_.zero());
     for (std::size_t i = first; i < last; ++i) {
       const auto& t = tris[order_[i]];
       key[order_[i]] = FT(FT(component(t.a, axis) + component(t.b, axis)) + component(t.c, axis));

@@ -24,6 +24,7 @@
 // after the decision: t = ((a - o) . n) / (d . n).
 #pragma once
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/ray/ray.hpp>
 #include <sightline/geom/scene.hpp>
 
@@ -32,7 +33,7 @@ namespace sightline {
 namespace detail {
 
 // The sign of the perturbed edge: orient3d first, then the components of d x (Q - P).
-template <class K, class FT>
+template <Kernel K, class FT>
 Sign perturbed_edge_sign(const K& k, Sign s, const Vector3<FT>& d, const Point3<FT>& p, const Point3<FT>& q) {
   if (s != Sign::zero) return s;
   const Vector3<FT> e = q - p;
@@ -50,7 +51,7 @@ Sign perturbed_edge_sign(const K& k, Sign s, const Vector3<FT>& d, const Point3<
 // nothing of its own direction, and 5.6 % of the rays through a mesh vertex or edge then
 // missed the mesh. The loop ends after at most the exponent range of FT steps, since |d|
 // doubles each time. Computed once per ray.
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 Point3<FT> exact_line_point(const Ray3<FT>& ray, const K& k) {
   if (ray.end) return *ray.end;
   Vector3<FT> d = ray.direction;
@@ -68,7 +69,7 @@ Point3<FT> exact_line_point(const Ray3<FT>& ray, const K& k) {
 }
 
 // q is exact_line_point(ray, k) (prepared once per ray by prepare_ray).
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Point3<FT>& q, const Triangle3<FT>& tri, const K& k) {
   const TriangleHit<FT> miss = no_hit(k);
   const Point3<FT>& o = ray.origin;
@@ -86,7 +87,7 @@ TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Point3<FT>& q, con
   if (ray.end && k.orient3d_exact(tri.a, tri.b, tri.c, q) != s) return miss;     // t < 1
 
   // Constructions, after the decision.
-  const FT zero = k.number(0.0);
+  const FT zero = k.zero();
   TriangleHit<FT> hit{true, zero, zero, zero, zero, s};
   const Vector3<FT> n = cross(tri.b - tri.a, tri.c - tri.a);
   const FT dn = dot(ray.direction, n);
@@ -98,13 +99,13 @@ TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Point3<FT>& q, con
   if (k.sign(sum) != Sign::zero) {
     hit.b0 = FT(wa / sum), hit.b1 = FT(wb / sum), hit.b2 = FT(wc / sum);
   } else {
-    const FT third = FT(k.number(1.0) / k.number(3.0));
+    const FT third = FT(k.one() / k.number(3.0));
     hit.b0 = hit.b1 = hit.b2 = third;
   }
   return hit;
 }
 
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
   return exact_ray_triangle(ray, exact_line_point(ray, k), tri, k);
 }

@@ -9,12 +9,13 @@
 // Source: Möller and Trumbore, "Fast, minimum storage ray-triangle intersection", 1997.
 #pragma once
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/ray/ray.hpp>
 #include <sightline/geom/scene.hpp>
 
 namespace sightline {
 
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 TriangleHit<FT> moller_trumbore(const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
   const TriangleHit<FT> miss = no_hit(k);
   const Vector3<FT> e1 = tri.b - tri.a, e2 = tri.c - tri.a;
@@ -22,7 +23,7 @@ TriangleHit<FT> moller_trumbore(const Ray3<FT>& ray, const Triangle3<FT>& tri, c
   const FT det = dot(e1, p);
   const Sign sdet = k.sign(det);
   if (sdet == Sign::zero) return miss;  // the ray is parallel to the plane (as rounded)
-  const FT one = k.number(1.0);
+  const FT one = k.one();
   const FT inv = FT(one / det);
   const Vector3<FT> s = ray.origin - tri.a;
   const FT u = FT(dot(s, p) * inv);

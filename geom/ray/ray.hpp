@@ -1,11 +1,12 @@
 // Rays, segments and the result of a ray/triangle test, over a kernel's number type, and
-// the few numeric helpers the ray algorithms share (the dominant axis, the unit roundoff
-// of FT, pbrt's gamma(n)). All of them are FT constructions decided through k.sign /
-// k.compare, so they obey the one rule.
+// the few numeric helpers the ray algorithms share (the dominant axis, pbrt's gamma(n) of
+// the kernel's k.unit_roundoff()). All of them are FT constructions decided through
+// k.sign / k.compare, so they obey the one rule.
 #pragma once
 
 #include <optional>
-#include <string>
+
+#include <sightline/geom/kernel/concept.hpp>
 
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
@@ -39,9 +40,9 @@ struct TriangleHit {
 };
 
 // A miss (FT may have no default value: an MPFR number needs its precision).
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 TriangleHit<FT> no_hit(const K& k) {
-  const FT zero = k.number(0.0);
+  const FT zero = k.zero();
   return {false, zero, zero, zero, zero, Sign::zero};
 }
 
@@ -59,7 +60,7 @@ const FT& component(const Point3<FT>& v, int axis) {
 }
 
 // The axis of the largest |v_i| (the first on ties); throws Error(degenerate) for v = 0.
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 int dominant_axis(const K& k, const Vector3<FT>& v) {
   const FT ax = k.abs(v.x), ay = k.abs(v.y), az = k.abs(v.z);
   int axis = 0;
@@ -72,45 +73,17 @@ int dominant_axis(const K& k, const Vector3<FT>& v) {
 
 // The largest |v_i|, and v divided by it (a unit vector in the max norm: no square root,
 // which is not a field operation). Throws Error(degenerate) for v = 0.
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 Vector3<FT> max_norm_unit(const K& k, const Vector3<FT>& v) {
   const FT m = k.abs(component(v, dominant_axis(k, v)));
   return {FT(v.x / m), FT(v.y / m), FT(v.z / m)};
 }
 
-// The unit roundoff u of FT's arithmetic: the largest power of two with fl(1 + u) == 1,
-// found by halving (53 steps for double); 0 for kernels with exact constructions.
-// Cached per thread and kernel name (mpfr:N kernels differ by name).
-template <class K, class FT = typename K::FT>
-FT unit_roundoff(const K& k) {
-  if constexpr (K::exact_constructions) {
-    return k.number(0.0);
-  } else {
-    thread_local std::string cached_name;
-    thread_local std::optional<FT> cached;
-    const std::string name = k.name();
-    if (cached && cached_name == name) return *cached;
-    const FT one = k.number(1.0), half = k.number(0.5);
-    FT u = one, result = k.number(0.0);
-    for (int i = 0; i < 20000; ++i) {
-      const FT next = FT(u * half);
-      if (k.compare(FT(one + next), one) == Sign::zero) {
-        result = next;
-        break;
-      }
-      u = next;
-    }
-    cached_name = name;
-    cached = result;
-    return result;
-  }
-}
-
 // pbrt's gamma(n) = n u / (1 - n u): the relative error bound of n rounded operations.
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 FT gamma_bound(const K& k, const FT& u, int n) {
   const FT nu = FT(k.number(1.0 * n) * u);
-  return FT(nu / FT(k.number(1.0) - nu));
+  return FT(nu / FT(k.one() - nu));
 }
 
 }  // namespace sightline

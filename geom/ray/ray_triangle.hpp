@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/ray/exact_ray_triangle.hpp>
 #include <sightline/geom/ray/moller_trumbore.hpp>
 #include <sightline/geom/ray/ray.hpp>
@@ -43,7 +44,7 @@ struct PreparedRay {
 };
 
 // Throws Error(degenerate) for a zero direction (every method needs a line).
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 PreparedRay<FT> prepare_ray(const Ray3<FT>& ray, RayMethod m, const K& k) {
   PreparedRay<FT> p{ray, m, std::nullopt, std::nullopt};
   const WatertightShear<FT> sh = watertight_shear(ray.direction, k);  // also rejects d = 0
@@ -52,7 +53,7 @@ PreparedRay<FT> prepare_ray(const Ray3<FT>& ray, RayMethod m, const K& k) {
   return p;
 }
 
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 TriangleHit<FT> intersect(const PreparedRay<FT>& r, const Triangle3<FT>& tri, const K& k) {
   switch (r.method) {
     case RayMethod::moller_trumbore: return moller_trumbore(r.ray, tri, k);
@@ -62,25 +63,25 @@ TriangleHit<FT> intersect(const PreparedRay<FT>& r, const Triangle3<FT>& tri, co
   return no_hit(k);
 }
 
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 TriangleHit<FT> intersect(RayMethod m, const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
   return intersect(prepare_ray(ray, m, k), tri, k);
 }
 
 // The hit point b0 a + b1 b + b2 c and a bound on its error per coordinate, pbrt's
 // gamma(7) (|b0 a| + |b1 b| + |b2 c|) (Pharr, Jakob, Humphreys, section 6.8.4; zero under
-// exact constructions). u is the kernel's unit roundoff (unit_roundoff(k)).
+// exact constructions). u is the kernel's unit roundoff (k.unit_roundoff()).
 template <class FT>
 struct HitPoint {
   Point3<FT> point;
   Vector3<FT> error;
 };
 
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 HitPoint<FT> hit_point(const TriangleHit<FT>& h, const Triangle3<FT>& tri, const K& k, const FT& u) {
   auto mix = [&](const FT& a, const FT& b, const FT& c) { return FT(FT(h.b0 * a) + FT(h.b1 * b) + FT(h.b2 * c)); };
   HitPoint<FT> out{{mix(tri.a.x, tri.b.x, tri.c.x), mix(tri.a.y, tri.b.y, tri.c.y), mix(tri.a.z, tri.b.z, tri.c.z)},
-                   {k.number(0.0), k.number(0.0), k.number(0.0)}};
+                   {k.zero(), k.zero(), k.zero()}};
   if constexpr (!K::exact_constructions) {
     const FT g = gamma_bound(k, u, 7);
     auto err = [&](const FT& a, const FT& b, const FT& c) {

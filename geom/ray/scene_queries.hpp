@@ -21,6 +21,7 @@
 #include <optional>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/ray/bump.hpp>
 #include <sightline/geom/ray/bvh.hpp>
 #include <sightline/geom/ray/ray.hpp>
@@ -53,14 +54,14 @@ struct SegmentEnd {
   std::optional<Vector3<FT>> error;
 };
 
-template <class K>
+template <Kernel K>
 class RayScene {
  public:
   using FT = typename K::FT;
 
   RayScene(const K& k, std::vector<SceneTriangle<FT>> tris, RayMethod method = RayMethod::watertight,
            Traversal traversal = Traversal::bvh)
-      : k_(k), method_(method), traversal_(traversal), u_(sightline::unit_roundoff(k)), tris_(std::move(tris)) {
+      : k_(k), method_(method), traversal_(traversal), u_(k.unit_roundoff()), tris_(std::move(tris)) {
     plain_.reserve(tris_.size());
     for (const auto& t : tris_) plain_.push_back(t.triangle);
     if (traversal_ == Traversal::bvh) bvh_.emplace(k_, plain_);
@@ -75,7 +76,7 @@ class RayScene {
 
   FirstHit<FT> first_hit(const Ray3<FT>& ray) const {
     const PreparedRay<FT> r = prepare_ray(ray, method_, k_);
-    const FT zero = k_.number(0.0);
+    const FT zero = k_.zero();
     FirstHit<FT> best{false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};
     std::optional<TriangleHit<FT>> best_hit;
     auto visit = [&](std::size_t i) {
@@ -94,7 +95,7 @@ class RayScene {
       const FT widen = FT(k_.number(4.0) * gamma_bound(k_, u_, 3));
       bvh_->traverse(ray, [&]() -> std::optional<FT> {
         if (best_hit) return FT(best_hit->t + FT(widen * k_.abs(best_hit->t)));
-        if (ray.end) return k_.number(1.0);
+        if (ray.end) return k_.one();
         return std::nullopt;
       }, visit);
     } else {
@@ -150,7 +151,7 @@ class RayScene {
                const SegmentEnd<FT>& pe = {}, const SegmentEnd<FT>& qe = {}) const {
     require_distinct(p, q);
     const Vector3<FT> pq = q - p, qp = p - q;
-    const Vector3<FT> zero{k_.number(0.0), k_.number(0.0), k_.number(0.0)};
+    const Vector3<FT> zero{k_.zero(), k_.zero(), k_.zero()};
     const Point3<FT> p2 = bump_origin(k_, policy, SurfacePoint<FT>{p, pe.normal.value_or(pq), pe.error.value_or(zero)}, pq, eps, u_);
     const Point3<FT> q2 = bump_origin(k_, policy, SurfacePoint<FT>{q, qe.normal.value_or(qp), qe.error.value_or(zero)}, qp, eps, u_);
     // Bumped past each other (or onto each other): nothing lies strictly between them.
@@ -167,7 +168,7 @@ class RayScene {
   void for_each_candidate(const Ray3<FT>& ray, Visit visit) const {
     if (bvh_) {
       bvh_->traverse(ray, [&]() -> std::optional<FT> {
-        if (ray.end) return k_.number(1.0);
+        if (ray.end) return k_.one();
         return std::nullopt;
       }, visit);
     } else {

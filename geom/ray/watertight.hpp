@@ -35,6 +35,7 @@
 
 #include <utility>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/ray/ray.hpp>
 #include <sightline/geom/scene.hpp>
 
@@ -49,13 +50,13 @@ struct WatertightShear {
   FT c_e, c_xy, c_z;  // |Sz| 6 gamma(4), |Sz| 6 (gamma(3) + 2 gamma(6)), |Sz| 6 gamma(6); 0 when exact
 };
 
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 WatertightShear<FT> watertight_shear(const Vector3<FT>& d, const K& k) {
   const int kz = dominant_axis(k, d);
   int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
   const FT& dz = component(d, kz);
   if (k.sign(dz) == Sign::negative) std::swap(kx, ky);
-  const FT u = unit_roundoff(k), sz = FT(k.number(1.0) / dz);
+  const FT u = k.unit_roundoff(), sz = FT(k.one() / dz);
   const FT six_sz = FT(k.number(6.0) * k.abs(sz)), g6 = gamma_bound(k, u, 6);
   return {kx,
           ky,
@@ -71,7 +72,7 @@ WatertightShear<FT> watertight_shear(const Vector3<FT>& d, const K& k) {
 namespace detail {
 
 // The top-left rule on an edge P -> Q with zero edge function, for orientation s.
-template <class K, class FT>
+template <Kernel K, class FT>
 bool owns_edge(const K& k, const FT& px, const FT& py, const FT& qx, const FT& qy, Sign s) {
   const int flip = to_int(s);
   const int dy = to_int(k.compare(qy, py)) * flip;
@@ -79,7 +80,7 @@ bool owns_edge(const K& k, const FT& px, const FT& py, const FT& qx, const FT& q
   return to_int(k.compare(qx, px)) * flip < 0;
 }
 
-template <class K, class FT>
+template <Kernel K, class FT>
 FT max_abs3(const K& k, const FT& a, const FT& b, const FT& c) {
   return k.max(k.max(k.abs(a), k.abs(b)), k.abs(c));
 }
@@ -107,7 +108,7 @@ FT watertight_depth_error(const WatertightShear<FT>& sh, const FT& mx, const FT&
 
 }  // namespace detail
 
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, const Triangle3<FT>& tri, const K& k) {
   const TriangleHit<FT> miss = no_hit(k);
   const Vector3<FT> A = tri.a - ray.origin, B = tri.b - ray.origin, C = tri.c - ray.origin;
@@ -133,14 +134,14 @@ TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, c
 
   // Rounded values; one whose sign disagrees with the exact sign is replaced by 0, so that
   // det has sign s whenever any value survives.
-  const FT zero = k.number(0.0);
+  const FT zero = k.zero();
   auto value = [&](const FT& px, const FT& py, const FT& qx, const FT& qy, Sign exact) {
     const FT e = FT(px * qy - py * qx);
     return k.sign(e) == exact ? e : zero;
   };
   const FT U = value(bx, by, cx, cy, su), V = value(cx, cy, ax, ay, sv), W = value(ax, ay, bx, by, sw);
   const FT det = FT(U + V + W);
-  const FT one = k.number(1.0);
+  const FT one = k.one();
   TriangleHit<FT> hit{true, zero, zero, zero, zero, s};
   if (k.sign(det) == Sign::zero) {
     // Every edge function rounded to 0 or to the wrong sign (the ray is nearly in the plane):
@@ -174,7 +175,7 @@ TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, c
   return hit;
 }
 
-template <class K, class FT = typename K::FT>
+template <Kernel K, class FT = typename K::FT>
 TriangleHit<FT> watertight(const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
   return watertight(ray, watertight_shear(ray.direction, k), tri, k);
 }

@@ -31,7 +31,7 @@ std::vector<P2> points_of(const Poly& p) {
   return r;
 }
 
-Q area(const Poly& p) { return p.empty() ? Q(0) : Q(twice_signed_area(points_of(p)) / 2); }
+Q area(const Poly& p) { return p.empty() ? Q(0) : Q(twice_signed_area(ExactKernel{}, points_of(p)) / 2); }
 
 int count_equal(const Poly& p, const P2& x) {
   return static_cast<int>(std::count_if(p.begin(), p.end(), [&](const auto& v) { return v.point.x == x.x && v.point.y == x.y; }));

@@ -7,6 +7,7 @@
 #include <sightline/geom/kernel/cgal.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
 
+#include "kernel_constants.hpp"
 #include "kernel_laws.hpp"
 
 namespace sltest {
@@ -190,6 +191,14 @@ TEST(CgalKernels, ConversionsAndErrors) {
   EXPECT_EQ(epeck.orient2d(P2{epeck.number(0.0), epeck.number(0.0)}, P2{epeck.number(third), epeck.number(mpq_class(2 * third))},
                            P2{epeck.number(1.0), epeck.number(2.0)}),
             Sign::zero);
+}
+
+// zero, one and the unit roundoff (2^-53 for Epick's doubles, 0 for Epeck's exact
+// constructions; Epeck's lazy numbers are halved only 200 times).
+TEST(CgalKernelConstants, ZeroOneUnitRoundoff) {
+  expect_kernel_constants(sightline::CgalEpickKernel{});
+  expect_kernel_constants(sightline::CgalEpeckKernel{}, 200);
+  EXPECT_EQ(sightline::CgalEpickKernel{}.unit_roundoff(), 0x1p-53);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <sightline/geom/kernel/kernels.hpp>
 
+#include "kernel_constants.hpp"
 #include "kernel_laws.hpp"
 
 namespace sltest {
@@ -76,6 +77,30 @@ TYPED_TEST(EveryKernel, CompareCoordinateIsExact) {
   SL_EXPECT_NO_FAILURES(f);
   const auto p = this->P(Point2<double>{0, 0});
   SL_EXPECT_ERROR(sightline::ErrorCode::bad_argument, this->k.compare_coordinate(p, p, 7));
+}
+
+// zero, one and the unit roundoff, against 0, 1 and the roundoff found by halving.
+TYPED_TEST(EveryKernel, Constants) { expect_kernel_constants(this->k); }
+
+TEST(KernelConstants, UnitRoundoffValues) {
+  EXPECT_EQ(FloatKernel{}.unit_roundoff(), 0x1p-24f);
+  EXPECT_EQ(DoubleKernel{}.unit_roundoff(), 0x1p-53);
+  EXPECT_EQ(FilteredKernel{}.unit_roundoff(), 0x1p-53);
+  EXPECT_EQ(ExactKernel{}.unit_roundoff(), 0);
+}
+
+// mpfr:N's constants have N bits: 2^-N for the roundoff, and the halving agrees at every N.
+TEST(KernelConstants, MpfrConstantsHaveTheKernelsPrecision) {
+  for (int bits : {2, 11, 24, 53, 113, 1100, 4096}) {
+    const MpfrKernel k(bits);
+    expect_kernel_constants(k);
+    EXPECT_EQ(k.zero().bits(), bits);
+    EXPECT_EQ(k.one().bits(), bits);
+    EXPECT_EQ(k.unit_roundoff().bits(), bits);
+    mpz_class den;
+    mpz_ui_pow_ui(den.get_mpz_t(), 2, static_cast<unsigned long>(bits));
+    EXPECT_EQ(k.to_rational(k.unit_roundoff()), mpq_class(mpz_class(1), den));
+  }
 }
 
 // Every kernel names itself and states its tag as the design's kernel table says.

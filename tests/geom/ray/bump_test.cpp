@@ -61,7 +61,7 @@ TEST(BumpExact, NoPolicySelfHitsUnderExactConstructions) {
 // same normal, in double.
 TEST(BumpMinimalOffset, NeverAboveTheErrorBoundOffset) {
   const DoubleKernel k;
-  const double u = unit_roundoff(k);
+  const double u = k.unit_roundoff();
   Rng rng(8);
   double c[raycases::spawn_case_size];
   int measured = 0;
