@@ -53,7 +53,7 @@ RayScene<K> scene_of(const K& k, const meshes::Mesh& m, RayMethod method) {
     for (std::size_t i : f) poly.push_back({k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])});
     s.polygons.push_back(std::move(poly));
   }
-  return RayScene<K>(k, s, method, Traversal::bvh);
+  return RayScene<K>(k, s, {method, Traversal::bvh});
 }
 
 struct LeakCount {
@@ -147,12 +147,12 @@ std::pair<double, double> minimal_offset_ratio(const K& k, long long n) {
     raycases::generate_spawn(rng, 1 + static_cast<int>(i % 2), c);
     auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
     const Triangle3<FT> tri{pt(c), pt(c + 3), pt(c + 6)};
-    const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, RayMethod::watertight, Traversal::scan);
+    const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, {RayMethod::watertight, Traversal::scan});
     const auto h = scene.first_hit(Ray3<FT>{pt(c + 9), {k.number(c[12]), k.number(c[13]), k.number(c[14])}, {}});
     if (!h.hit) continue;
     const Vector3<FT> w{k.number(c[15]), k.number(c[16]), k.number(c[17])};
     const SurfacePoint<FT> s{h.point, h.normal, h.error};
-    auto self_hit = [&](const Point3<FT>& o) { return watertight(Ray3<FT>{o, w, {}}, tri, k).hit; };
+    auto self_hit = [&](const Point3<FT>& o) { return watertight(k, Ray3<FT>{o, w, {}}, tri).hit; };
     const mpq_class lambda = minimal_safe_offset(k, s, w, self_hit, 40);
     if (lambda <= 0) continue;  // no offset needed: the ratio is undefined
     const Point3<FT> eb = bump_origin(k, BumpPolicy::error_bound, s, w, k.number(0.0), u);
@@ -291,7 +291,7 @@ std::vector<PreparedCase<typename K::FT>> prepared_cases(const K& k) {
   for (const auto& c : triangle_cases().cases) {
     auto P = [&](int i) { return Point3<FT>{k.number(c[i]), k.number(c[i + 1]), k.number(c[i + 2])}; };
     const Ray3<FT> ray{P(0), {k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}};
-    in.push_back({prepare_ray(ray, M, k), {P(6), P(9), P(12)}});
+    in.push_back({prepare_ray(k, ray, {M}), {P(6), P(9), P(12)}});
   }
   return in;
 }
@@ -302,7 +302,7 @@ void BM_RayTriangle(benchmark::State& state) {
   const auto in = prepared_cases<K, M>(k);
   std::size_t hits = 0;
   for (auto _ : state)
-    for (const auto& p : in) hits += intersect(p.ray, p.tri, k).hit;
+    for (const auto& p : in) hits += ray_triangle(k, p.ray, p.tri).hit;
   benchmark::DoNotOptimize(hits);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * in.size()));
 }
@@ -312,7 +312,7 @@ template <class K>
 double time_pass(const K& k, const std::vector<PreparedCase<typename K::FT>>& in) {
   const auto start = std::chrono::steady_clock::now();
   std::size_t hits = 0;
-  for (const auto& p : in) hits += intersect(p.ray, p.tri, k).hit;
+  for (const auto& p : in) hits += ray_triangle(k, p.ray, p.tri).hit;
   benchmark::DoNotOptimize(hits);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

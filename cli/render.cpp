@@ -16,8 +16,7 @@
 #include <sightline/fuzz/engine/scene_io.hpp>
 #include <sightline/fuzz/engine/with_kernel.hpp>
 #include <sightline/geom/bsp/bsp_tree.hpp>
-#include <sightline/geom/depth_sort/newell.hpp>
-#include <sightline/geom/depth_sort/painter.hpp>
+#include <sightline/geom/depth_sort/paint_order.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -119,23 +118,14 @@ std::vector<Painted> order_faces(const K& k, const std::vector<Face>& faces, con
     for (const auto& p : poly) pts.push_back({k.to_double(p.x), k.to_double(p.y), k.to_double(p.z)});
     return pts;
   };
+  PaintOrderOptions options;
+  options.method = o.method == "bsp" ? PaintMethod::bsp : o.method == "newell" ? PaintMethod::newell : PaintMethod::painter;
+  options.painter_key = o.painter_key == "min" ? PainterKey::min : o.painter_key == "max" ? PainterKey::max : PainterKey::centroid;
+  const Viewpoint<FT> viewpoint = o.ortho ? Viewpoint<FT>::from_direction(dir) : Viewpoint<FT>::from_eye(eye);
+  const PaintOrder<FT> order = paint_order(k, scene, viewpoint, options);
+  splits = order.splits;
   std::vector<Painted> out;
-  if (o.method == "bsp") {
-    BspTree<K> tree(k, scene, BspOptions{});
-    splits = tree.stats().splits;
-    const auto order = o.ortho ? tree.back_to_front_direction(dir) : tree.back_to_front(eye);
-    for (std::size_t f : order) out.push_back({tree.fragments()[f].source, to_double(tree.fragments()[f].polygon)});
-    return out;
-  }
-  const View<FT> view = o.ortho ? view_from_direction(k, dir) : view_from_eye(k, scene, eye);
-  if (o.method == "newell") {
-    const auto r = newell_sort(k, scene, view);
-    splits = r.splits;
-    for (const auto& f : r.fragments) out.push_back({f.source, to_double(f.polygon)});
-    return out;
-  }
-  const PainterKey key = o.painter_key == "min" ? PainterKey::min : o.painter_key == "max" ? PainterKey::max : PainterKey::centroid;
-  for (std::size_t i : painter_order(k, scene, view, key)) out.push_back({i, to_double(scene.polygons[i])});
+  for (const auto& f : order.fragments) out.push_back({f.source, to_double(f.polygon)});
   return out;
 }
 

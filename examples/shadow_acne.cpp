@@ -60,7 +60,7 @@ std::vector<Rgb> render(const K& k, BumpPolicy policy, double eps) {
     for (std::size_t i : f) poly.push_back({k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])});
     scene.polygons.push_back(std::move(poly));
   }
-  const RayScene<K> rs(k, scene, RayMethod::watertight, Traversal::bvh);
+  const RayScene<K> rs(k, scene, {RayMethod::watertight, Traversal::bvh});
   const double light[3] = {kOffset + 3, kOffset - 2, kOffset + 5};
   const double eye[3] = {kOffset + 0.5, kOffset - 7, kOffset + 3.2};
   std::vector<Rgb> img(static_cast<std::size_t>(kW) * kH);

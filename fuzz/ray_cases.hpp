@@ -109,7 +109,7 @@ const RayScene<K>& leak_scene(const K& k, const double* c, RayMethod method) {
       for (std::size_t i : f) poly.push_back({k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])});
       scene.polygons.push_back(std::move(poly));
     }
-    slot = std::make_unique<RayScene<K>>(k, scene, method, Traversal::bvh);
+    slot = std::make_unique<RayScene<K>>(k, scene, {method, Traversal::bvh});
   }
   return *slot;
 }
@@ -325,7 +325,7 @@ SpawnOutcome run_spawn(const K& k, const double* c, BumpPolicy policy, double ep
   auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
   const Triangle3<FT> tri{pt(c), pt(c + 3), pt(c + 6)};
   std::vector<SceneTriangle<FT>> one{{tri, 0}};
-  const RayScene<K> scene(k, one, method, Traversal::scan);
+  const RayScene<K> scene(k, one, {method, Traversal::scan});
   const Point3<FT> o = pt(c + 9);
   const Ray3<FT> primary{o, Vector3<FT>{k.number(c[12]), k.number(c[13]), k.number(c[14])}, {}};
   const FirstHit<FT> h = scene.first_hit(primary);
@@ -334,10 +334,10 @@ SpawnOutcome run_spawn(const K& k, const double* c, BumpPolicy policy, double ep
   const Vector3<FT> w{k.number(c[15]), k.number(c[16]), k.number(c[17])};
   const Point3<FT> start = bump_origin(k, policy, SurfacePoint<FT>{h.point, h.normal, h.error}, w, k.number(eps), scene.unit_roundoff());
   const Ray3<FT> spawned{start, w, {}};
-  out.self_hit = intersect(method, spawned, tri, k).hit;
+  out.self_hit = ray_triangle(k, spawned, tri, {method}).hit;
   const auto occ = spawn_occluder(c);
   const Triangle3<FT> otri{pt(occ.data()), pt(occ.data() + 3), pt(occ.data() + 6)};
-  out.occluder_hit = intersect(method, spawned, otri, k).hit;
+  out.occluder_hit = ray_triangle(k, spawned, otri, {method}).hit;
   const mpq_class dx = abs(k.to_rational(start.x) - k.to_rational(h.point.x)), dy = abs(k.to_rational(start.y) - k.to_rational(h.point.y)),
                   dz = abs(k.to_rational(start.z) - k.to_rational(h.point.z));
   out.offset = std::max({dx, dy, dz});

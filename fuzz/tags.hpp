@@ -56,7 +56,7 @@ inline constexpr TagInfo duplicate_vertex{"duplicate-vertex", "the output has tw
                                           "cut only edges whose endpoints are strictly on opposite sides, and return the endpoint itself for a cut at t = 0 or 1"};
 inline constexpr TagInfo crack{"crack",
                                "neighbours no longer meet: two polygons sharing an edge were cut at different points on it, or a polygon's fragments do not cover exactly its area (a sample meeting it is painted by none)",
-                               "cut every edge from a canonical endpoint (geom/clip/cut.hpp: lexicographic order, or outside to inside as Mesa does), and construct cut points exactly where coverage must be exact"};
+                               "cut every edge from a canonical endpoint (geom/cut.hpp: lexicographic order, or outside to inside as Mesa does), and construct cut points exactly where coverage must be exact"};
 inline constexpr TagInfo wrong_attribute{"wrong-attribute", "an interpolated attribute is off the exact (affine) attribute function at its vertex by more than 1 ppm of its magnitude",
                                          "interpolate attributes with the same parameter as the point, in clip space for perspective correctness"};
 inline constexpr TagInfo false_cull{"false-cull", "a visible object (not entirely outside any plane, by exact tests) was culled",

@@ -17,7 +17,7 @@
 #include <gmpxx.h>
 
 #include <sightline/geom/bsp/bsp_tree.hpp>
-#include <sightline/geom/bsp/split.hpp>
+#include <sightline/geom/split.hpp>
 #include <sightline/geom/depth_sort/view.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
 #include <sightline/geom/kernel/filtered_kernel.hpp>

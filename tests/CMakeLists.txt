@@ -17,3 +17,9 @@ add_subdirectory(predicates)
 add_subdirectory(geom)
 add_subdirectory(fuzz)
 add_subdirectory(cli)
+
+# Every header that `cmake --install` installs, in one translation unit (the consumer
+# project in tests/consumer does the same against the installed copy).
+include(${PROJECT_SOURCE_DIR}/cmake/SightlineAllHeaders.cmake)
+sightline_all_headers(all_headers_test ${SIGHTLINE_BUILD_INCLUDE})
+add_test(NAME AllHeaders.OneTranslationUnit COMMAND all_headers_test)

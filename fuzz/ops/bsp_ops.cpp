@@ -20,8 +20,7 @@
 #include <sightline/fuzz/tags.hpp>
 #include <sightline/fuzz/visibility_oracle.hpp>
 #include <sightline/geom/bsp/bsp_tree.hpp>
-#include <sightline/geom/depth_sort/newell.hpp>
-#include <sightline/geom/depth_sort/painter.hpp>
+#include <sightline/geom/depth_sort/paint_order.hpp>
 
 namespace sightline {
 namespace {
@@ -152,14 +151,18 @@ Outcome run(const K& k, Kind kind, const CaseView& v) {
     for (std::size_t f : order) out.painted.push_back({tree.fragments()[f].source, oracle::rational(k, tree.fragments()[f].polygon)});
     return out;
   }
-  const View<FT> view = v.direction ? view_from_direction(k, Vector3<FT>{eye.x, eye.y, eye.z}) : view_from_eye(k, scene, eye);
+  const Viewpoint<FT> viewpoint = v.direction ? Viewpoint<FT>::from_direction(Vector3<FT>{eye.x, eye.y, eye.z}) : Viewpoint<FT>::from_eye(eye);
+  PaintOrderOptions options;
+  options.method = kind == Kind::painter ? PaintMethod::painter : PaintMethod::newell;
+  options.painter_key = v.key;
   if (kind == Kind::painter) {
-    source_planes(k, scene);  // reject degenerate, non-planar, non-convex polygons like the other ops
-    for (std::size_t i : painter_order(k, scene, view, v.key)) out.painted.push_back({i, oracle::rational(k, scene.polygons[i])});
-    out.fragments = out.painted.size();
-    return out;
+    // The view's errors first, then the polygons' (the painter's sort itself checks no
+    // polygon: reject degenerate, non-planar, non-convex ones like the other ops).
+    if (viewpoint.at_infinity) view_from_direction(k, viewpoint.direction);
+    else view_from_eye(k, scene, viewpoint.eye);
+    source_planes(k, scene);
   }
-  const auto r = newell_sort(k, scene, view);
+  const PaintOrder<FT> r = paint_order(k, scene, viewpoint, options);
   for (const auto& f : r.fragments) out.painted.push_back({f.source, oracle::rational(k, f.polygon)});
   out.fragments = r.fragments.size(), out.splits = r.splits;
   return out;

@@ -405,7 +405,7 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
       std::vector<Point2<FT>> s, b;
       for (const auto& p : subject) s.push_back(conv.point2(p));
       for (const auto& p : boundary) b.push_back(conv.point2(p));
-      const auto out = clip2d(k, make_clip_polygon(s, convert_all(conv, attrs)), b, opt);
+      const auto out = clip2d(k, make_clip_polygon(k, s, convert_all(conv, attrs)), b, opt);
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -450,7 +450,7 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
       b.push_back({k.number(c[8 + 2 * i]), k.number(c[9 + 2 * i])});
       a.push_back({k.number(attribute(c, i))});
     }
-    return to_rational(k, clip2d(k, make_clip_polygon(s, a), b, {InsidePolicy::closed, true}));
+    return to_rational(k, clip2d(k, make_clip_polygon(k, s, a), b, {InsidePolicy::closed, true}));
   }
 
   // Tags, and the offending vertex (index into the kernel's result) when there is one.
@@ -535,8 +535,8 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
     using FT = typename K::FT;
     using P = Point2<FT>;
     const FT zero = k.zero(), one = k.one();
-    const auto t1 = make_clip_polygon<P, FT>({v[0], v[1], v[2]}, {{zero}, {zero}, {one}});
-    const auto t2 = make_clip_polygon<P, FT>({v[1], v[0], v[3]}, {{zero}, {zero}, {one}});
+    const auto t1 = make_clip_polygon(k, std::vector<P>{v[0], v[1], v[2]}, {{zero}, {zero}, {one}});
+    const auto t2 = make_clip_polygon(k, std::vector<P>{v[1], v[0], v[3]}, {{zero}, {zero}, {one}});
     SharedCuts<K> out;
     int i = 0;
     for (const auto& t : {t1, t2}) {
@@ -657,7 +657,7 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
       io::Converter<K> conv{k};
       std::vector<Point3<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(conv.point3(p));
-      const auto out = clip_near(k, make_clip_polygon(pts, convert_all(conv, attrs)), conv(zn), parse_policy(req));
+      const auto out = clip_near(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), conv(zn), parse_policy(req));
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -703,7 +703,7 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
     std::vector<Point3<FT>> s;
     std::vector<std::vector<FT>> a;
     for (int i = 0; i < 4; ++i) s.push_back({k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}), a.push_back({k.number(attribute(c, i))});
-    return to_rational(k, clip_near(k, make_clip_polygon(s, a), k.number(c[12])));
+    return to_rational(k, clip_near(k, make_clip_polygon(k, s, a), k.number(c[12])));
   }
   template <class K>
   std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {
@@ -781,7 +781,7 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
       io::Converter<K> conv{k};
       std::vector<Point4<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(point4(conv, p));
-      const auto out = clip_frustum(k, make_clip_polygon(pts, convert_all(conv, attrs)), depth, parse_policy(req));
+      const auto out = clip_frustum(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), depth, parse_policy(req));
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -830,7 +830,7 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
     std::vector<std::vector<FT>> a;
     for (int i = 0; i < 3; ++i)
       s.push_back({k.number(c[4 * i]), k.number(c[4 * i + 1]), k.number(c[4 * i + 2]), k.number(c[4 * i + 3])}), a.push_back({k.number(attribute(c, i))});
-    return to_rational(k, clip_frustum(k, make_clip_polygon(s, a), depth_of(c)));
+    return to_rational(k, clip_frustum(k, make_clip_polygon(k, s, a), depth_of(c)));
   }
   template <class K>
   std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {

@@ -77,7 +77,7 @@ template <class K>
 RayScene<K> scene_of(const json& req, io::Converter<K>& conv) {
   const io::SceneInput in = io::parse_scene(io::member(req, "scene"));
   check_scene(in);
-  return RayScene<K>(conv.k, io::to_kernel(conv, in), method_of(req), Traversal::bvh);
+  return RayScene<K>(conv.k, io::to_kernel(conv, in), {method_of(req), Traversal::bvh});
 }
 
 template <class K>
@@ -137,7 +137,7 @@ class RayTriangleOp final : public RayOp {
       const auto ray = ray_of(req, conv);
       const auto pts = io::parse_points(io::member(req, "triangle"), 3, 3, "triangle");
       const Triangle3<FT> tri{conv.point3(pts[0]), conv.point3(pts[1]), conv.point3(pts[2])};
-      const auto h = intersect(method_of(req), ray, tri, k);
+      const auto h = ray_triangle(k, ray, tri, {method_of(req)});
       json a = {{"hit", h.hit}, {"t", nullptr}};
       if (h.hit) a["t"] = io::coordinate(k.to_rational(h.t));
       return a;
@@ -167,7 +167,7 @@ class RayTriangleOp final : public RayOp {
     using FT = typename K::FT;
     auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
     const Ray3<FT> ray{pt(c), Vector3<FT>{k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}};
-    return intersect(case_method(c), ray, Triangle3<FT>{pt(c + 6), pt(c + 9), pt(c + 12)}, k).hit ? 1 : 0;
+    return ray_triangle(k, ray, Triangle3<FT>{pt(c + 6), pt(c + 9), pt(c + 12)}, {case_method(c)}).hit ? 1 : 0;
   }
   void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
     with_kernel(kernel, [&](const auto& k) {
@@ -649,7 +649,7 @@ class SpawnOp final : public SpawnCaseOp {
       const auto op = io::parse_points(io::member(req, "occluder"), 3, 3, "occluder");
       const Triangle3<FT> tri{conv.point3(tp[0]), conv.point3(tp[1]), conv.point3(tp[2])};
       const Triangle3<FT> occ{conv.point3(op[0]), conv.point3(op[1]), conv.point3(op[2])};
-      const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, RayMethod::watertight, Traversal::scan);
+      const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, {RayMethod::watertight, Traversal::scan});
       const auto h = scene.first_hit(ray_of(req, conv));
       json a = {{"hit", h.hit}};
       if (!h.hit) return a;
@@ -658,8 +658,8 @@ class SpawnOp final : public SpawnCaseOp {
       const Ray3<FT> spawned{o, w, {}};
       a["point"] = point_json(k, h.point);
       a["origin"] = point_json(k, o);
-      a["self_hit"] = intersect(RayMethod::watertight, spawned, tri, k).hit;
-      a["occluder_hit"] = intersect(RayMethod::watertight, spawned, occ, k).hit;
+      a["self_hit"] = ray_triangle(k, spawned, tri, {RayMethod::watertight}).hit;
+      a["occluder_hit"] = ray_triangle(k, spawned, occ, {RayMethod::watertight}).hit;
       return a;
     });
   }

@@ -1,7 +1,7 @@
 // Binary space partitioning trees of convex polygons in 3D (Fuchs, Kedem, Naylor 1980),
 // generic over the kernel.
 //
-// A node's plane is the plane of one source polygon (its input points, see split.hpp); it
+// A node's plane is the plane of one source polygon (its input points, see geom/split.hpp); it
 // splits the fragments that straddle it, and the fragments lying in it stay at the node.
 // Queries: back-to-front and front-to-back orders for an eye point or a view direction at
 // infinity, visible(P, Q) on the open segment, the first hit of a ray, and the cell of a
@@ -21,7 +21,7 @@
 #include <vector>
 
 #include <sightline/geom/kernel/concept.hpp>
-#include <sightline/geom/bsp/split.hpp>
+#include <sightline/geom/split.hpp>
 #include <sightline/geom/scene.hpp>
 #include <sightline/predicates/error.hpp>
 #include <sightline/predicates/sign.hpp>
@@ -368,7 +368,7 @@ class BspTree {
     const auto& h = planes_[fragments_[f].source];
     const Sign so = k_.side_of_plane(h.through, o);
     if (so == Sign::zero) return false;  // the ray starts in the plane: it meets it edge-on or not at all
-    const FT fo = plane_value(h.equation, o), ft = plane_value(h.equation, t);
+    const FT fo = detail::plane_value(h.equation, o), ft = detail::plane_value(h.equation, t);
     if (k_.sign(FT(fo - ft)) != so) return false;  // moving away from the plane, or parallel
     return line_through_polygon(o, t, poly);
   }

@@ -1,7 +1,7 @@
 // Binary space partitioning of segments in the plane (the 2D case of Fuchs, Kedem and
 // Naylor), for pictures and for teaching: the same construction as bsp_tree.hpp, where a
 // node's line is the line of one source segment, segments that cross it are split with the
-// canonical cut (geom/clip/cut.hpp), and segments on it stay at the node.
+// canonical cut (geom/cut.hpp), and segments on it stay at the node.
 //
 // Precision: every side decision is k.orient2d against the two *input* endpoints of the
 // node's source segment, so the tree's shape is exact whenever the predicates are (the
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include <sightline/geom/kernel/concept.hpp>
-#include <sightline/geom/clip/cut.hpp>
+#include <sightline/geom/cut.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
 #include <sightline/predicates/sign.hpp>
@@ -36,6 +36,10 @@ struct SegmentFragment {
   std::size_t source;
 };
 
+struct SegmentBspOptions {
+  std::size_t max_fragments = 0;  // 0: 64 n + 4096
+};
+
 struct SegmentBspStats {
   std::size_t nodes = 0, fragments = 0, depth = 0, splits = 0;
 };
@@ -47,9 +51,10 @@ class SegmentBsp {
 
   // Builds the tree with the segments' input order as the splitting order. Throws
   // Error(degenerate) for a segment whose endpoints coincide, Error(out_of_range) when
-  // more than `max_fragments` fragments (0: 64 n + 4096) would be made.
-  SegmentBsp(const std::vector<Segment2<FT>>& segments, const K& k = K{}, std::size_t max_fragments = 0)
+  // more than options.max_fragments fragments (0: 64 n + 4096) would be made.
+  SegmentBsp(const K& k, const std::vector<Segment2<FT>>& segments, const SegmentBspOptions& options = {})
       : k_(k), sources_(segments) {
+    const std::size_t max_fragments = options.max_fragments;
     for (std::size_t i = 0; i < segments.size(); ++i)
       if (compare_lexicographic(k_, segments[i].a, segments[i].b) == Sign::zero)
         throw Error(ErrorCode::degenerate, "segment " + std::to_string(i) + " has coincident endpoints");

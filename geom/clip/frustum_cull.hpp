@@ -13,8 +13,9 @@
 #include <array>
 #include <vector>
 
+#include <sightline/geom/box.hpp>
+#include <sightline/geom/cut.hpp>
 #include <sightline/geom/kernel/concept.hpp>
-#include <sightline/geom/clip/cut.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
@@ -26,11 +27,6 @@ namespace sightline {
 template <class FT>
 struct Frustum {
   std::array<Plane3<FT>, 6> planes;
-};
-
-template <class FT>
-struct Box3 {
-  Point3<FT> min, max;
 };
 
 template <class FT>
@@ -76,7 +72,7 @@ bool cull_sphere(const K& k, const Frustum<typename K::FT>& f, const Sphere3<typ
   if (k.sign(s.radius) == Sign::negative) throw Error(ErrorCode::bad_argument, "sphere: negative radius");
   for (const auto& h : f.planes) {
     if (k.side_of_plane(h, s.center) != Sign::negative) continue;
-    const FT v = plane_value(h, s.center);
+    const FT v = detail::plane_value(h, s.center);
     const FT q = FT(v * v - s.radius * s.radius * dot(h.normal, h.normal));
     if (k.sign(q) == Sign::positive) return true;
   }

@@ -1,6 +1,6 @@
 // Sutherland–Hodgman clipping: a polygon against one half-space at a time, each pass
 // keeping the vertices on the inside and cutting every edge that crosses the boundary
-// with the canonical cut (geom/clip/cut.hpp), so neighbours that share an edge get
+// with the canonical cut (geom/cut.hpp), so neighbours that share an edge get
 // bitwise identical cut points. The pass is generic over the point type and the
 // half-space; clip2d (below), clip_near (near_plane.hpp) and clip_frustum
 // (frustum_clip.hpp) are passes with different half-spaces.
@@ -30,7 +30,7 @@
 #include <utility>
 #include <vector>
 
-#include <sightline/geom/clip/cut.hpp>
+#include <sightline/geom/cut.hpp>
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/geom/polygon.hpp>
@@ -52,9 +52,10 @@ struct ClipVertex {
 template <class P, class FT>
 using ClipPolygon = std::vector<ClipVertex<P, FT>>;
 
-// Builds a ClipPolygon from points and (optionally, one list per point) attributes.
-template <class P, class FT>
-ClipPolygon<P, FT> make_clip_polygon(const std::vector<P>& points, const std::vector<std::vector<FT>>& attributes = {}) {
+// Builds a ClipPolygon of kernel K from points and (optionally, one list per point)
+// attributes; the kernel fixes the number type, the points the point type.
+template <Kernel K, class P, class FT = typename K::FT>
+ClipPolygon<P, FT> make_clip_polygon(const K&, const std::vector<P>& points, const std::vector<std::vector<FT>>& attributes = {}) {
   if (!attributes.empty() && attributes.size() != points.size())
     throw Error(ErrorCode::wrong_arity, "attributes: expected one list per vertex");
   ClipPolygon<P, FT> poly;

@@ -10,7 +10,7 @@
 //      or Q separates them (exact, on the fragments' vertices; no projected coordinates).
 // Otherwise, if Q cannot hide P (tests 4 and 5 with the roles swapped) Q moves to the
 // front and is marked; if it cannot be decided, or Q was marked already (a cycle), a
-// straddling one of the two is split by the other's plane (split.hpp). A cycle in which
+// straddling one of the two is split by the other's plane (geom/split.hpp). A cycle in which
 // neither straddles the other's plane (the cycle runs through a third fragment) is broken
 // by ordering the remaining fragments with a BSP tree, which always succeeds; `fallbacks`
 // counts how often. So the sort always terminates; a step limit turns a kernel whose
@@ -29,7 +29,7 @@
 
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/bsp/bsp_tree.hpp>
-#include <sightline/geom/bsp/split.hpp>
+#include <sightline/geom/split.hpp>
 #include <sightline/geom/depth_sort/view.hpp>
 #include <sightline/geom/scene.hpp>
 

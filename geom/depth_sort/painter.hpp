@@ -10,7 +10,7 @@
 #include <vector>
 
 #include <sightline/geom/kernel/concept.hpp>
-#include <sightline/geom/bsp/split.hpp>
+#include <sightline/geom/split.hpp>
 #include <sightline/geom/depth_sort/view.hpp>
 #include <sightline/geom/scene.hpp>
 

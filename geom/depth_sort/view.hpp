@@ -12,7 +12,7 @@
 #include <vector>
 
 #include <sightline/geom/kernel/concept.hpp>
-#include <sightline/geom/bsp/split.hpp>
+#include <sightline/geom/split.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/geom/scene.hpp>
 #include <sightline/predicates/error.hpp>

@@ -18,16 +18,12 @@
 #include <optional>
 #include <vector>
 
+#include <sightline/geom/box.hpp>
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/ray/ray.hpp>
 #include <sightline/geom/scene.hpp>
 
 namespace sightline {
-
-template <class FT>
-struct Box3 {
-  Point3<FT> lo, hi;
-};
 
 template <Kernel K>
 class Bvh {
@@ -85,10 +81,10 @@ class Bvh {
     FT tnear = zero;
     std::optional<FT> tfar = tmax;
     for (int a = 0; a < 3; ++a) {
-      const FT& o = component(ray.origin, a);
-      const FT& d = component(ray.direction, a);
-      const FT& lo = component(b.lo, a);
-      const FT& hi = component(b.hi, a);
+      const FT& o = detail::component(ray.origin, a);
+      const FT& d = detail::component(ray.direction, a);
+      const FT& lo = detail::component(b.min, a);
+      const FT& hi = detail::component(b.max, a);
       const Sign sd = k_.sign(d);
       if (sd == Sign::zero) {
         if (k_.compare(o, lo) == Sign::negative || k_.compare(o, hi) == Sign::positive) return std::nullopt;
@@ -114,12 +110,12 @@ class Bvh {
   };
 
   void grow(Box3<FT>& b, const Point3<FT>& p) const {
-    if (k_.compare(p.x, b.lo.x) == Sign::negative) b.lo.x = p.x;
-    if (k_.compare(p.y, b.lo.y) == Sign::negative) b.lo.y = p.y;
-    if (k_.compare(p.z, b.lo.z) == Sign::negative) b.lo.z = p.z;
-    if (k_.compare(p.x, b.hi.x) == Sign::positive) b.hi.x = p.x;
-    if (k_.compare(p.y, b.hi.y) == Sign::positive) b.hi.y = p.y;
-    if (k_.compare(p.z, b.hi.z) == Sign::positive) b.hi.z = p.z;
+    if (k_.compare(p.x, b.min.x) == Sign::negative) b.min.x = p.x;
+    if (k_.compare(p.y, b.min.y) == Sign::negative) b.min.y = p.y;
+    if (k_.compare(p.z, b.min.z) == Sign::negative) b.min.z = p.z;
+    if (k_.compare(p.x, b.max.x) == Sign::positive) b.max.x = p.x;
+    if (k_.compare(p.y, b.max.y) == Sign::positive) b.max.y = p.y;
+    if (k_.compare(p.z, b.max.z) == Sign::positive) b.max.z = p.z;
   }
 
   // Builds the subtree of order_[first, last) as node nodes_.size(); returns its index.
@@ -137,15 +133,15 @@ class Bvh {
       return index;
     }
     // Widest axis of the box (a construction: it only steers the split).
-    const Vector3<FT> ext = box.hi - box.lo;
+    const Vector3<FT> ext = box.max - box.min;
     int axis = 0;
-    if (k_.compare(ext.y, component(ext, axis)) == Sign::positive) axis = 1;
-    if (k_.compare(ext.z, component(ext, axis)) == Sign::positive) axis = 2;
+    if (k_.compare(ext.y, detail::component(ext, axis)) == Sign::positive) axis = 1;
+    if (k_.compare(ext.z, detail::component(ext, axis)) == Sign::positive) axis = 2;
     std::vector<FT>& key = key_;
     if (key.size() != tris.size()) key.assign(tris.size(), k_.zero());
     for (std::size_t i = first; i < last; ++i) {
       const auto& t = tris[order_[i]];
-      key[order_[i]] = FT(FT(component(t.a, axis) + component(t.b, axis)) + component(t.c, axis));
+      key[order_[i]] = FT(FT(detail::component(t.a, axis) + detail::component(t.b, axis)) + detail::component(t.c, axis));
     }
     const std::size_t mid = first + (last - first) / 2;
     std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(first), order_.begin() + static_cast<std::ptrdiff_t>(mid),

@@ -52,7 +52,7 @@ Sign perturbed_edge_sign(const K& k, Sign s, const Vector3<FT>& d, const Point3<
 // missed the mesh. The loop ends after at most the exponent range of FT steps, since |d|
 // doubles each time. Computed once per ray.
 template <Kernel K, class FT = typename K::FT>
-Point3<FT> exact_line_point(const Ray3<FT>& ray, const K& k) {
+Point3<FT> exact_line_point(const K& k, const Ray3<FT>& ray) {
   if (ray.end) return *ray.end;
   Vector3<FT> d = ray.direction;
   if constexpr (!K::exact_constructions) {
@@ -68,9 +68,9 @@ Point3<FT> exact_line_point(const Ray3<FT>& ray, const K& k) {
   return ray.origin + d;
 }
 
-// q is exact_line_point(ray, k) (prepared once per ray by prepare_ray).
+// q is exact_line_point(k, ray) (prepared once per ray by prepare_ray).
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Point3<FT>& q, const Triangle3<FT>& tri, const K& k) {
+TriangleHit<FT> exact_ray_triangle(const K& k, const Ray3<FT>& ray, const Point3<FT>& q, const Triangle3<FT>& tri) {
   const TriangleHit<FT> miss = no_hit(k);
   const Point3<FT>& o = ray.origin;
   const Sign sab = k.orient3d_exact(o, q, tri.a, tri.b);
@@ -106,8 +106,8 @@ TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Point3<FT>& q, con
 }
 
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> exact_ray_triangle(const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
-  return exact_ray_triangle(ray, exact_line_point(ray, k), tri, k);
+TriangleHit<FT> exact_ray_triangle(const K& k, const Ray3<FT>& ray, const Triangle3<FT>& tri) {
+  return exact_ray_triangle(k, ray, exact_line_point(k, ray), tri);
 }
 
 }  // namespace sightline

@@ -16,7 +16,7 @@
 namespace sightline {
 
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> moller_trumbore(const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
+TriangleHit<FT> moller_trumbore(const K& k, const Ray3<FT>& ray, const Triangle3<FT>& tri) {
   const TriangleHit<FT> miss = no_hit(k);
   const Vector3<FT> e1 = tri.b - tri.a, e2 = tri.c - tri.a;
   const Vector3<FT> p = cross(ray.direction, e2);

@@ -50,6 +50,8 @@ enum class RayMethod { moller_trumbore, watertight, exact };
 
 // --- numeric helpers -----------------------------------------------------------------------
 
+namespace detail {
+// Coordinate `axis` (0, 1, 2) of a point or vector.
 template <class FT>
 const FT& component(const Vector3<FT>& v, int axis) {
   return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
@@ -58,6 +60,7 @@ template <class FT>
 const FT& component(const Point3<FT>& v, int axis) {
   return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
 }
+}  // namespace detail
 
 // The axis of the largest |v_i| (the first on ties); throws Error(degenerate) for v = 0.
 template <Kernel K, class FT = typename K::FT>
@@ -75,7 +78,7 @@ int dominant_axis(const K& k, const Vector3<FT>& v) {
 // which is not a field operation). Throws Error(degenerate) for v = 0.
 template <Kernel K, class FT = typename K::FT>
 Vector3<FT> max_norm_unit(const K& k, const Vector3<FT>& v) {
-  const FT m = k.abs(component(v, dominant_axis(k, v)));
+  const FT m = k.abs(detail::component(v, dominant_axis(k, v)));
   return {FT(v.x / m), FT(v.y / m), FT(v.z / m)};
 }
 

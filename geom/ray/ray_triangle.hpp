@@ -33,6 +33,12 @@ inline RayMethod parse_ray_method(std::string_view s) {
               "method: \"" + std::string(s) + "\" is not one of moller-trumbore, watertight, exact");
 }
 
+// How a ray/triangle test decides (moller-trumbore: the baseline; watertight: no leaks
+// on shared edges; exact: exact decisions on the input line).
+struct RayTriangleOptions {
+  RayMethod method = RayMethod::watertight;
+};
+
 // A ray prepared once for many triangle tests (the watertight shear, the exact method's
 // second point).
 template <class FT>
@@ -45,32 +51,35 @@ struct PreparedRay {
 
 // Throws Error(degenerate) for a zero direction (every method needs a line).
 template <Kernel K, class FT = typename K::FT>
-PreparedRay<FT> prepare_ray(const Ray3<FT>& ray, RayMethod m, const K& k) {
+PreparedRay<FT> prepare_ray(const K& k, const Ray3<FT>& ray, const RayTriangleOptions& options = {}) {
+  const RayMethod m = options.method;
   PreparedRay<FT> p{ray, m, std::nullopt, std::nullopt};
-  const WatertightShear<FT> sh = watertight_shear(ray.direction, k);  // also rejects d = 0
+  const WatertightShear<FT> sh = watertight_shear(k, ray.direction);  // also rejects d = 0
   if (m == RayMethod::watertight) p.shear = sh;
-  if (m == RayMethod::exact) p.line_point = exact_line_point(ray, k);
+  if (m == RayMethod::exact) p.line_point = exact_line_point(k, ray);
   return p;
 }
 
+// The one ray/triangle entry point: the ray (or open segment) against a closed triangle,
+// by options.method, on a ray prepared by prepare_ray or on a plain ray.
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> intersect(const PreparedRay<FT>& r, const Triangle3<FT>& tri, const K& k) {
+TriangleHit<FT> ray_triangle(const K& k, const PreparedRay<FT>& r, const Triangle3<FT>& tri) {
   switch (r.method) {
-    case RayMethod::moller_trumbore: return moller_trumbore(r.ray, tri, k);
-    case RayMethod::watertight: return watertight(r.ray, *r.shear, tri, k);
-    case RayMethod::exact: return exact_ray_triangle(r.ray, *r.line_point, tri, k);
+    case RayMethod::moller_trumbore: return moller_trumbore(k, r.ray, tri);
+    case RayMethod::watertight: return watertight(k, r.ray, *r.shear, tri);
+    case RayMethod::exact: return exact_ray_triangle(k, r.ray, *r.line_point, tri);
   }
   return no_hit(k);
 }
 
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> intersect(RayMethod m, const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
-  return intersect(prepare_ray(ray, m, k), tri, k);
+TriangleHit<FT> ray_triangle(const K& k, const Ray3<FT>& ray, const Triangle3<FT>& tri, const RayTriangleOptions& options = {}) {
+  return ray_triangle(k, prepare_ray(k, ray, options), tri);
 }
 
 // The hit point b0 a + b1 b + b2 c and a bound on its error per coordinate, pbrt's
 // gamma(7) (|b0 a| + |b1 b| + |b2 c|) (Pharr, Jakob, Humphreys, section 6.8.4; zero under
-// exact constructions). u is the kernel's unit roundoff (k.unit_roundoff()).
+// exact constructions), with u the kernel's unit roundoff (k.unit_roundoff()).
 template <class FT>
 struct HitPoint {
   Point3<FT> point;
@@ -78,12 +87,12 @@ struct HitPoint {
 };
 
 template <Kernel K, class FT = typename K::FT>
-HitPoint<FT> hit_point(const TriangleHit<FT>& h, const Triangle3<FT>& tri, const K& k, const FT& u) {
+HitPoint<FT> hit_point(const K& k, const TriangleHit<FT>& h, const Triangle3<FT>& tri) {
   auto mix = [&](const FT& a, const FT& b, const FT& c) { return FT(FT(h.b0 * a) + FT(h.b1 * b) + FT(h.b2 * c)); };
   HitPoint<FT> out{{mix(tri.a.x, tri.b.x, tri.c.x), mix(tri.a.y, tri.b.y, tri.c.y), mix(tri.a.z, tri.b.z, tri.c.z)},
                    {k.zero(), k.zero(), k.zero()}};
   if constexpr (!K::exact_constructions) {
-    const FT g = gamma_bound(k, u, 7);
+    const FT g = gamma_bound(k, k.unit_roundoff(), 7);
     auto err = [&](const FT& a, const FT& b, const FT& c) {
       return FT(g * FT(FT(k.abs(FT(h.b0 * a)) + k.abs(FT(h.b1 * b))) + k.abs(FT(h.b2 * c))));
     };

@@ -54,20 +54,25 @@ struct SegmentEnd {
   std::optional<Vector3<FT>> error;
 };
 
+// How a RayScene tests rays: the ray/triangle method, and an array scan or the BVH.
+struct RaySceneOptions {
+  RayMethod method = RayMethod::watertight;
+  Traversal traversal = Traversal::bvh;
+};
+
 template <Kernel K>
 class RayScene {
  public:
   using FT = typename K::FT;
 
-  RayScene(const K& k, std::vector<SceneTriangle<FT>> tris, RayMethod method = RayMethod::watertight,
-           Traversal traversal = Traversal::bvh)
-      : k_(k), method_(method), traversal_(traversal), u_(k.unit_roundoff()), tris_(std::move(tris)) {
+  RayScene(const K& k, std::vector<SceneTriangle<FT>> tris, const RaySceneOptions& options = {})
+      : k_(k), method_(options.method), traversal_(options.traversal), u_(k.unit_roundoff()), tris_(std::move(tris)) {
     plain_.reserve(tris_.size());
     for (const auto& t : tris_) plain_.push_back(t.triangle);
     if (traversal_ == Traversal::bvh) bvh_.emplace(k_, plain_);
   }
-  RayScene(const K& k, const Scene<FT>& scene, RayMethod method = RayMethod::watertight, Traversal traversal = Traversal::bvh)
-      : RayScene(k, fan_triangles(scene), method, traversal) {}
+  RayScene(const K& k, const Scene<FT>& scene, const RaySceneOptions& options = {})
+      : RayScene(k, fan_triangles(scene), options) {}
 
   const K& kernel() const { return k_; }
   const FT& unit_roundoff() const { return u_; }
@@ -75,12 +80,12 @@ class RayScene {
   const std::vector<Triangle3<FT>>& triangles() const { return plain_; }
 
   FirstHit<FT> first_hit(const Ray3<FT>& ray) const {
-    const PreparedRay<FT> r = prepare_ray(ray, method_, k_);
+    const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     const FT zero = k_.zero();
     FirstHit<FT> best{false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};
     std::optional<TriangleHit<FT>> best_hit;
     auto visit = [&](std::size_t i) {
-      const TriangleHit<FT> h = intersect(r, plain_[i], k_);
+      const TriangleHit<FT> h = ray_triangle(k_, r, plain_[i]);
       if (!h.hit) return true;
       if (best_hit) {
         const Sign c = k_.compare(h.t, best_hit->t);
@@ -103,7 +108,7 @@ class RayScene {
     }
     if (!best_hit) return best;
     const Triangle3<FT>& tri = plain_[best.triangle];
-    const HitPoint<FT> hp = hit_point(*best_hit, tri, k_, u_);
+    const HitPoint<FT> hp = hit_point(k_, *best_hit, tri);
     best.hit = true;
     best.primitive = tris_[best.triangle].polygon;
     best.t = best_hit->t;
@@ -116,10 +121,10 @@ class RayScene {
 
   // Whether any triangle meets the ray (or the open segment, for a segment ray).
   bool any_hit(const Ray3<FT>& ray) const {
-    const PreparedRay<FT> r = prepare_ray(ray, method_, k_);
+    const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     bool found = false;
     auto visit = [&](std::size_t i) {
-      found = intersect(r, plain_[i], k_).hit;
+      found = ray_triangle(k_, r, plain_[i]).hit;
       return !found;
     };
     for_each_candidate(ray, visit);
@@ -127,10 +132,10 @@ class RayScene {
   }
 
   std::size_t count_hits(const Ray3<FT>& ray, Backfaces backfaces) const {
-    const PreparedRay<FT> r = prepare_ray(ray, method_, k_);
+    const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     std::size_t n = 0;
     auto visit = [&](std::size_t i) {
-      const TriangleHit<FT> h = intersect(r, plain_[i], k_);
+      const TriangleHit<FT> h = ray_triangle(k_, r, plain_[i]);
       if (h.hit && (backfaces == Backfaces::count || h.facing != Sign::positive)) ++n;
       return true;
     };

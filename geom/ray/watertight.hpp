@@ -51,18 +51,18 @@ struct WatertightShear {
 };
 
 template <Kernel K, class FT = typename K::FT>
-WatertightShear<FT> watertight_shear(const Vector3<FT>& d, const K& k) {
+WatertightShear<FT> watertight_shear(const K& k, const Vector3<FT>& d) {
   const int kz = dominant_axis(k, d);
   int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
-  const FT& dz = component(d, kz);
+  const FT& dz = detail::component(d, kz);
   if (k.sign(dz) == Sign::negative) std::swap(kx, ky);
   const FT u = k.unit_roundoff(), sz = FT(k.one() / dz);
   const FT six_sz = FT(k.number(6.0) * k.abs(sz)), g6 = gamma_bound(k, u, 6);
   return {kx,
           ky,
           kz,
-          FT(component(d, kx) / dz),
-          FT(component(d, ky) / dz),
+          FT(detail::component(d, kx) / dz),
+          FT(detail::component(d, ky) / dz),
           sz,
           FT(six_sz * gamma_bound(k, u, 4)),
           FT(six_sz * FT(gamma_bound(k, u, 3) + FT(k.number(2.0) * g6))),
@@ -109,15 +109,15 @@ FT watertight_depth_error(const WatertightShear<FT>& sh, const FT& mx, const FT&
 }  // namespace detail
 
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, const Triangle3<FT>& tri, const K& k) {
+TriangleHit<FT> watertight(const K& k, const Ray3<FT>& ray, const WatertightShear<FT>& sh, const Triangle3<FT>& tri) {
   const TriangleHit<FT> miss = no_hit(k);
   const Vector3<FT> A = tri.a - ray.origin, B = tri.b - ray.origin, C = tri.c - ray.origin;
-  const FT& az = component(A, sh.kz);
-  const FT& bz = component(B, sh.kz);
-  const FT& cz = component(C, sh.kz);
-  const FT ax = FT(component(A, sh.kx) - sh.sx * az), ay = FT(component(A, sh.ky) - sh.sy * az);
-  const FT bx = FT(component(B, sh.kx) - sh.sx * bz), by = FT(component(B, sh.ky) - sh.sy * bz);
-  const FT cx = FT(component(C, sh.kx) - sh.sx * cz), cy = FT(component(C, sh.ky) - sh.sy * cz);
+  const FT& az = detail::component(A, sh.kz);
+  const FT& bz = detail::component(B, sh.kz);
+  const FT& cz = detail::component(C, sh.kz);
+  const FT ax = FT(detail::component(A, sh.kx) - sh.sx * az), ay = FT(detail::component(A, sh.ky) - sh.sy * az);
+  const FT bx = FT(detail::component(B, sh.kx) - sh.sx * bz), by = FT(detail::component(B, sh.ky) - sh.sy * bz);
+  const FT cx = FT(detail::component(C, sh.kx) - sh.sx * cz), cy = FT(detail::component(C, sh.ky) - sh.sy * cz);
 
   // Exact signs of the edge functions on the stored sheared coordinates.
   const Sign su = k.det2_sign(bx, by, cx, cy);  // edge B -> C, weight of a
@@ -176,8 +176,8 @@ TriangleHit<FT> watertight(const Ray3<FT>& ray, const WatertightShear<FT>& sh, c
 }
 
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> watertight(const Ray3<FT>& ray, const Triangle3<FT>& tri, const K& k) {
-  return watertight(ray, watertight_shear(ray.direction, k), tri, k);
+TriangleHit<FT> watertight(const K& k, const Ray3<FT>& ray, const Triangle3<FT>& tri) {
+  return watertight(k, ray, watertight_shear(k, ray.direction), tri);
 }
 
 }  // namespace sightline

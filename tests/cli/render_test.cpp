@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include <sightline/geom/bsp/split.hpp>
+#include <sightline/geom/split.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
 
 #include "run.hpp"
@@ -158,7 +158,7 @@ Check render_and_check(const std::string& scene, const std::string& method, cons
         }
         if (pos && neg) continue;
         const auto h = source_plane(k, poly, f).equation;
-        const Q fo = plane_value(h, o), ft = plane_value(h, t);
+        const Q fo = detail::plane_value(h, o), ft = detail::plane_value(h, t);
         if (fo == ft) continue;
         const Q tt = fo / (fo - ft);
         if (sgn(tt) > 0 && (!hit || tt < best)) hit = f, best = tt;

@@ -39,7 +39,7 @@ TEST(SegmentBsp, ExactOrderIsRightForEverySampleRay) {
   int checked = 0;
   for (int scene = 0; scene < 40; ++scene) {
     const auto segments = grid_segments(rng, 12, 6);
-    const SegmentBsp<ExactKernel> tree(segments, k);
+    const SegmentBsp<ExactKernel> tree(k, segments);
     P2 eye{Q(rng.uniform_int(-16, 16), 2), Q(rng.uniform_int(-16, 16), 2)};
     eye.x.canonicalize();  // GMP needs canonical rationals
     eye.y.canonicalize();
@@ -76,7 +76,7 @@ TEST(SegmentBsp, FragmentsTileTheirSourcesExactly) {
   std::size_t splits = 0;
   for (int scene = 0; scene < 30; ++scene) {
     const auto segments = grid_segments(rng, 15, 5);
-    const SegmentBsp<ExactKernel> tree(segments, k);
+    const SegmentBsp<ExactKernel> tree(k, segments);
     splits += tree.stats().splits;
     EXPECT_EQ(tree.stats().fragments, segments.size() + tree.stats().splits);
     std::map<std::size_t, std::vector<std::pair<Q, Q>>> pieces;
@@ -104,7 +104,7 @@ TEST(SegmentBsp, FragmentsTileTheirSourcesExactly) {
 TEST(SegmentBsp, BadInputIsATypedError) {
   const P2 a{Q(0), Q(0)}, b{Q(1), Q(0)};
   try {
-    SegmentBsp<ExactKernel> tree({{a, b}, {b, b}});
+    SegmentBsp<ExactKernel> tree(ExactKernel{}, {{a, b}, {b, b}});
     FAIL() << "a point segment was accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::degenerate);
@@ -113,12 +113,12 @@ TEST(SegmentBsp, BadInputIsATypedError) {
   Rng rng(3);
   const auto many = grid_segments(rng, 40, 8);
   try {
-    SegmentBsp<ExactKernel> tree(many, ExactKernel{}, 41);
+    SegmentBsp<ExactKernel> tree(ExactKernel{}, many, {41});
     FAIL() << "the fragment limit was not enforced";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::out_of_range);
   }
-  EXPECT_TRUE(SegmentBsp<ExactKernel>({}).back_to_front(a).empty());
+  EXPECT_TRUE(SegmentBsp<ExactKernel>(ExactKernel{}, {}).back_to_front(a).empty());
 }
 
 }  // namespace

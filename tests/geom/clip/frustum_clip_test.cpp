@@ -22,7 +22,7 @@ bool inside(const ExactKernel& k, const P4& p, DepthRange depth) {
 // volume, and dividing by w (> 0 for every output vertex but the degenerate origin) is safe.
 TEST(FrustumClip, VertexBehindTheEye) {
   ExactKernel k;
-  const auto poly = make_clip_polygon<P4, Q>({{Q(0), Q(0), Q(1, 2), Q(1)}, {Q(1, 2), Q(0), Q(1, 2), Q(1)}, {Q(0), Q(0), Q(-3), Q(-2)}});
+  const auto poly = make_clip_polygon(k, std::vector<P4>{{Q(0), Q(0), Q(1, 2), Q(1)}, {Q(1, 2), Q(0), Q(1, 2), Q(1)}, {Q(0), Q(0), Q(-3), Q(-2)}});
   for (auto depth : {DepthRange::gl, DepthRange::zero_to_one}) {
     const auto out = clip_frustum(k, poly, depth);
     ASSERT_GE(out.size(), 3u);
@@ -37,7 +37,7 @@ TEST(FrustumClip, VertexBehindTheEye) {
 // but lies entirely behind the eye: clipped away (the divide-first listing keeps it).
 TEST(FrustumClip, AllBehindTheEyeIsEmpty) {
   ExactKernel k;
-  const auto poly = make_clip_polygon<P4, Q>({{Q(0), Q(0), Q(0), Q(-1)}, {Q(1, 2), Q(0), Q(0), Q(-1)}, {Q(0), Q(1, 2), Q(0), Q(-1)}});
+  const auto poly = make_clip_polygon(k, std::vector<P4>{{Q(0), Q(0), Q(0), Q(-1)}, {Q(1, 2), Q(0), Q(0), Q(-1)}, {Q(0), Q(1, 2), Q(0), Q(-1)}});
   EXPECT_TRUE(clip_frustum(k, poly).empty());
 }
 
@@ -57,7 +57,7 @@ TEST(FrustumClip, ExactInsideAndLinearAttributes) {
       attrs.push_back({f(pts.back())});
     }
     const auto depth = iter % 2 ? DepthRange::gl : DepthRange::zero_to_one;
-    const auto out = clip_frustum(k, make_clip_polygon(pts, attrs), depth);
+    const auto out = clip_frustum(k, make_clip_polygon(k, pts, attrs), depth);
     nonempty += !out.empty();
     for (const auto& v : out) {
       ASSERT_TRUE(inside(k, v.point, depth));

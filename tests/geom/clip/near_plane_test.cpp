@@ -17,7 +17,7 @@ using P3 = Point3<Q>;
 // 10 + (30 - 10) / 4 = 15. The swapped listing gives (6, 3, -3) and 25.
 TEST(NearPlane, CutUsesTheCorrectWeights) {
   ExactKernel k;
-  const auto poly = make_clip_polygon<P3, Q>({{Q(0), Q(0), Q(0)}, {Q(8), Q(4), Q(-4)}, {Q(0), Q(4), Q(-4)}},
+  const auto poly = make_clip_polygon(k, std::vector<P3>{{Q(0), Q(0), Q(0)}, {Q(8), Q(4), Q(-4)}, {Q(0), Q(4), Q(-4)}},
                                              {{Q(10)}, {Q(30)}, {Q(30)}});
   const auto out = clip_near(k, poly, Q(-1));
   bool found = false;
@@ -34,7 +34,7 @@ TEST(NearPlane, CutUsesTheCorrectWeights) {
 
 TEST(NearPlane, BadNearPlaneIsAnError) {
   ExactKernel k;
-  const auto poly = make_clip_polygon<P3, Q>({{Q(0), Q(0), Q(-2)}, {Q(1), Q(0), Q(-2)}, {Q(0), Q(1), Q(-2)}});
+  const auto poly = make_clip_polygon(k, std::vector<P3>{{Q(0), Q(0), Q(-2)}, {Q(1), Q(0), Q(-2)}, {Q(0), Q(1), Q(-2)}});
   EXPECT_THROW(clip_near(k, poly, Q(0)), Error);
   EXPECT_THROW(clip_near(k, poly, Q(1)), Error);
 }
@@ -56,7 +56,7 @@ void straddle(const K& k, bool exact) {
       attrs.push_back({FT(pts.back().x + FT(pts.back().z * num(3)))});
     }
     const FT zn = num(-rng.uniform(0.01, 1.5));
-    const auto out = clip_near(k, make_clip_polygon(pts, attrs), zn);
+    const auto out = clip_near(k, make_clip_polygon(k, pts, attrs), zn);
     for (const auto& v : out) {
       ASSERT_NE(k.compare(v.point.z, zn), Sign::positive) << k.name();
       if (exact) {

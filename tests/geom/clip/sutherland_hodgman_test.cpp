@@ -23,7 +23,7 @@ Q frac(double num, long den) {
   return q;
 }
 
-Poly poly(std::vector<P2> pts) { return make_clip_polygon<P2, Q>(pts); }
+Poly poly(std::vector<P2> pts) { return make_clip_polygon(ExactKernel{}, pts); }
 
 std::vector<P2> points_of(const Poly& p) {
   std::vector<P2> r;
@@ -140,8 +140,8 @@ TEST(SutherlandHodgman, BadBoundaryIsAnError) {
   EXPECT_EQ(code({{Q(0), Q(10)}, {Q(6), Q(-8)}, {Q(-10), Q(3)}, {Q(10), Q(3)}, {Q(-6), Q(-8)}}), ErrorCode::bad_argument);
   const std::vector<P2> two{{Q(0), Q(0)}, {Q(1), Q(0)}};
   const std::vector<std::vector<Q>> one_list{{Q(1)}}, ragged{{Q(1)}, {Q(1), Q(2)}};
-  EXPECT_THROW(make_clip_polygon(two, one_list), Error);
-  EXPECT_THROW(make_clip_polygon(two, ragged), Error);
+  EXPECT_THROW(make_clip_polygon(k, two, one_list), Error);
+  EXPECT_THROW(make_clip_polygon(k, two, ragged), Error);
 }
 
 // Exact kernel, random non-convex subjects against random convex boundaries: every output
@@ -190,7 +190,7 @@ TEST(SutherlandHodgman, AttributesStayAffine) {
     const auto pts = random_star(rng, 5);
     std::vector<std::vector<Q>> attrs;
     for (const auto& p : pts) attrs.push_back(f(p));
-    const Poly out = clip2d(k, make_clip_polygon(pts, attrs), boundary);
+    const Poly out = clip2d(k, make_clip_polygon(k, pts, attrs), boundary);
     for (const auto& v : out) EXPECT_EQ(v.attributes, f(v.point));
   }
 }
@@ -210,8 +210,8 @@ void expect_no_crack(const K& k) {
     const std::vector<P> boundary{{num(-1.1), num(-0.9)}, {num(1.3), num(-1.2)}, {num(0.9), num(1.4)}, {num(-1.2), num(1.0)}};
     // The attribute is 1 at the apex and 0 on the shared edge: exactly 0 on every cut of it.
     const FT one = num(1), zero = num(0);
-    const auto t1 = make_clip_polygon<P, FT>({a, b, c}, {{zero}, {zero}, {one}});
-    const auto t2 = make_clip_polygon<P, FT>({b, a, d}, {{zero}, {zero}, {one}});
+    const auto t1 = make_clip_polygon(k, std::vector<P>{a, b, c}, {{zero}, {zero}, {one}});
+    const auto t2 = make_clip_polygon(k, std::vector<P>{b, a, d}, {{zero}, {zero}, {one}});
     const auto r1 = clip2d(k, t1, boundary), r2 = clip2d(k, t2, boundary);
     auto on_edge = [&](const auto& r) {
       std::vector<P> v;

@@ -68,12 +68,12 @@ TEST(BumpMinimalOffset, NeverAboveTheErrorBoundOffset) {
   for (int i = 0; i < 300; ++i) {
     raycases::generate_spawn(rng, 1 + i % 2, c);
     const Triangle3<double> tri{{c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}};
-    const RayScene<DoubleKernel> scene(k, std::vector<SceneTriangle<double>>{{tri, 0}}, RayMethod::watertight, Traversal::scan);
+    const RayScene<DoubleKernel> scene(k, std::vector<SceneTriangle<double>>{{tri, 0}}, {RayMethod::watertight, Traversal::scan});
     const auto h = scene.first_hit(Ray3<double>{{c[9], c[10], c[11]}, {c[12], c[13], c[14]}, {}});
     if (!h.hit) continue;
     const Vector3<double> w{c[15], c[16], c[17]};
     const SurfacePoint<double> s{h.point, h.normal, h.error};
-    auto self_hit = [&](const Point3<double>& o) { return watertight(Ray3<double>{o, w, {}}, tri, k).hit; };
+    auto self_hit = [&](const Point3<double>& o) { return watertight(k, Ray3<double>{o, w, {}}, tri).hit; };
     const mpq_class lambda = minimal_safe_offset(k, s, w, self_hit);
     ASSERT_GE(lambda, 0);
     const Point3<double> eb = bump_origin(k, BumpPolicy::error_bound, s, w, 0.0, u);

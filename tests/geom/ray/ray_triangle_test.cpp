@@ -29,19 +29,19 @@ TYPED_TEST(RayTriangle, HitsMissesAndTheOpenRay) {
   for (RayMethod m : kMethods) {
     SCOPED_TRACE(std::string(to_string(m)));
     const auto down = V(k, 0, 0, -1);
-    const auto h = intersect(m, Ray3<FT>{P(k, 0.25, 0.25, 2), down, {}}, tri, k);
+    const auto h = ray_triangle(k, Ray3<FT>{P(k, 0.25, 0.25, 2), down, {}}, tri, {m});
     ASSERT_TRUE(h.hit);
     EXPECT_EQ(k.compare(h.t, k.number(2.0)), Sign::zero);  // every kernel holds these exactly
     EXPECT_EQ(h.facing, Sign::negative);                    // n = +z faces the ray: a front face
-    EXPECT_EQ(intersect(m, Ray3<FT>{P(k, 0.25, 0.25, -2), V(k, 0, 0, 1), {}}, tri, k).facing, Sign::positive);
-    EXPECT_FALSE(intersect(m, Ray3<FT>{P(k, 2, 2, 2), down, {}}, tri, k).hit);             // beside
-    EXPECT_FALSE(intersect(m, Ray3<FT>{P(k, 0.25, 0.25, -1), down, {}}, tri, k).hit);      // behind
-    EXPECT_FALSE(intersect(m, Ray3<FT>{P(k, 0.25, 0.25, 0), down, {}}, tri, k).hit);       // origin on it: t = 0
-    EXPECT_FALSE(intersect(m, Ray3<FT>{P(k, -1, 0.25, 0), V(k, 1, 0, 0), {}}, tri, k).hit);  // in its plane
+    EXPECT_EQ(ray_triangle(k, Ray3<FT>{P(k, 0.25, 0.25, -2), V(k, 0, 0, 1), {}}, tri, {m}).facing, Sign::positive);
+    EXPECT_FALSE(ray_triangle(k, Ray3<FT>{P(k, 2, 2, 2), down, {}}, tri, {m}).hit);             // beside
+    EXPECT_FALSE(ray_triangle(k, Ray3<FT>{P(k, 0.25, 0.25, -1), down, {}}, tri, {m}).hit);      // behind
+    EXPECT_FALSE(ray_triangle(k, Ray3<FT>{P(k, 0.25, 0.25, 0), down, {}}, tri, {m}).hit);       // origin on it: t = 0
+    EXPECT_FALSE(ray_triangle(k, Ray3<FT>{P(k, -1, 0.25, 0), V(k, 1, 0, 0), {}}, tri, {m}).hit);  // in its plane
     // Segments: open at both ends.
-    EXPECT_TRUE(intersect(m, segment_ray(P(k, 0.25, 0.25, 1), P(k, 0.25, 0.25, -1)), tri, k).hit);
-    EXPECT_FALSE(intersect(m, segment_ray(P(k, 0.25, 0.25, 1), P(k, 0.25, 0.25, 0)), tri, k).hit);
-    EXPECT_FALSE(intersect(m, segment_ray(P(k, 0.25, 0.25, 2), P(k, 0.25, 0.25, 1)), tri, k).hit);
+    EXPECT_TRUE(ray_triangle(k, segment_ray(P(k, 0.25, 0.25, 1), P(k, 0.25, 0.25, -1)), tri, {m}).hit);
+    EXPECT_FALSE(ray_triangle(k, segment_ray(P(k, 0.25, 0.25, 1), P(k, 0.25, 0.25, 0)), tri, {m}).hit);
+    EXPECT_FALSE(ray_triangle(k, segment_ray(P(k, 0.25, 0.25, 2), P(k, 0.25, 0.25, 1)), tri, {m}).hit);
   }
 }
 
@@ -51,7 +51,7 @@ TYPED_TEST(RayTriangle, ZeroDirectionIsAnError) {
   const Triangle3<FT> tri{P(k, 0, 0, 0), P(k, 1, 0, 0), P(k, 0, 1, 0)};
   for (RayMethod m : kMethods) {
     try {
-      intersect(m, Ray3<FT>{P(k, 0, 0, 1), V(k, 0, 0, 0), {}}, tri, k);
+      ray_triangle(k, Ray3<FT>{P(k, 0, 0, 1), V(k, 0, 0, 0), {}}, tri, {m});
       ADD_FAILURE() << "no error for a zero direction";
     } catch (const Error& e) {
       EXPECT_EQ(e.code(), ErrorCode::degenerate);
@@ -82,7 +82,7 @@ TEST(RayTriangleExact, MethodsAgreeWithCramerReference) {
     const bool strict = u > 0 && v > 0 && u + v < 1 && t > 0;
     const bool outside = u < 0 || v < 0 || u + v > 1 || t <= 0;
     for (RayMethod m : {RayMethod::watertight, RayMethod::exact}) {
-      const auto h = intersect(m, ray, tri, k);
+      const auto h = ray_triangle(k, ray, tri, {m});
       if (strict) {
         ASSERT_TRUE(h.hit) << to_string(m) << " at case " << i;
         EXPECT_EQ(h.t, t) << to_string(m);
@@ -103,7 +103,7 @@ TEST(RayTriangleExact, MethodsAgreeWithCramerReference) {
 template <class K>
 std::array<int, 3> closed_mesh_counts(const K& k, const meshes::Mesh& mesh, RayMethod m, int* rays) {
   using FT = typename K::FT;
-  const RayScene<K> scene(k, mesh_triangles(k, mesh), m, Traversal::bvh);
+  const RayScene<K> scene(k, mesh_triangles(k, mesh), {m, Traversal::bvh});
   std::array<double, 3> c{0, 0, 0};
   for (const auto& p : mesh.points)
     for (int i = 0; i < 3; ++i) c[i] += p[i] / static_cast<double>(mesh.points.size());

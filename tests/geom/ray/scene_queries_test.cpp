@@ -35,7 +35,7 @@ TYPED_TEST(SceneQueries, BvhAnswersWhatTheScanAnswers) {
   using FT = typename TypeParam::FT;
   const auto tris = mesh_triangles(k, two_meshes());
   for (RayMethod m : {RayMethod::moller_trumbore, RayMethod::watertight, RayMethod::exact}) {
-    const RayScene<TypeParam> scan(k, tris, m, Traversal::scan), bvh(k, tris, m, Traversal::bvh);
+    const RayScene<TypeParam> scan(k, tris, {m, Traversal::scan}), bvh(k, tris, {m, Traversal::bvh});
     Rng rng(21);
     const int n = std::is_same_v<TypeParam, ExactKernel> ? 25 : 300;
     for (int i = 0; i < n; ++i) {
@@ -76,7 +76,7 @@ TYPED_TEST(SceneQueries, DepthComplexityAndBackfaces) {
   // counted (coplanar), and the side faces' bottom edges go to the side faces or not as the
   // tie-break's infinitesimal shift of the ray goes inside or outside: 0 or 2, never odd.
   for (RayMethod m : {RayMethod::watertight, RayMethod::exact}) {
-    const RayScene<TypeParam> b(k, mesh_triangles(k, meshes::box({0, 0, 0}, {1, 1, 1})), m);
+    const RayScene<TypeParam> b(k, mesh_triangles(k, meshes::box({0, 0, 0}, {1, 1, 1})), {m});
     EXPECT_EQ(b.depth_complexity(Ray3<FT>{P(k, -1, 0.5, 0), V(k, 1, 0, 0), {}}) % 2, 0u) << to_string(m);
   }
   const auto first = box.first_hit(ray);

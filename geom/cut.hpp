@@ -39,6 +39,8 @@ Sign compare_lexicographic(const K& k, const P& a, const P& b) {
   return Sign::zero;
 }
 
+namespace detail {
+
 // The value n·p + d of plane h at p, a construction (rounded in inexact kernels), always
 // evaluated in the same order so equal inputs give equal bits.
 template <class FT>
@@ -64,6 +66,8 @@ Point4<FT> lerp(const Point4<FT>& a, const Point4<FT>& b, const FT& t) {
   return {lerp(a.x, b.x, t), lerp(a.y, b.y, t), lerp(a.z, b.z, t), lerp(a.w, b.w, t)};
 }
 
+}  // namespace detail
+
 // Where the cut lies on edge (a, b): interpolate from `from` toward the other endpoint
 // by t. `from_a` says whether the canonical first endpoint is a.
 template <class FT>
@@ -73,7 +77,7 @@ struct CanonicalCut {
   // The cut of any per-vertex quantity (the point itself, or an attribute) on this edge.
   template <class V>
   V apply(const V& at_a, const V& at_b) const {
-    return from_a ? lerp(at_a, at_b, t) : lerp(at_b, at_a, t);
+    return from_a ? detail::lerp(at_a, at_b, t) : detail::lerp(at_b, at_a, t);
   }
 };
 

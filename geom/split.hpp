@@ -4,7 +4,7 @@
 // Precision: a fragment keeps its source polygon's plane (the source's own input points,
 // never its constructed vertices), and vertices are classified against a splitting plane
 // with k.side_of_plane(PlaneThroughPoints of the splitter's source). Cut points come from
-// geom/clip/cut.hpp, so the two fragments of a split (and every neighbour cut by the same
+// geom/cut.hpp, so the two fragments of a split (and every neighbour cut by the same
 // plane along a shared edge) get bitwise identical cut vertices. Under exact kernels all of
 // this is exact. Under inexact kernels a rounded cut vertex can land a hair on the wrong
 // side of a later splitting plane (failure mode `wrong-side-fragment`) and the fragments
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include <sightline/geom/kernel/concept.hpp>
-#include <sightline/geom/clip/cut.hpp>
+#include <sightline/geom/cut.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/geom/scene.hpp>
@@ -146,7 +146,7 @@ void split_polygon(const K& k, const Plane3<typename K::FT>& h, const Polygon3<t
     if (si != Sign::negative) front.push_back(poly[i]);
     if (si != Sign::positive) back.push_back(poly[i]);
     if ((si == Sign::positive && sj == Sign::negative) || (si == Sign::negative && sj == Sign::positive)) {
-      const FT fa = plane_value(h, poly[i]), fb = plane_value(h, poly[j]);
+      const FT fa = detail::plane_value(h, poly[i]), fb = detail::plane_value(h, poly[j]);
       // When the rounded plane values cannot tell where the edge crosses (an inexact kernel
       // only), cut at the canonical endpoint: still the same bits from both sides.
       const Point3<FT> x = k.compare(fa, fb) == Sign::zero

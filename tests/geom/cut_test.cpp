@@ -1,9 +1,9 @@
-// geom/clip/cut.hpp: canonical cuts are exact in the exact kernel and bitwise independent
+// geom/cut.hpp: canonical cuts are exact in the exact kernel and bitwise independent
 // of the edge's direction in every kernel.
 #include <gtest/gtest.h>
 
 #include <sightline/fuzz/rng.hpp>
-#include <sightline/geom/clip/cut.hpp>
+#include <sightline/geom/cut.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
 
 namespace {
@@ -13,7 +13,7 @@ using namespace sightline;
 template <class K>
 Point3<typename K::FT> cut_of(const K& k, const Plane3<typename K::FT>& h, const Point3<typename K::FT>& a,
                               const Point3<typename K::FT>& b) {
-  const auto c = canonical_cut(k, a, b, plane_value(h, a), plane_value(h, b));
+  const auto c = canonical_cut(k, a, b, detail::plane_value(h, a), detail::plane_value(h, b));
   return c.apply(a, b);
 }
 
@@ -38,7 +38,7 @@ TEST(CanonicalCut, DirectionIndependentBitsInDouble) {
   for (int i = 0; i < 2000; ++i) {
     Point3<double> a{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
     Point3<double> b{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
-    if (k.sign(plane_value(h, a)) == k.sign(plane_value(h, b))) continue;
+    if (k.sign(detail::plane_value(h, a)) == k.sign(detail::plane_value(h, b))) continue;
     const auto p = cut_of(k, h, a, b), q = cut_of(k, h, b, a);
     EXPECT_EQ(p.x, q.x);
     EXPECT_EQ(p.y, q.y);

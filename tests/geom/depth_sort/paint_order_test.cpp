@@ -1,0 +1,127 @@
+// geom/depth_sort/paint_order.hpp: one entry point, three methods, one answer shape. Each
+// method's answer is the same as calling it directly, bsp and newell orders pass the exact
+// sample oracle on cyclic scenes (which need splits), and an eye point and a direction are
+// not confused (the order of a stack of squares reverses with the side it is seen from).
+#include <sightline/geom/depth_sort/paint_order.hpp>
+
+#include <gtest/gtest.h>
+
+#include <sightline/fuzz/bsp_scenes.hpp>
+#include <sightline/fuzz/visibility_oracle.hpp>
+#include <sightline/geom/kernel/kernels.hpp>
+
+namespace sightline {
+namespace {
+
+using Q = mpq_class;
+
+Scene<Q> to_scene(const gen::ScenePoints& s) {
+  Scene<Q> out;
+  for (const auto& poly : s) {
+    Polygon3<Q> p;
+    for (const auto& v : poly) p.push_back({Q(v[0]), Q(v[1]), Q(v[2])});
+    out.polygons.push_back(p);
+  }
+  return out;
+}
+
+std::vector<std::size_t> sources(const PaintOrder<Q>& r) {
+  std::vector<std::size_t> out;
+  for (const auto& f : r.fragments) out.push_back(f.source);
+  return out;
+}
+
+bool same(const Polygon3<Q>& a, const Polygon3<Q>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].x != b[i].x || a[i].y != b[i].y || a[i].z != b[i].z) return false;
+  return true;
+}
+
+// Unit squares parallel to z = 0 at heights 0, 2, 1 (polygons 0, 1, 2).
+Scene<Q> stack() {
+  Scene<Q> s;
+  for (int z : {0, 2, 1}) s.polygons.push_back({{Q(0), Q(0), Q(z)}, {Q(1), Q(0), Q(z)}, {Q(1), Q(1), Q(z)}, {Q(0), Q(1), Q(z)}});
+  return s;
+}
+
+PaintOrderOptions with(PaintMethod m) {
+  PaintOrderOptions o;
+  o.method = m;
+  return o;
+}
+
+TEST(PaintOrder, EveryMethodPaintsAStackFarthestFirst) {
+  const ExactKernel k;
+  const Scene<Q> s = stack();
+  const auto above = Viewpoint<Q>::from_eye({Q(1, 2), Q(1, 2), Q(10)});
+  const auto below = Viewpoint<Q>::from_eye({Q(1, 2), Q(1, 2), Q(-10)});
+  const auto down = Viewpoint<Q>::from_direction({Q(0), Q(0), Q(-1)});
+  const auto up = Viewpoint<Q>::from_direction({Q(0), Q(0), Q(1)});
+  for (PaintMethod m : {PaintMethod::bsp, PaintMethod::newell, PaintMethod::painter}) {
+    SCOPED_TRACE(static_cast<int>(m));
+    EXPECT_EQ(sources(paint_order(k, s, above, with(m))), (std::vector<std::size_t>{0, 2, 1}));
+    EXPECT_EQ(sources(paint_order(k, s, below, with(m))), (std::vector<std::size_t>{1, 2, 0}));
+    EXPECT_EQ(sources(paint_order(k, s, down, with(m))), (std::vector<std::size_t>{0, 2, 1}));
+    EXPECT_EQ(sources(paint_order(k, s, up, with(m))), (std::vector<std::size_t>{1, 2, 0}));
+    const PaintOrder<Q> r = paint_order(k, s, above, with(m));
+    EXPECT_EQ(r.splits, 0u);
+    for (const auto& f : r.fragments) EXPECT_TRUE(same(f.polygon, s.polygons[f.source]));  // unsplit: whole polygons
+  }
+}
+
+// The same fragments, in the same order, as the method called directly.
+TEST(PaintOrder, AnswersAsTheMethodItself) {
+  const ExactKernel k;
+  Rng rng(5);
+  const Scene<Q> scene = to_scene(gen::cyclic_sticks(rng));
+  const Point3<Q> eye{Q(3), Q(-2), Q(900)};
+  PaintOrderOptions bsp = with(PaintMethod::bsp);
+  bsp.bsp.heuristic = SplitHeuristic::balanced;
+  const PaintOrder<Q> b = paint_order(k, scene, Viewpoint<Q>::from_eye(eye), bsp);
+  const BspTree<ExactKernel> tree(k, scene, bsp.bsp);
+  const auto order = tree.back_to_front(eye);
+  ASSERT_EQ(b.fragments.size(), order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    EXPECT_EQ(b.fragments[i].source, tree.fragments()[order[i]].source);
+    EXPECT_TRUE(same(b.fragments[i].polygon, tree.fragments()[order[i]].polygon));
+  }
+  EXPECT_EQ(b.splits, tree.stats().splits);
+
+  const View<Q> view = view_from_eye(k, scene, eye);
+  const PaintOrder<Q> n = paint_order(k, scene, Viewpoint<Q>::from_eye(eye), with(PaintMethod::newell));
+  const auto direct = newell_sort(k, scene, view);
+  ASSERT_EQ(n.fragments.size(), direct.fragments.size());
+  for (std::size_t i = 0; i < n.fragments.size(); ++i) EXPECT_TRUE(same(n.fragments[i].polygon, direct.fragments[i].polygon));
+  EXPECT_EQ(n.splits, direct.splits);
+
+  PaintOrderOptions painter = with(PaintMethod::painter);
+  painter.painter_key = PainterKey::max;
+  EXPECT_EQ(sources(paint_order(k, scene, Viewpoint<Q>::from_eye(eye), painter)), painter_order(k, scene, view, PainterKey::max));
+}
+
+// Cycles need splits: bsp and newell split and pass the exact oracle, the painter does not split.
+TEST(PaintOrder, CyclicScenesAreSplitAndOrderedRight) {
+  const ExactKernel k;
+  std::size_t splits[2] = {0, 0};
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    Rng rng(seed * 17 + 1);
+    const Scene<Q> scene = to_scene(gen::cyclic_sticks(rng));
+    const auto vp = Viewpoint<Q>::from_direction({Q(1, 7), Q(-1, 5), Q(-1)});
+    const View<Q> view = view_from_direction(k, vp.direction);
+    for (int m = 0; m < 2; ++m) {
+      const PaintOrder<Q> r = paint_order(k, scene, vp, with(m == 0 ? PaintMethod::bsp : PaintMethod::newell));
+      splits[m] += r.splits;
+      std::vector<oracle::Painted> p;
+      for (const auto& f : r.fragments) p.push_back({f.source, f.polygon});
+      EXPECT_TRUE(oracle::coverage_failures(scene, p).empty());
+      EXPECT_EQ(oracle::check_samples(scene, p, view, 12).misordered, 0u) << "seed " << seed << " method " << m;
+    }
+    EXPECT_EQ(paint_order(k, scene, vp, with(PaintMethod::painter)).splits, 0u);
+  }
+  EXPECT_GT(splits[0], 0u);
+  EXPECT_GT(splits[1], 0u);
+}
+
+}  // namespace
+}  // namespace sightline
