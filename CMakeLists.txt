@@ -45,12 +45,10 @@ target_include_directories(sightline INTERFACE
 target_compile_features(sightline INTERFACE cxx_std_20)
 # The filters' error bounds assume no silent a*b+c -> fma contraction (GCC contracts by default).
 target_compile_options(sightline INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
-# GCC 12.2 (Debian 12) miscompiles double -> float -> double round trips in its SLP
-# vectorizer (-O2 and -O3): in `for (auto& p : points) for (double& c : p) c = double(float(c));`
-# over std::array<double, 3> it keeps only the third conversion, so test meshes and cases
-# that must be float grids are not, and results then depend on the optimization level.
-# tests/fuzz/meshes_test.cpp (Meshes.CoordinatesAreFloats) fails without this flag.
-target_compile_options(sightline INTERFACE $<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
+# No flag works around GCC 12.2's SLP-vectorizer miscompilation of inline double -> float ->
+# double round trips: the code that rounds meshes and cases to floats calls the out-of-line
+# to_float_grid (fuzz/float_grid.hpp); tests/fuzz/meshes_test.cpp fails on a build that
+# drops conversions.
 target_link_libraries(sightline INTERFACE PkgConfig::SL_GMPXX PkgConfig::SL_GMP PkgConfig::SL_MPFR)
 if(SIGHTLINE_FILTER_STATS)
   target_compile_definitions(sightline INTERFACE SIGHTLINE_FILTER_STATS)

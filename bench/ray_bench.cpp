@@ -25,6 +25,7 @@
 
 #include <sightline/fuzz/meshes.hpp>
 #include <sightline/fuzz/ray_cases.hpp>
+#include <sightline/fuzz/safe_offset.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
 #include <sightline/geom/ray/scene_queries.hpp>
 

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include <sightline/fuzz/float_grid.hpp>
 #include <sightline/fuzz/rng.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/expansion.hpp>
@@ -38,7 +39,7 @@ constexpr std::string_view to_string(Family f) {
   return "?";
 }
 
-inline bool is_float(double x) { return static_cast<double>(static_cast<float>(x)) == x; }
+using sightline::is_float;
 
 // A uniform float in [-1, 1) with a full 24-bit mantissa grid.
 inline double uniform_coordinate(Rng& rng) {

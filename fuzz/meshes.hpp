@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include <sightline/fuzz/float_grid.hpp>
+
 namespace sightline::meshes {
 
 struct Mesh {
@@ -23,7 +25,7 @@ struct Mesh {
 // Rounds every coordinate to float (so all kernels see identical input).
 inline void round_to_float(Mesh& m) {
   for (auto& p : m.points)
-    for (double& c : p) c = static_cast<double>(static_cast<float>(c));
+    for (double& c : p) c = to_float_grid(c);
 }
 
 // Multiplies every coordinate by s and rounds to float.

@@ -109,7 +109,7 @@ const RayScene<K>& leak_scene(const K& k, const double* c, RayMethod method) {
       for (std::size_t i : f) poly.push_back({k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])});
       scene.polygons.push_back(std::move(poly));
     }
-    slot = std::make_unique<RayScene<K>>(k, scene, {method, Traversal::bvh});
+    slot = std::make_unique<RayScene<K>>(k, scene, RaySceneOptions{method, Traversal::bvh});
   }
   return *slot;
 }
@@ -231,7 +231,7 @@ inline void generate_leak(Rng& rng, int family, double* c) {
     std::array<double, 3> centre{0, 0, 0};
     for (const auto& p : m.points)
       for (int i = 0; i < 3; ++i) centre[i] += p[i];
-    for (double& v : centre) v = static_cast<double>(static_cast<float>(v / static_cast<double>(m.points.size())));
+    for (double& v : centre) v = to_float_grid(v / static_cast<double>(m.points.size()));
     const auto& f = m.faces[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(m.faces.size()) - 1))];
     const std::size_t i = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(f.size()) - 1));
     const auto& a = m.points[f[i]];
@@ -242,7 +242,7 @@ inline void generate_leak(Rng& rng, int family, double* c) {
     else if (family == 2) x = {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2};
     else {
       const double u = rng.uniform(0.05, 0.9), v = rng.uniform(0.05, 0.9) * (1 - u);
-      for (int j = 0; j < 3; ++j) x[j] = static_cast<double>(static_cast<float>(a[j] + u * (b[j] - a[j]) + v * (cc[j] - a[j])));
+      for (int j = 0; j < 3; ++j) x[j] = to_float_grid(a[j] + u * (b[j] - a[j]) + v * (cc[j] - a[j]));
     }
     c[0] = kind, c[1] = s;
     if (!aim_through(rng, x, centre, c + 2)) continue;
@@ -266,7 +266,7 @@ inline void generate_spawn(Rng& rng, int family, double* c) {
   const double s = std::ldexp(1.0, e), so = std::ldexp(1.0, e + off);
   double o[3];
   for (double& v : o) v = gen::uniform_coordinate(rng) * so;
-  auto f = [](double x) { return static_cast<double>(static_cast<float>(x)); };
+  auto f = [](double x) { return to_float_grid(x); };
   for (;;) {
     for (int v = 0; v < 3; ++v)
       for (int i = 0; i < 3; ++i) c[3 * v + i] = f(o[i] + gen::uniform_coordinate(rng) * s);

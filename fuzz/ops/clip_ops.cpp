@@ -670,8 +670,8 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
     if (family == 0) {
       gen::uniform_coordinates(rng, c, 12);
       // z in [-2.5, 1.5), zn in [-1, 0): rounded to floats, so every kernel sees them alike.
-      for (int i = 0; i < 4; ++i) c[3 * i + 2] = static_cast<float>(c[3 * i + 2] * 2 - 0.5);
-      c[12] = static_cast<float>(-std::fabs(gen::uniform_coordinate(rng)) - 0x1p-10);
+      for (int i = 0; i < 4; ++i) c[3 * i + 2] = to_float_grid(c[3 * i + 2] * 2 - 0.5);
+      c[12] = to_float_grid(-std::fabs(gen::uniform_coordinate(rng)) - 0x1p-10);
       gen::uniform_coordinates(rng, c + 13, 4);
       return;
     }
@@ -794,7 +794,7 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
     c[16] = rng.coin() ? 1 : 0;
     if (family == 0) {
       for (int i = 0; i < 12; ++i) c[i] = 2 * gen::uniform_coordinate(rng);
-      for (int i = 0; i < 3; ++i) c[4 * i + 3] = static_cast<float>(gen::uniform_coordinate(rng) * 1.5 + 0.5);  // w in [-1, 2), a float
+      for (int i = 0; i < 3; ++i) c[4 * i + 3] = to_float_grid(gen::uniform_coordinate(rng) * 1.5 + 0.5);  // w in [-1, 2), a float
       gen::uniform_coordinates(rng, c + 12, 4);
       return;
     }
@@ -1008,7 +1008,7 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
         planes = {{{0, 0, -1, -1}, {0, 0, 1, 10}, {1, 0, -1, 0}, {-1, 0, -1, 0}, {0, 1, -1, 0}, {0, -1, -1, 0}}};
       }
       for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 4; ++j) pl[4 * i + j] = static_cast<float>(planes[i][j]);
+        for (int j = 0; j < 4; ++j) pl[4 * i + j] = to_float_grid(planes[i][j]);
       for (int i = 0; i < 9; ++i) ob[i] = 4 * gen::uniform_coordinate(rng);
       if (c[0] == 1)
         for (int i = 0; i < 3; ++i)
@@ -1160,7 +1160,7 @@ class BackfaceOp final : public ClipOp<BackfaceOp> {
     if (family == 0) {
       double m = 0;
       for (int i = 0; i < 12; ++i) m = std::max(m, std::fabs(c[i]));
-      for (int i = 0; i < 3; ++i) c[12 + i] = static_cast<float>(m * 2 * gen::uniform_coordinate(rng));
+      for (int i = 0; i < 3; ++i) c[12 + i] = to_float_grid(m * 2 * gen::uniform_coordinate(rng));
     } else {
       c[12] = t.b[1].x, c[13] = t.b[1].y, c[14] = t.b[1].z;
       if (family == 2) gen::nudge(rng, c + 12, 3);

@@ -50,8 +50,8 @@ TEST(Meshes, ClosedAndOutward) {
 
 // The round trip through float is checked through a volatile, so that the check cannot be
 // folded the way GCC 12's SLP vectorizer dropped the round trip in meshes::round_to_float
-// itself (two of each point's three coordinates kept their double values at -O2 and -O3;
-// CMakeLists.txt turns that pass off).
+// itself when it was written inline (two of each point's three coordinates kept their
+// double values at -O2 and -O3; fuzz/float_grid.hpp's to_float_grid is out of line).
 bool is_float(double x) {
   volatile float f = static_cast<float>(x);
   return static_cast<double>(f) == x;
