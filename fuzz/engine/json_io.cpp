@@ -5,6 +5,8 @@
 
 #include <sightline/predicates/rounding.hpp>
 
+using nlohmann::json;
+
 namespace sightline::io {
 
 namespace {

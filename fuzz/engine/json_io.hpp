@@ -20,23 +20,22 @@
 
 namespace sightline::io {
 
-using nlohmann::json;
 
-mpq_class parse_number(const json& v, std::string_view what);
+mpq_class parse_number(const nlohmann::json& v, std::string_view what);
 mpq_class parse_number_text(std::string_view text, std::string_view what);
 
 // A point with exactly `dim` coordinates.
-std::vector<mpq_class> parse_coordinates(const json& v, std::size_t dim, std::string_view what);
+std::vector<mpq_class> parse_coordinates(const nlohmann::json& v, std::size_t dim, std::string_view what);
 
 // A required member of an object.
-const json& member(const json& object, std::string_view key);
+const nlohmann::json& member(const nlohmann::json& object, std::string_view key);
 
 // An array of exactly `count` points of dimension `dim`.
-std::vector<std::vector<mpq_class>> parse_points(const json& v, std::size_t count, std::size_t dim, std::string_view what);
+std::vector<std::vector<mpq_class>> parse_points(const nlohmann::json& v, std::size_t count, std::size_t dim, std::string_view what);
 
 // A coordinate as the protocol writes it: a JSON number when it is exactly a double,
 // a rational string otherwise.
-json coordinate(const mpq_class& q);
+nlohmann::json coordinate(const mpq_class& q);
 
 // Converts parsed coordinates into a kernel's points, recording inexact conversions.
 template <class K>

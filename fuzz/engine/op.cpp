@@ -5,6 +5,8 @@
 
 #include <sightline/predicates/error.hpp>
 
+using nlohmann::json;
+
 namespace sightline {
 
 json Op::outcome(const KernelSpec& kernel, const double* c) const {

@@ -18,8 +18,6 @@
 
 namespace sightline {
 
-using nlohmann::json;
-
 class Op {
  public:
   virtual ~Op() = default;
@@ -31,9 +29,9 @@ class Op {
   // --- eval ---
   // Answers one request (already checked to be an object with this op's name); throws
   // sightline::Error for bad input.
-  virtual json eval(const json& request, const KernelSpec& kernel) const = 0;
+  virtual nlohmann::json eval(const nlohmann::json& request, const KernelSpec& kernel) const = 0;
   // A documented example request, without "op" and "kernel".
-  virtual json example_request() const = 0;
+  virtual nlohmann::json example_request() const = 0;
 
   // --- differential campaigns ---
   virtual std::size_t case_size() const = 0;           // doubles per case
@@ -44,9 +42,9 @@ class Op {
   // (KernelSpec::reference()); masks[i] gets bit t set when tags()[t] applies to case i.
   virtual void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const = 0;
   // The eval request (without "kernel") that replays one case, with hex-float coordinates.
-  virtual json case_request(const double* c) const = 0;
+  virtual nlohmann::json case_request(const double* c) const = 0;
   // What `kernel` answers on the case, as eval would answer it.
-  json outcome(const KernelSpec& kernel, const double* c) const;
+  nlohmann::json outcome(const KernelSpec& kernel, const double* c) const;
   // The kernel whose answer is shown as the exact one next to `kernel`'s (failure records,
   // the report): `exact` by default, since most ops construct geometry that `filtered`
   // rounds; predicate ops answer with `kernel.reference()` (filtered decides exactly).

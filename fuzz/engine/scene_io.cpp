@@ -2,6 +2,8 @@
 
 #include <string>
 
+using nlohmann::json;
+
 namespace sightline::io {
 
 std::size_t SceneInput::vertex_count() const {

@@ -40,7 +40,7 @@ struct SceneInput {
 SceneInput scene_from_soup(const PolygonSoup& soup);
 // Parses a scene object; throws Error(bad_argument | wrong_arity | non_finite | io_error |
 // degenerate) naming the offending polygon. `max_polygons` bounds what a request may ask.
-SceneInput parse_scene(const json& v, std::string_view what = "scene", std::size_t max_polygons = 1u << 22);
+SceneInput parse_scene(const nlohmann::json& v, std::string_view what = "scene", std::size_t max_polygons = 1u << 22);
 
 // The scene in kernel k's numbers (the converter records inexact conversions).
 template <class K>

@@ -22,6 +22,8 @@
 #include <sightline/geom/bsp/bsp_tree.hpp>
 #include <sightline/geom/depth_sort/paint_order.hpp>
 
+using nlohmann::json;
+
 namespace sightline {
 namespace {
 

@@ -23,6 +23,8 @@
 #include <sightline/geom/clip/near_plane.hpp>
 #include <sightline/geom/clip/sutherland_hodgman.hpp>
 
+using nlohmann::json;
+
 namespace sightline {
 namespace {
 

@@ -14,6 +14,8 @@
 #include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/fuzz/tags.hpp>
 
+using nlohmann::json;
+
 namespace sightline {
 namespace {
 

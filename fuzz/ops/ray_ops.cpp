@@ -17,6 +17,8 @@
 #include <sightline/fuzz/tags.hpp>
 #include <sightline/geom/ray/scene_queries.hpp>
 
+using nlohmann::json;
+
 namespace sightline {
 namespace {
 

@@ -5,6 +5,8 @@
 
 #include "run.hpp"
 
+using nlohmann::json;
+
 namespace sightline::test {
 namespace {
 

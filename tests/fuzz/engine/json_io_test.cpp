@@ -3,6 +3,8 @@
 
 #include <sightline/fuzz/engine/json_io.hpp>
 
+using nlohmann::json;
+
 namespace sightline::io {
 namespace {
 

@@ -10,20 +10,14 @@
 #include <sightline/fuzz/visibility_oracle.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
 
+#include "exact_scene.hpp"
+
 namespace sightline {
 namespace {
 
 using Q = mpq_class;
 
-Scene<Q> to_scene(const gen::ScenePoints& s) {
-  Scene<Q> out;
-  for (const auto& poly : s) {
-    Polygon3<Q> p;
-    for (const auto& v : poly) p.push_back({Q(v[0]), Q(v[1]), Q(v[2])});
-    out.polygons.push_back(p);
-  }
-  return out;
-}
+using test::to_scene;
 
 std::vector<std::size_t> sources(const PaintOrder<Q>& r) {
   std::vector<std::size_t> out;
