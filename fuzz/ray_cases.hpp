@@ -109,7 +109,7 @@ const RayScene<K>& leak_scene(const K& k, const double* c, RayMethod method) {
       for (std::size_t i : f) poly.push_back({k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])});
       scene.polygons.push_back(std::move(poly));
     }
-    slot = std::make_unique<RayScene<K>>(k, scene, method, Traversal::bvh);
+    slot = std::make_unique<RayScene<K>>(k, scene, RaySceneOptions{method, Traversal::bvh});
   }
   return *slot;
 }
@@ -231,7 +231,7 @@ inline void generate_leak(Rng& rng, int family, double* c) {
     std::array<double, 3> centre{0, 0, 0};
     for (const auto& p : m.points)
       for (int i = 0; i < 3; ++i) centre[i] += p[i];
-    for (double& v : centre) v = static_cast<double>(static_cast<float>(v / static_cast<double>(m.points.size())));
+    for (double& v : centre) v = to_float_grid(v / static_cast<double>(m.points.size()));
     const auto& f = m.faces[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(m.faces.size()) - 1))];
     const std::size_t i = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(f.size()) - 1));
     const auto& a = m.points[f[i]];
@@ -242,7 +242,7 @@ inline void generate_leak(Rng& rng, int family, double* c) {
     else if (family == 2) x = {(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2};
     else {
       const double u = rng.uniform(0.05, 0.9), v = rng.uniform(0.05, 0.9) * (1 - u);
-      for (int j = 0; j < 3; ++j) x[j] = static_cast<double>(static_cast<float>(a[j] + u * (b[j] - a[j]) + v * (cc[j] - a[j])));
+      for (int j = 0; j < 3; ++j) x[j] = to_float_grid(a[j] + u * (b[j] - a[j]) + v * (cc[j] - a[j]));
     }
     c[0] = kind, c[1] = s;
     if (!aim_through(rng, x, centre, c + 2)) continue;
@@ -266,7 +266,7 @@ inline void generate_spawn(Rng& rng, int family, double* c) {
   const double s = std::ldexp(1.0, e), so = std::ldexp(1.0, e + off);
   double o[3];
   for (double& v : o) v = gen::uniform_coordinate(rng) * so;
-  auto f = [](double x) { return static_cast<double>(static_cast<float>(x)); };
+  auto f = [](double x) { return to_float_grid(x); };
   for (;;) {
     for (int v = 0; v < 3; ++v)
       for (int i = 0; i < 3; ++i) c[3 * v + i] = f(o[i] + gen::uniform_coordinate(rng) * s);
@@ -325,7 +325,7 @@ SpawnOutcome run_spawn(const K& k, const double* c, BumpPolicy policy, double ep
   auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
   const Triangle3<FT> tri{pt(c), pt(c + 3), pt(c + 6)};
   std::vector<SceneTriangle<FT>> one{{tri, 0}};
-  const RayScene<K> scene(k, one, method, Traversal::scan);
+  const RayScene<K> scene(k, one, {method, Traversal::scan});
   const Point3<FT> o = pt(c + 9);
   const Ray3<FT> primary{o, Vector3<FT>{k.number(c[12]), k.number(c[13]), k.number(c[14])}, {}};
   const FirstHit<FT> h = scene.first_hit(primary);
@@ -334,10 +334,10 @@ SpawnOutcome run_spawn(const K& k, const double* c, BumpPolicy policy, double ep
   const Vector3<FT> w{k.number(c[15]), k.number(c[16]), k.number(c[17])};
   const Point3<FT> start = bump_origin(k, policy, SurfacePoint<FT>{h.point, h.normal, h.error}, w, k.number(eps), scene.unit_roundoff());
   const Ray3<FT> spawned{start, w, {}};
-  out.self_hit = intersect(method, spawned, tri, k).hit;
+  out.self_hit = ray_triangle(k, spawned, tri, {method}).hit;
   const auto occ = spawn_occluder(c);
   const Triangle3<FT> otri{pt(occ.data()), pt(occ.data() + 3), pt(occ.data() + 6)};
-  out.occluder_hit = intersect(method, spawned, otri, k).hit;
+  out.occluder_hit = ray_triangle(k, spawned, otri, {method}).hit;
   const mpq_class dx = abs(k.to_rational(start.x) - k.to_rational(h.point.x)), dy = abs(k.to_rational(start.y) - k.to_rational(h.point.y)),
                   dz = abs(k.to_rational(start.z) - k.to_rational(h.point.z));
   out.offset = std::max({dx, dy, dz});

@@ -3,8 +3,9 @@
 #include <cctype>
 #include <cmath>
 
-#include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/predicates/rounding.hpp>
+
+using nlohmann::json;
 
 namespace sightline::io {
 
@@ -159,6 +160,5 @@ json coordinate(const mpq_class& q) {
   return q.get_str();
 }
 
-json hex(double x) { return hexfloat(x); }
 
 }  // namespace sightline::io

@@ -20,8 +20,6 @@
 
 namespace sightline::io {
 
-using nlohmann::json;
-
 // The directories whose files a request may open ({"mesh": PATH}); see allowed().
 struct FileAccess {
   std::vector<std::filesystem::path> allowed;  // empty: the current directory
@@ -35,7 +33,7 @@ struct FileAccess {
 class Args {
  public:
   // `object` must outlive the reader. Throws Error(bad_argument) unless it is an object.
-  Args(const json& object, std::string path = {}, const FileAccess* files = nullptr);
+  Args(const nlohmann::json& object, std::string path = {}, const FileAccess* files = nullptr);
   Args(const Args&) = delete;
   Args& operator=(const Args&) = delete;
 
@@ -43,14 +41,14 @@ class Args {
   bool has(std::string_view key) const;
 
   // A required input (not echoed): Error(bad_argument, "KEY: missing argument") when absent.
-  const json& input(std::string_view key);
+  const nlohmann::json& input(std::string_view key);
   // An optional input: nullptr when absent or null.
-  const json* optional_input(std::string_view key);
+  const nlohmann::json* optional_input(std::string_view key);
 
   // A required parameter, echoed as given.
-  const json& param(std::string_view key);
+  const nlohmann::json& param(std::string_view key);
   // A parameter with a default; the value used is echoed.
-  json param(std::string_view key, const json& fallback);
+  nlohmann::json param(std::string_view key, const nlohmann::json& fallback);
   // A string parameter that must be one of `choices` (Error(bad_argument) naming them).
   std::string choice(std::string_view key, std::string_view fallback, std::initializer_list<std::string_view> choices);
   bool flag(std::string_view key, bool fallback);
@@ -61,7 +59,7 @@ class Args {
   // Marks a key as read without echoing it (e.g. "op", or a key read by another reader).
   void consume(std::string_view key);
   // Overrides what params() reports for a key (a derived default, say).
-  void echo(std::string_view key, json value);
+  void echo(std::string_view key, nlohmann::json value);
 
   // A nested object, read by a child reader (Error(bad_argument) unless an object).
   // Its parameters are echoed under `key` in params().
@@ -72,7 +70,7 @@ class Args {
   void finish() const;
 
   // The parameters used, defaults included ({} when none).
-  json params() const;
+  nlohmann::json params() const;
 
   // The full name of a key, with the path of this reader ("bump.epsilon").
   std::string name(std::string_view key) const;
@@ -80,16 +78,16 @@ class Args {
 
  private:
   void mark(std::string_view key);
-  const json& object_;
+  const nlohmann::json& object_;
   std::string path_;
   const FileAccess* files_;
   std::vector<std::string> read_;
-  json used_ = json::object();
+  nlohmann::json used_ = nlohmann::json::object();
   std::deque<std::pair<std::string, Args>> children_;
 };
 
 // Parses a request line, rejecting duplicate keys in any object: Error(bad_argument)
 // naming the key. Other parse failures are json::parse_error (invalid_json).
-json parse_strict(std::string_view line);
+nlohmann::json parse_strict(std::string_view line);
 
 }  // namespace sightline::io

@@ -4,6 +4,8 @@
 #include <string>
 #include <system_error>
 
+using nlohmann::json;
+
 namespace sightline::io {
 
 std::size_t SceneInput::vertex_count() const {

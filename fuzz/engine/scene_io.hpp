@@ -45,7 +45,7 @@ SceneInput scene_from_soup(const PolygonSoup& soup);
 // polygons, limits::scene_vertices vertices or (a mesh file) limits::mesh_file_bytes. A
 // {"mesh": PATH} is opened only when `files` allows it (FileAccess::check); an unknown key
 // in the scene object is Error(bad_argument).
-SceneInput parse_scene(const json& v, std::string_view what = "scene", std::size_t max_polygons = limits::scene_polygons,
+SceneInput parse_scene(const nlohmann::json& v, std::string_view what = "scene", std::size_t max_polygons = limits::scene_polygons,
                        const FileAccess& files = {});
 // The scene that is the member `key` of a request (its file access is the request's).
 SceneInput parse_scene(Args& request, std::string_view key, std::size_t max_polygons);

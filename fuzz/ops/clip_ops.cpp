@@ -24,6 +24,8 @@
 #include <sightline/geom/clip/near_plane.hpp>
 #include <sightline/geom/clip/sutherland_hodgman.hpp>
 
+using nlohmann::json;
+
 namespace sightline {
 namespace {
 
@@ -400,7 +402,7 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
       std::vector<Point2<FT>> s, b;
       for (const auto& p : subject) s.push_back(conv.point2(p));
       for (const auto& p : boundary) b.push_back(conv.point2(p));
-      const auto out = clip2d(k, make_clip_polygon(s, convert_all(conv, attrs)), b, opt);
+      const auto out = clip2d(k, make_clip_polygon(k, s, convert_all(conv, attrs)), b, opt);
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -445,7 +447,7 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
       b.push_back({k.number(c[8 + 2 * i]), k.number(c[9 + 2 * i])});
       a.push_back({k.number(attribute(c, i))});
     }
-    return to_rational(k, clip2d(k, make_clip_polygon(s, a), b, {InsidePolicy::closed, true}));
+    return to_rational(k, clip2d(k, make_clip_polygon(k, s, a), b, {InsidePolicy::closed, true}));
   }
 
   // Tags, and the offending vertex (index into the kernel's result) when there is one.
@@ -529,9 +531,9 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
                                    std::array<RatPolygon, 2>* results = nullptr) {
     using FT = typename K::FT;
     using P = Point2<FT>;
-    const FT zero = FT(v[0].x - v[0].x), one = k.number(1.0);
-    const auto t1 = make_clip_polygon<P, FT>({v[0], v[1], v[2]}, {{zero}, {zero}, {one}});
-    const auto t2 = make_clip_polygon<P, FT>({v[1], v[0], v[3]}, {{zero}, {zero}, {one}});
+    const FT zero = k.zero(), one = k.one();
+    const auto t1 = make_clip_polygon(k, std::vector<P>{v[0], v[1], v[2]}, {{zero}, {zero}, {one}});
+    const auto t2 = make_clip_polygon(k, std::vector<P>{v[1], v[0], v[3]}, {{zero}, {zero}, {one}});
     SharedCuts<K> out;
     int i = 0;
     for (const auto& t : {t1, t2}) {
@@ -654,7 +656,7 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
       io::Converter<K> conv{k};
       std::vector<Point3<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(conv.point3(p));
-      const auto out = clip_near(k, make_clip_polygon(pts, convert_all(conv, attrs)), conv(zn), inside);
+      const auto out = clip_near(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), conv(zn), inside);
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -667,8 +669,8 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
     if (family == 0) {
       gen::uniform_coordinates(rng, c, 12);
       // z in [-2.5, 1.5), zn in [-1, 0): rounded to floats, so every kernel sees them alike.
-      for (int i = 0; i < 4; ++i) c[3 * i + 2] = static_cast<float>(c[3 * i + 2] * 2 - 0.5);
-      c[12] = static_cast<float>(-std::fabs(gen::uniform_coordinate(rng)) - 0x1p-10);
+      for (int i = 0; i < 4; ++i) c[3 * i + 2] = to_float_grid(c[3 * i + 2] * 2 - 0.5);
+      c[12] = to_float_grid(-std::fabs(gen::uniform_coordinate(rng)) - 0x1p-10);
       gen::uniform_coordinates(rng, c + 13, 4);
       return;
     }
@@ -700,7 +702,7 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
     std::vector<Point3<FT>> s;
     std::vector<std::vector<FT>> a;
     for (int i = 0; i < 4; ++i) s.push_back({k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}), a.push_back({k.number(attribute(c, i))});
-    return to_rational(k, clip_near(k, make_clip_polygon(s, a), k.number(c[12])));
+    return to_rational(k, clip_near(k, make_clip_polygon(k, s, a), k.number(c[12])));
   }
   template <class K>
   std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {
@@ -777,7 +779,7 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
       io::Converter<K> conv{k};
       std::vector<Point4<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(point4(conv, p));
-      const auto out = clip_frustum(k, make_clip_polygon(pts, convert_all(conv, attrs)), depth, inside);
+      const auto out = clip_frustum(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), depth, inside);
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -790,7 +792,7 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
     c[16] = rng.coin() ? 1 : 0;
     if (family == 0) {
       for (int i = 0; i < 12; ++i) c[i] = 2 * gen::uniform_coordinate(rng);
-      for (int i = 0; i < 3; ++i) c[4 * i + 3] = static_cast<float>(gen::uniform_coordinate(rng) * 1.5 + 0.5);  // w in [-1, 2), a float
+      for (int i = 0; i < 3; ++i) c[4 * i + 3] = to_float_grid(gen::uniform_coordinate(rng) * 1.5 + 0.5);  // w in [-1, 2), a float
       gen::uniform_coordinates(rng, c + 12, 4);
       return;
     }
@@ -826,7 +828,7 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
     std::vector<std::vector<FT>> a;
     for (int i = 0; i < 3; ++i)
       s.push_back({k.number(c[4 * i]), k.number(c[4 * i + 1]), k.number(c[4 * i + 2]), k.number(c[4 * i + 3])}), a.push_back({k.number(attribute(c, i))});
-    return to_rational(k, clip_frustum(k, make_clip_polygon(s, a), depth_of(c)));
+    return to_rational(k, clip_frustum(k, make_clip_polygon(k, s, a), depth_of(c)));
   }
   template <class K>
   std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {
@@ -1007,7 +1009,7 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
         planes = {{{0, 0, -1, -1}, {0, 0, 1, 10}, {1, 0, -1, 0}, {-1, 0, -1, 0}, {0, 1, -1, 0}, {0, -1, -1, 0}}};
       }
       for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 4; ++j) pl[4 * i + j] = static_cast<float>(planes[i][j]);
+        for (int j = 0; j < 4; ++j) pl[4 * i + j] = to_float_grid(planes[i][j]);
       for (int i = 0; i < 9; ++i) ob[i] = 4 * gen::uniform_coordinate(rng);
       if (c[0] == 1)
         for (int i = 0; i < 3; ++i)
@@ -1154,7 +1156,7 @@ class BackfaceOp final : public ClipOp<BackfaceOp> {
     if (family == 0) {
       double m = 0;
       for (int i = 0; i < 12; ++i) m = std::max(m, std::fabs(c[i]));
-      for (int i = 0; i < 3; ++i) c[12 + i] = static_cast<float>(m * 2 * gen::uniform_coordinate(rng));
+      for (int i = 0; i < 3; ++i) c[12 + i] = to_float_grid(m * 2 * gen::uniform_coordinate(rng));
     } else {
       c[12] = t.b[1].x, c[13] = t.b[1].y, c[14] = t.b[1].z;
       if (family == 2) gen::nudge(rng, c + 12, 3);

@@ -21,6 +21,8 @@
 #include <sightline/geom/bsp/bsp_tree.hpp>
 #include <sightline/geom/ray/scene_queries.hpp>
 
+using nlohmann::json;
+
 namespace sightline {
 namespace {
 
@@ -80,7 +82,7 @@ io::SceneInput scene_input(io::Args& req) {
 
 template <class K>
 RayScene<K> scene_of(const io::SceneInput& in, RayMethod method, io::Converter<K>& conv) {
-  return RayScene<K>(conv.k, io::to_kernel(conv, in), method, Traversal::bvh);
+  return RayScene<K>(conv.k, io::to_kernel(conv, in), {method, Traversal::bvh});
 }
 
 // The ray's coordinates, parsed (before any kernel runs).
@@ -147,7 +149,7 @@ class RayTriangleOp final : public RayOp {
       using FT = typename std::decay_t<decltype(k)>::FT;
       const auto ray = ray_of(ri, conv);
       const Triangle3<FT> tri{conv.point3(pts[0]), conv.point3(pts[1]), conv.point3(pts[2])};
-      const auto h = intersect(method, ray, tri, k);
+      const auto h = ray_triangle(k, ray, tri, {method});
       json a = {{"hit", h.hit}, {"t", nullptr}};
       if (h.hit) a["t"] = io::coordinate(k.to_rational(h.t));
       return a;
@@ -177,7 +179,7 @@ class RayTriangleOp final : public RayOp {
     using FT = typename K::FT;
     auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
     const Ray3<FT> ray{pt(c), Vector3<FT>{k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}};
-    return intersect(case_method(c), ray, Triangle3<FT>{pt(c + 6), pt(c + 9), pt(c + 12)}, k).hit ? 1 : 0;
+    return ray_triangle(k, ray, Triangle3<FT>{pt(c + 6), pt(c + 9), pt(c + 12)}, {case_method(c)}).hit ? 1 : 0;
   }
   void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
     with_kernel(kernel, [&](const auto& k) {
@@ -271,8 +273,8 @@ class LeakCaseOp : public RayOp {
 
  protected:
   virtual std::uint32_t compare_double(const DoubleKernel& k, const double* c) const = 0;
-  // One dispatch per kernel type (templates cannot be virtual): every op implements run<K>
-  // through this hook.
+  // One dispatch per kernel type (templates cannot be virtual): run<K> calls compare(k, c),
+  // which calls the compare_* override for K.
   template <class K>
   std::uint32_t compare(const K& k, const double* c) const;
   virtual std::uint32_t compare_float(const FloatKernel&, const double*) const = 0;
@@ -294,7 +296,7 @@ std::uint32_t LeakCaseOp::compare(const K& k, const double* c) const {
   else return compare_epeck(k, c);
 }
 
-// CRTP: Derived::template outcome<K>(k, c) gives the mask; this fills in the virtual hooks.
+// CRTP: Derived::mask(k, c) gives the outcome mask; this fills in the compare_* overrides.
 template <class Derived>
 class LeakCaseOpT : public LeakCaseOp {
  protected:
@@ -731,7 +733,7 @@ class SpawnOp final : public SpawnCaseOp {
       using FT = typename K::FT;
       const Triangle3<FT> tri{conv.point3(tp[0]), conv.point3(tp[1]), conv.point3(tp[2])};
       const Triangle3<FT> occ{conv.point3(op[0]), conv.point3(op[1]), conv.point3(op[2])};
-      const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, RayMethod::watertight, Traversal::scan);
+      const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, {RayMethod::watertight, Traversal::scan});
       const auto h = scene.first_hit(ray_of(ri, conv));
       json a = {{"hit", h.hit}};
       if (!h.hit) return a;
@@ -740,8 +742,8 @@ class SpawnOp final : public SpawnCaseOp {
       const Ray3<FT> spawned{o, w, {}};
       a["point"] = point_json(k, h.point);
       a["origin"] = point_json(k, o);
-      a["self_hit"] = intersect(RayMethod::watertight, spawned, tri, k).hit;
-      a["occluder_hit"] = intersect(RayMethod::watertight, spawned, occ, k).hit;
+      a["self_hit"] = ray_triangle(k, spawned, tri, {RayMethod::watertight}).hit;
+      a["occluder_hit"] = ray_triangle(k, spawned, occ, {RayMethod::watertight}).hit;
       return a;
     });
   }
@@ -778,7 +780,7 @@ class BumpOp final : public SpawnCaseOp {
       const auto w = wc ? conv.vector3(*wc) : n;
       const Vector3<FT> zero{k.number(0.0), k.number(0.0), k.number(0.0)};
       const auto err = ec ? conv.vector3(*ec) : zero;
-      return json{{"point", point_json(k, bump_origin(k, policy, SurfacePoint<FT>{p, n, err}, w, conv(eps), unit_roundoff(k)))}};
+      return json{{"point", point_json(k, bump_origin(k, policy, SurfacePoint<FT>{p, n, err}, w, conv(eps), k.unit_roundoff()))}};
     });
   }
   json example_request() const override { return {{"policy", "normal"}, {"point", {1, 2, 3}}, {"normal", {0, 0, 2}}, {"epsilon", 0.125}}; }

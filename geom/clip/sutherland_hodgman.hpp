@@ -1,6 +1,6 @@
 // Sutherland–Hodgman clipping: a polygon against one half-space at a time, each pass
 // keeping the vertices on the inside and cutting every edge that crosses the boundary
-// with the canonical cut (geom/clip/cut.hpp), so neighbours that share an edge get
+// with the canonical cut (geom/cut.hpp), so neighbours that share an edge get
 // bitwise identical cut points. The pass is generic over the point type and the
 // half-space; clip2d (below), clip_near (near_plane.hpp) and clip_frustum
 // (frustum_clip.hpp) are passes with different half-spaces.
@@ -30,7 +30,7 @@
 #include <utility>
 #include <vector>
 
-#include <sightline/geom/clip/cut.hpp>
+#include <sightline/geom/cut.hpp>
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/geom/polygon.hpp>
@@ -52,9 +52,10 @@ struct ClipVertex {
 template <class P, class FT>
 using ClipPolygon = std::vector<ClipVertex<P, FT>>;
 
-// Builds a ClipPolygon from points and (optionally, one list per point) attributes.
-template <class P, class FT>
-ClipPolygon<P, FT> make_clip_polygon(const std::vector<P>& points, const std::vector<std::vector<FT>>& attributes = {}) {
+// Builds a ClipPolygon of kernel K from points and (optionally, one list per point)
+// attributes; the kernel fixes the number type, the points the point type.
+template <Kernel K, class P, class FT = typename K::FT>
+ClipPolygon<P, FT> make_clip_polygon(const K&, const std::vector<P>& points, const std::vector<std::vector<FT>>& attributes = {}) {
   if (!attributes.empty() && attributes.size() != points.size())
     throw Error(ErrorCode::wrong_arity, "attributes: expected one list per vertex");
   ClipPolygon<P, FT> poly;
@@ -72,7 +73,7 @@ ClipPolygon<P, FT> make_clip_polygon(const std::vector<P>& points, const std::ve
 // If the rounded values fa and fb are equal (an inexact kernel whose predicate saw a
 // crossing its rounded values cannot resolve), the cut is the lexicographically first
 // endpoint: still the same for both polygons that share the edge.
-template <class K, class P>
+template <Kernel K, class P>
 ClipVertex<P, typename K::FT> cut_vertex(const K& k, const ClipVertex<P, typename K::FT>& a, const ClipVertex<P, typename K::FT>& b,
                                          const typename K::FT& fa, const typename K::FT& fb) {
   if (k.compare(fa, fb) == Sign::zero) return compare_lexicographic(k, a.point, b.point) != Sign::positive ? a : b;
@@ -97,7 +98,7 @@ inline bool strictly_opposite(Sign a, Sign b) {
 //               evaluated the same way for equal points (the canonical cut needs it);
 //   snap(v)  -> void, puts a cut vertex exactly on the boundary where the boundary is a
 //               coordinate equation (z = zn, x = w), else does nothing.
-template <class K, class P, class Side, class Value, class Snap>
+template <Kernel K, class P, class Side, class Value, class Snap>
 ClipPolygon<P, typename K::FT> clip_pass(const K& k, const ClipPolygon<P, typename K::FT>& in, Side&& side, Value&& value, Snap&& snap,
                                          InsidePolicy policy) {
   using FT = typename K::FT;
@@ -143,7 +144,7 @@ struct Clip2dOptions {
 // convex_orientation). The result keeps the subject's orientation; with a non-convex
 // subject it may have zero-width bridges along the boundary (Sutherland–Hodgman's
 // single-polygon output).
-template <class K>
+template <Kernel K>
 ClipPolygon<Point2<typename K::FT>, typename K::FT> clip2d(const K& k, ClipPolygon<Point2<typename K::FT>, typename K::FT> subject,
                                                           const std::vector<Point2<typename K::FT>>& boundary, Clip2dOptions options = {}) {
   using FT = typename K::FT;

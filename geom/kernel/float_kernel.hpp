@@ -18,6 +18,7 @@ struct FloatKernel : NaiveKernelBase<FloatKernel, float> {
 
   float number(double x, bool* inexact = nullptr) const { return round_to_float(x, inexact); }
   float number(const mpq_class& q, bool* inexact = nullptr) const { return round_to_float(q, inexact); }
+  float unit_roundoff() const { return 0x1p-24f; }  // 24-bit mantissa, round to nearest
   double to_double(float x) const { return x; }
   mpq_class to_rational(float x) const { return finite_to_rational(static_cast<double>(x)); }
   Sign sign_of(float v) const { return naive_sign(v); }
@@ -26,7 +27,8 @@ struct FloatKernel : NaiveKernelBase<FloatKernel, float> {
   //   Tag: Exact. A product of two floats (24-bit mantissas) is exact in double (53 bits,
   //   and float's exponent range squared stays inside double's normal range), and the
   //   rounded difference of two doubles has the sign of the exact one.
-  //   Range: finite floats (a NaN or an infinity throws non_finite_result).
+  //   Range: finite floats. A NaN operand throws non_finite_result; an infinite one gives
+  //   the sign of the double expression (inf - inf is NaN and throws, otherwise +-inf's sign).
   //   Source: Woop, Benthin, Wald 2013, section 4 (the double fallback), made unconditional.
   Sign det2_sign(float ax, float ay, float bx, float by) const {
     const double v = static_cast<double>(ax) * by - static_cast<double>(ay) * bx;

@@ -26,6 +26,7 @@
 #include <optional>
 #include <vector>
 
+#include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/ray/bump.hpp>
 #include <sightline/geom/ray/bvh.hpp>
 #include <sightline/geom/ray/ray.hpp>
@@ -58,34 +59,38 @@ struct SegmentEnd {
   std::optional<Vector3<FT>> error;
 };
 
-template <class K>
+// How a RayScene tests rays: the ray/triangle method, and an array scan or the BVH.
+struct RaySceneOptions {
+  RayMethod method = RayMethod::watertight;
+  Traversal traversal = Traversal::bvh;
+};
+
+template <Kernel K>
 class RayScene {
  public:
   using FT = typename K::FT;
 
-  RayScene(const K& k, std::vector<SceneTriangle<FT>> tris, RayMethod method = RayMethod::watertight,
-           Traversal traversal = Traversal::bvh)
-      : k_(k), method_(method), traversal_(traversal), u_(sightline::unit_roundoff(k)), tris_(std::move(tris)) {
+  RayScene(const K& k, std::vector<SceneTriangle<FT>> tris, const RaySceneOptions& options = {})
+      : k_(k), method_(options.method), traversal_(options.traversal), u_(k.unit_roundoff()), tris_(std::move(tris)) {
     plain_.reserve(tris_.size());
     for (const auto& t : tris_) plain_.push_back(t.triangle);
     if (traversal_ == Traversal::bvh) bvh_.emplace(k_, plain_);
   }
-  RayScene(const K& k, const Scene<FT>& scene, RayMethod method = RayMethod::watertight, Traversal traversal = Traversal::bvh)
-      : RayScene(k, fan_triangles(scene), method, traversal) {}
+  RayScene(const K& k, const Scene<FT>& scene, const RaySceneOptions& options = {})
+      : RayScene(k, fan_triangles(scene), options) {}
 
   const K& kernel() const { return k_; }
   const FT& unit_roundoff() const { return u_; }
   RayMethod method() const { return method_; }
   const std::vector<Triangle3<FT>>& triangles() const { return plain_; }
-  const std::vector<SceneTriangle<FT>>& scene_triangles() const { return tris_; }
 
   FirstHit<FT> first_hit(const Ray3<FT>& ray) const {
-    const PreparedRay<FT> r = prepare_ray(ray, method_, k_);
-    const FT zero = k_.number(0.0);
+    const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
+    const FT zero = k_.zero();
     FirstHit<FT> best{false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};
     std::optional<TriangleHit<FT>> best_hit;
     auto visit = [&](std::size_t i) {
-      const TriangleHit<FT> h = intersect(r, plain_[i], k_);
+      const TriangleHit<FT> h = ray_triangle(k_, r, plain_[i]);
       if (!h.hit) return true;
       if (best_hit) {
         const Sign c = k_.compare(h.t, best_hit->t);
@@ -100,7 +105,7 @@ class RayScene {
       const FT widen = FT(k_.number(4.0) * gamma_bound(k_, u_, 3));
       bvh_->traverse(ray, [&]() -> std::optional<FT> {
         if (best_hit) return FT(best_hit->t + FT(widen * k_.abs(best_hit->t)));
-        if (ray.end) return k_.number(1.0);
+        if (ray.end) return k_.one();
         return std::nullopt;
       }, visit);
     } else {
@@ -108,7 +113,7 @@ class RayScene {
     }
     if (!best_hit) return best;
     const Triangle3<FT>& tri = plain_[best.triangle];
-    const HitPoint<FT> hp = hit_point(*best_hit, tri, k_, u_);
+    const HitPoint<FT> hp = hit_point(k_, *best_hit, tri);
     best.hit = true;
     best.primitive = tris_[best.triangle].polygon;
     best.t = best_hit->t;
@@ -121,10 +126,10 @@ class RayScene {
 
   // Whether any triangle meets the ray (or the open segment, for a segment ray).
   bool any_hit(const Ray3<FT>& ray) const {
-    const PreparedRay<FT> r = prepare_ray(ray, method_, k_);
+    const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     bool found = false;
     auto visit = [&](std::size_t i) {
-      found = intersect(r, plain_[i], k_).hit;
+      found = ray_triangle(k_, r, plain_[i]).hit;
       return !found;
     };
     for_each_candidate(ray, visit);
@@ -132,10 +137,10 @@ class RayScene {
   }
 
   std::size_t count_hits(const Ray3<FT>& ray, Backfaces backfaces) const {
-    const PreparedRay<FT> r = prepare_ray(ray, method_, k_);
+    const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     std::size_t n = 0;
     auto visit = [&](std::size_t i) {
-      const TriangleHit<FT> h = intersect(r, plain_[i], k_);
+      const TriangleHit<FT> h = ray_triangle(k_, r, plain_[i]);
       if (h.hit && (backfaces == Backfaces::count || h.facing != Sign::positive)) ++n;
       return true;
     };
@@ -156,7 +161,7 @@ class RayScene {
                const SegmentEnd<FT>& pe = {}, const SegmentEnd<FT>& qe = {}) const {
     require_distinct(p, q);
     const Vector3<FT> pq = q - p, qp = p - q;
-    const Vector3<FT> zero{k_.number(0.0), k_.number(0.0), k_.number(0.0)};
+    const Vector3<FT> zero{k_.zero(), k_.zero(), k_.zero()};
     const Point3<FT> p2 = bump_origin(k_, policy, SurfacePoint<FT>{p, pe.normal.value_or(pq), pe.error.value_or(zero)}, pq, eps, u_);
     const Point3<FT> q2 = bump_origin(k_, policy, SurfacePoint<FT>{q, qe.normal.value_or(qp), qe.error.value_or(zero)}, qp, eps, u_);
     // Bumped past each other (or onto each other): nothing lies strictly between them.
@@ -252,7 +257,7 @@ class RayScene {
   void for_each_candidate(const Ray3<FT>& ray, Visit visit) const {
     if (bvh_) {
       bvh_->traverse(ray, [&]() -> std::optional<FT> {
-        if (ray.end) return k_.number(1.0);
+        if (ray.end) return k_.one();
         return std::nullopt;
       }, visit);
     } else {
