@@ -35,3 +35,23 @@ endif()
 add_executable(example_shadow_acne shadow_acne.cpp)
 set_target_properties(example_shadow_acne PROPERTIES OUTPUT_NAME shadow_acne)
 target_link_libraries(example_shadow_acne PRIVATE sightline::sightline PNG::PNG)
+
+# The programs of docs/api.md: each runs as a test and exits non-zero when its exact result
+# is wrong; example.api.doc checks that the page quotes every one of them verbatim.
+set(SIGHTLINE_API_EXAMPLES clip_polygon paint_order watertight_ray)
+set(api_sources)
+foreach(name IN LISTS SIGHTLINE_API_EXAMPLES)
+  add_executable(example_api_${name} api/${name}.cpp)
+  target_link_libraries(example_api_${name} PRIVATE sightline::sightline)
+  add_test(NAME example.api.${name} COMMAND example_api_${name})
+  list(APPEND api_sources ${CMAKE_CURRENT_SOURCE_DIR}/api/${name}.cpp)
+endforeach()
+if(TARGET GTest::gtest_main)
+  add_executable(example_api_predicate_campaign_test api/predicate_campaign_test.cpp)
+  target_link_libraries(example_api_predicate_campaign_test PRIVATE sightline::sightline GTest::gtest_main)
+  add_test(NAME example.api.predicate_campaign_test COMMAND example_api_predicate_campaign_test)
+  list(APPEND api_sources ${CMAKE_CURRENT_SOURCE_DIR}/api/predicate_campaign_test.cpp)
+endif()
+add_test(NAME example.api.doc
+         COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/docs/api.md "-DSOURCES=${api_sources}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/api/check_doc.cmake)
