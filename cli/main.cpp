@@ -62,14 +62,15 @@ int main(int argc, char** argv) {
   std::string render_eye, render_target, render_up, render_size = "800x600";
   auto* render_cmd = app.add_subcommand("render", "draw a mesh (OFF, OBJ, STL, PLY) as an SVG of its visible surfaces (docs/bsp.md)");
   render_cmd->add_option("mesh", render.mesh, "the mesh file")->required();
-  render_cmd->add_option("-o,--out", render.out, "the SVG to write (default: the mesh's name with .svg)");
+  render_cmd->add_option("-o,--out", render.out, "the SVG to write, - for standard output (default: the mesh's name with .svg)");
   render_cmd->add_option("--eye", render_eye, "eye point x,y,z (default: framing the bounding box)");
   render_cmd->add_option("--target", render_target, "point looked at x,y,z (default: the bounding box's centre)");
   render_cmd->add_option("--up", render_up, "up direction x,y,z (default 0,1,0)");
-  render_cmd->add_option("--fov", render.fov, "vertical field of view in degrees")->capture_default_str();
+  auto* render_fov = render_cmd->add_option("--fov", render.fov, "vertical field of view in degrees (perspective only)")->capture_default_str();
   render_cmd->add_flag("--ortho", render.ortho, "orthographic projection along target - eye");
   render_cmd->add_option("--method", render.method, "bsp, newell or painter")->capture_default_str();
-  render_cmd->add_option("--key", render.painter_key, "painter's depth key: centroid, min or max")->capture_default_str();
+  auto* render_key =
+      render_cmd->add_option("--key", render.painter_key, "painter's depth key: centroid, min or max (--method painter only)")->capture_default_str();
   render_cmd->add_option("--kernel", render.kernel, "the kernel that orders the polygons")->capture_default_str();
   render_cmd->add_option("--size", render_size, "picture size WxH in pixels")->capture_default_str();
   render_cmd->add_flag("--outline", render.outline, "draw polygon outlines");
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
       if (!render_target.empty()) render.target = parse_triple(render_target, "--target");
       if (!render_up.empty()) render.up = parse_triple(render_up, "--up");
       parse_size(render_size, render.width, render.height);
+      render.fov_given = render_fov->count() > 0;
+      render.key_given = render_key->count() > 0;
       if (render.out.empty()) {
         const auto dot = render.mesh.find_last_of('.');
         render.out = (dot == std::string::npos ? render.mesh : render.mesh.substr(0, dot)) + ".svg";

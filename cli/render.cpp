@@ -5,12 +5,16 @@
 #include "render.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <iostream>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
+#include <sightline/fuzz/engine/faces.hpp>
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/kernel_spec.hpp>
 #include <sightline/fuzz/engine/scene_io.hpp>
@@ -29,7 +33,19 @@ V3 add(V3 a, V3 b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
 V3 mul(double s, V3 a) { return {s * a[0], s * a[1], s * a[2]}; }
 double dotd(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 V3 crossd(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-double norm(V3 a) { return std::sqrt(dotd(a, a)); }
+// The length without overflow or underflow of the squares.
+double norm(V3 a) {
+  const double m = std::max({std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2])});
+  if (m == 0 || !std::isfinite(m)) return m;
+  const V3 b = {a[0] / m, a[1] / m, a[2] / m};
+  return m * std::sqrt(dotd(b, b));
+}
+// a / |a| for a non-zero a of any finite size.
+V3 unit(V3 a) {
+  const double m = std::max({std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2])});
+  const V3 b = {a[0] / m, a[1] / m, a[2] / m};  // largest component ±1: the squares cannot underflow to zero
+  return mul(1 / std::sqrt(dotd(b, b)), b);
+}
 
 struct Camera {
   V3 eye, forward, right, up;
@@ -63,34 +79,43 @@ struct Face {
   std::size_t id;  // the face's index in the file
 };
 
-// Faces that the scene model accepts: triangles as they are, other faces fanned into
-// triangles when they are not planar and convex; faces with all vertices collinear are
-// dropped (counted).
+// How the mesh's faces were made into what the scene model accepts (fuzz/engine/faces.hpp).
+struct FaceCounts {
+  std::size_t triangles = 0, convex = 0, concave = 0, self_intersecting = 0, non_planar = 0, dropped = 0, pieces_dropped = 0;
+};
+
+// Faces that the scene model accepts: triangles and planar convex faces as they are,
+// planar concave faces triangulated (constrained Delaunay), non-planar and self-intersecting
+// faces fanned from vertex 0; faces with no area are dropped. Every piece is checked
+// with source_plane in the kernel; a piece it rejects (degenerate in the kernel's numbers)
+// is dropped and counted.
 template <class K>
-std::vector<Face> usable_faces(const K& k, const io::PolygonSoup& soup, std::size_t& dropped, std::size_t& fanned) {
+std::vector<Face> usable_faces(const K& k, const io::PolygonSoup& soup, FaceCounts& counts) {
   std::vector<Face> out;
   for (std::size_t f = 0; f < soup.faces.size(); ++f) {
     std::vector<V3> pts;
     for (std::size_t i : soup.faces[f]) pts.push_back(soup.points[i]);
-    Polygon3<typename K::FT> poly;
-    for (const auto& p : pts) poly.push_back({k.number(p[0]), k.number(p[1]), k.number(p[2])});
-    try {
-      source_plane(k, poly, f);
-      out.push_back({pts, f});
-    } catch (const Error&) {
-      if (pts.size() == 3) {
-        ++dropped;
-        continue;
+    const io::FaceSplit split = io::split_face(k, pts);
+    switch (split.kind) {
+      case io::FaceKind::triangle: ++counts.triangles; break;
+      case io::FaceKind::convex: ++counts.convex; break;
+      case io::FaceKind::concave: ++counts.concave; break;
+      case io::FaceKind::self_intersecting: ++counts.self_intersecting; break;
+      case io::FaceKind::non_planar: ++counts.non_planar; break;
+      case io::FaceKind::degenerate: ++counts.dropped; break;
+    }
+    for (const auto& piece : split.pieces) {
+      std::vector<V3> q;
+      Polygon3<typename K::FT> poly;
+      for (std::size_t i : piece) {
+        q.push_back(pts[i]);
+        poly.push_back({k.number(pts[i][0]), k.number(pts[i][1]), k.number(pts[i][2])});
       }
-      ++fanned;
-      for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
-        Polygon3<typename K::FT> tri{poly[0], poly[i], poly[i + 1]};
-        try {
-          source_plane(k, tri, f);
-          out.push_back({{pts[0], pts[i], pts[i + 1]}, f});
-        } catch (const Error&) {
-          ++dropped;
-        }
+      try {
+        source_plane(k, poly, f);
+        out.push_back({std::move(q), f});
+      } catch (const Error&) {
+        ++counts.pieces_dropped;
       }
     }
   }
@@ -180,49 +205,86 @@ void check_render_options(const RenderOptions& o) {
     throw Error(ErrorCode::bad_argument, "--key \"" + o.painter_key + "\": expected centroid, min or max");
   if (o.color_by != "normal" && o.color_by != "id") throw Error(ErrorCode::bad_argument, "--color-by \"" + o.color_by + "\": expected normal or id");
   if (!(o.fov > 0 && o.fov < 179)) throw Error(ErrorCode::bad_argument, "--fov must be between 0 and 179 degrees");
+  if (o.ortho && o.fov_given)
+    throw Error(ErrorCode::bad_argument, "--fov applies to the perspective projection only; --ortho has no field of view (the mesh is fitted to the picture)");
+  if (o.key_given && o.method != "painter")
+    throw Error(ErrorCode::bad_argument, "--key applies to --method painter only (the method is " + o.method + ")");
+  if (o.out != "-") {
+    const std::string ext = std::filesystem::path(o.out).extension().string();
+    std::string lower;
+    for (char c : ext) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower != ".svg")
+      throw Error(ErrorCode::bad_argument, "-o \"" + o.out + "\": " + (ext.empty() ? std::string("no extension") : "unsupported format \"" + ext + "\"") +
+                                               "; the output format follows the extension and the supported one is .svg (or - for SVG on standard output)");
+  }
 }
 
 struct Mesh {
   std::vector<Face> faces;
-  std::size_t dropped = 0, fanned = 0;
+  FaceCounts counts;
 };
 
-Mesh read_mesh(const RenderOptions& o, const KernelSpec& spec) {
-  const io::PolygonSoup soup = io::read_polygon_soup_file(o.mesh);
+// The power of two 2^e that brings the largest coordinate of the mesh's vertices and of
+// the camera points to [1, 2): multiplying by it is exact (std::ldexp) unless a coordinate
+// becomes subnormal, and every kernel predicate then decides as on the input, while the
+// framing (lengths, squares, products) neither overflows nor underflows.
+int scale_exponent(const io::PolygonSoup& soup, const RenderOptions& o) {
+  double m = 0;
+  for (const auto& f : soup.faces)
+    for (std::size_t i : f)
+      for (double c : soup.points[i]) m = std::max(m, std::fabs(c));
+  for (const auto& p : {o.eye, o.target})
+    if (p)
+      for (double c : *p) m = std::max(m, std::fabs(c));
+  return m > 0 ? -std::ilogb(m) : 0;
+}
+
+V3 scaled(V3 p, int e) { return {std::ldexp(p[0], e), std::ldexp(p[1], e), std::ldexp(p[2], e)}; }
+
+Mesh read_mesh(const RenderOptions& o, const KernelSpec& spec, int& e) {
+  io::PolygonSoup soup = io::read_polygon_soup_file(o.mesh);
+  e = scale_exponent(soup, o);
+  for (auto& p : soup.points) p = scaled(p, e);
   Mesh m;
-  m.faces = with_kernel(spec, [&](const auto& k) { return usable_faces(k, soup, m.dropped, m.fanned); });
+  m.faces = with_kernel(spec, [&](const auto& k) { return usable_faces(k, soup, m.counts); });
   if (m.faces.empty()) throw Error(ErrorCode::degenerate, "mesh \"" + o.mesh + "\": every face is degenerate; nothing to draw");
   return m;
 }
 
 // The camera: by default it looks at the bounding box's centre from above-front-right,
 // far enough that the bounding sphere fills the picture.
-Camera frame_camera(const std::vector<Face>& faces, const RenderOptions& o) {
+// In the scaled coordinates (scale_exponent), camera points scaled by the same 2^e.
+Camera frame_camera(const std::vector<Face>& faces, const RenderOptions& o, int e) {
   V3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
   for (const auto& f : faces)
     for (const auto& p : f.points)
       for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
   const V3 centre = mul(0.5, add(lo, hi));
   const double radius = std::max(0.5 * norm(sub(hi, lo)), 1e-300);
-  const V3 target = o.target ? *o.target : centre;
+  const V3 target = o.target ? scaled(*o.target, e) : centre;
   V3 up = o.up ? *o.up : V3{0, 1, 0};
   const double half_fov = o.fov * 3.14159265358979323846 / 360;
   V3 eye;
   if (o.eye) {
-    eye = *o.eye;
+    eye = scaled(*o.eye, e);
   } else {
-    const V3 dir = mul(1 / norm(V3{0.9, 0.7, 1.3}), V3{0.9, 0.7, 1.3});
+    const V3 dir = unit(V3{0.9, 0.7, 1.3});
     eye = add(target, mul(1.15 * radius / std::sin(half_fov), dir));
   }
-  const V3 view = sub(target, eye);
-  if (!(norm(view) > 0)) throw Error(ErrorCode::degenerate, "camera: the eye and the target coincide");
+  if (eye == target) throw Error(ErrorCode::degenerate, "camera: the eye and the target coincide");
+  if (up == V3{0, 0, 0}) throw Error(ErrorCode::degenerate, "camera: the up vector is zero");
+  const V3 view = sub(target, eye);  // both in [-2, 2]: no overflow, and exact unless subnormal
+  if (view == V3{0, 0, 0})
+    throw Error(ErrorCode::degenerate, "camera: the eye and the target differ by less than the mesh's scale allows (coordinates 2^-1074 times its size)");
   Camera cam;
   cam.eye = eye, cam.ortho = o.ortho;
-  cam.forward = mul(1 / norm(view), view);
+  cam.forward = unit(view);
+  up = unit(up);
   V3 right = crossd(cam.forward, up);
   if (!o.up && norm(right) < 1e-9) up = V3{0, 0, 1}, right = crossd(cam.forward, up);
-  if (!(norm(right) > 1e-12 * norm(up))) throw Error(ErrorCode::degenerate, "camera: the up vector is parallel to the view direction");
-  cam.right = mul(1 / norm(right), right);
+  if (!(norm(right) > 1e-12))
+    throw Error(ErrorCode::degenerate, "camera: the up vector is parallel to the view direction (to within 1e-12 radians)");
+  cam.right = unit(right);
   cam.up = crossd(cam.right, cam.forward);
   cam.cx = o.width / 2.0, cam.cy = o.height / 2.0;
   if (o.ortho) {
@@ -238,8 +300,11 @@ Camera frame_camera(const std::vector<Face>& faces, const RenderOptions& o) {
   return cam;
 }
 
-// The camera, so that a reader (or the tests) can cast the picture's rays again.
-std::string camera_metadata(const Camera& cam) {
+// The camera, so that a reader (or the tests) can cast the picture's rays again: in the
+// mesh's own coordinates (the eye and an orthographic focal length undo the scaling 2^e).
+std::string camera_metadata(Camera cam, int e) {
+  cam.eye = scaled(cam.eye, -e);
+  if (cam.ortho) cam.focal = std::ldexp(cam.focal, e);
   auto triple = [](const V3& v) {
     char b[96];
     std::snprintf(b, sizeof b, "%.17g,%.17g,%.17g", v[0], v[1], v[2]);
@@ -275,14 +340,14 @@ std::string polygon_element(const Painted& p, const Face& face, const Camera& ca
 }
 
 std::string svg_document(const std::vector<Face>& faces, const std::vector<Painted>& painted, const Camera& cam, const RenderOptions& o,
-                         const KernelSpec& spec) {
+                         const KernelSpec& spec, int e) {
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height << "\" viewBox=\"0 0 "
       << o.width << " " << o.height << "\">\n";
   svg << "<!-- sightline render: " << faces.size() << " faces, " << painted.size() << " fragments painted back to front by "
       << o.method << " in kernel " << spec.name() << " -->\n";
-  svg << camera_metadata(cam);
+  svg << camera_metadata(cam, e);
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
   for (const auto& p : painted) svg << polygon_element(p, faces[p.face], cam, o);
   svg << "</svg>\n";
@@ -290,6 +355,11 @@ std::string svg_document(const std::vector<Face>& faces, const std::vector<Paint
 }
 
 void write_file(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    std::cout << text << std::flush;
+    if (!std::cout) throw Error(ErrorCode::io_error, "cannot write the SVG to standard output");
+    return;
+  }
   std::ofstream out(path, std::ios::binary);
   if (!out) throw Error(ErrorCode::io_error, "cannot write \"" + path + "\"");
   out << text;
@@ -301,15 +371,22 @@ void write_file(const std::string& path, const std::string& text) {
 int run_render(const RenderOptions& o, std::string* log) {
   check_render_options(o);
   const KernelSpec spec = parse_kernel(o.kernel);
-  const Mesh mesh = read_mesh(o, spec);
-  const Camera cam = frame_camera(mesh.faces, o);
+  int e = 0;
+  const Mesh mesh = read_mesh(o, spec, e);
+  const Camera cam = frame_camera(mesh.faces, o, e);
   std::size_t splits = 0;
   const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, mesh.faces, o, cam, splits); });
-  write_file(o.out, svg_document(mesh.faces, painted, cam, o, spec));
+  write_file(o.out, svg_document(mesh.faces, painted, cam, o, spec, e));
   if (log) {
-    *log = "sightline render: " + std::to_string(mesh.faces.size()) + " faces (" + std::to_string(mesh.dropped) + " degenerate dropped, " +
-           std::to_string(mesh.fanned) + " non-planar fanned), " + std::to_string(painted.size()) + " fragments (" + std::to_string(splits) +
-           " splits) by " + o.method + " in " + spec.name() + " -> " + o.out;
+    const FaceCounts& c = mesh.counts;
+    std::string faces = std::to_string(c.triangles) + " triangles, " + std::to_string(c.convex) + " convex faces, " +
+                        std::to_string(c.concave) + " concave faces triangulated, " + std::to_string(c.non_planar) +
+                        " non-planar faces fanned, ";
+    if (c.self_intersecting) faces += std::to_string(c.self_intersecting) + " self-intersecting faces fanned, ";
+    faces += std::to_string(c.dropped) + " degenerate faces dropped";
+    if (c.pieces_dropped) faces += ", " + std::to_string(c.pieces_dropped) + " degenerate pieces dropped";
+    *log = "sightline render: " + std::to_string(mesh.faces.size()) + " polygons from " + faces + "; " + std::to_string(painted.size()) +
+           " fragments (" + std::to_string(splits) + " splits) by " + o.method + " in " + spec.name() + " -> " + (o.out == "-" ? std::string("standard output") : o.out);
   }
   return 0;
 }

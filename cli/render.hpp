@@ -11,7 +11,7 @@ namespace sightline {
 
 struct RenderOptions {
   std::string mesh;
-  std::string out;
+  std::string out;  // the SVG to write ("-": standard output); only .svg is supported
   std::optional<std::array<double, 3>> eye, target, up;
   double fov = 40;  // vertical field of view, degrees
   bool ortho = false;
@@ -21,6 +21,8 @@ struct RenderOptions {
   int width = 800, height = 600;
   bool outline = false;
   std::string color_by = "normal";  // normal | id
+  // Whether --fov and --key were given (an option that does not apply is an error).
+  bool fov_given = false, key_given = false;
 };
 
 // Parses "x,y,z" and "WxH" (Error(bad_argument) otherwise).

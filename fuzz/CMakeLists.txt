@@ -4,6 +4,7 @@
 add_library(sightline_engine STATIC
   engine/campaign.cpp
   engine/eval.cpp
+  engine/face_triangulation.cpp
   engine/json_io.cpp
   engine/kernel_spec.cpp
   engine/mesh_io.cpp

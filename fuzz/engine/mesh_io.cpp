@@ -3,7 +3,10 @@
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <filesystem>
 #include <sstream>
 
@@ -12,15 +15,160 @@
 
 namespace sightline::io {
 
+namespace {
+
+// The text formats checked before CGAL reads them, only to say what is wrong and where:
+// a file that passes still goes to CGAL's reader, which alone builds the soup.
+std::vector<std::string> tokens(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line.substr(0, line.find('#')));
+  for (std::string t; in >> t;) out.push_back(t);
+  return out;
+}
+
+bool is_number(const std::string& t) {
+  char* end = nullptr;
+  std::strtod(t.c_str(), &end);
+  return !t.empty() && end == t.c_str() + t.size();
+}
+
+bool is_integer(const std::string& t, long long& v) {
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtoll(t.c_str(), &end, 10);
+  return !t.empty() && errno == 0 && end == t.c_str() + t.size();
+}
+
+[[noreturn]] void fail_at(const std::string& path, std::size_t line, const std::string& what) {
+  throw Error(ErrorCode::io_error, "mesh \"" + path + "\": line " + std::to_string(line) + ": " + what);
+}
+
+// Plain ASCII OFF ("OFF", counts, vertices, faces), read as CGAL's scanner reads it: one
+// vertex or face a line (what follows its coordinates or indices, colours, is skipped),
+// the header's tokens by themselves. Other OFF variants (COFF, NOFF, 4OFF, binary) are
+// left to CGAL.
+class OffTokens {
+ public:
+  explicit OffTokens(const std::string& path) : in_(path) {}
+  bool next(std::string& t) {
+    while (pos_ >= line_tokens_.size()) {
+      std::string line;
+      if (!std::getline(in_, line)) return false;
+      ++line_;
+      line_tokens_ = tokens(line);
+      pos_ = 0;
+    }
+    t = line_tokens_[pos_++];
+    return true;
+  }
+  bool next_on_line(std::string& t) {
+    if (pos_ >= line_tokens_.size()) return false;
+    t = line_tokens_[pos_++];
+    return true;
+  }
+  void skip_line() { pos_ = line_tokens_.size(); }
+  std::size_t line() const { return line_; }
+
+ private:
+  std::ifstream in_;
+  std::vector<std::string> line_tokens_;
+  std::size_t pos_ = 0, line_ = 0;
+};
+
+void check_off(const std::string& path) {
+  OffTokens in(path);
+  std::string t;
+  if (!in.next(t) || t != "OFF") return;
+  long long nv = 0, nf = 0, ne = 0;
+  auto count = [&](long long& v, const char* what) {
+    if (!in.next(t)) fail_at(path, in.line(), std::string("the file ends before the number of ") + what);
+    if (!is_integer(t, v) || v < 0) fail_at(path, in.line(), std::string("expected the number of ") + what + ", got \"" + t + "\"");
+  };
+  count(nv, "vertices");
+  count(nf, "faces");
+  count(ne, "edges");
+  in.skip_line();
+  for (long long v = 0; v < nv; ++v) {
+    for (int c = 0; c < 3; ++c) {
+      if (c == 0 && !in.next(t))
+        fail_at(path, in.line(), "the file ends after " + std::to_string(v) + " of its " + std::to_string(nv) + " vertices");
+      if (c > 0 && !in.next_on_line(t))
+        fail_at(path, in.line(), "vertex " + std::to_string(v) + ": expected 3 coordinates, got " + std::to_string(c));
+      if (!is_number(t)) fail_at(path, in.line(), "vertex " + std::to_string(v) + ": coordinate \"" + t + "\" is not a number (expected 3 coordinates)");
+    }
+    in.skip_line();
+  }
+  for (long long f = 0; f < nf; ++f) {
+    if (!in.next(t)) fail_at(path, in.line(), "the file ends after " + std::to_string(f) + " of its " + std::to_string(nf) + " faces");
+    long long k = 0;
+    if (!is_integer(t, k) || k < 0) fail_at(path, in.line(), "face " + std::to_string(f) + ": expected its vertex count, got \"" + t + "\"");
+    if (k < 3) fail_at(path, in.line(), "face " + std::to_string(f) + " has " + std::to_string(k) + " vertices (at least 3)");
+    for (long long i = 0; i < k; ++i) {
+      long long idx = 0;
+      if (!in.next_on_line(t))
+        fail_at(path, in.line(), "face " + std::to_string(f) + ": expected " + std::to_string(k) + " vertex indices, got " + std::to_string(i));
+      if (!is_integer(t, idx)) fail_at(path, in.line(), "face " + std::to_string(f) + ": index \"" + t + "\" is not a whole number");
+      if (idx < 0 || idx >= nv)
+        fail_at(path, in.line(), "face index " + t + " out of range (" + std::to_string(nv) + " vertices, indexed from 0)");
+    }
+    in.skip_line();
+  }
+}
+
+// OBJ: "v x y z" and "f i j k ..." lines (i, i/t, i//n, i/t/n; negative: relative).
+void check_obj(const std::string& path) {
+  std::size_t total = 0;
+  {
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) {
+      const auto t = tokens(line);
+      if (!t.empty() && t[0] == "v") ++total;
+    }
+  }
+  std::ifstream in(path);
+  std::size_t no = 0, seen = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++no;
+    const auto t = tokens(line);
+    if (t.empty()) continue;
+    if (t[0] == "v") {
+      ++seen;
+      if (t.size() < 4) fail_at(path, no, "expected 3 coordinates, got " + std::to_string(t.size() - 1));
+      for (int c = 1; c <= 3; ++c)
+        if (!is_number(t[c])) fail_at(path, no, "coordinate \"" + t[c] + "\" is not a number");
+    } else if (t[0] == "f") {
+      if (t.size() < 4) fail_at(path, no, "a face needs at least 3 vertices, got " + std::to_string(t.size() - 1));
+      for (std::size_t i = 1; i < t.size(); ++i) {
+        const std::string head = t[i].substr(0, t[i].find('/'));
+        long long idx = 0;
+        if (!is_integer(head, idx)) fail_at(path, no, "face vertex \"" + t[i] + "\" is not a vertex index");
+        if (idx == 0) fail_at(path, no, "face index 0 (OBJ indices start at 1)");
+        if (idx > 0 && static_cast<std::size_t>(idx) > total)
+          fail_at(path, no, "face index " + head + " out of range (" + std::to_string(total) + " vertices)");
+        if (idx < 0 && static_cast<std::size_t>(-idx) > seen)
+          fail_at(path, no, "face index " + head + " out of range (" + std::to_string(seen) + " vertices before this line)");
+      }
+    }
+  }
+}
+
+}  // namespace
+
 PolygonSoup read_polygon_soup_file(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw Error(ErrorCode::io_error, "mesh \"" + path + "\": no such file");
+  if (fs::is_directory(path, ec)) throw Error(ErrorCode::io_error, "mesh \"" + path + "\": is a directory, not a mesh file");
+  if (!fs::exists(path, ec)) throw Error(ErrorCode::io_error, "mesh \"" + path + "\": no such file");
+  if (!fs::is_regular_file(path, ec)) throw Error(ErrorCode::io_error, "mesh \"" + path + "\": not a regular file");
+  if (!std::ifstream(path)) throw Error(ErrorCode::io_error, "mesh \"" + path + "\": cannot be opened for reading");
   const std::string ext = fs::path(path).extension().string();
   std::string lower;
   for (char c : ext) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (lower != ".off" && lower != ".obj" && lower != ".stl" && lower != ".ply")
     throw Error(ErrorCode::io_error, "mesh \"" + path + "\": unknown format \"" + ext + "\" (OFF, OBJ, STL or PLY)");
+
+  if (lower == ".off") check_off(path);
+  if (lower == ".obj") check_obj(path);
 
   using Point = CGAL::Simple_cartesian<double>::Point_3;
   std::vector<Point> points;

@@ -1,5 +1,8 @@
 #include <sightline/fuzz/engine/scene_io.hpp>
 
+#include <sightline/fuzz/engine/faces.hpp>
+#include <sightline/geom/kernel/exact_kernel.hpp>
+
 #include <string>
 
 namespace sightline::io {
@@ -13,14 +16,27 @@ std::size_t SceneInput::vertex_count() const {
 SceneInput scene_from_soup(const PolygonSoup& soup) {
   SceneInput s;
   s.polygons.reserve(soup.faces.size());
+  const ExactKernel k;
   for (const auto& f : soup.faces) {
-    std::vector<std::vector<mpq_class>> poly;
-    poly.reserve(f.size());
-    for (std::size_t i : f) {
-      const auto& p = soup.points[i];
-      poly.push_back({mpq_class(p[0]), mpq_class(p[1]), mpq_class(p[2])});
+    std::vector<std::array<double, 3>> pts;
+    pts.reserve(f.size());
+    for (std::size_t i : f) pts.push_back(soup.points[i]);
+    auto polygon = [&](const std::vector<std::size_t>& idx) {
+      std::vector<std::vector<mpq_class>> poly;
+      poly.reserve(idx.size());
+      for (std::size_t i : idx) poly.push_back({mpq_class(pts[i][0]), mpq_class(pts[i][1]), mpq_class(pts[i][2])});
+      return poly;
+    };
+    // A planar concave face becomes its triangles (faces.hpp), in place; every other face
+    // is kept as it is (a non-planar or degenerate one is then rejected by the op, naming it).
+    const FaceSplit split = split_face(k, pts);
+    if (split.kind == FaceKind::concave) {
+      for (const auto& piece : split.pieces) s.polygons.push_back(polygon(piece));
+      continue;
     }
-    s.polygons.push_back(std::move(poly));
+    std::vector<std::size_t> all(pts.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    s.polygons.push_back(polygon(all));
   }
   return s;
 }

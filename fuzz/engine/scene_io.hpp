@@ -37,6 +37,9 @@ struct SceneInput {
   std::size_t vertex_count() const;
 };
 
+// The soup's faces as polygons, in file order, except that a planar concave face is
+// replaced, in place, by the triangles of its constrained Delaunay triangulation
+// (fuzz/engine/faces.hpp, decided exactly): polygon indices then count those triangles.
 SceneInput scene_from_soup(const PolygonSoup& soup);
 // Parses a scene object; throws Error(bad_argument | wrong_arity | non_finite | io_error |
 // degenerate) naming the offending polygon. `max_polygons` bounds what a request may ask.

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -78,15 +79,42 @@ double segment_distance(double px, double py, double ax, double ay, double bx, d
 
 struct Check {
   int checked = 0, wrong = 0;
+  std::string log;  // what sightline printed
 };
 
-// Renders `scene` with `method`, then checks pixels on a grid.
-Check render_and_check(const std::string& scene, const std::string& method, const std::string& extra) {
+// Whether the point x of polygon `poly`'s plane is inside it (even-odd rule on the
+// projection that drops the polygon's dominant normal axis; exact): any simple polygon,
+// convex or not.
+bool inside(const Polygon3<Q>& poly, const Point3<Q>& x) {
+  const Vector3<Q> n = cross(poly[1] - poly[0], poly[2] - poly[0]);
+  Vector3<Q> nn = n;
+  for (std::size_t i = 2; i < poly.size() && sgn(nn.x) == 0 && sgn(nn.y) == 0 && sgn(nn.z) == 0; ++i)
+    nn = cross(poly[1] - poly[0], poly[i] - poly[0]);
+  const Q ax = abs(nn.x), ay = abs(nn.y), az = abs(nn.z);
+  const int axis = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
+  auto uv = [&](const Point3<Q>& p) { return axis == 0 ? std::array<Q, 2>{p.y, p.z} : axis == 1 ? std::array<Q, 2>{p.z, p.x} : std::array<Q, 2>{p.x, p.y}; };
+  const auto q = uv(x);
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const auto a = uv(poly[i]), b = uv(poly[j]);
+    if ((a[1] > q[1]) != (b[1] > q[1])) {
+      const Q xc = a[0] + (q[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+      if (q[0] < xc) in = !in;
+    }
+  }
+  return in;
+}
+
+// Renders the mesh file `mesh` (whose faces are `faces`) with `method`, then checks
+// pixels on a grid.
+Check render_and_check_file(const std::string& mesh, const std::vector<std::vector<V3>>& faces, const std::string& method,
+                            const std::string& extra) {
   Check c;
   const auto dir = test::temp_dir("render");
   const std::string svg = (dir / (method + ".svg")).string(), png = (dir / (method + ".png")).string();
-  const auto r = test::run(std::string(SIGHTLINE_CLI) + " render " + SIGHTLINE_SCENES + "/" + scene + " -o " + svg + " --method " +
-                           method + " --color-by id --size 240x240 " + extra);
+  const auto r = test::run(std::string(SIGHTLINE_CLI) + " render " + mesh + " -o " + svg + " --method " + method +
+                           " --color-by id --size 240x240 " + extra);
+  c.log = r.out;
   EXPECT_EQ(r.status, 0) << r.out;
   tinyxml2::XMLDocument doc;
   EXPECT_EQ(doc.LoadFile(svg.c_str()), tinyxml2::XML_SUCCESS);
@@ -105,7 +133,7 @@ Check render_and_check(const std::string& scene, const std::string& method, cons
       fill[e->IntAttribute("data-face")] = e->Attribute("fill");
     }
   }
-  EXPECT_GE(polygons, 3);
+  EXPECT_GE(polygons, 1);
   EXPECT_NE(camera, nullptr);
   if (!camera) return c;
   const V3 eye = triple(camera->Attribute("eye")), fw = triple(camera->Attribute("forward")), rt = triple(camera->Attribute("right")),
@@ -117,14 +145,12 @@ Check render_and_check(const std::string& scene, const std::string& method, cons
   EXPECT_EQ(img.w, 240);
   if (img.w != 240) return c;
 
-  const auto faces = read_off(std::string(SIGHTLINE_SCENES) + "/" + scene);
   auto project = [&](const V3& p) {
     const V3 d{p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]};
     const double x = d[0] * rt[0] + d[1] * rt[1] + d[2] * rt[2], y = d[0] * up[0] + d[1] * up[1] + d[2] * up[2],
                  z = d[0] * fw[0] + d[1] * fw[1] + d[2] * fw[2];
     return std::array<double, 2>{cx + focal * x / z, cy - focal * y / z};
   };
-  const ExactKernel k;
   std::vector<Polygon3<Q>> qfaces;
   for (const auto& f : faces) {
     Polygon3<Q> p;
@@ -151,17 +177,14 @@ Check render_and_check(const std::string& scene, const std::string& method, cons
       Q best;
       for (std::size_t f = 0; f < qfaces.size(); ++f) {
         const auto& poly = qfaces[f];
-        bool pos = false, neg = false;
-        for (std::size_t i = 0; i < poly.size(); ++i) {
-          const Sign s = k.orient3d(o, t, poly[i], poly[(i + 1) % poly.size()]);
-          pos = pos || s == Sign::positive, neg = neg || s == Sign::negative;
-        }
-        if (pos && neg) continue;
-        const auto h = source_plane(k, poly, f).equation;
-        const Q fo = plane_value(h, o), ft = plane_value(h, t);
+        const Vector3<Q> n = cross(poly[1] - poly[0], poly[2] - poly[0]);
+        const Q d = -dot(n, poly[0] - Point3<Q>{0, 0, 0});
+        const Q fo = dot(n, o - Point3<Q>{0, 0, 0}) + d, ft = dot(n, t - Point3<Q>{0, 0, 0}) + d;
         if (fo == ft) continue;
         const Q tt = fo / (fo - ft);
-        if (sgn(tt) > 0 && (!hit || tt < best)) hit = f, best = tt;
+        if (sgn(tt) <= 0 || (hit && tt >= best)) continue;
+        const Point3<Q> x{o.x + tt * (t.x - o.x), o.y + tt * (t.y - o.y), o.z + tt * (t.z - o.z)};
+        if (inside(poly, x)) hit = f, best = tt;
       }
       const unsigned char* pix = &img.rgba[(std::size_t(py) * img.w + px) * 4];
       std::array<int, 3> expect{255, 255, 255};
@@ -174,6 +197,11 @@ Check render_and_check(const std::string& scene, const std::string& method, cons
     }
   std::filesystem::remove_all(dir);
   return c;
+}
+
+Check render_and_check(const std::string& scene, const std::string& method, const std::string& extra) {
+  const std::string path = std::string(SIGHTLINE_SCENES) + "/" + scene;
+  return render_and_check_file(path, read_off(path), method, extra);
 }
 
 class RenderTest : public ::testing::Test {
@@ -230,6 +258,169 @@ TEST(Render, ClearErrors) {
   EXPECT_EQ(r.status, 0) << r.out;
   tinyxml2::XMLDocument doc;
   EXPECT_EQ(doc.LoadFile(out.string().c_str()), tinyxml2::XML_SUCCESS);
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("sightline-render-" + std::to_string(::getpid()) + "-" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+// A planar concave face (issue 14's chevron): its notch must be background, and the
+// summary must call it concave, not non-planar.
+TEST_F(RenderTest, ConcaveFaceIsTriangledNotFanned) {
+  const std::string obj = write_temp("chevron.obj", "v 0 0 0\nv 2 1 0\nv 4 0 0\nv 2 4 0\nf 1 2 3 4\n");
+  const std::vector<std::vector<V3>> faces{{{0, 0, 0}, {2, 1, 0}, {4, 0, 0}, {2, 4, 0}}};
+  for (const std::string method : {"bsp", "newell", "painter"}) {
+    const Check c = render_and_check_file(obj, faces, method, "--eye 2,2,9 --target 2,2,0");
+    EXPECT_GT(c.checked, 200) << method;
+    EXPECT_EQ(c.wrong, 0) << method;  // the notch (under vertex 2) is white
+    EXPECT_NE(c.log.find("1 concave faces triangulated"), std::string::npos) << c.log;
+    EXPECT_EQ(c.log.find("non-planar fanned"), std::string::npos) << c.log;
+  }
+}
+
+TEST(Render, SummaryCountsEachKindOfFace) {
+  const std::string obj = write_temp("kinds.obj",
+                                     "v 0 0 0\nv 2 1 0\nv 4 0 0\nv 2 4 0\n"      // 1-4: the chevron
+                                     "v 0 0 5\nv 1 0 5\nv 1 1 5\nv 0 1 5\n"      // 5-8: a square
+                                     "v 0 0 7\nv 1 0 7\nv 1 1 8\nv 0 1 7\n"      // 9-12: a non-planar quad
+                                     "v 5 5 5\nv 6 6 6\nv 7 7 7\n"                // 13-15: collinear
+                                     "f 1 2 3 4\nf 5 6 7 8\nf 9 10 11 12\nf 13 14 15\nf 5 6 7\n");
+  const auto out = std::filesystem::temp_directory_path() / "sightline-render-kinds.svg";
+  const auto r = test::run(std::string(SIGHTLINE_CLI) + " render " + obj + " -o " + out.string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("1 triangles, 1 convex faces, 1 concave faces triangulated, 1 non-planar faces fanned, 1 degenerate faces dropped"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("6 polygons"), std::string::npos) << r.out;  // chevron 2, square 1, non-planar 2, collinear 0, triangle 1
+}
+
+// The polygons of an SVG: (data-face, points) in paint order.
+std::vector<std::pair<int, std::vector<double>>> svg_polygons(const std::string& path) {
+  std::vector<std::pair<int, std::vector<double>>> out;
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return out;
+  for (const auto* e = doc.RootElement()->FirstChildElement("polygon"); e; e = e->NextSiblingElement("polygon")) {
+    std::vector<double> pts;
+    std::string text = e->Attribute("points");
+    for (char& ch : text)
+      if (ch == ',') ch = ' ';
+    std::istringstream in(text);
+    for (double v; in >> v;) pts.push_back(v);
+    out.push_back({e->IntAttribute("data-face"), pts});
+  }
+  return out;
+}
+
+// One mesh at scales from about 1e-306 to 1e305, with the default camera and with explicit
+// ones scaled with it: the same picture (the same polygons in the same order, to the
+// printed precision). The cyclic sticks are quadrilaterals, planar only when scaled exactly:
+// powers of two near 1e-306 ... 1e305; the interpenetrating triangles at decimal scales.
+TEST(Render, AnyFiniteScaleFramesTheSamePicture) {
+  const std::string cli = SIGHTLINE_CLI;
+  const auto dir = test::temp_dir("render-scale");
+  const std::vector<double> powers{1.0, 0x1p-1016, 0x1p-664, 0x1p-332, 0x1p332, 0x1p531, 0x1p996, 0x1p1013};
+  const std::vector<double> decimals{1.0, 1e-306, 1e-300, 1e-200, 1e-100, 1e100, 1e160, 1e300, 1e305};
+  for (const auto& [scene, scales] : {std::pair{"cyclic.off", powers}, std::pair{"interpenetrating.off", decimals}})
+  for (const std::string camera : {"default", "eye", "ortho"}) {
+    const auto faces = read_off(std::string(SIGHTLINE_SCENES) + "/" + scene);
+    std::vector<std::pair<int, std::vector<double>>> reference;
+    for (const double scale : scales) {
+      std::ostringstream off;
+      off.precision(17);
+      std::size_t nv = 0;
+      for (const auto& f : faces) nv += f.size();
+      off << "OFF\n" << nv << " " << faces.size() << " 0\n";
+      for (const auto& f : faces)
+        for (const auto& p : f) off << p[0] * scale << " " << p[1] * scale << " " << p[2] * scale << "\n";
+      std::size_t i = 0;
+      for (const auto& f : faces) {
+        off << f.size();
+        for (std::size_t j = 0; j < f.size(); ++j) off << " " << i++;
+        off << "\n";
+      }
+      char tag[32];
+      std::snprintf(tag, sizeof tag, "%g", scale);
+      const auto mesh = dir / (std::string(tag) + "-" + scene);
+      const auto svg = dir / (std::string(tag) + "-" + camera + "-" + scene + ".svg");
+      std::ofstream(mesh) << off.str();
+      char eye[160];
+      std::snprintf(eye, sizeof eye, " --eye %.17g,%.17g,%.17g", 20 * scale, -30 * scale, 900 * scale);
+      const std::string extra = camera == "default" ? "" : camera == "eye" ? std::string(eye) : std::string(eye) + " --ortho";
+      const auto r = test::run(cli + " render " + mesh.string() + " -o " + svg.string() + " --size 240x240" + extra);
+      EXPECT_EQ(r.status, 0) << scene << " scale " << scale << " " << camera << ": " << r.out;
+      const auto polys = svg_polygons(svg.string());
+      EXPECT_GE(polys.size(), 3u) << scene << " scale " << scale << " " << camera;
+      if (scale == 1.0) {
+        reference = polys;
+        continue;
+      }
+      ASSERT_EQ(polys.size(), reference.size()) << scene << " scale " << scale << " " << camera;
+      for (std::size_t p = 0; p < polys.size(); ++p) {
+        EXPECT_EQ(polys[p].first, reference[p].first) << scene << " scale " << scale << " " << camera << " polygon " << p;
+        ASSERT_EQ(polys[p].second.size(), reference[p].second.size());
+        for (std::size_t c = 0; c < polys[p].second.size(); ++c)
+          EXPECT_NEAR(polys[p].second[c], reference[p].second[c], 0.002) << scene << " scale " << scale << " " << camera << " polygon " << p;
+      }
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Render, OutputFollowsTheExtension) {
+  const std::string cli = SIGHTLINE_CLI;
+  const std::string mesh = std::string(SIGHTLINE_SCENES) + "/cyclic.off";
+  const auto dir = test::temp_dir("render-out");
+  // -o -: the SVG on standard output (the summary stays on standard error), no file "-".
+  auto r = test::run("cd " + dir.string() + " && (" + cli + " render " + mesh + " -o - 2>/dev/null)");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("<?xml", 0), 0u) << r.out.substr(0, 200);
+  tinyxml2::XMLDocument doc;
+  EXPECT_EQ(doc.Parse(r.out.c_str()), tinyxml2::XML_SUCCESS);
+  EXPECT_FALSE(std::filesystem::exists(dir / "-"));
+  for (const std::string name : {"x.png", "x.pdf", "x.svgz", "x"}) {
+    r = test::run(cli + " render " + mesh + " -o " + (dir / name).string());
+    EXPECT_EQ(r.status, 2) << name << ": " << r.out;
+    EXPECT_NE(r.out.find(".svg"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("supported"), std::string::npos) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(dir / name)) << name;
+  }
+  r = test::run(cli + " render " + mesh + " -o " + (dir / "X.SVG").string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Render, OptionsThatDoNotApplyAreErrors) {
+  const std::string cli = SIGHTLINE_CLI;
+  const std::string mesh = std::string(SIGHTLINE_SCENES) + "/cyclic.off";
+  const std::string out = " -o /tmp/sightline-render-opt.svg";
+  auto r = test::run(cli + " render " + mesh + out + " --ortho --fov 20");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--fov"), std::string::npos) << r.out;
+  for (const std::string method : {"bsp", "newell"}) {
+    r = test::run(cli + " render " + mesh + out + " --key min --method " + method);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find("--key"), std::string::npos) << r.out;
+  }
+  r = test::run(cli + " render " + mesh + out + " --key min --method painter");
+  EXPECT_EQ(r.status, 0) << r.out;
+  r = test::run(cli + " render " + mesh + out + " --fov 20");
+  EXPECT_EQ(r.status, 0) << r.out;
+}
+
+// What is wrong and where (the reader's own cases are in tests/fuzz/engine/scene_io_test.cpp).
+TEST(Render, MeshErrorsSayWhatAndWhere) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {std::filesystem::temp_directory_path().string(), "is a directory"},
+      {write_temp("range.obj", "v 0 0 0\nv 2 1 0\nv 4 0 0\nv 2 4 0\n# faces\n\nf 1 2 9\n"), "line 7: face index 9 out of range (4 vertices)"},
+      {write_temp("short.obj", "v 0 0 0\nv 2 1 0\nv 4 0\nf 1 2 3\n"), "line 3: expected 3 coordinates"},
+      {write_temp("word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n"), "line 4: vertex 1: coordinate \"zero\" is not a number"}};
+  for (const auto& [mesh, message] : cases) {
+    const auto r = test::run(std::string(SIGHTLINE_CLI) + " render " + mesh + " -o /tmp/sightline-render-mesh.svg");
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << r.out;
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include <sightline/fuzz/engine/scene_io.hpp>
+#include <sightline/geom/bsp/split.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
 
 namespace {
@@ -55,7 +56,59 @@ TEST(SceneIo, BadScenesAreTypedErrors) {
   EXPECT_EQ(code_of(json{{"mesh", temp_file("bad.xyz", "1 2 3")}}), ErrorCode::io_error);
   EXPECT_EQ(code_of(json{{"mesh", temp_file("garbage.off", "OFF\nthis is not a mesh\n")}}), ErrorCode::io_error);
   EXPECT_EQ(code_of(json{{"mesh", temp_file("empty.off", "OFF\n0 0 0\n")}}), ErrorCode::degenerate);
-  EXPECT_EQ(code_of(json{{"mesh", temp_file("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")}}), ErrorCode::io_error);  // CGAL rejects the index
+  EXPECT_EQ(code_of(json{{"mesh", temp_file("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")}}), ErrorCode::io_error);
+  EXPECT_EQ(code_of(json{{"mesh", std::filesystem::temp_directory_path().string()}}), ErrorCode::io_error);
+}
+
+std::string message_of(const json& scene) {
+  try {
+    io::parse_scene(scene);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+// The text formats are checked before CGAL reads them, to say what is wrong and where.
+TEST(SceneIo, MeshErrorsNameTheLine) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {temp_file("range.obj", "v 0 0 0\nv 2 1 0\nv 4 0 0\nv 2 4 0\n# faces\n\nf 1 2 9\n"), "line 7: face index 9 out of range (4 vertices)"},
+      {temp_file("short.obj", "v 0 0 0\nv 2 1 0\nv 4 0\nf 1 2 3\n"), "line 3: expected 3 coordinates"},
+      {temp_file("zero.obj", "v 0 0 0\nv 2 1 0\nv 4 0 0\nf 0 1 2\n"), "line 4: face index 0"},
+      {temp_file("range2.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"), "line 6: face index 7 out of range (3 vertices"},
+      {temp_file("few.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n"), "line 6: face 0 has 2 vertices"},
+      {temp_file("cut.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n"), "the file ends after 2 of its 3 vertices"},
+      {temp_file("split.off", "OFF\n3 1 0\n0 0\n0\n1 0 0\n0 1 0\n3 0 1 2\n"), "line 3: vertex 0: expected 3 coordinates, got 2"},
+      {temp_file("face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n2\n"), "line 6: face 0: expected 3 vertex indices, got 2"},
+      {std::filesystem::temp_directory_path().string(), "is a directory"},
+      // Valid variants still read: colours after a face, comments, texture indices.
+      {temp_file("colours.off", "OFF # comment\n3 1 0\n0 0 0\n1 0 0 # x\n0 1 0\n3 0 1 2 255 0 0\n"), "accepted"},
+      {temp_file("slashes.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n"), "accepted"}};
+  for (const auto& [mesh, message] : cases) EXPECT_NE(message_of(json{{"mesh", mesh}}).find(message), std::string::npos) << mesh;
+}
+
+// A planar concave face (issue 14's chevron) becomes the two triangles of its constrained
+// triangulation, which every op accepts; a convex face stays one polygon.
+TEST(SceneIo, ConcaveMeshFacesAreTriangulated) {
+  const auto s = io::parse_scene(json{{"mesh", temp_file("chevron.obj", "v 0 0 0\nv 2 1 0\nv 4 0 0\nv 2 4 0\nf 1 2 3 4\n")}});
+  ASSERT_EQ(s.polygons.size(), 2u);
+  mpq_class area = 0;
+  for (const auto& t : s.polygons) {
+    ASSERT_EQ(t.size(), 3u);
+    // Twice the signed area in the xy plane: positive (the face is counter-clockwise).
+    const mpq_class a = (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[2][0] - t[0][0]) * (t[1][1] - t[0][1]);
+    EXPECT_GT(a, 0);
+    area += a;
+  }
+  EXPECT_EQ(area, 12);  // twice the chevron's area, 6: no notch
+  ExactKernel k;
+  io::Converter<ExactKernel> conv{k};
+  EXPECT_NO_THROW(source_planes(k, io::to_kernel(conv, s)));
+  // Clockwise, in a tilted plane: still two triangles, of the face's orientation.
+  const auto cw = io::parse_scene(json{{"mesh", temp_file("chevron_cw.obj", "v 0 0 0\nv 2 4 4\nv 4 0 0\nv 2 1 1\nf 1 2 3 4\n")}});
+  ASSERT_EQ(cw.polygons.size(), 2u);
+  EXPECT_NO_THROW(source_planes(k, io::to_kernel(conv, cw)));
+  EXPECT_EQ(io::parse_scene(json{{"mesh", temp_file("square.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")}}).polygons.size(), 1u);
 }
 
 TEST(SceneIo, ReadsOffAndObj) {
