@@ -273,9 +273,7 @@ Camera frame_camera(const std::vector<Face>& faces, const RenderOptions& o, int 
   }
   if (eye == target) throw Error(ErrorCode::degenerate, "camera: the eye and the target coincide");
   if (up == V3{0, 0, 0}) throw Error(ErrorCode::degenerate, "camera: the up vector is zero");
-  const V3 view = sub(target, eye);  // both in [-2, 2]: no overflow, and exact unless subnormal
-  if (view == V3{0, 0, 0})
-    throw Error(ErrorCode::degenerate, "camera: the eye and the target differ by less than the mesh's scale allows (coordinates 2^-1074 times its size)");
+  const V3 view = sub(target, eye);  // coordinates in [-2, 2]: no overflow; non-zero as eye != target (gradual underflow)
   Camera cam;
   cam.eye = eye, cam.ortho = o.ortho;
   cam.forward = unit(view);

@@ -2,7 +2,7 @@
 //   {"triangles": [[p, q, r], ...]}, {"polygons": [[p, ...], ...]} or {"mesh": "file"}.
 // Coordinates are held exactly (as the protocol reads them) until a kernel converts them.
 // Mesh files (OFF, OBJ, STL, PLY) are read with CGAL's IO::read_polygon_soup, never by a
-// hand-written parser.
+// hand-written parser (OFF and OBJ text is checked first, only to name a problem's line).
 #pragma once
 
 #include <array>
@@ -26,7 +26,8 @@ struct PolygonSoup {
 };
 
 // Reads OFF, OBJ, STL or PLY (by extension). Throws Error(io_error) when the file cannot
-// be read or parsed, Error(degenerate) when it holds no face, Error(non_finite) for NaN or
+// be read or parsed (for malformed OFF and OBJ text: what and on which line; a directory
+// is said to be one), Error(degenerate) when it holds no face, Error(non_finite) for NaN or
 // infinite coordinates, Error(bad_argument) for a face with fewer than three vertices or
 // an index out of range.
 PolygonSoup read_polygon_soup_file(const std::string& path);
