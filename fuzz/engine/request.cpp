@@ -7,6 +7,8 @@
 
 #include <sightline/predicates/error.hpp>
 
+using nlohmann::json;
+
 namespace sightline::io {
 
 namespace fs = std::filesystem;

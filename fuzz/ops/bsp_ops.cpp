@@ -392,7 +392,7 @@ class BspOp final : public Op {
       if (const auto v = decode(c); v && v->p != v->q && expected(c, *v).valid) {
         const ExactKernel k;
         io::Converter<ExactKernel> conv{k};
-        const RayScene<ExactKernel> rays(k, io::to_kernel(conv, v->scene), RayMethod::exact);
+        const RayScene<ExactKernel> rays(k, io::to_kernel(conv, v->scene), {RayMethod::exact});
         const Point3<mpq_class> p{v->p[0], v->p[1], v->p[2]}, q{v->q[0], v->q[1], v->q[2]};
         if (rays.visible(p, q, BumpPolicy::none, mpq_class(0)) != expected(c, *v).exact.visible) {
           std::fprintf(stderr, "sightline invariant violated: bsp_visible != visible under exact on %s\n", case_request(c).dump().c_str());
