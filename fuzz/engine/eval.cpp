@@ -89,7 +89,7 @@ json eval_line(std::string_view line) {
     if (!id.is_null()) a["id"] = id;
     return a;
   } catch (const std::exception& e) {
-    json a = error_answer("internal", e.what());
+    json a = error_answer(to_string(ErrorCode::internal), e.what());  // no input should cause it
     if (!id.is_null()) a["id"] = id;
     return a;
   }

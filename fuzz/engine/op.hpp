@@ -62,6 +62,22 @@ class Op {
   // True for ops whose algorithm is designed to show no failure in any kernel (watertight ray
   // casting): the campaign tests then expect none from float instead of some.
   virtual bool exact_in_every_kernel() const { return false; }
+
+  // --- metadata that campaigns and tests rely on (never the name or the section title) ---
+  // What one case costs to run and judge: a predicate (microseconds), a construction (ray,
+  // clip: tens of microseconds), a whole scene (BSP trees, depth sorts: milliseconds).
+  enum class Cost { predicate, construction, scene };
+  virtual Cost case_cost() const { return Cost::construction; }
+  // True when every answer is a predicate's sign, so kernels with exact predicates and
+  // rounded constructions (filtered, cgal-epick) must agree with exact too; false when
+  // answers include constructions, which only kernels with exact constructions reproduce.
+  virtual bool answers_are_predicates() const { return false; }
+  // False for heuristics whose answers are wrong even in exact arithmetic (the painter's
+  // sort misorders overlapping polygons): their exact-kernel failures are measured.
+  virtual bool exact_under_exact_kernels() const { return true; }
+  // Whether float must show failures on the op's families: not for ops exact in every
+  // kernel, and not for ops whose families float happens to decide (measured only).
+  virtual bool float_fails_on_its_families() const { return !exact_in_every_kernel(); }
   // libFuzzer: the invariants that must hold under exact kernels (a violation is a bug in
   // sightline and aborts). Returns the number of inexact kernels that disagreed (counted).
   virtual int check_invariants(const double* c) const;

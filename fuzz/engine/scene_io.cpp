@@ -53,12 +53,12 @@ SceneInput parse_scene(const json& v, std::string_view what, std::size_t max_pol
     const std::string key = w + (triangles ? ".triangles" : ".polygons");
     if (!list.is_array()) throw Error(ErrorCode::bad_argument, key + ": expected an array");
     if (list.size() > max_polygons)
-      throw Error(ErrorCode::out_of_range, key + ": " + std::to_string(list.size()) + " polygons, at most " + std::to_string(max_polygons));
+      throw Error(ErrorCode::limit_exceeded, key + ": " + std::to_string(list.size()) + " polygons, at most " + std::to_string(max_polygons));
     for (std::size_t i = 0; i < list.size(); ++i)
       s.polygons.push_back(parse_polygon(list[i], triangles ? 3 : 0, key + "[" + std::to_string(i) + "]"));
   }
   if (s.polygons.size() > max_polygons)
-    throw Error(ErrorCode::out_of_range, w + ": " + std::to_string(s.polygons.size()) + " polygons, at most " + std::to_string(max_polygons));
+    throw Error(ErrorCode::limit_exceeded, w + ": " + std::to_string(s.polygons.size()) + " polygons, at most " + std::to_string(max_polygons));
   return s;
 }
 

@@ -39,7 +39,8 @@ struct SceneInput {
 
 SceneInput scene_from_soup(const PolygonSoup& soup);
 // Parses a scene object; throws Error(bad_argument | wrong_arity | non_finite | io_error |
-// degenerate) naming the offending polygon. `max_polygons` bounds what a request may ask.
+// degenerate) naming the offending polygon. `max_polygons` bounds what a request may ask
+// (more is Error(limit_exceeded)).
 SceneInput parse_scene(const json& v, std::string_view what = "scene", std::size_t max_polygons = 1u << 22);
 
 // The scene in kernel k's numbers (the converter records inexact conversions).

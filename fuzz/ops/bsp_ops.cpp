@@ -165,11 +165,13 @@ Outcome run(const K& k, Kind kind, const CaseView& v) {
   return out;
 }
 
+// By code only (never by message): each kind of failure has its own ErrorCode.
 RunError classify_error(const Error& e) {
-  const std::string m = e.what();
-  if (m.find("nontermination") != std::string::npos) return RunError::nontermination;
-  if (e.code() == ErrorCode::out_of_range) return RunError::fragment_limit;
-  return RunError::rejected;
+  switch (e.code()) {
+    case ErrorCode::no_convergence: return RunError::nontermination;
+    case ErrorCode::limit_exceeded: return RunError::fragment_limit;
+    default: return RunError::rejected;
+  }
 }
 
 // The exact scene and view the oracle judges against.
@@ -290,6 +292,8 @@ class BspOp final : public Op {
     return "";
   }
   std::string section() const override { return "BSP trees and depth sort"; }
+  Cost case_cost() const override { return Cost::scene; }
+  bool exact_under_exact_kernels() const override { return kind_ != Kind::painter; }  // a heuristic
 
   json eval(const json& request, const KernelSpec& kernel) const override {
     const CaseView v = parse_request(request, kind_);
@@ -515,6 +519,14 @@ std::string BspOp::picture(const double* c, const KernelSpec& kernel, int w, int
 }
 
 }  // namespace
+
+std::string_view bsp_error_tag(const Error& e) {
+  switch (classify_error(e)) {
+    case RunError::nontermination: return tags::nontermination.id;
+    case RunError::fragment_limit: return tags::fragment_blowup.id;
+    default: return tags::rejected_input.id;
+  }
+}
 
 void add_bsp_ops(std::vector<OpPtr>& ops) {
   for (Kind k : {Kind::build, Kind::order, Kind::depth_sort, Kind::painter, Kind::visible}) ops.push_back(std::make_unique<BspOp>(k));

@@ -1081,6 +1081,16 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
       default: return cull_sphere(k, fr, {pt(0), k.number(ob[3])});
     }
   }
+  // libFuzzer: the exact kernel against the independent reference first (differential()
+  // under exact compares the exact kernel with itself), then the shared checks.
+  int check_invariants(const double* c) const override {
+    if (const auto v = cull_frustum_reference_violation(c)) {
+      std::fprintf(stderr, "sightline invariant violated: %s under exact on %s: %s\n", name().c_str(), case_request(c).dump().c_str(),
+                   v->c_str());
+      std::abort();
+    }
+    return ClipOpBase::check_invariants(c);
+  }
   template <class K>
   std::uint32_t compare(const K& k, const double* c) const {
     const auto exact = exact_reference<CullFrustumOp>(c, case_size(), [&] { return run(ExactKernel{}, c); });
@@ -1221,7 +1231,75 @@ class BackfaceOp final : public ClipOp<BackfaceOp> {
   }
 };
 
+// The sign of a + r sqrt(q) for rationals a, r >= 0, q >= 0: exact when q is a square,
+// otherwise sqrt(q) is irrational and bracketed by rationals lo < sqrt(q) < hi, refined
+// until a + r lo and a + r hi have one sign (they must: a + r sqrt(q) is not zero).
+int sign_plus_root(const mpq_class& a, const mpq_class& r, const mpq_class& q) {
+  if (sgn(r) == 0 || sgn(q) == 0) return sgn(a);
+  const mpz_class& num = q.get_num();
+  const mpz_class& den = q.get_den();
+  auto ratio = [](const mpz_class& n, const mpz_class& d) {
+    mpq_class x(n, d);
+    x.canonicalize();
+    return x;
+  };
+  if (mpz_perfect_square_p(num.get_mpz_t()) && mpz_perfect_square_p(den.get_mpz_t()))
+    return sgn(mpq_class(a + r * ratio(mpz_class(sqrt(num)), mpz_class(sqrt(den)))));
+  const mpz_class nd = num * den;  // sqrt(q) = sqrt(num den) / den
+  for (unsigned bits = 32;; bits += 32) {
+    const mpz_class scale = mpz_class(1) << bits;
+    const mpz_class s = sqrt(nd * scale * scale);  // floor
+    const mpq_class lo = ratio(s, den * scale), hi = ratio(mpz_class(s + 1), mpz_class(den * scale));
+    if (sgn(mpq_class(a + r * lo)) >= 0) return 1;
+    if (sgn(mpq_class(a + r * hi)) <= 0) return -1;
+  }
+}
+
 }  // namespace
+
+std::optional<bool> cull_frustum_reference(const double* c) {
+  auto q = [](double x) { return mpq_class(x); };
+  const double* ob = c + 25;
+  const int kind = CullFrustumOp::kind_of(c);
+  if (kind == 1)
+    for (int a = 0; a < 3; ++a)
+      if (ob[a] > ob[3 + a]) return std::nullopt;  // min > max
+  if (kind == 2 && ob[3] < 0) return std::nullopt;  // negative radius
+  bool culled = false;
+  for (int i = 0; i < 6; ++i) {
+    const double* p = c + 1 + 4 * i;
+    if (p[0] == 0 && p[1] == 0 && p[2] == 0) return std::nullopt;  // zero normal
+    auto value = [&](double x, double y, double z) { return mpq_class(q(p[0]) * q(x) + q(p[1]) * q(y) + q(p[2]) * q(z) + q(p[3])); };
+    bool outside = true;
+    if (kind == 0) {
+      for (int v = 0; v < 3 && outside; ++v) outside = sgn(value(ob[3 * v], ob[3 * v + 1], ob[3 * v + 2])) < 0;
+    } else if (kind == 1) {
+      for (int corner = 0; corner < 8 && outside; ++corner)
+        outside = sgn(value(ob[(corner & 1) ? 3 : 0], ob[(corner & 2) ? 4 : 1], ob[(corner & 4) ? 5 : 2])) < 0;
+    } else {
+      const mpq_class n2 = q(p[0]) * q(p[0]) + q(p[1]) * q(p[1]) + q(p[2]) * q(p[2]);
+      outside = sign_plus_root(value(ob[0], ob[1], ob[2]), q(ob[3]), n2) < 0;  // n.c + d + r |n| < 0
+    }
+    culled = culled || outside;  // every plane is still checked for a zero normal
+  }
+  return culled;
+}
+
+std::optional<std::string> cull_frustum_reference_violation(const double* c) {
+  const auto want = cull_frustum_reference(c);
+  std::optional<bool> got;
+  std::string error;
+  try {
+    got = CullFrustumOp::run(ExactKernel{}, c);
+  } catch (const Error& e) {
+    error = e.what();
+  }
+  if (!want) return got ? std::optional<std::string>("the exact kernel answered an invalid case (zero normal, min > max or negative radius)")
+                        : std::nullopt;
+  if (!got) return "the exact kernel rejected a valid case: " + error;
+  if (*got != *want) return std::string("the exact kernel ") + (*got ? "culls" : "keeps") + " an object the reference " + (*want ? "culls" : "keeps");
+  return std::nullopt;
+}
 
 void add_clip_ops(std::vector<OpPtr>& ops) {
   ops.push_back(std::make_unique<Clip2dOp>());

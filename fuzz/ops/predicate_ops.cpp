@@ -376,6 +376,8 @@ class SignOp final : public Op {
   std::string name() const override { return Spec::name; }
   std::string summary() const override { return Spec::summary; }
   std::string section() const override { return "Predicates"; }
+  Cost case_cost() const override { return Cost::predicate; }
+  bool answers_are_predicates() const override { return true; }
   KernelSpec reference(const KernelSpec& kernel) const override { return kernel.reference(); }
 
   json eval(const json& request, const KernelSpec& kernel) const override {

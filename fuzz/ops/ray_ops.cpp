@@ -15,6 +15,7 @@
 #include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/fuzz/ray_cases.hpp>
 #include <sightline/fuzz/tags.hpp>
+#include <sightline/geom/convex_polygon.hpp>
 #include <sightline/geom/ray/scene_queries.hpp>
 
 namespace sightline {
@@ -43,33 +44,14 @@ Backfaces backfaces_of(const json& req) {
   throw Error(ErrorCode::bad_argument, "backfaces: expected \"count\" or \"ignore\"");
 }
 
-// Every polygon of a scene must be planar and not degenerate (decided exactly on the input).
+// Every polygon of a scene must be convex and planar (the fan triangulation needs it),
+// decided exactly on the input by the scenes' validator (geom/convex_polygon.hpp).
 void check_scene(const io::SceneInput& in) {
   const ExactKernel e;
   for (std::size_t i = 0; i < in.polygons.size(); ++i) {
-    const auto& poly = in.polygons[i];
-    auto P = [&](std::size_t j) { return Point3<mpq_class>{poly[j][0], poly[j][1], poly[j][2]}; };
-    // A vertex pair (1, j) spanning a proper triangle with vertex 0.
-    std::size_t j = 0;
-    for (std::size_t c = 2; c < poly.size() && j == 0; ++c) {
-      const auto n = cross(P(1) - P(0), P(c) - P(0));
-      if (sgn(n.x) != 0 || sgn(n.y) != 0 || sgn(n.z) != 0) j = c;
-    }
-    if (j == 0) throw Error(ErrorCode::degenerate, "scene polygon " + std::to_string(i) + " is degenerate (its vertices are collinear)");
-    for (std::size_t c = 2; c < poly.size(); ++c)
-      if (e.orient3d(P(0), P(1), P(j), P(c)) != Sign::zero)
-        throw Error(ErrorCode::degenerate, "scene polygon " + std::to_string(i) + " is not planar");
-    // Convex (the fan triangulation needs it): no turn against the polygon's normal.
-    const auto n = cross(P(1) - P(0), P(j) - P(0));
-    const std::size_t m = poly.size();
-    Sign turn = Sign::zero;
-    for (std::size_t c = 0; c < m; ++c) {
-      const Sign t = e.dot_sign(n, cross(P((c + 1) % m) - P(c), P((c + 2) % m) - P((c + 1) % m)));
-      if (t == Sign::zero) continue;
-      if (turn != Sign::zero && t != turn)
-        throw Error(ErrorCode::degenerate, "scene polygon " + std::to_string(i) + " is not convex (the fan triangulation needs convex polygons)");
-      turn = t;
-    }
+    Polygon3<mpq_class> poly;
+    for (const auto& v : in.polygons[i]) poly.push_back({v[0], v[1], v[2]});
+    check_convex_planar(e, poly, "scene polygon " + std::to_string(i));
   }
 }
 
@@ -111,16 +93,21 @@ class RayOp : public Op {
       std::fprintf(stderr, "sightline invariant violated: %s under exact on %s\n", name().c_str(), case_request(c).dump().c_str());
       std::abort();
     }
+    return inexact_disagreements(c);
+  }
+
+ protected:
+  virtual std::uint32_t exact_guarantee(const double*) const { return 0; }
+  // How many of float and double disagree with the reference on the case (counted, not asserted).
+  int inexact_disagreements(const double* c) const {
     int disagreements = 0;
     for (const auto k : {KernelFamily::float_, KernelFamily::double_}) {
+      std::uint32_t mask = 0;
       differential(KernelSpec{k, 0}, c, 1, &mask);
       disagreements += mask != 0;
     }
     return disagreements;
   }
-
- protected:
-  virtual std::uint32_t exact_guarantee(const double*) const { return 0; }
 };
 
 // --- ray_triangle --------------------------------------------------------------------------
@@ -192,7 +179,16 @@ class RayTriangleOp final : public RayOp {
     return {{"op", name()}, {"method", std::string(to_string(case_method(c)))}, {"origin", hex_point(c)}, {"direction", hex_point(c + 3)},
             {"triangle", json::array({hex_point(c + 6), hex_point(c + 9), hex_point(c + 12)})}};
   }
-  std::uint32_t exact_guarantee(const double*) const override { return 1u; }
+  // libFuzzer: the exact kernel against the independent Cramer's-rule reference (comparing
+  // the exact kernel with itself, as differential() would, could never fail).
+  int check_invariants(const double* c) const override {
+    if (const auto v = ray_triangle_reference_violation(c)) {
+      std::fprintf(stderr, "sightline invariant violated: %s under exact on %s: %s\n", name().c_str(), case_request(c).dump().c_str(),
+                   v->c_str());
+      std::abort();
+    }
+    return inexact_disagreements(c);
+  }
 };
 
 // --- closed-mesh leak cases (first_hit, visible, depth_complexity, quantitative_invisibility, leak_*) ---
@@ -356,6 +352,10 @@ class LeakOp final : public LeakCaseOpT<LeakOp> {
 class FirstHitOp final : public LeakCaseOpT<FirstHitOp> {
  public:
   std::string name() const override { return "first_hit"; }
+  // Not exact in every kernel (rounded depths can swap two surfaces closer than their error
+  // bound), but its families, rays through shared features of closed meshes, have no such
+  // pair: watertight decides them exactly, and 0 of 30,000 fail in float (docs/rays.md).
+  bool float_fails_on_its_families() const override { return false; }
   std::string summary() const override { return "the nearest hit of a ray in a scene: primitive, t, point (and its error bound in inexact kernels)"; }
   std::vector<std::string> tags() const override { return {std::string(tags::wrong_first_hit.id)}; }
   json eval(const json& req, const KernelSpec& kernel) const override {
@@ -708,6 +708,54 @@ class BumpOp final : public SpawnCaseOp {
 };
 
 }  // namespace
+
+namespace {
+
+struct CramerAnswer {
+  bool hit;
+  mpq_class t;
+};
+
+// Cramer's rule on the case's rationals, nullopt where it is not strict (see ray_ops.hpp).
+std::optional<CramerAnswer> cramer_reference(const double* c) {
+  using V = Vector3<mpq_class>;
+  auto vec = [&](const double* p) { return V{mpq_class(p[0]), mpq_class(p[1]), mpq_class(p[2])}; };
+  auto det3 = [](const V& a, const V& b, const V& e) {  // a . (b x e), written out
+    return mpq_class(a.x * (b.y * e.z - b.z * e.y) - a.y * (b.x * e.z - b.z * e.x) + a.z * (b.x * e.y - b.y * e.x));
+  };
+  const V o = vec(c), d = vec(c + 3), a = vec(c + 6), b = vec(c + 9), cc = vec(c + 12);
+  if (sgn(d.x) == 0 && sgn(d.y) == 0 && sgn(d.z) == 0) return std::nullopt;  // a zero direction is an error, checked elsewhere
+  const V e1{b.x - a.x, b.y - a.y, b.z - a.z}, e2{cc.x - a.x, cc.y - a.y, cc.z - a.z}, s{o.x - a.x, o.y - a.y, o.z - a.z};
+  const V nd{-d.x, -d.y, -d.z};
+  const mpq_class D = det3(e1, e2, nd);
+  if (sgn(D) == 0) return std::nullopt;  // parallel to the plane, or a degenerate triangle
+  const mpq_class u = det3(s, e2, nd) / D, v = det3(e1, s, nd) / D, t = det3(e1, e2, s) / D;
+  const mpq_class w = 1 - u - v;
+  if (sgn(u) == 0 || sgn(v) == 0 || sgn(w) == 0 || sgn(t) == 0) return std::nullopt;  // a tie-break decides
+  return CramerAnswer{sgn(u) > 0 && sgn(v) > 0 && sgn(w) > 0 && sgn(t) > 0, t};
+}
+
+}  // namespace
+
+std::optional<bool> ray_triangle_reference_hit(const double* c) {
+  const auto r = cramer_reference(c);
+  return r ? std::optional<bool>(r->hit) : std::nullopt;
+}
+
+std::optional<std::string> ray_triangle_reference_violation(const double* c) {
+  const auto want = cramer_reference(c);
+  if (!want) return std::nullopt;
+  const ExactKernel k;
+  auto pt = [&](const double* p) { return Point3<mpq_class>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
+  const RayMethod m = RayTriangleOp::case_method(c);
+  const auto h = intersect(m, Ray3<mpq_class>{pt(c), Vector3<mpq_class>{k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}},
+                           Triangle3<mpq_class>{pt(c + 6), pt(c + 9), pt(c + 12)}, k);
+  const std::string method(to_string(m));
+  if (h.hit != want->hit)
+    return method + (want->hit ? " misses a ray that crosses the triangle's interior" : " hits a ray that misses the triangle");
+  if (want->hit && h.t != want->t) return method + " hits at t = " + h.t.get_str() + ", the reference at t = " + want->t.get_str();
+  return std::nullopt;
+}
 
 void add_ray_ops(std::vector<OpPtr>& ops) {
   ops.push_back(std::make_unique<RayTriangleOp>());

@@ -68,7 +68,7 @@ class BspTree {
   };
 
   // Builds the tree of `scene` (convex planar polygons; Error(degenerate) otherwise).
-  // Throws Error(out_of_range) when the fragment limit is exceeded.
+  // Throws Error(limit_exceeded) when the fragment limit is exceeded.
   BspTree(const K& k, const Scene<FT>& scene, const BspOptions& options = {})
       : k_(k), planes_(source_planes(k, scene)) {
     std::vector<Fragment<FT>> all;
@@ -221,7 +221,7 @@ class BspTree {
   }
 
   [[noreturn]] static void throw_limit(std::size_t limit) {
-    throw Error(ErrorCode::out_of_range,
+    throw Error(ErrorCode::limit_exceeded,
                 "BSP tree: more than " + std::to_string(limit) + " fragments (the fragment limit; a split blow-up)");
   }
 

@@ -45,7 +45,7 @@ class SegmentBsp {
   using FT = typename K::FT;
 
   // Builds the tree with the segments' input order as the splitting order. Throws
-  // Error(degenerate) for a segment whose endpoints coincide, Error(out_of_range) when
+  // Error(degenerate) for a segment whose endpoints coincide, Error(limit_exceeded) when
   // more than `max_fragments` fragments (0: 64 n + 4096) would be made.
   SegmentBsp(const std::vector<Segment2<FT>>& segments, const K& k = K{}, std::size_t max_fragments = 0)
       : k_(k), sources_(segments) {
@@ -79,7 +79,7 @@ class SegmentBsp {
       for (const auto& f : w.fragments) classify(node.source, f, node.on, front, back);
       stats_.fragments += front.size() + back.size() + node.on.size() - w.fragments.size();
       if (stats_.fragments > limit)
-        throw Error(ErrorCode::out_of_range, "segment BSP: more than " + std::to_string(limit) + " fragments (the fragment limit)");
+        throw Error(ErrorCode::limit_exceeded, "segment BSP: more than " + std::to_string(limit) + " fragments (the fragment limit)");
       nodes_.push_back(std::move(node));
       stats_.depth = std::max(stats_.depth, w.depth);
       stack.push_back({std::move(back), id, false, w.depth + 1});

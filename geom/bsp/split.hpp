@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <sightline/geom/clip/cut.hpp>
+#include <sightline/geom/convex_polygon.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/geom/scene.hpp>
@@ -44,60 +45,17 @@ struct Fragment {
   Polygon3<FT> polygon;
 };
 
-// The projection of a 3D point dropping coordinate `axis` (keeping the other two in
-// cyclic order, so orientations are consistent).
-template <class FT>
-Point2<FT> drop_axis(const Point3<FT>& p, int axis) {
-  if (axis == 0) return {p.y, p.z};
-  if (axis == 1) return {p.z, p.x};
-  return {p.x, p.y};
-}
-
-// Whether three points are collinear in 3D: all three coordinate projections degenerate.
-template <class K>
-bool collinear3(const K& k, const Point3<typename K::FT>& a, const Point3<typename K::FT>& b, const Point3<typename K::FT>& c) {
-  for (int axis = 0; axis < 3; ++axis)
-    if (k.orient2d(drop_axis(a, axis), drop_axis(b, axis), drop_axis(c, axis)) != Sign::zero) return false;
-  return true;
-}
-
 // The plane of polygon `poly` (index `index`, for messages). Checks what the scene formats
-// promise: at least three vertices, not all collinear, planar, convex (non-strictly).
-// Throws Error(wrong_arity | degenerate | bad_argument) naming the polygon otherwise.
+// promise with the one validator (geom/convex_polygon.hpp): at least three vertices, not all
+// collinear, planar, convex (non-strictly); Error(wrong_arity | degenerate | bad_argument)
+// naming the polygon otherwise.
 template <class K>
 SourcePlane<typename K::FT> source_plane(const K& k, const Polygon3<typename K::FT>& poly, std::size_t index) {
   using FT = typename K::FT;
-  const std::string name = "polygon " + std::to_string(index);
-  if (poly.size() < 3) throw Error(ErrorCode::wrong_arity, name + " has fewer than three vertices");
-  std::size_t j = 0;
-  for (std::size_t i = 2; i < poly.size() && j == 0; ++i)
-    if (!collinear3(k, poly[0], poly[1], poly[i])) j = i;
-  std::size_t i1 = 1;
-  if (j == 0) {  // v0, v1 may coincide: try v0, vi, vj
-    for (std::size_t a = 1; a < poly.size() && j == 0; ++a)
-      for (std::size_t b = a + 1; b < poly.size() && j == 0; ++b)
-        if (!collinear3(k, poly[0], poly[a], poly[b])) i1 = a, j = b;
-  }
-  if (j == 0) throw Error(ErrorCode::degenerate, name + " is degenerate (all its vertices are collinear)");
-  const PlaneThroughPoints<FT> through{poly[0], poly[i1], poly[j]};
-  for (std::size_t v = 1; v < poly.size(); ++v)  // the defining points are on it by definition
-    if (v != i1 && v != j && k.side_of_plane(through, poly[v]) != Sign::zero) throw Error(ErrorCode::degenerate, name + " is not planar");
-  const Vector3<FT> n = cross(poly[i1] - poly[0], poly[j] - poly[0]);
-  int axis = 2;
-  Sign orientation = Sign::zero;
-  for (int a = 2; a >= 0 && orientation == Sign::zero; --a) {
-    orientation = k.orient2d(drop_axis(poly[0], a), drop_axis(poly[i1], a), drop_axis(poly[j], a));
-    axis = a;
-  }
-  const SourcePlane<FT> s{through, Plane3<FT>{n, FT(-dot(n, Vector3<FT>{poly[0].x, poly[0].y, poly[0].z}))}, axis, orientation};
-  // Convex: no turn of the projected boundary against the polygon's orientation.
-  const std::size_t n_v = poly.size();
-  for (std::size_t i = 0; i < n_v; ++i) {
-    const Sign t = k.orient2d(drop_axis(poly[i], s.axis), drop_axis(poly[(i + 1) % n_v], s.axis),
-                              drop_axis(poly[(i + 2) % n_v], s.axis));
-    if (t != Sign::zero && t != s.orientation) throw Error(ErrorCode::degenerate, name + " is not convex");
-  }
-  return s;
+  const PolygonFrame f = check_convex_planar(k, poly, "polygon " + std::to_string(index));
+  const PlaneThroughPoints<FT> through{poly[0], poly[f.i1], poly[f.j]};
+  const Vector3<FT> n = cross(poly[f.i1] - poly[0], poly[f.j] - poly[0]);
+  return SourcePlane<FT>{through, Plane3<FT>{n, FT(-dot(n, Vector3<FT>{poly[0].x, poly[0].y, poly[0].z}))}, f.axis, f.orientation};
 }
 
 // Every polygon's plane, in scene order.

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include <sightline/geom/convex_polygon.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/error.hpp>
 #include <sightline/predicates/sign.hpp>
@@ -31,29 +32,13 @@ inline const char* to_string(Facing f) {
   return f == Facing::front ? "front" : (f == Facing::back ? "back" : "contour");
 }
 
-// Checks that a polygon has at least 3 vertices, not all collinear, all on one plane:
+// Checks that a polygon has at least 3 vertices, not all collinear, all on one plane, with
+// the scenes' validator (geom/convex_polygon.hpp; convexity is not needed here):
 // Error(wrong_arity / degenerate / bad_argument) otherwise. Decided by the kernel's
 // predicates (call it with an exact or filtered kernel to validate input exactly).
 template <class K>
 void check_planar_polygon(const K& k, const std::vector<Point3<typename K::FT>>& p) {
-  using P2 = Point2<typename K::FT>;
-  const std::size_t n = p.size();
-  if (n < 3) throw Error(ErrorCode::wrong_arity, "polygon: needs at least 3 vertices, got " + std::to_string(n));
-  // Three points are collinear iff their projections on the three coordinate planes are.
-  auto collinear = [&](const Point3<typename K::FT>& a, const Point3<typename K::FT>& b, const Point3<typename K::FT>& c) {
-    return k.orient2d(P2{a.x, a.y}, P2{b.x, b.y}, P2{c.x, c.y}) == Sign::zero &&
-           k.orient2d(P2{a.y, a.z}, P2{b.y, b.z}, P2{c.y, c.z}) == Sign::zero &&
-           k.orient2d(P2{a.x, a.z}, P2{b.x, b.z}, P2{c.x, c.z}) == Sign::zero;
-  };
-  std::size_t a = n, b = n;
-  for (std::size_t i = 1; i < n && a == n; ++i)
-    for (std::size_t j = i + 1; j < n && a == n; ++j)
-      if (!collinear(p[0], p[i], p[j])) a = i, b = j;
-  if (a == n) throw Error(ErrorCode::degenerate, "polygon: all vertices are collinear");
-  for (std::size_t i = 0; i < n; ++i)
-    if (k.orient3d(p[0], p[a], p[b], p[i]) != Sign::zero)
-      throw Error(ErrorCode::bad_argument, "polygon: not planar (vertex " + std::to_string(i) + " is off the plane of vertices 0, " +
-                                               std::to_string(a) + ", " + std::to_string(b) + ")");
+  check_planar(k, p, "polygon");
 }
 
 // The facing of a planar polygon (see check_planar_polygon; not re-checked here) seen

@@ -14,9 +14,9 @@
 // neither straddles the other's plane (the cycle runs through a third fragment) is broken
 // by ordering the remaining fragments with a BSP tree, which always succeeds; `fallbacks`
 // counts how often. So the sort always terminates; a step limit turns a kernel whose
-// rounded decisions contradict each other (inexact kernels only) into Error(out_of_range),
-// the failure mode `nontermination`. Under exact kernels every decision is exact and the
-// order is correct for every sample ray.
+// rounded decisions contradict each other (inexact kernels only) into Error(no_convergence),
+// the failure mode `nontermination`; more fragments than the limit is Error(limit_exceeded).
+// Under exact kernels every decision is exact and the order is correct for every sample ray.
 #pragma once
 
 #include <algorithm>
@@ -69,7 +69,7 @@ class NewellSort {
       bool restart = false;
       for (std::size_t j = 1; j < list.size() && !restart; ++j) {
         if (++steps > step_limit)
-          throw Error(ErrorCode::out_of_range, "depth sort: no order after " + std::to_string(step_limit) + " tests (nontermination)");
+          throw Error(ErrorCode::no_convergence, "depth sort: no order after " + std::to_string(step_limit) + " tests (nontermination)");
         Item& p = list[0];
         Item& q = list[j];
         if (cannot_hide(p, q)) continue;
@@ -206,7 +206,7 @@ class NewellSort {
     cut_a.push_back({plane, Sign::positive}), cut_b.push_back({plane, Sign::negative});
     ++out.splits;
     if (++live > limit)
-      throw Error(ErrorCode::out_of_range, "depth sort: more than " + std::to_string(limit) + " fragments (the fragment limit)");
+      throw Error(ErrorCode::limit_exceeded, "depth sort: more than " + std::to_string(limit) + " fragments (the fragment limit)");
     list[index] = make_item(std::move(a));
     list[index].cut_by = std::move(cut_a);
     list.insert(list.begin() + static_cast<std::ptrdiff_t>(index) + 1, make_item(std::move(b)));

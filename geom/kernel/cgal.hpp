@@ -47,7 +47,7 @@ struct CgalKernelBase {
   // through filtered::det2 (a rounded CGAL product would not be exact); Epeck compares the
   // two lazy exact products.
   Sign det2_sign(const FT& ax, const FT& ay, const FT& bx, const FT& by) const {
-    if constexpr (std::is_same_v<FT, double>) return filtered::det2(ax, ay, bx, by);
+    if constexpr (std::is_same_v<FT, double>) return DoubleKernel{}.det2_sign(ax, ay, bx, by);  // non-finite: non_finite_result
     else return from_cgal(CGAL::compare(FT(ax * by), FT(ay * bx)));
   }
 

@@ -30,8 +30,11 @@ struct DoubleKernel : NaiveKernelBase<DoubleKernel, double> {
   //   Tag: Exact (filtered::det2: a static filter, then stack expansions or GMP), even in
   //   this otherwise naive kernel, because the watertight ray test needs the exact sign of
   //   its edge functions on the rounded sheared coordinates.
-  //   Range: every finite double (a non-finite operand throws non_finite).
-  Sign det2_sign(double ax, double ay, double bx, double by) const { return filtered::det2(ax, ay, bx, by); }
+  //   Range: every finite double (a NaN or an infinity throws non_finite_result).
+  Sign det2_sign(double ax, double ay, double bx, double by) const {
+    require_finite_operands(ax, ay, bx, by);
+    return filtered::det2(ax, ay, bx, by);
+  }
   // orient3d_exact — Exact in every kernel (filtered::orient3d, precision block there), for
   //   the exact ray/triangle method in this otherwise naive kernel. Range: finite doubles.
   Sign orient3d_exact(const Point3<double>& p, const Point3<double>& q, const Point3<double>& r, const Point3<double>& s) const {

@@ -29,8 +29,9 @@ struct FilteredKernel {
   // abs, max — exact constructions, as the double kernel's.
   double abs(double a) const { return DoubleKernel{}.abs(a); }
   double max(double a, double b) const { return DoubleKernel{}.max(a, b); }
-  // det2_sign — Filtered (exact): filtered::det2, precision block in predicates/filtered.hpp.
-  Sign det2_sign(double ax, double ay, double bx, double by) const { return filtered::det2(ax, ay, bx, by); }
+  // det2_sign — Filtered (exact): filtered::det2, precision block in predicates/filtered.hpp;
+  //   a NaN or an infinity throws non_finite_result, as in the double kernel.
+  Sign det2_sign(double ax, double ay, double bx, double by) const { return DoubleKernel{}.det2_sign(ax, ay, bx, by); }
 
   // Each predicate's precision block is in predicates/filtered.hpp.
   Sign orient2d(const Point2<double>& p, const Point2<double>& q, const Point2<double>& r) const {

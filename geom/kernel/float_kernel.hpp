@@ -29,6 +29,7 @@ struct FloatKernel : NaiveKernelBase<FloatKernel, float> {
   //   Range: finite floats (a NaN or an infinity throws non_finite_result).
   //   Source: Woop, Benthin, Wald 2013, section 4 (the double fallback), made unconditional.
   Sign det2_sign(float ax, float ay, float bx, float by) const {
+    require_finite_operands(ax, ay, bx, by);
     const double v = static_cast<double>(ax) * by - static_cast<double>(ay) * bx;
     return naive_sign(v);
   }

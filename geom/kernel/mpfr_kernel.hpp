@@ -20,9 +20,9 @@ class MpfrKernel : public NaiveKernelBase<MpfrKernel, MpfrNumber> {
 
   explicit MpfrKernel(int bits = 53) : bits_(bits) {
     if (bits < MpfrNumber::min_bits || bits > MpfrNumber::max_bits)
-      throw Error(ErrorCode::unknown_kernel, "mpfr:" + std::to_string(bits) + ": the mantissa must have between " +
-                                                 std::to_string(MpfrNumber::min_bits) + " and " +
-                                                 std::to_string(MpfrNumber::max_bits) + " bits");
+      throw Error(ErrorCode::bad_argument, "mpfr:" + std::to_string(bits) + ": the mantissa must have between " +
+                                               std::to_string(MpfrNumber::min_bits) + " and " +
+                                               std::to_string(MpfrNumber::max_bits) + " bits");
   }
   int bits() const { return bits_; }
   std::string name() const { return "mpfr:" + std::to_string(bits_); }

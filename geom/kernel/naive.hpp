@@ -25,6 +25,16 @@ namespace sightline {
   throw Error(ErrorCode::non_finite_result, what);
 }
 
+// det2_sign's operands are constructed numbers (sheared vertex coordinates, differences of
+// points): a non-finite one means a construction overflowed, so every kernel whose numbers
+// can be non-finite answers Error(non_finite_result) for it, never a sign and never
+// non_finite (which names bad input).
+template <class T>
+void require_finite_operands(T a, T b, T c, T d) {
+  if (!(std::isfinite(a) && std::isfinite(b) && std::isfinite(c) && std::isfinite(d))) [[unlikely]]
+    throw_non_finite("det2_sign: a constructed number is not finite (a construction overflowed)");
+}
+
 // The sign of a rounded float or double value. A NaN means the evaluation overflowed
 // (inf - inf): the kernel has no answer, and says so rather than guessing.
 template <class T>

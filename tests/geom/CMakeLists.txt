@@ -2,6 +2,7 @@
 add_subdirectory(kernel)
 sightline_add_test(geom_point_test SOURCES point_test.cpp)
 sightline_add_test(geom_clip_cut_test SOURCES clip_cut_test.cpp)
+sightline_add_test(geom_convex_polygon_test SOURCES convex_polygon_test.cpp)
 add_subdirectory(clip)
 add_subdirectory(ray)
 sightline_add_test(geom_bsp_tree_test SOURCES bsp/bsp_tree_test.cpp)

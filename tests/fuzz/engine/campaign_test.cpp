@@ -17,11 +17,17 @@ CampaignConfig config(const std::string& op, const std::string& kernels, std::ui
   return c;
 }
 
-// Ops whose cases build and judge whole scenes (BSP trees, depth sorts) cost milliseconds a
-// case: fewer cases. Their outcomes are constructions, so only kernels with exact
-// constructions must agree; and the painter's sort is a heuristic that misorders under
-// exact kernels too (what its op measures).
-bool scene_op(const Op& op) { return op.section() == "BSP trees and depth sort"; }
+// Cases per op, by the op's declared cost (Op::case_cost): a predicate case costs
+// microseconds, a construction tens of them, a whole scene (BSP trees, depth sorts)
+// milliseconds.
+std::uint64_t cases_for(const Op& op, std::uint64_t predicate, std::uint64_t construction, std::uint64_t scene) {
+  switch (op.case_cost()) {
+    case Op::Cost::predicate: return predicate;
+    case Op::Cost::construction: return construction;
+    case Op::Cost::scene: return scene;
+  }
+  return scene;
+}
 
 std::size_t tag_index(const CampaignResult& r, const std::string& tag) {
   return static_cast<std::size_t>(std::find(r.tag_names.begin(), r.tag_names.end(), tag) - r.tag_names.begin());
@@ -45,11 +51,10 @@ TEST(Campaign, DoubleFlipsOrient2dSignsAndFilteredNever) {
 // cost more, so fewer of them run.
 TEST(Campaign, EveryOpExactKernelsAgree) {
   for (const auto& op : ops()) {
-    // painter is a heuristic: it misorders samples even in exact arithmetic (measured, not a bug).
-    if (op->name() == "painter") continue;
-    const bool predicates = op->section() == "Predicates";
-    const char* kernels = predicates ? "exact,cgal-epeck,cgal-epick" : "exact,cgal-epeck";
-    auto cfg = config(op->name(), kernels, predicates ? 6000 : scene_op(*op) ? 60 : 300);
+    // Heuristics (the painter's sort) misorder even in exact arithmetic: measured, not a bug.
+    if (!op->exact_under_exact_kernels()) continue;
+    const char* kernels = op->answers_are_predicates() ? "exact,cgal-epeck,cgal-epick" : "exact,cgal-epeck";
+    auto cfg = config(op->name(), kernels, cases_for(*op, 6000, 300, 60));
     const CampaignResult r = run_campaign(cfg);
     for (std::size_t k = 0; k < r.kernel_names.size(); ++k)
       for (const auto& c : r.counts[k]) EXPECT_EQ(c.failing, 0u) << op->name() << " " << r.kernel_names[k];
@@ -59,17 +64,40 @@ TEST(Campaign, EveryOpExactKernelsAgree) {
 TEST(Campaign, EveryOpShowsFloatFailuresOnDegenerateInputs) {
   for (const auto& op : ops()) {
     // Construction ops compare against exact constructions (costly): fewer cases suffice.
-    const std::uint64_t n = op->section() == "Predicates" ? 30000 : scene_op(*op) ? 150 : 3000;
-    const CampaignResult r = run_campaign(config(op->name(), "float", n));
+    const CampaignResult r = run_campaign(config(op->name(), "float", cases_for(*op, 30000, 3000, 150)));
     std::uint64_t failing = 0;
     for (const auto& c : r.counts[0]) failing += c.failing;
-    if (op->exact_in_every_kernel()) EXPECT_EQ(failing, 0u) << op->name();
-    // first_hit is not exact in every kernel (rounded depths can swap two surfaces closer
-    // than their error bound), but its families, rays through shared features of closed
-    // meshes, have no such pair: watertight decides them exactly, and 0 of 30,000 fail in
-    // float (docs/rays.md). Its rate is measured here, neither required nor forbidden.
-    else if (op->name() != "first_hit") EXPECT_GT(failing, 0u) << op->name();
+    if (op->exact_in_every_kernel()) {
+      EXPECT_EQ(failing, 0u) << op->name();
+    } else if (op->float_fails_on_its_families()) {
+      // Ops whose families float decides (float_fails_on_its_families false, first_hit)
+      // are measured here, neither required nor forbidden to fail.
+      EXPECT_GT(failing, 0u) << op->name();
+    }
   }
+}
+
+// The metadata the tests above rely on is declared by the ops, consistently.
+TEST(Campaign, OpMetadataIsConsistent) {
+  std::size_t predicates = 0, scenes = 0, heuristics = 0;
+  for (const auto& op : ops()) {
+    SCOPED_TRACE(op->name());
+    predicates += op->case_cost() == Op::Cost::predicate;
+    scenes += op->case_cost() == Op::Cost::scene;
+    heuristics += !op->exact_under_exact_kernels();
+    // Predicate answers are signs: their reference is the kernel's exact-predicate
+    // counterpart, and they cost a predicate's time.
+    EXPECT_EQ(op->answers_are_predicates(), op->case_cost() == Op::Cost::predicate);
+    if (op->exact_in_every_kernel()) {
+      EXPECT_FALSE(op->float_fails_on_its_families());
+    }
+    if (!op->exact_under_exact_kernels()) {
+      EXPECT_FALSE(op->exact_in_every_kernel());
+    }
+  }
+  EXPECT_GT(predicates, 0u);
+  EXPECT_GT(scenes, 0u);
+  EXPECT_GT(heuristics, 0u);
 }
 
 TEST(Campaign, DeterministicAcrossJobsAndShards) {

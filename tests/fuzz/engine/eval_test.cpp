@@ -88,6 +88,8 @@ TEST(Eval, BadInputGetsTypedErrors) {
       {R"({"op":"orient2d","points":[[true,0],[1,1],[2,2]]})", "bad_argument"},
       {R"({"op":"orient2d","kernel":"float","points":[[1e300,0],[1,1],[2,2]]})", "out_of_range"},
       {R"({"op":"orient2d","kernel":"double","points":[["1e400",0],[1,1],[2,2]]})", "out_of_range"},
+      {R"({"op":"orient2d","points":[[1e400,0],[1,1],[2,2]]})", "invalid_json"},  // a JSON number overflowing double (docs/eval.md)
+      {R"({"op":"orient2d","points":[["1e400",0],[1,1],[2,2]]})", ""},              // the string is read exactly
       {R"({"op":"side_of_plane","plane":[1,2,3],"point":[0,0,0]})", "bad_argument"},
       {R"({"op":"side_of_plane","plane":{"normal":[0,0,1]},"point":[0,0,0]})", "bad_argument"},
       {R"({"op":"orient2d","id":{"a":1},"points":[[0,0],[1,1],[2,2]]})", "bad_argument"},

@@ -43,6 +43,26 @@ TEST(SceneIo, TrianglesAndPolygonsAreExact) {
   EXPECT_EQ(scene.polygons[0][2].x, mpq_class(1, 3));
 }
 
+// More polygons than a request may ask for is the limit's own code, not out_of_range (which
+// names a coordinate the kernel cannot hold).
+TEST(SceneIo, PolygonCountLimitIsLimitExceeded) {
+  const json two = json::parse(R"({"triangles": [[[0,0,0],[1,0,0],[0,1,0]], [[0,0,1],[1,0,1],[0,1,1]]]})");
+  EXPECT_EQ(io::parse_scene(two, "scene", 2).polygons.size(), 2u);
+  try {
+    io::parse_scene(two, "scene", 1);
+    FAIL() << "the polygon limit was not enforced";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::limit_exceeded) << e.what();
+  }
+  const std::string mesh = temp_file("two.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n");
+  try {
+    io::parse_scene(json{{"mesh", mesh}}, "scene", 1);
+    FAIL() << "the polygon limit was not enforced on a mesh";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::limit_exceeded) << e.what();
+  }
+}
+
 TEST(SceneIo, BadScenesAreTypedErrors) {
   EXPECT_EQ(code_of(json::parse(R"({"triangles": [[[0,0,0],[1,0,0]]]})")), ErrorCode::wrong_arity);
   EXPECT_EQ(code_of(json::parse(R"({"polygons": [[[0,0,0],[1,0,0]]]})")), ErrorCode::wrong_arity);

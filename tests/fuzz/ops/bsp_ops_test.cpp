@@ -14,6 +14,8 @@
 
 #include <sightline/fuzz/engine/eval.hpp>
 #include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/ops/bsp_ops.hpp>
+#include <sightline/fuzz/tags.hpp>
 
 namespace {
 
@@ -43,6 +45,17 @@ std::vector<double> case_of(const Op& op, const json& req) {
   c[89] = 0;  // input order
   c[90] = req.value("seed", 0);
   return c;
+}
+
+// Failures are told apart by code, never by message text: a coordinate out of a kernel's
+// range (out_of_range) is a rejected input, not a fragment blow-up, and a message that
+// happens to say "nontermination" does not make a bad argument a nontermination.
+TEST(BspOps, ErrorsMapToTagsByCode) {
+  EXPECT_EQ(bsp_error_tag(Error(ErrorCode::no_convergence, "depth sort: no order")), tags::nontermination.id);
+  EXPECT_EQ(bsp_error_tag(Error(ErrorCode::limit_exceeded, "BSP tree: more than 9 fragments")), tags::fragment_blowup.id);
+  EXPECT_EQ(bsp_error_tag(Error(ErrorCode::out_of_range, "coordinate 1e300 overflows the float range")), tags::rejected_input.id);
+  EXPECT_EQ(bsp_error_tag(Error(ErrorCode::bad_argument, "nontermination")), tags::rejected_input.id);
+  EXPECT_EQ(bsp_error_tag(Error(ErrorCode::bad_argument, "polygon 0 is not convex")), tags::rejected_input.id);
 }
 
 TEST(BspOps, FuzzerReproducersPassUnderExact) {

@@ -8,6 +8,7 @@
 
 #include <sightline/fuzz/engine/eval.hpp>
 #include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/ops/clip_ops.hpp>
 #include <sightline/fuzz/rng.hpp>
 
 namespace {
@@ -19,6 +20,48 @@ const std::vector<std::string> kOps = {"clip2d", "clip_crack", "clip_near", "cli
 
 TEST(ClipOps, RegisteredInTheirSection) {
   for (const auto& name : kOps) EXPECT_EQ(find_op(name).section(), "Clipping and culling") << name;
+}
+
+// The cull_frustum fuzz target's reference (every vertex or corner, the sphere's signed
+// distance with a bracketed |n|) accepts the exact kernel on every family, judges both
+// answers, and knows tangent spheres from spheres one ulp away.
+TEST(ClipOps, CullFrustumTargetHasAnIndependentReference) {
+  const Op& op = find_op("cull_frustum");
+  ASSERT_EQ(op.case_size(), 34u);
+  Rng rng(23);
+  std::vector<double> c(op.case_size());
+  int culled = 0, kept = 0;
+  for (std::size_t family = 0; family < op.families().size(); ++family)
+    for (int i = 0; i < 600; ++i) {
+      op.generate(family, rng, c.data());
+      const auto v = cull_frustum_reference_violation(c.data());
+      ASSERT_FALSE(v.has_value()) << *v << " on " << op.case_request(c.data()).dump();
+      if (const auto r = cull_frustum_reference(c.data())) (*r ? culled : kept) += 1;
+    }
+  EXPECT_GT(culled, 50);
+  EXPECT_GT(kept, 50);
+  // Planes x >= 0 (and five that keep everything near the origin), a sphere of radius 1
+  // centred at x = -1 - e: tangent (kept) at e = 0, culled just beyond, kept just inside.
+  auto sphere = [](double cx, double r, double ny) {
+    std::vector<double> s(34, 0.0);
+    s[0] = 2;
+    const double planes[6][4] = {{1, ny, 0, 0}, {0, 1, 0, 100}, {0, -1, 0, 100}, {0, 0, 1, 100}, {0, 0, -1, 100}, {-1, 0, 0, 100}};
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 4; ++j) s[1 + 4 * i + j] = planes[i][j];
+    s[25] = cx, s[28] = r;
+    return s;
+  };
+  EXPECT_EQ(cull_frustum_reference(sphere(-1, 1, 0).data()), std::optional<bool>(false));
+  EXPECT_EQ(cull_frustum_reference(sphere(-1 - 0x1p-20, 1, 0).data()), std::optional<bool>(true));
+  EXPECT_EQ(cull_frustum_reference(sphere(-1 + 0x1p-20, 1, 0).data()), std::optional<bool>(false));
+  // Plane x + y >= 0, |n| = sqrt(2) (irrational, bracketed): culled iff cx + sqrt(2) < 0.
+  EXPECT_EQ(cull_frustum_reference(sphere(-1.4142136, 1, 1).data()), std::optional<bool>(true));
+  EXPECT_EQ(cull_frustum_reference(sphere(-1.4142135, 1, 1).data()), std::optional<bool>(false));
+  for (const auto& s : {sphere(-1, 1, 0), sphere(-1 - 0x1p-20, 1, 0), sphere(-1.4142136, 1, 1), sphere(-1.4142135, 1, 1)})
+    EXPECT_FALSE(cull_frustum_reference_violation(s.data()).has_value());
+  auto bad = sphere(-1, -1, 0);  // a negative radius: invalid, and the exact kernel rejects it
+  EXPECT_EQ(cull_frustum_reference(bad.data()), std::nullopt);
+  EXPECT_FALSE(cull_frustum_reference_violation(bad.data()).has_value());
 }
 
 TEST(ClipOps, ExamplesAnswerUnderEveryKernel) {

@@ -4,6 +4,7 @@
 
 #include <sightline/fuzz/engine/eval.hpp>
 #include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/ops/ray_ops.hpp>
 #include <sightline/fuzz/ray_cases.hpp>
 
 namespace sightline {
@@ -14,6 +15,36 @@ using nlohmann::json;
 std::string code(const json& a) { return a.at("ok").get<bool>() ? "" : a.at("error").at("code").get<std::string>(); }
 
 const char* kTwo = R"("scene":{"triangles":[[[0,0,0],[1,0,0],[0,1,0]],[[0,0,1],[1,0,1],[0,1,1]]]})";
+
+// The ray_triangle fuzz target's reference (Cramer's rule, independent of the methods)
+// accepts the exact kernel on every family and every method, and rejects wrong answers.
+TEST(RayOps, RayTriangleTargetHasAnIndependentReference) {
+  const Op& op = find_op("ray_triangle");
+  ASSERT_EQ(op.case_size(), 16u);
+  Rng rng(21);
+  std::vector<double> c(op.case_size());
+  int judged_hits = 0, judged_misses = 0;
+  for (std::size_t family = 0; family < op.families().size(); ++family)
+    for (int i = 0; i < 1500; ++i) {
+      op.generate(family, rng, c.data());
+      const auto v = ray_triangle_reference_violation(c.data());
+      ASSERT_FALSE(v.has_value()) << *v << " on " << op.case_request(c.data()).dump();
+      if (const auto h = ray_triangle_reference_hit(c.data())) (*h ? judged_hits : judged_misses) += 1;
+    }
+  EXPECT_GT(judged_hits, 20);
+  EXPECT_GT(judged_misses, 100);
+  // A ray straight through the interior, and one beside the triangle, under each method:
+  // the reference judges both (so it is not vacuous), and the methods pass.
+  double through[16] = {0.25, 0.25, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0};
+  double beside[16] = {2, 2, 1, 0, 0, -1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0};
+  EXPECT_EQ(ray_triangle_reference_hit(through), std::optional<bool>(true));
+  EXPECT_EQ(ray_triangle_reference_hit(beside), std::optional<bool>(false));
+  for (double m : {0.0, 1.0, 2.0}) {
+    through[15] = beside[15] = m;
+    EXPECT_FALSE(ray_triangle_reference_violation(through).has_value());
+    EXPECT_FALSE(ray_triangle_reference_violation(beside).has_value());
+  }
+}
 
 TEST(RayOps, KnownAnswers) {
   const json rt = eval_line(R"({"op":"ray_triangle","origin":["1/3","1/3",1],"direction":[0,0,-1],"triangle":[[0,0,0],[1,0,0],[0,1,0]]})");
@@ -43,8 +74,8 @@ TEST(RayOps, TypedErrors) {
   EXPECT_EQ(code(eval_line(R"({"op":"ray_triangle","method":"x","origin":[0,0,1],"direction":[0,0,1],"triangle":[[0,0,0],[1,0,0],[0,1,0]]})")),
             "bad_argument");
   const std::string fh = R"({"op":"first_hit","origin":[0,0,1],"direction":[0,0,-1],"scene":)";
-  EXPECT_EQ(code(eval_line(fh + R"({"polygons":[[[0,0,0],[1,0,0],[1,1,1],[0,1,0]]]}})")), "degenerate");       // not planar
-  EXPECT_EQ(code(eval_line(fh + R"({"polygons":[[[0,0,0],[2,0,0],[1,1,0],[2,2,0],[0,2,0]]]}})")), "degenerate");  // not convex
+  EXPECT_EQ(code(eval_line(fh + R"({"polygons":[[[0,0,0],[1,0,0],[1,1,1],[0,1,0]]]}})")), "bad_argument");       // not planar
+  EXPECT_EQ(code(eval_line(fh + R"({"polygons":[[[0,0,0],[2,0,0],[1,1,0],[2,2,0],[0,2,0]]]}})")), "bad_argument");  // not convex
   EXPECT_EQ(code(eval_line(fh + R"({"triangles":[[[0,0,0],[1,1,1],[2,2,2]]]}})")), "degenerate");               // collinear
   EXPECT_EQ(code(eval_line(fh + R"({"mesh":"/nonexistent.off"}})")), "io_error");
   EXPECT_EQ(code(eval_line(R"({"op":"visible","scene":{"triangles":[]},"p":[0,0,0],"q":[0,0,0]})")), "degenerate");

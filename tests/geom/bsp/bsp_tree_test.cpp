@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <sightline/fuzz/bsp_scenes.hpp>
 #include <sightline/fuzz/visibility_oracle.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
@@ -165,7 +167,7 @@ TEST(BspTree, FragmentLimitIsATypedError) {
     BspTree<ExactKernel> tree(k, scene, opt);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::out_of_range);
+    EXPECT_EQ(e.code(), ErrorCode::limit_exceeded);
   }
 }
 
@@ -180,29 +182,72 @@ TEST(BspTree, BadPolygonsAreRejected) {
     return ErrorCode::invalid_json;  // no error
   };
   EXPECT_EQ(code({{{qpoint(0, 0, 0), qpoint(1, 1, 1), qpoint(2, 2, 2)}}}), ErrorCode::degenerate);                     // collinear
-  EXPECT_EQ(code({{{qpoint(0, 0, 0), qpoint(1, 0, 0), qpoint(1, 1, 0), qpoint(0, 1, 1)}}}), ErrorCode::degenerate);    // non-planar
-  EXPECT_EQ(code({{{qpoint(0, 0, 0), qpoint(2, 0, 0), qpoint(1, 1, 0), qpoint(2, 2, 0), qpoint(0, 2, 0)}}}), ErrorCode::degenerate);  // non-convex
+  EXPECT_EQ(code({{{qpoint(0, 0, 0), qpoint(1, 0, 0), qpoint(1, 1, 0), qpoint(0, 1, 1)}}}), ErrorCode::bad_argument);  // non-planar
+  EXPECT_EQ(code({{{qpoint(0, 0, 0), qpoint(2, 0, 0), qpoint(1, 1, 0), qpoint(2, 2, 0), qpoint(0, 2, 0)}}}), ErrorCode::bad_argument);  // non-convex
   EXPECT_EQ(code({{{qpoint(0, 0, 0), qpoint(1, 0, 0)}}}), ErrorCode::wrong_arity);
 }
 
 // Inexact kernels are measured, not asserted: count how their orders fare on the sticks.
+// An independent count of wrong-side fragments, written here without the oracle or any
+// kernel predicate: every vertex of a fragment against the plane equation n.x + d of each
+// ancestor's source, n = (q - p) x (r - p) and d = -n.p in rationals.
+template <class K>
+std::size_t wrong_side_reference(const K& kernel, const BspTree<K>& tree) {
+  std::size_t bad = 0;
+  for (std::size_t f = 0; f < tree.fragments().size(); ++f) {
+    bool wrong = false;
+    for (std::size_t n = tree.fragment_nodes()[f]; tree.nodes()[n].parent != BspTree<K>::none; n = tree.nodes()[n].parent) {
+      const auto& node = tree.nodes()[n];
+      const auto& h = tree.planes()[tree.nodes()[node.parent].plane].through;
+      const auto p = oracle::rational(kernel, h.p), q = oracle::rational(kernel, h.q), r = oracle::rational(kernel, h.r);
+      const Q ux = q.x - p.x, uy = q.y - p.y, uz = q.z - p.z, vx = r.x - p.x, vy = r.y - p.y, vz = r.z - p.z;
+      const Q nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+      const Q d = -(nx * p.x + ny * p.y + nz * p.z);
+      const int want = node.side_in_parent == Sign::positive ? 1 : -1;
+      for (const auto& v3 : tree.fragments()[f].polygon) {
+        const auto v = oracle::rational(kernel, v3);
+        const int s = sgn(Q(nx * v.x + ny * v.y + nz * v.z + d));
+        if (s != 0 && s != want) wrong = true;
+      }
+    }
+    bad += wrong;
+  }
+  return bad;
+}
+
+// Inexact kernels are measured, and the measurement is checked: the oracle's wrong-side
+// count equals the independent count above, the same measurement of the exact tree finds
+// nothing (no false alarms), and on these near-degenerate scenes float's tree does go wrong
+// (the measurement is not blind).
 TEST(BspTree, InexactKernelsAreMeasured) {
   const FloatKernel fk;
-  std::size_t mis = 0, wrong = 0;
+  const ExactKernel k;
+  std::size_t mis = 0, wrong = 0, checked = 0;
   for (std::uint64_t seed = 0; seed < 4; ++seed) {
     Rng rng(seed);
     const auto pts = gen::interpenetrating(rng, 4);
     const auto fscene = to_scene(fk, pts);
     const BspTree<FloatKernel> tree(fk, fscene, {});
-    wrong += oracle::wrong_side_fragments(fk, tree);
-    const ExactKernel k;
+    const std::size_t w = oracle::wrong_side_fragments(fk, tree);
+    EXPECT_EQ(w, wrong_side_reference(fk, tree)) << "seed " << seed;
+    wrong += w;
     const auto scene = to_scene(k, pts);
     const Point3<float> eye{7, -5, 90};
-    const auto rep = oracle::check_samples(scene, painted(fk, tree, tree.back_to_front(eye)), view_from_eye(k, scene, qpoint(7, -5, 90)), 8);
+    const auto view = view_from_eye(k, scene, qpoint(7, -5, 90));
+    const auto rep = oracle::check_samples(scene, painted(fk, tree, tree.back_to_front(eye)), view, 8);
     mis += rep.misordered;
+    checked += rep.checked;
+    // The control: the exact tree of the same scene, measured the same way.
+    const BspTree<ExactKernel> exact(k, scene, {});
+    EXPECT_EQ(oracle::wrong_side_fragments(k, exact), 0u);
+    EXPECT_EQ(wrong_side_reference(k, exact), 0u);
+    EXPECT_EQ(oracle::check_samples(scene, painted(k, exact, exact.back_to_front(qpoint(7, -5, 90))), view, 8).misordered, 0u);
   }
   RecordProperty("float_misordered_samples", std::to_string(mis));
   RecordProperty("float_wrong_side_fragments", std::to_string(wrong));
+  std::printf("[ measured ] float: %zu misordered of %zu samples, %zu wrong-side fragments\n", mis, checked, wrong);
+  EXPECT_GT(checked, 0u);
+  EXPECT_GT(mis + wrong, 0u) << "float is known to go wrong on interpenetrating scenes";
 }
 
 }  // namespace

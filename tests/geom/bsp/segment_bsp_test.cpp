@@ -116,7 +116,7 @@ TEST(SegmentBsp, BadInputIsATypedError) {
     SegmentBsp<ExactKernel> tree(many, ExactKernel{}, 41);
     FAIL() << "the fragment limit was not enforced";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::out_of_range);
+    EXPECT_EQ(e.code(), ErrorCode::limit_exceeded);
   }
   EXPECT_TRUE(SegmentBsp<ExactKernel>({}).back_to_front(a).empty());
 }

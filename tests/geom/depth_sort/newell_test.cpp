@@ -105,7 +105,31 @@ TEST(NewellSort, StepLimitIsATypedError) {
   const auto view = view_from_eye(k, scene, Point3<Q>{Q(0), Q(0), Q(900)});
   DepthSortOptions opt;
   opt.max_steps = 2;
-  EXPECT_THROW(newell_sort(k, scene, view, opt), Error);
+  try {
+    newell_sort(k, scene, view, opt);
+    FAIL() << "the step limit was not enforced";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::no_convergence) << e.what();  // its own code: no message parsing
+  }
+}
+
+TEST(NewellSort, FragmentLimitIsLimitExceeded) {
+  const ExactKernel k;
+  Rng rng(1);
+  const auto scene = to_scene(gen::cyclic_sticks(rng));
+  const auto view = view_from_eye(k, scene, Point3<Q>{Q(0), Q(0), Q(900)});
+  const auto full = newell_sort(k, scene, view);
+  ASSERT_GT(full.splits, 0u);  // the sticks need splits, so a limit of n fragments is too low
+  DepthSortOptions opt;
+  opt.max_fragments = scene.polygons.size();
+  try {
+    newell_sort(k, scene, view, opt);
+    FAIL() << "the fragment limit was not enforced";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::limit_exceeded) << e.what();
+  }
+  opt.max_fragments = full.fragments.size();  // exactly enough
+  EXPECT_EQ(newell_sort(k, scene, view, opt).fragments.size(), full.fragments.size());
 }
 
 TEST(View, RejectsAnEyeInsideTheScene) {

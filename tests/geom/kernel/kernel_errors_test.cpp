@@ -98,9 +98,13 @@ TEST(KernelInput, ValuesOutsideTheNumberTypeAreOutOfRange) {
   EXPECT_EQ(ExactKernel{}.number(huge), huge);
 }
 
-TEST(KernelInput, MpfrPrecisionOutOfRangeThrows) {
-  SL_EXPECT_ERROR(ErrorCode::unknown_kernel, MpfrKernel(1));
-  SL_EXPECT_ERROR(ErrorCode::unknown_kernel, MpfrKernel(5000));
+// A constructor argument out of its range is bad_argument: unknown_kernel belongs to eval's
+// kernel-name parser (fuzz/engine/kernel_spec.cpp), not to the kernel.
+TEST(KernelInput, MpfrPrecisionOutOfRangeIsABadArgument) {
+  SL_EXPECT_ERROR(ErrorCode::bad_argument, MpfrKernel(1));
+  SL_EXPECT_ERROR(ErrorCode::bad_argument, MpfrKernel(5000));
+  EXPECT_EQ(MpfrKernel(2).bits(), 2);
+  EXPECT_EQ(MpfrKernel(4096).bits(), 4096);
 }
 
 // Naive evaluations whose intermediates overflow to inf - inf (or 0 * inf) are NaN: the kernel
@@ -149,6 +153,31 @@ TEST(NaiveOverflow, NaiveSignOfNaNThrows) {
   SL_EXPECT_ERROR(ErrorCode::non_finite_result, sightline::naive_sign(std::numeric_limits<float>::quiet_NaN()));
   EXPECT_EQ(sightline::naive_sign(-0.0), Sign::zero);
   EXPECT_EQ(sightline::naive_sign(std::numeric_limits<double>::denorm_min()), Sign::positive);
+}
+
+// det2_sign takes constructed numbers: a non-finite one means a construction overflowed, so
+// every kernel whose numbers can be non-finite says non_finite_result (never non_finite,
+// which names bad input, and never a sign: float once answered positive for one infinity).
+template <class K>
+class Det2NonFinite : public ::testing::Test {};
+using FloatingKernels = ::testing::Types<FloatKernel, DoubleKernel, FilteredKernel>;
+TYPED_TEST_SUITE(Det2NonFinite, FloatingKernels);
+
+TYPED_TEST(Det2NonFinite, IsANonFiniteResultInEveryPosition) {
+  using FT = typename TypeParam::FT;
+  const TypeParam k;
+  const FT inf = std::numeric_limits<FT>::infinity(), nan = std::numeric_limits<FT>::quiet_NaN();
+  for (const FT bad : {inf, -inf, nan}) {
+    for (int pos = 0; pos < 4; ++pos) {
+      FT v[4] = {1, 2, 3, 5};
+      v[pos] = bad;
+      SL_EXPECT_ERROR(ErrorCode::non_finite_result, k.det2_sign(v[0], v[1], v[2], v[3]));
+    }
+  }
+  // Finite values keep their exact sign, even where the products overflow double.
+  const FT big = std::numeric_limits<FT>::max();
+  EXPECT_EQ(k.det2_sign(big, FT(1), FT(1), big), Sign::positive);
+  EXPECT_EQ(k.det2_sign(FT(1), big, big, FT(1)), Sign::negative);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ namespace gen = sightline::gen;
 namespace poly = sightline::poly;
 
 TEST(MpfrKernel, RejectsPrecisionsOutsideTwoTo4096) {
-  for (const int bits : {-5, 0, 1, 4097, 5000}) SL_EXPECT_ERROR(sightline::ErrorCode::unknown_kernel, MpfrKernel(bits));
+  for (const int bits : {-5, 0, 1, 4097, 5000}) SL_EXPECT_ERROR(sightline::ErrorCode::bad_argument, MpfrKernel(bits));
   for (const int bits : {2, 11, 24, 53, 113, 4096}) {
     const MpfrKernel k(bits);
     EXPECT_EQ(k.bits(), bits);

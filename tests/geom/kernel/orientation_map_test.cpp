@@ -47,6 +47,33 @@ Breakdown breakdown(const OrientationMap& got, const OrientationMap& exact) {
   return b;
 }
 
+// An independent reference for a naive kernel's map: the textbook expression written out
+// here in T (float or double) for every cell, judged against the exact answer from the
+// geometry (the sign of Y - X), not against any kernel. Expects the kernel's map to match
+// it cell for cell and returns how the reference fails.
+template <class T>
+Breakdown reference_breakdown(const OrientationMap& got, double step) {
+  Breakdown b;
+  const T qx = 12, qy = 12, rx = 24, ry = 24;
+  int mismatches = 0;
+  for (int y = 0; y < OrientationMap::size; ++y)
+    for (int x = 0; x < OrientationMap::size; ++x) {
+      const T px = static_cast<T>(0.5 + x * step), py = static_cast<T>(0.5 + y * step);
+      const T ux = qx - px, uy = qy - py, vx = rx - px, vy = ry - py;
+      const T l = ux * vy, r = uy * vx;
+      const T v = l - r;
+      const Sign naive = v > 0 ? Sign::positive : (v < 0 ? Sign::negative : Sign::zero);
+      mismatches += got.at(x, y) != naive;
+      const Sign exact = sign_of_int(y - x);
+      if (naive == exact) continue;
+      if (exact == Sign::zero) ++b.false_nonzero;
+      else if (naive == Sign::zero) ++b.false_zero;
+      else ++b.sign_flip;
+    }
+  EXPECT_EQ(mismatches, 0) << "the kernel's map differs from the textbook expression in its number type";
+  return b;
+}
+
 void record(const std::string& key, int value) {
   ::testing::Test::RecordProperty(key, value);
   std::cout << "[ measured ] " << key << " = " << value << std::endl;
@@ -91,7 +118,11 @@ TEST(OrientationMap, DoubleKernelIsMeasured) {
   record("double_false_zero", b.false_zero);
   record("double_false_nonzero", b.false_nonzero);
   EXPECT_GT(wrong, 0) << "naive double is known to fail on this grid";
-  EXPECT_EQ(wrong, b.sign_flip + b.false_zero + b.false_nonzero);
+  const Breakdown want = reference_breakdown<double>(naive, kDoubleStep);
+  EXPECT_EQ(b.sign_flip, want.sign_flip);
+  EXPECT_EQ(b.false_zero, want.false_zero);
+  EXPECT_EQ(b.false_nonzero, want.false_nonzero);
+  EXPECT_EQ(wrong, want.sign_flip + want.false_zero + want.false_nonzero);
   EXPECT_LT(wrong, OrientationMap::size * OrientationMap::size);
 }
 
@@ -105,6 +136,11 @@ TEST(OrientationMap, FloatKernelIsMeasured) {
   record("float_false_zero", b.false_zero);
   record("float_false_nonzero", b.false_nonzero);
   EXPECT_GT(wrong, 0) << "naive float is known to fail on this grid";
+  const Breakdown want = reference_breakdown<float>(naive, kFloatStep);
+  EXPECT_EQ(b.sign_flip, want.sign_flip);
+  EXPECT_EQ(b.false_zero, want.false_zero);
+  EXPECT_EQ(b.false_nonzero, want.false_nonzero);
+  EXPECT_EQ(wrong, want.sign_flip + want.false_zero + want.false_nonzero);
   EXPECT_LT(wrong, OrientationMap::size * OrientationMap::size);
 }
 

@@ -7,6 +7,7 @@
 #include <sightline/fuzz/generators.hpp>
 #include <sightline/geom/ray/ray_triangle.hpp>
 
+#include "../../support/test_support.hpp"
 #include "ray_test_support.hpp"
 
 namespace sltest {
@@ -178,6 +179,25 @@ TEST(RayTriangleExact, MollerTrumboreDoubleHitsSharedFeaturesExactly) {
   const auto counts = closed_mesh_counts(ExactKernel{}, convex_meshes()[0], RayMethod::moller_trumbore, &rays);
   EXPECT_EQ(counts[0], 0);
   EXPECT_GT(counts[2], 0);
+}
+
+// Finite input whose computation overflows (coordinates near 1e308 in double) has no answer:
+// Error(non_finite_result) from every method, never non_finite (which names bad input).
+TEST(RayTriangleOverflow, FiniteInputThatOverflowsIsANonFiniteResult) {
+  const DoubleKernel k;
+  const double M = 1.5e308;
+  const Triangle3<double> tri{P(k, -M, -M, -M), P(k, M, -M, M), P(k, -M, M, M)};
+  const Ray3<double> ray{P(k, M, M, -M), V(k, -M, -M, M), {}};
+  for (RayMethod m : kMethods) {
+    SCOPED_TRACE(std::string(to_string(m)));
+    try {
+      intersect(m, ray, tri, k);  // an answer is allowed; a wrong code is not
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::non_finite_result) << e.what();
+    }
+  }
+  // The watertight method translates the vertices by the origin: M - (-M) overflows.
+  SL_EXPECT_ERROR(ErrorCode::non_finite_result, intersect(RayMethod::watertight, ray, tri, k));
 }
 
 // The filtered kernel's det2_sign is exact: it agrees with GMP on products that cancel.
