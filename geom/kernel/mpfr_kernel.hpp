@@ -37,10 +37,12 @@ class MpfrKernel : public NaiveKernelBase<MpfrKernel, MpfrNumber> {
   // det2_sign — Exact in every kernel: the sign of ax by - ay bx for four constructed numbers
   // taken as stored; positive when b lies counter-clockwise of a, zero when parallel.
   //   Tag: Exact: the N-bit operands are converted to rationals exactly and the
-  //   determinant is evaluated in GMP. Range: finite values (NaN throws non_finite_result).
+  //   determinant is evaluated in GMP. Range: finite values (a NaN or an infinity, such as
+  //   a quotient by zero, throws non_finite_result, as in every kernel).
   Sign det2_sign(const MpfrNumber& ax, const MpfrNumber& ay, const MpfrNumber& bx, const MpfrNumber& by) const {
     for (const MpfrNumber* v : {&ax, &ay, &bx, &by})
-      if (v->is_nan()) throw Error(ErrorCode::non_finite_result, "a constructed number is NaN");
+      if (!mpfr_number_p(v->get()))
+        throw Error(ErrorCode::non_finite_result, "det2_sign: a constructed number is not finite (a construction overflowed)");
     const mpq_class d = poly::det2(ax.to_rational(), ay.to_rational(), bx.to_rational(), by.to_rational());
     return sgn(d) > 0 ? Sign::positive : (sgn(d) < 0 ? Sign::negative : Sign::zero);
   }

@@ -180,5 +180,18 @@ TYPED_TEST(Det2NonFinite, IsANonFiniteResultInEveryPosition) {
   EXPECT_EQ(k.det2_sign(FT(1), big, big, FT(1)), Sign::negative);
 }
 
+// mpfr:N never overflows, but a construction can still be infinite (a division by zero):
+// det2_sign says non_finite_result for it too, rather than reading it as zero.
+TEST(Det2NonFinite, MpfrInfinityIsANonFiniteResult) {
+  const MpfrKernel m(53);
+  const auto one = m.number(1.0), zero = m.number(0.0);
+  const auto inf = one / zero, nan = zero / zero;
+  for (const auto* bad : {&inf, &nan}) {
+    SL_EXPECT_ERROR(ErrorCode::non_finite_result, m.det2_sign(*bad, one, one, one));
+    SL_EXPECT_ERROR(ErrorCode::non_finite_result, m.det2_sign(one, one, one, *bad));
+  }
+  EXPECT_EQ(m.det2_sign(one, zero, zero, one), Sign::positive);
+}
+
 }  // namespace
 }  // namespace sltest
