@@ -90,7 +90,7 @@ json eval_line(std::string_view line, const EvalOptions& options) {
   } catch (const json::exception& e) {
     return with_id(error_answer("bad_argument", e.what()));
   } catch (const std::exception& e) {
-    return with_id(error_answer("internal", e.what()));
+    return with_id(error_answer(to_string(ErrorCode::internal), e.what()));
   }
 }
 

@@ -31,6 +31,7 @@ struct FloatKernel : NaiveKernelBase<FloatKernel, float> {
   //   the sign of the double expression (inf - inf is NaN and throws, otherwise +-inf's sign).
   //   Source: Woop, Benthin, Wald 2013, section 4 (the double fallback), made unconditional.
   Sign det2_sign(float ax, float ay, float bx, float by) const {
+    require_finite_operands(ax, ay, bx, by);
     const double v = static_cast<double>(ax) * by - static_cast<double>(ay) * bx;
     return naive_sign(v);
   }
