@@ -558,7 +558,7 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
     const auto q = leak_far_end(c);
     const auto& s = raycases::leak_scene(k, c, RayMethod::watertight);
     return s.visible({k.number(c[2]), k.number(c[3]), k.number(c[4])}, {k.number(q.x), k.number(q.y), k.number(q.z)}, BumpPolicy::none,
-                     k.number(0.0));
+                     k.zero());
   }
   template <class K>
   std::uint32_t mask(const K& k, const double* c) const {
@@ -778,7 +778,7 @@ class BumpOp final : public SpawnCaseOp {
       const auto p = conv.point3(pc);
       const auto n = conv.vector3(nc);
       const auto w = wc ? conv.vector3(*wc) : n;
-      const Vector3<FT> zero{k.number(0.0), k.number(0.0), k.number(0.0)};
+      const Vector3<FT> zero{k.zero(), k.zero(), k.zero()};
       const auto err = ec ? conv.vector3(*ec) : zero;
       return json{{"point", point_json(k, bump_origin(k, policy, SurfacePoint<FT>{p, n, err}, w, conv(eps), k.unit_roundoff()))}};
     });
@@ -833,8 +833,8 @@ std::optional<std::string> ray_triangle_reference_violation(const double* c) {
   const ExactKernel k;
   auto pt = [&](const double* p) { return Point3<mpq_class>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
   const RayMethod m = RayTriangleOp::case_method(c);
-  const auto h = intersect(m, Ray3<mpq_class>{pt(c), Vector3<mpq_class>{k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}},
-                           Triangle3<mpq_class>{pt(c + 6), pt(c + 9), pt(c + 12)}, k);
+  const auto h = ray_triangle(k, Ray3<mpq_class>{pt(c), Vector3<mpq_class>{k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}},
+                              Triangle3<mpq_class>{pt(c + 6), pt(c + 9), pt(c + 12)}, {m});
   const std::string method(to_string(m));
   if (h.hit != want->hit)
     return method + (want->hit ? " misses a ray that crosses the triangle's interior" : " hits a ray that misses the triangle");

@@ -191,13 +191,13 @@ TEST(RayTriangleOverflow, FiniteInputThatOverflowsIsANonFiniteResult) {
   for (RayMethod m : kMethods) {
     SCOPED_TRACE(std::string(to_string(m)));
     try {
-      intersect(m, ray, tri, k);  // an answer is allowed; a wrong code is not
+      ray_triangle(k, ray, tri, {m});  // an answer is allowed; a wrong code is not
     } catch (const Error& e) {
       EXPECT_EQ(e.code(), ErrorCode::non_finite_result) << e.what();
     }
   }
   // The watertight method translates the vertices by the origin: M - (-M) overflows.
-  SL_EXPECT_ERROR(ErrorCode::non_finite_result, intersect(RayMethod::watertight, ray, tri, k));
+  SL_EXPECT_ERROR(ErrorCode::non_finite_result, ray_triangle(k, ray, tri, {RayMethod::watertight}));
 }
 
 // The filtered kernel's det2_sign is exact: it agrees with GMP on products that cancel.
