@@ -6,7 +6,7 @@
 #include <optional>
 
 #include <sightline/fuzz/engine/scene_io.hpp>
-#include <sightline/geom/bsp/split.hpp>
+#include <sightline/geom/split.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
 
 namespace {
