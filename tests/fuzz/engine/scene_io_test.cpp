@@ -61,7 +61,7 @@ TEST(SceneIo, PolygonCountLimitIsLimitExceeded) {
   }
   const std::string mesh = temp_file("two.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n");
   try {
-    io::parse_scene(json{{"mesh", mesh}}, "scene", 1);
+    io::parse_scene(json{{"mesh", mesh}}, "scene", 1, kAnyFile);
     FAIL() << "the polygon limit was not enforced on a mesh";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::limit_exceeded) << e.what();
@@ -87,7 +87,7 @@ TEST(SceneIo, BadScenesAreTypedErrors) {
 
 std::string message_of(const json& scene) {
   try {
-    io::parse_scene(scene);
+    io::parse_scene(scene, "scene", limits::scene_polygons, kAnyFile);
   } catch (const Error& e) {
     return e.what();
   }
@@ -115,7 +115,8 @@ TEST(SceneIo, MeshErrorsNameTheLine) {
 // A planar concave face (issue 14's chevron) becomes the two triangles of its constrained
 // triangulation, which every op accepts; a convex face stays one polygon.
 TEST(SceneIo, ConcaveMeshFacesAreTriangulated) {
-  const auto s = io::parse_scene(json{{"mesh", temp_file("chevron.obj", "v 0 0 0\nv 2 1 0\nv 4 0 0\nv 2 4 0\nf 1 2 3 4\n")}});
+  const auto s = io::parse_scene(json{{"mesh", temp_file("chevron.obj", "v 0 0 0\nv 2 1 0\nv 4 0 0\nv 2 4 0\nf 1 2 3 4\n")}}, "scene",
+                                limits::scene_polygons, kAnyFile);
   ASSERT_EQ(s.polygons.size(), 2u);
   mpq_class area = 0;
   for (const auto& t : s.polygons) {
@@ -130,10 +131,14 @@ TEST(SceneIo, ConcaveMeshFacesAreTriangulated) {
   io::Converter<ExactKernel> conv{k};
   EXPECT_NO_THROW(source_planes(k, io::to_kernel(conv, s)));
   // Clockwise, in a tilted plane: still two triangles, of the face's orientation.
-  const auto cw = io::parse_scene(json{{"mesh", temp_file("chevron_cw.obj", "v 0 0 0\nv 2 4 4\nv 4 0 0\nv 2 1 1\nf 1 2 3 4\n")}});
+  const auto cw = io::parse_scene(json{{"mesh", temp_file("chevron_cw.obj", "v 0 0 0\nv 2 4 4\nv 4 0 0\nv 2 1 1\nf 1 2 3 4\n")}}, "scene",
+                                  limits::scene_polygons, kAnyFile);
   ASSERT_EQ(cw.polygons.size(), 2u);
   EXPECT_NO_THROW(source_planes(k, io::to_kernel(conv, cw)));
-  EXPECT_EQ(io::parse_scene(json{{"mesh", temp_file("square.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")}}).polygons.size(), 1u);
+  EXPECT_EQ(io::parse_scene(json{{"mesh", temp_file("square.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")}}, "scene",
+                            limits::scene_polygons, kAnyFile)
+                .polygons.size(),
+            1u);
 }
 
 TEST(SceneIo, ReadsOffAndObj) {
