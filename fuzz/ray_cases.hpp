@@ -195,25 +195,40 @@ inline bool leak_case_valid(const double* c) {
 }
 
 // A line is tangent to the surface (no count is right for it) when its count changes under
-// a shift of 2^-14 of the mesh size along any axis: far more than the reference's rounding
-// of the line, so for a stable case every line the kernels see has the same exact count.
-// The shifted origins must be exact in double (with |o| = 2^61 a shift of 2^-14 rounds
-// away, and a "shifted" line equal to the case's would prove nothing): otherwise the case
-// is not known to be stable.
+// a shift of 2^-14 of the mesh size along any axis or any of the eight corner diagonals:
+// far more than the reference's rounding of the line, so for a stable case every line the
+// kernels see has the same exact count. The diagonals catch a line along an edge: each
+// axis shift of a segment on a box's vertical edge keeps it outside or in one face's plane
+// (count 0), while the inward diagonal moves it inside (count 1). The shifted origins must
+// be exact in double (with |o| = 2^61 a shift of 2^-14 rounds away, and a "shifted" line
+// equal to the case's would prove nothing): otherwise the case is not known to be stable.
 inline bool leak_case_stable(const double* c) {
   if (!leak_case_valid(c)) return false;
   try {
     const std::size_t n = leak_reference(c);
     const double shift = std::ldexp(1.0, static_cast<int>(c[1]) - 14);
-    for (int axis = 0; axis < 3; ++axis)
-      for (double sign : {-1.0, 1.0}) {
-        double shifted[leak_case_size];
-        std::copy(c, c + leak_case_size, shifted);
+    // The count with the origin moved by shift * (dx, dy, dz), each in {-1, 0, 1}.
+    auto same_count_after = [&](const int (&dir)[3]) {
+      double shifted[leak_case_size];
+      std::copy(c, c + leak_case_size, shifted);
+      for (int axis = 0; axis < 3; ++axis) {
+        if (dir[axis] == 0) continue;
         double err;
-        expansion::two_sum(c[2 + axis], sign * shift, shifted[2 + axis], err);
+        expansion::two_sum(c[2 + axis], dir[axis] * shift, shifted[2 + axis], err);
         if (err != 0 || !std::isfinite(shifted[2 + axis])) return false;
-        if (leak_reference(shifted) != n) return false;
       }
+      return leak_reference(shifted) == n;
+    };
+    for (int axis = 0; axis < 3; ++axis)
+      for (int sign : {-1, 1}) {
+        int dir[3] = {0, 0, 0};
+        dir[axis] = sign;
+        if (!same_count_after(dir)) return false;
+      }
+    for (int corner = 0; corner < 8; ++corner) {
+      const int dir[3] = {corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1};
+      if (!same_count_after(dir)) return false;
+    }
     return true;
   } catch (const Error&) {
     return false;

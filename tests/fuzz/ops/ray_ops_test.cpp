@@ -142,5 +142,20 @@ TEST(RayOps, ReferenceCountsTheCaseLineForTinyDirectionsAndFarOrigins) {
   }
 }
 
+// The quantitative_invisibility_fuzzer's reproducer: a segment from (5, 2, 0) up the box's
+// vertical edge x = 5, y = 2 (its direction's x and y are subnormal, so its far end rounds
+// onto the edge). Every axis shift of the origin leaves the count at 0 (outside, or in one
+// face's plane); the inward diagonal makes it 1. Tangent, so not stable: the invariants
+// skip it, and the watertight and exact counts may differ there.
+TEST(RayOps, LineAlongAnEdgeIsNotAStableLeakCase) {
+  const std::array<double, raycases::leak_case_size> c{3, 2, 5, 2, 0, 0x1.fep-142, 0x1p-143, 0x1.007fp+0};
+  EXPECT_TRUE(raycases::leak_case_valid(c.data()));
+  EXPECT_FALSE(raycases::leak_case_stable(c.data()));
+  // The same line moved inside the box, off the edge, is stable: it crosses the top once.
+  const std::array<double, raycases::leak_case_size> inside{3, 2, 4.5, 1.5, 0, 0x1.fep-142, 0x1p-143, 0x1.007fp+0};
+  EXPECT_TRUE(raycases::leak_case_stable(inside.data()));
+  EXPECT_EQ(raycases::leak_reference(inside.data()), 1u);
+}
+
 }  // namespace
 }  // namespace sightline
