@@ -13,11 +13,9 @@
 
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/limits.hpp>
+#include <sightline/fuzz/engine/spec_op.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
-#include <sightline/fuzz/engine/with_kernel.hpp>
 #include <sightline/fuzz/generators.hpp>
-#include <sightline/fuzz/hexfloat.hpp>
-#include <sightline/fuzz/tags.hpp>
 #include <sightline/geom/clip/backface.hpp>
 #include <sightline/geom/clip/frustum_clip.hpp>
 #include <sightline/geom/clip/frustum_cull.hpp>
@@ -40,17 +38,9 @@ const Rat kAttributeTolerance(1, 1000000);
 
 // --- JSON helpers --------------------------------------------------------------------------
 
-json hex_point(const double* c, std::size_t dim) {
-  json p = json::array();
-  for (std::size_t i = 0; i < dim; ++i) p.push_back(hexfloat(c[i]));
-  return p;
-}
-
-json hex_points(const double* c, std::size_t count, std::size_t dim) {
-  json a = json::array();
-  for (std::size_t i = 0; i < count; ++i) a.push_back(hex_point(c + i * dim, dim));
-  return a;
-}
+using spec::attempt;
+using spec::hex_point;
+using spec::hex_points;
 
 using RatPoints = std::vector<std::vector<Rat>>;
 
@@ -116,6 +106,41 @@ RatPolygon to_rational(const K& k, const ClipPolygon<P, typename K::FT>& poly) {
     r.push_back(std::move(rv));
   }
   return r;
+}
+
+json polygon_points(const RatPolygon& poly) {
+  json pts = json::array();
+  for (const auto& v : poly) {
+    json p = json::array();
+    for (const auto& q : v.x) p.push_back(io::coordinate(q));
+    pts.push_back(p);
+  }
+  return pts;
+}
+
+// The inverse of polygon_answer's points (and attributes, when `attributes` is given).
+RatPolygon parse_answer_polygon(const json& points, const json* attributes, std::size_t dim, std::string_view what) {
+  if (!points.is_array()) throw Error(ErrorCode::bad_argument, std::string(what) + ": expected an array of points");
+  if (attributes && (!attributes->is_array() || attributes->size() != points.size()))
+    throw Error(ErrorCode::wrong_arity, std::string(what) + ": expected one attribute list per vertex");
+  RatPolygon r;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    RatVertex v;
+    v.x = io::parse_coordinates(points[i], dim, what);
+    if (attributes) {
+      const json& a = (*attributes)[i];
+      if (!a.is_array()) throw Error(ErrorCode::bad_argument, std::string(what) + ": expected attribute lists");
+      for (const auto& q : a) v.attributes.push_back(io::parse_number(q, what));
+    }
+    r.push_back(std::move(v));
+  }
+  return r;
+}
+
+// A clipped polygon's answer ({"polygon", "attributes"}) as a polygon.
+RatPolygon parse_polygon_answer(const json& answer, std::size_t dim) {
+  const json& attrs = answer.is_object() && answer.contains("attributes") ? answer["attributes"] : json();
+  return parse_answer_polygon(spec::answer_member(answer, "polygon"), attrs.is_null() ? nullptr : &attrs, dim, "answer.polygon");
 }
 
 json polygon_answer(const RatPolygon& poly, bool with_attributes) {
@@ -265,75 +290,23 @@ std::string describe(const std::optional<RatPolygon>& p) {
 
 // --- The ops ---------------------------------------------------------------------------------
 
-std::uint32_t bit(const std::vector<std::string>& tags, std::string_view tag) {
-  for (std::size_t i = 0; i < tags.size(); ++i)
-    if (tags[i] == tag) return 1u << i;
-  return 0;
-}
-
-// Shared by every clip/cull op: differential against exact, exact kernels must agree.
-class ClipOpBase : public Op {
- public:
-  std::string section() const override { return kSection; }
-  int check_invariants(const double* c) const override {
-    for (const auto k : {KernelFamily::exact, KernelFamily::cgal_epeck}) {
-      std::uint32_t mask = 0;
-      differential(KernelSpec{k, 0}, c, 1, &mask);
-      if (mask != 0) {
-        std::fprintf(stderr, "sightline invariant violated: %s under an exact kernel on %s\n", name().c_str(), case_request(c).dump().c_str());
-        std::abort();
-      }
-    }
-    int disagreements = 0;
-    for (const auto k : {KernelFamily::float_, KernelFamily::double_, KernelFamily::filtered}) {
-      std::uint32_t mask = 0;
-      differential(KernelSpec{k, 0}, c, 1, &mask);
-      disagreements += mask != 0;
-    }
-    return disagreements;
+// What every clip and cull op shares: its section, and answers that are constructions
+// (clipped polygons), judged against the exact kernel's.
+struct ClipSpec {
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = kSection;
+    return m;
   }
 };
 
-template <class Derived>
-class ClipOp : public ClipOpBase {
- public:
-  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    const auto& self = static_cast<const Derived&>(*this);
-    with_kernel(kernel, [&](const auto& k) {
-      for (std::size_t i = 0; i < n; ++i) masks[i] = self.compare(k, cases + i * self.case_size());
-    });
-  }
-  std::string picture(const double* c, const KernelSpec& kernel, int w, int h) const override {
-    return with_kernel(kernel, [&](const auto& k) { return static_cast<const Derived&>(*this).draw(k, c, w, h); });
-  }
-};
-
-// Runs f, returning nullopt when the kernel had no answer (an Error).
-template <class F>
-auto attempt(F&& f) -> std::optional<decltype(f())> {
-  try {
-    return f();
-  } catch (const Error&) {
-    return std::nullopt;
-  }
-}
-
-// The exact reference of a case, computed once per thread and case: a campaign runs every
-// kernel on the same chunk of cases, and the exact clip costs more than most kernels.
-template <class OpType, class R>
-std::unordered_map<std::string, std::optional<R>>& exact_cache() {
-  thread_local std::unordered_map<std::string, std::optional<R>> cache;
-  return cache;
-}
-template <class OpType, class F>
-auto exact_reference(const double* c, std::size_t n, F&& f) -> std::optional<decltype(f())> {
-  auto& cache = exact_cache<OpType, decltype(f())>();
-  std::string key(reinterpret_cast<const char*>(c), n * sizeof(double));
-  if (const auto it = cache.find(key); it != cache.end()) return it->second;
-  if (cache.size() >= 8192) cache.clear();
-  auto r = attempt(std::forward<F>(f));
-  cache.emplace(std::move(key), r);
-  return r;
+// The names of the tags set in a mask, for a picture's caption.
+template <class Table>
+std::string tag_names(const Table& table, std::uint32_t mask) {
+  std::string which;
+  for (std::size_t i = 0; i < table.size(); ++i)
+    if (mask & (1u << i)) which += (which.empty() ? "" : ", ") + std::string(table.list[i].id);
+  return which;
 }
 
 // ---- clip2d ---------------------------------------------------------------------------------
@@ -379,17 +352,20 @@ void scale_case(double* c, std::size_t n, double s) {
   for (std::size_t i = 0; i < n; ++i) c[i] *= s;
 }
 
-class Clip2dOp final : public ClipOp<Clip2dOp> {
- public:
-  std::string name() const override { return "clip2d"; }
-  std::string summary() const override {
+struct Clip2dSpec : ClipSpec {
+  using Answer = RatPolygon;
+  static constexpr std::size_t case_size = 19;
+  static constexpr auto tags = spec::tag_table(tags::outside_boundary, tags::spurious_empty, tags::lost_area, tags::degenerate_edge,
+                                               tags::duplicate_vertex, tags::wrong_attribute, tags::non_finite);
+  std::string name() const { return "clip2d"; }
+  std::string summary() const {
     return "Sutherland-Hodgman: a polygon clipped by a convex boundary, closed or open inside policy, optional cleanup, attributes interpolated";
   }
-  json example_request() const override {
+  json example() const {
     return {{"subject", {{-1, -1}, {2, -1}, {2, 2}, {-1, 2}}}, {"boundary", {{0, 0}, {4, 0}, {0, 4}}}, {"inside", "closed"}, {"cleanup", true},
             {"attributes", {{0}, {3}, {6}, {3}}}};
   }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const auto subject = parse_polygon(req.input("subject"), 2, "subject", 3);
     const auto boundary = parse_polygon(req.input("boundary"), 2, "boundary", 3);
     const auto attrs = parse_attributes(req, subject.size());
@@ -408,12 +384,8 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
       return answer;
     });
   }
-  std::size_t case_size() const override { return 19; }
-  std::vector<std::string> families() const override { return {"random", "on-boundary", "near-boundary"}; }
-  std::vector<std::string> tags() const override {
-    return {"outside-boundary", "spurious-empty", "lost-area", "degenerate-edge", "duplicate-vertex", "wrong-attribute", "non-finite"};
-  }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  std::vector<std::string> families() const { return {"random", "on-boundary", "near-boundary"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     if (family == 0) {
       gen::uniform_coordinates(rng, c, 8);
       convex_quad(rng, c + 8, 1.0 / 64);
@@ -429,16 +401,16 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
     // After scaling, so that a moved value (a subnormal float, when it was 0) stays a float.
     if (family == 2) gen::nudge(rng, c, 8);
   }
-  json case_request(const double* c) const override {
+  json request(const double* c) const {
     json attrs = json::array();
     for (int i = 0; i < 4; ++i) attrs.push_back(json::array({io::coordinate(attribute(c, i))}));
-    return {{"op", name()}, {"subject", hex_points(c, 4, 2)}, {"boundary", hex_points(c + 8, 4, 2)}, {"inside", "closed"}, {"cleanup", true}, {"attributes", attrs}};
+    return {{"subject", hex_points(c, 4, 2)}, {"boundary", hex_points(c + 8, 4, 2)}, {"inside", "closed"}, {"cleanup", true}, {"attributes", attrs}};
   }
 
   static Rat attribute(const double* c, int i) { return Rat(c[16]) * Rat(c[2 * i]) + Rat(c[17]) * Rat(c[2 * i + 1]) + Rat(c[18]); }
 
   template <class K>
-  static RatPolygon run(const K& k, const double* c) {
+  RatPolygon run(const K& k, const double* c) const {
     using FT = typename K::FT;
     std::vector<Point2<FT>> s, b;
     std::vector<std::vector<FT>> a;
@@ -450,59 +422,49 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
     return to_rational(k, clip2d(k, make_clip_polygon(k, s, a), b, {InsidePolicy::closed, true}));
   }
 
+  json answer_json(const RatPolygon& p) const { return polygon_answer(p, true); }
+  RatPolygon parse_answer(const json& a) const { return parse_polygon_answer(a, 2); }
+
   // Tags, and the offending vertex (index into the kernel's result) when there is one.
-  template <class K>
-  std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {
-    const auto t = tags();
-    std::optional<RatPolygon> exact = exact_reference<Clip2dOp>(c, case_size(), [&] { return run(ExactKernel{}, c); });
-    if (!exact) return {0, -1};  // invalid input (a shrunk boundary that is no longer convex)
-    std::optional<RatPolygon> got = attempt([&] { return run(k, c); });
-    if (!got) return {bit(t, "non-finite"), -1};
+  std::pair<std::uint32_t, int> judge_marked(const double* c, const RatPolygon& got, const RatPolygon& exact) const {
     std::uint32_t m = 0;
     int mark = -1;
     const ExactKernel e;
     std::vector<Point2<Rat>> b;
     for (int i = 0; i < 4; ++i) b.push_back({Rat(c[8 + 2 * i]), Rat(c[9 + 2 * i])});
     const Sign orientation = convex_orientation(e, b);
-    for (std::size_t i = 0; i < got->size() && mark < 0; ++i) {
-      const Point2<Rat> p{(*got)[i].x[0], (*got)[i].x[1]};
+    for (std::size_t i = 0; i < got.size() && mark < 0; ++i) {
+      const Point2<Rat> p{got[i].x[0], got[i].x[1]};
       for (int j = 0; j < 4; ++j)
         if (e.orient2d(b[j], b[(j + 1) % 4], p) == Sign(-to_int(orientation))) {
-          m |= bit(t, "outside-boundary");
+          m |= tags.bit(tags::outside_boundary);
           mark = static_cast<int>(i);
           break;
         }
     }
-    const Rat ea = twice_area(*exact), ga = twice_area(*got);
-    if (got->empty() && !exact->empty()) m |= bit(t, "spurious-empty");
-    if (!got->empty() && relatively_far(ga, ea, abs(ea), kAreaTolerance)) m |= bit(t, "lost-area");
-    if (const int i = degenerate_vertex(*got); i >= 0) m |= bit(t, "degenerate-edge"), mark = mark < 0 ? i : mark;
-    if (const int i = duplicate_vertex(*got); i >= 0) m |= bit(t, "duplicate-vertex"), mark = mark < 0 ? i : mark;
+    const Rat ea = twice_area(exact), ga = twice_area(got);
+    if (got.empty() && !exact.empty()) m |= tags.bit(tags::spurious_empty);
+    if (!got.empty() && relatively_far(ga, ea, abs(ea), kAreaTolerance)) m |= tags.bit(tags::lost_area);
+    if (const int i = degenerate_vertex(got); i >= 0) m |= tags.bit(tags::degenerate_edge), mark = mark < 0 ? i : mark;
+    if (const int i = duplicate_vertex(got); i >= 0) m |= tags.bit(tags::duplicate_vertex), mark = mark < 0 ? i : mark;
     const double coef[3] = {c[16], c[17], c[18]};
-    if (const int i = wrong_attribute(*got, coef, false); i >= 0) m |= bit(t, "wrong-attribute"), mark = mark < 0 ? i : mark;
+    if (const int i = wrong_attribute(got, coef, false); i >= 0) m |= tags.bit(tags::wrong_attribute), mark = mark < 0 ? i : mark;
     return {m, mark};
   }
-  template <class K>
-  std::uint32_t compare(const K& k, const double* c) const {
-    return judge(k, c).first;
-  }
-  template <class K>
-  std::string draw(const K& k, const double* c, int w, int h) const {
+  std::uint32_t judge(const double* c, const RatPolygon& got, const RatPolygon& exact) const { return judge_marked(c, got, exact).first; }
+  std::string picture(const double* c, const std::optional<RatPolygon>& got, const std::optional<RatPolygon>& exact, const std::string& kernel,
+                      int w, int h) const {
     ClipPicture p;
     p.subject = project(c, 4, 2, 0, 1);
     p.boundary = project(c + 8, 4, 2, 0, 1);
-    const auto exact = attempt([&] { return run(ExactKernel{}, c); });
-    const auto got = attempt([&] { return run(k, c); });
     if (exact) p.exact = project(*exact, 0, 1);
     if (got) p.got = project(*got, 0, 1);
-    const auto [mask, mark] = judge(k, c);
+    const auto [mask, mark] = !exact ? std::pair{0u, -1} : (!got ? std::pair{tags.bit(tags::non_finite), -1} : judge_marked(c, *got, *exact));
     if (got && mark >= 0) p.mark = Pt{(*got)[mark].x[0].get_d(), (*got)[mark].x[1].get_d()};
-    std::string which;
-    for (std::size_t i = 0; i < tags().size(); ++i)
-      if (mask & (1u << i)) which += (which.empty() ? "" : ", ") + tags()[i];
+    const std::string which = tag_names(tags, mask);
     p.exact_caption = "exact: " + describe(exact);
-    p.kernel_caption = k.name() + ": " + describe(got) + (which.empty() ? "" : " — " + which);
-    p.note = "grey boundary, blue subject, green exact, red dashed " + k.name() + ", ring: offending vertex";
+    p.kernel_caption = kernel + ": " + describe(got) + (which.empty() ? "" : " — " + which);
+    p.note = "grey boundary, blue subject, green exact, red dashed " + kernel + ", ring: offending vertex";
     return p.svg(w, h);
   }
 };
@@ -512,13 +474,23 @@ class Clip2dOp final : public ClipOp<Clip2dOp> {
 // share the edge ab; both are clipped against the boundary with an attribute that is 0 on
 // ab and 1 at the apex, so the vertices on ab are the ones whose attribute is exactly 0.
 
-class ClipCrackOp final : public ClipOp<ClipCrackOp> {
- public:
-  std::string name() const override { return "clip_crack"; }
-  std::string summary() const override {
+// What clip_crack answers: both clipped triangles, the first one's cuts on the shared edge,
+// and whether the two sets of cuts are bitwise identical (true when a piece has no area).
+struct CrackAnswer {
+  RatPolygon first, second;
+  std::vector<std::vector<Rat>> shared;
+  bool identical = true;
+};
+
+struct ClipCrackSpec : ClipSpec {
+  using Answer = CrackAnswer;
+  static constexpr std::size_t case_size = 16;
+  static constexpr auto tags = spec::tag_table(tags::crack, tags::non_finite);
+  std::string name() const { return "clip_crack"; }
+  std::string summary() const {
     return "two triangles sharing an edge clipped by one boundary: when both keep area, their vertices on the shared edge must be bitwise identical";
   }
-  json example_request() const override {
+  json example() const {
     return {{"a", {-2, 0.25}}, {"b", {3, 0.5}}, {"c", {0, 3}}, {"d", {0.5, -3}}, {"boundary", {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}}};
   }
   template <class K>
@@ -528,7 +500,7 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
   };
   template <class K>
   static SharedCuts<K> shared_cuts(const K& k, const std::array<Point2<typename K::FT>, 4>& v, const std::vector<Point2<typename K::FT>>& boundary,
-                                   std::array<RatPolygon, 2>* results = nullptr) {
+                                   std::array<RatPolygon, 2>& results) {
     using FT = typename K::FT;
     using P = Point2<FT>;
     const FT zero = k.zero(), one = k.one();
@@ -538,9 +510,8 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
     int i = 0;
     for (const auto& t : {t1, t2}) {
       const auto r = clip2d(k, t, boundary);
-      const RatPolygon rr = to_rational(k, r);
-      if (sgn(twice_area(rr)) == 0) out.both_faces = false;
-      if (results) (*results)[i] = rr;
+      results[i] = to_rational(k, r);
+      if (sgn(twice_area(results[i])) == 0) out.both_faces = false;
       auto& cuts = out.cuts[i];
       for (const auto& x : r)
         if (k.sign(x.attributes[0]) == Sign::zero) cuts.push_back(x.point);
@@ -560,34 +531,32 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
       if (compare_lexicographic(k, cuts[0][i], cuts[1][i]) != Sign::zero) return false;
     return true;
   }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  template <class K>
+  static CrackAnswer crack_answer(const K& k, const std::array<Point2<typename K::FT>, 4>& v, const std::vector<Point2<typename K::FT>>& boundary) {
+    CrackAnswer a;
+    std::array<RatPolygon, 2> results;
+    const auto cuts = shared_cuts(k, v, boundary, results);
+    a.first = std::move(results[0]), a.second = std::move(results[1]);
+    for (const auto& q : cuts.cuts[0]) a.shared.push_back({k.to_rational(q.x), k.to_rational(q.y)});
+    a.identical = identical(k, cuts);
+    return a;
+  }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     std::array<std::vector<Rat>, 4> v;
     const char* names[] = {"a", "b", "c", "d"};
     for (int i = 0; i < 4; ++i) v[i] = io::parse_coordinates(req.input(names[i]), 2, names[i]);
     const auto boundary = parse_polygon(req.input("boundary"), 2, "boundary", 3);
     limits::check(boundary.size(), limits::clip_crack_boundary, "boundary", "vertices");
-    return with_kernel(kernel, [&](const auto& k) {
+    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
       using K = std::decay_t<decltype(k)>;
-      io::Converter<K> conv{k};
       std::array<Point2<typename K::FT>, 4> p{conv.point2(v[0]), conv.point2(v[1]), conv.point2(v[2]), conv.point2(v[3])};
       std::vector<Point2<typename K::FT>> b;
       for (const auto& q : boundary) b.push_back(conv.point2(q));
-      std::array<RatPolygon, 2> results;
-      const auto cuts = shared_cuts(k, p, b, &results);
-      json shared = json::array();
-      for (const auto& q : cuts.cuts[0]) shared.push_back(json::array({io::coordinate(k.to_rational(q.x)), io::coordinate(k.to_rational(q.y))}));
-      json answer = {{"first", polygon_answer(results[0], false)["polygon"]},
-                     {"second", polygon_answer(results[1], false)["polygon"]},
-                     {"shared_edge_vertices", shared},
-                     {"identical", identical(k, cuts)}};
-      if (conv.inexact) answer["inexact_input"] = true;
-      return answer;
+      return answer_json(crack_answer(k, p, b));
     });
   }
-  std::size_t case_size() const override { return 16; }
-  std::vector<std::string> families() const override { return {"random", "on-boundary", "near-boundary"}; }
-  std::vector<std::string> tags() const override { return {"crack", "non-finite"}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  std::vector<std::string> families() const { return {"random", "on-boundary", "near-boundary"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     if (family == 0) {
       gen::uniform_coordinates(rng, c, 8);
       convex_quad(rng, c + 8, 1.0 / 64);
@@ -598,39 +567,46 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
     scale_case(c, 16, gen::random_scale(rng));
     if (family == 2) gen::nudge(rng, c, 8);  // after scaling: a moved value stays a float
   }
-  json case_request(const double* c) const override {
-    return {{"op", name()}, {"a", hex_point(c, 2)}, {"b", hex_point(c + 2, 2)}, {"c", hex_point(c + 4, 2)}, {"d", hex_point(c + 6, 2)},
+  json request(const double* c) const {
+    return {{"a", hex_point(c, 2)}, {"b", hex_point(c + 2, 2)}, {"c", hex_point(c + 4, 2)}, {"d", hex_point(c + 6, 2)},
             {"boundary", hex_points(c + 8, 4, 2)}};
   }
   template <class K>
-  static std::optional<bool> run(const K& k, const double* c, std::array<RatPolygon, 2>* results = nullptr) {
+  CrackAnswer run(const K& k, const double* c) const {
     using P = Point2<typename K::FT>;
-    return attempt([&] {
-      auto pt = [&](int i) { return P{k.number(c[2 * i]), k.number(c[2 * i + 1])}; };
-      const std::array<P, 4> v{pt(0), pt(1), pt(2), pt(3)};
-      std::vector<P> b;
-      for (int i = 0; i < 4; ++i) b.push_back(pt(4 + i));
-      return identical(k, shared_cuts(k, v, b, results));
-    });
+    auto pt = [&](int i) { return P{k.number(c[2 * i]), k.number(c[2 * i + 1])}; };
+    const std::array<P, 4> v{pt(0), pt(1), pt(2), pt(3)};
+    std::vector<P> b;
+    for (int i = 0; i < 4; ++i) b.push_back(pt(4 + i));
+    return crack_answer(k, v, b);
   }
-  template <class K>
-  std::uint32_t compare(const K& k, const double* c) const {
-    if (!exact_reference<ClipCrackOp>(c, case_size(), [&] { return run(ExactKernel{}, c); }).value_or(std::nullopt)) return 0;  // invalid input
-    const auto got = run(k, c);
-    if (!got) return 2;
-    return *got ? 0 : 1;
+  json answer_json(const CrackAnswer& a) const {
+    json shared = json::array();
+    for (const auto& q : a.shared) shared.push_back(json::array({io::coordinate(q[0]), io::coordinate(q[1])}));
+    return {{"first", polygon_points(a.first)}, {"second", polygon_points(a.second)}, {"shared_edge_vertices", shared}, {"identical", a.identical}};
   }
-  template <class K>
-  std::string draw(const K& k, const double* c, int w, int h) const {
+  CrackAnswer parse_answer(const json& answer) const {
+    CrackAnswer a;
+    a.first = parse_answer_polygon(spec::answer_member(answer, "first"), nullptr, 2, "answer.first");
+    a.second = parse_answer_polygon(spec::answer_member(answer, "second"), nullptr, 2, "answer.second");
+    for (const auto& v : parse_answer_polygon(spec::answer_member(answer, "shared_edge_vertices"), nullptr, 2, "answer.shared_edge_vertices"))
+      a.shared.push_back(v.x);
+    const json& same = spec::answer_member(answer, "identical");
+    if (!same.is_boolean()) throw Error(ErrorCode::bad_argument, "answer: \"identical\" must be true or false");
+    a.identical = same.get<bool>();
+    return a;
+  }
+  // The subject's own verdict on its cuts: they are its constructions, which only it can
+  // compare bitwise (the exact answer only tells that the case is valid).
+  std::uint32_t judge(const double*, const CrackAnswer& got, const CrackAnswer&) const { return got.identical ? 0 : tags.bit(tags::crack); }
+  std::string picture(const double* c, const std::optional<CrackAnswer>& got, const std::optional<CrackAnswer>&, const std::string& kernel, int w,
+                      int h) const {
     ClipPicture p;
     p.boundary = project(c + 8, 4, 2, 0, 1);
     p.subject = {{c[0], c[1]}, {c[2], c[3]}, {c[4], c[5]}, {c[0], c[1]}, {c[6], c[7]}, {c[2], c[3]}};
-    std::array<RatPolygon, 2> results;
-    const auto same = run(k, c, &results);
-    p.exact = project(results[0], 0, 1);
-    p.got = project(results[1], 0, 1);
+    if (got) p.exact = project(got->first, 0, 1), p.got = project(got->second, 0, 1);
     p.exact_caption = "first triangle clipped (green), second (red dashed)";
-    p.kernel_caption = k.name() + ": " + (!same ? "no answer" : (*same ? "shared cuts bitwise identical" : "crack: the shared cuts differ"));
+    p.kernel_caption = kernel + ": " + (!got ? "no answer" : (got->identical ? "shared cuts bitwise identical" : "crack: the shared cuts differ"));
     p.note = "blue: the two triangles sharing edge ab; grey: boundary";
     return p.svg(w, h);
   }
@@ -639,14 +615,17 @@ class ClipCrackOp final : public ClipOp<ClipCrackOp> {
 // ---- clip_near ------------------------------------------------------------------------------
 // Case: 4 points (12), zn (1), attribute a = αx + βy + γz + δ (4).
 
-class ClipNearOp final : public ClipOp<ClipNearOp> {
- public:
-  std::string name() const override { return "clip_near"; }
-  std::string summary() const override { return "a camera-space polygon clipped by the near plane z = zn < 0 (visible side z <= zn), attributes interpolated"; }
-  json example_request() const override {
+struct ClipNearSpec : ClipSpec {
+  using Answer = RatPolygon;
+  static constexpr std::size_t case_size = 17;
+  static constexpr auto tags =
+      spec::tag_table(tags::behind_near_plane, tags::spurious_empty, tags::duplicate_vertex, tags::wrong_attribute, tags::non_finite);
+  std::string name() const { return "clip_near"; }
+  std::string summary() const { return "a camera-space polygon clipped by the near plane z = zn < 0 (visible side z <= zn), attributes interpolated"; }
+  json example() const {
     return {{"polygon", {{0, 0, 0}, {8, 4, -4}, {0, 4, -4}}}, {"zn", -1}, {"attributes", {{10}, {30}, {30}}}};
   }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const auto poly = parse_polygon(req.input("polygon"), 3, "polygon", 3);
     const auto attrs = parse_attributes(req, poly.size());
     const Rat zn = io::parse_number(req.input("zn"), "zn");
@@ -662,10 +641,8 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
       return answer;
     });
   }
-  std::size_t case_size() const override { return 17; }
-  std::vector<std::string> families() const override { return {"random", "on-plane", "near-plane"}; }
-  std::vector<std::string> tags() const override { return {"behind-near-plane", "spurious-empty", "duplicate-vertex", "wrong-attribute", "non-finite"}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  std::vector<std::string> families() const { return {"random", "on-plane", "near-plane"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     if (family == 0) {
       gen::uniform_coordinates(rng, c, 12);
       // z in [-2.5, 1.5), zn in [-1, 0): rounded to floats, so every kernel sees them alike.
@@ -691,63 +668,52 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
   static Rat attribute(const double* c, int i) {
     return Rat(c[13]) * Rat(c[3 * i]) + Rat(c[14]) * Rat(c[3 * i + 1]) + Rat(c[15]) * Rat(c[3 * i + 2]) + Rat(c[16]);
   }
-  json case_request(const double* c) const override {
+  json request(const double* c) const {
     json attrs = json::array();
     for (int i = 0; i < 4; ++i) attrs.push_back(json::array({io::coordinate(attribute(c, i))}));
-    return {{"op", name()}, {"polygon", hex_points(c, 4, 3)}, {"zn", hexfloat(c[12])}, {"attributes", attrs}};
+    return {{"polygon", hex_points(c, 4, 3)}, {"zn", hexfloat(c[12])}, {"attributes", attrs}};
   }
   template <class K>
-  static RatPolygon run(const K& k, const double* c) {
+  RatPolygon run(const K& k, const double* c) const {
     using FT = typename K::FT;
     std::vector<Point3<FT>> s;
     std::vector<std::vector<FT>> a;
     for (int i = 0; i < 4; ++i) s.push_back({k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}), a.push_back({k.number(attribute(c, i))});
     return to_rational(k, clip_near(k, make_clip_polygon(k, s, a), k.number(c[12])));
   }
-  template <class K>
-  std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {
-    const auto t = tags();
-    const auto exact = exact_reference<ClipNearOp>(c, case_size(), [&] { return run(ExactKernel{}, c); });
-    if (!exact) return {0, -1};
-    const auto got = attempt([&] { return run(k, c); });
-    if (!got) return {bit(t, "non-finite"), -1};
+  json answer_json(const RatPolygon& p) const { return polygon_answer(p, true); }
+  RatPolygon parse_answer(const json& a) const { return parse_polygon_answer(a, 3); }
+  std::pair<std::uint32_t, int> judge_marked(const double* c, const RatPolygon& got, const RatPolygon& exact) const {
     std::uint32_t m = 0;
     int mark = -1;
     const Rat zn(c[12]);
-    for (std::size_t i = 0; i < got->size(); ++i)
-      if ((*got)[i].x[2] > zn) {
-        m |= bit(t, "behind-near-plane"), mark = static_cast<int>(i);
+    for (std::size_t i = 0; i < got.size(); ++i)
+      if (got[i].x[2] > zn) {
+        m |= tags.bit(tags::behind_near_plane), mark = static_cast<int>(i);
         break;
       }
-    if (got->empty() && !exact->empty()) m |= bit(t, "spurious-empty");
-    if (duplicate_vertex(*got) >= 0 && duplicate_vertex(*exact) < 0) m |= bit(t, "duplicate-vertex"), mark = mark < 0 ? duplicate_vertex(*got) : mark;
+    if (got.empty() && !exact.empty()) m |= tags.bit(tags::spurious_empty);
+    if (duplicate_vertex(got) >= 0 && duplicate_vertex(exact) < 0) m |= tags.bit(tags::duplicate_vertex), mark = mark < 0 ? duplicate_vertex(got) : mark;
     const double coef[4] = {c[13], c[14], c[15], c[16]};
-    if (const int i = wrong_attribute(*got, coef, false); i >= 0) m |= bit(t, "wrong-attribute"), mark = mark < 0 ? i : mark;
+    if (const int i = wrong_attribute(got, coef, false); i >= 0) m |= tags.bit(tags::wrong_attribute), mark = mark < 0 ? i : mark;
     return {m, mark};
   }
-  template <class K>
-  std::uint32_t compare(const K& k, const double* c) const {
-    return judge(k, c).first;
-  }
-  template <class K>
-  std::string draw(const K& k, const double* c, int w, int h) const {
+  std::uint32_t judge(const double* c, const RatPolygon& got, const RatPolygon& exact) const { return judge_marked(c, got, exact).first; }
+  std::string picture(const double* c, const std::optional<RatPolygon>& got, const std::optional<RatPolygon>& exact, const std::string& kernel,
+                      int w, int h) const {
     // Side view: x horizontally, z vertically, the near plane as a dashed line.
     ClipPicture p;
     p.subject = project(c, 4, 3, 0, 2);
-    const auto exact = attempt([&] { return run(ExactKernel{}, c); });
-    const auto got = attempt([&] { return run(k, c); });
     if (exact) p.exact = project(*exact, 0, 2);
     if (got) p.got = project(*got, 0, 2);
     double lo = INFINITY, hi = -INFINITY;
     for (const auto& q : p.subject) lo = std::min(lo, q[0]), hi = std::max(hi, q[0]);
     p.guides.push_back({{lo, c[12]}, {hi, c[12]}});
-    const auto [mask, mark] = judge(k, c);
+    const auto [mask, mark] = !exact ? std::pair{0u, -1} : (!got ? std::pair{tags.bit(tags::non_finite), -1} : judge_marked(c, *got, *exact));
     if (got && mark >= 0) p.mark = Pt{(*got)[mark].x[0].get_d(), (*got)[mark].x[2].get_d()};
-    std::string which;
-    for (std::size_t i = 0; i < tags().size(); ++i)
-      if (mask & (1u << i)) which += (which.empty() ? "" : ", ") + tags()[i];
+    const std::string which = tag_names(tags, mask);
     p.exact_caption = "exact: " + describe(exact);
-    p.kernel_caption = k.name() + ": " + describe(got) + (which.empty() ? "" : " — " + which);
+    p.kernel_caption = kernel + ": " + describe(got) + (which.empty() ? "" : " — " + which);
     p.note = "side view (x right, z up); dashed: near plane z = zn; visible below it";
     return p.svg(w, h);
   }
@@ -757,19 +723,22 @@ class ClipNearOp final : public ClipOp<ClipNearOp> {
 // Case: 3 homogeneous points (12), attribute a = αx + βy + γz + δw (4), depth flag (1: >= 0.5
 // means zero-to-one).
 
-class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
- public:
-  std::string name() const override { return "clip_frustum"; }
-  std::string summary() const override {
+struct ClipFrustumSpec : ClipSpec {
+  using Answer = RatPolygon;
+  static constexpr std::size_t case_size = 17;
+  static constexpr auto tags =
+      spec::tag_table(tags::outside_boundary, tags::spurious_empty, tags::duplicate_vertex, tags::wrong_attribute, tags::non_finite);
+  std::string name() const { return "clip_frustum"; }
+  std::string summary() const {
     return "a polygon clipped in homogeneous clip space by -w <= x, y, z <= w (or 0 <= z <= w), correct for w <= 0, attributes in clip space";
   }
-  json example_request() const override {
+  json example() const {
     return {{"polygon", {{0, 0, 0.5, 1}, {0.5, 0, 0.5, 1}, {0, 0, -3, -2}}}, {"depth", "gl"}, {"attributes", {{1}, {2}, {3}}}};
   }
   static DepthRange parse_depth(io::Args& req) {
     return req.choice("depth", "gl", {"gl", "zero-to-one"}) == "gl" ? DepthRange::gl : DepthRange::zero_to_one;
   }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const auto poly = parse_polygon(req.input("polygon"), 4, "polygon", 3);
     const auto attrs = parse_attributes(req, poly.size());
     const DepthRange depth = parse_depth(req);
@@ -785,10 +754,8 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
       return answer;
     });
   }
-  std::size_t case_size() const override { return 17; }
-  std::vector<std::string> families() const override { return {"random", "on-plane", "near-plane"}; }
-  std::vector<std::string> tags() const override { return {"outside-boundary", "spurious-empty", "duplicate-vertex", "wrong-attribute", "non-finite"}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  std::vector<std::string> families() const { return {"random", "on-plane", "near-plane"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     c[16] = rng.coin() ? 1 : 0;
     if (family == 0) {
       for (int i = 0; i < 12; ++i) c[i] = 2 * gen::uniform_coordinate(rng);
@@ -815,14 +782,14 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
     for (int a = 0; a < 4; ++a) s += Rat(c[12 + a]) * Rat(c[4 * i + a]);
     return s;
   }
-  json case_request(const double* c) const override {
+  json request(const double* c) const {
     json attrs = json::array();
     for (int i = 0; i < 3; ++i) attrs.push_back(json::array({io::coordinate(attribute(c, i))}));
-    return {{"op", name()}, {"polygon", hex_points(c, 3, 4)}, {"depth", c[16] >= 0.5 ? "zero-to-one" : "gl"}, {"attributes", attrs}};
+    return {{"polygon", hex_points(c, 3, 4)}, {"depth", c[16] >= 0.5 ? "zero-to-one" : "gl"}, {"attributes", attrs}};
   }
   static DepthRange depth_of(const double* c) { return c[16] >= 0.5 ? DepthRange::zero_to_one : DepthRange::gl; }
   template <class K>
-  static RatPolygon run(const K& k, const double* c) {
+  RatPolygon run(const K& k, const double* c) const {
     using FT = typename K::FT;
     std::vector<Point4<FT>> s;
     std::vector<std::vector<FT>> a;
@@ -830,53 +797,42 @@ class ClipFrustumOp final : public ClipOp<ClipFrustumOp> {
       s.push_back({k.number(c[4 * i]), k.number(c[4 * i + 1]), k.number(c[4 * i + 2]), k.number(c[4 * i + 3])}), a.push_back({k.number(attribute(c, i))});
     return to_rational(k, clip_frustum(k, make_clip_polygon(k, s, a), depth_of(c)));
   }
-  template <class K>
-  std::pair<std::uint32_t, int> judge(const K& k, const double* c) const {
-    const auto t = tags();
-    const auto exact = exact_reference<ClipFrustumOp>(c, case_size(), [&] { return run(ExactKernel{}, c); });
-    if (!exact) return {0, -1};
-    const auto got = attempt([&] { return run(k, c); });
-    if (!got) return {bit(t, "non-finite"), -1};
+  json answer_json(const RatPolygon& p) const { return polygon_answer(p, true); }
+  RatPolygon parse_answer(const json& a) const { return parse_polygon_answer(a, 4); }
+  std::pair<std::uint32_t, int> judge_marked(const double* c, const RatPolygon& got, const RatPolygon& exact) const {
     std::uint32_t m = 0;
     int mark = -1;
     const ExactKernel e;
-    for (std::size_t i = 0; i < got->size() && mark < 0; ++i) {
-      const auto& x = (*got)[i].x;
+    for (std::size_t i = 0; i < got.size() && mark < 0; ++i) {
+      const auto& x = got[i].x;
       for (int plane = 0; plane < 6; ++plane)
         if (frustum_side(e, Point4<Rat>{x[0], x[1], x[2], x[3]}, plane, depth_of(c)) == Sign::negative) {
-          m |= bit(t, "outside-boundary"), mark = static_cast<int>(i);
+          m |= tags.bit(tags::outside_boundary), mark = static_cast<int>(i);
           break;
         }
     }
-    if (got->empty() && !exact->empty()) m |= bit(t, "spurious-empty");
-    if (duplicate_vertex(*got) >= 0 && duplicate_vertex(*exact) < 0) m |= bit(t, "duplicate-vertex"), mark = mark < 0 ? duplicate_vertex(*got) : mark;
+    if (got.empty() && !exact.empty()) m |= tags.bit(tags::spurious_empty);
+    if (duplicate_vertex(got) >= 0 && duplicate_vertex(exact) < 0) m |= tags.bit(tags::duplicate_vertex), mark = mark < 0 ? duplicate_vertex(got) : mark;
     const double coef[4] = {c[12], c[13], c[14], c[15]};
-    if (const int i = wrong_attribute(*got, coef, true); i >= 0) m |= bit(t, "wrong-attribute"), mark = mark < 0 ? i : mark;
+    if (const int i = wrong_attribute(got, coef, true); i >= 0) m |= tags.bit(tags::wrong_attribute), mark = mark < 0 ? i : mark;
     return {m, mark};
   }
-  template <class K>
-  std::uint32_t compare(const K& k, const double* c) const {
-    return judge(k, c).first;
-  }
-  template <class K>
-  std::string draw(const K& k, const double* c, int w, int h) const {
+  std::uint32_t judge(const double* c, const RatPolygon& got, const RatPolygon& exact) const { return judge_marked(c, got, exact).first; }
+  std::string picture(const double* c, const std::optional<RatPolygon>& got, const std::optional<RatPolygon>& exact, const std::string& kernel,
+                      int w, int h) const {
     // The (x, w) plane: the planes w = x and w = -x as dashed lines, the eye's w = 0 below.
     ClipPicture p;
     p.subject = project(c, 3, 4, 0, 3);
-    const auto exact = attempt([&] { return run(ExactKernel{}, c); });
-    const auto got = attempt([&] { return run(k, c); });
     if (exact) p.exact = project(*exact, 0, 3);
     if (got) p.got = project(*got, 0, 3);
     double r = 0;
     for (const auto& q : p.subject) r = std::max({r, std::fabs(q[0]), std::fabs(q[1])});
     p.guides.push_back({{-r, r}, {0, 0}, {r, r}});
-    const auto [mask, mark] = judge(k, c);
+    const auto [mask, mark] = !exact ? std::pair{0u, -1} : (!got ? std::pair{tags.bit(tags::non_finite), -1} : judge_marked(c, *got, *exact));
     if (got && mark >= 0) p.mark = Pt{(*got)[mark].x[0].get_d(), (*got)[mark].x[3].get_d()};
-    std::string which;
-    for (std::size_t i = 0; i < tags().size(); ++i)
-      if (mask & (1u << i)) which += (which.empty() ? "" : ", ") + tags()[i];
+    const std::string which = tag_names(tags, mask);
     p.exact_caption = "exact: " + describe(exact);
-    p.kernel_caption = k.name() + ": " + describe(got) + (which.empty() ? "" : " — " + which);
+    p.kernel_caption = kernel + ": " + describe(got) + (which.empty() ? "" : " — " + which);
     p.note = "projection on (x right, w up); dashed: w = |x|, the x planes; inside is above";
     return p.svg(w, h);
   }
@@ -923,17 +879,19 @@ std::array<std::array<double, 4>, 6> camera_planes(io::Args& f) {
   return planes;
 }
 
-class CullFrustumOp final : public ClipOp<CullFrustumOp> {
- public:
-  std::string name() const override { return "cull_frustum"; }
-  std::string summary() const override {
+struct CullFrustumSpec : ClipSpec {
+  using Answer = bool;  // culled
+  static constexpr std::size_t case_size = 34;
+  static constexpr auto tags = spec::tag_table(tags::false_cull, tags::non_finite);
+  std::string name() const { return "cull_frustum"; }
+  std::string summary() const {
     return "conservative frustum culling of a polygon, box or sphere: culled only when entirely outside one plane";
   }
-  json example_request() const override {
+  json example() const {
     return {{"sphere", {{"center", {0, 0, -5}}, {"radius", 1}}},
             {"frustum", {{"eye", {0, 0, 0}}, {"target", {0, 0, -1}}, {"up", {0, 1, 0}}, {"fov_y_degrees", 90}, {"aspect", 1}, {"near", 1}, {"far", 100}}}};
   }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     if (!req.input("frustum").is_object()) throw Error(ErrorCode::bad_argument, "frustum: expected {\"planes\": [...]} or a camera");
     io::Args& f = req.object("frustum");
     std::array<std::array<Rat, 4>, 6> planes;
@@ -965,9 +923,8 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
       object.push_back({io::parse_number(s.input("radius"), "sphere.radius")});
     }
     if (kind == 1 && object.size() != 2) throw Error(ErrorCode::wrong_arity, "box: expected [min, max]");
-    return with_kernel(kernel, [&](const auto& k) {
+    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
       using K = std::decay_t<decltype(k)>;
-      io::Converter<K> conv{k};
       auto plane = [&](int i) {
         return Plane3<typename K::FT>{{conv(planes[i][0]), conv(planes[i][1]), conv(planes[i][2])}, conv(planes[i][3])};
       };
@@ -983,15 +940,11 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
       } else {
         culled = cull_sphere(k, fr, {conv.point3(object[0]), conv(object[1][0])});
       }
-      json answer = {{"culled", culled}};
-      if (conv.inexact) answer["inexact_input"] = true;
-      return answer;
+      return answer_json(culled);
     });
   }
-  std::size_t case_size() const override { return 34; }
-  std::vector<std::string> families() const override { return {"random", "tangent", "near-tangent"}; }
-  std::vector<std::string> tags() const override { return {"false-cull", "non-finite"}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  std::vector<std::string> families() const { return {"random", "tangent", "near-tangent"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     c[0] = double(rng.uniform_int(0, 2));
     double* pl = c + 1;
     double* ob = c + 25;
@@ -1052,10 +1005,10 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
     scale_case(ob, 9, s);
     if (family == 2) gen::nudge(rng, ob, c[0] == 2 ? 4 : (c[0] == 1 ? 6 : 9));  // after scaling: stays a float
   }
-  json case_request(const double* c) const override {
+  json request(const double* c) const {
     json planes = json::array();
     for (int i = 0; i < 6; ++i) planes.push_back({{"normal", hex_point(c + 1 + 4 * i, 3)}, {"offset", hexfloat(c[4 + 4 * i])}});
-    json r = {{"op", name()}, {"frustum", {{"planes", planes}}}};
+    json r = {{"frustum", {{"planes", planes}}}};
     const double* ob = c + 25;
     const int kind = kind_of(c);
     if (kind == 0) r["polygon"] = hex_points(ob, 3, 3);
@@ -1065,7 +1018,7 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
   }
   static int kind_of(const double* c) { return c[0] >= 1.5 ? 2 : (c[0] >= 0.5 ? 1 : 0); }
   template <class K>
-  static bool run(const K& k, const double* c) {
+  bool run(const K& k, const double* c) const {
     using FT = typename K::FT;
     using P = Point3<FT>;
     auto plane = [&](int i) {
@@ -1082,28 +1035,17 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
       default: return cull_sphere(k, fr, {pt(0), k.number(ob[3])});
     }
   }
-  // libFuzzer: the exact kernel against the independent reference first (differential()
-  // under exact compares the exact kernel with itself), then the shared checks.
-  int check_invariants(const double* c) const override {
-    if (const auto v = cull_frustum_reference_violation(c)) {
-      std::fprintf(stderr, "sightline invariant violated: %s under exact on %s: %s\n", name().c_str(), case_request(c).dump().c_str(),
-                   v->c_str());
-      std::abort();
-    }
-    return ClipOpBase::check_invariants(c);
+  json answer_json(bool culled) const { return {{"culled", culled}}; }
+  bool parse_answer(const json& a) const {
+    const json& v = spec::answer_member(a, "culled");
+    if (!v.is_boolean()) throw Error(ErrorCode::bad_argument, "answer: \"culled\" must be true or false");
+    return v.get<bool>();
   }
-  template <class K>
-  std::uint32_t compare(const K& k, const double* c) const {
-    const auto exact = exact_reference<CullFrustumOp>(c, case_size(), [&] { return run(ExactKernel{}, c); });
-    if (!exact) return 0;
-    const auto got = attempt([&] { return run(k, c); });
-    if (!got) return 2;
-    return *got && !*exact ? 1 : 0;
-  }
-  template <class K>
-  std::string draw(const K& k, const double* c, int w, int h) const {
-    const auto exact = attempt([&] { return run(ExactKernel{}, c); });
-    const auto got = attempt([&] { return run(k, c); });
+  std::uint32_t judge(const double*, bool got, bool exact) const { return got && !exact ? tags.bit(tags::false_cull) : 0; }
+  // libFuzzer: the exact kernel against the independent reference (differential() under
+  // exact compares the exact kernel with itself).
+  std::optional<std::string> invariant_violation(const double* c) const { return cull_frustum_reference_violation(c); }
+  std::string picture(const double* c, const std::optional<bool>& got, const std::optional<bool>& exact, const std::string& kernel, int w, int h) const {
     const char* kinds[] = {"triangle", "box", "sphere"};
     auto word = [](const std::optional<bool>& b) { return !b ? std::string("no answer") : (*b ? std::string("culled") : std::string("kept")); };
     std::string s = svg::open(w, h) + svg::rect(0, 0, w, h, "#fbfbf8", "#ddd");
@@ -1113,7 +1055,7 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
     const double cy = exact && *exact ? y0 + 40 : y0 + 26;
     s += "<circle cx=\"" + svg::num(w / 2.0) + "\" cy=\"" + svg::num(cy) + "\" r=\"26\" fill=\"#2da44e33\" stroke=\"#2da44e\"/>";
     s += svg::text(6, 14, std::string("exact: ") + kinds[kind_of(c)] + " " + word(exact), 11, "#2da44e");
-    s += svg::text(6, 28, k.name() + ": " + word(got), 11, "#d1242f");
+    s += svg::text(6, 28, kernel + ": " + word(got), 11, "#d1242f");
     s += svg::text(6, h - 6, "schematic: the object touches or crosses the plane", 9, "#777");
     return s + svg::close();
   }
@@ -1122,14 +1064,27 @@ class CullFrustumOp final : public ClipOp<CullFrustumOp> {
 // ---- backface -------------------------------------------------------------------------------
 // Case: a planar quad (12) and the eye (3).
 
-class BackfaceOp final : public ClipOp<BackfaceOp> {
- public:
-  std::string name() const override { return "backface"; }
-  std::string summary() const override {
+// The answer under the four choices of the plane's vertex (the case asks for vertex 0:
+// eval answers {"side": facings[0]}).
+using Facings = std::array<Facing, 4>;
+
+Facing parse_facing(const json& v) {
+  for (const Facing f : {Facing::front, Facing::back, Facing::contour})
+    if (v.is_string() && v.get<std::string>() == to_string(f)) return f;
+  throw Error(ErrorCode::bad_argument, "answer: \"side\" must be front, back or contour");
+}
+
+struct BackfaceSpec : ClipSpec {
+  using Answer = Facings;
+  static constexpr std::size_t case_size = 15;
+  static constexpr auto tags =
+      spec::tag_table(tags::backface_vertex_dependent, tags::sign_flip, tags::false_zero, tags::false_nonzero, tags::non_finite);
+  std::string name() const { return "backface"; }
+  std::string summary() const {
     return "front, back or contour of a planar polygon seen from an eye, tested against the plane through a chosen vertex";
   }
-  json example_request() const override { return {{"polygon", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}}, {"eye", {0, 0, 5}}, {"vertex", 2}}; }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  json example() const { return {{"polygon", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}}, {"eye", {0, 0, 5}}, {"vertex", 2}}; }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const auto poly = parse_polygon(req.input("polygon"), 3, "polygon", 3);
     const auto eye = io::parse_coordinates(req.input("eye"), 3, "eye");
     const auto vertex = static_cast<std::size_t>(req.integer("vertex", 0, 0, static_cast<long long>(poly.size()) - 1));
@@ -1140,20 +1095,15 @@ class BackfaceOp final : public ClipOp<BackfaceOp> {
       for (const auto& p : poly) pts.push_back(conv.point3(p));
       check_planar_polygon(ExactKernel{}, pts);
     }
-    return with_kernel(kernel, [&](const auto& k) {
+    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
       using K = std::decay_t<decltype(k)>;
-      io::Converter<K> conv{k};
       std::vector<Point3<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(conv.point3(p));
-      json answer = {{"side", to_string(backface(k, pts, conv.point3(eye), vertex))}};
-      if (conv.inexact) answer["inexact_input"] = true;
-      return answer;
+      return json{{"side", to_string(backface(k, pts, conv.point3(eye), vertex))}};
     });
   }
-  std::size_t case_size() const override { return 15; }
-  std::vector<std::string> families() const override { return {"random", "contour", "near-contour"}; }
-  std::vector<std::string> tags() const override { return {"backface-vertex-dependent", "sign-flip", "false-zero", "false-nonzero", "non-finite"}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  std::vector<std::string> families() const { return {"random", "contour", "near-contour"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     // Five coplanar points (float grid or multi-scale, gen::coplanar_triangles); four make a
     // quad ordered by angle in the xy projection (the plane is z = ax + by + c, so the
     // projection is one to one and the quad is simple), the fifth is the eye for contour.
@@ -1172,11 +1122,13 @@ class BackfaceOp final : public ClipOp<BackfaceOp> {
       if (family == 2) gen::nudge(rng, c + 12, 3);
     }
   }
-  json case_request(const double* c) const override {
-    return {{"op", name()}, {"polygon", hex_points(c, 4, 3)}, {"eye", hex_point(c + 12, 3)}, {"vertex", 0}};
-  }
+  json request(const double* c) const { return {{"polygon", hex_points(c, 4, 3)}, {"eye", hex_point(c + 12, 3)}, {"vertex", 0}}; }
+  // Under the exact kernel (the reference) an input that is not planar is rejected, as
+  // eval rejects it whatever kernel answers: no kernel is blamed for it.
   template <class K>
-  static std::array<Facing, 4> run(const K& k, const double* c) {
+  Facings run(const K& k, const double* c) const {
+    if constexpr (std::is_same_v<K, ExactKernel>)
+      if (!valid(c)) throw Error(ErrorCode::degenerate, "backface: the polygon is not planar");
     using P = Point3<typename K::FT>;
     std::vector<P> pts;
     for (int i = 0; i < 4; ++i) pts.push_back({k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])});
@@ -1192,36 +1144,35 @@ class BackfaceOp final : public ClipOp<BackfaceOp> {
            })
         .has_value();
   }
-  template <class K>
-  std::uint32_t compare(const K& k, const double* c) const {
-    const auto ref = exact_reference<BackfaceOp>(c, case_size(), [&] { return valid(c) ? std::optional(run(ExactKernel{}, c)) : std::nullopt; });
-    if (!ref || !*ref) return 0;
-    const auto& exact = **ref;
-    const auto got = attempt([&] { return run(k, c); });
-    if (!got) return 16;
+  json answer_json(const Facings& f) const { return {{"side", to_string(f[0])}}; }
+  // One answer names one vertex's side: as if every vertex gave it (vertex dependence
+  // shows only in the campaign's own kernels, which answer for all four).
+  Facings parse_answer(const json& a) const {
+    const Facing f = parse_facing(spec::answer_member(a, "side"));
+    return {f, f, f, f};
+  }
+  std::uint32_t judge(const double*, const Facings& got, const Facings& exact) const {
     std::uint32_t m = 0;
     for (int i = 1; i < 4; ++i)
-      if ((*got)[i] != (*got)[0]) m |= 1;
-    const Facing g = (*got)[0], e = exact[0];
-    if (g != e) m |= e == Facing::contour ? 8 : (g == Facing::contour ? 4 : 2);
+      if (got[i] != got[0]) m |= tags.bit(tags::backface_vertex_dependent);
+    const Facing g = got[0], e = exact[0];
+    if (g != e) m |= e == Facing::contour ? tags.bit(tags::false_nonzero) : (g == Facing::contour ? tags.bit(tags::false_zero) : tags.bit(tags::sign_flip));
     return m;
   }
-  template <class K>
-  std::string draw(const K& k, const double* c, int w, int h) const {
+  std::string picture(const double* c, const std::optional<Facings>& got, const std::optional<Facings>& exact, const std::string& kernel, int w,
+                      int h) const {
     ClipPicture p;
     // Projection along z (the quad's plane is z = ax + by + c), the eye marked.
     p.subject = project(c, 4, 3, 0, 1);
     p.mark = Pt{c[12], c[13]};
-    const auto exact = valid(c) ? std::optional(run(ExactKernel{}, c)) : std::nullopt;
-    const auto got = attempt([&] { return run(k, c); });
-    auto words = [](const std::optional<std::array<Facing, 4>>& f) {
+    auto words = [](const std::optional<Facings>& f) {
       if (!f) return std::string("no answer");
       std::string s;
       for (int i = 0; i < 4; ++i) s += (i ? ", " : "") + std::string("v") + std::to_string(i) + ": " + to_string((*f)[i]);
       return s;
     };
     p.exact_caption = "exact: " + words(exact);
-    p.kernel_caption = k.name() + ": " + words(got);
+    p.kernel_caption = kernel + ": " + words(got);
     p.note = "projection along z; blue: the polygon, ring: the eye";
     return p.svg(w, h);
   }
@@ -1256,7 +1207,7 @@ int sign_plus_root(const mpq_class& a, const mpq_class& r, const mpq_class& q) {
 std::optional<bool> cull_frustum_reference(const double* c) {
   auto q = [](double x) { return mpq_class(x); };
   const double* ob = c + 25;
-  const int kind = CullFrustumOp::kind_of(c);
+  const int kind = CullFrustumSpec::kind_of(c);
   if (kind == 1)
     for (int a = 0; a < 3; ++a)
       if (ob[a] > ob[3 + a]) return std::nullopt;  // min > max
@@ -1286,7 +1237,7 @@ std::optional<std::string> cull_frustum_reference_violation(const double* c) {
   std::optional<bool> got;
   std::string error;
   try {
-    got = CullFrustumOp::run(ExactKernel{}, c);
+    got = CullFrustumSpec{}.run(ExactKernel{}, c);
   } catch (const Error& e) {
     error = e.what();
   }
@@ -1298,12 +1249,12 @@ std::optional<std::string> cull_frustum_reference_violation(const double* c) {
 }
 
 void add_clip_ops(std::vector<OpPtr>& ops) {
-  ops.push_back(std::make_unique<Clip2dOp>());
-  ops.push_back(std::make_unique<ClipCrackOp>());
-  ops.push_back(std::make_unique<ClipNearOp>());
-  ops.push_back(std::make_unique<ClipFrustumOp>());
-  ops.push_back(std::make_unique<CullFrustumOp>());
-  ops.push_back(std::make_unique<BackfaceOp>());
+  ops.push_back(make_spec_op<Clip2dSpec>());
+  ops.push_back(make_spec_op<ClipCrackSpec>());
+  ops.push_back(make_spec_op<ClipNearSpec>());
+  ops.push_back(make_spec_op<ClipFrustumSpec>());
+  ops.push_back(make_spec_op<CullFrustumSpec>());
+  ops.push_back(make_spec_op<BackfaceSpec>());
 }
 
 }  // namespace sightline

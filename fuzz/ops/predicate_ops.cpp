@@ -1,5 +1,6 @@
-// The foundation's predicates as differential-oracle ops. Each predicate is described by a
-// small spec (layout, generators, eval arguments, picture); SignOp turns a spec into an Op.
+// The foundation's predicates as differential-oracle ops. Each predicate is a spec
+// (fuzz/engine/spec_op.hpp): layout, generators, eval arguments and picture of its own, and
+// the answer, judge and tags that every sign predicate shares (SignSpec).
 #include <sightline/fuzz/ops/predicate_ops.hpp>
 
 #include <array>
@@ -8,11 +9,9 @@
 #include <string>
 
 #include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/spec_op.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
-#include <sightline/fuzz/engine/with_kernel.hpp>
 #include <sightline/fuzz/generators.hpp>
-#include <sightline/fuzz/hexfloat.hpp>
-#include <sightline/fuzz/tags.hpp>
 
 using nlohmann::json;
 
@@ -20,25 +19,11 @@ namespace sightline {
 namespace {
 
 using gen::Family;
+using spec::hex_point;
 
 const std::vector<std::string> kFamilies = {"random", "degenerate", "near-degenerate"};
 Family family_of(std::size_t i) { return static_cast<Family>(i); }
 
-// Bits of the sign tags, in the order of SignOp::tags().
-enum : std::uint32_t { kSignFlip = 1u, kFalseZero = 2u, kFalseNonzero = 4u, kNonFinite = 8u };
-
-std::uint32_t compare_signs(Sign kernel, Sign exact) {
-  if (kernel == exact) return 0;
-  if (exact == Sign::zero) return kFalseNonzero;
-  if (kernel == Sign::zero) return kFalseZero;
-  return kSignFlip;
-}
-
-json hex_point(const double* c, std::size_t dim) {
-  json p = json::array();
-  for (std::size_t i = 0; i < dim; ++i) p.push_back(hexfloat(c[i]));
-  return p;
-}
 
 bool exactly_float(const mpq_class& q) {
   bool inexact = true;
@@ -172,12 +157,57 @@ std::string sqdist_picture(const double*, const Verdict& v, int w, int h) {
 
 // --- Specs ---------------------------------------------------------------------------------
 
-struct Orient2dSpec {
-  static constexpr const char* name = "orient2d";
-  static constexpr const char* summary = "sign of det[q - p, r - p]: 1 when p, q, r turn counter-clockwise";
+// What every sign predicate shares: its answer is {KEY: -1 | 0 | 1}, judged against the
+// reference's sign (filtered, which decides exactly; exact for filtered itself). Self
+// provides kName, kSummary, key, case_size, make (the generator), run, sign (eval),
+// request, example and draw.
+template <class Self>
+struct SignSpec {
+  using Answer = Sign;
+  static constexpr auto tags = spec::tag_table(tags::sign_flip, tags::false_zero, tags::false_nonzero, tags::non_finite);
+
+  std::string name() const { return Self::kName; }
+  std::string summary() const { return Self::kSummary; }
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = "Predicates";
+    m.cost = Op::Cost::predicate;
+    m.answers_are_predicates = true;
+    m.reference = spec::Reference::kernel_reference;
+    return m;
+  }
+  std::vector<std::string> families() const { return kFamilies; }
+  void generate(std::size_t family, Rng& rng, double* c) const { Self::make(family_of(family), rng, c); }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    return spec::evaluate(kernel, [&](const auto&, auto& conv) { return answer_json(Self::sign(req, conv)); });
+  }
+
+  json answer_json(Sign s) const { return {{Self::key, to_int(s)}}; }
+  Sign parse_answer(const json& answer) const {
+    const json& v = spec::answer_member(answer, Self::key);
+    if (!v.is_number_integer() || v.get<long long>() < -1 || v.get<long long>() > 1)
+      throw Error(ErrorCode::bad_argument, std::string("answer: \"") + Self::key + "\" must be -1, 0 or 1");
+    return static_cast<Sign>(v.get<int>());
+  }
+  std::uint32_t judge(const double*, Sign got, Sign exact) const {
+    if (got == exact) return 0;
+    if (exact == Sign::zero) return tags.bit(tags::false_nonzero);
+    if (got == Sign::zero) return tags.bit(tags::false_zero);
+    return tags.bit(tags::sign_flip);
+  }
+  std::string picture(const double* c, const std::optional<Sign>& got, const std::optional<Sign>& exact, const std::string& kernel, int w,
+                      int h) const {
+    if (!exact) return {};
+    return Self::draw(c, Verdict{*exact, got, kernel}, w, h);
+  }
+};
+
+struct Orient2dSpec : SignSpec<Orient2dSpec> {
+  static constexpr const char* kName = "orient2d";
+  static constexpr const char* kSummary = "sign of det[q - p, r - p]: 1 when p, q, r turn counter-clockwise";
   static constexpr const char* key = "sign";
-  static constexpr std::size_t size = 6;
-  static void generate(Family f, Rng& rng, double* c) {
+  static constexpr std::size_t case_size = 6;
+  static void make(Family f, Rng& rng, double* c) {
     const auto pts = gen::points2(rng, f);
     for (int i = 0; i < 3; ++i) c[2 * i] = pts[i].x, c[2 * i + 1] = pts[i].y;
   }
@@ -187,22 +217,22 @@ struct Orient2dSpec {
     return k.orient2d(P{k.number(c[0]), k.number(c[1])}, P{k.number(c[2]), k.number(c[3])}, P{k.number(c[4]), k.number(c[5])});
   }
   template <class K>
-  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+  static Sign sign(io::Args& req, io::Converter<K>& conv) {
     const auto pts = io::parse_points(req.input("points"), 3, 2, "points");
     return conv.k.orient2d(conv.point2(pts[0]), conv.point2(pts[1]), conv.point2(pts[2]));
   }
   static json request(const double* c) { return {{"points", json::array({hex_point(c, 2), hex_point(c + 2, 2), hex_point(c + 4, 2)})}}; }
   static json example() { return {{"points", json::array({{0, 0}, {1, 0}, {0, 1}})}}; }
-  static std::string picture(const double* c, const Verdict& v, int w, int h) { return orient2d_picture(c, v, w, h); }
+  static std::string draw(const double* c, const Verdict& v, int w, int h) { return orient2d_picture(c, v, w, h); }
 };
 
-struct Orient3dSpec {
-  static constexpr const char* name = "orient3d";
-  static constexpr const char* summary =
+struct Orient3dSpec : SignSpec<Orient3dSpec> {
+  static constexpr const char* kName = "orient3d";
+  static constexpr const char* kSummary =
       "sign of det[q - p, r - p, s - p]: 1 when s is on the side of plane pqr from which p, q, r appear counter-clockwise";
   static constexpr const char* key = "sign";
-  static constexpr std::size_t size = 12;
-  static void generate(Family f, Rng& rng, double* c) {
+  static constexpr std::size_t case_size = 12;
+  static void make(Family f, Rng& rng, double* c) {
     const auto pts = gen::points3(rng, f);
     for (int i = 0; i < 4; ++i) c[3 * i] = pts[i].x, c[3 * i + 1] = pts[i].y, c[3 * i + 2] = pts[i].z;
   }
@@ -213,7 +243,7 @@ struct Orient3dSpec {
     return k.orient3d(pt(0), pt(1), pt(2), pt(3));
   }
   template <class K>
-  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+  static Sign sign(io::Args& req, io::Converter<K>& conv) {
     const auto pts = io::parse_points(req.input("points"), 4, 3, "points");
     return conv.k.orient3d(conv.point3(pts[0]), conv.point3(pts[1]), conv.point3(pts[2]), conv.point3(pts[3]));
   }
@@ -221,18 +251,18 @@ struct Orient3dSpec {
     return {{"points", json::array({hex_point(c, 3), hex_point(c + 3, 3), hex_point(c + 6, 3), hex_point(c + 9, 3)})}};
   }
   static json example() { return {{"points", json::array({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}})}}; }
-  static std::string picture(const double* c, const Verdict& v, int w, int h) { return orient3d_picture(c, v, w, h); }
+  static std::string draw(const double* c, const Verdict& v, int w, int h) { return orient3d_picture(c, v, w, h); }
 };
 
 // side_of_plane with the plane as normal and offset: the case is (nx, ny, nz, d, sx, sy, sz).
 // Eval also takes the plane through three points (then it is orient3d).
-struct SideOfPlaneSpec {
-  static constexpr const char* name = "side_of_plane";
-  static constexpr const char* summary = "sign of n . s + d: 1 on the side the normal points to (or the plane through three points)";
+struct SideOfPlaneSpec : SignSpec<SideOfPlaneSpec> {
+  static constexpr const char* kName = "side_of_plane";
+  static constexpr const char* kSummary = "sign of n . s + d: 1 on the side the normal points to (or the plane through three points)";
   static constexpr const char* key = "side";
-  static constexpr std::size_t size = 7;
-  static void generate(Family f, Rng& rng, double* c) {
-    if (f == Family::random) return gen::uniform_coordinates(rng, c, size);
+  static constexpr std::size_t case_size = 7;
+  static void make(Family f, Rng& rng, double* c) {
+    if (f == Family::random) return gen::uniform_coordinates(rng, c, case_size);
     for (;;) {  // s on a multi-scale or grid configuration, n small integers, d = -(n . s) when that is a float
       const auto s = gen::points3(rng, Family::degenerate, false)[0];
       const double n[3] = {double(rng.uniform_int(-31, 31)), double(rng.uniform_int(-31, 31)), double(rng.uniform_int(-31, 31))};
@@ -252,7 +282,7 @@ struct SideOfPlaneSpec {
     return k.side_of_plane(plane, Point3<typename K::FT>{k.number(c[4]), k.number(c[5]), k.number(c[6])});
   }
   template <class K>
-  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+  static Sign sign(io::Args& req, io::Converter<K>& conv) {
     if (!req.input("plane").is_object())
       throw Error(ErrorCode::bad_argument, "plane: expected {\"points\": [p, q, r]} or {\"normal\": [a, b, c], \"offset\": d}");
     io::Args& plane = req.object("plane");
@@ -269,17 +299,17 @@ struct SideOfPlaneSpec {
     return {{"plane", {{"normal", hex_point(c, 3)}, {"offset", hexfloat(c[3])}}}, {"point", hex_point(c + 4, 3)}};
   }
   static json example() { return {{"plane", {{"normal", {0, 0, 1}}, {"offset", -1}}}, {"point", {0, 0, 2}}}; }
-  static std::string picture(const double* c, const Verdict& v, int w, int h) { return plane_picture(c, v, w, h); }
+  static std::string draw(const double* c, const Verdict& v, int w, int h) { return plane_picture(c, v, w, h); }
 };
 
 // dot_sign in 3D: the case is (ax, ay, az, bx, by, bz).
-struct DotSignSpec {
-  static constexpr const char* name = "dot_sign";
-  static constexpr const char* summary = "sign of a . b: 1 when the angle between a and b is acute, 0 when they are orthogonal";
+struct DotSignSpec : SignSpec<DotSignSpec> {
+  static constexpr const char* kName = "dot_sign";
+  static constexpr const char* kSummary = "sign of a . b: 1 when the angle between a and b is acute, 0 when they are orthogonal";
   static constexpr const char* key = "sign";
-  static constexpr std::size_t size = 6;
-  static void generate(Family f, Rng& rng, double* c) {
-    if (f == Family::random) return gen::uniform_coordinates(rng, c, size);
+  static constexpr std::size_t case_size = 6;
+  static void make(Family f, Rng& rng, double* c) {
+    if (f == Family::random) return gen::uniform_coordinates(rng, c, case_size);
     for (;;) {
       const auto a = gen::points3(rng, Family::degenerate, false)[0];
       const double sa = gen::random_scale(rng), sb = gen::random_scale(rng);
@@ -305,7 +335,7 @@ struct DotSignSpec {
     return k.dot_sign(V{k.number(c[0]), k.number(c[1]), k.number(c[2])}, V{k.number(c[3]), k.number(c[4]), k.number(c[5])});
   }
   template <class K>
-  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+  static Sign sign(io::Args& req, io::Converter<K>& conv) {
     const json& a = req.input("a");
     const std::size_t dim = a.is_array() && a.size() == 2 ? 2 : 3;
     const auto av = io::parse_coordinates(a, dim, "a");
@@ -315,17 +345,17 @@ struct DotSignSpec {
   }
   static json request(const double* c) { return {{"a", hex_point(c, 3)}, {"b", hex_point(c + 3, 3)}}; }
   static json example() { return {{"a", {1, 2, 0}}, {"b", {-2, 1, 5}}}; }
-  static std::string picture(const double* c, const Verdict& v, int w, int h) { return dot_picture(c, v, w, h); }
+  static std::string draw(const double* c, const Verdict& v, int w, int h) { return dot_picture(c, v, w, h); }
 };
 
 // compare_squared_distance in 3D: the case is (p, q, r).
-struct CompareSquaredDistanceSpec {
-  static constexpr const char* name = "compare_squared_distance";
-  static constexpr const char* summary = "sign of |p - q|^2 - |p - r|^2: -1 when q is closer to p than r is";
+struct CompareSquaredDistanceSpec : SignSpec<CompareSquaredDistanceSpec> {
+  static constexpr const char* kName = "compare_squared_distance";
+  static constexpr const char* kSummary = "sign of |p - q|^2 - |p - r|^2: -1 when q is closer to p than r is";
   static constexpr const char* key = "sign";
-  static constexpr std::size_t size = 9;
-  static void generate(Family f, Rng& rng, double* c) {
-    if (f == Family::random) return gen::uniform_coordinates(rng, c, size);
+  static constexpr std::size_t case_size = 9;
+  static void make(Family f, Rng& rng, double* c) {
+    if (f == Family::random) return gen::uniform_coordinates(rng, c, case_size);
     for (;;) {  // r = p + sigma(q - p), sigma a signed permutation of the axes: equidistant exactly
       const auto pts = gen::points3(rng, Family::degenerate, false);
       const auto& p = pts[0];
@@ -356,7 +386,7 @@ struct CompareSquaredDistanceSpec {
     return k.compare_squared_distance(pt(0), pt(1), pt(2));
   }
   template <class K>
-  static Sign eval(io::Args& req, io::Converter<K>& conv) {
+  static Sign sign(io::Args& req, io::Converter<K>& conv) {
     const json& p = req.input("p");
     const std::size_t dim = p.is_array() && p.size() == 2 ? 2 : 3;
     const auto pv = io::parse_coordinates(p, dim, "p");
@@ -367,84 +397,17 @@ struct CompareSquaredDistanceSpec {
   }
   static json request(const double* c) { return {{"p", hex_point(c, 3)}, {"q", hex_point(c + 3, 3)}, {"r", hex_point(c + 6, 3)}}; }
   static json example() { return {{"p", {0, 0, 0}}, {"q", {1, 0, 0}}, {"r", {0, 2, 0}}}; }
-  static std::string picture(const double* c, const Verdict& v, int w, int h) { return sqdist_picture(c, v, w, h); }
-};
-
-// --- The op ----------------------------------------------------------------------------------
-
-template <class Spec>
-class SignOp final : public Op {
- public:
-  std::string name() const override { return Spec::name; }
-  std::string summary() const override { return Spec::summary; }
-  std::string section() const override { return "Predicates"; }
-  Cost case_cost() const override { return Cost::predicate; }
-  bool answers_are_predicates() const override { return true; }
-  KernelSpec reference(const KernelSpec& kernel) const override { return kernel.reference(); }
-
-  json eval(io::Args& request, const KernelSpec& kernel) const override {
-    return with_kernel(kernel, [&](const auto& k) {
-      io::Converter<std::decay_t<decltype(k)>> conv{k};
-      const Sign s = Spec::eval(request, conv);
-      json answer = {{Spec::key, to_int(s)}};
-      if (conv.inexact) answer["inexact_input"] = true;
-      return answer;
-    });
-  }
-  json example_request() const override { return Spec::example(); }
-
-  std::size_t case_size() const override { return Spec::size; }
-  std::vector<std::string> families() const override { return kFamilies; }
-  std::vector<std::string> tags() const override {
-    return {std::string(tags::sign_flip.id), std::string(tags::false_zero.id), std::string(tags::false_nonzero.id),
-            std::string(tags::non_finite.id)};
-  }
-  void generate(std::size_t family, Rng& rng, double* out) const override { Spec::generate(family_of(family), rng, out); }
-
-  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    const bool against_exact = kernel.reference().family == KernelFamily::exact;
-    with_kernel(kernel, [&](const auto& k) {
-      if (against_exact) compare(k, ExactKernel{}, cases, n, masks);
-      else compare(k, FilteredKernel{}, cases, n, masks);
-    });
-  }
-  json case_request(const double* c) const override {
-    json r = Spec::request(c);
-    r["op"] = Spec::name;
-    return r;
-  }
-  std::string picture(const double* c, const KernelSpec& kernel, int w, int h) const override {
-    Verdict v{Spec::run(FilteredKernel{}, c), std::nullopt, kernel.name()};
-    try {
-      v.answer = with_kernel(kernel, [&](const auto& k) { return Spec::run(k, c); });
-    } catch (const Error&) {
-    }
-    return Spec::picture(c, v, w, h);
-  }
-
- private:
-  template <class K, class R>
-  static void compare(const K& k, const R& reference, const double* cases, std::size_t n, std::uint32_t* masks) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const double* c = cases + i * Spec::size;
-      const Sign exact = Spec::run(reference, c);
-      try {
-        masks[i] = compare_signs(Spec::run(k, c), exact);
-      } catch (const Error&) {
-        masks[i] = kNonFinite;  // the kernel had no answer (overflow, or the input does not fit its type)
-      }
-    }
-  }
+  static std::string draw(const double* c, const Verdict& v, int w, int h) { return sqdist_picture(c, v, w, h); }
 };
 
 }  // namespace
 
 void add_predicate_ops(std::vector<OpPtr>& ops) {
-  ops.push_back(std::make_unique<SignOp<Orient2dSpec>>());
-  ops.push_back(std::make_unique<SignOp<Orient3dSpec>>());
-  ops.push_back(std::make_unique<SignOp<SideOfPlaneSpec>>());
-  ops.push_back(std::make_unique<SignOp<DotSignSpec>>());
-  ops.push_back(std::make_unique<SignOp<CompareSquaredDistanceSpec>>());
+  ops.push_back(make_spec_op<Orient2dSpec>());
+  ops.push_back(make_spec_op<Orient3dSpec>());
+  ops.push_back(make_spec_op<SideOfPlaneSpec>());
+  ops.push_back(make_spec_op<DotSignSpec>());
+  ops.push_back(make_spec_op<CompareSquaredDistanceSpec>());
 }
 
 }  // namespace sightline

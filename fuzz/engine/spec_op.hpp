@@ -1,0 +1,309 @@
+// One shape for every op of the differential oracle: an op is written as a *spec* (a plain
+// struct: what it is, how its cases are made, how it runs under a kernel, how an answer is
+// judged against the exact one, how a case is drawn) and SpecOp<Spec> turns it into the
+// engine's Op. The adapter owns what every op needs alike: kernel dispatch, the exact
+// reference (cached per thread for ops costlier than a predicate), kernel errors as tags,
+// tag bits from the spec's constexpr table, the libFuzzer invariants and the JSON judge.
+//
+// A spec provides (docs/engine.md, "Writing an op"):
+//   std::string name() const; std::string summary() const; spec::Metadata metadata() const;
+//   static constexpr auto tags = spec::tag_table(tags::..., ...);   // bits in this order
+//   std::vector<std::string> families() const;
+//   static constexpr std::size_t case_size;
+//   void generate(std::size_t family, Rng&, double* out) const;
+//   nlohmann::json request(const double* c) const;   // the eval request, without "op"
+//   nlohmann::json example() const;                  // a documented request, without "op"
+//   nlohmann::json eval(io::Args&, const KernelSpec&) const;  // spec::evaluate dispatches
+//   using Answer = ...;                               // what run() returns: eval's answer
+//   template <Kernel K> Answer run(const K&, const double* c) const;  // may throw Error
+//   nlohmann::json answer_json(const Answer&) const;  // the answer as eval writes it
+//   Answer parse_answer(const nlohmann::json&) const; // and back (external subjects)
+//   std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const;
+// and optionally:
+//   std::uint32_t error_mask(const Error&) const;     // default: the non-finite tag
+//   std::optional<std::string> invariant_violation(const double* c) const;  // libFuzzer
+//   std::string picture(const double* c, const std::optional<Answer>& got,
+//                       const std::optional<Answer>& exact, const std::string& kernel,
+//                       int w, int h) const;
+//
+// The judge works on answers, the values eval returns: the campaign's fast path hands it
+// the answers of run() directly, and judge_answer() parses the JSON an external subject
+// returns into the same Answer first, so both are judged by one function.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/engine/with_kernel.hpp>
+#include <sightline/fuzz/hexfloat.hpp>
+#include <sightline/fuzz/tags.hpp>
+#include <sightline/predicates/error.hpp>
+
+namespace sightline::spec {
+
+// The failure tags an op can return, in bit order. A tag is named by its identifier
+// (tags::lost_area), never by its position: bit() finds it at compile time, and naming a
+// tag the table does not hold is a compile error.
+template <std::size_t N>
+struct TagTable {
+  std::array<tags::TagInfo, N> list;
+  static constexpr std::size_t size() { return N; }
+  constexpr bool contains(const tags::TagInfo& t) const {
+    for (const auto& x : list)
+      if (x.id == t.id) return true;
+    return false;
+  }
+  consteval std::uint32_t bit(const tags::TagInfo& t) const {
+    for (std::size_t i = 0; i < N; ++i)
+      if (list[i].id == t.id) return 1u << i;
+    throw std::logic_error("tag not in the op's table");
+  }
+  std::vector<std::string> ids() const {
+    std::vector<std::string> v;
+    for (const auto& x : list) v.emplace_back(x.id);
+    return v;
+  }
+};
+template <class... T>
+constexpr TagTable<sizeof...(T)> tag_table(const T&... t) {
+  static_assert(sizeof...(T) <= 32, "a tag mask holds at most 32 tags");
+  return {{t...}};
+}
+
+// Which kernel's answer counts as the exact one next to a kernel's.
+enum class Reference {
+  exact,             // the exact kernel: answers with constructions (clipped polygons, hits)
+  kernel_reference,  // KernelSpec::reference(): predicates, which `filtered` decides exactly
+};
+
+// What campaigns, the report and tests may rely on (Op's metadata, docs/engine.md).
+struct Metadata {
+  const char* section = "";
+  Op::Cost cost = Op::Cost::construction;
+  bool answers_are_predicates = false;
+  bool exact_under_exact_kernels = true;
+  bool exact_in_every_kernel = false;
+  bool float_fails_on_its_families = true;  // read only when !exact_in_every_kernel
+  Reference reference = Reference::exact;
+};
+
+// A point or a list of points of a case as hex-float strings (bit-exact requests).
+inline nlohmann::json hex_point(const double* c, std::size_t dim) {
+  nlohmann::json p = nlohmann::json::array();
+  for (std::size_t i = 0; i < dim; ++i) p.push_back(hexfloat(c[i]));
+  return p;
+}
+inline nlohmann::json hex_points(const double* c, std::size_t count, std::size_t dim) {
+  nlohmann::json a = nlohmann::json::array();
+  for (std::size_t i = 0; i < count; ++i) a.push_back(hex_point(c + i * dim, dim));
+  return a;
+}
+
+// Runs f, returning nullopt when it threw a sightline::Error (the kernel had no answer).
+template <class F>
+auto attempt(F&& f) -> std::optional<decltype(f())> {
+  try {
+    return f();
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
+// Eval under the kernel a KernelSpec names: f(k, conv) builds the answer from the
+// arguments converted by `conv`; an inexact conversion is recorded as "inexact_input".
+template <class F>
+nlohmann::json evaluate(const KernelSpec& kernel, F&& f) {
+  return with_kernel(kernel, [&](const auto& k) {
+    using K = std::decay_t<decltype(k)>;
+    io::Converter<K> conv{k};
+    nlohmann::json answer = f(k, conv);
+    if (conv.inexact) answer["inexact_input"] = true;
+    return answer;
+  });
+}
+
+// The error code an answer names ({"error": "non_finite_result"}); internal when unknown.
+inline ErrorCode error_code_named(std::string_view name) {
+  for (int c = 0; c <= static_cast<int>(ErrorCode::internal); ++c)
+    if (to_string(static_cast<ErrorCode>(c)) == name) return static_cast<ErrorCode>(c);
+  return ErrorCode::internal;
+}
+
+// A required member of an answer, for parse_answer (Error(bad_argument) when absent).
+inline const nlohmann::json& answer_member(const nlohmann::json& answer, std::string_view key) {
+  if (!answer.is_object() || !answer.contains(key))
+    throw Error(ErrorCode::bad_argument, "answer: missing \"" + std::string(key) + "\"");
+  return answer.at(std::string(key));
+}
+
+}  // namespace sightline::spec
+
+namespace sightline {
+
+template <class Spec>
+class SpecOp final : public Op {
+ public:
+  using Answer = typename Spec::Answer;
+  static constexpr auto& kTags = Spec::tags;
+
+  explicit SpecOp(Spec spec = {}) : spec_(std::move(spec)), meta_(spec_.metadata()) {}
+
+  std::string name() const override { return spec_.name(); }
+  std::string summary() const override { return spec_.summary(); }
+  std::string section() const override { return meta_.section; }
+  Cost case_cost() const override { return meta_.cost; }
+  bool answers_are_predicates() const override { return meta_.answers_are_predicates; }
+  bool exact_under_exact_kernels() const override { return meta_.exact_under_exact_kernels; }
+  bool exact_in_every_kernel() const override { return meta_.exact_in_every_kernel; }
+  bool float_fails_on_its_families() const override {
+    return !meta_.exact_in_every_kernel && meta_.float_fails_on_its_families;
+  }
+  KernelSpec reference(const KernelSpec& kernel) const override {
+    return meta_.reference == spec::Reference::kernel_reference ? kernel.reference() : KernelSpec{KernelFamily::exact, 0};
+  }
+
+  nlohmann::json eval(io::Args& args, const KernelSpec& kernel) const override { return spec_.eval(args, kernel); }
+  nlohmann::json example_request() const override { return spec_.example(); }
+
+  std::size_t case_size() const override { return Spec::case_size; }
+  std::vector<std::string> families() const override { return spec_.families(); }
+  std::vector<std::string> tags() const override { return kTags.ids(); }
+  void generate(std::size_t family, Rng& rng, double* out) const override { spec_.generate(family, rng, out); }
+  nlohmann::json case_request(const double* c) const override {
+    nlohmann::json r = spec_.request(c);
+    r["op"] = spec_.name();
+    return r;
+  }
+
+  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
+    const KernelSpec ref = reference(kernel);
+    with_kernel(kernel, [&](const auto& k) {
+      for (std::size_t i = 0; i < n; ++i) masks[i] = judge_kernel(k, ref, cases + i * Spec::case_size);
+    });
+  }
+
+  std::uint32_t judge_answer(const double* c, const nlohmann::json& answer, const nlohmann::json& exact) const override {
+    if (exact.is_object() && exact.contains("error")) return 0;  // the case is invalid input
+    if (answer.is_object() && answer.contains("error")) {
+      const auto& e = answer["error"];
+      return error_mask(Error(spec::error_code_named(e.is_string() ? e.get<std::string>() : std::string()), "answer"));
+    }
+    return spec_.judge(c, spec_.parse_answer(answer), spec_.parse_answer(exact));
+  }
+
+  std::string picture(const double* c, const KernelSpec& kernel, int w, int h) const override {
+    if constexpr (requires { spec_.picture(c, std::optional<Answer>{}, std::optional<Answer>{}, std::string{}, w, h); }) {
+      const auto exact = spec::attempt([&] { return run(reference(kernel), c); });
+      const auto got = spec::attempt([&] { return run(kernel, c); });
+      return spec_.picture(c, got, exact, kernel.name(), w, h);
+    } else {
+      (void)c, (void)kernel, (void)w, (void)h;
+      return {};
+    }
+  }
+
+  // libFuzzer: the spec's own invariant first (an independent reference, where it has
+  // one), then the kernels whose answers must equal the reference's (filtered and
+  // cgal-epick for predicates; exact and cgal-epeck for constructions, unless the op is a
+  // heuristic), then the inexact kernels, counted.
+  int check_invariants(const double* c) const override {
+    if constexpr (requires { spec_.invariant_violation(c); }) {
+      if (const auto v = spec_.invariant_violation(c)) abort_on(c, "the exact kernel", *v);
+    }
+    std::vector<KernelFamily> must, counted{KernelFamily::float_, KernelFamily::double_};
+    if (meta_.answers_are_predicates) must = {KernelFamily::filtered, KernelFamily::cgal_epick};
+    else {
+      if (meta_.exact_under_exact_kernels) must = {KernelFamily::exact, KernelFamily::cgal_epeck};
+      counted.push_back(KernelFamily::filtered);
+    }
+    for (const auto k : must) {
+      std::uint32_t mask = 0;
+      differential(KernelSpec{k, 0}, c, 1, &mask);
+      if (mask != 0) abort_on(c, KernelSpec{k, 0}.name(), "disagrees with " + reference(KernelSpec{k, 0}).name());
+    }
+    int disagreements = 0;
+    for (const auto k : counted) {
+      std::uint32_t mask = 0;
+      differential(KernelSpec{k, 0}, c, 1, &mask);
+      disagreements += mask != 0;
+    }
+    return disagreements;
+  }
+
+  const Spec& spec() const { return spec_; }
+
+ private:
+  Answer run(const KernelSpec& kernel, const double* c) const {
+    return with_kernel(kernel, [&](const auto& k) { return spec_.run(k, c); });
+  }
+
+  std::uint32_t error_mask(const Error& e) const {
+    if constexpr (requires { spec_.error_mask(e); }) return spec_.error_mask(e);
+    else return kTags.bit(tags::non_finite);
+  }
+
+  // The reference's answer, or nullopt when it rejects the case (invalid input, which no
+  // kernel is blamed for: a shrunk case may no longer be valid).
+  std::optional<Answer> exact_answer(const KernelSpec& ref, const double* c) const {
+    if (meta_.cost == Cost::predicate) return spec::attempt([&] { return run(ref, c); });
+    // A campaign runs every kernel on the same chunk of cases, and the exact answer costs
+    // more than most kernels': computed once per thread, op instance, reference and case.
+    thread_local std::unordered_map<std::string, std::optional<Answer>> cache;
+    std::string key(sizeof(this) + sizeof(ref.family) + sizeof(ref.bits) + Spec::case_size * sizeof(double), '\0');
+    const void* self = this;
+    char* p = key.data();
+    std::memcpy(p, &self, sizeof self), p += sizeof self;
+    std::memcpy(p, &ref.family, sizeof ref.family), p += sizeof ref.family;
+    std::memcpy(p, &ref.bits, sizeof ref.bits), p += sizeof ref.bits;
+    std::memcpy(p, c, Spec::case_size * sizeof(double));
+    if (const auto it = cache.find(key); it != cache.end()) return it->second;
+    if (cache.size() >= 8192) cache.clear();
+    auto r = spec::attempt([&] { return run(ref, c); });
+    cache.emplace(std::move(key), r);
+    return r;
+  }
+
+  template <class K>
+  std::uint32_t judge_kernel(const K& k, const KernelSpec& ref, const double* c) const {
+    const std::optional<Answer> exact = exact_answer(ref, c);
+    if (!exact) return 0;
+    std::optional<Answer> got;
+    try {
+      got.emplace(spec_.run(k, c));
+    } catch (const Error& e) {
+      return error_mask(e);
+    }
+    return spec_.judge(c, *got, *exact);
+  }
+
+  [[noreturn]] void abort_on(const double* c, const std::string& who, const std::string& what) const {
+    std::fprintf(stderr, "sightline invariant violated: %s: %s %s on %s\n", name().c_str(), who.c_str(), what.c_str(),
+                 case_request(c).dump().c_str());
+    std::abort();
+  }
+
+  Spec spec_;
+  spec::Metadata meta_;
+};
+
+template <class Spec>
+OpPtr make_spec_op(Spec spec = {}) {
+  return std::make_unique<SpecOp<Spec>>(std::move(spec));
+}
+
+}  // namespace sightline
