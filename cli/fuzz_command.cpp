@@ -134,7 +134,7 @@ int run_fuzz_merge(const std::vector<std::string>& dirs, const std::string& out)
     if (j.is_discarded()) throw Error(ErrorCode::invalid_json, path + " is not valid JSON");
     CampaignResult r = CampaignResult::from_summary_json(j);
     if (!merged) merged = std::move(r);
-    else merged->merge(r);
+    else merged->merge_shard(r);
   }
   print_rate_table(std::cout, *merged);
   if (!out.empty()) {

@@ -347,7 +347,7 @@ CampaignResult report_campaign(const Op& op, const std::string& kernels, double 
 // the precision sweep (on the op's non-random families, where precision matters).
 OpResult measure_op(const Op& op, double per_op, const ReportOptions& o, unsigned jobs, Clock::time_point start) {
   OpResult res{&op, report_campaign(op, kFastKernels, per_op * 0.45, {}, "report " + op.name(), o, jobs, start), {}};
-  res.main.merge(report_campaign(op, kSlowKernels, per_op * 0.25, {}, "report " + op.name(), o, jobs, start));
+  res.main.add_kernel_rows(report_campaign(op, kSlowKernels, per_op * 0.25, {}, "report " + op.name(), o, jobs, start));
   std::string sweep_kernels;
   for (int b : kSweepBits) {
     if (!sweep_kernels.empty()) sweep_kernels.push_back(',');

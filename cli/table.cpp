@@ -20,7 +20,13 @@ std::string percent(double rate) {
 }
 
 void print_rate_table(std::ostream& out, const CampaignResult& r) {
-  out << "op " << r.op << ": " << r.cases_run << " cases (seed " << r.seed << ", shard " << r.shard << "/" << r.shards << ", "
+  std::string shards;  // "2/4" for one shard, "0,1,3/4" for merged ones
+  for (unsigned s : r.shards_included) {
+    if (!shards.empty()) shards += ',';
+    shards += std::to_string(s);
+  }
+  out << "op " << r.op << ": " << r.cases_run << " cases (seed " << r.seed << ", shard" << (r.shards_included.size() > 1 ? "s " : " ")
+      << shards << "/" << r.shards << ", "
       << std::fixed << std::setprecision(2) << r.seconds << " s)" << (r.interrupted ? " [interrupted]" : "") << "\n";
   out << "rate of each failure tag, with its 95% interval\n";
   out << std::left << std::setw(12) << "kernel" << std::setw(17) << "family" << std::right << std::setw(10) << "cases";

@@ -113,6 +113,8 @@ CampaignResult empty_result(const CampaignConfig& cfg, const std::vector<std::si
   r.seed = cfg.seed;
   r.shard = cfg.shard;
   r.shards = cfg.shards;
+  r.cases_planned = cfg.cases;
+  r.shards_included = {cfg.shard};
   for (const auto& k : cfg.kernels) r.kernel_names.push_back(k.name());
   for (auto f : families) r.family_names.push_back(all_families.at(f));
   r.tag_names = op.tags();
@@ -280,10 +282,11 @@ void run_workers(Shared& sh) {
   }
 }
 
-// One shrunk counterexample per (kernel, tag): the kept failure with the smallest index.
-// With a time budget, the shrinks share a quarter of it: each gets an equal part of what
-// the ones before it left (at least 1 ms).
-void shrink_counterexamples(CampaignResult& r, const Shared& sh) {
+// One counterexample per (kernel, tag): the kept failure with the smallest index, shrunk
+// unless shrinking is off (then kept as found, so minimal.jsonl is never empty when
+// failures.jsonl is not). With a time budget, the shrinks share a quarter of it: each gets
+// an equal part of what the ones before it left (at least 1 ms).
+void pick_counterexamples(CampaignResult& r, const Shared& sh) {
   const CampaignConfig& cfg = sh.cfg;
   std::map<std::pair<std::size_t, std::size_t>, bool> seen;
   for (const auto& f : r.failures) seen[{f.kernel, f.tag}] = false;
@@ -298,7 +301,7 @@ void shrink_counterexamples(CampaignResult& r, const Shared& sh) {
                                                        : 0.0;
     --left;
     FailureRecord m = f;
-    m.input = shrink_case(*cfg.op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
+    if (cfg.shrink) m.input = shrink_case(*cfg.op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
     r.minimal.push_back(std::move(m));
   }
 }
@@ -315,7 +318,7 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
   r.cases_run = sh.done.load();
   r.interrupted = (cfg.stop && cfg.stop->load()) || (r.cases_run < sh.per_shard && cfg.time_budget_seconds <= 0);
   r.failures = sh.keeper.sorted();
-  if (cfg.shrink) shrink_counterexamples(r, sh);
+  pick_counterexamples(r, sh);
   r.seconds = sh.elapsed();
   return r;
 }
@@ -325,6 +328,8 @@ nlohmann::json CampaignResult::summary_json() const {
   j["op"] = op;
   j["seed"] = seed;
   j["shard"] = std::to_string(shard) + "/" + std::to_string(shards);
+  j["shards_included"] = shards_included;
+  j["cases_planned"] = cases_planned;
   j["kernels"] = kernel_names;
   j["families"] = family_names;
   j["tags"] = tag_names;
@@ -351,6 +356,29 @@ std::size_t index_of(std::vector<std::string>& names, const std::string& name) {
   names.push_back(name);
   return names.size() - 1;
 }
+
+// "shard": "i/n" names the run's own shard; "shards_included" the shards a merged summary
+// covers (all of them distinct, each < n).
+void read_shards(const nlohmann::json& j, CampaignResult& r) {
+  const std::string s = j.at("shard").get<std::string>();
+  const auto slash = s.find('/');
+  std::size_t used_i = 0, used_n = 0;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    r.shard = static_cast<unsigned>(std::stoul(s.substr(0, slash), &used_i));
+    r.shards = static_cast<unsigned>(std::stoul(s.substr(slash + 1), &used_n));
+  } catch (const std::exception&) {
+    throw Error(ErrorCode::bad_argument, "malformed campaign summary: shard \"" + s + "\" is not i/n");
+  }
+  if (used_i != slash || used_n != s.size() - slash - 1 || r.shards == 0 || r.shard >= r.shards)
+    throw Error(ErrorCode::bad_argument, "malformed campaign summary: shard \"" + s + "\" is not i/n with i < n");
+  r.shards_included = j.at("shards_included").get<std::vector<unsigned>>();
+  std::vector<unsigned> sorted = r.shards_included;
+  std::sort(sorted.begin(), sorted.end());
+  if (sorted.empty() || sorted.back() >= r.shards || std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+    throw Error(ErrorCode::bad_argument, "malformed campaign summary: shards_included must be distinct shard indices below " + std::to_string(r.shards));
+}
+
 }  // namespace
 
 CampaignResult CampaignResult::from_summary_json(const nlohmann::json& j) {
@@ -358,6 +386,8 @@ CampaignResult CampaignResult::from_summary_json(const nlohmann::json& j) {
   try {
     r.op = j.at("op").get<std::string>();
     r.seed = j.at("seed").get<std::uint64_t>();
+    read_shards(j, r);
+    r.cases_planned = j.at("cases_planned").get<std::uint64_t>();
     r.kernel_names = j.at("kernels").get<std::vector<std::string>>();
     r.family_names = j.at("families").get<std::vector<std::string>>();
     r.tag_names = j.at("tags").get<std::vector<std::string>>();
@@ -390,43 +420,88 @@ CampaignResult CampaignResult::from_summary_json(const nlohmann::json& j) {
   return r;
 }
 
-void CampaignResult::merge(const CampaignResult& o) {
-  if (o.op != op) throw Error(ErrorCode::bad_argument, "cannot merge results of op " + o.op + " into " + op);
-  if (o.tag_names != tag_names) throw Error(ErrorCode::bad_argument, "cannot merge results with different tags");
+namespace {
+
+std::string list_names(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) {
+    if (!out.empty()) out += ',';
+    out += n;
+  }
+  return out;
+}
+
+// Adds o's counts and minimal counterexamples into r, matching kernels and families by name.
+void add_counts(CampaignResult& r, const CampaignResult& o) {
   for (std::size_t k = 0; k < o.kernel_names.size(); ++k) {
-    const std::size_t kk = index_of(kernel_names, o.kernel_names[k]);
-    if (kk >= counts.size()) counts.resize(kk + 1);
+    const std::size_t kk = index_of(r.kernel_names, o.kernel_names[k]);
+    if (kk >= r.counts.size()) r.counts.resize(kk + 1);
     for (std::size_t f = 0; f < o.family_names.size(); ++f) {
-      const std::size_t ff = index_of(family_names, o.family_names[f]);
-      for (auto& row : counts) row.resize(family_names.size(), TagCounts{0, std::vector<std::uint64_t>(tag_names.size(), 0), 0});
-      counts[kk][ff].cases += o.counts[k][f].cases;
-      counts[kk][ff].failing += o.counts[k][f].failing;
-      for (std::size_t t = 0; t < tag_names.size(); ++t) counts[kk][ff].tags[t] += o.counts[k][f].tags[t];
+      const std::size_t ff = index_of(r.family_names, o.family_names[f]);
+      for (auto& row : r.counts) row.resize(r.family_names.size(), TagCounts{0, std::vector<std::uint64_t>(r.tag_names.size(), 0), 0});
+      r.counts[kk][ff].cases += o.counts[k][f].cases;
+      r.counts[kk][ff].failing += o.counts[k][f].failing;
+      for (std::size_t t = 0; t < r.tag_names.size(); ++t) r.counts[kk][ff].tags[t] += o.counts[k][f].tags[t];
     }
   }
   for (const auto& m : o.minimal) {
     FailureRecord f = m;
-    f.kernel = index_of(kernel_names, o.kernel_names[m.kernel]);
-    f.family = index_of(family_names, o.family_names[m.family]);
-    auto it = std::find_if(minimal.begin(), minimal.end(), [&](const FailureRecord& x) { return x.kernel == f.kernel && x.tag == f.tag; });
-    if (it == minimal.end()) minimal.push_back(std::move(f));
+    f.kernel = index_of(r.kernel_names, o.kernel_names[m.kernel]);
+    f.family = index_of(r.family_names, o.family_names[m.family]);
+    auto it = std::find_if(r.minimal.begin(), r.minimal.end(), [&](const FailureRecord& x) { return x.kernel == f.kernel && x.tag == f.tag; });
+    if (it == r.minimal.end()) r.minimal.push_back(std::move(f));
     else if (case_complexity(f.input) < case_complexity(it->input)) *it = std::move(f);
   }
+  r.interrupted = r.interrupted || o.interrupted;
+  r.seconds += o.seconds;
+}
+
+void require_same(const std::string& what, const std::string& a, const std::string& b) {
+  if (a != b) throw Error(ErrorCode::bad_argument, "cannot merge: the " + what + " differ (" + a + " and " + b + "); only shards of one campaign merge");
+}
+
+}  // namespace
+
+void CampaignResult::merge_shard(const CampaignResult& o) {
+  require_same("ops", op, o.op);
+  require_same("seeds", std::to_string(seed), std::to_string(o.seed));
+  require_same("shard counts", std::to_string(shards), std::to_string(o.shards));
+  require_same("planned case counts", std::to_string(cases_planned), std::to_string(o.cases_planned));
+  require_same("kernels", list_names(kernel_names), list_names(o.kernel_names));
+  require_same("families", list_names(family_names), list_names(o.family_names));
+  require_same("tags", list_names(tag_names), list_names(o.tag_names));
+  for (unsigned s : o.shards_included)
+    if (std::find(shards_included.begin(), shards_included.end(), s) != shards_included.end())
+      throw Error(ErrorCode::bad_argument, "cannot merge: shard " + std::to_string(s) + "/" + std::to_string(shards) +
+                                               " is included twice (its cases would count twice)");
+  add_counts(*this, o);
+  shards_included.insert(shards_included.end(), o.shards_included.begin(), o.shards_included.end());
+  std::sort(shards_included.begin(), shards_included.end());
   cases_run += o.cases_run;
-  interrupted = interrupted || o.interrupted;
-  seconds += o.seconds;
-  shards = std::max(shards, o.shards);
+}
+
+void CampaignResult::add_kernel_rows(const CampaignResult& o) {
+  require_same("ops", op, o.op);
+  require_same("tags", list_names(tag_names), list_names(o.tag_names));
+  for (const auto& k : o.kernel_names)
+    if (std::find(kernel_names.begin(), kernel_names.end(), k) != kernel_names.end())
+      throw Error(ErrorCode::internal, "add_kernel_rows: kernel " + k + " is in both results");
+  add_counts(*this, o);
+  cases_run = std::max(cases_run, o.cases_run);
 }
 
 nlohmann::json failure_json(const Op& op, const CampaignResult& r, const FailureRecord& f) {
   const KernelSpec kernel = parse_kernel(r.kernel_names[f.kernel]);
-  nlohmann::json request = op.case_request(f.input.data());
+  nlohmann::json input = op.case_request(f.input.data());
+  nlohmann::json request = input;  // case_request names the op; eval also needs the kernel
+  request["kernel"] = r.kernel_names[f.kernel];
   return {{"op", r.op},
           {"kernel", r.kernel_names[f.kernel]},
           {"family", r.family_names[f.family]},
           {"tag", r.tag_names[f.tag]},
           {"index", f.index},
-          {"input", request},
+          {"input", input},
+          {"request", request},
           {"outcome", op.outcome(kernel, f.input.data())},
           {"exact_outcome", op.outcome(op.reference(kernel), f.input.data())}};
 }

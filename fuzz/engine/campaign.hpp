@@ -52,6 +52,8 @@ struct CampaignResult {
   std::string op;
   std::uint64_t seed = 0;
   unsigned shard = 0, shards = 1;
+  std::uint64_t cases_planned = 0;        // the campaign's --cases, over all its shards
+  std::vector<unsigned> shards_included;  // the shard indices whose cases these counts cover
   std::vector<std::string> kernel_names, family_names, tag_names;
   std::vector<std::vector<TagCounts>> counts;  // [kernel][family]
   std::vector<FailureRecord> failures;         // kept records
@@ -63,14 +65,21 @@ struct CampaignResult {
   std::uint64_t tag_total(std::size_t kernel, std::size_t tag) const;
   nlohmann::json summary_json() const;  // everything but the failure records
   static CampaignResult from_summary_json(const nlohmann::json& j);
-  // Adds another shard's (or run's) counts; keeps the simpler minimal counterexample.
-  void merge(const CampaignResult& other);
+  // Adds another shard of the same campaign (same op, seed, planned cases, shard count,
+  // kernels, families and tags; no shard included twice); keeps the simpler minimal
+  // counterexample. Throws Error(bad_argument) naming the mismatch otherwise, since adding
+  // such counts would count cases twice or mix campaigns.
+  void merge_shard(const CampaignResult& other);
+  // Adds the rows of kernels that this result does not have, from a run of the same op
+  // (the report runs slow kernels on a smaller budget): same tags, disjoint kernels.
+  void add_kernel_rows(const CampaignResult& other);
 };
 
 CampaignResult run_campaign(const CampaignConfig& config);
 
-// One failure record as a JSON line: op, kernel, family, tag, case index, the eval request
-// with hex-float input, the kernel's outcome and the exact outcome.
+// One failure record as a JSON line: op, kernel, family, tag, case index, the op's input
+// (hex floats), `request` (the complete eval request line that replays it under its
+// kernel), the kernel's outcome and the exact outcome.
 nlohmann::json failure_json(const Op& op, const CampaignResult& r, const FailureRecord& f);
 
 }  // namespace sightline

@@ -118,6 +118,16 @@ TEST(Cli, FuzzShardsMergeIntoTheWholeRun) {
   const auto whole = nlohmann::json::parse(read_file(all / "summary.json"));
   const auto sum = nlohmann::json::parse(read_file(merged / "summary.json"));
   EXPECT_EQ(whole["counts"], sum["counts"]);
+  // Only disjoint shards of one campaign merge: not a shard twice, not the whole run with
+  // one of its shards (both would count cases twice).
+  const ProcessResult twice = run(cli + " fuzz merge " + a.string() + " " + a.string());
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.out.find("included twice"), std::string::npos) << twice.out;
+  const ProcessResult mixed = run(cli + " fuzz merge " + all.string() + " " + b.string());
+  EXPECT_EQ(mixed.status, 2);
+  EXPECT_NE(mixed.out.find("shard counts differ"), std::string::npos) << mixed.out;
+  // --no-shrink keeps the first failure of each kernel and tag as its counterexample.
+  EXPECT_FALSE(read_file(all / "minimal.jsonl").empty());
 }
 
 TEST(Cli, InterruptStopsCleanlyAndKeepsWhatWasFound) {

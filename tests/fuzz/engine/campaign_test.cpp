@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <sightline/fuzz/engine/campaign.hpp>
+#include <sightline/fuzz/engine/eval.hpp>
 #include <sightline/fuzz/engine/shrink.hpp>
 #include <sightline/predicates/error.hpp>
 
@@ -111,9 +112,79 @@ TEST(Campaign, DeterministicAcrossJobsAndShards) {
   s0.shards = s1.shards = 2;
   s1.shard = 1;
   CampaignResult merged = run_campaign(s0);
-  merged.merge(run_campaign(s1));
+  merged.merge_shard(run_campaign(s1));
   EXPECT_EQ(merged.cases_run, a.cases_run);
   EXPECT_EQ(merged.summary_json()["counts"], a.summary_json()["counts"]);
+}
+
+// fuzz merge adds disjoint shards of one campaign; anything else would count cases twice or
+// mix campaigns, and is refused with an error naming the mismatch.
+TEST(Campaign, MergeRefusesWhatIsNotDisjointShardsOfOneCampaign) {
+  auto base = config("orient2d", "double", 4000);
+  base.shards = 2;
+  auto other_shard = base;
+  other_shard.shard = 1;
+  const CampaignResult s0 = run_campaign(base), s1 = run_campaign(other_shard);
+  auto expect_refused = [](CampaignResult into, const CampaignResult& from, const std::string& says) {
+    try {
+      into.merge_shard(from);
+      ADD_FAILURE() << "merged although " << says;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::bad_argument);
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  expect_refused(s0, s0, "included twice");
+  CampaignResult both = s0;
+  both.merge_shard(s1);
+  expect_refused(both, s1, "included twice");
+  auto seed = other_shard;
+  seed.seed = 12;
+  expect_refused(s0, run_campaign(seed), "seeds differ");
+  auto full = base;
+  full.shards = 1;
+  expect_refused(run_campaign(full), s1, "shard counts differ");
+  auto fewer = other_shard;
+  fewer.cases = 2000;
+  expect_refused(s0, run_campaign(fewer), "planned case counts differ");
+  auto kernels = other_shard;
+  kernels.kernels = parse_kernel_list("float");
+  expect_refused(s0, run_campaign(kernels), "kernels differ");
+  // What merged survives the round trip through summary.json and still refuses overlaps.
+  const CampaignResult back = CampaignResult::from_summary_json(both.summary_json());
+  EXPECT_EQ(back.shards_included, (std::vector<unsigned>{0, 1}));
+  expect_refused(back, s0, "included twice");
+}
+
+// A failure record's `request` is a complete eval request: replayed through eval it gives
+// the outcome the record shows.
+TEST(Campaign, FailureRecordsCarryARequestThatEvalReplays) {
+  const Op& op = find_op("orient2d");
+  const CampaignResult r = run_campaign(config("orient2d", "double", 100000));
+  ASSERT_FALSE(r.failures.empty());
+  for (std::size_t i = 0; i < std::min<std::size_t>(r.failures.size(), 5); ++i) {
+    const nlohmann::json rec = failure_json(op, r, r.failures[i]);
+    const nlohmann::json answer = eval_line(rec.at("request").dump());
+    ASSERT_TRUE(answer.at("ok").get<bool>()) << answer.dump();
+    EXPECT_EQ(answer.at("sign"), rec.at("outcome").at("sign")) << rec.dump();
+    EXPECT_NE(answer.at("sign"), rec.at("exact_outcome").at("sign")) << rec.dump();
+  }
+}
+
+// With shrinking off, each (kernel, tag) still gets its first failure as a counterexample.
+TEST(Campaign, NoShrinkKeepsTheFirstFailureAsTheCounterexample) {
+  auto cfg = config("orient2d", "double", 100000);
+  cfg.shrink = false;
+  const CampaignResult r = run_campaign(cfg);
+  ASSERT_FALSE(r.failures.empty());
+  ASSERT_FALSE(r.minimal.empty());
+  for (const auto& m : r.minimal) {
+    const auto first = std::find_if(r.failures.begin(), r.failures.end(),
+                                    [&](const FailureRecord& f) { return f.kernel == m.kernel && f.tag == m.tag; });
+    ASSERT_NE(first, r.failures.end());
+    EXPECT_EQ(m.index, first->index);
+    EXPECT_EQ(m.input, first->input);
+  }
 }
 
 TEST(Campaign, SummaryRoundTripsThroughJson) {
