@@ -12,6 +12,7 @@ add_library(sightline_engine STATIC
   engine/request.cpp
   engine/scene_io.cpp
   engine/shrink.cpp
+  engine/subject.cpp
   ops/predicate_ops.cpp
   ops/clip_ops.cpp
   ops/ray_ops.cpp
