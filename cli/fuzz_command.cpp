@@ -4,10 +4,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include <sightline/fuzz/engine/campaign.hpp>
 #include <sightline/fuzz/engine/kernel_spec.hpp>
+#include <sightline/fuzz/engine/subject.hpp>
 #include <sightline/predicates/error.hpp>
 
 #include "table.hpp"
@@ -86,7 +88,20 @@ int run_fuzz(const FuzzOptions& o) {
   const Op& op = find_op(o.op);
   CampaignConfig cfg;
   cfg.op = &op;
-  cfg.kernels = parse_kernel_list(o.kernels);
+  // With subjects, kernels run only when asked for (next to the subjects, on the same cases).
+  if (o.subjects.empty() || o.kernels_given) cfg.kernels = parse_kernel_list(o.kernels);
+  if (o.subject_names.size() > o.subjects.size())
+    throw Error(ErrorCode::bad_argument, "--subject-name given " + std::to_string(o.subject_names.size()) + " times for " +
+                                             std::to_string(o.subjects.size()) + " --subject");
+  std::vector<std::unique_ptr<Subject>> subjects;
+  for (std::size_t i = 0; i < o.subjects.size(); ++i) {
+    SubjectOptions so;
+    so.command = o.subjects[i];
+    so.name = i < o.subject_names.size() ? o.subject_names[i] : o.subjects[i];
+    so.timeout_ms = o.timeout_ms;
+    subjects.push_back(std::make_unique<Subject>(so));
+    cfg.subjects.push_back(subjects.back().get());
+  }
   cfg.families = parse_families(op, o.families);
   cfg.cases = o.cases;
   cfg.seed = o.seed;
@@ -106,7 +121,7 @@ int run_fuzz(const FuzzOptions& o) {
     std::cout << "minimal counterexamples (replay with sightline eval):\n";
     for (const auto& m : r.minimal) {
       nlohmann::json req = op.case_request(m.input.data());
-      req["kernel"] = r.kernel_names[m.kernel];
+      if (!m.subject) req["kernel"] = r.kernel_names[m.kernel];
       std::cout << "  " << r.kernel_names[m.kernel] << " " << r.tag_names[m.tag] << ": " << req.dump() << "\n";
     }
   }

@@ -19,6 +19,10 @@ struct FuzzOptions {
   std::string out;  // empty: write nothing
   std::size_t keep = 100;
   bool shrink = true;
+  bool kernels_given = false;             // --kernel was on the command line (else subjects run alone)
+  std::vector<std::string> subjects;      // commands of external subjects (docs/subjects.md)
+  std::vector<std::string> subject_names; // their row names, in order (default: the command)
+  int timeout_ms = 10000;                 // per subject request, start-up excluded
 };
 
 // Set by the SIGINT handler: campaigns stop at the next chunk and keep what they found.

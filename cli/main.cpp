@@ -46,6 +46,11 @@ int main(int argc, char** argv) {
   fuzz_cmd->add_option("--out", fuzz.out, "directory for failures.jsonl, minimal.jsonl and summary.json");
   fuzz_cmd->add_option("--keep", fuzz.keep, "failure records kept per (kernel, tag)")->capture_default_str()->check(whole_number(0, kMaxKeep));
   fuzz_cmd->add_flag("!--no-shrink", fuzz.shrink, "do not shrink counterexamples");
+  auto* kernel_opt = fuzz_cmd->get_option("--kernel");
+  fuzz_cmd->add_option("--subject", fuzz.subjects, "a program that answers eval lines for the op, judged like a kernel (repeatable; docs/subjects.md)");
+  fuzz_cmd->add_option("--subject-name", fuzz.subject_names, "the row name of each --subject, in order (default: its command)");
+  fuzz_cmd->add_option("--timeout-ms", fuzz.timeout_ms, "milliseconds a subject may take per request, its start-up excluded")
+      ->capture_default_str()->check(whole_number(1, 3600000));
   std::vector<std::string> merge_dirs;
   std::string merge_out;
   auto* merge = fuzz_cmd->add_subcommand("merge", "merge the summary.json of several fuzz output directories into one table");
@@ -120,6 +125,7 @@ int main(int argc, char** argv) {
     install_interrupt_handler();
     if (merge->parsed()) return run_fuzz_merge(merge_dirs, merge_out);
     if (fuzz_cmd->parsed()) {
+      fuzz.kernels_given = kernel_opt->count() > 0;
       if (fuzz.op.empty()) throw Error(ErrorCode::bad_argument, "fuzz needs --op (sightline kernels lists the ops)");
       return run_fuzz(fuzz);
     }

@@ -55,3 +55,16 @@ endif()
 add_test(NAME example.api.doc
          COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/docs/api.md "-DSOURCES=${api_sources}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/api/check_doc.cmake)
+
+# Subjects (docs/subjects.md): a C++ program that answers orient2d eval lines, and a unit test
+# that fuzzes an implementation with sightline::fuzz::check. Both need the in-tree engine.
+if(TARGET sightline_engine)
+  add_executable(example_orient2d_subject subjects/orient2d_subject.cpp)
+  set_target_properties(example_orient2d_subject PROPERTIES OUTPUT_NAME orient2d_subject)
+  target_link_libraries(example_orient2d_subject PRIVATE nlohmann_json::nlohmann_json)
+  if(TARGET GTest::gtest_main)
+    add_executable(example_check_test subjects/check_test.cpp)
+    target_link_libraries(example_check_test PRIVATE sightline_engine GTest::gtest_main)
+    add_test(NAME example.check_test COMMAND example_check_test)
+  endif()
+endif()

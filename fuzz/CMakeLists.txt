@@ -3,6 +3,7 @@
 # public API; this library is internal to the build.
 add_library(sightline_engine STATIC
   engine/campaign.cpp
+  engine/check.cpp
   engine/eval.cpp
   engine/face_triangulation.cpp
   engine/json_io.cpp

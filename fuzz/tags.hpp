@@ -84,11 +84,21 @@ inline constexpr TagInfo rejected_input{"rejected-input",
                                         "the kernel rejected valid input (a polygon judged non-planar, non-convex or degenerate by rounded predicates)",
                                         "validate input with exact predicates (the filtered kernel)"};
 
+// External subjects (programs answering eval lines, docs/subjects.md): what went wrong with the
+// program itself rather than with its geometry. The offending request is kept as a failure.
+inline constexpr TagInfo subject_crash{"subject-crash", "the subject program exited or closed its output before answering this request",
+                                       "run the kept request through the subject by hand; the record's detail has its exit status and stderr"};
+inline constexpr TagInfo subject_timeout{"subject-timeout", "the subject gave no answer within --timeout-ms and was killed",
+                                         "look for a loop that does not terminate on this input (or raise --timeout-ms if it is only slow)"};
+inline constexpr TagInfo subject_bad_answer{"subject-bad-answer",
+                                            "the subject answered with a line that is not a JSON object, or without the op's result keys",
+                                            "answer one JSON object per request line with \"ok\" and the op's result keys (docs/subjects.md); print logs to stderr"};
+
 inline constexpr TagInfo all[] = {
     sign_flip,         false_zero,        false_nonzero,      non_finite,      edge_leak,        double_hit,
     self_hit,          occluder_skipped,  wrong_first_hit,    outside_boundary, behind_near_plane, spurious_empty,
     lost_area,         degenerate_edge,   duplicate_vertex,   crack,           wrong_attribute,  false_cull,
     backface_vertex_dependent, misordered_sample, wrong_side_fragment, fragment_blowup, nontermination, wrong_visibility,
-    rejected_input};
+    rejected_input, subject_crash, subject_timeout, subject_bad_answer};
 
 }  // namespace sightline::tags

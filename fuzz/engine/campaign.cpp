@@ -9,6 +9,7 @@
 #include <thread>
 
 #include <sightline/fuzz/engine/shrink.hpp>
+#include <sightline/fuzz/tags.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -91,7 +92,15 @@ Counts zero_counts(std::size_t kernels, std::size_t families, std::size_t tags) 
 
 void check_config(const CampaignConfig& cfg) {
   if (cfg.op == nullptr) throw Error(ErrorCode::bad_argument, "campaign without an op");
-  if (cfg.kernels.empty()) throw Error(ErrorCode::bad_argument, "campaign without kernels");
+  if (cfg.kernels.empty() && cfg.subjects.empty()) throw Error(ErrorCode::bad_argument, "campaign without kernels or subjects");
+  std::vector<std::string> names;
+  for (const auto& k : cfg.kernels) names.push_back(k.name());
+  for (const auto* s : cfg.subjects) {
+    if (s == nullptr) throw Error(ErrorCode::bad_argument, "campaign with a null subject");
+    if (std::find(names.begin(), names.end(), s->name()) != names.end())
+      throw Error(ErrorCode::bad_argument, "subject name \"" + s->name() + "\" is already a kernel's or another subject's row; give it --subject-name");
+    names.push_back(s->name());
+  }
   if (cfg.shards == 0 || cfg.shard >= cfg.shards)
     throw Error(ErrorCode::bad_argument, "shard " + std::to_string(cfg.shard) + "/" + std::to_string(cfg.shards) + " is not valid");
 }
@@ -116,9 +125,12 @@ CampaignResult empty_result(const CampaignConfig& cfg, const std::vector<std::si
   r.cases_planned = cfg.cases;
   r.shards_included = {cfg.shard};
   for (const auto& k : cfg.kernels) r.kernel_names.push_back(k.name());
+  for (const auto* s : cfg.subjects) r.kernel_names.push_back(s->name());
   for (auto f : families) r.family_names.push_back(all_families.at(f));
   r.tag_names = op.tags();
-  r.counts = zero_counts(cfg.kernels.size(), families.size(), r.tag_names.size());
+  if (!cfg.subjects.empty())
+    for (const auto& t : {tags::subject_crash, tags::subject_timeout, tags::subject_bad_answer}) r.tag_names.emplace_back(t.id);
+  r.counts = zero_counts(r.kernel_names.size(), families.size(), r.tag_names.size());
   return r;
 }
 
@@ -138,6 +150,7 @@ struct Shared {
   std::mutex merge_mutex;
   FailureKeeper keeper{cfg.keep_failures, {}};
   std::exception_ptr error;
+  std::vector<std::mutex> subject_mutexes = std::vector<std::mutex>(cfg.subjects.size());
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
 };
@@ -151,7 +164,7 @@ class Worker {
         op_(*sh.cfg.op),
         size_(op_.case_size()),
         nf_(sh.families.size()),
-        local_(zero_counts(sh.cfg.kernels.size(), nf_, sh.result.tag_names.size())),
+        local_(zero_counts(sh.result.kernel_names.size(), nf_, sh.result.tag_names.size())),
         keeper_{sh.cfg.keep_failures, {}},
         buf_(kChunk * size_),
         fam_(kChunk),
@@ -168,6 +181,7 @@ class Worker {
       const double batch_start = sh_.elapsed();
       generate(j0, n);
       for (std::size_t k = 0; k < sh_.cfg.kernels.size(); ++k) judge(k, n);
+      for (std::size_t s = 0; s < sh_.cfg.subjects.size(); ++s) judge_subject(s, n);
       sh_.done += n;
       adapt(sh_.elapsed() - batch_start);
     }
@@ -197,18 +211,44 @@ class Worker {
     }
   }
 
-  // Runs the batch under kernel k and counts its tags; keeps the failures the keeper wants.
+  // Runs the batch under kernel k and counts its tags.
   void judge(std::size_t k, std::uint64_t n) {
     op_.differential(sh_.cfg.kernels[k], buf_.data(), n, masks_.data());
+    tally(k, n, nullptr);
+  }
+
+  // Sends the batch to subject s (its row follows the kernels') and judges its replies
+  // against the reference's outcomes.
+  void judge_subject(std::size_t s, std::uint64_t n) {
+    const KernelSpec ref = op_.reference(KernelSpec{KernelFamily::exact, 0});
+    std::vector<nlohmann::json> requests(n), exact(n);
     for (std::uint64_t i = 0; i < n; ++i) {
-      auto& cell = local_[k][fam_[i]];
+      requests[i] = op_.case_request(buf_.data() + i * size_);
+      exact[i] = op_.outcome(ref, buf_.data() + i * size_);
+    }
+    std::vector<SubjectReply> replies;
+    {
+      std::lock_guard lock(sh_.subject_mutexes[s]);
+      replies = sh_.cfg.subjects[s]->answer(requests);
+    }
+    for (std::uint64_t i = 0; i < n; ++i) masks_[i] = judge_reply(op_, buf_.data() + i * size_, replies[i], exact[i]);
+    tally(sh_.cfg.kernels.size() + s, n, &replies);
+  }
+
+  // Counts the batch's tags in row `row`; keeps the failures the keeper wants (with the
+  // subject's reply when the row is a subject's).
+  void tally(std::size_t row, std::uint64_t n, const std::vector<SubjectReply>* replies) {
+    for (std::uint64_t i = 0; i < n; ++i) {
+      auto& cell = local_[row][fam_[i]];
       ++cell.cases;
       cell.failing += masks_[i] != 0;
       for (std::uint32_t m = masks_[i], t = 0; m != 0; m >>= 1, ++t) {
         if ((m & 1u) == 0) continue;
         ++cell.tags[t];
-        if (keeper_.wants(k, t, index_[i]))
-          keeper_.offer(FailureRecord{index_[i], k, fam_[i], t, std::vector<double>(buf_.begin() + i * size_, buf_.begin() + (i + 1) * size_)});
+        if (!keeper_.wants(row, t, index_[i])) continue;
+        FailureRecord f{index_[i], row, fam_[i], t, std::vector<double>(buf_.begin() + i * size_, buf_.begin() + (i + 1) * size_), false, nullptr, {}};
+        if (replies) f.subject = true, f.answer = (*replies)[i].answer, f.detail = (*replies)[i].detail;
+        keeper_.offer(std::move(f));
       }
     }
   }
@@ -286,7 +326,7 @@ void run_workers(Shared& sh) {
 // unless shrinking is off (then kept as found, so minimal.jsonl is never empty when
 // failures.jsonl is not). With a time budget, the shrinks share a quarter of it: each gets
 // an equal part of what the ones before it left (at least 1 ms).
-void pick_counterexamples(CampaignResult& r, const Shared& sh) {
+void pick_counterexamples(CampaignResult& r, Shared& sh) {
   const CampaignConfig& cfg = sh.cfg;
   std::map<std::pair<std::size_t, std::size_t>, bool> seen;
   for (const auto& f : r.failures) seen[{f.kernel, f.tag}] = false;
@@ -301,12 +341,49 @@ void pick_counterexamples(CampaignResult& r, const Shared& sh) {
                                                        : 0.0;
     --left;
     FailureRecord m = f;
-    if (cfg.shrink) m.input = shrink_case(*cfg.op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
+    if (cfg.shrink && f.kernel < cfg.kernels.size()) {
+      m.input = shrink_case(*cfg.op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
+    } else if (cfg.shrink) {  // a subject: the shrinker asks it again for every candidate
+      AnswerSource& subject = *cfg.subjects[f.kernel - cfg.kernels.size()];
+      const KernelSpec ref = cfg.op->reference(KernelSpec{KernelFamily::exact, 0});
+      SubjectReply last;
+      auto judge = [&](const double* c) {
+        std::lock_guard lock(sh.subject_mutexes[f.kernel - cfg.kernels.size()]);
+        last = subject.answer({cfg.op->case_request(c)}).at(0);
+        return judge_reply(*cfg.op, c, last, cfg.op->outcome(ref, c));
+      };
+      m.input = shrink_case(judge, 1u << f.tag, f.input, 300, limit);
+      judge(m.input.data());  // the subject's answer to the shrunk case, for the record
+      m.answer = last.answer, m.detail = last.detail;
+    }
     r.minimal.push_back(std::move(m));
   }
 }
 
 }  // namespace
+
+std::uint32_t judge_reply(const Op& op, const double* c, const SubjectReply& reply, const nlohmann::json& exact) {
+  const std::size_t base = op.tags().size();
+  switch (reply.outcome) {
+    case SubjectOutcome::crash: return 1u << base;
+    case SubjectOutcome::timeout: return 1u << (base + 1);
+    case SubjectOutcome::bad_answer: return 1u << (base + 2);
+    case SubjectOutcome::answered: break;
+  }
+  const nlohmann::json& a = reply.answer;
+  try {
+    const auto ok = a.find("ok");
+    if (ok == a.end() || !ok->is_boolean()) throw Error(ErrorCode::bad_argument, "answer without a boolean \"ok\"");
+    if (ok->get<bool>()) return op.judge_answer(c, a, exact);
+    const auto e = a.find("error");
+    if (e == a.end() || !e->is_object() || !e->contains("code") || !(*e)["code"].is_string())
+      throw Error(ErrorCode::bad_argument, "an answer with \"ok\": false needs \"error\": {\"code\": ...}");
+    return op.judge_answer(c, nlohmann::json{{"error", (*e)["code"]}}, exact);
+  } catch (const Error& e) {
+    if (e.code() == ErrorCode::internal) throw;  // an op that cannot judge answers: not the subject's fault
+    return 1u << (base + 2);
+  }
+}
 
 CampaignResult run_campaign(const CampaignConfig& cfg) {
   check_config(cfg);
@@ -491,19 +568,26 @@ void CampaignResult::add_kernel_rows(const CampaignResult& o) {
 }
 
 nlohmann::json failure_json(const Op& op, const CampaignResult& r, const FailureRecord& f) {
-  const KernelSpec kernel = parse_kernel(r.kernel_names[f.kernel]);
   nlohmann::json input = op.case_request(f.input.data());
+  nlohmann::json record = {{"op", r.op}, {"kernel", r.kernel_names[f.kernel]}, {"family", r.family_names[f.family]},
+                           {"tag", r.tag_names[f.tag]}, {"index", f.index}, {"input", input}};
+  if (f.subject) {
+    // The subject's row: what it answered (null when it crashed or hung: see detail); the
+    // request is what it was sent.
+    record["subject"] = true;
+    record["request"] = input;
+    record["outcome"] = f.answer;
+    if (!f.detail.empty()) record["detail"] = f.detail;
+    record["exact_outcome"] = op.outcome(op.reference(KernelSpec{KernelFamily::exact, 0}), f.input.data());
+    return record;
+  }
+  const KernelSpec kernel = parse_kernel(r.kernel_names[f.kernel]);
   nlohmann::json request = input;  // case_request names the op; eval also needs the kernel
   request["kernel"] = r.kernel_names[f.kernel];
-  return {{"op", r.op},
-          {"kernel", r.kernel_names[f.kernel]},
-          {"family", r.family_names[f.family]},
-          {"tag", r.tag_names[f.tag]},
-          {"index", f.index},
-          {"input", input},
-          {"request", request},
-          {"outcome", op.outcome(kernel, f.input.data())},
-          {"exact_outcome", op.outcome(op.reference(kernel), f.input.data())}};
+  record["request"] = request;
+  record["outcome"] = op.outcome(kernel, f.input.data());
+  record["exact_outcome"] = op.outcome(op.reference(kernel), f.input.data());
+  return record;
 }
 
 }  // namespace sightline

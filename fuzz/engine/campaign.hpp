@@ -13,12 +13,18 @@
 #include <nlohmann/json.hpp>
 
 #include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/engine/subject.hpp>
 
 namespace sightline {
 
 struct CampaignConfig {
   const Op* op = nullptr;
   std::vector<KernelSpec> kernels;
+  // Subjects judged like kernels, on the same cases: their rows follow the kernels' rows,
+  // named by the subject, and the subject tags (subject-crash, subject-timeout,
+  // subject-bad-answer) follow the op's tags. Owned by the caller; the campaign uses each
+  // from one worker at a time.
+  std::vector<AnswerSource*> subjects;
   std::vector<std::size_t> families;  // indices into op->families(); empty means all
   std::uint64_t cases = 100000;       // total over all shards
   std::uint64_t seed = 1;
@@ -46,6 +52,9 @@ struct FailureRecord {
   std::size_t family = 0;   // index into family_names
   std::size_t tag = 0;      // index into tag_names
   std::vector<double> input;
+  bool subject = false;   // the row is a subject's, not a kernel's
+  nlohmann::json answer;  // the subject's answer (its row has no kernel to run again)
+  std::string detail;     // what went wrong with a subject program (its exit status, stderr)
 };
 
 struct CampaignResult {
@@ -76,6 +85,10 @@ struct CampaignResult {
 };
 
 CampaignResult run_campaign(const CampaignConfig& config);
+
+// The tags of a subject's reply to case c: the op's judge on its answer against `exact` (the
+// reference's outcome), or one of the subject tags, whose bits follow the op's tags.
+std::uint32_t judge_reply(const Op& op, const double* c, const SubjectReply& reply, const nlohmann::json& exact);
 
 // One failure record as a JSON line: op, kernel, family, tag, case index, the op's input
 // (hex floats), `request` (the complete eval request line that replays it under its

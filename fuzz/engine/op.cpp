@@ -22,6 +22,10 @@ json Op::outcome(const KernelSpec& kernel, const double* c) const {
   }
 }
 
+std::uint32_t Op::judge_answer(const double*, const json&, const json&) const {
+  throw Error(ErrorCode::internal, "op " + name() + " judges only its own kernels' answers: it is not written as a spec (docs/engine.md)");
+}
+
 int Op::check_invariants(const double* c) const {
   // The generic invariant: the exact kernel and the filtered kernel agree.
   std::uint32_t mask = 0;

@@ -48,6 +48,11 @@ class Op {
   virtual nlohmann::json case_request(const double* c) const = 0;
   // What `kernel` answers on the case, as eval would answer it.
   nlohmann::json outcome(const KernelSpec& kernel, const double* c) const;
+  // The tags (bits of tags()) that apply to `answer`, an eval answer to case_request(c)
+  // from any subject ({"error": CODE} when it had none), judged against `exact`, the
+  // reference's answer: the same judge as differential()'s, on JSON. Ops written as a spec
+  // (fuzz/engine/spec_op.hpp) have it; any other op throws Error(internal) saying so.
+  virtual std::uint32_t judge_answer(const double* c, const nlohmann::json& answer, const nlohmann::json& exact) const;
   // The kernel whose answer is shown as the exact one next to `kernel`'s (failure records,
   // the report): `exact` by default, since most ops construct geometry that `filtered`
   // rounds; predicate ops answer with `kernel.reference()` (filtered decides exactly).

@@ -47,6 +47,16 @@ double case_complexity(const std::vector<double>& c) {
 
 std::vector<double> shrink_case(const Op& op, const KernelSpec& kernel, std::uint32_t tag_mask, std::vector<double> c,
                                 int max_evaluations, double max_seconds) {
+  auto judge = [&](const double* x) {
+    std::uint32_t mask = 0;
+    op.differential(kernel, x, 1, &mask);
+    return mask;
+  };
+  return shrink_case(judge, tag_mask, std::move(c), max_evaluations, max_seconds);
+}
+
+std::vector<double> shrink_case(const std::function<std::uint32_t(const double*)>& judge, std::uint32_t tag_mask,
+                                std::vector<double> c, int max_evaluations, double max_seconds) {
   int evaluations = 0;
   const auto start = std::chrono::steady_clock::now();
   auto fails = [&](const std::vector<double>& x) {
@@ -57,9 +67,7 @@ std::vector<double> shrink_case(const Op& op, const KernelSpec& kernel, std::uin
       return false;
     }
     ++evaluations;
-    std::uint32_t mask = 0;
-    op.differential(kernel, x.data(), 1, &mask);
-    return (mask & tag_mask) != 0;
+    return (judge(x.data()) & tag_mask) != 0;
   };
   double best = case_complexity(c);
   auto try_candidate = [&](std::vector<double> candidate) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <sightline/fuzz/engine/op.hpp>
@@ -18,5 +19,9 @@ double case_complexity(const std::vector<double>& c);
 // `max_seconds` (0: no limit), returning the smallest failing case found so far.
 std::vector<double> shrink_case(const Op& op, const KernelSpec& kernel, std::uint32_t tag_mask, std::vector<double> c,
                                 int max_evaluations = 3000, double max_seconds = 0);
+// The same with any judge of a case (an external subject asked again): `judge(c)` returns
+// the case's tag mask.
+std::vector<double> shrink_case(const std::function<std::uint32_t(const double*)>& judge, std::uint32_t tag_mask,
+                                std::vector<double> c, int max_evaluations = 3000, double max_seconds = 0);
 
 }  // namespace sightline

@@ -198,4 +198,26 @@ std::vector<SubjectReply> Subject::ask(const std::vector<std::string>& requests)
   return replies;
 }
 
+std::vector<SubjectReply> Subject::answer(const std::vector<nlohmann::json>& requests) {
+  std::vector<std::string> lines;
+  lines.reserve(requests.size());
+  for (const auto& r : requests) lines.push_back(r.dump());
+  return ask(lines);
+}
+
+std::vector<SubjectReply> CallableSubject::answer(const std::vector<nlohmann::json>& requests) {
+  std::vector<SubjectReply> replies(requests.size());
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    try {
+      replies[i].answer = f_(requests[i]);
+      if (!replies[i].answer.is_object()) replies[i] = {SubjectOutcome::bad_answer, nullptr, "the function returned a JSON value that is not an object"};
+    } catch (const std::exception& e) {
+      replies[i] = {SubjectOutcome::crash, nullptr, std::string("the function threw: ") + e.what()};
+    } catch (...) {
+      replies[i] = {SubjectOutcome::crash, nullptr, "the function threw a non-standard exception"};
+    }
+  }
+  return replies;
+}
+
 }  // namespace sightline

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <sys/types.h>
 #include <vector>
@@ -38,7 +39,17 @@ struct SubjectReply {
   std::string detail;     // for failures: what happened (exit status, the bad line, stderr's tail)
 };
 
-class Subject {
+// Anything a campaign can judge like a kernel: it answers eval requests for one op, one reply
+// per request, in order. An external program (Subject) or a C++ callable (CallableSubject,
+// behind sightline::fuzz::check).
+class AnswerSource {
+ public:
+  virtual ~AnswerSource() = default;
+  virtual const std::string& name() const = 0;
+  virtual std::vector<SubjectReply> answer(const std::vector<nlohmann::json>& requests) = 0;
+};
+
+class Subject final : public AnswerSource {
  public:
   explicit Subject(SubjectOptions options);
   ~Subject();
@@ -46,6 +57,8 @@ class Subject {
   Subject& operator=(const Subject&) = delete;
 
   const SubjectOptions& options() const { return options_; }
+  const std::string& name() const override { return options_.name; }
+  std::vector<SubjectReply> answer(const std::vector<nlohmann::json>& requests) override;
 
   // Sends each request (one JSON text, no newline) and returns one reply per request, in
   // order. Throws Error(io_error) only when the program cannot be started at all, or exits
@@ -69,6 +82,20 @@ class Subject {
   bool answered_since_start_ = false;
   std::string out_buffer_, err_tail_;
   std::size_t starts_ = 0, silent_deaths_ = 0;
+};
+
+// A C++ function as a subject: it gets the request object and returns the answer object.
+// An exception it throws is that request's subject-crash, with the exception's message.
+class CallableSubject final : public AnswerSource {
+ public:
+  using Function = std::function<nlohmann::json(const nlohmann::json& request)>;
+  CallableSubject(std::string name, Function f) : name_(std::move(name)), f_(std::move(f)) {}
+  const std::string& name() const override { return name_; }
+  std::vector<SubjectReply> answer(const std::vector<nlohmann::json>& requests) override;
+
+ private:
+  std::string name_;
+  Function f_;
 };
 
 }  // namespace sightline

@@ -422,6 +422,17 @@ class SignOp final : public Op {
     return Spec::picture(c, v, w, h);
   }
 
+  std::uint32_t judge_answer(const double*, const json& answer, const json& exact) const override {
+    auto sign_of = [](const json& a) {
+      if (!a.is_object() || !a.contains("sign") || !a["sign"].is_number_integer()) throw Error(ErrorCode::bad_argument, "answer: missing \"sign\"");
+      const int s = a["sign"].get<int>();
+      if (s < -1 || s > 1) throw Error(ErrorCode::bad_argument, "answer: \"sign\" must be -1, 0 or 1");
+      return static_cast<Sign>(s);
+    };
+    if (answer.contains("error")) return kNonFinite;
+    return compare_signs(sign_of(answer), sign_of(exact));
+  }
+
  private:
   template <class K, class R>
   static void compare(const K& k, const R& reference, const double* cases, std::size_t n, std::uint32_t* masks) {

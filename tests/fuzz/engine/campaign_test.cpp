@@ -1,6 +1,10 @@
 // fuzz/engine/campaign.cpp: campaigns are deterministic, shardable and find what they must.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cstdlib>
+#include <stdexcept>
+
 #include <sightline/fuzz/engine/campaign.hpp>
 #include <sightline/fuzz/engine/eval.hpp>
 #include <sightline/fuzz/engine/shrink.hpp>
@@ -185,6 +189,81 @@ TEST(Campaign, NoShrinkKeepsTheFirstFailureAsTheCounterexample) {
     EXPECT_EQ(m.index, first->index);
     EXPECT_EQ(m.input, first->input);
   }
+}
+
+// A subject is judged like a kernel: a callable computing orient2d with double's formula
+// (independently written here) gets exactly the double kernel's counts on the same cases,
+// and what it does wrong as a program is tagged, not fatal.
+nlohmann::json naive_orient2d(const nlohmann::json& request) {
+  double v[6];
+  for (int i = 0; i < 6; ++i) {
+    const auto& x = request.at("points").at(i / 2).at(i % 2);
+    v[i] = x.is_string() ? std::strtod(x.get<std::string>().c_str(), nullptr) : x.get<double>();
+  }
+  const double det = (v[2] - v[0]) * (v[5] - v[1]) - (v[3] - v[1]) * (v[4] - v[0]);
+  return {{"ok", true}, {"sign", (det > 0) - (det < 0)}};
+}
+
+TEST(Campaign, ASubjectIsJudgedLikeAKernel) {
+  CallableSubject naive("naive", naive_orient2d);
+  auto cfg = config("orient2d", "double", 60000);
+  cfg.subjects = {&naive};
+  cfg.jobs = 2;
+  const CampaignResult r = run_campaign(cfg);
+  ASSERT_EQ(r.kernel_names, (std::vector<std::string>{"double", "naive"}));
+  ASSERT_EQ(r.tag_names.back(), "subject-bad-answer");
+  EXPECT_GT(r.tag_total(0, tag_index(r, "sign-flip")), 0u);
+  for (std::size_t f = 0; f < r.family_names.size(); ++f) {
+    EXPECT_EQ(r.counts[1][f].cases, r.counts[0][f].cases);
+    EXPECT_EQ(r.counts[1][f].tags, r.counts[0][f].tags) << r.family_names[f];
+  }
+  for (const auto& m : r.minimal) {
+    if (m.kernel != 1) continue;
+    EXPECT_TRUE(m.subject);
+    // The shrunk counterexample still fails for the subject, by an independent judgement.
+    const nlohmann::json got = naive_orient2d(find_op("orient2d").case_request(m.input.data()));
+    const nlohmann::json exact = find_op("orient2d").outcome(parse_kernel("exact"), m.input.data());
+    EXPECT_NE(got.at("sign"), exact.at("sign"));
+  }
+}
+
+TEST(Campaign, WhatASubjectDoesWrongAsAProgramIsTagged) {
+  std::atomic<int> calls{0};
+  CallableSubject unruly("unruly", [&](const nlohmann::json& request) -> nlohmann::json {
+    const int n = calls++;
+    if (n % 7 == 3) throw std::runtime_error("boom");
+    if (n % 7 == 5) return {{"ok", true}};                                   // no "sign"
+    if (n % 7 == 6) return {{"ok", false}, {"error", {{"code", "degenerate"}}}};  // a typed refusal
+    return naive_orient2d(request);
+  });
+  auto cfg = config("orient2d", "double", 700);
+  cfg.kernels.clear();
+  cfg.subjects = {&unruly};
+  cfg.shrink = false;
+  const CampaignResult r = run_campaign(cfg);
+  EXPECT_EQ(r.tag_total(0, tag_index(r, "subject-crash")), 100u);
+  EXPECT_EQ(r.tag_total(0, tag_index(r, "subject-bad-answer")), 100u);
+  EXPECT_GT(r.tag_total(0, tag_index(r, "non-finite")), 0u);  // the refusal: the subject had no answer
+  const auto crash = std::find_if(r.failures.begin(), r.failures.end(), [&](const FailureRecord& f) { return r.tag_names[f.tag] == "subject-crash"; });
+  ASSERT_NE(crash, r.failures.end());
+  EXPECT_NE(crash->detail.find("boom"), std::string::npos);
+  const nlohmann::json rec = failure_json(find_op("orient2d"), r, *crash);
+  EXPECT_EQ(rec.at("kernel"), "unruly");
+  EXPECT_FALSE(rec.at("request").contains("kernel"));
+}
+
+// The Python subject of docs/subjects.md, through a real pipe, agrees with the double kernel.
+TEST(Campaign, TheDocumentedPythonSubjectAgreesWithDouble) {
+  SubjectOptions o;
+  o.command = std::string("python3 ") + SIGHTLINE_SOURCE_DIR + "/examples/subjects/orient2d_subject.py";
+  o.name = "python";
+  Subject python(o);
+  auto cfg = config("orient2d", "double", 20000);
+  cfg.subjects = {&python};
+  cfg.shrink = false;
+  const CampaignResult r = run_campaign(cfg);
+  for (std::size_t f = 0; f < r.family_names.size(); ++f) EXPECT_EQ(r.counts[1][f].tags, r.counts[0][f].tags) << r.family_names[f];
+  EXPECT_EQ(python.starts(), 1u);
 }
 
 TEST(Campaign, SummaryRoundTripsThroughJson) {
