@@ -65,11 +65,11 @@ if(SIGHTLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(SIGHTLINE_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()
 if(SIGHTLINE_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(SIGHTLINE_BUILD_BENCH)
+  add_subdirectory(bench)  # after examples: the subject throughput bench runs an example program
 endif()
 
 # --- Install and package -------------------------------------------------------------------

@@ -20,6 +20,10 @@ target_compile_definitions(predicates_bench PRIVATE
 # the exact answer, generation included). Target: >= 2 million.
 add_executable(fuzz_throughput_bench fuzz_throughput_bench.cpp)
 target_link_libraries(fuzz_throughput_bench PRIVATE sightline_engine benchmark::benchmark)
+if(TARGET example_orient2d_subject)
+  target_compile_definitions(fuzz_throughput_bench PRIVATE SIGHTLINE_ORIENT2D_SUBJECT="$<TARGET_FILE:example_orient2d_subject>")
+  add_dependencies(fuzz_throughput_bench example_orient2d_subject)
+endif()
 
 # 2D clipping: sightline's Sutherland–Hodgman under every kernel against Clipper 1,
 # Boost.Geometry and CGAL's exact Boolean operations (peers for the benchmark only).
