@@ -3,6 +3,7 @@
 # public API; this library is internal to the build.
 add_library(sightline_engine STATIC
   engine/campaign.cpp
+  engine/check.cpp
   engine/eval.cpp
   engine/face_triangulation.cpp
   engine/json_io.cpp
@@ -12,6 +13,7 @@ add_library(sightline_engine STATIC
   engine/request.cpp
   engine/scene_io.cpp
   engine/shrink.cpp
+  engine/subject.cpp
   ops/predicate_ops.cpp
   ops/clip_ops.cpp
   ops/ray_ops.cpp

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include <sightline/fuzz/engine/shrink.hpp>
+#include <sightline/fuzz/tags.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -91,7 +92,15 @@ Counts zero_counts(std::size_t kernels, std::size_t families, std::size_t tags) 
 
 void check_config(const CampaignConfig& cfg) {
   if (cfg.op == nullptr) throw Error(ErrorCode::bad_argument, "campaign without an op");
-  if (cfg.kernels.empty()) throw Error(ErrorCode::bad_argument, "campaign without kernels");
+  if (cfg.kernels.empty() && cfg.subjects.empty()) throw Error(ErrorCode::bad_argument, "campaign without kernels or subjects");
+  std::vector<std::string> names;
+  for (const auto& k : cfg.kernels) names.push_back(k.name());
+  for (const auto* s : cfg.subjects) {
+    if (s == nullptr) throw Error(ErrorCode::bad_argument, "campaign with a null subject");
+    if (std::find(names.begin(), names.end(), s->name()) != names.end())
+      throw Error(ErrorCode::bad_argument, "subject name \"" + s->name() + "\" is already a kernel's or another subject's row; give it --subject-name");
+    names.push_back(s->name());
+  }
   if (cfg.shards == 0 || cfg.shard >= cfg.shards)
     throw Error(ErrorCode::bad_argument, "shard " + std::to_string(cfg.shard) + "/" + std::to_string(cfg.shards) + " is not valid");
 }
@@ -113,10 +122,15 @@ CampaignResult empty_result(const CampaignConfig& cfg, const std::vector<std::si
   r.seed = cfg.seed;
   r.shard = cfg.shard;
   r.shards = cfg.shards;
+  r.cases_planned = cfg.cases;
+  r.shards_included = {cfg.shard};
   for (const auto& k : cfg.kernels) r.kernel_names.push_back(k.name());
+  for (const auto* s : cfg.subjects) r.kernel_names.push_back(s->name());
   for (auto f : families) r.family_names.push_back(all_families.at(f));
   r.tag_names = op.tags();
-  r.counts = zero_counts(cfg.kernels.size(), families.size(), r.tag_names.size());
+  if (!cfg.subjects.empty())
+    for (const auto& t : {tags::subject_crash, tags::subject_timeout, tags::subject_bad_answer}) r.tag_names.emplace_back(t.id);
+  r.counts = zero_counts(r.kernel_names.size(), families.size(), r.tag_names.size());
   return r;
 }
 
@@ -136,6 +150,7 @@ struct Shared {
   std::mutex merge_mutex;
   FailureKeeper keeper{cfg.keep_failures, {}};
   std::exception_ptr error;
+  std::vector<std::mutex> subject_mutexes = std::vector<std::mutex>(cfg.subjects.size());
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
 };
@@ -149,7 +164,7 @@ class Worker {
         op_(*sh.cfg.op),
         size_(op_.case_size()),
         nf_(sh.families.size()),
-        local_(zero_counts(sh.cfg.kernels.size(), nf_, sh.result.tag_names.size())),
+        local_(zero_counts(sh.result.kernel_names.size(), nf_, sh.result.tag_names.size())),
         keeper_{sh.cfg.keep_failures, {}},
         buf_(kChunk * size_),
         fam_(kChunk),
@@ -166,6 +181,7 @@ class Worker {
       const double batch_start = sh_.elapsed();
       generate(j0, n);
       for (std::size_t k = 0; k < sh_.cfg.kernels.size(); ++k) judge(k, n);
+      for (std::size_t s = 0; s < sh_.cfg.subjects.size(); ++s) judge_subject(s, n);
       sh_.done += n;
       adapt(sh_.elapsed() - batch_start);
     }
@@ -195,18 +211,43 @@ class Worker {
     }
   }
 
-  // Runs the batch under kernel k and counts its tags; keeps the failures the keeper wants.
+  // Runs the batch under kernel k and counts its tags.
   void judge(std::size_t k, std::uint64_t n) {
     op_.differential(sh_.cfg.kernels[k], buf_.data(), n, masks_.data());
+    tally(k, n, nullptr);
+  }
+
+  // Sends the batch to subject s (its row follows the kernels') and judges its replies
+  // against the reference's outcomes.
+  void judge_subject(std::size_t s, std::uint64_t n) {
+    std::vector<nlohmann::json> requests(n), exact(n);
     for (std::uint64_t i = 0; i < n; ++i) {
-      auto& cell = local_[k][fam_[i]];
+      requests[i] = op_.case_request(buf_.data() + i * size_);
+      exact[i] = op_.reference_answer(buf_.data() + i * size_);
+    }
+    std::vector<SubjectReply> replies;
+    {
+      std::lock_guard lock(sh_.subject_mutexes[s]);
+      replies = sh_.cfg.subjects[s]->answer(requests);
+    }
+    for (std::uint64_t i = 0; i < n; ++i) masks_[i] = judge_reply(op_, buf_.data() + i * size_, replies[i], exact[i]);
+    tally(sh_.cfg.kernels.size() + s, n, &replies);
+  }
+
+  // Counts the batch's tags in row `row`; keeps the failures the keeper wants (with the
+  // subject's reply when the row is a subject's).
+  void tally(std::size_t row, std::uint64_t n, const std::vector<SubjectReply>* replies) {
+    for (std::uint64_t i = 0; i < n; ++i) {
+      auto& cell = local_[row][fam_[i]];
       ++cell.cases;
       cell.failing += masks_[i] != 0;
       for (std::uint32_t m = masks_[i], t = 0; m != 0; m >>= 1, ++t) {
         if ((m & 1u) == 0) continue;
         ++cell.tags[t];
-        if (keeper_.wants(k, t, index_[i]))
-          keeper_.offer(FailureRecord{index_[i], k, fam_[i], t, std::vector<double>(buf_.begin() + i * size_, buf_.begin() + (i + 1) * size_)});
+        if (!keeper_.wants(row, t, index_[i])) continue;
+        FailureRecord f{index_[i], row, fam_[i], t, std::vector<double>(buf_.begin() + i * size_, buf_.begin() + (i + 1) * size_), false, nullptr, {}};
+        if (replies) f.subject = true, f.answer = (*replies)[i].answer, f.detail = (*replies)[i].detail;
+        keeper_.offer(std::move(f));
       }
     }
   }
@@ -280,10 +321,11 @@ void run_workers(Shared& sh) {
   }
 }
 
-// One shrunk counterexample per (kernel, tag): the kept failure with the smallest index.
-// With a time budget, the shrinks share a quarter of it: each gets an equal part of what
-// the ones before it left (at least 1 ms).
-void shrink_counterexamples(CampaignResult& r, const Shared& sh) {
+// One counterexample per (kernel, tag): the kept failure with the smallest index, shrunk
+// unless shrinking is off (then kept as found, so minimal.jsonl is never empty when
+// failures.jsonl is not). With a time budget, the shrinks share a quarter of it: each gets
+// an equal part of what the ones before it left (at least 1 ms).
+void pick_counterexamples(CampaignResult& r, Shared& sh) {
   const CampaignConfig& cfg = sh.cfg;
   std::map<std::pair<std::size_t, std::size_t>, bool> seen;
   for (const auto& f : r.failures) seen[{f.kernel, f.tag}] = false;
@@ -298,12 +340,48 @@ void shrink_counterexamples(CampaignResult& r, const Shared& sh) {
                                                        : 0.0;
     --left;
     FailureRecord m = f;
-    m.input = shrink_case(*cfg.op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
+    if (cfg.shrink && f.kernel < cfg.kernels.size()) {
+      m.input = shrink_case(*cfg.op, cfg.kernels[f.kernel], 1u << f.tag, f.input, 3000, limit);
+    } else if (cfg.shrink) {  // a subject: the shrinker asks it again for every candidate
+      AnswerSource& subject = *cfg.subjects[f.kernel - cfg.kernels.size()];
+      SubjectReply last;
+      auto judge = [&](const double* c) {
+        std::lock_guard lock(sh.subject_mutexes[f.kernel - cfg.kernels.size()]);
+        last = subject.answer({cfg.op->case_request(c)}).at(0);
+        return judge_reply(*cfg.op, c, last, cfg.op->reference_answer(c));
+      };
+      m.input = shrink_case(judge, 1u << f.tag, f.input, 300, limit);
+      judge(m.input.data());  // the subject's answer to the shrunk case, for the record
+      m.answer = last.answer, m.detail = last.detail;
+    }
     r.minimal.push_back(std::move(m));
   }
 }
 
 }  // namespace
+
+std::uint32_t judge_reply(const Op& op, const double* c, const SubjectReply& reply, const nlohmann::json& exact) {
+  const std::size_t base = op.tags().size();
+  switch (reply.outcome) {
+    case SubjectOutcome::crash: return 1u << base;
+    case SubjectOutcome::timeout: return 1u << (base + 1);
+    case SubjectOutcome::bad_answer: return 1u << (base + 2);
+    case SubjectOutcome::answered: break;
+  }
+  const nlohmann::json& a = reply.answer;
+  try {
+    const auto ok = a.find("ok");
+    if (ok == a.end() || !ok->is_boolean()) throw Error(ErrorCode::bad_argument, "answer without a boolean \"ok\"");
+    if (ok->get<bool>()) return op.judge_answer(c, a, exact);
+    const auto e = a.find("error");
+    if (e == a.end() || !e->is_object() || !e->contains("code") || !(*e)["code"].is_string())
+      throw Error(ErrorCode::bad_argument, "an answer with \"ok\": false needs \"error\": {\"code\": ...}");
+    return op.judge_answer(c, nlohmann::json{{"error", (*e)["code"]}}, exact);
+  } catch (const Error& e) {
+    if (e.code() == ErrorCode::internal) throw;  // an op that cannot judge answers: not the subject's fault
+    return 1u << (base + 2);
+  }
+}
 
 CampaignResult run_campaign(const CampaignConfig& cfg) {
   check_config(cfg);
@@ -315,7 +393,7 @@ CampaignResult run_campaign(const CampaignConfig& cfg) {
   r.cases_run = sh.done.load();
   r.interrupted = (cfg.stop && cfg.stop->load()) || (r.cases_run < sh.per_shard && cfg.time_budget_seconds <= 0);
   r.failures = sh.keeper.sorted();
-  if (cfg.shrink) shrink_counterexamples(r, sh);
+  pick_counterexamples(r, sh);
   r.seconds = sh.elapsed();
   return r;
 }
@@ -325,6 +403,8 @@ nlohmann::json CampaignResult::summary_json() const {
   j["op"] = op;
   j["seed"] = seed;
   j["shard"] = std::to_string(shard) + "/" + std::to_string(shards);
+  j["shards_included"] = shards_included;
+  j["cases_planned"] = cases_planned;
   j["kernels"] = kernel_names;
   j["families"] = family_names;
   j["tags"] = tag_names;
@@ -351,6 +431,29 @@ std::size_t index_of(std::vector<std::string>& names, const std::string& name) {
   names.push_back(name);
   return names.size() - 1;
 }
+
+// "shard": "i/n" names the run's own shard; "shards_included" the shards a merged summary
+// covers (all of them distinct, each < n).
+void read_shards(const nlohmann::json& j, CampaignResult& r) {
+  const std::string s = j.at("shard").get<std::string>();
+  const auto slash = s.find('/');
+  std::size_t used_i = 0, used_n = 0;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    r.shard = static_cast<unsigned>(std::stoul(s.substr(0, slash), &used_i));
+    r.shards = static_cast<unsigned>(std::stoul(s.substr(slash + 1), &used_n));
+  } catch (const std::exception&) {
+    throw Error(ErrorCode::bad_argument, "malformed campaign summary: shard \"" + s + "\" is not i/n");
+  }
+  if (used_i != slash || used_n != s.size() - slash - 1 || r.shards == 0 || r.shard >= r.shards)
+    throw Error(ErrorCode::bad_argument, "malformed campaign summary: shard \"" + s + "\" is not i/n with i < n");
+  r.shards_included = j.at("shards_included").get<std::vector<unsigned>>();
+  std::vector<unsigned> sorted = r.shards_included;
+  std::sort(sorted.begin(), sorted.end());
+  if (sorted.empty() || sorted.back() >= r.shards || std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+    throw Error(ErrorCode::bad_argument, "malformed campaign summary: shards_included must be distinct shard indices below " + std::to_string(r.shards));
+}
+
 }  // namespace
 
 CampaignResult CampaignResult::from_summary_json(const nlohmann::json& j) {
@@ -358,6 +461,8 @@ CampaignResult CampaignResult::from_summary_json(const nlohmann::json& j) {
   try {
     r.op = j.at("op").get<std::string>();
     r.seed = j.at("seed").get<std::uint64_t>();
+    read_shards(j, r);
+    r.cases_planned = j.at("cases_planned").get<std::uint64_t>();
     r.kernel_names = j.at("kernels").get<std::vector<std::string>>();
     r.family_names = j.at("families").get<std::vector<std::string>>();
     r.tag_names = j.at("tags").get<std::vector<std::string>>();
@@ -390,45 +495,97 @@ CampaignResult CampaignResult::from_summary_json(const nlohmann::json& j) {
   return r;
 }
 
-void CampaignResult::merge(const CampaignResult& o) {
-  if (o.op != op) throw Error(ErrorCode::bad_argument, "cannot merge results of op " + o.op + " into " + op);
-  if (o.tag_names != tag_names) throw Error(ErrorCode::bad_argument, "cannot merge results with different tags");
+namespace {
+
+std::string list_names(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) {
+    if (!out.empty()) out += ',';
+    out += n;
+  }
+  return out;
+}
+
+// Adds o's counts and minimal counterexamples into r, matching kernels and families by name.
+void add_counts(CampaignResult& r, const CampaignResult& o) {
   for (std::size_t k = 0; k < o.kernel_names.size(); ++k) {
-    const std::size_t kk = index_of(kernel_names, o.kernel_names[k]);
-    if (kk >= counts.size()) counts.resize(kk + 1);
+    const std::size_t kk = index_of(r.kernel_names, o.kernel_names[k]);
+    if (kk >= r.counts.size()) r.counts.resize(kk + 1);
     for (std::size_t f = 0; f < o.family_names.size(); ++f) {
-      const std::size_t ff = index_of(family_names, o.family_names[f]);
-      for (auto& row : counts) row.resize(family_names.size(), TagCounts{0, std::vector<std::uint64_t>(tag_names.size(), 0), 0});
-      counts[kk][ff].cases += o.counts[k][f].cases;
-      counts[kk][ff].failing += o.counts[k][f].failing;
-      for (std::size_t t = 0; t < tag_names.size(); ++t) counts[kk][ff].tags[t] += o.counts[k][f].tags[t];
+      const std::size_t ff = index_of(r.family_names, o.family_names[f]);
+      for (auto& row : r.counts) row.resize(r.family_names.size(), TagCounts{0, std::vector<std::uint64_t>(r.tag_names.size(), 0), 0});
+      r.counts[kk][ff].cases += o.counts[k][f].cases;
+      r.counts[kk][ff].failing += o.counts[k][f].failing;
+      for (std::size_t t = 0; t < r.tag_names.size(); ++t) r.counts[kk][ff].tags[t] += o.counts[k][f].tags[t];
     }
   }
   for (const auto& m : o.minimal) {
     FailureRecord f = m;
-    f.kernel = index_of(kernel_names, o.kernel_names[m.kernel]);
-    f.family = index_of(family_names, o.family_names[m.family]);
-    auto it = std::find_if(minimal.begin(), minimal.end(), [&](const FailureRecord& x) { return x.kernel == f.kernel && x.tag == f.tag; });
-    if (it == minimal.end()) minimal.push_back(std::move(f));
+    f.kernel = index_of(r.kernel_names, o.kernel_names[m.kernel]);
+    f.family = index_of(r.family_names, o.family_names[m.family]);
+    auto it = std::find_if(r.minimal.begin(), r.minimal.end(), [&](const FailureRecord& x) { return x.kernel == f.kernel && x.tag == f.tag; });
+    if (it == r.minimal.end()) r.minimal.push_back(std::move(f));
     else if (case_complexity(f.input) < case_complexity(it->input)) *it = std::move(f);
   }
+  r.interrupted = r.interrupted || o.interrupted;
+  r.seconds += o.seconds;
+}
+
+void require_same(const std::string& what, const std::string& a, const std::string& b) {
+  if (a != b) throw Error(ErrorCode::bad_argument, "cannot merge: the " + what + " differ (" + a + " and " + b + "); only shards of one campaign merge");
+}
+
+}  // namespace
+
+void CampaignResult::merge_shard(const CampaignResult& o) {
+  require_same("ops", op, o.op);
+  require_same("seeds", std::to_string(seed), std::to_string(o.seed));
+  require_same("shard counts", std::to_string(shards), std::to_string(o.shards));
+  require_same("planned case counts", std::to_string(cases_planned), std::to_string(o.cases_planned));
+  require_same("kernels", list_names(kernel_names), list_names(o.kernel_names));
+  require_same("families", list_names(family_names), list_names(o.family_names));
+  require_same("tags", list_names(tag_names), list_names(o.tag_names));
+  for (unsigned s : o.shards_included)
+    if (std::find(shards_included.begin(), shards_included.end(), s) != shards_included.end())
+      throw Error(ErrorCode::bad_argument, "cannot merge: shard " + std::to_string(s) + "/" + std::to_string(shards) +
+                                               " is included twice (its cases would count twice)");
+  add_counts(*this, o);
+  shards_included.insert(shards_included.end(), o.shards_included.begin(), o.shards_included.end());
+  std::sort(shards_included.begin(), shards_included.end());
   cases_run += o.cases_run;
-  interrupted = interrupted || o.interrupted;
-  seconds += o.seconds;
-  shards = std::max(shards, o.shards);
+}
+
+void CampaignResult::add_kernel_rows(const CampaignResult& o) {
+  require_same("ops", op, o.op);
+  require_same("tags", list_names(tag_names), list_names(o.tag_names));
+  for (const auto& k : o.kernel_names)
+    if (std::find(kernel_names.begin(), kernel_names.end(), k) != kernel_names.end())
+      throw Error(ErrorCode::internal, "add_kernel_rows: kernel " + k + " is in both results");
+  add_counts(*this, o);
+  cases_run = std::max(cases_run, o.cases_run);
 }
 
 nlohmann::json failure_json(const Op& op, const CampaignResult& r, const FailureRecord& f) {
+  nlohmann::json input = op.case_request(f.input.data());
+  nlohmann::json record = {{"op", r.op}, {"kernel", r.kernel_names[f.kernel]}, {"family", r.family_names[f.family]},
+                           {"tag", r.tag_names[f.tag]}, {"index", f.index}, {"input", input}};
+  if (f.subject) {
+    // The subject's row: what it answered (null when it crashed or hung: see detail); the
+    // request is what it was sent.
+    record["subject"] = true;
+    record["request"] = input;
+    record["outcome"] = f.answer;
+    if (!f.detail.empty()) record["detail"] = f.detail;
+    record["exact_outcome"] = op.outcome(op.reference(KernelSpec{KernelFamily::exact, 0}), f.input.data());
+    return record;
+  }
   const KernelSpec kernel = parse_kernel(r.kernel_names[f.kernel]);
-  nlohmann::json request = op.case_request(f.input.data());
-  return {{"op", r.op},
-          {"kernel", r.kernel_names[f.kernel]},
-          {"family", r.family_names[f.family]},
-          {"tag", r.tag_names[f.tag]},
-          {"index", f.index},
-          {"input", request},
-          {"outcome", op.outcome(kernel, f.input.data())},
-          {"exact_outcome", op.outcome(op.reference(kernel), f.input.data())}};
+  nlohmann::json request = input;  // case_request names the op; eval also needs the kernel
+  request["kernel"] = r.kernel_names[f.kernel];
+  record["request"] = request;
+  record["outcome"] = op.outcome(kernel, f.input.data());
+  record["exact_outcome"] = op.outcome(op.reference(kernel), f.input.data());
+  return record;
 }
 
 }  // namespace sightline

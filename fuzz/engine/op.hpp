@@ -53,6 +53,9 @@ class Op {
   // reference's answer: the same judge as differential()'s, on JSON. Ops written as a spec
   // (fuzz/engine/spec_op.hpp) have it; any other op throws Error(internal) saying so.
   virtual std::uint32_t judge_answer(const double* c, const nlohmann::json& answer, const nlohmann::json& exact) const;
+  // The answer judge_answer() compares with: the reference's outcome ({"error": CODE} when
+  // it rejects the case). Specs compute it without the eval round trip (subjects' throughput).
+  virtual nlohmann::json reference_answer(const double* c) const { return outcome(reference(KernelSpec{KernelFamily::exact, 0}), c); }
   // The kernel whose answer is shown as the exact one next to `kernel`'s (failure records,
   // the report): `exact` by default, since most ops construct geometry that `filtered`
   // rounds; predicate ops answer with `kernel.reference()` (filtered decides exactly).

@@ -206,6 +206,15 @@ class SpecOp final : public Op {
     return spec_.judge(c, spec_.parse_answer(answer), spec_.parse_answer(exact));
   }
 
+  nlohmann::json reference_answer(const double* c) const override {
+    const KernelSpec ref = reference(KernelSpec{KernelFamily::exact, 0});
+    try {
+      return spec_.answer_json(run(ref, c));
+    } catch (const Error& e) {
+      return {{"error", std::string(to_string(e.code()))}};
+    }
+  }
+
   std::string picture(const double* c, const KernelSpec& kernel, int w, int h) const override {
     if constexpr (requires { spec_.picture(c, std::optional<Answer>{}, std::optional<Answer>{}, std::string{}, w, h); }) {
       const auto exact = spec::attempt([&] { return run(reference(kernel), c); });
