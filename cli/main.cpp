@@ -1,5 +1,5 @@
 // The sightline command: eval (the JSON-lines protocol), fuzz (differential campaigns),
-// fuzz merge, report (the main job) and kernels.
+// fuzz merge, report (the main job), render, depth and kernels.
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include <sightline/fuzz/engine/op.hpp>
 #include <sightline/predicates/error.hpp>
 
+#include "depth_command.hpp"
 #include "fuzz_command.hpp"
 #include "render.hpp"
 #include "report.hpp"
@@ -79,6 +80,18 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--outline", render.outline, "draw polygon outlines");
   render_cmd->add_option("--color-by", render.color_by, "normal (flat shading) or id (a colour per face)")->capture_default_str();
 
+  DepthCommandOptions depth;
+  auto* depth_cmd = app.add_subcommand("depth", "print and plot the resolvable step of depth encodings and formats (docs/depth.md)");
+  depth_cmd->add_option("--near", depth.near_, "near distance (a number or a rational such as 1/10)")->required();
+  depth_cmd->add_option("--far", depth.far_, "far distance: the end of the range (the infinite encodings ignore it)")->required();
+  depth_cmd->add_option("--encodings", depth.encodings, "comma-separated encodings (default: all eight)");
+  depth_cmd->add_option("--formats", depth.formats, "comma-separated formats (default: all but exact, which resolves every separation)");
+  depth_cmd->add_option("--compute", depth.compute, "exact, float32 or double")->capture_default_str();
+  depth_cmd->add_option("--at", depth.at, "comma-separated distances (default: --points log-spaced from near to far)");
+  depth_cmd->add_option("--points", depth.points, "how many log-spaced distances to print")->capture_default_str()->check(CLI::Range(2, 64));
+  depth_cmd->add_option("--step", depth.step, "a separation: also print the smallest near plane that resolves it at the last distance");
+  depth_cmd->add_option("-o,--out", depth.out, "write the log-log plot (SVG) here, and the representable-depths picture beside it (NAME-points.svg)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -106,6 +119,12 @@ int main(int argc, char** argv) {
       std::string log;
       const int rc = run_render(render, &log);
       std::cerr << log << "\n";
+      return rc;
+    }
+    if (depth_cmd->parsed()) {
+      std::string text;
+      const int rc = run_depth(depth, text);
+      std::cout << text;
       return rc;
     }
     if (kernels->parsed()) {

@@ -84,11 +84,19 @@ inline constexpr TagInfo rejected_input{"rejected-input",
                                         "the kernel rejected valid input (a polygon judged non-planar, non-convex or degenerate by rounded predicates)",
                                         "validate input with exact predicates (the filtered kernel)"};
 
+// The depth buffer (docs/depth.md).
+inline constexpr TagInfo z_fight{"z-fight",
+                                 "the depth test did not pick the nearer of two surfaces (it tied their stored depths or chose the farther one)",
+                                 "move the near plane out, use reversed depth in a float format (reversed with float32 resolves a relative step near 2^-24 at every distance), or separate the surfaces by more than `sightline depth` says the format resolves there"};
+inline constexpr TagInfo depth_arithmetic{"depth-arithmetic",
+                                          "the compute path stored a different depth (or resolves a different step) than the exact value correctly rounded into the same format: arithmetic error, not storage error",
+                                          "compute the projection in higher precision, or use an encoding whose rounding errors stay below the format's step (reversed, float32)"};
+
 inline constexpr TagInfo all[] = {
     sign_flip,         false_zero,        false_nonzero,      non_finite,      edge_leak,        double_hit,
     self_hit,          occluder_skipped,  wrong_first_hit,    outside_boundary, behind_near_plane, spurious_empty,
     lost_area,         degenerate_edge,   duplicate_vertex,   crack,           wrong_attribute,  false_cull,
     backface_vertex_dependent, misordered_sample, wrong_side_fragment, fragment_blowup, nontermination, wrong_visibility,
-    rejected_input};
+    rejected_input,    z_fight,           depth_arithmetic};
 
 }  // namespace sightline::tags

@@ -242,3 +242,31 @@ TEST(Cli, ReportWritesThePageAndTheCatalogue) {
 
 }  // namespace
 }  // namespace sightline::test
+
+namespace sightline::test {
+namespace {
+
+// sightline depth: the widths it prints against hand-derived ones, the pictures, the errors.
+TEST(Cli, DepthAnswersTheOneMillimetreAtTwoKilometresQuestion) {
+  const auto dir = temp_dir("depth");
+  const ProcessResult r = run(cli + " depth --near 0.1 --far 10000 --at 2000 --step 0.001 --encodings hyperbolic,reversed " +
+                              "--formats unorm24,float32 -o " + (dir / "plot.svg").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  // hyperbolic: dv/dD = fn/((f - n) D^2) = 2.5e-8 at 2000, a unorm24 cell 1/(2^24 - 1):
+  // width 2.39; the width D^2 (f - n)/(f n (2^24 - 1)) is 0.001 at n = 232.9.
+  EXPECT_NE(r.out.find("hyperbolic            unorm24       2.39   >= 233"), std::string::npos) << r.out;
+  // reversed float32: v = 4.00004e-5, binary32 spacing 2^-38 there, over dv/dD: 1.46e-4,
+  // whatever the near plane.
+  EXPECT_NE(r.out.find("reversed              float32   0.000146   any"), std::string::npos) << r.out;
+  const std::string plot = read_file(dir / "plot.svg");
+  std::size_t curves = 0;
+  for (std::size_t at = plot.find("<polyline"); at != std::string::npos; at = plot.find("<polyline", at + 1)) ++curves;
+  EXPECT_EQ(curves, 4u);
+  EXPECT_NE(read_file(dir / "plot-points.svg").find("reversed, toy float"), std::string::npos);
+  EXPECT_EQ(run(cli + " depth --near 1 --far 0.5").status, 2);
+  EXPECT_EQ(run(cli + " depth --near 1 --far 5 --encodings reverse").status, 2);
+  EXPECT_EQ(run(cli + " depth --far 5").status, 2);
+}
+
+}  // namespace
+}  // namespace sightline::test

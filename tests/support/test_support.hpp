@@ -44,6 +44,12 @@ inline Sign sign_of(const mpq_class& v) {
   const int s = sgn(v);
   return s > 0 ? Sign::positive : (s < 0 ? Sign::negative : Sign::zero);
 }
+// The rational a/b in lowest terms.
+inline mpq_class rational(long a, long b = 1) {
+  mpq_class r(a, b);
+  r.canonicalize();
+  return r;
+}
 inline Sign sign_of_int(long long v) { return v > 0 ? Sign::positive : (v < 0 ? Sign::negative : Sign::zero); }
 
 // ---- independent exact references (mpq, formulas different from poly::) ---------------
