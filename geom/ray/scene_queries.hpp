@@ -89,25 +89,28 @@ class RayScene {
     const FT zero = k_.zero();
     FirstHit<FT> best{false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};
     std::optional<TriangleHit<FT>> best_hit;
+    // Whether triangle i becomes the best hit.
     auto visit = [&](std::size_t i) {
       const TriangleHit<FT> h = ray_triangle(k_, r, plain_[i]);
-      if (!h.hit) return true;
+      if (!h.hit) return false;
       if (best_hit) {
         const Sign c = k_.compare(h.t, best_hit->t);
-        if (c == Sign::positive || (c == Sign::zero && i > best.triangle)) return true;
+        if (c == Sign::positive || (c == Sign::zero && i > best.triangle)) return false;
       }
       best_hit = h;
       best.triangle = i;
       return true;
     };
     if (bvh_) {
-      // Boxes are pruned beyond the best t so far, widened like the box test (bvh.hpp).
+      // Boxes are pruned beyond the best t so far, widened by 4 gamma(3) of it against the
+      // rounding of t (a triangle test that rounds may report t a little below the exact
+      // parameter at which the ray enters the triangle's box).
       const FT widen = FT(k_.number(4.0) * gamma_bound(k_, u_, 3));
-      bvh_->traverse(ray, [&]() -> std::optional<FT> {
-        if (best_hit) return FT(best_hit->t + FT(widen * k_.abs(best_hit->t)));
-        if (ray.end) return k_.one();
-        return std::nullopt;
-      }, visit);
+      typename Bvh<K>::Query q = bvh_->query(ray);
+      bvh_->traverse(q, [&](std::size_t i) {
+        if (visit(i)) bvh_->shrink(q, FT(best_hit->t + FT(widen * k_.abs(best_hit->t))));
+        return true;
+      });
     } else {
       for (std::size_t i = 0; i < plain_.size(); ++i) visit(i);
     }
@@ -256,10 +259,7 @@ class RayScene {
   template <class Visit>
   void for_each_candidate(const Ray3<FT>& ray, Visit visit) const {
     if (bvh_) {
-      bvh_->traverse(ray, [&]() -> std::optional<FT> {
-        if (ray.end) return k_.one();
-        return std::nullopt;
-      }, visit);
+      bvh_->traverse(bvh_->query(ray), visit);
     } else {
       for (std::size_t i = 0; i < plain_.size(); ++i)
         if (!visit(i)) return;

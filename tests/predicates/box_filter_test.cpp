@@ -1,0 +1,214 @@
+// predicates/box_filter.hpp: the slab test never rejects a box that the exact ray crosses,
+// judged by an exact rational slab test (GMP), and the hierarchy visits every primitive
+// whose box the exact ray crosses.
+//
+// The hard cases are rays exactly through a box's corners and edges (and grazing a face):
+// the exact entry equals the exact exit, so the rounded ones differ by a few ulps either
+// way, and only the error bound keeps the box. Shrinking the bound's factor K (widen) to 1
+// makes RaysThroughCornersAndEdgesAreKept fail (checked by mutation). Origins that are not
+// doubles (enclosures of rationals) and directions with zero components are covered too.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <vector>
+
+#include <gmpxx.h>
+
+#include <sightline/fuzz/rng.hpp>
+#include <sightline/predicates/box_filter.hpp>
+
+namespace sltest {
+namespace {
+
+namespace bf = sightline::boxfilter;
+using sightline::Rng;
+using sightline::Sign;
+
+struct ExactRay {
+  std::array<mpq_class, 3> o, d;
+  bool bounded = false;
+  mpq_class tmax;
+};
+
+// The exact ray (t in (0, tmax)) meets the closed box.
+bool exact_crosses(const ExactRay& r, const bf::Box& b) {
+  bool has_near = false;
+  mpq_class tn = 0, tf = 0;
+  bool has_far = false;
+  for (int a = 0; a < 3; ++a) {
+    const mpq_class lo = b.lo[a], hi = b.hi[a];
+    if (sgn(r.d[a]) == 0) {
+      if (r.o[a] < lo || r.o[a] > hi) return false;
+      continue;
+    }
+    mpq_class t0 = (lo - r.o[a]) / r.d[a], t1 = (hi - r.o[a]) / r.d[a];
+    if (sgn(r.d[a]) < 0) std::swap(t0, t1);
+    if (!has_near || t0 > tn) tn = t0, has_near = true;
+    if (!has_far || t1 < tf) tf = t1, has_far = true;
+  }
+  if (!has_far) return true;  // every axis parallel and inside: the whole ray
+  const mpq_class start = has_near && tn > 0 ? tn : mpq_class(0);
+  if (start > tf || sgn(tf) <= 0) return false;
+  return !r.bounded || (has_near ? tn : mpq_class(0)) < r.tmax;
+}
+
+Sign sign_of(const mpq_class& x) { return sgn(x) > 0 ? Sign::positive : (sgn(x) < 0 ? Sign::negative : Sign::zero); }
+
+// The enclosure of a rational: adjacent doubles around it (or the double itself).
+bf::Enclosure enclosure(const mpq_class& x) {
+  const double d = x.get_d();  // truncates toward zero
+  const mpq_class back = d;
+  if (back == x) return {d, d};
+  if (back < x) return {d, std::nextafter(d, std::numeric_limits<double>::infinity())};
+  return {std::nextafter(d, -std::numeric_limits<double>::infinity()), d};
+}
+
+bf::Ray filter_ray(const ExactRay& r) {
+  std::array<bf::Enclosure, 3> o, d;
+  std::array<Sign, 3> s;
+  for (int a = 0; a < 3; ++a) o[a] = enclosure(r.o[a]), d[a] = enclosure(r.d[a]), s[a] = sign_of(r.d[a]);
+  bf::Ray fr = bf::make_ray(o, d, s);
+  if (r.bounded) bf::limit(fr, enclosure(r.tmax));
+  return fr;
+}
+
+// A box on the grid of multiples of 2^e, coordinates in [-64, 64] 2^e.
+bf::Box random_box(Rng& rng, int e) {
+  bf::Box b;
+  for (int a = 0; a < 3; ++a) {
+    const double x = std::ldexp(static_cast<double>(rng.uniform_int(-64, 60)), e);
+    b.lo[a] = x, b.hi[a] = x + std::ldexp(static_cast<double>(rng.uniform_int(0, 4)), e);
+  }
+  return b;
+}
+
+TEST(BoxFilter, RaysThroughCornersAndEdgesAreKept) {
+  Rng rng(16);
+  long long kept = 0, cases = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const int e = static_cast<int>(rng.uniform_int(-30, 30));
+    const bf::Box b = random_box(rng, e);
+    // A point of the box's boundary: a corner, a point of an edge, or of a face.
+    const int free_axes = static_cast<int>(rng.uniform_int(0, 2));
+    std::array<mpq_class, 3> p;
+    for (int a = 0; a < 3; ++a) {
+      if (a < free_axes) {
+        p[a] = mpq_class(b.lo[a]) + (mpq_class(b.hi[a]) - mpq_class(b.lo[a])) * mpq_class(static_cast<long>(rng.uniform_int(0, 7)), 7);
+      } else {
+        p[a] = rng.uniform_int(0, 1) ? b.lo[a] : b.hi[a];
+      }
+    }
+    // An origin outside the box, on a coarser grid or a rational one; the ray hits p at t = 1
+    // (or at t = 1/s for a scaled direction).
+    ExactRay r;
+    for (int a = 0; a < 3; ++a) {
+      r.o[a] = std::ldexp(static_cast<double>(rng.uniform_int(-200, 200)), e);
+      if (i % 3 == 0) r.o[a] += mpq_class(1, 3) * mpq_class(std::ldexp(1.0, e));
+      r.d[a] = p[a] - r.o[a];
+      if (i % 5 == 0 && a == 2) r.d[a] = 0, r.o[a] = p[a];  // parallel to a slab, on its plane
+    }
+    const mpq_class scale = mpq_class(static_cast<long>(rng.uniform_int(1, 9)), static_cast<long>(rng.uniform_int(1, 9)));
+    for (auto& x : r.d) x *= scale;
+    if (i % 2) r.bounded = true, r.tmax = mpq_class(1) / scale + mpq_class(1, 1 << 20);
+    if (!exact_crosses(r, b)) continue;
+    ++cases;
+    const bool k = bf::test(b, filter_ray(r));
+    kept += k;
+    ASSERT_TRUE(k) << "case " << i;
+  }
+  EXPECT_GT(cases, 100000);
+  EXPECT_EQ(kept, cases);
+}
+
+// Random rays and boxes: whatever the filter rejects, the exact ray misses.
+TEST(BoxFilter, RejectsOnlyBoxesTheExactRayMisses) {
+  Rng rng(17);
+  long long rejected = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const int e = static_cast<int>(rng.uniform_int(-10, 10));
+    const bf::Box b = random_box(rng, e);
+    ExactRay r;
+    for (int a = 0; a < 3; ++a) {
+      r.o[a] = rng.uniform(-100, 100) * std::ldexp(1.0, e);
+      r.d[a] = rng.uniform(-1, 1);
+      if (i % 7 == a) r.d[a] = 0;
+    }
+    if (i % 2) r.bounded = true, r.tmax = rng.uniform(0, 300);
+    const bool k = bf::test(b, filter_ray(r));
+    if (!k) {
+      ++rejected;
+      ASSERT_FALSE(exact_crosses(r, b)) << "case " << i;
+    }
+  }
+  EXPECT_GT(rejected, 50000);  // the filter prunes
+}
+
+// Out-of-range numbers leave boxes and rays conservative: huge and tiny coordinates,
+// directions beyond the working range.
+TEST(BoxFilter, OutOfRangeIsConservative) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const bf::Box huge = bf::make_box({-0x1p700, 0x1p700}, {-1, 1}, {-1, 1});
+  EXPECT_EQ(huge.lo[0], -inf);
+  EXPECT_EQ(huge.hi[0], inf);
+  const bf::Box tiny = bf::make_box({0x1p-700, 0x1p-690}, {-0x1p-700, -0x1p-710}, {0, 0});
+  EXPECT_EQ(tiny.lo[0], 0.0);
+  EXPECT_EQ(tiny.hi[0], bf::coordinate_min);
+  EXPECT_EQ(tiny.lo[1], -bf::coordinate_min);
+  EXPECT_EQ(tiny.hi[1], 0.0);
+  // A ray with a tiny direction component along x, from x = -1: it reaches the box at
+  // t = 1 / 2^-600, far beyond any limit but there.
+  const bf::Ray r = bf::make_ray({{{-1, -1}, {0, 0}, {0, 0}}}, {{{0x1p-600, 0x1p-600}, {0x1p-20, 0x1p-20}, {0, 0}}},
+                                 {Sign::positive, Sign::positive, Sign::zero});
+  EXPECT_TRUE(bf::test(bf::make_box({1, 2}, {0, 0x1p600}, {-1, 1}), r));
+  // An origin beyond the range: nothing is rejected.
+  const bf::Ray far = bf::make_ray({{{0x1p900, 0x1p900}, {0, 0}, {0, 0}}}, {{{1, 1}, {0, 0}, {0, 0}}},
+                                   {Sign::positive, Sign::zero, Sign::zero});
+  EXPECT_TRUE(bf::test(bf::make_box({-2, -1}, {5, 6}, {5, 6}), far));
+}
+
+// The hierarchy visits every primitive whose box the exact ray crosses, each once (a leaf
+// passes all of its primitives on, so it may visit some that the exact ray misses).
+TEST(BoxFilter, HierarchyVisitsEveryCrossedBox) {
+  Rng rng(18);
+  for (int n : {0, 1, 3, 4, 5, 17, 300, 3000}) {
+    std::vector<bf::Box> boxes;
+    for (int i = 0; i < n; ++i) boxes.push_back(random_box(rng, static_cast<int>(rng.uniform_int(-2, 0))));
+    // Identical boxes (coincident centroids) force the object-median split.
+    for (int i = 0; i < n / 10; ++i) boxes.push_back(boxes.front());
+    const bf::Hierarchy h(boxes);
+    for (int j = 0; j < 300; ++j) {
+      ExactRay r;
+      for (int a = 0; a < 3; ++a) r.o[a] = rng.uniform(-80, 80), r.d[a] = rng.uniform(-1, 1);
+      if (j % 9 == 0) r.d[1] = 0;
+      if (j % 2) r.bounded = true, r.tmax = rng.uniform(0, 100);
+      const bf::Ray fr = filter_ray(r);
+      std::multiset<std::size_t> seen;
+      h.traverse(fr, [&](std::size_t i) {
+        seen.insert(i);
+        return true;
+      });
+      for (std::size_t i = 0; i < boxes.size(); ++i) {
+        EXPECT_LE(seen.count(i), 1u);
+        if (exact_crosses(r, boxes[i])) ASSERT_EQ(seen.count(i), 1u) << "n " << n << " ray " << j << " box " << i;
+      }
+    }
+  }
+}
+
+// visit returning false stops the traversal (any-hit queries).
+TEST(BoxFilter, VisitStops) {
+  std::vector<bf::Box> boxes(100, bf::make_box({0, 1}, {0, 1}, {0, 1}));
+  const bf::Hierarchy h(boxes);
+  const bf::Ray r = bf::make_ray({{{-1, -1}, {0.5, 0.5}, {0.5, 0.5}}}, {{{1, 1}, {0, 0}, {0, 0}}},
+                                 {Sign::positive, Sign::zero, Sign::zero});
+  int visits = 0;
+  h.traverse(r, [&](std::size_t) { return ++visits < 3; });
+  EXPECT_EQ(visits, 3);
+}
+
+}  // namespace
+}  // namespace sltest
