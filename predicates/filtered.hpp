@@ -251,15 +251,24 @@ __attribute__((target("fma"))) inline Sign orient3d_stage_b_fma(const double* d)
 //   expansion path covers inputs up to 2^498 in magnitude with ulps no finer than 2^-537;
 //   GMP covers everything else.
 // Bound: Shewchuk's ccwerrboundA = (3 + 16u)u times |l| + |r| (l, r the two rounded
-//   products), plus the underflow guard (two products, each off by at most eta; 2^-1022 > 2 eta).
-// Source: Shewchuk 1997, orient2d stage A; the underflow term is ours.
+//   products), plus the underflow guard g (two products, each off by at most eta;
+//   2^-1022 > 2 eta), evaluated in Ozaki et al.'s cheaper form (one operation less):
+//   |l| + |r| = max(|l + r|, |l - r|). When l and r have one sign, |l| + |r| = |l + r| <=
+//   |fl(l + r)| / (1 - u), and the test |det| > theta |fl(l + r)| + 2g, theta = (3 + 64u)u
+//   >= ccwerrboundA / (1 - u)^3 (which also covers the two roundings of the bound), implies
+//   Shewchuk's. When they differ in sign, |l| + |r| = |l - r| <= |det| / (1 - u), so
+//   Shewchuk's test holds as soon as |det| (1 - ccwerrboundA / (1 - u)) > g, which
+//   |det| > 2g implies. Either way a certified sign is Shewchuk's certified sign.
+// Source: Shewchuk 1997, orient2d stage A; Ozaki, Buenger, Ogita, Oishi, Rump, "Simple
+//   floating-point filters for the two-dimensional orientation problem", BIT 56 (2016);
+//   the underflow term is ours.
 inline Sign orient2d(double px, double py, double qx, double qy, double rx, double ry) {
   detail::count_call();
   const double ux = qx - px, uy = qy - py, vx = rx - px, vy = ry - py;
   const double l = ux * vy, r = uy * vx;
   const double det = l - r;
-  constexpr double ccwerrboundA = (3.0 + 16.0 * 0x1p-53) * 0x1p-53;
-  const double bound = ccwerrboundA * (std::fabs(l) + std::fabs(r)) + detail::underflow_guard;
+  constexpr double theta = (3.0 + 64.0 * 0x1p-53) * 0x1p-53;
+  const double bound = theta * std::fabs(l + r) + 2.0 * detail::underflow_guard;
   bool decided;
   const Sign s = detail::certified(det, bound, decided);
   if (decided) [[likely]] return s;
@@ -276,7 +285,12 @@ inline Sign orient2d(double px, double py, double qx, double qy, double rx, doub
 //   sum_i |u_i| (|v_j w_k| + |v_k w_j|). Underflow: a product inside a 2x2 minor that
 //   underflows is then multiplied by |u_i|, so the absolute term grows with sum |u_i|:
 //   at most (2 sum|u_i| + 3) eta (1 + O(u)) < 2^-1070 (1 + sum |u_i|); the guard uses the
-//   larger 2^-1022, which keeps the bound's arithmetic out of the subnormals.
+//   larger 2^-1022, which keeps the bound's arithmetic out of the subnormals. The guard's
+//   g sum|u_i| is folded into the permanent (two operations less): each pair of products
+//   gets g' = 2^-971 >= g / o3derrboundA added before it is multiplied by |u_i|, so
+//   C sum |u_i| (|v_j w_k| + |v_k w_j| + g') + g >= C permanent + g (1 + sum |u_i|), C the
+//   bound's constant (7 + 64u)u, raised from Shewchuk's (7 + 56u)u to cover the three
+//   additions of g' (one more rounding in each term, under 8u^2 relative).
 // Source: Shewchuk 1997, orient3d stage A, with the pivot p and the sign of CGAL.
 inline Sign orient3d(double px, double py, double pz, double qx, double qy, double qz, double rx, double ry,
                      double rz, double sx, double sy, double sz) {
@@ -289,10 +303,12 @@ inline Sign orient3d(double px, double py, double pz, double qx, double qy, doub
   const double vxwy = vx * wy, vywx = vy * wx;
   const double det = (ux * (vywz - vzwy) + uy * (vzwx - vxwz)) + uz * (vxwy - vywx);
   const double aux = std::fabs(ux), auy = std::fabs(uy), auz = std::fabs(uz);
-  const double permanent = ((std::fabs(vywz) + std::fabs(vzwy)) * aux + (std::fabs(vzwx) + std::fabs(vxwz)) * auy) +
-                           (std::fabs(vxwy) + std::fabs(vywx)) * auz;
-  constexpr double o3derrboundA = (7.0 + 56.0 * 0x1p-53) * 0x1p-53;
-  const double bound = o3derrboundA * permanent + detail::underflow_guard * (1.0 + aux + auy + auz);
+  constexpr double g = 0x1p-971;  // >= underflow_guard / o3derrboundA (see above)
+  const double permanent = (((std::fabs(vywz) + std::fabs(vzwy)) + g) * aux + ((std::fabs(vzwx) + std::fabs(vxwz)) + g) * auy) +
+                           ((std::fabs(vxwy) + std::fabs(vywx)) + g) * auz;
+  constexpr double o3derrboundA = (7.0 + 64.0 * 0x1p-53) * 0x1p-53;
+  static_assert(o3derrboundA * g >= detail::underflow_guard);
+  const double bound = o3derrboundA * permanent + detail::underflow_guard;
   bool decided;
   const Sign s = detail::certified(det, bound, decided);
   if (decided) [[likely]] return s;
@@ -396,6 +412,29 @@ inline Sign det2(double ax, double ay, double bx, double by) {
   const Sign s = detail::certified(v, bound, decided);
   if (decided) [[likely]] return s;
   return detail::exact_sign<2>(std::array{ax, ay, bx, by}, [](const auto&... x) { return poly::det2(x...); });
+}
+
+// ---------------------------------------------------------------------------------------
+// det2_cyclic(a, b, c) — Filtered, three det2 at once (the watertight ray test's edge
+//   functions on the sheared vertices a, b, c).
+// Contract: v[0], v[1], v[2] are the rounded values fl(fl(bx cy) - fl(by cx)),
+//   fl(fl(cx ay) - fl(cy ax)), fl(fl(ax by) - fl(ay bx)) (bit for bit what det2's operands
+//   give), and for each i whose bit is clear in the returned mask s[i] is the exact sign of
+//   that determinant; a set bit means the filter could not decide it (det2 then does).
+// Bound: det2's, in Ozaki et al.'s form (see orient2d): theta2 |fl(l + r)| + 2 g with
+//   theta2 = (2 + 2^-30)u >= sum_of_products_bound<2>() / (1 - u)^3.
+// Range: every finite double; a NaN or infinity leaves its bit set.
+inline unsigned det2_cyclic(double ax, double ay, double bx, double by, double cx, double cy, double* v, Sign* s) noexcept {
+  constexpr double theta2 = (2.0 + 0x1p-30) * 0x1p-53;
+  static_assert(theta2 >= detail::sum_of_products_bound<2>() * (1.0 + 4.0 * 0x1p-53));
+  const double l0 = bx * cy, r0 = by * cx, l1 = cx * ay, r1 = cy * ax, l2 = ax * by, r2 = ay * bx;
+  v[0] = l0 - r0, v[1] = l1 - r1, v[2] = l2 - r2;
+  constexpr double g2 = 2.0 * detail::underflow_guard;
+  const bool d0 = std::fabs(v[0]) > theta2 * std::fabs(l0 + r0) + g2;
+  const bool d1 = std::fabs(v[1]) > theta2 * std::fabs(l1 + r1) + g2;
+  const bool d2 = std::fabs(v[2]) > theta2 * std::fabs(l2 + r2) + g2;
+  s[0] = sign_of(v[0]), s[1] = sign_of(v[1]), s[2] = sign_of(v[2]);
+  return static_cast<unsigned>(!d0) | (static_cast<unsigned>(!d1) << 1) | (static_cast<unsigned>(!d2) << 2);
 }
 
 }  // namespace sightline::filtered

@@ -1,6 +1,7 @@
 // `double`: what most modelling code does. Naive predicates, rounded constructions.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include <gmpxx.h>
@@ -35,6 +36,20 @@ struct DoubleKernel : NaiveKernelBase<DoubleKernel, double> {
   Sign det2_sign(double ax, double ay, double bx, double by) const {
     require_finite_operands(ax, ay, bx, by);
     return filtered::det2(ax, ay, bx, by);
+  }
+  // edge_functions — the three det2_sign of a triangle's sheared vertices a, b, c at once
+  //   (B -> C, C -> A, A -> B: the watertight test's edge functions) with their rounded
+  //   values, which the watertight test would otherwise compute again.
+  //   Tag: Exact signs (filtered::det2_cyclic's filter, precision block there; det2_sign
+  //   for any it cannot decide). Values: fl(fl(px qy) - fl(py qx)), bit for bit.
+  //   Range: every finite double (a NaN or an infinity throws non_finite_result).
+  void edge_functions(double ax, double ay, double bx, double by, double cx, double cy, std::array<double, 3>& value,
+                      std::array<Sign, 3>& sign) const {
+    if (filtered::det2_cyclic(ax, ay, bx, by, cx, cy, value.data(), sign.data()) != 0) [[unlikely]] {
+      sign[0] = det2_sign(bx, by, cx, cy);
+      sign[1] = det2_sign(cx, cy, ax, ay);
+      sign[2] = det2_sign(ax, ay, bx, by);
+    }
   }
   // orient3d_exact — Exact in every kernel (filtered::orient3d, precision block there), for
   //   the exact ray/triangle method in this otherwise naive kernel. Range: finite doubles.

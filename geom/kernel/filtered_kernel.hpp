@@ -2,6 +2,7 @@
 // the stack, GMP last), rounded constructions. Exact decisions at double speed.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include <gmpxx.h>
@@ -35,6 +36,11 @@ struct FilteredKernel {
   // det2_sign — Filtered (exact): filtered::det2, precision block in predicates/filtered.hpp;
   //   a NaN or an infinity throws non_finite_result, as in the double kernel.
   Sign det2_sign(double ax, double ay, double bx, double by) const { return DoubleKernel{}.det2_sign(ax, ay, bx, by); }
+  // edge_functions — the double kernel's (precision block there).
+  void edge_functions(double ax, double ay, double bx, double by, double cx, double cy, std::array<double, 3>& value,
+                      std::array<Sign, 3>& sign) const {
+    DoubleKernel{}.edge_functions(ax, ay, bx, by, cx, cy, value, sign);
+  }
 
   // Each predicate's precision block is in predicates/filtered.hpp.
   Sign orient2d(const Point2<double>& p, const Point2<double>& q, const Point2<double>& r) const {

@@ -33,6 +33,8 @@
 // when the origin is not bumped past the hit point's error; not `edge-leak` or `double-hit`.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <utility>
 
 #include <sightline/geom/kernel/concept.hpp>
@@ -119,11 +121,23 @@ TriangleHit<FT> watertight(const K& k, const Ray3<FT>& ray, const WatertightShea
   const FT bx = FT(detail::component(B, sh.kx) - sh.sx * bz), by = FT(detail::component(B, sh.ky) - sh.sy * bz);
   const FT cx = FT(detail::component(C, sh.kx) - sh.sx * cz), cy = FT(detail::component(C, sh.ky) - sh.sy * cz);
 
-  // Exact signs of the edge functions on the stored sheared coordinates.
-  const Sign su = k.det2_sign(bx, by, cx, cy);  // edge B -> C, weight of a
-  const Sign sv = k.det2_sign(cx, cy, ax, ay);  // edge C -> A, weight of b
-  if (to_int(su) * to_int(sv) < 0) return miss;  // early out, as Moller-Trumbore's on u
-  const Sign sw = k.det2_sign(ax, ay, bx, by);  // edge A -> B, weight of c
+  // Exact signs of the edge functions on the stored sheared coordinates, and their rounded
+  // values: U for edge B -> C (the weight of a), V for C -> A (of b), W for A -> B (of c).
+  // A kernel that provides edge_functions decides the three at once, without branches on
+  // the signs and computing each value once; otherwise det2_sign decides one at a time.
+  Sign su, sv, sw;
+  std::optional<std::array<FT, 3>> values;
+  if constexpr (requires(std::array<FT, 3>& v, std::array<Sign, 3>& sg) { k.edge_functions(ax, ay, bx, by, cx, cy, v, sg); }) {
+    std::array<Sign, 3> sg;
+    values.emplace();
+    k.edge_functions(ax, ay, bx, by, cx, cy, *values, sg);
+    su = sg[0], sv = sg[1], sw = sg[2];
+  } else {
+    su = k.det2_sign(bx, by, cx, cy);
+    sv = k.det2_sign(cx, cy, ax, ay);
+    if (to_int(su) * to_int(sv) < 0) return miss;  // early out, as Moller-Trumbore's on u
+    sw = k.det2_sign(ax, ay, bx, by);
+  }
   const bool any_neg = su == Sign::negative || sv == Sign::negative || sw == Sign::negative;
   const bool any_pos = su == Sign::positive || sv == Sign::positive || sw == Sign::positive;
   if (any_neg == any_pos) return miss;  // outside (mixed signs), or coplanar (all zero)
@@ -135,11 +149,10 @@ TriangleHit<FT> watertight(const K& k, const Ray3<FT>& ray, const WatertightShea
   // Rounded values; one whose sign disagrees with the exact sign is replaced by 0, so that
   // det has sign s whenever any value survives.
   const FT zero = k.zero();
-  auto value = [&](const FT& px, const FT& py, const FT& qx, const FT& qy, Sign exact) {
-    const FT e = FT(px * qy - py * qx);
-    return k.sign(e) == exact ? e : zero;
-  };
-  const FT U = value(bx, by, cx, cy, su), V = value(cx, cy, ax, ay, sv), W = value(ax, ay, bx, by, sw);
+  auto value = [&](const FT& e, Sign exact) { return k.sign(e) == exact ? e : zero; };
+  const FT U = value(values ? (*values)[0] : FT(bx * cy - by * cx), su);
+  const FT V = value(values ? (*values)[1] : FT(cx * ay - cy * ax), sv);
+  const FT W = value(values ? (*values)[2] : FT(ax * by - ay * bx), sw);
   const FT det = FT(U + V + W);
   const FT one = k.one();
   TriangleHit<FT> hit{true, zero, zero, zero, zero, s};
