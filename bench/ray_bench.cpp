@@ -10,7 +10,9 @@
 //       cost ratios per ray/triangle test, each from paired passes in the same run.
 //   ray_bench [Google Benchmark flags]
 //       costs: one ray/triangle test per method and kernel, BVH first hit (double, filtered)
-//       and Embree 3 in robust mode on the same scene (when built with Embree).
+//       and Embree 3 in robust mode on the same scene (when built with Embree); the same on
+//       scenes of 10^4 to 10^6 triangles with random and camera rays, and build times
+//       (bvh_build/...), sightline's beside Embree's.
 // bench/run_rays.sh runs both and turns the costs into ratios.
 #include <benchmark/benchmark.h>
 
@@ -27,6 +29,7 @@
 #include <sightline/fuzz/ray_cases.hpp>
 #include <sightline/fuzz/safe_offset.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
+#include <sightline/geom/ray/bvh.hpp>
 #include <sightline/geom/ray/scene_queries.hpp>
 
 #if defined(SIGHTLINE_HAVE_EMBREE)
@@ -389,13 +392,13 @@ std::vector<std::array<float, 6>> bench_rays() {
   return rays;
 }
 
+// The timed loop of every sightline first-hit entry: first_hit per ray (scene and rays are
+// built before it).
 template <class K>
-void BM_BvhFirstHit(benchmark::State& state) {
-  const K k;
+void first_hits(benchmark::State& state, const RayScene<K>& scene, const std::vector<std::array<float, 6>>& in) {
   using FT = typename K::FT;
-  const auto scene = scene_of(k, bench_mesh(), RayMethod::watertight);
   std::vector<Ray3<FT>> rays;
-  for (const auto& r : bench_rays()) rays.push_back({{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, {}});
+  for (const auto& r : in) rays.push_back({{r[0], r[1], r[2]}, {r[3], r[4], r[5]}, {}});
   std::size_t hits = 0;
   for (auto _ : state)
     for (const auto& r : rays) hits += scene.first_hit(r).hit;
@@ -403,13 +406,134 @@ void BM_BvhFirstHit(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * rays.size()));
   state.counters["hits"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
 }
+
+template <class K>
+void BM_BvhFirstHit(benchmark::State& state) {
+  const K k;
+  first_hits(state, scene_of(k, bench_mesh(), RayMethod::watertight), bench_rays());
+}
 BENCHMARK(BM_BvhFirstHit<DoubleKernel>)->Name("bvh_first_hit/watertight/double")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BvhFirstHit<FilteredKernel>)->Name("bvh_first_hit/watertight/filtered")->Unit(benchmark::kMillisecond);
 
+// --- scenes of 10^4 to 10^6 triangles, camera rays, build times ------------------------------
+//
+// bvh_first_hit/<method>/<kernel>/<scene>/<rays> and bvh_build/<who>/<scene>: the same float
+// coordinates and rays for sightline and Embree 3 (robust), scenes fanned into triangles.
+// Scenes: icosphere-N (20 4^N triangles), terrain-N (a height field of 2 N^2 triangles),
+// torus-box (a torus inside a box, around an icosphere), objects-N (N small icospheres at
+// random places and sizes). Rays: random (origins and directions as bench_rays, spread over
+// the scene) or camera (a 128 x 64 pinhole grid looking at the scene: coherent rays).
+
+meshes::Mesh fan(const meshes::Mesh& m) {
+  meshes::Mesh out;
+  out.points = m.points;
+  for (const auto& f : m.faces)
+    for (std::size_t i = 1; i + 1 < f.size(); ++i) out.faces.push_back({f[0], f[i], f[i + 1]});
+  meshes::round_to_float(out);
+  return out;
+}
+void append(meshes::Mesh& m, const meshes::Mesh& x) {
+  const std::size_t base = m.points.size();
+  for (auto p : x.points) m.points.push_back(p);
+  for (auto f : x.faces) {
+    for (auto& i : f) i += base;
+    m.faces.push_back(f);
+  }
+}
+meshes::Mesh terrain(int n) {
+  meshes::Mesh m;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const double x = -1.5 + 3.0 * i / n, y = -1.5 + 3.0 * j / n;
+      m.points.push_back({x, y, 0.25 * std::sin(3 * x) * std::cos(2 * y) + 0.1 * std::sin(11 * x + 7 * y)});
+    }
+  auto id = [&](int i, int j) { return static_cast<std::size_t>(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+meshes::Mesh scene_mesh(const std::string& name) {
+  if (name.rfind("icosphere-", 0) == 0) return fan(meshes::icosphere(std::stoi(name.substr(10))));
+  if (name.rfind("terrain-", 0) == 0) return fan(terrain(std::stoi(name.substr(8))));
+  if (name == "torus-box") {
+    auto m = meshes::icosphere(4);
+    append(m, meshes::torus(192, 96, 2.0, 0.35));
+    append(m, meshes::box({-3, -3, -1.2}, {3, 3, 1.2}));
+    return fan(m);
+  }
+  if (name.rfind("objects-", 0) == 0) {
+    const int n = std::stoi(name.substr(8));
+    Rng rng(5);
+    meshes::Mesh m;
+    for (int i = 0; i < n; ++i) {
+      auto o = meshes::icosphere(2);
+      const double r = 0.01 + 0.05 * rng.uniform(0, 1), c[3] = {rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5)};
+      for (auto& p : o.points)
+        for (int a = 0; a < 3; ++a) p[a] = c[a] + r * p[a];
+      append(m, o);
+    }
+    return fan(m);
+  }
+  return fan(bench_mesh());
+}
+std::vector<std::array<float, 6>> scene_rays(const std::string& kind) {
+  if (kind != "camera") return bench_rays();
+  std::vector<std::array<float, 6>> rays;
+  const float eye[3] = {0.3f, -4.0f, 1.7f};
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 128; ++x) {
+      const float u = (x + 0.5f) / 128 - 0.5f, v = (y + 0.5f) / 64 - 0.5f;
+      const float d[3] = {-0.3f + 1.2f * u, 4.0f, -1.7f + 0.6f * v};
+      rays.push_back({eye[0], eye[1], eye[2], d[0], d[1], d[2]});
+    }
+  return rays;
+}
+
+template <class K>
+RayScene<K> float_scene(const K& k, const meshes::Mesh& m) {
+  std::vector<SceneTriangle<typename K::FT>> tris;
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    auto P = [&](std::size_t i) { return Point3<typename K::FT>{k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])}; };
+    tris.push_back({{P(m.faces[f][0]), P(m.faces[f][1]), P(m.faces[f][2])}, f});
+  }
+  return RayScene<K>(k, std::move(tris), {RayMethod::watertight, Traversal::bvh});
+}
+
+template <class K>
+void BM_SceneFirstHit(benchmark::State& state, std::string scene_name, std::string ray_kind) {
+  const K k;
+  const auto scene = float_scene(k, scene_mesh(scene_name));
+  first_hits(state, scene, scene_rays(ray_kind));
+  state.counters["triangles"] = static_cast<double>(scene.triangles().size());
+}
+
+template <class K>
+void BM_SceneBuild(benchmark::State& state, std::string scene_name) {
+  const K k;
+  using FT = typename K::FT;
+  const auto m = scene_mesh(scene_name);
+  std::vector<Triangle3<FT>> tris;
+  for (const auto& f : m.faces) {
+    auto P = [&](std::size_t i) { return Point3<FT>{k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])}; };
+    tris.push_back({P(f[0]), P(f[1]), P(f[2])});
+  }
+  std::size_t nodes = 0;
+  for (auto _ : state) {
+    const Bvh<K> bvh(k, tris);
+    nodes += bvh.node_count();
+  }
+  benchmark::DoNotOptimize(nodes);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * tris.size()));
+  state.counters["triangles"] = static_cast<double>(tris.size());
+}
+
+const char* const kScenes[] = {"icosphere-5", "icosphere-7", "terrain-71", "terrain-708", "torus-box", "objects-1000"};
+
 #if defined(SIGHTLINE_HAVE_EMBREE)
-void BM_EmbreeFirstHit(benchmark::State& state) {
-  const auto m = bench_mesh();
-  RTCDevice device = rtcNewDevice(nullptr);
+RTCScene embree_scene(RTCDevice device, const meshes::Mesh& m) {
   RTCScene scene = rtcNewScene(device);
   rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -423,7 +547,11 @@ void BM_EmbreeFirstHit(benchmark::State& state) {
   rtcAttachGeometry(scene, geom);
   rtcReleaseGeometry(geom);
   rtcCommitScene(scene);
-  const auto rays = bench_rays();
+  return scene;
+}
+
+// The timed loop of every Embree first-hit entry: rtcIntersect1 per ray.
+void embree_first_hits(benchmark::State& state, RTCScene scene, const std::vector<std::array<float, 6>>& rays) {
   RTCIntersectContext ctx;
   std::size_t hits = 0;
   for (auto _ : state) {
@@ -441,11 +569,70 @@ void BM_EmbreeFirstHit(benchmark::State& state) {
   benchmark::DoNotOptimize(hits);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * rays.size()));
   state.counters["hits"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+}
+
+void BM_EmbreeFirstHit(benchmark::State& state) {
+  RTCDevice device = rtcNewDevice(nullptr);
+  RTCScene scene = embree_scene(device, bench_mesh());
+  embree_first_hits(state, scene, bench_rays());
   rtcReleaseScene(scene);
   rtcReleaseDevice(device);
 }
 BENCHMARK(BM_EmbreeFirstHit)->Name("bvh_first_hit/embree3-robust/float")->Unit(benchmark::kMillisecond);
+
+void BM_EmbreeSceneFirstHit(benchmark::State& state, std::string scene_name, std::string ray_kind) {
+  const auto m = scene_mesh(scene_name);
+  RTCDevice device = rtcNewDevice("threads=1");
+  RTCScene scene = embree_scene(device, m);
+  embree_first_hits(state, scene, scene_rays(ray_kind));
+  state.counters["triangles"] = static_cast<double>(m.faces.size());
+  rtcReleaseScene(scene);
+  rtcReleaseDevice(device);
+}
+
+// Embree's build on one thread (threads=1), as sightline's builder is single-threaded.
+void BM_EmbreeSceneBuild(benchmark::State& state, std::string scene_name) {
+  const auto m = scene_mesh(scene_name);
+  RTCDevice device = rtcNewDevice("threads=1");
+  for (auto _ : state) {
+    RTCScene scene = embree_scene(device, m);
+    rtcReleaseScene(scene);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * m.faces.size()));
+  state.counters["triangles"] = static_cast<double>(m.faces.size());
+  rtcReleaseDevice(device);
+}
 #endif
+
+// The scene entries, registered beside the fixed ones above.
+const bool scene_benchmarks_registered = [] {
+  for (const char* sc : kScenes) {
+    const std::string name = sc;
+    for (const char* rk : {"random", "camera"}) {
+      const std::string rays = rk;
+      benchmark::RegisterBenchmark(("bvh_first_hit/watertight/double/" + name + "/" + rays).c_str(),
+                                   [=](benchmark::State& st) { BM_SceneFirstHit<DoubleKernel>(st, name, rays); })
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("bvh_first_hit/watertight/filtered/" + name + "/" + rays).c_str(),
+                                   [=](benchmark::State& st) { BM_SceneFirstHit<FilteredKernel>(st, name, rays); })
+          ->Unit(benchmark::kMillisecond);
+#if defined(SIGHTLINE_HAVE_EMBREE)
+      benchmark::RegisterBenchmark(("bvh_first_hit/embree3-robust/float/" + name + "/" + rays).c_str(),
+                                   [=](benchmark::State& st) { BM_EmbreeSceneFirstHit(st, name, rays); })
+          ->Unit(benchmark::kMillisecond);
+#endif
+    }
+    benchmark::RegisterBenchmark(("bvh_build/sightline/double/" + name).c_str(),
+                                 [=](benchmark::State& st) { BM_SceneBuild<DoubleKernel>(st, name); })
+        ->Unit(benchmark::kMillisecond);
+#if defined(SIGHTLINE_HAVE_EMBREE)
+    benchmark::RegisterBenchmark(("bvh_build/embree3-robust/float/" + name).c_str(),
+                                 [=](benchmark::State& st) { BM_EmbreeSceneBuild(st, name); })
+        ->Unit(benchmark::kMillisecond);
+#endif
+  }
+  return true;
+}();
 
 }  // namespace
 

@@ -94,13 +94,14 @@ inline bool aim_through(Rng& rng, const std::array<double, 3>& x, const std::arr
   return true;
 }
 
-// The fan triangles of the case's mesh in k's numbers, cached per thread and kernel.
+// The fan triangles of the case's mesh in k's numbers, cached per thread, kernel, method
+// and traversal (the BVH, or the brute-force array scan that references use).
 template <class K>
-const RayScene<K>& leak_scene(const K& k, const double* c, RayMethod method) {
+const RayScene<K>& leak_scene(const K& k, const double* c, RayMethod method, Traversal traversal = Traversal::bvh) {
   const auto [kind, s] = leak_mesh_id(c);
-  using Key = std::tuple<std::string, int, int, int>;
+  using Key = std::tuple<std::string, int, int, int, int>;
   thread_local std::map<Key, std::unique_ptr<RayScene<K>>> cache;
-  auto& slot = cache[Key{k.name(), kind, s, static_cast<int>(method)}];
+  auto& slot = cache[Key{k.name(), kind, s, static_cast<int>(method), static_cast<int>(traversal)}];
   if (!slot) {
     const meshes::Mesh& m = leak_mesh(kind, s);
     Scene<typename K::FT> scene;
@@ -109,7 +110,7 @@ const RayScene<K>& leak_scene(const K& k, const double* c, RayMethod method) {
       for (std::size_t i : f) poly.push_back({k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])});
       scene.polygons.push_back(std::move(poly));
     }
-    slot = std::make_unique<RayScene<K>>(k, scene, RaySceneOptions{method, Traversal::bvh});
+    slot = std::make_unique<RayScene<K>>(k, scene, RaySceneOptions{method, traversal});
   }
   return *slot;
 }

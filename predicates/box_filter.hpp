@@ -38,7 +38,7 @@
 // (reject) exactly when lo > o.hi >= o, -inf or NaN (no constraint) otherwise, and the
 // same for the exit. So a box is rejected only when the exact ray misses it.
 // tests/predicates/box_filter_test.cpp shrinks K to 1 and sees rays through box corners
-// and edges rejected.
+// and edges rejected; tests/geom/ray/bvh_test.cpp then sees wrong first hits.
 //
 // Slack. A kernel whose triangle test rounds effectively tests a slightly moved ray (the
 // watertight shear is rounded), which may hit a triangle whose box the exact ray just
@@ -175,7 +175,7 @@ inline constexpr std::uint32_t none = 0xffffffffu;
 
 // The slab test on the four boxes of a node: bit i of the result when child i may be
 // crossed (tn[i] is then its entry bound N).
-inline unsigned test4(const Node4& n, const Ray& r, double* tn) noexcept {
+[[gnu::always_inline]] inline unsigned test4(const Node4& n, const Ray& r, double* tn) noexcept {
 #if defined(__SSE2__)
   __m128d n0 = _mm_setzero_pd(), n1 = _mm_setzero_pd();
   __m128d f0 = _mm_set1_pd(inf), f1 = f0;
@@ -237,9 +237,10 @@ class Hierarchy {
   std::size_t node_count() const noexcept { return nodes_.size(); }
   const std::vector<std::uint32_t>& order() const noexcept { return order_; }
 
-  // Calls visit(primitive index) for every primitive of every leaf whose box the ray may
-  // cross, nearer boxes first (by their entry bound), re-reading r.limit so that a
-  // first-hit search can shrink it from inside visit; visit returns false to stop.
+  // Calls visit(j) for every position j in the order (order()[j] is the primitive) of every
+  // leaf whose box the ray may cross, nearer boxes first (by their entry bound), re-reading
+  // r.limit so that a first-hit search can shrink it from inside visit; visit returns false
+  // to stop. A leaf's primitives are consecutive positions.
   template <class Visit>
   void traverse(const Ray& r, Visit&& visit) const {
     if (nodes_.empty()) return;
@@ -255,7 +256,7 @@ class Hierarchy {
       if (!(e.t <= r.limit)) continue;
       if (e.count > 0) {
         for (std::uint32_t i = 0; i < e.count; ++i)
-          if (!visit(static_cast<std::size_t>(order_[e.ref + i]))) return;
+          if (!visit(static_cast<std::size_t>(e.ref + i))) return;
         continue;
       }
       const Node4& n = nodes_[e.ref];

@@ -13,7 +13,9 @@
 // leaves hand the triangles to the kernel's own tests, which keep their exact decisions.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <sightline/geom/kernel/concept.hpp>
@@ -43,6 +45,9 @@ class Bvh {
       boxes.push_back(boxfilter::make_box(extent(0), extent(1), extent(2)));
     }
     tree_ = boxfilter::Hierarchy(boxes);
+    // The triangles in leaf order, so that a leaf's triangles are adjacent in memory.
+    leaf_tris_.reserve(tris.size());
+    for (std::uint32_t i : tree_.order()) leaf_tris_.push_back(tris[i]);
   }
 
   std::size_t node_count() const { return tree_.node_count(); }
@@ -64,12 +69,13 @@ class Bvh {
   // From now on, boxes the ray can only enter at t > tmax are skipped.
   void shrink(Query& q, const FT& tmax) const { boxfilter::limit(q, enclose(k_, tmax)); }
 
-  // Calls visit(triangle index) for every triangle in a leaf whose box the ray may cross
-  // (nearer boxes first), re-reading the query's limit, which visit may shrink; visit
-  // returns false to stop.
+  // Calls visit(triangle index, triangle) for every triangle in a leaf whose box the ray
+  // may cross (nearer boxes first), re-reading the query's limit, which visit may shrink;
+  // visit returns false to stop.
   template <class Visit>
   void traverse(const Query& q, Visit visit) const {
-    tree_.traverse(q, visit);
+    const std::vector<std::uint32_t>& order = tree_.order();
+    tree_.traverse(q, [&](std::size_t j) { return visit(static_cast<std::size_t>(order[j]), leaf_tris_[j]); });
   }
 
  private:
@@ -79,6 +85,7 @@ class Bvh {
   // slab parameters; see box_filter.hpp.
   decltype(boxfilter::Enclosure::hi) slack_;
   boxfilter::Hierarchy tree_;
+  std::vector<Triangle3<FT>> leaf_tris_;
 };
 
 }  // namespace sightline

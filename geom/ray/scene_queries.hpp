@@ -90,8 +90,8 @@ class RayScene {
     FirstHit<FT> best{false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};
     std::optional<TriangleHit<FT>> best_hit;
     // Whether triangle i becomes the best hit.
-    auto visit = [&](std::size_t i) {
-      const TriangleHit<FT> h = ray_triangle(k_, r, plain_[i]);
+    auto visit = [&](std::size_t i, const Triangle3<FT>& tri) {
+      const TriangleHit<FT> h = ray_triangle(k_, r, tri);
       if (!h.hit) return false;
       if (best_hit) {
         const Sign c = k_.compare(h.t, best_hit->t);
@@ -107,12 +107,12 @@ class RayScene {
       // parameter at which the ray enters the triangle's box).
       const FT widen = FT(k_.number(4.0) * gamma_bound(k_, u_, 3));
       typename Bvh<K>::Query q = bvh_->query(ray);
-      bvh_->traverse(q, [&](std::size_t i) {
-        if (visit(i)) bvh_->shrink(q, FT(best_hit->t + FT(widen * k_.abs(best_hit->t))));
+      bvh_->traverse(q, [&](std::size_t i, const Triangle3<FT>& tri) {
+        if (visit(i, tri)) bvh_->shrink(q, FT(best_hit->t + FT(widen * k_.abs(best_hit->t))));
         return true;
       });
     } else {
-      for (std::size_t i = 0; i < plain_.size(); ++i) visit(i);
+      for (std::size_t i = 0; i < plain_.size(); ++i) visit(i, plain_[i]);
     }
     if (!best_hit) return best;
     const Triangle3<FT>& tri = plain_[best.triangle];
@@ -131,8 +131,8 @@ class RayScene {
   bool any_hit(const Ray3<FT>& ray) const {
     const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     bool found = false;
-    auto visit = [&](std::size_t i) {
-      found = ray_triangle(k_, r, plain_[i]).hit;
+    auto visit = [&](std::size_t, const Triangle3<FT>& tri) {
+      found = ray_triangle(k_, r, tri).hit;
       return !found;
     };
     for_each_candidate(ray, visit);
@@ -142,8 +142,8 @@ class RayScene {
   std::size_t count_hits(const Ray3<FT>& ray, Backfaces backfaces) const {
     const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     std::size_t n = 0;
-    auto visit = [&](std::size_t i) {
-      const TriangleHit<FT> h = ray_triangle(k_, r, plain_[i]);
+    auto visit = [&](std::size_t, const Triangle3<FT>& tri) {
+      const TriangleHit<FT> h = ray_triangle(k_, r, tri);
       if (h.hit && (backfaces == Backfaces::count || h.facing != Sign::positive)) ++n;
       return true;
     };
@@ -170,8 +170,8 @@ class RayScene {
     // Bumped past each other (or onto each other): nothing lies strictly between them.
     if (k_.dot_sign(q2 - p2, pq) != Sign::positive) return true;
     bool found = false;
-    for_each_candidate(segment_ray(p2, q2), [&](std::size_t i) {
-      found = segment_meets_closed_triangle(p2, q2, plain_[i]);
+    for_each_candidate(segment_ray(p2, q2), [&](std::size_t, const Triangle3<FT>& tri) {
+      found = segment_meets_closed_triangle(p2, q2, tri);
       return !found;
     });
     return !found;
@@ -262,7 +262,7 @@ class RayScene {
       bvh_->traverse(bvh_->query(ray), visit);
     } else {
       for (std::size_t i = 0; i < plain_.size(); ++i)
-        if (!visit(i)) return;
+        if (!visit(i, plain_[i])) return;
     }
   }
   void require_distinct(const Point3<FT>& a, const Point3<FT>& b) const {

@@ -187,13 +187,15 @@ TEST(BoxFilter, HierarchyVisitsEveryCrossedBox) {
       if (j % 2) r.bounded = true, r.tmax = rng.uniform(0, 100);
       const bf::Ray fr = filter_ray(r);
       std::multiset<std::size_t> seen;
-      h.traverse(fr, [&](std::size_t i) {
-        seen.insert(i);
+      h.traverse(fr, [&](std::size_t j) {
+        seen.insert(h.order()[j]);
         return true;
       });
       for (std::size_t i = 0; i < boxes.size(); ++i) {
         EXPECT_LE(seen.count(i), 1u);
-        if (exact_crosses(r, boxes[i])) ASSERT_EQ(seen.count(i), 1u) << "n " << n << " ray " << j << " box " << i;
+        if (exact_crosses(r, boxes[i])) {
+          ASSERT_EQ(seen.count(i), 1u) << "n " << n << " ray " << j << " box " << i;
+        }
       }
     }
   }

@@ -3,3 +3,4 @@
 sightline_add_test(geom_ray_triangle_test SOURCES ray_triangle_test.cpp)
 sightline_add_test(geom_ray_scene_queries_test SOURCES scene_queries_test.cpp)
 sightline_add_test(geom_ray_bump_test SOURCES bump_test.cpp)
+sightline_add_test(geom_ray_bvh_test SOURCES bvh_test.cpp)
