@@ -89,27 +89,30 @@ class RayScene {
     const FT zero = k_.zero();
     FirstHit<FT> best{false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};
     std::optional<TriangleHit<FT>> best_hit;
-    auto visit = [&](std::size_t i) {
-      const TriangleHit<FT> h = ray_triangle(k_, r, plain_[i]);
-      if (!h.hit) return true;
+    // Whether triangle i becomes the best hit.
+    auto visit = [&](std::size_t i, const Triangle3<FT>& tri) {
+      const TriangleHit<FT> h = ray_triangle(k_, r, tri);
+      if (!h.hit) return false;
       if (best_hit) {
         const Sign c = k_.compare(h.t, best_hit->t);
-        if (c == Sign::positive || (c == Sign::zero && i > best.triangle)) return true;
+        if (c == Sign::positive || (c == Sign::zero && i > best.triangle)) return false;
       }
       best_hit = h;
       best.triangle = i;
       return true;
     };
     if (bvh_) {
-      // Boxes are pruned beyond the best t so far, widened like the box test (bvh.hpp).
+      // Boxes are pruned beyond the best t so far, widened by 4 gamma(3) of it against the
+      // rounding of t (a triangle test that rounds may report t a little below the exact
+      // parameter at which the ray enters the triangle's box).
       const FT widen = FT(k_.number(4.0) * gamma_bound(k_, u_, 3));
-      bvh_->traverse(ray, [&]() -> std::optional<FT> {
-        if (best_hit) return FT(best_hit->t + FT(widen * k_.abs(best_hit->t)));
-        if (ray.end) return k_.one();
-        return std::nullopt;
-      }, visit);
+      typename Bvh<K>::Query q = bvh_->query(ray);
+      bvh_->traverse(q, [&](std::size_t i, const Triangle3<FT>& tri) {
+        if (visit(i, tri)) bvh_->shrink(q, FT(best_hit->t + FT(widen * k_.abs(best_hit->t))));
+        return true;
+      });
     } else {
-      for (std::size_t i = 0; i < plain_.size(); ++i) visit(i);
+      for (std::size_t i = 0; i < plain_.size(); ++i) visit(i, plain_[i]);
     }
     if (!best_hit) return best;
     const Triangle3<FT>& tri = plain_[best.triangle];
@@ -128,8 +131,8 @@ class RayScene {
   bool any_hit(const Ray3<FT>& ray) const {
     const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     bool found = false;
-    auto visit = [&](std::size_t i) {
-      found = ray_triangle(k_, r, plain_[i]).hit;
+    auto visit = [&](std::size_t, const Triangle3<FT>& tri) {
+      found = ray_triangle(k_, r, tri).hit;
       return !found;
     };
     for_each_candidate(ray, visit);
@@ -139,8 +142,8 @@ class RayScene {
   std::size_t count_hits(const Ray3<FT>& ray, Backfaces backfaces) const {
     const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     std::size_t n = 0;
-    auto visit = [&](std::size_t i) {
-      const TriangleHit<FT> h = ray_triangle(k_, r, plain_[i]);
+    auto visit = [&](std::size_t, const Triangle3<FT>& tri) {
+      const TriangleHit<FT> h = ray_triangle(k_, r, tri);
       if (h.hit && (backfaces == Backfaces::count || h.facing != Sign::positive)) ++n;
       return true;
     };
@@ -167,8 +170,8 @@ class RayScene {
     // Bumped past each other (or onto each other): nothing lies strictly between them.
     if (k_.dot_sign(q2 - p2, pq) != Sign::positive) return true;
     bool found = false;
-    for_each_candidate(segment_ray(p2, q2), [&](std::size_t i) {
-      found = segment_meets_closed_triangle(p2, q2, plain_[i]);
+    for_each_candidate(segment_ray(p2, q2), [&](std::size_t, const Triangle3<FT>& tri) {
+      found = segment_meets_closed_triangle(p2, q2, tri);
       return !found;
     });
     return !found;
@@ -256,13 +259,10 @@ class RayScene {
   template <class Visit>
   void for_each_candidate(const Ray3<FT>& ray, Visit visit) const {
     if (bvh_) {
-      bvh_->traverse(ray, [&]() -> std::optional<FT> {
-        if (ray.end) return k_.one();
-        return std::nullopt;
-      }, visit);
+      bvh_->traverse(bvh_->query(ray), visit);
     } else {
       for (std::size_t i = 0; i < plain_.size(); ++i)
-        if (!visit(i)) return;
+        if (!visit(i, plain_[i])) return;
     }
   }
   void require_distinct(const Point3<FT>& a, const Point3<FT>& b) const {
