@@ -51,3 +51,7 @@ target_link_libraries(bsp_bench PRIVATE sightline::sightline benchmark::benchmar
 # rounded constructed points and against exact GMP construction; prints a ratio table.
 add_executable(indirect_bench indirect_bench.cpp)
 target_link_libraries(indirect_bench PRIVATE sightline::sightline benchmark::benchmark)
+# sightline render's ordering at 10^5 triangles: cull + bsp (sampled split choice) against
+# cull + painter, time and peak heap, ratios in one run.
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE sightline::sightline benchmark::benchmark)

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include <sightline/fuzz/engine/scene_io.hpp>
 #include <sightline/fuzz/engine/with_kernel.hpp>
 #include <sightline/geom/bsp/bsp_tree.hpp>
+#include <sightline/geom/clip/backface_cull.hpp>
 #include <sightline/geom/depth_sort/paint_order.hpp>
 #include <sightline/predicates/error.hpp>
 
@@ -76,6 +78,7 @@ std::string id_color(std::size_t id) {
 struct Face {
   std::vector<V3> points;
   std::size_t id;  // the face's index in the file
+  std::vector<std::size_t> vertices;  // the mesh vertex of each point (one id per distinct position)
 };
 
 // How the mesh's faces were made into what the scene model accepts (fuzz/engine/faces.hpp).
@@ -89,7 +92,7 @@ struct FaceCounts {
 // with source_plane in the kernel; a piece it rejects (degenerate in the kernel's numbers)
 // is dropped and counted.
 template <class K>
-std::vector<Face> usable_faces(const K& k, const io::PolygonSoup& soup, FaceCounts& counts) {
+std::vector<Face> usable_faces(const K& k, const io::PolygonSoup& soup, const std::vector<std::size_t>& vertex_id, FaceCounts& counts) {
   std::vector<Face> out;
   for (std::size_t f = 0; f < soup.faces.size(); ++f) {
     std::vector<V3> pts;
@@ -105,14 +108,16 @@ std::vector<Face> usable_faces(const K& k, const io::PolygonSoup& soup, FaceCoun
     }
     for (const auto& piece : split.pieces) {
       std::vector<V3> q;
+      std::vector<std::size_t> ids;
       Polygon3<typename K::FT> poly;
       for (std::size_t i : piece) {
         q.push_back(pts[i]);
+        ids.push_back(vertex_id[soup.faces[f][i]]);
         poly.push_back({k.number(pts[i][0]), k.number(pts[i][1]), k.number(pts[i][2])});
       }
       try {
         source_plane(k, poly, f);
-        out.push_back({std::move(q), f});
+        out.push_back({std::move(q), f, std::move(ids)});
       } catch (const Error&) {
         ++counts.pieces_dropped;
       }
@@ -126,15 +131,22 @@ struct Painted {
   std::vector<V3> points;
 };
 
+// How many polygons back-face culling removed, and from how many closed components.
+struct CullCounts {
+  std::size_t culled = 0, closed_components = 0, components = 0;
+};
+
 template <class K>
 std::vector<Painted> order_faces(const K& k, const std::vector<Face>& faces, const RenderOptions& o, const Camera& cam,
-                                 std::size_t& splits) {
+                                 std::size_t& splits, CullCounts& cull) {
   using FT = typename K::FT;
   Scene<FT> scene;
+  std::vector<std::vector<std::size_t>> ids;
   for (const auto& f : faces) {
     Polygon3<FT> poly;
     for (const auto& p : f.points) poly.push_back({k.number(p[0]), k.number(p[1]), k.number(p[2])});
     scene.polygons.push_back(std::move(poly));
+    ids.push_back(f.vertices);
   }
   const Point3<FT> eye{k.number(cam.eye[0]), k.number(cam.eye[1]), k.number(cam.eye[2])};
   const Vector3<FT> dir{k.number(cam.forward[0]), k.number(cam.forward[1]), k.number(cam.forward[2])};
@@ -143,14 +155,21 @@ std::vector<Painted> order_faces(const K& k, const std::vector<Face>& faces, con
     for (const auto& p : poly) pts.push_back({k.to_double(p.x), k.to_double(p.y), k.to_double(p.z)});
     return pts;
   };
+  const Viewpoint<FT> viewpoint = o.ortho ? Viewpoint<FT>::from_direction(dir) : Viewpoint<FT>::from_eye(eye);
+  const BackfaceCullResult culled = backface_cull(k, scene, ids, viewpoint, {o.cull});
+  cull = {culled.culled, culled.closed_components, culled.components};
+  Scene<FT> kept;
+  std::vector<std::size_t> kept_face;  // the face of each kept polygon
+  for (std::size_t i = 0; i < scene.polygons.size(); ++i)
+    if (culled.keep[i]) kept.polygons.push_back(std::move(scene.polygons[i])), kept_face.push_back(i);
   PaintOrderOptions options;
   options.method = o.method == "bsp" ? PaintMethod::bsp : o.method == "newell" ? PaintMethod::newell : PaintMethod::painter;
+  options.bsp.heuristic = SplitHeuristic::sampled;  // no list of depth n on convex meshes (geom/bsp/split_choice.hpp)
   options.painter_key = o.painter_key == "min" ? PainterKey::min : o.painter_key == "max" ? PainterKey::max : PainterKey::centroid;
-  const Viewpoint<FT> viewpoint = o.ortho ? Viewpoint<FT>::from_direction(dir) : Viewpoint<FT>::from_eye(eye);
-  const PaintOrder<FT> order = paint_order(k, scene, viewpoint, options);
+  const PaintOrder<FT> order = paint_order(k, kept, viewpoint, options);
   splits = order.splits;
   std::vector<Painted> out;
-  for (const auto& f : order.fragments) out.push_back({f.source, to_double(f.polygon)});
+  for (const auto& f : order.fragments) out.push_back({kept_face[f.source], to_double(f.polygon)});
   return out;
 }
 
@@ -235,8 +254,13 @@ Mesh read_mesh(const RenderOptions& o, const KernelSpec& spec, int& e) {
   io::PolygonSoup soup = io::read_polygon_soup_file(o.mesh);
   e = scale_exponent(soup, o);
   for (auto& p : soup.points) p = scaled(p, e);
+  // Vertices at one position are one vertex (formats such as STL repeat them per face), so
+  // that closed meshes are recognised (the scaling is exact: equal stays equal).
+  std::vector<std::size_t> vertex_id(soup.points.size());
+  std::map<V3, std::size_t> first;
+  for (std::size_t i = 0; i < soup.points.size(); ++i) vertex_id[i] = first.emplace(soup.points[i], i).first->second;
   Mesh m;
-  m.faces = with_kernel(spec, [&](const auto& k) { return usable_faces(k, soup, m.counts); });
+  m.faces = with_kernel(spec, [&](const auto& k) { return usable_faces(k, soup, vertex_id, m.counts); });
   if (m.faces.empty()) throw Error(ErrorCode::degenerate, "mesh \"" + o.mesh + "\": every face is degenerate; nothing to draw");
   return m;
 }
@@ -363,7 +387,8 @@ int run_render(const RenderOptions& o, std::string* log) {
   const Mesh mesh = read_mesh(o, spec, e);
   const Camera cam = frame_camera(mesh.faces, o, e);
   std::size_t splits = 0;
-  const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, mesh.faces, o, cam, splits); });
+  CullCounts cull;
+  const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, mesh.faces, o, cam, splits, cull); });
   write_file(o.out, svg_document(mesh.faces, painted, cam, o, spec, e));
   if (log) {
     const FaceCounts& c = mesh.counts;
@@ -373,7 +398,10 @@ int run_render(const RenderOptions& o, std::string* log) {
     if (c.self_intersecting) faces += std::to_string(c.self_intersecting) + " self-intersecting faces fanned, ";
     faces += std::to_string(c.dropped) + " degenerate faces dropped";
     if (c.pieces_dropped) faces += ", " + std::to_string(c.pieces_dropped) + " degenerate pieces dropped";
-    *log = "sightline render: " + std::to_string(mesh.faces.size()) + " polygons from " + faces + "; " + std::to_string(painted.size()) +
+    const std::string culled = o.cull ? std::to_string(cull.culled) + " back faces culled (" + std::to_string(cull.closed_components) + " of " +
+                                            std::to_string(cull.components) + " components closed); "
+                                      : "no culling; ";
+    *log = "sightline render: " + std::to_string(mesh.faces.size()) + " polygons from " + faces + "; " + culled + std::to_string(painted.size()) +
            " fragments (" + std::to_string(splits) + " splits) by " + o.method + " in " + spec.name() + " -> " + (o.out == "-" ? std::string("standard output") : o.out);
   }
   return 0;

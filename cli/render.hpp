@@ -20,6 +20,7 @@ struct RenderOptions {
   std::string kernel = "filtered";  // exact decisions at double speed; "exact" also makes cut points exact
   int width = 800, height = 600;
   bool outline = false;
+  bool cull = true;  // cull the back faces of closed, consistently oriented meshes (--no-cull)
   std::string color_by = "normal";  // normal | id
   // Whether --fov and --key were given (an option that does not apply is an error).
   bool fov_given = false, key_given = false;

@@ -1,8 +1,9 @@
 // Binary space partitioning trees of convex polygons in 3D (Fuchs, Kedem, Naylor 1980),
 // generic over the kernel.
 //
-// A node's plane is the plane of one source polygon (its input points, see geom/split.hpp); it
-// splits the fragments that straddle it, and the fragments lying in it stay at the node.
+// A node's plane is the plane of one source polygon (its input points, see geom/split.hpp),
+// or with SplitHeuristic::sampled possibly an axis-aligned plane (geom/bsp/split_choice.hpp);
+// it splits the fragments that straddle it, and the fragments lying in it stay at the node.
 // Queries: back-to-front and front-to-back orders for an eye point or a view direction at
 // infinity, visible(P, Q) on the open segment, the first hit of a ray, and the cell of a
 // point. Everything decides through kernel predicates, so under exact kernels the tree and
@@ -20,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include <sightline/geom/bsp/split_choice.hpp>
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/split.hpp>
 #include <sightline/geom/scene.hpp>
@@ -34,6 +36,7 @@ enum class SplitHeuristic {
   random,        // a fragment drawn uniformly (seeded)
   least_splits,  // of `candidates` drawn fragments, the one whose plane splits fewest
   balanced,      // of `candidates` drawn fragments, the least split_weight·splits + |front − back|
+  sampled,       // polygon and axis-aligned planes scored on a sample (geom/bsp/split_choice.hpp)
 };
 
 struct BspOptions {
@@ -42,6 +45,7 @@ struct BspOptions {
   std::size_t candidates = 10;    // gl2ps tries 10 root candidates
   std::size_t split_weight = 8;   // for `balanced`: one split costs this much imbalance
   std::size_t max_fragments = 0;  // 0: 64 n + 4096 for n input polygons
+  SampledSplitOptions sampled = {};  // for `sampled`
 };
 
 struct BspStats {
@@ -62,7 +66,7 @@ class BspTree {
   static constexpr std::size_t none = static_cast<std::size_t>(-1);
 
   struct Node {
-    std::size_t plane;                    // the source polygon whose plane this is
+    std::size_t plane;                    // index into planes(): a source polygon's, or an axis plane after them
     std::vector<std::size_t> fragments;   // indices into fragments(), in this plane
     std::size_t front = none, back = none, parent = none;
     Sign side_in_parent = Sign::zero;     // which child of the parent this node is
@@ -189,12 +193,21 @@ class BspTree {
     while (!stack.empty()) {
       Task task = std::move(stack.back());
       stack.pop_back();
-      const std::size_t pick = choose(task.list, opt, rng, signs);
+      std::size_t pick = 0, plane = 0;
+      if (opt.heuristic == SplitHeuristic::sampled) {
+        SplitChoice<FT> c = choose_sampled_split(k_, planes_, task.list, opt.sampled, [&](std::size_t m) { return rng.below(m); }, signs);
+        pick = c.axis_plane ? none : c.fragment;
+        plane = c.axis_plane ? planes_.size() : task.list[pick].source;
+        if (c.axis_plane) planes_.push_back(std::move(*c.axis_plane));  // a plane of no polygon, after the sources
+      } else {
+        pick = choose(task.list, opt, rng, signs);
+        plane = task.list[pick].source;
+      }
       const std::size_t id = nodes_.size();
-      nodes_.push_back({task.list[pick].source, {}, none, none, task.parent, task.side});
+      nodes_.push_back({plane, {}, none, none, task.parent, task.side});
       if (task.parent != none) (task.side == Sign::positive ? nodes_[task.parent].front : nodes_[task.parent].back) = id;
       stats_.depth = std::max(stats_.depth, task.depth);
-      const SourcePlane<FT>& h = planes_[task.list[pick].source];
+      const SourcePlane<FT>& h = planes_[plane];
       std::vector<Fragment<FT>> front, back;
       for (std::size_t i = 0; i < task.list.size(); ++i) {
         Fragment<FT>& f = task.list[i];

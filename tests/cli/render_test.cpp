@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include <sightline/fuzz/meshes.hpp>
 #include <sightline/geom/split.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
 
@@ -204,6 +205,14 @@ Check render_and_check(const std::string& scene, const std::string& method, cons
   return render_and_check_file(path, read_off(path), method, extra);
 }
 
+std::size_t svg_polygon_count(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) return 0;
+  std::size_t n = 0;
+  for (const auto* e = doc.RootElement()->FirstChildElement("polygon"); e; e = e->NextSiblingElement("polygon")) ++n;
+  return n;
+}
+
 class RenderTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -265,6 +274,60 @@ std::string write_temp(const std::string& name, const std::string& text) {
   std::ofstream(path) << text;
   return path.string();
 }
+
+// A torus beside a box: two closed, consistently oriented meshes (not interpenetrating:
+// the check skips pixels near edges, not near intersection curves). Their back faces are
+// culled by default (the summary says so; the SVG has that many polygons fewer than with
+// --no-cull) and the picture still matches the exact rays through its pixels. (Newell's
+// sort here: bsp's split seams, which the check does not skip, leave a pixel of blended
+// colour on this mesh; bsp's order with axis planes is checked exactly in
+// tests/geom/bsp/split_choice_test.cpp.)
+TEST_F(RenderTest, BackFacesOfClosedMeshesAreCulledAndThePictureStays) {
+  meshes::Mesh m = meshes::torus(16, 8);
+  const meshes::Mesh b = meshes::box({-0.5, -0.5, -2}, {0.5, 0.5, -1});
+  const std::size_t base = m.points.size();
+  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
+  for (auto f : b.faces) {
+    for (auto& i : f) i += base;
+    m.faces.push_back(f);
+  }
+  std::ostringstream off;
+  off.precision(17);
+  off << "OFF\n" << m.points.size() << " " << m.faces.size() << " 0\n";
+  for (const auto& p : m.points) off << p[0] << " " << p[1] << " " << p[2] << "\n";
+  for (const auto& f : m.faces) {
+    off << f.size();
+    for (std::size_t i : f) off << " " << i;
+    off << "\n";
+  }
+  const std::string mesh = write_temp("torus_beside_box.off", off.str());
+  const auto faces = read_off(mesh);
+  for (const auto& [method, extra] : std::vector<std::pair<std::string, std::string>>{
+           {"newell", ""}, {"newell", "--no-cull"}, {"newell", "--eye 0.3,-0.2,4 --fov 60"}}) {
+      const Check c = render_and_check_file(mesh, faces, method, extra);
+      EXPECT_GT(c.checked, 200) << method << " " << extra;
+      EXPECT_EQ(c.wrong, 0) << method << " " << extra;
+      if (extra == "--no-cull") {
+        EXPECT_NE(c.log.find("no culling"), std::string::npos) << c.log;
+      } else {
+        EXPECT_NE(c.log.find("back faces culled (2 of 2 components closed)"), std::string::npos) << c.log;
+      }
+    }
+  const auto dir = test::temp_dir("render-cull");
+  const std::string culled = (dir / "culled.svg").string(), all = (dir / "all.svg").string();
+  const auto r1 = test::run(std::string(SIGHTLINE_CLI) + " render " + mesh + " -o " + culled + " --method painter");
+  const auto r2 = test::run(std::string(SIGHTLINE_CLI) + " render " + mesh + " -o " + all + " --method painter --no-cull");
+  ASSERT_EQ(r1.status, 0) << r1.out;
+  ASSERT_EQ(r2.status, 0) << r2.out;
+  const auto pos = r1.out.find(" back faces culled");
+  ASSERT_NE(pos, std::string::npos) << r1.out;
+  const std::size_t start = r1.out.rfind(' ', pos - 1) + 1;
+  const long n = std::stol(r1.out.substr(start, pos - start));
+  EXPECT_GT(n, 90) << r1.out;  // of 262 faces, about half face away
+  EXPECT_EQ(static_cast<long>(svg_polygon_count(all)) - static_cast<long>(svg_polygon_count(culled)), n);
+  std::filesystem::remove_all(dir);
+}
+
 
 // A planar concave face (issue 14's chevron): its notch must be background, and the
 // summary must call it concave, not non-planar.

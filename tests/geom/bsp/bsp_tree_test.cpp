@@ -46,7 +46,8 @@ TEST(BspTree, ExactOrdersPassTheOracle) {
       Rng rng(seed * 31 + family);
       const gen::ScenePoints pts = family == 0 ? gen::random_triangles(rng, 8) : family == 1 ? gen::cyclic_sticks(rng) : gen::interpenetrating(rng, 4);
       const auto scene = to_scene(k, pts);
-      for (SplitHeuristic h : {SplitHeuristic::input, SplitHeuristic::random, SplitHeuristic::least_splits, SplitHeuristic::balanced}) {
+      for (SplitHeuristic h : {SplitHeuristic::input, SplitHeuristic::random, SplitHeuristic::least_splits, SplitHeuristic::balanced,
+                                SplitHeuristic::sampled}) {
         BspOptions opt;
         opt.heuristic = h, opt.seed = seed;
         const BspTree<ExactKernel> tree(k, scene, opt);
