@@ -84,7 +84,7 @@ TEST(SplitChoice, ConvexMeshesGiveShallowTreesWithCorrectOrders) {
 // Triangles spanning y ∈ [0, 100] with two of their three points at y = 100: the median
 // plane y = 100 has every fragment behind it or in it, so it may not be chosen (its back
 // child would be the whole node again: without the check the construction never ends).
-// And every polygon in one plane.
+// And every polygon in one plane. (Without the check this test never ends.)
 TEST(SplitChoice, NoAxisPlaneWithoutProgress) {
   const ExactKernel k;
   meshes::Mesh flat;
@@ -98,7 +98,9 @@ TEST(SplitChoice, NoAxisPlaneWithoutProgress) {
   }
   for (const auto& m : {flat, fan}) {
     const auto scene = scene_of(k, m);
-    const BspTree<ExactKernel> tree(k, scene, sampled());
+    BspOptions only_axis = sampled();
+    only_axis.sampled.candidates = 0;  // no polygon plane to fall back on but the first fragment's
+    const BspTree<ExactKernel> tree(k, scene, only_axis);
     EXPECT_EQ(tree.fragments().size(), scene.polygons.size() + tree.stats().splits);
     EXPECT_EQ(oracle::wrong_side_fragments(k, tree), 0u);
   }
