@@ -143,7 +143,6 @@ std::pair<double, double> minimal_offset_ratio(const K& k, long long n) {
   Rng rng(7);
   double c[raycases::spawn_case_size];
   std::vector<double> ratios;
-  const FT u = k.unit_roundoff();
   for (long long i = 0; i < n; ++i) {
     raycases::generate_spawn(rng, 1 + static_cast<int>(i % 2), c);
     auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
@@ -156,7 +155,7 @@ std::pair<double, double> minimal_offset_ratio(const K& k, long long n) {
     auto self_hit = [&](const Point3<FT>& o) { return watertight(k, Ray3<FT>{o, w, {}}, tri).hit; };
     const mpq_class lambda = minimal_safe_offset(k, s, w, self_hit, 40);
     if (lambda <= 0) continue;  // no offset needed: the ratio is undefined
-    const Point3<FT> eb = bump_origin(k, BumpPolicy::error_bound, s, w, k.number(0.0), u);
+    const Point3<FT> eb = bump_origin(k, s, w, BumpOptions<FT>{BumpPolicy::error_bound, k.number(0.0)});
     const mpq_class off = std::max({abs(k.to_rational(eb.x) - k.to_rational(h.point.x)), abs(k.to_rational(eb.y) - k.to_rational(h.point.y)),
                                     abs(k.to_rational(eb.z) - k.to_rational(h.point.z))});
     ratios.push_back(mpq_class(off / lambda).get_d());

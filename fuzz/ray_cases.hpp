@@ -347,7 +347,7 @@ SpawnOutcome run_spawn(const K& k, const double* c, BumpPolicy policy, double ep
   if (!h.hit) return out;
   out.valid = true;
   const Vector3<FT> w{k.number(c[15]), k.number(c[16]), k.number(c[17])};
-  const Point3<FT> start = bump_origin(k, policy, SurfacePoint<FT>{h.point, h.normal, h.error}, w, k.number(eps), scene.unit_roundoff());
+  const Point3<FT> start = bump_origin(k, SurfacePoint<FT>{h.point, h.normal, h.error}, w, BumpOptions<FT>{policy, k.number(eps)});
   const Ray3<FT> spawned{start, w, {}};
   out.self_hit = ray_triangle(k, spawned, tri, {method}).hit;
   const auto occ = spawn_occluder(c);

@@ -288,6 +288,27 @@ std::string describe(const std::optional<RatPolygon>& p) {
   return std::to_string(p->size()) + " vertices";
 }
 
+// What a clipped polygon's picture shows: its tags and offending vertex (judge_marked),
+// none when the reference rejects the case, non-finite when the kernel had no answer.
+template <class Spec>
+std::pair<std::uint32_t, int> picture_verdict(const Spec& spec, const double* c, const std::optional<RatPolygon>& got,
+                                              const std::optional<RatPolygon>& exact) {
+  if (!exact) return {0u, -1};
+  if (!got) return {Spec::tags.bit(tags::non_finite), -1};
+  return spec.judge_marked(c, *got, *exact);
+}
+
+// The two caption lines: the exact result, and the kernel's with the names of its tags.
+template <class Table>
+void caption(ClipPicture& p, const Table& table, std::uint32_t mask, const std::optional<RatPolygon>& got, const std::optional<RatPolygon>& exact,
+             const std::string& kernel) {
+  std::string which;
+  for (std::size_t i = 0; i < table.size(); ++i)
+    if (mask & (1u << i)) which += (which.empty() ? "" : ", ") + std::string(table.list[i].id);
+  p.exact_caption = "exact: " + describe(exact);
+  p.kernel_caption = kernel + ": " + describe(got) + (which.empty() ? "" : " — " + which);
+}
+
 // --- The ops ---------------------------------------------------------------------------------
 
 // What every clip and cull op shares: its section, and answers that are constructions
@@ -300,14 +321,6 @@ struct ClipSpec {
   }
 };
 
-// The names of the tags set in a mask, for a picture's caption.
-template <class Table>
-std::string tag_names(const Table& table, std::uint32_t mask) {
-  std::string which;
-  for (std::size_t i = 0; i < table.size(); ++i)
-    if (mask & (1u << i)) which += (which.empty() ? "" : ", ") + std::string(table.list[i].id);
-  return which;
-}
 
 // ---- clip2d ---------------------------------------------------------------------------------
 // Case: subject 4 points (8), boundary 4 points (8), attribute a = αx + βy + γ (3).
@@ -459,11 +472,9 @@ struct Clip2dSpec : ClipSpec {
     p.boundary = project(c + 8, 4, 2, 0, 1);
     if (exact) p.exact = project(*exact, 0, 1);
     if (got) p.got = project(*got, 0, 1);
-    const auto [mask, mark] = !exact ? std::pair{0u, -1} : (!got ? std::pair{tags.bit(tags::non_finite), -1} : judge_marked(c, *got, *exact));
+    const auto [mask, mark] = picture_verdict(*this, c, got, exact);
     if (got && mark >= 0) p.mark = Pt{(*got)[mark].x[0].get_d(), (*got)[mark].x[1].get_d()};
-    const std::string which = tag_names(tags, mask);
-    p.exact_caption = "exact: " + describe(exact);
-    p.kernel_caption = kernel + ": " + describe(got) + (which.empty() ? "" : " — " + which);
+    caption(p, tags, mask, got, exact, kernel);
     p.note = "grey boundary, blue subject, green exact, red dashed " + kernel + ", ring: offending vertex";
     return p.svg(w, h);
   }
@@ -635,7 +646,7 @@ struct ClipNearSpec : ClipSpec {
       io::Converter<K> conv{k};
       std::vector<Point3<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(conv.point3(p));
-      const auto out = clip_near(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), conv(zn), inside);
+      const auto out = clip_near(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), conv(zn), {inside});
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -709,11 +720,9 @@ struct ClipNearSpec : ClipSpec {
     double lo = INFINITY, hi = -INFINITY;
     for (const auto& q : p.subject) lo = std::min(lo, q[0]), hi = std::max(hi, q[0]);
     p.guides.push_back({{lo, c[12]}, {hi, c[12]}});
-    const auto [mask, mark] = !exact ? std::pair{0u, -1} : (!got ? std::pair{tags.bit(tags::non_finite), -1} : judge_marked(c, *got, *exact));
+    const auto [mask, mark] = picture_verdict(*this, c, got, exact);
     if (got && mark >= 0) p.mark = Pt{(*got)[mark].x[0].get_d(), (*got)[mark].x[2].get_d()};
-    const std::string which = tag_names(tags, mask);
-    p.exact_caption = "exact: " + describe(exact);
-    p.kernel_caption = kernel + ": " + describe(got) + (which.empty() ? "" : " — " + which);
+    caption(p, tags, mask, got, exact, kernel);
     p.note = "side view (x right, z up); dashed: near plane z = zn; visible below it";
     return p.svg(w, h);
   }
@@ -748,7 +757,7 @@ struct ClipFrustumSpec : ClipSpec {
       io::Converter<K> conv{k};
       std::vector<Point4<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(point4(conv, p));
-      const auto out = clip_frustum(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), depth, inside);
+      const auto out = clip_frustum(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), {depth, inside});
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -795,7 +804,7 @@ struct ClipFrustumSpec : ClipSpec {
     std::vector<std::vector<FT>> a;
     for (int i = 0; i < 3; ++i)
       s.push_back({k.number(c[4 * i]), k.number(c[4 * i + 1]), k.number(c[4 * i + 2]), k.number(c[4 * i + 3])}), a.push_back({k.number(attribute(c, i))});
-    return to_rational(k, clip_frustum(k, make_clip_polygon(k, s, a), depth_of(c)));
+    return to_rational(k, clip_frustum(k, make_clip_polygon(k, s, a), {depth_of(c)}));
   }
   json answer_json(const RatPolygon& p) const { return polygon_answer(p, true); }
   RatPolygon parse_answer(const json& a) const { return parse_polygon_answer(a, 4); }
@@ -828,11 +837,9 @@ struct ClipFrustumSpec : ClipSpec {
     double r = 0;
     for (const auto& q : p.subject) r = std::max({r, std::fabs(q[0]), std::fabs(q[1])});
     p.guides.push_back({{-r, r}, {0, 0}, {r, r}});
-    const auto [mask, mark] = !exact ? std::pair{0u, -1} : (!got ? std::pair{tags.bit(tags::non_finite), -1} : judge_marked(c, *got, *exact));
+    const auto [mask, mark] = picture_verdict(*this, c, got, exact);
     if (got && mark >= 0) p.mark = Pt{(*got)[mark].x[0].get_d(), (*got)[mark].x[3].get_d()};
-    const std::string which = tag_names(tags, mask);
-    p.exact_caption = "exact: " + describe(exact);
-    p.kernel_caption = kernel + ": " + describe(got) + (which.empty() ? "" : " — " + which);
+    caption(p, tags, mask, got, exact, kernel);
     p.note = "projection on (x right, w up); dashed: w = |x|, the x planes; inside is above";
     return p.svg(w, h);
   }

@@ -738,7 +738,7 @@ class SpawnOp final : public SpawnCaseOp {
       json a = {{"hit", h.hit}};
       if (!h.hit) return a;
       const auto w = conv.vector3(wc);
-      const Point3<FT> o = bump_origin(k, policy_, SurfacePoint<FT>{h.point, h.normal, h.error}, w, k.number(spawn_epsilon(policy_)), scene.unit_roundoff());
+      const Point3<FT> o = bump_origin(k, SurfacePoint<FT>{h.point, h.normal, h.error}, w, BumpOptions<FT>{policy_, k.number(spawn_epsilon(policy_))});
       const Ray3<FT> spawned{o, w, {}};
       a["point"] = point_json(k, h.point);
       a["origin"] = point_json(k, o);
@@ -780,7 +780,7 @@ class BumpOp final : public SpawnCaseOp {
       const auto w = wc ? conv.vector3(*wc) : n;
       const Vector3<FT> zero{k.zero(), k.zero(), k.zero()};
       const auto err = ec ? conv.vector3(*ec) : zero;
-      return json{{"point", point_json(k, bump_origin(k, policy, SurfacePoint<FT>{p, n, err}, w, conv(eps), k.unit_roundoff()))}};
+      return json{{"point", point_json(k, bump_origin(k, SurfacePoint<FT>{p, n, err}, w, BumpOptions<FT>{policy, conv(eps)}))}};
     });
   }
   json example_request() const override { return {{"policy", "normal"}, {"point", {1, 2, 3}}, {"normal", {0, 0, 2}}, {"epsilon", 0.125}}; }

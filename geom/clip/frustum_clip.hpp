@@ -34,12 +34,17 @@ Sign frustum_side(const K& k, const Point4<typename K::FT>& p, int plane, DepthR
   }
 }
 
+struct FrustumClipOptions {
+  DepthRange depth = DepthRange::gl;           // -w <= z <= w (OpenGL) or 0 <= z <= w
+  InsidePolicy inside = InsidePolicy::closed;  // whether vertices on a plane count as inside
+};
+
 template <Kernel K>
 ClipPolygon<Point4<typename K::FT>, typename K::FT> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, typename K::FT> polygon,
-                                                                DepthRange depth = DepthRange::gl,
-                                                                InsidePolicy policy = InsidePolicy::closed) {
+                                                                const FrustumClipOptions& options = {}) {
   using FT = typename K::FT;
   using P = Point4<FT>;
+  const DepthRange depth = options.depth;
   for (int plane = 0; plane < 6 && !polygon.empty(); ++plane) {
     auto side = [&](const P& p) { return frustum_side(k, p, plane, depth); };
     auto value = [&](const P& p) -> FT {
@@ -63,7 +68,7 @@ ClipPolygon<Point4<typename K::FT>, typename K::FT> clip_frustum(const K& k, Cli
         default: q.z = q.w;
       }
     };
-    polygon = clip_pass(k, polygon, side, value, snap, policy);
+    polygon = clip_pass(k, polygon, side, value, snap, options.inside);
   }
   return polygon;
 }

@@ -16,16 +16,20 @@
 
 namespace sightline {
 
+struct NearClipOptions {
+  InsidePolicy inside = InsidePolicy::closed;  // whether vertices on the plane count as inside
+};
+
 template <Kernel K>
 ClipPolygon<Point3<typename K::FT>, typename K::FT> clip_near(const K& k, const ClipPolygon<Point3<typename K::FT>, typename K::FT>& polygon,
-                                                             const typename K::FT& zn, InsidePolicy policy = InsidePolicy::closed) {
+                                                             const typename K::FT& zn, const NearClipOptions& options = {}) {
   using FT = typename K::FT;
   using P = Point3<FT>;
   if (k.sign(zn) != Sign::negative) throw Error(ErrorCode::bad_argument, "zn: the near plane must be at z = zn < 0");
   auto side = [&](const P& p) { return k.compare(zn, p.z); };  // positive when z < zn: in front
   auto value = [&](const P& p) { return FT(zn - p.z); };
   auto snap = [&](ClipVertex<P, FT>& v) { v.point.z = zn; };
-  return clip_pass(k, polygon, side, value, snap, policy);
+  return clip_pass(k, polygon, side, value, snap, options.inside);
 }
 
 }  // namespace sightline

@@ -70,7 +70,7 @@ PaintOrder<typename K::FT> paint_order(const K& k, const Scene<typename K::FT>& 
     out.fragments = std::move(r.fragments);
     return out;
   }
-  for (std::size_t i : painter_order(k, scene, view, options.painter_key)) out.fragments.push_back({i, scene.polygons[i]});
+  for (std::size_t i : painter_order(k, scene, view, {options.painter_key})) out.fragments.push_back({i, scene.polygons[i]});
   return out;
 }
 

@@ -18,10 +18,15 @@ namespace sightline {
 
 enum class PainterKey { centroid, min, max };
 
+struct PainterOptions {
+  PainterKey key = PainterKey::centroid;  // the one depth per polygon: mean, nearest or farthest vertex depth
+};
+
 // Polygon indices of `scene` painted back to front (decreasing key; ties keep scene order).
 template <Kernel K>
 std::vector<std::size_t> painter_order(const K& k, const Scene<typename K::FT>& scene, const View<typename K::FT>& view,
-                                       PainterKey key) {
+                                       const PainterOptions& options = {}) {
+  const PainterKey key = options.key;
   using FT = typename K::FT;
   struct Key {
     FT value;           // the sum of the depths (centroid), or the min or max depth

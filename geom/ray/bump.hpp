@@ -76,11 +76,19 @@ FT ulp_step(const K& k, const FT& x, const FT& steps, const FT& u) {
 
 }  // namespace detail
 
-// The bumped origin of a ray leaving s in direction w. eps is read by absolute, relative and
-// normal; u is the kernel's unit roundoff (k.unit_roundoff()).
+template <class FT>
+struct BumpOptions {
+  BumpPolicy policy = BumpPolicy::error_bound;
+  FT epsilon{};  // read by absolute, relative and normal only
+};
+
+// The bumped origin of a ray leaving s in direction w, by options.policy; the ulp and
+// error-bound policies step by the kernel's unit roundoff (k.unit_roundoff()).
 template <Kernel K, class FT = typename K::FT>
-Point3<FT> bump_origin(const K& k, BumpPolicy policy, const SurfacePoint<FT>& s, const Vector3<FT>& w, const FT& eps,
-                       const FT& u) {
+Point3<FT> bump_origin(const K& k, const SurfacePoint<FT>& s, const Vector3<FT>& w, const BumpOptions<FT>& options) {
+  const BumpPolicy policy = options.policy;
+  const FT& eps = options.epsilon;
+  const FT u = k.unit_roundoff();
   const Point3<FT>& p = s.point;
   if (policy == BumpPolicy::none) return p;
   if (policy == BumpPolicy::absolute) return p + eps * max_norm_unit(k, w);

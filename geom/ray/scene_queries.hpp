@@ -80,7 +80,6 @@ class RayScene {
       : RayScene(k, fan_triangles(scene), options) {}
 
   const K& kernel() const { return k_; }
-  const FT& unit_roundoff() const { return u_; }
   RayMethod method() const { return method_; }
   const std::vector<Triangle3<FT>>& triangles() const { return plain_; }
 
@@ -162,8 +161,9 @@ class RayScene {
     require_distinct(p, q);
     const Vector3<FT> pq = q - p, qp = p - q;
     const Vector3<FT> zero{k_.zero(), k_.zero(), k_.zero()};
-    const Point3<FT> p2 = bump_origin(k_, policy, SurfacePoint<FT>{p, pe.normal.value_or(pq), pe.error.value_or(zero)}, pq, eps, u_);
-    const Point3<FT> q2 = bump_origin(k_, policy, SurfacePoint<FT>{q, qe.normal.value_or(qp), qe.error.value_or(zero)}, qp, eps, u_);
+    const BumpOptions<FT> bump{policy, eps};
+    const Point3<FT> p2 = bump_origin(k_, SurfacePoint<FT>{p, pe.normal.value_or(pq), pe.error.value_or(zero)}, pq, bump);
+    const Point3<FT> q2 = bump_origin(k_, SurfacePoint<FT>{q, qe.normal.value_or(qp), qe.error.value_or(zero)}, qp, bump);
     // Bumped past each other (or onto each other): nothing lies strictly between them.
     if (k_.dot_sign(q2 - p2, pq) != Sign::positive) return true;
     bool found = false;

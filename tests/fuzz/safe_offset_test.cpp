@@ -18,7 +18,6 @@ namespace {
 
 TEST(SafeOffset, NeverAboveTheErrorBoundOffset) {
   const DoubleKernel k;
-  const double u = k.unit_roundoff();
   Rng rng(8);
   double c[raycases::spawn_case_size];
   int measured = 0;
@@ -33,7 +32,7 @@ TEST(SafeOffset, NeverAboveTheErrorBoundOffset) {
     auto self_hit = [&](const Point3<double>& o) { return watertight(k, Ray3<double>{o, w, {}}, tri).hit; };
     const mpq_class lambda = minimal_safe_offset(k, s, w, self_hit);
     ASSERT_GE(lambda, 0);
-    const Point3<double> eb = bump_origin(k, BumpPolicy::error_bound, s, w, 0.0, u);
+    const Point3<double> eb = bump_origin(k, s, w, BumpOptions<double>{BumpPolicy::error_bound});
     const mpq_class offset = std::max({abs(mpq_class(eb.x) - h.point.x), abs(mpq_class(eb.y) - h.point.y), abs(mpq_class(eb.z) - h.point.z)});
     // lambda moves along the max-norm unit normal, so its max-norm length is lambda itself.
     EXPECT_LE(lambda, offset * (1 + mpq_class(1, 1 << 20))) << "case " << i;

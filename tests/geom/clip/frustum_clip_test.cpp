@@ -24,7 +24,7 @@ TEST(FrustumClip, VertexBehindTheEye) {
   ExactKernel k;
   const auto poly = make_clip_polygon(k, std::vector<P4>{{Q(0), Q(0), Q(1, 2), Q(1)}, {Q(1, 2), Q(0), Q(1, 2), Q(1)}, {Q(0), Q(0), Q(-3), Q(-2)}});
   for (auto depth : {DepthRange::gl, DepthRange::zero_to_one}) {
-    const auto out = clip_frustum(k, poly, depth);
+    const auto out = clip_frustum(k, poly, {depth});
     ASSERT_GE(out.size(), 3u);
     for (const auto& v : out) {
       EXPECT_TRUE(inside(k, v.point, depth));
@@ -57,7 +57,7 @@ TEST(FrustumClip, ExactInsideAndLinearAttributes) {
       attrs.push_back({f(pts.back())});
     }
     const auto depth = iter % 2 ? DepthRange::gl : DepthRange::zero_to_one;
-    const auto out = clip_frustum(k, make_clip_polygon(k, pts, attrs), depth);
+    const auto out = clip_frustum(k, make_clip_polygon(k, pts, attrs), {depth});
     nonempty += !out.empty();
     for (const auto& v : out) {
       ASSERT_TRUE(inside(k, v.point, depth));

@@ -79,7 +79,7 @@ TEST(Painter, FailsOnCyclesAndInterpenetration) {
       const auto view = view_from_eye(k, scene, Point3<Q>{Q(3), Q(-2), Q(family == 1 ? 900 : 7)});
       for (int key = 0; key < 3; ++key) {
         std::vector<oracle::Painted> p;
-        for (std::size_t i : painter_order(k, scene, view, static_cast<PainterKey>(key))) p.push_back({i, scene.polygons[i]});
+        for (std::size_t i : painter_order(k, scene, view, {static_cast<PainterKey>(key)})) p.push_back({i, scene.polygons[i]});
         const auto rep = oracle::check_samples(scene, p, view, 12);
         mis[key] += rep.misordered;
         checked += rep.checked;

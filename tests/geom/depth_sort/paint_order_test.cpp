@@ -91,7 +91,7 @@ TEST(PaintOrder, AnswersAsTheMethodItself) {
 
   PaintOrderOptions painter = with(PaintMethod::painter);
   painter.painter_key = PainterKey::max;
-  EXPECT_EQ(sources(paint_order(k, scene, Viewpoint<Q>::from_eye(eye), painter)), painter_order(k, scene, view, PainterKey::max));
+  EXPECT_EQ(sources(paint_order(k, scene, Viewpoint<Q>::from_eye(eye), painter)), painter_order(k, scene, view, {PainterKey::max}));
 }
 
 // Cycles need splits: bsp and newell split and pass the exact oracle, the painter does not split.
