@@ -4,7 +4,8 @@
 //   fewer than three vertices               Error(wrong_arity)
 //   all vertices collinear (no area)        Error(degenerate)
 //   a vertex off the polygon's plane        Error(bad_argument)
-//   a turn against the polygon's winding    Error(bad_argument)
+//   a turn against the polygon's winding,
+//   or winding more than once (a pentagram) Error(bad_argument)
 // Convexity is not strict: repeated vertices and straight (180°) vertices are accepted.
 // Decided by kernel predicates only (orient2d on coordinate projections, side_of_plane
 // through three input vertices), so an exact or filtered kernel validates input exactly.
@@ -18,6 +19,7 @@
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
+#include <sightline/geom/polygon.hpp>
 #include <sightline/predicates/error.hpp>
 #include <sightline/predicates/sign.hpp>
 
@@ -77,16 +79,24 @@ PolygonFrame check_planar(const K& k, const std::vector<Point3<typename K::FT>>&
 }
 
 // Checks that `poly` is a convex planar polygon (codes in the header comment): planar as
-// check_planar, and no turn of its projected boundary against its orientation.
+// check_planar, no turn of its projected boundary against its orientation, and a boundary
+// that turns around its inside once (x_direction_changes of geom/polygon.hpp, the test
+// convex_orientation makes in 2D, on the projection along f.axis: a pentagram turns one
+// way at every vertex but winds twice).
 template <Kernel K>
 PolygonFrame check_convex_planar(const K& k, const std::vector<Point3<typename K::FT>>& poly, const std::string& name) {
   const PolygonFrame f = check_planar(k, poly, name);
   const std::size_t n = poly.size();
+  std::vector<Point2<typename K::FT>> projected;
+  projected.reserve(n);
+  for (const auto& p : poly) projected.push_back(drop_axis(p, f.axis));
   for (std::size_t i = 0; i < n; ++i) {
-    const Sign t = k.orient2d(drop_axis(poly[i], f.axis), drop_axis(poly[(i + 1) % n], f.axis), drop_axis(poly[(i + 2) % n], f.axis));
+    const Sign t = k.orient2d(projected[i], projected[(i + 1) % n], projected[(i + 2) % n]);
     if (t != Sign::zero && t != f.orientation)
       throw Error(ErrorCode::bad_argument, name + " is not convex (it turns the other way at vertex " + std::to_string((i + 1) % n) + ")");
   }
+  if (const std::size_t changes = x_direction_changes(k, projected); changes != 2)
+    throw Error(ErrorCode::bad_argument, name + " is not convex (it winds " + std::to_string(changes / 2) + " times around its inside)");
   return f;
 }
 

@@ -29,6 +29,25 @@ FT twice_signed_area(const K& k, const std::vector<Point2<FT>>& p) {
   return s;
 }
 
+// How often the x-direction of a closed polygon's edges changes sign around it (vertical
+// and zero-length edges skipped): twice per turn around its inside, so 2 for a convex
+// polygon and 4 for a pentagram, whose turns all have one sign. O(n) coordinate comparisons.
+template <Kernel K>
+std::size_t x_direction_changes(const K& k, const std::vector<Point2<typename K::FT>>& b) {
+  const std::size_t n = b.size();
+  std::size_t changes = 0;
+  Sign last = Sign::zero, first = Sign::zero;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Sign dx = k.compare(b[(i + 1) % n].x, b[i].x);
+    if (dx == Sign::zero) continue;
+    if (first == Sign::zero) first = dx;
+    if (last != Sign::zero && dx != last) ++changes;
+    last = dx;
+  }
+  if (last != first) ++changes;  // the wrap from the last edge to the first
+  return changes;
+}
+
 // The orientation of a strictly convex polygon (positive: counter-clockwise), in O(n)
 // exact decisions: every turn (orient2d of consecutive vertices) is strict and of one sign,
 // and the polygon turns around once (the x-direction of its edges changes sign exactly
@@ -56,17 +75,7 @@ Sign convex_orientation(const K& k, const std::vector<Point2<typename K::FT>>& b
     const std::size_t odd = 2 * positive < n ? first_positive : first_negative;  // a vertex of the minority turn
     throw Error(ErrorCode::bad_argument, "boundary: not convex (vertex " + std::to_string(odd) + " turns against the others)");
   }
-  // Sign changes of the edges' x-direction around the polygon, zeros (vertical edges) skipped.
-  std::size_t changes = 0;
-  Sign last = Sign::zero, first = Sign::zero;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Sign dx = k.compare(b[(i + 1) % n].x, b[i].x);
-    if (dx == Sign::zero) continue;
-    if (first == Sign::zero) first = dx;
-    if (last != Sign::zero && dx != last) ++changes;
-    last = dx;
-  }
-  if (last != first) ++changes;  // the wrap from the last edge to the first
+  const std::size_t changes = x_direction_changes(k, b);
   if (changes != 2)
     throw Error(ErrorCode::bad_argument, "boundary: not convex (it winds " + std::to_string(changes / 2) + " times around its inside)");
   return positive == n ? Sign::positive : Sign::negative;

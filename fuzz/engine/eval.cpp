@@ -53,6 +53,11 @@ json eval_line(std::string_view line, const EvalOptions& options) {
       request = io::parse_strict(line);
     } catch (const json::exception& e) {  // parse errors and number overflow
       return error_answer("invalid_json", std::string("the line is not valid JSON: ") + e.what());
+    } catch (const Error& e) {  // a duplicate key: the line is JSON, so the request's id can be named
+      const json lenient = json::parse(line, nullptr, false);
+      if (lenient.is_object())
+        if (const auto it = lenient.find("id"); it != lenient.end() && (it->is_string() || it->is_number())) id = *it;
+      throw Error(e.code(), std::string(e.what()) + (id.is_null() ? std::string() : " (request id " + id.dump() + ")"));
     }
     if (!request.is_object()) return error_answer("invalid_json", std::string("expected a JSON object, got ") + request.type_name());
     if (const auto it = request.find("id"); it != request.end()) {

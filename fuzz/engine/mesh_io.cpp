@@ -39,8 +39,10 @@ bool is_integer(const std::string& t, long long& v) {
   return !t.empty() && errno == 0 && end == t.c_str() + t.size();
 }
 
-[[noreturn]] void fail_at(const std::string& path, std::size_t line, const std::string& what) {
-  throw Error(ErrorCode::io_error, "mesh \"" + path + "\": line " + std::to_string(line) + ": " + what);
+// A malformed file is io_error; a face with fewer than three vertices is wrong_arity in
+// every format, as a polygon with fewer than three points is in a JSON scene.
+[[noreturn]] void fail_at(const std::string& path, std::size_t line, const std::string& what, ErrorCode code = ErrorCode::io_error) {
+  throw Error(code, "mesh \"" + path + "\": line " + std::to_string(line) + ": " + what);
 }
 
 // Plain ASCII OFF ("OFF", counts, vertices, faces), read as CGAL's scanner reads it: one
@@ -102,7 +104,7 @@ void check_off(const std::string& path) {
     if (!in.next(t)) fail_at(path, in.line(), "the file ends after " + std::to_string(f) + " of its " + std::to_string(nf) + " faces");
     long long k = 0;
     if (!is_integer(t, k) || k < 0) fail_at(path, in.line(), "face " + std::to_string(f) + ": expected its vertex count, got \"" + t + "\"");
-    if (k < 3) fail_at(path, in.line(), "face " + std::to_string(f) + " has " + std::to_string(k) + " vertices (at least 3)");
+    if (k < 3) fail_at(path, in.line(), "face " + std::to_string(f) + " has " + std::to_string(k) + " vertices (at least 3)", ErrorCode::wrong_arity);
     for (long long i = 0; i < k; ++i) {
       long long idx = 0;
       if (!in.next_on_line(t))
@@ -137,7 +139,7 @@ void check_obj(const std::string& path) {
       for (int c = 1; c <= 3; ++c)
         if (!is_number(t[c])) fail_at(path, no, "coordinate \"" + t[c] + "\" is not a number");
     } else if (t[0] == "f") {
-      if (t.size() < 4) fail_at(path, no, "a face needs at least 3 vertices, got " + std::to_string(t.size() - 1));
+      if (t.size() < 4) fail_at(path, no, "a face needs at least 3 vertices, got " + std::to_string(t.size() - 1), ErrorCode::wrong_arity);
       for (std::size_t i = 1; i < t.size(); ++i) {
         const std::string head = t[i].substr(0, t[i].find('/'));
         long long idx = 0;
@@ -197,7 +199,8 @@ PolygonSoup read_polygon_soup_file(const std::string& path) {
   }
   for (std::size_t f = 0; f < faces.size(); ++f) {
     if (faces[f].size() < 3)
-      throw Error(ErrorCode::bad_argument, "mesh \"" + path + "\": face " + std::to_string(f) + " has fewer than three vertices");
+      throw Error(ErrorCode::wrong_arity, "mesh \"" + path + "\": face " + std::to_string(f) + " has fewer than three vertices (" +
+                                                std::to_string(faces[f].size()) + ")");
     for (std::size_t i : faces[f])
       if (i >= points.size())
         throw Error(ErrorCode::bad_argument, "mesh \"" + path + "\": face " + std::to_string(f) + " refers to vertex " +

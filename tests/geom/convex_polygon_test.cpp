@@ -48,6 +48,9 @@ const std::vector<Defect>& defects() {
       {"non-convex", {{0, 0, 0}, {2, 0, 0}, {1, 1, 0}, {2, 2, 0}, {0, 2, 0}}, ErrorCode::bad_argument},
       {"non-convex, projected on x", {{0, 0, 0}, {0, 2, 0}, {0, 1, 1}, {0, 2, 2}, {0, 0, 2}}, ErrorCode::bad_argument},
       {"non-convex at vertex 0 (the wrap-around)", {{1, 1, 0}, {2, 2, 0}, {0, 2, 0}, {0, 0, 0}, {2, 0, 0}}, ErrorCode::bad_argument},
+      // Every turn has one sign, but the boundary winds twice around its inside.
+      {"non-convex, a pentagram", {{0, 10, 0}, {6, -8, 0}, {-9, 3, 0}, {9, 3, 0}, {-6, -8, 0}}, ErrorCode::bad_argument},
+      {"non-convex, a pentagram in the plane x = y", {{0, 0, 10}, {6, 6, -8}, {-9, -9, 3}, {9, 9, 3}, {-6, -6, -8}}, ErrorCode::bad_argument},
       {"non-planar at the last vertex", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}}, ErrorCode::bad_argument},
       {"square", {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, std::nullopt},
       {"repeated and straight vertices", {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 2, 0}}, std::nullopt},

@@ -177,6 +177,21 @@ namespace {
 
 std::string message(const json& a) { return a.at("error").at("message").get<std::string>(); }
 
+// The duplicate-key error is found while parsing, before the request is read: its answer
+// still names the request's id, so a client matching answers by id finds it.
+TEST(EvalStrict, DuplicateKeyErrorNamesTheRequestId) {
+  const json a = eval_line(R"({"id":"req-7","op":"orient2d","points":[[0,0],[1,0],[0,1]],"points":[[0,0],[0,1],[1,0]]})");
+  ASSERT_EQ(error_code(a), "bad_argument") << a.dump();
+  EXPECT_EQ(a.value("id", json()), "req-7") << a.dump();
+  EXPECT_NE(message(a).find("request id \"req-7\""), std::string::npos) << a.dump();
+  EXPECT_EQ(message(a).rfind("points:", 0), 0u) << a.dump();
+  const json n = eval_line(R"({"op":"orient2d","id":12,"kernel":"double","kernel":"exact","points":[[0,0],[1,0],[0,1]]})");
+  EXPECT_EQ(n.value("id", json()), 12) << n.dump();
+  const json none = eval_line(R"({"op":"orient2d","points":[[0,0],[1,0],[0,1]],"points":[[0,0],[0,1],[1,0]]})");
+  EXPECT_FALSE(none.contains("id")) << none.dump();
+  EXPECT_EQ(message(none).find("request id"), std::string::npos) << none.dump();
+}
+
 TEST(EvalStrict, UnknownAndDuplicateKeysAreErrorsNamingThem) {
   const std::pair<const char*, const char*> cases[] = {
       {R"({"op":"orient2d","kernal":"double","points":[[0,0],[1,0],[0,1]]})", "kernal"},

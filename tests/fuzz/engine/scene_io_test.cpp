@@ -80,6 +80,15 @@ TEST(SceneIo, BadScenesAreTypedErrors) {
   EXPECT_EQ(code_of(json::parse(R"({"mesh": "/nonexistent/x.off"})")), ErrorCode::io_error);
   EXPECT_EQ(code_of(json{{"mesh", temp_file("bad.xyz", "1 2 3")}}), ErrorCode::io_error);
   EXPECT_EQ(code_of(json{{"mesh", temp_file("garbage.off", "OFF\nthis is not a mesh\n")}}), ErrorCode::io_error);
+  // A face with fewer than three vertices is the wrong number of points, as in JSON
+  // scenes, in every format (OFF and OBJ are checked before CGAL reads them, PLY after).
+  EXPECT_EQ(code_of(json{{"mesh", temp_file("two_vertex_face.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n2 0 1\n")}}), ErrorCode::wrong_arity);
+  EXPECT_EQ(code_of(json{{"mesh", temp_file("two_vertex_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2\n")}}), ErrorCode::wrong_arity);
+  EXPECT_EQ(code_of(json{{"mesh", temp_file("two_vertex_face.ply",
+                                             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                             "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                                             "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n2 0 1\n")}}),
+            ErrorCode::wrong_arity);
   EXPECT_EQ(code_of(json{{"mesh", temp_file("empty.off", "OFF\n0 0 0\n")}}), ErrorCode::degenerate);
   EXPECT_EQ(code_of(json{{"mesh", temp_file("range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")}}), ErrorCode::io_error);
   EXPECT_EQ(code_of(json{{"mesh", std::filesystem::temp_directory_path().string()}}), ErrorCode::io_error);
