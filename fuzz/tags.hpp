@@ -89,7 +89,7 @@ inline constexpr TagInfo z_fight{"z-fight",
                                  "the depth test did not pick the nearer of two surfaces (it tied their stored depths or chose the farther one)",
                                  "move the near plane out, use reversed depth in a float format (reversed with float32 resolves a relative step near 2^-24 at every distance), or separate the surfaces by more than `sightline depth` says the format resolves there"};
 inline constexpr TagInfo depth_arithmetic{"depth-arithmetic",
-                                          "the compute path stored a different depth (or resolves a different step) than the exact value correctly rounded into the same format: arithmetic error, not storage error",
+                                          "the compute path stored a different depth than the exact value correctly rounded into the same format, or resolves a step that differs from the exact one by more than two spacings of its own distances: arithmetic error, not storage error",
                                           "compute the projection in higher precision, or use an encoding whose rounding errors stay below the format's step (reversed, float32)"};
 
 inline constexpr TagInfo all[] = {

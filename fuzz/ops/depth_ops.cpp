@@ -308,7 +308,7 @@ class DepthOp : public Op {
         continue;  // not a valid case (a shrunk one, say): nothing to compare
       }
       try {
-        if (failed(answer(case_setup(c, compute), c), *exact, c)) masks[i] = kFirst;
+        if (failed(answer(case_setup(c, compute), c), *exact, c, compute)) masks[i] = kFirst;
       } catch (const Error&) {
         masks[i] = kNonFinite;
       }
@@ -320,7 +320,10 @@ class DepthOp : public Op {
   // The op's answer on a valid case under a setup.
   virtual json answer(const Setup& s, const double* c) const = 0;
   // Whether the kernel's answer carries the first tag, given the exact path's.
-  virtual bool failed(const json& kernel, const json& exact, const double* c) const { (void)c; return kernel != exact; }
+  virtual bool failed(const json& kernel, const json& exact, const double* c, depth::Compute compute) const {
+    (void)c, (void)compute;
+    return kernel != exact;
+  }
 };
 
 // depth_encode and depth_precision: (encoding, format, near, far, depth).
@@ -394,6 +397,21 @@ class DepthPrecisionOp final : public DistanceOp {
 
  protected:
   json answer(const Setup& s, const double* c) const override { return {{"step", step_json(depth::step(s, case_distance(s, c[4])))}}; }
+  // A rounded path resolves distances of its own precision only: its step ends half-way
+  // between two of them. It fails when it differs from the exact step by more than two
+  // spacings of its distances there (or one step is null and the other not).
+  bool failed(const json& kernel, const json& exact, const double* c, depth::Compute compute) const override {
+    const json& k = kernel.at("step");
+    const json& e = exact.at("step");
+    if (k.is_null() || e.is_null()) return k.is_null() != e.is_null();
+    if (compute == depth::Compute::exact) return k != e;
+    auto rational = [](const json& v) { return v.is_string() ? io::parse_number_text(v.get<std::string>(), "step") : mpq_class(v.get<double>()); };
+    const mpq_class ks = rational(k), es = rational(e);
+    const double at = mpq_class(es + c[4]).get_d();
+    const int bits = compute == depth::Compute::float32 ? 23 : 52;
+    const mpq_class spacing(std::ldexp(2.0, std::ilogb(at) - bits));
+    return abs(ks - es) > spacing;
+  }
 };
 
 // depth_resolve: (encoding, format, near, far, a, b).
@@ -465,7 +483,7 @@ class DepthResolveOp final : public DepthOp {
   }
   // The exact answer is the nearer surface (tie only for equal distances), whatever the
   // exact path's storage says.
-  bool failed(const json& kernel, const json&, const double* c) const override {
+  bool failed(const json& kernel, const json&, const double* c, depth::Compute) const override {
     const int truth = c[4] < c[5] ? -1 : (c[4] > c[5] ? 1 : 0);
     return kernel.at("nearer") != word(truth);
   }
