@@ -41,10 +41,23 @@ Compute default_compute(const KernelSpec& kernel) {
   return Compute::exact;
 }
 
+namespace {
+// A number for a message: the exact rational when short, else its nearest double.
+std::string show(const mpq_class& q) {
+  std::string t = q.get_str();
+  if (t.size() <= 40) return t;
+  const double d = q.get_d();
+  if (!std::isfinite(d)) return sgn(q) > 0 ? "a number beyond 1.8e308" : "a number below -1.8e308";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", d);
+  return std::string("about ") + b;
+}
+}  // namespace
+
 void validate(const Setup& s) {
-  if (sgn(s.near_) <= 0) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive, got " + s.near_.get_str());
+  if (sgn(s.near_) <= 0) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive, got " + show(s.near_));
   if (!is_infinite(s.encoding) && s.far_ <= s.near_)
-    throw Error(ErrorCode::bad_argument, "far: the far distance must exceed near (" + s.near_.get_str() + "), got " + s.far_.get_str());
+    throw Error(ErrorCode::bad_argument, "far: the far distance must exceed near (" + show(s.near_) + "), got " + show(s.far_));
   if (s.encoding == DepthEncoding::w && is_unorm(s.format))
     throw Error(ErrorCode::bad_argument, "format: encoding w stores the distance itself, which " + std::string(to_string(s.format)) +
                                              " cannot hold; use float16, float32, float64 or exact (or the linear encoding)");
@@ -52,11 +65,11 @@ void validate(const Setup& s) {
 
 void check_distance(const Setup& s, const mpq_class& d, std::string_view what) {
   if (d < s.near_)
-    throw Error(ErrorCode::out_of_range, std::string(what) + ": distance " + d.get_str() + " is nearer than near (" + s.near_.get_str() +
+    throw Error(ErrorCode::out_of_range, std::string(what) + ": distance " + show(d) + " is nearer than near (" + show(s.near_) +
                                              "): the near plane clips it");
   if (!is_infinite(s.encoding) && d > s.far_)
     throw Error(ErrorCode::out_of_range,
-                std::string(what) + ": distance " + d.get_str() + " is beyond far (" + s.far_.get_str() + "): the far plane clips it");
+                std::string(what) + ": distance " + show(d) + " is beyond far (" + show(s.far_) + "): the far plane clips it");
 }
 
 namespace {
@@ -253,12 +266,16 @@ mpq_class case_distance(const Setup& s, double x) {
   return d;
 }
 
+// The request of a case; an index that names no encoding or format (a case that no
+// generator made) is passed on as the number, for eval to refuse.
 json case_base(const double* c, const char* op) {
-  json r = {{"op", op},
-            {"encoding", std::string(depth_encoding_names[static_cast<std::size_t>(c[0])])},
-            {"format", std::string(depth_format_names[static_cast<std::size_t>(c[1])])},
-            {"near", hexfloat(c[2])}};
-  if (!is_infinite(static_cast<DepthEncoding>(static_cast<std::size_t>(c[0])))) r["far"] = hexfloat(c[3]);
+  auto name = [](double x, const auto& names) -> json {
+    if (x >= 0 && x < double(names.size()) && x == std::floor(x)) return std::string(names[static_cast<std::size_t>(x)]);
+    return hexfloat(x);
+  };
+  json r = {{"op", op}, {"encoding", name(c[0], depth_encoding_names)}, {"format", name(c[1], depth_format_names)}, {"near", hexfloat(c[2])}};
+  const bool infinite = r["encoding"] == "hyperbolic-infinite" || r["encoding"] == "reversed-infinite";
+  if (!infinite) r["far"] = hexfloat(c[3]);
   return r;
 }
 

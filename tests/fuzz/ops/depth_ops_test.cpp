@@ -180,6 +180,13 @@ TEST(DepthOps, CampaignsFindZFightingInFloat32AndNeverInTheExactFormat) {
     c.op->generate(static_cast<std::size_t>(i % 3), rng, cs.data());
     (void)c.op->check_invariants(cs.data());
   }
+  // A case no generator made (an index naming nothing) replays as a request eval refuses.
+  const double bad[6] = {9.5, -1, 1, 2, 1.5, 1.5};
+  std::uint32_t mask = 7;
+  c.op->differential(parse_kernel("float"), bad, 1, &mask);
+  EXPECT_EQ(mask, 0u);
+  json req = c.op->case_request(bad);
+  EXPECT_EQ(code_of(eval(req)), "bad_argument") << req.dump();
 }
 
 }  // namespace
