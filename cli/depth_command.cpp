@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/stats.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
 #include <sightline/fuzz/ops/depth_ops.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
@@ -154,6 +155,32 @@ std::string points_svg(const std::vector<DepthEncoding>& encodings, const mpq_cl
   return s + svg::close();
 }
 
+// The z-fighting rate of a curve: pairs of surfaces at a and a (1 + separation), a at
+// 1000 log-spaced distances over [near, far / (1 + separation)], each pair drawn in both
+// orders; a pair fights when the depth test does not keep the nearer surface.
+std::string zfight_cell(const depth::Setup& s, const mpq_class& separation, const mpq_class& far_) {
+  constexpr int kPairs = 1000;
+  const mpq_class top = far_ / (1 + separation);
+  const double l0 = std::log(s.near_.get_d()), l1 = std::log(top.get_d());
+  std::uint64_t fights = 0, n = 0;
+  for (int i = 0; i < kPairs; ++i) {
+    mpq_class a(std::exp(l0 + (l1 - l0) * (i + 0.5) / kPairs));
+    if (a < s.near_) a = s.near_;
+    if (a > top) a = top;
+    const mpq_class b = a * (1 + separation);
+    try {
+      fights += depth::resolve(s, a, b) != -1;
+      fights += depth::resolve(s, b, a) != 1;
+      n += 2;
+    } catch (const Error&) {
+    }
+  }
+  const Interval r = wilson95(fights, n);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g%% [%.3g, %.3g]", 100 * r.rate, 100 * r.low, 100 * r.high);
+  return buf;
+}
+
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   if (!f || !(f << text)) throw Error(ErrorCode::io_error, "cannot write " + path);
@@ -198,6 +225,12 @@ int run_depth(const DepthCommandOptions& o, std::string& out) {
     if (sgn(*need) <= 0) throw Error(ErrorCode::bad_argument, "--step: the separation must be positive");
   }
 
+  std::optional<mpq_class> zfight;
+  if (!o.zfight.empty()) {
+    zfight = number(o.zfight, "--zfight");
+    if (sgn(*zfight) <= 0) throw Error(ErrorCode::bad_argument, "--zfight: the relative separation must be positive");
+  }
+
   std::vector<Curve> curves;
   for (auto e : encodings)
     for (auto f : formats) {
@@ -212,6 +245,7 @@ int run_depth(const DepthCommandOptions& o, std::string& out) {
   t << "encoding              format  ";
   for (const auto& d : distances) t << " " << std::string(std::max(0, 9 - static_cast<int>(fmt(d.get_d()).size())), ' ') << fmt(d.get_d());
   if (need) t << "   near needed for " << fmt(need->get_d()) << " at " << fmt(distances.back().get_d());
+  if (zfight) t << "   z-fighting at separation " << fmt(zfight->get_d()) << " x distance (95% interval)";
   t << "\n";
   for (const auto& c : curves) {
     std::string name = std::string(to_string(c.setup.encoding));
@@ -259,6 +293,7 @@ int run_depth(const DepthCommandOptions& o, std::string& out) {
       }
       t << "   " << answer;
     }
+    if (zfight) t << "   " << zfight_cell(c.setup, *zfight, far_);
     t << "\n";
   }
   if (!o.out.empty()) {

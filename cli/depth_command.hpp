@@ -14,6 +14,7 @@ struct DepthCommandOptions {
   std::string compute = "exact";
   std::string at;                // comma-separated distances; empty: log spaced from near to far
   std::string step;              // a separation: also print the smallest near plane resolving it at each distance
+  std::string zfight;            // a relative separation: also print each curve's z-fighting rate for pairs that far apart
   std::string out;               // the log-log plot (SVG); the representable-points picture goes beside it
   int points = 9;                // printed distances (log spaced)
 };

@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
   depth_cmd->add_option("--at", depth.at, "comma-separated distances (default: --points log-spaced from near to far)");
   depth_cmd->add_option("--points", depth.points, "how many log-spaced distances to print")->capture_default_str()->check(CLI::Range(2, 64));
   depth_cmd->add_option("--step", depth.step, "a separation: also print the smallest near plane that resolves it at the last distance");
+  depth_cmd->add_option("--zfight", depth.zfight, "a relative separation: also print each curve's z-fighting rate for surface pairs that far apart");
   depth_cmd->add_option("-o,--out", depth.out, "write the log-log plot (SVG) here, and the representable-depths picture beside it (NAME-points.svg)");
 
   try {

@@ -263,6 +263,16 @@ TEST(Cli, DepthAnswersTheOneMillimetreAtTwoKilometresQuestion) {
   for (std::size_t at = plot.find("<polyline"); at != std::string::npos; at = plot.find("<polyline", at + 1)) ++curves;
   EXPECT_EQ(curves, 4u);
   EXPECT_NE(read_file(dir / "plot-points.svg").find("reversed, toy float"), std::string::npos);
+  // z-fighting at a relative separation of 1e-4: reversed float32 resolves a relative step
+  // near 2^-23 everywhere, so it never fights; hyperbolic unorm16's step at distance D is
+  // about D^2 / (n 65535), beyond 1e-4 D from D = 0.66 on, so most pairs tie.
+  const ProcessResult z = run(cli + " depth --near 0.1 --far 1000 --at 100 --zfight 0.0001 --encodings hyperbolic,reversed --formats unorm16,float32");
+  ASSERT_EQ(z.status, 0) << z.out;
+  EXPECT_NE(z.out.find("reversed              float32   5.82e-06   0% [0, "), std::string::npos) << z.out;
+  const auto line = z.out.find("hyperbolic            unorm16");
+  ASSERT_NE(line, std::string::npos);
+  const auto pct = z.out.find('%', line);
+  EXPECT_GT(std::stod(z.out.substr(z.out.rfind(' ', pct) + 1, pct - z.out.rfind(' ', pct) - 1)), 50.0) << z.out;
   EXPECT_EQ(run(cli + " depth --near 1 --far 0.5").status, 2);
   EXPECT_EQ(run(cli + " depth --near 1 --far 5 --encodings reverse").status, 2);
   EXPECT_EQ(run(cli + " depth --far 5").status, 2);
