@@ -41,10 +41,23 @@ Compute default_compute(const KernelSpec& kernel) {
   return Compute::exact;
 }
 
+namespace {
+// A number for a message: the exact rational when short, else its nearest double.
+std::string show(const mpq_class& q) {
+  std::string t = q.get_str();
+  if (t.size() <= 40) return t;
+  const double d = q.get_d();
+  if (!std::isfinite(d)) return sgn(q) > 0 ? "a number beyond 1.8e308" : "a number below -1.8e308";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", d);
+  return std::string("about ") + b;
+}
+}  // namespace
+
 void validate(const Setup& s) {
-  if (sgn(s.near_) <= 0) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive, got " + s.near_.get_str());
+  if (sgn(s.near_) <= 0) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive, got " + show(s.near_));
   if (!is_infinite(s.encoding) && s.far_ <= s.near_)
-    throw Error(ErrorCode::bad_argument, "far: the far distance must exceed near (" + s.near_.get_str() + "), got " + s.far_.get_str());
+    throw Error(ErrorCode::bad_argument, "far: the far distance must exceed near (" + show(s.near_) + "), got " + show(s.far_));
   if (s.encoding == DepthEncoding::w && is_unorm(s.format))
     throw Error(ErrorCode::bad_argument, "format: encoding w stores the distance itself, which " + std::string(to_string(s.format)) +
                                              " cannot hold; use float16, float32, float64 or exact (or the linear encoding)");
@@ -52,11 +65,11 @@ void validate(const Setup& s) {
 
 void check_distance(const Setup& s, const mpq_class& d, std::string_view what) {
   if (d < s.near_)
-    throw Error(ErrorCode::out_of_range, std::string(what) + ": distance " + d.get_str() + " is nearer than near (" + s.near_.get_str() +
+    throw Error(ErrorCode::out_of_range, std::string(what) + ": distance " + show(d) + " is nearer than near (" + show(s.near_) +
                                              "): the near plane clips it");
   if (!is_infinite(s.encoding) && d > s.far_)
     throw Error(ErrorCode::out_of_range,
-                std::string(what) + ": distance " + d.get_str() + " is beyond far (" + s.far_.get_str() + "): the far plane clips it");
+                std::string(what) + ": distance " + show(d) + " is beyond far (" + show(s.far_) + "): the far plane clips it");
 }
 
 namespace {
@@ -253,12 +266,16 @@ mpq_class case_distance(const Setup& s, double x) {
   return d;
 }
 
+// The request of a case; an index that names no encoding or format (a case that no
+// generator made) is passed on as the number, for eval to refuse.
 json case_base(const double* c, const char* op) {
-  json r = {{"op", op},
-            {"encoding", std::string(depth_encoding_names[static_cast<std::size_t>(c[0])])},
-            {"format", std::string(depth_format_names[static_cast<std::size_t>(c[1])])},
-            {"near", hexfloat(c[2])}};
-  if (!is_infinite(static_cast<DepthEncoding>(static_cast<std::size_t>(c[0])))) r["far"] = hexfloat(c[3]);
+  auto name = [](double x, const auto& names) -> json {
+    if (x >= 0 && x < double(names.size()) && x == std::floor(x)) return std::string(names[static_cast<std::size_t>(x)]);
+    return hexfloat(x);
+  };
+  json r = {{"op", op}, {"encoding", name(c[0], depth_encoding_names)}, {"format", name(c[1], depth_format_names)}, {"near", hexfloat(c[2])}};
+  const bool infinite = r["encoding"] == "hyperbolic-infinite" || r["encoding"] == "reversed-infinite";
+  if (!infinite) r["far"] = hexfloat(c[3]);
   return r;
 }
 
@@ -308,7 +325,7 @@ class DepthOp : public Op {
         continue;  // not a valid case (a shrunk one, say): nothing to compare
       }
       try {
-        if (failed(answer(case_setup(c, compute), c), *exact, c)) masks[i] = kFirst;
+        if (failed(answer(case_setup(c, compute), c), *exact, c, compute)) masks[i] = kFirst;
       } catch (const Error&) {
         masks[i] = kNonFinite;
       }
@@ -320,7 +337,10 @@ class DepthOp : public Op {
   // The op's answer on a valid case under a setup.
   virtual json answer(const Setup& s, const double* c) const = 0;
   // Whether the kernel's answer carries the first tag, given the exact path's.
-  virtual bool failed(const json& kernel, const json& exact, const double* c) const { (void)c; return kernel != exact; }
+  virtual bool failed(const json& kernel, const json& exact, const double* c, depth::Compute compute) const {
+    (void)c, (void)compute;
+    return kernel != exact;
+  }
 };
 
 // depth_encode and depth_precision: (encoding, format, near, far, depth).
@@ -394,6 +414,21 @@ class DepthPrecisionOp final : public DistanceOp {
 
  protected:
   json answer(const Setup& s, const double* c) const override { return {{"step", step_json(depth::step(s, case_distance(s, c[4])))}}; }
+  // A rounded path resolves distances of its own precision only: its step ends half-way
+  // between two of them. It fails when it differs from the exact step by more than two
+  // spacings of its distances there (or one step is null and the other not).
+  bool failed(const json& kernel, const json& exact, const double* c, depth::Compute compute) const override {
+    const json& k = kernel.at("step");
+    const json& e = exact.at("step");
+    if (k.is_null() || e.is_null()) return k.is_null() != e.is_null();
+    if (compute == depth::Compute::exact) return k != e;
+    auto rational = [](const json& v) { return v.is_string() ? io::parse_number_text(v.get<std::string>(), "step") : mpq_class(v.get<double>()); };
+    const mpq_class ks = rational(k), es = rational(e);
+    const double at = mpq_class(es + c[4]).get_d();
+    const int bits = compute == depth::Compute::float32 ? 23 : 52;
+    const mpq_class spacing(std::ldexp(2.0, std::ilogb(at) - bits));
+    return abs(ks - es) > spacing;
+  }
 };
 
 // depth_resolve: (encoding, format, near, far, a, b).
@@ -465,7 +500,7 @@ class DepthResolveOp final : public DepthOp {
   }
   // The exact answer is the nearer surface (tie only for equal distances), whatever the
   // exact path's storage says.
-  bool failed(const json& kernel, const json&, const double* c) const override {
+  bool failed(const json& kernel, const json&, const double* c, depth::Compute) const override {
     const int truth = c[4] < c[5] ? -1 : (c[4] > c[5] ? 1 : 0);
     return kernel.at("nearer") != word(truth);
   }
