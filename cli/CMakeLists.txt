@@ -1,7 +1,9 @@
 # The sightline command: eval, fuzz, fuzz merge, report.
 add_library(sightline_cli_support STATIC png.cpp report.cpp heat_map.cpp fuzz_command.cpp table.cpp render.cpp usage.cpp)
 target_include_directories(sightline_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sightline_cli_support PUBLIC sightline_engine PNG::PNG CLI11::CLI11)
+# cairo (Debian libcairo2-dev) writes render's .png and .pdf; SVG is sightline's own writer.
+pkg_check_modules(SL_CAIRO REQUIRED IMPORTED_TARGET cairo)
+target_link_libraries(sightline_cli_support PUBLIC sightline_engine PNG::PNG CLI11::CLI11 PkgConfig::SL_CAIRO)
 
 add_executable(sightline_cli main.cpp)
 set_target_properties(sightline_cli PROPERTIES OUTPUT_NAME sightline)

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   std::string render_eye, render_target, render_up, render_size = "800x600";
   auto* render_cmd = app.add_subcommand("render", "draw a mesh (OFF, OBJ, STL, PLY) as an SVG of its visible surfaces (docs/bsp.md)");
   render_cmd->add_option("mesh", render.mesh, "the mesh file")->required();
-  render_cmd->add_option("-o,--out", render.out, "the SVG to write, - for standard output (default: the mesh's name with .svg)");
+  render_cmd->add_option("-o,--out", render.out, "the picture to write: .svg, .png or .pdf (the format follows the extension), - for SVG on standard output (default: the mesh's name with .svg)");
   render_cmd->add_option("--eye", render_eye, "eye point x,y,z (default: framing the bounding box)");
   render_cmd->add_option("--target", render_target, "point looked at x,y,z (default: the bounding box's centre)");
   render_cmd->add_option("--up", render_up, "up direction x,y,z (default 0,1,0)");

@@ -15,6 +15,9 @@
 #include <sstream>
 #include <vector>
 
+#include <cairo-pdf.h>
+#include <cairo.h>
+
 #include <sightline/fuzz/engine/faces.hpp>
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/kernel_spec.hpp>
@@ -66,13 +69,6 @@ std::string hex_color(double r, double g, double b) {
   auto c = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c(r), c(g), c(b));
   return buf;
-}
-
-// A distinct colour per polygon id (for tests and debugging): the id's bits spread over
-// the three channels, 3 bits each, 512 colours.
-std::string id_color(std::size_t id) {
-  const std::size_t v = ((id + 1) * 2654435761u) % 511 + 1;  // never black
-  return hex_color(((v >> 6) & 7) / 7.0, ((v >> 3) & 7) / 7.0, (v & 7) / 7.0);
 }
 
 struct Face {
@@ -222,9 +218,9 @@ void check_render_options(const RenderOptions& o) {
     const std::string ext = std::filesystem::path(o.out).extension().string();
     std::string lower;
     for (char c : ext) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (lower != ".svg")
+    if (lower != ".svg" && lower != ".png" && lower != ".pdf")
       throw Error(ErrorCode::bad_argument, "-o \"" + o.out + "\": " + (ext.empty() ? std::string("no extension") : "unsupported format \"" + ext + "\"") +
-                                               "; the output format follows the extension and the supported one is .svg (or - for SVG on standard output)");
+                                               "; the output format follows the extension and the supported ones are .svg, .png and .pdf (or - for SVG on standard output)");
   }
 }
 
@@ -328,42 +324,107 @@ std::string camera_metadata(Camera cam, int e) {
          triple(cam.right) + "\" up=\"" + triple(cam.up) + "\" " + cam_buf + "/>\n";
 }
 
-// One painted fragment, flat-shaded by its source face's normal (two-sided: the side
-// facing the eye); empty for a face seen edge-on (no area).
-std::string polygon_element(const Painted& p, const Face& face, const Camera& cam, const RenderOptions& o) {
-  const V3 n = crossd(sub(face.points[1], face.points[0]), sub(face.points[2], face.points[0]));
-  const V3 to_eye = o.ortho ? mul(-1, cam.forward) : sub(cam.eye, face.points[0]);
-  const double ln = norm(n);
-  const double lambert = ln > 0 ? std::fabs(dotd(n, to_eye)) / (ln * norm(to_eye)) : 0;
-  if (!o.ortho && ln > 0 && dotd(n, to_eye) == 0) return {};
-  const double s = 0.25 + 0.75 * lambert;
-  const std::string fill = o.color_by == "id" ? id_color(face.id) : hex_color(0.55 * s + 0.05, 0.68 * s + 0.05, 0.85 * s + 0.05);
+// One painted fragment as drawn: its projected points (pixels), fill and stroke.
+struct DrawItem {
+  std::vector<std::array<double, 2>> points;
+  std::array<double, 3> fill, stroke;  // RGB in [0, 1]
+  double stroke_width;
+  std::size_t face_id;
+};
+
+// A distinct colour per polygon id (for tests and debugging): the id's bits spread over
+// the three channels, 3 bits each, 512 colours.
+std::array<double, 3> id_rgb(std::size_t id) {
+  const std::size_t v = ((id + 1) * 2654435761u) % 511 + 1;  // never black
+  return {((v >> 6) & 7) / 7.0, ((v >> 3) & 7) / 7.0, (v & 7) / 7.0};
+}
+
+std::string hex_color(const std::array<double, 3>& c) { return hex_color(c[0], c[1], c[2]); }
+
+// The painted fragments as drawn, flat-shaded by their source face's normal (two-sided: the
+// side facing the eye); a face seen edge-on (no area) is not drawn. A hairline stroke in
+// the fill colour hides anti-aliasing seams between neighbours (--outline: dark outlines).
+std::vector<DrawItem> draw_items(const std::vector<Face>& faces, const std::vector<Painted>& painted, const Camera& cam, const RenderOptions& o) {
+  std::vector<DrawItem> out;
+  for (const auto& p : painted) {
+    const Face& face = faces[p.face];
+    const V3 n = crossd(sub(face.points[1], face.points[0]), sub(face.points[2], face.points[0]));
+    const V3 to_eye = o.ortho ? mul(-1, cam.forward) : sub(cam.eye, face.points[0]);
+    const double ln = norm(n);
+    const double lambert = ln > 0 ? std::fabs(dotd(n, to_eye)) / (ln * norm(to_eye)) : 0;
+    if (!o.ortho && ln > 0 && dotd(n, to_eye) == 0) continue;
+    const double s = 0.25 + 0.75 * lambert;
+    DrawItem item;
+    item.fill = o.color_by == "id" ? id_rgb(face.id) : std::array<double, 3>{0.55 * s + 0.05, 0.68 * s + 0.05, 0.85 * s + 0.05};
+    item.stroke = o.outline ? std::array<double, 3>{0x1a / 255.0, 0x1a / 255.0, 0x1a / 255.0} : item.fill;
+    item.stroke_width = o.outline ? 0.6 : 0.35;
+    item.face_id = face.id;
+    for (const auto& q : p.points) item.points.push_back(cam.project(q));
+    out.push_back(std::move(item));
+  }
+  return out;
+}
+
+std::string polygon_element(const DrawItem& d) {
   std::string e = "<polygon points=\"";
   char buf[64];
-  for (std::size_t i = 0; i < p.points.size(); ++i) {
-    const auto q = cam.project(p.points[i]);
-    std::snprintf(buf, sizeof buf, "%s%.3f,%.3f", i ? " " : "", q[0], q[1]);
+  for (std::size_t i = 0; i < d.points.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.3f,%.3f", i ? " " : "", d.points[i][0], d.points[i][1]);
     e += buf;
   }
-  // A hairline stroke in the fill colour hides anti-aliasing seams between neighbours.
-  e += "\" fill=\"" + fill + "\" stroke=\"" + (o.outline ? std::string("#1a1a1a") : fill) + "\" stroke-width=\"" +
-       (o.outline ? "0.6" : "0.35") + "\" stroke-linejoin=\"round\" data-face=\"" + std::to_string(face.id) + "\"/>\n";
+  char width[16];
+  std::snprintf(width, sizeof width, "%g", d.stroke_width);
+  e += "\" fill=\"" + hex_color(d.fill) + "\" stroke=\"" + hex_color(d.stroke) + "\" stroke-width=\"" + width +
+       "\" stroke-linejoin=\"round\" data-face=\"" + std::to_string(d.face_id) + "\"/>\n";
   return e;
 }
 
-std::string svg_document(const std::vector<Face>& faces, const std::vector<Painted>& painted, const Camera& cam, const RenderOptions& o,
-                         const KernelSpec& spec, int e) {
+std::string svg_document(std::size_t face_count, const std::vector<DrawItem>& items, std::size_t fragments, const Camera& cam,
+                         const RenderOptions& o, const KernelSpec& spec, int e) {
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height << "\" viewBox=\"0 0 "
       << o.width << " " << o.height << "\">\n";
-  svg << "<!-- sightline render: " << faces.size() << " faces, " << painted.size() << " fragments painted back to front by "
+  svg << "<!-- sightline render: " << face_count << " faces, " << fragments << " fragments painted back to front by "
       << o.method << " in kernel " << spec.name() << " -->\n";
   svg << camera_metadata(cam, e);
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
-  for (const auto& p : painted) svg << polygon_element(p, faces[p.face], cam, o);
+  for (const auto& d : items) svg << polygon_element(d);
   svg << "</svg>\n";
   return svg.str();
+}
+
+// The same drawing through cairo: a PNG (ARGB, anti-aliased like rsvg) or a PDF page of
+// width × height points.
+void write_cairo(const std::string& path, bool pdf, const std::vector<DrawItem>& items, const RenderOptions& o) {
+  cairo_surface_t* surface = pdf ? cairo_pdf_surface_create(path.c_str(), o.width, o.height)
+                                 : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, o.width, o.height);
+  cairo_t* cr = cairo_create(surface);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (const auto& d : items) {
+    cairo_new_path(cr);
+    for (std::size_t i = 0; i < d.points.size(); ++i)
+      (i ? cairo_line_to : cairo_move_to)(cr, d.points[i][0], d.points[i][1]);
+    cairo_close_path(cr);
+    cairo_set_source_rgb(cr, d.fill[0], d.fill[1], d.fill[2]);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, d.stroke[0], d.stroke[1], d.stroke[2]);
+    cairo_set_line_width(cr, d.stroke_width);
+    cairo_stroke(cr);
+  }
+  cairo_destroy(cr);
+  cairo_status_t status = CAIRO_STATUS_SUCCESS;
+  if (pdf) {
+    cairo_surface_finish(surface);
+    status = cairo_surface_status(surface);
+  } else {
+    status = cairo_surface_write_to_png(surface, path.c_str());
+  }
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw Error(ErrorCode::io_error, "cannot write \"" + path + "\": " + cairo_status_to_string(status));
 }
 
 void write_file(const std::string& path, const std::string& text) {
@@ -389,7 +450,13 @@ int run_render(const RenderOptions& o, std::string* log) {
   std::size_t splits = 0;
   CullCounts cull;
   const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, mesh.faces, o, cam, splits, cull); });
-  write_file(o.out, svg_document(mesh.faces, painted, cam, o, spec, e));
+  const std::vector<DrawItem> items = draw_items(mesh.faces, painted, cam, o);
+  std::string ext = o.out == "-" ? ".svg" : std::filesystem::path(o.out).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".svg")
+    write_file(o.out, svg_document(mesh.faces.size(), items, painted.size(), cam, o, spec, e));
+  else
+    write_cairo(o.out, ext == ".pdf", items, o);
   if (log) {
     const FaceCounts& c = mesh.counts;
     std::string faces = std::to_string(c.triangles) + " triangles, " + std::to_string(c.convex) + " convex faces, " +

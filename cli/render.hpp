@@ -11,7 +11,7 @@ namespace sightline {
 
 struct RenderOptions {
   std::string mesh;
-  std::string out;  // the SVG to write ("-": standard output); only .svg is supported
+  std::string out;  // the picture to write: .svg (sightline's writer), .png or .pdf (cairo); "-": SVG on standard output
   std::optional<std::array<double, 3>> eye, target, up;
   double fov = 40;  // vertical field of view, degrees
   bool ortho = false;

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -108,8 +109,10 @@ bool inside(const Polygon3<Q>& poly, const Point3<Q>& x) {
 
 // Renders the mesh file `mesh` (whose faces are `faces`) with `method`, then checks
 // pixels on a grid.
+// With cairo_png, the pixels checked are those of the PNG that render writes itself through
+// cairo (-o x.png, same options), not rsvg's rasterization of the SVG.
 Check render_and_check_file(const std::string& mesh, const std::vector<std::vector<V3>>& faces, const std::string& method,
-                            const std::string& extra) {
+                            const std::string& extra, bool cairo_png = false) {
   Check c;
   const auto dir = test::temp_dir("render");
   const std::string svg = (dir / (method + ".svg")).string(), png = (dir / (method + ".png")).string();
@@ -140,7 +143,9 @@ Check render_and_check_file(const std::string& mesh, const std::vector<std::vect
   const V3 eye = triple(camera->Attribute("eye")), fw = triple(camera->Attribute("forward")), rt = triple(camera->Attribute("right")),
            up = triple(camera->Attribute("up"));
   const double focal = camera->DoubleAttribute("focal"), cx = camera->DoubleAttribute("cx"), cy = camera->DoubleAttribute("cy");
-  const auto conv = test::run(std::string(RSVG_CONVERT) + " " + svg + " -o " + png);
+  const auto conv = cairo_png ? test::run(std::string(SIGHTLINE_CLI) + " render " + mesh + " -o " + png + " --method " + method +
+                                          " --color-by id --size 240x240 " + extra)
+                              : test::run(std::string(RSVG_CONVERT) + " " + svg + " -o " + png);
   EXPECT_EQ(conv.status, 0) << conv.out;
   const Image img = read_png(png);
   EXPECT_EQ(img.w, 240);
@@ -228,6 +233,16 @@ TEST_F(RenderTest, BspAndNewellPixelsMatchExactRayCasts) {
       EXPECT_GT(c.checked, 200) << scene << " " << method;
       EXPECT_EQ(c.wrong, 0) << scene << " " << method;
     }
+}
+
+// The PNG that render writes through cairo shows the same picture as its SVG.
+TEST_F(RenderTest, CairoPngPixelsMatchExactRayCasts) {
+  for (const std::string scene : {"cyclic.off", "interpenetrating.off"}) {
+    const Check c = render_and_check_file(std::string(SIGHTLINE_SCENES) + "/" + scene, read_off(std::string(SIGHTLINE_SCENES) + "/" + scene),
+                                          "bsp", "--eye 20,-30,900 --fov 32", true);
+    EXPECT_GT(c.checked, 200) << scene;
+    EXPECT_EQ(c.wrong, 0) << scene;
+  }
 }
 
 TEST_F(RenderTest, PainterIsCaughtOnTheCycle) {
@@ -442,7 +457,16 @@ TEST(Render, OutputFollowsTheExtension) {
   tinyxml2::XMLDocument doc;
   EXPECT_EQ(doc.Parse(r.out.c_str()), tinyxml2::XML_SUCCESS);
   EXPECT_FALSE(std::filesystem::exists(dir / "-"));
-  for (const std::string name : {"x.png", "x.pdf", "x.svgz", "x"}) {
+  // .png and .pdf through cairo: a PNG and a PDF file by their signatures.
+  for (const auto& [name, magic] : {std::pair{std::string("x.png"), std::string("\x89PNG")}, std::pair{std::string("x.PDF"), std::string("%PDF")}}) {
+    r = test::run(cli + " render " + mesh + " -o " + (dir / name).string());
+    EXPECT_EQ(r.status, 0) << name << ": " << r.out;
+    std::ifstream in(dir / name, std::ios::binary);
+    std::string head(4, '\0');
+    in.read(head.data(), 4);
+    EXPECT_EQ(head, magic) << name;
+  }
+  for (const std::string name : {"x.svgz", "x.jpg", "x"}) {
     r = test::run(cli + " render " + mesh + " -o " + (dir / name).string());
     EXPECT_EQ(r.status, 2) << name << ": " << r.out;
     EXPECT_NE(r.out.find(".svg"), std::string::npos) << r.out;
