@@ -414,12 +414,14 @@ class FirstHitOp final : public LeakCaseOpT<FirstHitOp> {
   json case_request(const double* c) const override { return mesh_request(c); }
   // Wrong when hit and miss differ, or when the chosen triangle's plane meets the exact line
   // at another t than the exact first hit (triangles around a shared vertex or edge meet it
-  // at the same t, so any of them is right there).
+  // at the same t, so any of them is right there). The kernel's answer comes from its BVH;
+  // the reference is a brute-force scan of every triangle by the exact method, so the op
+  // also checks the BVH's box filter (a box skipped wrongly is a wrong first hit).
   template <class K>
   std::uint32_t mask(const K& k, const double* c) const {
     const auto h = raycases::leak_scene(k, c, RayMethod::watertight).first_hit(ray(k, c));
     return raycases::with_reference_kernel(c, [&](const auto& rk, const double* rc) {
-      const auto& ref_scene = raycases::leak_scene(rk, rc, RayMethod::exact);
+      const auto& ref_scene = raycases::leak_scene(rk, rc, RayMethod::exact, Traversal::scan);
       const auto r = ref_scene.first_hit(ray(rk, rc));
       if (h.hit != r.hit) return 1u;
       if (!h.hit) return 0u;
