@@ -16,6 +16,7 @@
 
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/request.hpp>
+#include <sightline/fuzz/engine/svg.hpp>
 #include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/fuzz/tags.hpp>
 #include <sightline/geom/kernel/double_kernel.hpp>
@@ -472,6 +473,42 @@ class DepthResolveOp final : public DepthOp {
     r["a"] = hexfloat(c[4]);
     r["b"] = hexfloat(c[5]);
     return r;
+  }
+  // The two surfaces on a distance axis around them, the edges of the depth cells there
+  // (as the kernel's path stores them), and what the test kept.
+  std::string picture(const double* c, const KernelSpec& kernel, int w, int h) const override {
+    try {
+      const Setup s = case_setup(c, depth::default_compute(kernel));
+      const mpq_class a = case_distance(s, c[4]), b = case_distance(s, c[5]);
+      const double lo = std::min(c[4], c[5]), hi = std::max(c[4], c[5]);
+      const double pad = hi > lo ? (hi - lo) * 1.5 : std::max(lo * 1e-6, 1e-300);
+      const double x0 = lo - pad, x1 = hi + pad;
+      auto X = [&](double d) { return 20 + (d - x0) / (x1 - x0) * (w - 40); };
+      const double y = h / 2.0 + 6;
+      std::string body = svg::line(20, y, w - 20, y, "#888", 1);
+      // Cell edges from the left end, at most 40 of them.
+      mpq_class at = std::max(mpq_class(x0), s.near_);
+      for (int i = 0; i < 40; ++i) {
+        const auto st = depth::step(s, at);
+        if (!st) break;
+        at += *st;
+        if (at.get_d() > x1) break;
+        body += svg::line(X(at.get_d()), y - 14, X(at.get_d()), y + 14, "#bf8700", 1);
+        at += mpq_class(*st == 0 ? mpq_class(at / mpq_class(mpz_class(1) << 40)) : mpq_class(*st / mpq_class(mpz_class(1) << 30)));
+      }
+      body += svg::circle(X(c[4]), y, 5, "#1f6feb") + svg::text(X(c[4]), y - 18, "a", 12, "#1f6feb", "middle");
+      body += svg::circle(X(c[5]), y, 5, "#d1242f") + svg::text(X(c[5]), y + 26, "b", 12, "#d1242f", "middle");
+      const int truth = a < b ? -1 : (a > b ? 1 : 0);
+      std::string out = svg::open(w, h) + svg::rect(0, 0, w, h, "#fbfbf8", "#ddd") + body;
+      out += svg::text(6, 14, "exact: " + word(truth) + " nearer; " + std::string(to_string(s.encoding)) + " " +
+                                  std::string(to_string(s.format)) + " (" + std::string(depth::to_string(s.compute)) + ")",
+                       11);
+      out += svg::text(6, 28, kernel.name() + ": " + word(depth::resolve(s, a, b)), 11, "#d1242f");
+      out += svg::text(6, h - 6, "orange: edges of the stored depth cells", 9, "#777");
+      return out + svg::close();
+    } catch (const Error&) {
+      return {};
+    }
   }
   // Invariant: with the exact format and the exact path the test always keeps the nearer.
   int check_invariants(const double* c) const override {

@@ -185,6 +185,13 @@ TEST(DepthOps, CampaignsFindZFightingInFloat32AndNeverInTheExactFormat) {
   std::uint32_t mask = 7;
   c.op->differential(parse_kernel("float"), bad, 1, &mask);
   EXPECT_EQ(mask, 0u);
+  // The report's picture of a fighting pair shows both surfaces and the verdicts.
+  const double pair[6] = {0, 0, 0.1, 1000, 500, 500.5};
+  const std::string svg = c.op->picture(pair, parse_kernel("float"), 320, 120);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("float: tie"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("exact: a nearer"), std::string::npos);
+  EXPECT_TRUE(c.op->picture(bad, parse_kernel("float"), 320, 120).empty());
   json req = c.op->case_request(bad);
   EXPECT_EQ(code_of(eval(req)), "bad_argument") << req.dump();
 }
