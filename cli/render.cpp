@@ -4,6 +4,8 @@
 // (a drawing, not a decision) is done in double here.
 #include "render.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -27,6 +29,8 @@
 #include <sightline/geom/clip/backface_cull.hpp>
 #include <sightline/geom/depth_sort/paint_order.hpp>
 #include <sightline/predicates/error.hpp>
+
+#include "progress.hpp"
 
 namespace sightline {
 namespace {
@@ -444,12 +448,16 @@ void write_file(const std::string& path, const std::string& text) {
 int run_render(const RenderOptions& o, std::string* log) {
   check_render_options(o);
   const KernelSpec spec = parse_kernel(o.kernel);
+  ProgressBar progress(isatty(2) == 1);
+  progress.stage("reading " + o.mesh, 0, 3);
   int e = 0;
   const Mesh mesh = read_mesh(o, spec, e);
   const Camera cam = frame_camera(mesh.faces, o, e);
   std::size_t splits = 0;
   CullCounts cull;
+  progress.stage("ordering " + std::to_string(mesh.faces.size()) + " polygons by " + o.method + " in " + spec.name(), 1, 3);
   const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, mesh.faces, o, cam, splits, cull); });
+  progress.stage("writing " + std::to_string(painted.size()) + " fragments", 2, 3);
   const std::vector<DrawItem> items = draw_items(mesh.faces, painted, cam, o);
   std::string ext = o.out == "-" ? ".svg" : std::filesystem::path(o.out).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

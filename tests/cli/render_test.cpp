@@ -358,6 +358,29 @@ TEST_F(RenderTest, ConcaveFaceIsTriangledNotFanned) {
   }
 }
 
+// A render that takes over a second shows a progress bar on standard error when that is
+// a terminal (util-linux `script` provides one) and erases it at the end; on a pipe it
+// writes none. The 1280-face icosphere in the exact kernel without culling takes seconds.
+TEST(Render, ProgressBarOnATerminalOnly) {
+  if (test::run("command -v script").status != 0) GTEST_SKIP() << "util-linux script is not installed";
+  meshes::Mesh m = meshes::icosphere(3);
+  std::ostringstream off;
+  off.precision(17);
+  off << "OFF\n" << m.points.size() << " " << m.faces.size() << " 0\n";
+  for (const auto& p : m.points) off << p[0] << " " << p[1] << " " << p[2] << "\n";
+  for (const auto& f : m.faces) off << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
+  const std::string mesh = write_temp("progress.off", off.str());
+  const std::string cmd = std::string(SIGHTLINE_CLI) + " render " + mesh + " -o /tmp/sightline-progress.svg --kernel exact --no-cull";
+  const auto tty = test::run("script -qec '" + cmd + "' /dev/null");
+  EXPECT_EQ(tty.status, 0) << tty.out;
+  EXPECT_NE(tty.out.find("sightline render ["), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("ordering"), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("\r\033[K"), std::string::npos);  // erased
+  const auto pipe = test::run(cmd + " 2>&1 | cat");
+  EXPECT_EQ(pipe.status, 0) << pipe.out;
+  EXPECT_EQ(pipe.out.find("sightline render ["), std::string::npos) << pipe.out;
+}
+
 TEST(Render, SummaryCountsEachKindOfFace) {
   const std::string obj = write_temp("kinds.obj",
                                      "v 0 0 0\nv 2 1 0\nv 4 0 0\nv 2 4 0\n"      // 1-4: the chevron
