@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <tuple>
 
@@ -421,20 +422,25 @@ inline Sign det2(double ax, double ay, double bx, double by) {
 //   fl(fl(cx ay) - fl(cy ax)), fl(fl(ax by) - fl(ay bx)) (bit for bit what det2's operands
 //   give), and for each i whose bit is clear in the returned mask s[i] is the exact sign of
 //   that determinant; a set bit means the filter could not decide it (det2 then does).
-// Bound: det2's, in Ozaki et al.'s form (see orient2d): theta2 |fl(l + r)| + 2 g with
-//   theta2 = (2 + 2^-30)u >= sum_of_products_bound<2>() / (1 - u)^3.
+// Filter: a finite nonzero value certifies its sign, with no error bound. The operands are
+//   exact, so l = px qy and r = py qx are exact products, and rounding to nearest is
+//   monotone in every range (gradual underflow included): l > r implies fl(l) >= fl(r),
+//   and the rounded difference of two doubles is 0 only when they are equal. So
+//   fl(fl(l) - fl(r)) is 0 or has the sign of l - r. A zero value (fl(l) = fl(r), the
+//   rounding may have hidden l != r) and a non-finite one (an infinite or NaN operand, or
+//   an overflow) are left to det2. This only holds for exact operands: orient2d's operands
+//   are rounded differences of its inputs, which is why it needs its bound.
 // Range: every finite double; a NaN or infinity leaves its bit set.
 inline unsigned det2_cyclic(double ax, double ay, double bx, double by, double cx, double cy, double* v, Sign* s) noexcept {
-  constexpr double theta2 = (2.0 + 0x1p-30) * 0x1p-53;
-  static_assert(theta2 >= detail::sum_of_products_bound<2>() * (1.0 + 4.0 * 0x1p-53));
-  const double l0 = bx * cy, r0 = by * cx, l1 = cx * ay, r1 = cy * ax, l2 = ax * by, r2 = ay * bx;
-  v[0] = l0 - r0, v[1] = l1 - r1, v[2] = l2 - r2;
-  constexpr double g2 = 2.0 * detail::underflow_guard;
-  const bool d0 = std::fabs(v[0]) > theta2 * std::fabs(l0 + r0) + g2;
-  const bool d1 = std::fabs(v[1]) > theta2 * std::fabs(l1 + r1) + g2;
-  const bool d2 = std::fabs(v[2]) > theta2 * std::fabs(l2 + r2) + g2;
-  s[0] = sign_of(v[0]), s[1] = sign_of(v[1]), s[2] = sign_of(v[2]);
-  return static_cast<unsigned>(!d0) | (static_cast<unsigned>(!d1) << 1) | (static_cast<unsigned>(!d2) << 2);
+  v[0] = bx * cy - by * cx, v[1] = cx * ay - cy * ax, v[2] = ax * by - ay * bx;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  unsigned undecided = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double a = std::fabs(v[i]);
+    undecided |= static_cast<unsigned>(!((a > 0.0) & (a < inf))) << i;
+    s[i] = sign_of(v[i]);
+  }
+  return undecided;
 }
 
 }  // namespace sightline::filtered
