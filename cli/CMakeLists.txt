@@ -1,5 +1,5 @@
 # The sightline command: eval, fuzz, fuzz merge, report.
-add_library(sightline_cli_support STATIC png.cpp report.cpp heat_map.cpp fuzz_command.cpp table.cpp render.cpp usage.cpp)
+add_library(sightline_cli_support STATIC png.cpp report.cpp heat_map.cpp fuzz_command.cpp table.cpp render.cpp usage.cpp coverage_tables.cpp)
 target_include_directories(sightline_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sightline_cli_support PUBLIC sightline_engine PNG::PNG CLI11::CLI11)
 

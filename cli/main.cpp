@@ -10,6 +10,7 @@
 #include <sightline/fuzz/engine/op.hpp>
 #include <sightline/predicates/error.hpp>
 
+#include "coverage_tables.hpp"
 #include "fuzz_command.hpp"
 #include "render.hpp"
 #include "report.hpp"
@@ -79,6 +80,12 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--outline", render.outline, "draw polygon outlines");
   render_cmd->add_option("--color-by", render.color_by, "normal (flat shading) or id (a colour per face)")->capture_default_str();
 
+  CoverageTableOptions coverage;
+  auto* coverage_cmd = app.add_subcommand("coverage", "measure the sampling schemes against exact pixel coverage (docs/coverage.md)");
+  coverage_cmd->add_option("--edges", coverage.edges, "edges of random slope through the pixel")->capture_default_str()->check(CLI::Range(std::uint64_t(1), std::uint64_t(1000000)));
+  coverage_cmd->add_option("--fans", coverage.fans, "fans of six triangles around a vertex in the pixel")->capture_default_str()->check(CLI::Range(std::uint64_t(1), std::uint64_t(1000000)));
+  coverage_cmd->add_option("--seed", coverage.seed, "seed")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -107,6 +114,10 @@ int main(int argc, char** argv) {
       const int rc = run_render(render, &log);
       std::cerr << log << "\n";
       return rc;
+    }
+    if (coverage_cmd->parsed()) {
+      std::cout << coverage_tables(coverage);
+      return 0;
     }
     if (kernels->parsed()) {
       std::cout << "kernels:\n";

@@ -16,6 +16,7 @@ add_library(sightline_engine STATIC
   ops/clip_ops.cpp
   ops/ray_ops.cpp
   ops/bsp_ops.cpp
+  ops/coverage_ops.cpp
   ops/registry.cpp)
 target_link_libraries(sightline_engine PUBLIC sightline::sightline nlohmann_json::nlohmann_json CGAL::CGAL Threads::Threads)
 

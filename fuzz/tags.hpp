@@ -84,11 +84,19 @@ inline constexpr TagInfo rejected_input{"rejected-input",
                                         "the kernel rejected valid input (a polygon judged non-planar, non-convex or degenerate by rounded predicates)",
                                         "validate input with exact predicates (the filtered kernel)"};
 
+// Partial coverage (issue 18).
+inline constexpr TagInfo coverage_error{"coverage-error",
+                                        "the kernel's pixel coverage differs from the exact area by more than 2^-16 of the pixel (one level of a 16-bit channel)",
+                                        "translate into the pixel's frame before clipping (sightline does), and use exact constructions for long edges: the error grows with the length of the edges that cross the pixel"};
+inline constexpr TagInfo conflation{"conflation",
+                                    "a mesh of polygons sharing edges and a vertex resolved to less pixel coverage than the union they tile does under the same scheme: the background leaks through the shared edges (a seam)",
+                                    "resolve coverage per sample with an exact fill rule (MSAA, SSAA, the A-buffer with exact predicates), or composite by exact per-region area; OVER of analytic coverages assumes uncorrelated coverage and always leaks at shared edges"};
+
 inline constexpr TagInfo all[] = {
     sign_flip,         false_zero,        false_nonzero,      non_finite,      edge_leak,        double_hit,
     self_hit,          occluder_skipped,  wrong_first_hit,    outside_boundary, behind_near_plane, spurious_empty,
     lost_area,         degenerate_edge,   duplicate_vertex,   crack,           wrong_attribute,  false_cull,
     backface_vertex_dependent, misordered_sample, wrong_side_fragment, fragment_blowup, nontermination, wrong_visibility,
-    rejected_input};
+    rejected_input, coverage_error, conflation};
 
 }  // namespace sightline::tags

@@ -23,6 +23,7 @@ inline constexpr std::size_t bsp_polygons = 256;                       // bsp_bu
 inline constexpr std::size_t depth_sort_polygons = 256;                  // depth_sort (Newell: quadratic)
 inline constexpr std::size_t bsp_candidates = 16;                        // bsp "candidates"
 inline constexpr std::size_t bsp_fragments = 4096;                     // bsp "max_fragments" (and its default's ceiling)
+inline constexpr std::size_t fan_ring_vertices = 64;                    // conflation_*: ring vertices (triangles of the fan)
 inline constexpr std::uintmax_t mesh_file_bytes = std::uintmax_t(64) << 20;  // a {"mesh": PATH} file
 
 // Throws Error(limit_exceeded) when n > limit: "WHAT: N UNIT, at most LIMIT".

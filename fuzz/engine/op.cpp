@@ -45,4 +45,22 @@ int Op::check_invariants(const double* c) const {
   return disagreements;
 }
 
+int check_exact_construction_invariants(const Op& op, const double* c) {
+  for (const auto k : {KernelFamily::exact, KernelFamily::cgal_epeck}) {
+    std::uint32_t mask = 0;
+    op.differential(KernelSpec{k, 0}, c, 1, &mask);
+    if (mask != 0) {
+      std::fprintf(stderr, "sightline invariant violated: %s under an exact kernel on %s\n", op.name().c_str(), op.case_request(c).dump().c_str());
+      std::abort();
+    }
+  }
+  int disagreements = 0;
+  for (const auto k : {KernelFamily::float_, KernelFamily::double_, KernelFamily::filtered}) {
+    std::uint32_t mask = 0;
+    op.differential(KernelSpec{k, 0}, c, 1, &mask);
+    disagreements += mask != 0;
+  }
+  return disagreements;
+}
+
 }  // namespace sightline

@@ -84,6 +84,11 @@ class Op {
   virtual int check_invariants(const double* c) const;
 };
 
+// The libFuzzer invariant of an op whose answers are constructions: under `exact` and
+// `cgal-epeck` no tag may apply (a violation is a bug in sightline and aborts); returns how
+// many of float, double and filtered disagreed with exact.
+int check_exact_construction_invariants(const Op& op, const double* c);
+
 using OpPtr = std::unique_ptr<Op>;
 
 // All registered ops, in report order. An op family registers itself in registry.cpp.

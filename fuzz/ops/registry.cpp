@@ -6,6 +6,7 @@
 #include <sightline/fuzz/ops/clip_ops.hpp>
 #include <sightline/fuzz/ops/ray_ops.hpp>
 #include <sightline/fuzz/ops/bsp_ops.hpp>
+#include <sightline/fuzz/ops/coverage_ops.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -17,6 +18,7 @@ const std::vector<OpPtr>& ops() {
     add_clip_ops(v);
     add_ray_ops(v);
     add_bsp_ops(v);
+    add_coverage_ops(v);
     return v;
   }();
   return all;
