@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include <sightline/geom/kernel/kernels.hpp>
 #include <sightline/predicates/error.hpp>
 
+#include "coverage_tables.hpp"
 #include "fuzz_command.hpp"
 #include "heat_map.hpp"
 #include "png.hpp"
@@ -505,9 +507,65 @@ std::string failure_modes_section() {
   return h.str();
 }
 
+// The markdown of `sightline coverage` as HTML: "### " headings, "|" table rows (the
+// "|---|" rule dropped, the first row as headers), other lines as paragraphs, `code` spans.
+std::string markdown_tables_html(const std::string& md) {
+  auto inline_html = [](const std::string& text) {
+    std::string out, e = html_escape(text);
+    bool open = false;
+    for (char c : e) {
+      if (c == '`') {
+        out += open ? "</code>" : "<code>";
+        open = !open;
+      } else {
+        out += c;
+      }
+    }
+    return open ? out + "</code>" : out;
+  };
+  std::ostringstream h;
+  std::istringstream lines(md);
+  std::string line;
+  bool in_table = false, header = false;
+  while (std::getline(lines, line)) {
+    const bool row = !line.empty() && line[0] == '|';
+    if (in_table && !row) h << "</table>", in_table = false;
+    if (row) {
+      if (line.find("---") != std::string::npos && line.find_first_not_of("|-: ") == std::string::npos) continue;
+      if (!in_table) h << "<table>", in_table = true, header = true;
+      h << "<tr>";
+      std::size_t start = 1;
+      for (std::size_t bar; (bar = line.find('|', start)) != std::string::npos; start = bar + 1) {
+        std::string cell = line.substr(start, bar - start);
+        cell.erase(0, cell.find_first_not_of(' '));
+        cell.erase(cell.find_last_not_of(' ') + 1);
+        h << (header ? "<th class=\"k\">" : "<td class=\"k\">") << inline_html(cell) << (header ? "</th>" : "</td>");
+      }
+      h << "</tr>";
+      header = false;
+    } else if (line.rfind("### ", 0) == 0) {
+      h << "<h3>" << inline_html(line.substr(4)) << "</h3>";
+    } else if (!line.empty()) {
+      h << "<p>" << inline_html(line) << "</p>";
+    }
+  }
+  if (in_table) h << "</table>";
+  return h.str();
+}
+
+// The sampling schemes measured against exact coverage (docs/coverage.md), with as many
+// cases as the budget affords (the full tables: sightline coverage).
+std::string coverage_section(const ReportOptions& o) {
+  CoverageTableOptions c;
+  c.edges = static_cast<std::uint64_t>(std::clamp(o.budget_seconds * 8, 40.0, 4000.0));
+  c.fans = static_cast<std::uint64_t>(std::clamp(o.budget_seconds * 4, 20.0, 2000.0));
+  c.seed = o.seed;
+  return "<h2 id=\"coverage-schemes\">Coverage schemes</h2>" + markdown_tables_html(coverage_tables(c));
+}
+
 std::string page_html(const ReportData& d, const ReportOptions& o) {
   return page_header(d, o) + heat_map_section(d) + introduction() + summary_section(d) + op_sections(d) +
-         orientation_maps_section(d) + filter_section(d) + failure_modes_section() + kRenderCheck + "</body></html>\n";
+         orientation_maps_section(d) + filter_section(d) + coverage_section(o) + failure_modes_section() + kRenderCheck + "</body></html>\n";
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

@@ -199,6 +199,17 @@ std::vector<std::string> listed_ops() {
   return names;
 }
 
+// `sightline coverage` prints the scheme tables; Exercise 36.7's exact values are in them.
+TEST(Cli, CoverageTablesShowTheExactExercise) {
+  const ProcessResult r = run(cli + " coverage --edges 24 --fans 12");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("| x = 1/2 | 1/2, 1/2 | 3/4 | 1/4 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| x = 1/3 | 1/3, 2/3 | 7/9 | 2/9 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("correlated masks give 1/2"), std::string::npos) << r.out;
+  for (const char* scheme : {"| MSAA 16 |", "| A-buffer |", "| CSAA 16/4 |", "| SSAA rotated grid 16 |"})
+    EXPECT_NE(r.out.find(scheme), std::string::npos) << scheme;
+}
+
 // A one-second budget still measures every op under every kernel and writes every section.
 TEST(Cli, ReportOnATinyBudgetHasEverySection) {
   const auto dir = temp_dir("report-tiny");
@@ -218,7 +229,8 @@ TEST(Cli, ReportOnATinyBudgetHasEverySection) {
     EXPECT_NE(html.find("<g data-op=\"" + op + "\""), std::string::npos) << op;
     EXPECT_NE(r.out.find("\n" + op + "\n"), std::string::npos) << op;  // in the summary on standard output
   }
-  for (const char* needle : {"<h2>Summary</h2>", "<h2>Orientation maps</h2>", "<h2>The filter at work</h2>", "<h2>Failure modes</h2>"})
+  for (const char* needle : {"<h2>Summary</h2>", "<h2>Orientation maps</h2>", "<h2>The filter at work</h2>", "<h2>Failure modes</h2>",
+                             "<h2 id=\"coverage-schemes\">Coverage schemes</h2>"})
     EXPECT_NE(html.find(needle), std::string::npos) << needle;
   std::size_t maps = 0;
   for (auto at = html.find("data:image/png;base64,"); at != std::string::npos; at = html.find("data:image/png;base64,", at + 1)) ++maps;
