@@ -11,6 +11,7 @@
 #include <sightline/predicates/error.hpp>
 
 #include "depth_command.hpp"
+#include "coverage_tables.hpp"
 #include "fuzz_command.hpp"
 #include "render.hpp"
 #include "report.hpp"
@@ -99,6 +100,12 @@ int main(int argc, char** argv) {
   depth_cmd->add_option("--zfight", depth.zfight, "a relative separation: also print each curve's z-fighting rate for surface pairs that far apart");
   depth_cmd->add_option("-o,--out", depth.out, "write the log-log plot (SVG) here, and the representable-depths picture beside it (NAME-points.svg)");
 
+  CoverageTableOptions coverage;
+  auto* coverage_cmd = app.add_subcommand("coverage", "measure the sampling schemes against exact pixel coverage (docs/coverage.md)");
+  coverage_cmd->add_option("--edges", coverage.edges, "edges of random slope through the pixel")->capture_default_str()->check(CLI::Range(std::uint64_t(1), std::uint64_t(1000000)));
+  coverage_cmd->add_option("--fans", coverage.fans, "fans of six triangles around a vertex in the pixel")->capture_default_str()->check(CLI::Range(std::uint64_t(1), std::uint64_t(1000000)));
+  coverage_cmd->add_option("--seed", coverage.seed, "seed")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -133,6 +140,10 @@ int main(int argc, char** argv) {
       const int rc = run_depth(depth, text);
       std::cout << text;
       return rc;
+    }
+    if (coverage_cmd->parsed()) {
+      std::cout << coverage_tables(coverage);
+      return 0;
     }
     if (kernels->parsed()) {
       std::cout << "kernels:\n";

@@ -101,12 +101,19 @@ inline constexpr TagInfo subject_timeout{"subject-timeout", "the subject gave no
 inline constexpr TagInfo subject_bad_answer{"subject-bad-answer",
                                             "the subject answered with a line that is not a JSON object, or without the op's result keys",
                                             "answer one JSON object per request line with \"ok\" and the op's result keys (docs/subjects.md); print logs to stderr"};
+// Partial coverage (issue 18).
+inline constexpr TagInfo coverage_error{"coverage-error",
+                                        "the kernel's pixel coverage differs from the exact area by more than 2^-16 of the pixel (one level of a 16-bit channel)",
+                                        "translate into the pixel's frame before clipping (sightline does), and use exact constructions for long edges: the error grows with the length of the edges that cross the pixel"};
+inline constexpr TagInfo conflation{"conflation",
+                                    "a mesh of polygons sharing edges and a vertex resolved to less pixel coverage than the union they tile does under the same scheme: the background leaks through the shared edges (a seam)",
+                                    "resolve coverage per sample with an exact fill rule (MSAA, SSAA, the A-buffer with exact predicates), or composite by exact per-region area; OVER of analytic coverages assumes uncorrelated coverage and always leaks at shared edges"};
 
 inline constexpr TagInfo all[] = {
     sign_flip,         false_zero,        false_nonzero,      non_finite,      edge_leak,        double_hit,
     self_hit,          occluder_skipped,  wrong_first_hit,    outside_boundary, behind_near_plane, spurious_empty,
     lost_area,         degenerate_edge,   duplicate_vertex,   crack,           wrong_attribute,  false_cull,
     backface_vertex_dependent, misordered_sample, wrong_side_fragment, fragment_blowup, nontermination, wrong_visibility,
-    rejected_input,    z_fight,           depth_arithmetic, subject_crash, subject_timeout, subject_bad_answer};
+    rejected_input,    z_fight,           depth_arithmetic, coverage_error, conflation, subject_crash, subject_timeout, subject_bad_answer};
 
 }  // namespace sightline::tags

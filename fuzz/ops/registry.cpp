@@ -7,6 +7,7 @@
 #include <sightline/fuzz/ops/ray_ops.hpp>
 #include <sightline/fuzz/ops/bsp_ops.hpp>
 #include <sightline/fuzz/ops/depth_ops.hpp>
+#include <sightline/fuzz/ops/coverage_ops.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -19,6 +20,7 @@ const std::vector<OpPtr>& ops() {
     add_ray_ops(v);
     add_bsp_ops(v);
     add_depth_ops(v);
+    add_coverage_ops(v);
     return v;
   }();
   return all;
