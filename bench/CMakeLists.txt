@@ -43,10 +43,10 @@ if(embree_FOUND)
   target_compile_definitions(ray_bench PRIVATE SIGHTLINE_HAVE_EMBREE=1)
   target_link_libraries(ray_bench PRIVATE embree)
 endif()
-# BSP trees and depth sorts: fragments per polygon per heuristic, speed per kernel
-# (bench/run_bsp.sh).
+# BSP trees and depth sorts: fragments per polygon per heuristic, speed per kernel, with
+# CGAL Epeck on the same algorithm bodies (bench/run_bsp.sh).
 add_executable(bsp_bench bsp_bench.cpp)
-target_link_libraries(bsp_bench PRIVATE sightline::sightline benchmark::benchmark)
+target_link_libraries(bsp_bench PRIVATE sightline::sightline CGAL::CGAL benchmark::benchmark)
 # Indirect predicates on implicit points (predicates/indirect.hpp) against naive double on
 # rounded constructed points and against exact GMP construction; prints a ratio table.
 add_executable(indirect_bench indirect_bench.cpp)

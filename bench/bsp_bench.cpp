@@ -2,9 +2,13 @@
 //   bsp_bench --sightline_fragments   markdown table: fragments per input polygon for each
 //                                     split heuristic on random triangles, standard meshes
 //                                     and adversarial scenes (exact kernel: exact trees)
-//   bsp_bench [Google Benchmark flags] speed: BSP build + back-to-front order of 10^4 small
-//                                     random triangles in double, filtered (and exact on a
-//                                     smaller scene, see docs/bsp.md), ratios to double
+//   bsp_bench [Google Benchmark flags] speed: BSP build + back-to-front order of 10^3 and
+//                                     10^4 small random triangles in double, filtered and
+//                                     implicit, exact and cgal-epeck on 10^3 (see docs/bsp.md,
+//                                     docs/benchmarks.md), ratios to double; the counter
+//                                     bytes_per_fragment is the fragments' payload (struct,
+//                                     vertices, edge labels; for exact and cgal-epeck without
+//                                     the numbers' heap or lazy DAG)
 // Quote ratios from one run, not seconds: the machines are shared.
 #include <benchmark/benchmark.h>
 
@@ -17,6 +21,7 @@
 #include <sightline/fuzz/meshes.hpp>
 #include <sightline/geom/bsp/bsp_tree.hpp>
 #include <sightline/geom/depth_sort/newell.hpp>
+#include <sightline/geom/kernel/cgal.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
 
 namespace sightline {
@@ -46,16 +51,7 @@ gen::ScenePoints from_mesh(const meshes::Mesh& m) {
   return s;
 }
 
-template <class K>
-Scene<typename K::FT> to_scene(const K& k, const gen::ScenePoints& s) {
-  Scene<typename K::FT> out;
-  for (const auto& poly : s) {
-    Polygon3<typename K::FT> p;
-    for (const auto& v : poly) p.push_back({k.number(v[0]), k.number(v[1]), k.number(v[2])});
-    out.polygons.push_back(p);
-  }
-  return out;
-}
+using gen::to_scene;
 
 gen::ScenePoints many_sticks(std::size_t copies, std::uint64_t seed) {
   Rng rng(seed);
@@ -130,18 +126,28 @@ void BM_BspBuildOrder(benchmark::State& state) {
   const auto pts = small_triangles(std::size_t(state.range(0)), 11, 0.5 / std::sqrt(double(state.range(0))));
   const auto scene = to_scene(k, pts);
   const Point3<typename K::FT> eye{k.number(3), k.number(2), k.number(5)};
-  std::size_t frags = 0;
+  std::size_t frags = 0, bytes = 0;
   for (auto _ : state) {
     BspTree<K> tree(k, scene, BspOptions{SplitHeuristic::least_splits, 1, 10, 8, 0});
     auto order = tree.back_to_front(eye);
     benchmark::DoNotOptimize(order.data());
     frags = tree.stats().fragments;
+    state.PauseTiming();
+    bytes = 0;
+    for (const auto& f : tree.fragments()) {
+      bytes += sizeof(f) + f.polygon.size() * sizeof(f.polygon[0]);
+      if constexpr (ImplicitPoints<K>) bytes += f.edges.size() * sizeof(f.edges[0]);
+    }
+    state.ResumeTiming();
   }
   state.counters["fragments"] = double(frags);
+  state.counters["bytes_per_fragment"] = double(bytes) / double(frags);
 }
 BENCHMARK_TEMPLATE(BM_BspBuildOrder, DoubleKernel)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_BspBuildOrder, FilteredKernel)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_BspBuildOrder, ImplicitKernel)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_BspBuildOrder, ExactKernel)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_BspBuildOrder, CgalEpeckKernel)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 template <class K>
 void BM_NewellSort(benchmark::State& state) {

@@ -13,10 +13,23 @@
 
 #include <sightline/fuzz/generators.hpp>
 #include <sightline/fuzz/rng.hpp>
+#include <sightline/geom/scene.hpp>
 
 namespace sightline::gen {
 
 using ScenePoints = std::vector<std::vector<std::array<double, 3>>>;
+
+// The scene in kernel k's numbers (k.number of each coordinate).
+template <class K>
+Scene<typename K::FT> to_scene(const K& k, const ScenePoints& s) {
+  Scene<typename K::FT> out;
+  for (const auto& poly : s) {
+    Polygon3<typename K::FT> p;
+    for (const auto& v : poly) p.push_back({k.number(v[0]), k.number(v[1]), k.number(v[2])});
+    out.polygons.push_back(p);
+  }
+  return out;
+}
 
 // n triangles with vertices uniform in [-1, 1)³ (floats).
 inline ScenePoints random_triangles(Rng& rng, std::size_t n) {

@@ -46,8 +46,13 @@ template <class K>
 QPoint rational(const K& k, const Point3<typename K::FT>& p) {
   return {k.to_rational(p.x), k.to_rational(p.y), k.to_rational(p.z)};
 }
-template <class K>
-QPolygon rational(const K& k, const Polygon3<typename K::FT>& poly) {
+// A vertex of a kernel with implicit points: its exact point.
+template <ImplicitPoints K>
+QPoint rational(const K& k, const PointOf3<K>& p) {
+  return k.to_rational(p);
+}
+template <class K, class P>
+QPolygon rational(const K& k, const std::vector<P>& poly) {
   QPolygon out;
   out.reserve(poly.size());
   for (const auto& p : poly) out.push_back(rational(k, p));

@@ -39,12 +39,38 @@ struct SourcePlane {
   Sign orientation;
 };
 
-// A convex piece of a source polygon.
-template <class FT>
+// A convex piece of a source polygon. P is the kernel's vertex type and Labels its
+// per-edge labels (PointOf3<K>, EdgeLabelsOf<K>: Point3<FT> and no labels for the kernels
+// whose points are coordinates; see FragmentOf). edges[i], when the kernel keeps labels,
+// says what edge (polygon[i], polygon[i + 1]) lies on besides the source's plane: an edge
+// of the source polygon, or the plane of an earlier split.
+template <class FT, class P = Point3<FT>, class Labels = NoEdgeLabels>
 struct Fragment {
   std::size_t source;
-  Polygon3<FT> polygon;
+  std::vector<P> polygon;
+  Labels edges{};
 };
+
+template <class K>
+using FragmentOf = Fragment<typename K::FT, PointOf3<K>, EdgeLabelsOf<K>>;
+
+// The whole source polygon `poly` (index `index`) as a fragment of kernel K: its input
+// vertices, and (implicit kernels) its input edges as labels.
+template <Kernel K>
+FragmentOf<K> source_fragment(const K& k, std::size_t index, const Polygon3<typename K::FT>& poly) {
+  if constexpr (ImplicitPoints<K>) {
+    FragmentOf<K> f{index, {}, {}};
+    f.polygon.reserve(poly.size());
+    f.edges.reserve(poly.size());
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      f.polygon.push_back(k.input_point(poly[i]));
+      f.edges.push_back(k.input_edge(poly[i], poly[(i + 1) % poly.size()]));
+    }
+    return f;
+  } else {
+    return {index, poly};
+  }
+}
 
 // The plane of polygon `poly` (index `index`, for messages). Checks what the scene formats
 // promise with the one validator (geom/convex_polygon.hpp): at least three vertices, not all
@@ -73,8 +99,8 @@ enum class PlaneSide { front, back, coplanar, straddling };
 
 // Classifies `poly` against plane `h` (exact predicates on the stored vertices); the
 // vertex signs go to `signs` for split().
-template <Kernel K>
-PlaneSide classify(const K& k, const PlaneThroughPoints<typename K::FT>& h, const Polygon3<typename K::FT>& poly,
+template <Kernel K, class P>
+PlaneSide classify(const K& k, const PlaneThroughPoints<typename K::FT>& h, const std::vector<P>& poly,
                    std::vector<Sign>& signs) {
   signs.resize(poly.size());
   bool pos = false, neg = false;
@@ -89,13 +115,29 @@ PlaneSide classify(const K& k, const PlaneThroughPoints<typename K::FT>& h, cons
   return PlaneSide::coplanar;
 }
 
+namespace detail {
+
+// The canonical cut of edge (a, b) by plane h from its coordinates (geom/cut.hpp), for the
+// kernels whose points are coordinates. When the rounded plane values cannot tell where
+// the edge crosses (an inexact kernel only), the cut is the canonical endpoint: still the
+// same bits from both sides.
+template <Kernel K>
+Point3<typename K::FT> coordinate_cut(const K& k, const Plane3<typename K::FT>& h, const Point3<typename K::FT>& a,
+                                      const Point3<typename K::FT>& b) {
+  using FT = typename K::FT;
+  const FT fa = plane_value(h, a), fb = plane_value(h, b);
+  return k.compare(fa, fb) == Sign::zero ? (compare_lexicographic(k, a, b) != Sign::positive ? a : b)
+                                         : canonical_cut(k, a, b, fa, fb).apply(a, b);
+}
+
+}  // namespace detail
+
 // Splits a straddling polygon with vertex signs `signs` against plane `h` into its front
 // and back parts. Vertices on the plane go to both; each crossing edge gets its canonical
 // cut (the same bits from both sides and from every polygon sharing the edge).
 template <Kernel K>
 void split_polygon(const K& k, const Plane3<typename K::FT>& h, const Polygon3<typename K::FT>& poly,
                    const std::vector<Sign>& signs, Polygon3<typename K::FT>& front, Polygon3<typename K::FT>& back) {
-  using FT = typename K::FT;
   front.clear(), back.clear();
   const std::size_t n = poly.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -104,14 +146,45 @@ void split_polygon(const K& k, const Plane3<typename K::FT>& h, const Polygon3<t
     if (si != Sign::negative) front.push_back(poly[i]);
     if (si != Sign::positive) back.push_back(poly[i]);
     if ((si == Sign::positive && sj == Sign::negative) || (si == Sign::negative && sj == Sign::positive)) {
-      const FT fa = detail::plane_value(h, poly[i]), fb = detail::plane_value(h, poly[j]);
-      // When the rounded plane values cannot tell where the edge crosses (an inexact kernel
-      // only), cut at the canonical endpoint: still the same bits from both sides.
-      const Point3<FT> x = k.compare(fa, fb) == Sign::zero
-                               ? (compare_lexicographic(k, poly[i], poly[j]) != Sign::positive ? poly[i] : poly[j])
-                               : canonical_cut(k, poly[i], poly[j], fa, fb).apply(poly[i], poly[j]);
+      const Point3<typename K::FT> x = detail::coordinate_cut(k, h, poly[i], poly[j]);
       front.push_back(x);
       back.push_back(x);
+    }
+  }
+}
+
+// Splits a straddling fragment `f` of source plane `own`, with vertex signs `signs`
+// against the splitter's plane `h`, into its front and back fragments: split_polygon for
+// any kernel. Kernels whose points are coordinates cut exactly as split_polygon does (the
+// same bits). A kernel with implicit points builds each cut with k.cut_edge from what the
+// edge lies on (its label: an input edge gives the line through two input points, an
+// earlier split the plane pair own ∩ that plane) and the splitter's input points, so
+// every cut is a line-plane or three-plane intersection of input points, never a point of
+// a constructed point; and each new edge is labelled with the plane it lies on.
+template <Kernel K>
+void split_fragment(const K& k, const SourcePlane<typename K::FT>& h, const SourcePlane<typename K::FT>& own,
+                    const FragmentOf<K>& f, const std::vector<Sign>& signs, FragmentOf<K>& front, FragmentOf<K>& back) {
+  if constexpr (!ImplicitPoints<K>) {
+    (void)own;
+    front.source = back.source = f.source;
+    split_polygon(k, h.equation, f.polygon, signs, front.polygon, back.polygon);
+  } else {
+    front = {f.source, {}, {}}, back = {f.source, {}, {}};
+    const auto on_h = k.plane_edge(h.through);
+    const auto& poly = f.polygon;
+    const std::size_t n = poly.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = (i + 1) % n;
+      const Sign si = signs[i], sj = signs[j];
+      // The label of the edge leaving each pushed vertex: the source edge i, unless the
+      // next vertex of that side is across the plane (then the new edge lies in h).
+      if (si != Sign::negative) front.polygon.push_back(poly[i]), front.edges.push_back(si == Sign::zero && sj == Sign::negative ? on_h : f.edges[i]);
+      if (si != Sign::positive) back.polygon.push_back(poly[i]), back.edges.push_back(si == Sign::zero && sj == Sign::positive ? on_h : f.edges[i]);
+      if ((si == Sign::positive && sj == Sign::negative) || (si == Sign::negative && sj == Sign::positive)) {
+        const auto x = k.cut_edge(f.edges[i], own.through, h.through);
+        front.polygon.push_back(x), front.edges.push_back(si == Sign::positive ? on_h : f.edges[i]);
+        back.polygon.push_back(x), back.edges.push_back(si == Sign::negative ? on_h : f.edges[i]);
+      }
     }
   }
 }

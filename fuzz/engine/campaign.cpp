@@ -92,6 +92,8 @@ Counts zero_counts(std::size_t kernels, std::size_t families, std::size_t tags) 
 void check_config(const CampaignConfig& cfg) {
   if (cfg.op == nullptr) throw Error(ErrorCode::bad_argument, "campaign without an op");
   if (cfg.kernels.empty()) throw Error(ErrorCode::bad_argument, "campaign without kernels");
+  for (const auto& k : cfg.kernels)
+    if (!cfg.op->supports_kernel(k)) throw_unsupported_kernel(cfg.op->name(), k);
   if (cfg.shards == 0 || cfg.shard >= cfg.shards)
     throw Error(ErrorCode::bad_argument, "shard " + std::to_string(cfg.shard) + "/" + std::to_string(cfg.shards) + " is not valid");
 }

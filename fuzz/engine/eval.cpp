@@ -77,6 +77,7 @@ json eval_line(std::string_view line, const EvalOptions& options) {
       }
       const Op& op = find_op(op_name);
       const KernelSpec kernel = parse_kernel(kernel_name);
+      if (!op.supports_kernel(kernel)) throw_unsupported_kernel(op.name(), kernel);
       answer = op.eval(args, kernel);
       args.finish();
       answer["kernel"] = kernel.name();

@@ -16,6 +16,7 @@ std::string KernelSpec::name() const {
     case KernelFamily::mpfr: return "mpfr:" + std::to_string(bits);
     case KernelFamily::cgal_epick: return "cgal-epick";
     case KernelFamily::cgal_epeck: return "cgal-epeck";
+    case KernelFamily::implicit: return "implicit";
   }
   return "?";
 }
@@ -31,6 +32,7 @@ KernelSpec parse_kernel(std::string_view name) {
   if (name == "exact") return {KernelFamily::exact, 0};
   if (name == "cgal-epick") return {KernelFamily::cgal_epick, 0};
   if (name == "cgal-epeck") return {KernelFamily::cgal_epeck, 0};
+  if (name == "implicit") return {KernelFamily::implicit, 0};
   if (name.rfind("mpfr:", 0) == 0) {
     const auto digits = name.substr(5);
     int bits = 0;
@@ -45,7 +47,7 @@ KernelSpec parse_kernel(std::string_view name) {
   }
   throw Error(ErrorCode::unknown_kernel, "unknown kernel \"" + std::string(name) +
                                              "\"; kernels are float, double, filtered, exact, mpfr:N (2 <= N <= 4096), "
-                                             "cgal-epick, cgal-epeck");
+                                             "cgal-epick, cgal-epeck, implicit");
 }
 
 std::vector<KernelSpec> parse_kernel_list(std::string_view list) {
@@ -62,6 +64,12 @@ std::vector<KernelSpec> parse_kernel_list(std::string_view list) {
   return out;
 }
 
+void throw_unsupported_kernel(std::string_view op, const KernelSpec& spec) {
+  throw Error(ErrorCode::bad_argument, "op " + (op.empty() ? std::string("(this one)") : std::string(op)) +
+                                           " does not support kernel \"" + spec.name() +
+                                           "\" yet (the implicit kernel runs bsp_build and bsp_order; docs/kernels.md)");
+}
+
 std::vector<KernelInfo> kernel_catalogue() {
   return {
       {"float", PrecisionTag::inexact, false, "IEEE binary32", "what GPU and game code does"},
@@ -72,6 +80,8 @@ std::vector<KernelInfo> kernel_catalogue() {
       {"mpfr:N", PrecisionTag::inexact, false, "MPFR, N-bit mantissa (2 <= N <= 4096)", "precision sweeps"},
       {"cgal-epick", PrecisionTag::exact, false, "double (CGAL Epick)", "interop and a second opinion"},
       {"cgal-epeck", PrecisionTag::exact, true, "lazy exact rationals (CGAL Epeck)", "interop and a second opinion"},
+      {"implicit", PrecisionTag::filtered, true, "IEEE binary64 inputs; constructed points kept as the input points that define them",
+       "exact answers at close to double speed (bsp_build and bsp_order so far; other ops refuse it)"},
   };
 }
 

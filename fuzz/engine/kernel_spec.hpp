@@ -1,5 +1,5 @@
 // Kernels by name, as eval and the CLI spell them: float, double, filtered, exact, mpfr:N,
-// cgal-epick, cgal-epeck. `with_kernel` turns a name into a kernel object for generic code;
+// cgal-epick, cgal-epeck, implicit. `with_kernel` turns a name into a kernel object for generic code;
 // it includes CGAL, so only the op translation units include this header's dispatch part.
 #pragma once
 
@@ -11,7 +11,7 @@
 
 namespace sightline {
 
-enum class KernelFamily { float_, double_, filtered, exact, mpfr, cgal_epick, cgal_epeck };
+enum class KernelFamily { float_, double_, filtered, exact, mpfr, cgal_epick, cgal_epeck, implicit };
 
 struct KernelSpec {
   KernelFamily family = KernelFamily::exact;
@@ -36,5 +36,10 @@ struct KernelInfo {
 };
 // Every kernel family (mpfr listed as "mpfr:N").
 std::vector<KernelInfo> kernel_catalogue();
+
+// The refusal of an op (named `op`, or empty) for a kernel its algorithm bodies do not
+// support yet: Error(bad_argument) naming both (today: `implicit` outside bsp_build and
+// bsp_order).
+[[noreturn]] void throw_unsupported_kernel(std::string_view op, const KernelSpec& spec);
 
 }  // namespace sightline

@@ -131,30 +131,11 @@ struct Outcome {
 // Typed failures of a run, by the tag they stand for.
 enum class RunError { none, fragment_limit, nontermination, rejected };
 
+// Newell's sort and the painter's sort (kernels whose points are coordinates only).
 template <class K>
-Outcome run(const K& k, Kind kind, const CaseView& v) {
+Outcome run_paint_order(const K& k, Kind kind, const Scene<typename K::FT>& scene, const Point3<typename K::FT>& eye, const CaseView& v) {
   using FT = typename K::FT;
-  io::Converter<K> conv{k};
-  const Scene<FT> scene = io::to_kernel(conv, v.scene);
-  const Point3<FT> eye{k.number(v.eye[0]), k.number(v.eye[1]), k.number(v.eye[2])};
   Outcome out;
-  if (kind == Kind::build || kind == Kind::order || kind == Kind::visible) {
-    BspTree<K> tree(k, scene, v.bsp);
-    out.fragments = tree.stats().fragments, out.nodes = tree.stats().nodes, out.depth = tree.stats().depth;
-    out.splits = tree.stats().splits;
-    if (kind == Kind::visible) {
-      const Point3<FT> p{k.number(v.p[0]), k.number(v.p[1]), k.number(v.p[2])}, q{k.number(v.q[0]), k.number(v.q[1]), k.number(v.q[2])};
-      out.visible = tree.visible(p, q);
-      return out;
-    }
-    out.wrong_side = oracle::wrong_side_fragments(k, tree);
-    std::vector<std::size_t> order;
-    if (kind == Kind::order) order = v.direction ? tree.back_to_front_direction(Vector3<FT>{eye.x, eye.y, eye.z}) : tree.back_to_front(eye);
-    else
-      for (std::size_t i = 0; i < tree.fragments().size(); ++i) order.push_back(i);
-    for (std::size_t f : order) out.painted.push_back({tree.fragments()[f].source, oracle::rational(k, tree.fragments()[f].polygon)});
-    return out;
-  }
   const Viewpoint<FT> viewpoint = v.direction ? Viewpoint<FT>::from_direction(Vector3<FT>{eye.x, eye.y, eye.z}) : Viewpoint<FT>::from_eye(eye);
   PaintOrderOptions options;
   options.method = kind == Kind::painter ? PaintMethod::painter : PaintMethod::newell;
@@ -170,6 +151,39 @@ Outcome run(const K& k, Kind kind, const CaseView& v) {
   for (const auto& f : r.fragments) out.painted.push_back({f.source, oracle::rational(k, f.polygon)});
   out.fragments = r.fragments.size(), out.splits = r.splits;
   return out;
+}
+
+template <class K>
+Outcome run(const K& k, Kind kind, const CaseView& v) {
+  using FT = typename K::FT;
+  io::Converter<K> conv{k};
+  const Scene<FT> scene = io::to_kernel(conv, v.scene);
+  const Point3<FT> eye{k.number(v.eye[0]), k.number(v.eye[1]), k.number(v.eye[2])};
+  Outcome out;
+  if (kind == Kind::build || kind == Kind::order || kind == Kind::visible) {
+    BspTree<K> tree(k, scene, v.bsp);
+    out.fragments = tree.stats().fragments, out.nodes = tree.stats().nodes, out.depth = tree.stats().depth;
+    out.splits = tree.stats().splits;
+    if (kind == Kind::visible) {
+      // (Op::supports_kernel refuses implicit points here: visible needs orient3d with two
+      // constructed points.)
+      if constexpr (ImplicitPoints<K>) throw_unsupported_kernel("bsp_visible", KernelSpec{KernelFamily::implicit, 0});
+      else {
+        const Point3<FT> p{k.number(v.p[0]), k.number(v.p[1]), k.number(v.p[2])}, q{k.number(v.q[0]), k.number(v.q[1]), k.number(v.q[2])};
+        out.visible = tree.visible(p, q);
+        return out;
+      }
+    }
+    out.wrong_side = oracle::wrong_side_fragments(k, tree);
+    std::vector<std::size_t> order;
+    if (kind == Kind::order) order = v.direction ? tree.back_to_front_direction(Vector3<FT>{eye.x, eye.y, eye.z}) : tree.back_to_front(eye);
+    else
+      for (std::size_t i = 0; i < tree.fragments().size(); ++i) order.push_back(i);
+    for (std::size_t f : order) out.painted.push_back({tree.fragments()[f].source, oracle::rational(k, tree.fragments()[f].polygon)});
+    return out;
+  }
+  if constexpr (ImplicitPoints<K>) throw_unsupported_kernel(kind == Kind::painter ? "painter" : "depth_sort", KernelSpec{KernelFamily::implicit, 0});
+  else return run_paint_order(k, kind, scene, eye, v);
 }
 
 // By code only (never by message): each kind of failure has its own ErrorCode.
@@ -291,9 +305,15 @@ class BspOp final : public Op {
   Cost case_cost() const override { return Cost::scene; }
   bool exact_under_exact_kernels() const override { return kind_ != Kind::painter; }  // a heuristic
 
+  // implicit: the BSP build and its orders (geom/split.hpp's split_fragment); bsp_visible,
+  // depth_sort and painter refuse it.
+  bool supports_kernel(const KernelSpec& kernel) const override {
+    return kernel.family != KernelFamily::implicit || kind_ == Kind::build || kind_ == Kind::order;
+  }
+
   json eval(io::Args& request, const KernelSpec& kernel) const override {
     const CaseView v = parse_request(request, kind_);
-    return with_kernel(kernel, [&](const auto& k) {
+    return with_kernel_or_implicit(kernel, [&](const auto& k) {
       const Outcome o = run(k, kind_, v);
       json a;
       switch (kind_) {
@@ -351,7 +371,7 @@ class BspOp final : public Op {
   }
 
   void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    with_kernel(kernel, [&](const auto& k) {
+    with_kernel_or_implicit(kernel, [&](const auto& k) {
       for (std::size_t i = 0; i < n; ++i) masks[i] = compare(k, cases + i * kSize);
     });
   }
@@ -402,6 +422,15 @@ class BspOp final : public Op {
           std::fprintf(stderr, "sightline invariant violated: bsp_visible != visible under exact on %s\n", case_request(c).dump().c_str());
           std::abort();
         }
+      }
+    }
+    // The implicit kernel answers exactly what the exact kernel answers (fragments as
+    // rationals, order, tree statistics).
+    if (kind_ == Kind::build || kind_ == Kind::order) {
+      const KernelSpec implicit{KernelFamily::implicit, 0};
+      if (outcome(implicit, c) != outcome(KernelSpec{KernelFamily::exact, 0}, c)) {
+        std::fprintf(stderr, "sightline invariant violated: %s implicit != exact on %s\n", name().c_str(), case_request(c).dump().c_str());
+        std::abort();
       }
     }
     int disagreements = 0;
@@ -497,7 +526,7 @@ std::string BspOp::picture(const double* c, const KernelSpec& kernel, int w, int
   static const char* colors[] = {"#4e79a7", "#f28e2b", "#e15759", "#76b7b2", "#59a14f", "#edc948"};
   try {
     const Reference ref = reference_of(*v);
-    Outcome got = with_kernel(kernel, [&](const auto& k) { return run(k, kind_ == Kind::build ? Kind::order : kind_, *v); });
+    Outcome got = with_kernel_or_implicit(kernel, [&](const auto& k) { return run(k, kind_ == Kind::build ? Kind::order : kind_, *v); });
     if (got.painted.empty()) return {};  // bsp_visible: nothing painted to draw
     const ExactKernel ek;
     std::vector<std::vector<std::array<double, 2>>> polys;

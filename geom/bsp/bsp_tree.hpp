@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -59,6 +60,7 @@ template <Kernel K>
 class BspTree {
  public:
   using FT = typename K::FT;
+  using Frag = FragmentOf<K>;  // Fragment<FT> for the kernels whose points are coordinates
   static constexpr std::size_t none = static_cast<std::size_t>(-1);
 
   struct Node {
@@ -71,21 +73,23 @@ class BspTree {
   // Builds the tree of `scene` (convex planar polygons; Error(degenerate) otherwise).
   // Throws Error(limit_exceeded) when the fragment limit is exceeded.
   BspTree(const K& k, const Scene<FT>& scene, const BspOptions& options = {})
-      : k_(k), planes_(source_planes(k, scene)) {
-    std::vector<Fragment<FT>> all;
+      : k_(k), planes_(std::make_shared<const std::vector<SourcePlane<FT>>>(source_planes(k, scene))) {
+    std::vector<Frag> all;
     all.reserve(scene.polygons.size());
-    for (std::size_t i = 0; i < scene.polygons.size(); ++i) all.push_back({i, scene.polygons[i]});
+    for (std::size_t i = 0; i < scene.polygons.size(); ++i) all.push_back(source_fragment(k_, i, scene.polygons[i]));
     build(std::move(all), options);
   }
   // Builds from fragments whose planes are given (Newell's fallback uses this).
-  BspTree(const K& k, std::vector<SourcePlane<FT>> planes, std::vector<Fragment<FT>> fragments, const BspOptions& options = {})
-      : k_(k), planes_(std::move(planes)) {
+  // (Implicit fragments refer to their planes: pass the vector they were built on; moving it
+  // keeps its elements where they are.)
+  BspTree(const K& k, std::vector<SourcePlane<FT>> planes, std::vector<Frag> fragments, const BspOptions& options = {})
+      : k_(k), planes_(std::make_shared<const std::vector<SourcePlane<FT>>>(std::move(planes))) {
     build(std::move(fragments), options);
   }
 
   const std::vector<Node>& nodes() const { return nodes_; }
-  const std::vector<Fragment<FT>>& fragments() const { return fragments_; }
-  const std::vector<SourcePlane<FT>>& planes() const { return planes_; }
+  const std::vector<Frag>& fragments() const { return fragments_; }
+  const std::vector<SourcePlane<FT>>& planes() const { return *planes_; }
   const BspStats& stats() const { return stats_; }
   std::size_t root() const { return nodes_.empty() ? none : 0; }
   // The node each fragment is stored at.
@@ -96,14 +100,15 @@ class BspTree {
   // node's fragments edge-on and nothing of one side through the other, so any order of
   // the two sides is correct there.
   std::vector<std::size_t> back_to_front(const Point3<FT>& eye) const {
-    return order([&](std::size_t node) { return k_.side_of_plane(planes_[nodes_[node].plane].through, eye); }, false);
+    return order([&](std::size_t node) { return k_.side_of_plane(planes()[nodes_[node].plane].through, eye); }, false);
   }
   std::vector<std::size_t> front_to_back(const Point3<FT>& eye) const {
-    return order([&](std::size_t node) { return k_.side_of_plane(planes_[nodes_[node].plane].through, eye); }, true);
+    return order([&](std::size_t node) { return k_.side_of_plane(planes()[nodes_[node].plane].through, eye); }, true);
   }
   // The same for a view direction d at infinity (rays travel along d): the eye lies on the
   // side the plane's normal points to iff n·d < 0. n is constructed from the plane's input
-  // points (exact under exact kernels, rounded otherwise).
+  // points (exact under exact kernels, rounded otherwise); a kernel with implicit points
+  // decides the sign of n·d exactly from the input points (k.normal_dot_sign).
   std::vector<std::size_t> back_to_front_direction(const Vector3<FT>& d) const {
     return order([&](std::size_t node) { return eye_side_direction(node, d); }, false);
   }
@@ -122,7 +127,7 @@ class BspTree {
       const std::size_t n = stack.back();
       stack.pop_back();
       const Node& node = nodes_[n];
-      const auto& h = planes_[node.plane].through;
+      const auto& h = planes()[node.plane].through;
       const Sign sp = k_.side_of_plane(h, p), sq = k_.side_of_plane(h, q);
       for (std::size_t f : node.fragments)
         if (segment_meets_fragment(f, p, q, sp, sq)) return false;
@@ -150,7 +155,7 @@ class BspTree {
     if (nodes_.empty()) throw Error(ErrorCode::degenerate, "locate: the BSP tree is empty");
     std::size_t n = 0;
     for (;;) {
-      const Sign s = k_.side_of_plane(planes_[nodes_[n].plane].through, p);
+      const Sign s = k_.side_of_plane(planes()[nodes_[n].plane].through, p);
       if (s == Sign::zero) return {n, s};
       const std::size_t child = s == Sign::positive ? nodes_[n].front : nodes_[n].back;
       if (child == none) return {n, s};
@@ -160,7 +165,7 @@ class BspTree {
 
  private:
   struct Task {
-    std::vector<Fragment<FT>> list;
+    std::vector<Frag> list;
     std::size_t parent;
     Sign side;
     std::size_t depth;
@@ -178,7 +183,7 @@ class BspTree {
     std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }
   };
 
-  void build(std::vector<Fragment<FT>> input, const BspOptions& opt) {
+  void build(std::vector<Frag> input, const BspOptions& opt) {
     const std::size_t limit = opt.max_fragments ? opt.max_fragments : 64 * input.size() + 4096;
     Rng rng{opt.seed};
     std::size_t live = input.size();
@@ -194,18 +199,18 @@ class BspTree {
       nodes_.push_back({task.list[pick].source, {}, none, none, task.parent, task.side});
       if (task.parent != none) (task.side == Sign::positive ? nodes_[task.parent].front : nodes_[task.parent].back) = id;
       stats_.depth = std::max(stats_.depth, task.depth);
-      const SourcePlane<FT>& h = planes_[task.list[pick].source];
-      std::vector<Fragment<FT>> front, back;
+      const SourcePlane<FT>& h = planes()[task.list[pick].source];
+      std::vector<Frag> front, back;
       for (std::size_t i = 0; i < task.list.size(); ++i) {
-        Fragment<FT>& f = task.list[i];
+        Frag& f = task.list[i];
         const PlaneSide side = i == pick ? PlaneSide::coplanar : classify(k_, h.through, f.polygon, signs);
         switch (side) {
           case PlaneSide::coplanar: place(std::move(f), id); break;
           case PlaneSide::front: front.push_back(std::move(f)); break;
           case PlaneSide::back: back.push_back(std::move(f)); break;
           case PlaneSide::straddling: {
-            Fragment<FT> a{f.source, {}}, b{f.source, {}};
-            split_polygon(k_, h.equation, f.polygon, signs, a.polygon, b.polygon);
+            Frag a{f.source, {}}, b{f.source, {}};
+            split_fragment(k_, h, planes()[f.source], f, signs, a, b);
             ++stats_.splits;
             if (++live > limit) throw_limit(limit);
             front.push_back(std::move(a));
@@ -226,14 +231,14 @@ class BspTree {
                 "BSP tree: more than " + std::to_string(limit) + " fragments (the fragment limit; a split blow-up)");
   }
 
-  void place(Fragment<FT>&& f, std::size_t node) {
+  void place(Frag&& f, std::size_t node) {
     nodes_[node].fragments.push_back(fragments_.size());
     fragment_node_.push_back(node);
     fragments_.push_back(std::move(f));
   }
 
   // The splitter's index in `list`, by the heuristic.
-  std::size_t choose(const std::vector<Fragment<FT>>& list, const BspOptions& opt, Rng& rng, std::vector<Sign>& signs) const {
+  std::size_t choose(const std::vector<Frag>& list, const BspOptions& opt, Rng& rng, std::vector<Sign>& signs) const {
     if (list.size() == 1 || opt.heuristic == SplitHeuristic::input) return 0;
     if (opt.heuristic == SplitHeuristic::random) return rng.below(list.size());
     const std::size_t k = std::max<std::size_t>(1, opt.candidates);
@@ -245,7 +250,7 @@ class BspTree {
     }
     std::size_t best = cand[0], best_score = static_cast<std::size_t>(-1);
     for (std::size_t c : cand) {
-      const auto& h = planes_[list[c].source].through;
+      const auto& h = planes()[list[c].source].through;
       std::size_t splits = 0, nf = 0, nb = 0;
       for (std::size_t i = 0; i < list.size(); ++i) {
         if (i == c) continue;
@@ -265,7 +270,9 @@ class BspTree {
   }
 
   Sign eye_side_direction(std::size_t node, const Vector3<FT>& d) const {
-    return opposite(k_.dot_sign(planes_[nodes_[node].plane].equation.normal, d));
+    const SourcePlane<FT>& h = planes()[nodes_[node].plane];
+    if constexpr (ImplicitPoints<K>) return opposite(k_.normal_dot_sign(h.through, d));
+    else return opposite(k_.dot_sign(h.equation.normal, d));
   }
 
   // In-order traversal: the far side, the node, the near side (reversed for front to back).
@@ -303,7 +310,7 @@ class BspTree {
   // and q of the fragment's plane (the node's plane).
   bool segment_meets_fragment(std::size_t f, const Point3<FT>& p, const Point3<FT>& q, Sign sp, Sign sq) const {
     const auto& poly = fragments_[f].polygon;
-    if (sp == Sign::zero && sq == Sign::zero) return coplanar_segment_meets(planes_[fragments_[f].source], poly, p, q);
+    if (sp == Sign::zero && sq == Sign::zero) return coplanar_segment_meets(planes()[fragments_[f].source], poly, p, q);
     if (sp == Sign::zero || sq == Sign::zero || sp == sq) return false;  // the open segment stays off the plane
     return line_through_polygon(p, q, poly);
   }
@@ -365,7 +372,7 @@ class BspTree {
   // Whether the ray from o through t meets fragment f at a parameter t > 0.
   bool ray_meets_fragment(std::size_t f, const Point3<FT>& o, const Point3<FT>& t) const {
     const auto& poly = fragments_[f].polygon;
-    const auto& h = planes_[fragments_[f].source];
+    const auto& h = planes()[fragments_[f].source];
     const Sign so = k_.side_of_plane(h.through, o);
     if (so == Sign::zero) return false;  // the ray starts in the plane: it meets it edge-on or not at all
     const FT fo = detail::plane_value(h.equation, o), ft = detail::plane_value(h.equation, t);
@@ -374,9 +381,11 @@ class BspTree {
   }
 
   K k_;
-  std::vector<SourcePlane<FT>> planes_;
+  // Shared and immutable: implicit vertices refer to these planes' input points, so they
+  // stay where they are when the tree is copied or moved.
+  std::shared_ptr<const std::vector<SourcePlane<FT>>> planes_;
   std::vector<Node> nodes_;
-  std::vector<Fragment<FT>> fragments_;
+  std::vector<Frag> fragments_;
   std::vector<std::size_t> fragment_node_;
   BspStats stats_;
 };

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <concepts>
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include <gmpxx.h>
 
@@ -74,5 +76,56 @@ concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<type
   { k.compare_squared_distance(p2, p2, p2) } -> std::same_as<Sign>;
   { k.compare_squared_distance(p3, p3, p3) } -> std::same_as<Sign>;
 };
+
+// ---------------------------------------------------------------------------------------
+// Constructed points. An algorithm that splits or clips stores its constructed vertices as
+// the kernel's point type, and builds them only through geom/split.hpp's cut_fragment_edge
+// (which calls the kernel's cut construction). A kernel that represents points by
+// coordinates (every kernel above) uses Point3<FT>: its cut points are the canonical cuts
+// of geom/cut.hpp, computed from the coordinates, bit for bit as before. A kernel with
+// implicit points (geom/kernel/implicit_kernel.hpp) declares
+//   using Point3Type = ...;   // its 3D vertex: an input point or a construction on inputs
+//   using EdgeLabel = ...;    // what a fragment edge lies on (an input edge, a cut plane)
+// and provides the constructions and predicates on them (see that header); the algorithms
+// that support such kernels say so with `requires`, the others reject them at compile time
+// (their points are Point3<FT>, which such a kernel never constructs).
+
+// No edge labels: the per-edge data of a kernel whose points are coordinates. Every
+// operation is a no-op, so algorithms carry labels generically at no cost.
+struct NoEdgeLabel {};
+struct NoEdgeLabels {
+  void clear() {}
+  void reserve(std::size_t) {}
+  void push_back(NoEdgeLabel) {}
+  NoEdgeLabel operator[](std::size_t) const { return {}; }
+};
+
+// Whether kernel K represents constructed points implicitly (by the input that defines them).
+template <class K>
+concept ImplicitPoints = Kernel<K> && requires { typename K::Point3Type; typename K::EdgeLabel; };
+
+namespace detail {
+template <class K>
+struct KernelPoints {
+  using P3 = Point3<typename K::FT>;
+  using Label = NoEdgeLabel;
+  using Labels = NoEdgeLabels;
+};
+template <ImplicitPoints K>
+struct KernelPoints<K> {
+  using P3 = typename K::Point3Type;
+  using Label = typename K::EdgeLabel;
+  using Labels = std::vector<typename K::EdgeLabel>;
+};
+}  // namespace detail
+
+// The kernel's 3D vertex type (Point3<FT> for every coordinate kernel).
+template <class K>
+using PointOf3 = typename detail::KernelPoints<K>::P3;
+// The per-edge labels a fragment of kernel K carries (NoEdgeLabels for coordinate kernels).
+template <class K>
+using EdgeLabelOf = typename detail::KernelPoints<K>::Label;
+template <class K>
+using EdgeLabelsOf = typename detail::KernelPoints<K>::Labels;
 
 }  // namespace sightline

@@ -7,6 +7,7 @@
 #include <sightline/geom/kernel/exact_kernel.hpp>
 #include <sightline/geom/kernel/filtered_kernel.hpp>
 #include <sightline/geom/kernel/float_kernel.hpp>
+#include <sightline/geom/kernel/implicit_kernel.hpp>
 #include <sightline/geom/kernel/mpfr_kernel.hpp>
 
 namespace sightline {
@@ -15,4 +16,6 @@ static_assert(Kernel<DoubleKernel>);
 static_assert(Kernel<FilteredKernel>);
 static_assert(Kernel<ExactKernel>);
 static_assert(Kernel<MpfrKernel>);
+static_assert(Kernel<ImplicitKernel> && ImplicitPoints<ImplicitKernel>);
+static_assert(!ImplicitPoints<ExactKernel>);
 }  // namespace sightline

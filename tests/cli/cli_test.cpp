@@ -32,7 +32,7 @@ TEST(Cli, EvalAnswersEveryLineAndExitsZero) {
   EXPECT_EQ(answers[0]["id"], 1);
   EXPECT_EQ(answers[1]["error"]["code"], "invalid_json");
   EXPECT_EQ(answers[2]["error"]["code"], "non_finite");
-  EXPECT_EQ(answers[3]["kernels"].size(), 7u);
+  EXPECT_EQ(answers[3]["kernels"].size(), 8u);
   EXPECT_FALSE(answers[3].contains("kernel"));  // kernels uses no kernel
 }
 

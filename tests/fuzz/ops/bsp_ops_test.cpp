@@ -2,7 +2,8 @@
 // (an eye 2^62 from a scene of size 2^-7; coordinates from 2^-136 to 2^103 and an eye at
 // 2^83) replay to their requests and show no failure tag under the exact kernel, which is
 // what Op::check_invariants asserts (the sample oracle misjudged them; see
-// tests/fuzz/visibility_oracle_test.cpp).
+// tests/fuzz/visibility_oracle_test.cpp). The implicit kernel equals exact on bsp_build and
+// bsp_order, and every other op refuses it.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -70,6 +71,56 @@ TEST(BspOps, FuzzerReproducersPassUnderExact) {
     op.differential(KernelSpec{KernelFamily::exact, 0}, c.data(), 1, &mask);
     EXPECT_EQ(mask, 0u) << req["op"];  // was misordered-sample | crack
   }
+}
+
+// The implicit kernel gives the exact kernel's answer on every generated family of the ops
+// that support it: no tag in the differential (which judges against the exact kernel's
+// outcome and the exact oracle), and eval answers equal to exact's (fragments as exact
+// rationals, in the same order).
+TEST(BspOps, ImplicitEqualsExactOnEveryFamily) {
+  const KernelSpec implicit{KernelFamily::implicit, 0}, exact{KernelFamily::exact, 0};
+  for (const char* name : {"bsp_build", "bsp_order"}) {
+    const Op& op = find_op(name);
+    ASSERT_TRUE(op.supports_kernel(implicit));
+    Rng rng(2026);
+    std::size_t compared = 0;
+    for (std::size_t family = 0; family < op.families().size(); ++family)
+      for (int i = 0; i < 40; ++i) {
+        std::vector<double> c(op.case_size());
+        op.generate(family, rng, c.data());
+        std::uint32_t mask = ~0u;
+        op.differential(implicit, c.data(), 1, &mask);
+        EXPECT_EQ(mask, 0u) << op.case_request(c.data()).dump();
+        const json a = op.outcome(implicit, c.data()), b = op.outcome(exact, c.data());
+        EXPECT_EQ(a, b) << op.case_request(c.data()).dump();
+        compared += !b.contains("error");
+        if (i < 3) op.check_invariants(c.data());  // the libFuzzer targets' assertion (aborts on implicit != exact)
+      }
+    EXPECT_GT(compared, 60u) << name;
+  }
+}
+
+// Every op that does not support implicit points refuses the kernel with bad_argument,
+// naming the op and the kernel, in eval and in campaigns; none computes an answer.
+TEST(BspOps, UnsupportedOpsRefuseImplicit) {
+  std::size_t refused = 0;
+  for (const auto& op : ops()) {
+    json req = op->example_request();
+    req["op"] = op->name();
+    req["kernel"] = "implicit";
+    const json a = eval_line(req.dump());
+    if (op->supports_kernel(KernelSpec{KernelFamily::implicit, 0})) {
+      EXPECT_TRUE(a.at("ok").get<bool>()) << a.dump();
+      continue;
+    }
+    ++refused;
+    ASSERT_FALSE(a.at("ok").get<bool>()) << op->name();
+    EXPECT_EQ(a.at("error").at("code"), "bad_argument") << op->name();
+    const std::string message = a.at("error").at("message");
+    EXPECT_NE(message.find(op->name()), std::string::npos) << message;
+    EXPECT_NE(message.find("implicit"), std::string::npos) << message;
+  }
+  EXPECT_GT(refused, 10u);
 }
 
 }  // namespace

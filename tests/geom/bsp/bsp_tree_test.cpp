@@ -16,16 +16,7 @@ namespace {
 
 using Q = mpq_class;
 
-template <class K>
-Scene<typename K::FT> to_scene(const K& k, const gen::ScenePoints& s) {
-  Scene<typename K::FT> out;
-  for (const auto& poly : s) {
-    Polygon3<typename K::FT> p;
-    for (const auto& v : poly) p.push_back({k.number(v[0]), k.number(v[1]), k.number(v[2])});
-    out.polygons.push_back(p);
-  }
-  return out;
-}
+using gen::to_scene;
 
 template <class K>
 std::vector<oracle::Painted> painted(const K& k, const BspTree<K>& tree, const std::vector<std::size_t>& order) {

@@ -1,5 +1,5 @@
 # Tests for geom/kernel/: the exact laws of every exact kernel (kernel_laws.hpp, shared by
-# the sightline and the CGAL instantiations), inexact kernels measured on the Kettner et al.
+# the sightline and the CGAL instantiations), the implicit kernel against exact, inexact kernels measured on the Kettner et al.
 # orientation map, mpfr:N cross-checks, and typed input errors.
 sightline_add_test(geom_kernel_laws_test SOURCES kernel_laws_test.cpp)
 sightline_add_test(geom_kernel_errors_test SOURCES kernel_errors_test.cpp)
@@ -7,3 +7,5 @@ sightline_add_test(geom_kernel_orientation_map_test SOURCES orientation_map_test
 sightline_add_test(geom_kernel_mpfr_test SOURCES mpfr_kernel_test.cpp)
 # The only test that includes <sightline/geom/kernel/cgal.hpp> (about 10 s to compile).
 sightline_add_test(geom_kernel_cgal_test SOURCES cgal_kernel_test.cpp CGAL)
+# The implicit kernel against the exact kernel on BSP trees (every family, a degenerate pencil).
+sightline_add_test(geom_kernel_implicit_test SOURCES implicit_kernel_test.cpp)

@@ -1,0 +1,175 @@
+// `implicit`: exact answers from double inputs without constructed coordinates (issue 11).
+// Input points are doubles and every predicate on them is the filtered kernel's; every
+// point an algorithm constructs is kept as the input that defines it (Attene 2020,
+// "Indirect predicates for geometric constructions"):
+//   input  an input vertex (its three doubles);
+//   lpi    the line through two input points cut by the plane through three (the cut of a
+//          source polygon's edge, or of a piece of it, by a splitting plane);
+//   tpi    three planes, each through three input points (the cut of an edge that an
+//          earlier split made: the fragment's plane, that split's plane, the new one).
+// A cut of a cut is again an lpi or a tpi of input points, never a point of a point: the
+// fragment edge being cut carries a label (EdgeLabel) saying what it lies on, an edge of
+// its source polygon (two input points) or the plane of an earlier split. Decisions on
+// constructed points are indirect predicates (predicates/indirect.hpp: semi-static filter,
+// stack expansions, GMP; exact for every finite double input), so every decision equals
+// the exact kernel's, and to_rational gives the exact rational point.
+//
+// Storage: a plane is referred to by the address of the PlaneThroughPoints<double> its
+// algorithm keeps for the source polygon (BspTree keeps its planes shared and immutable,
+// so the addresses stay valid while any copy of the tree lives); a line by its two input
+// points' doubles. A vertex takes 64 bytes (Point3<double>: 24), an edge label 56.
+//
+// Supported algorithm bodies: those that build their constructed points through
+// split_fragment (geom/split.hpp): the BSP tree's build and its back-to-front and
+// front-to-back orders (geom/bsp/bsp_tree.hpp). The others compute coordinates from FT
+// arithmetic; FT here is double (the inputs), so their results would be rounded: the ops
+// refuse this kernel for them (fuzz/engine/with_kernel.hpp), see docs/kernels.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include <gmpxx.h>
+
+#include <sightline/geom/kernel/filtered_kernel.hpp>
+#include <sightline/geom/plane.hpp>
+#include <sightline/geom/point.hpp>
+#include <sightline/predicates/implicit_point.hpp>
+#include <sightline/predicates/indirect.hpp>
+#include <sightline/predicates/rounding.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline {
+
+// A vertex of the implicit kernel: an input point or a construction on input points.
+struct ImplicitPoint3 {
+  enum class Kind : std::uint8_t { input, lpi, tpi };
+  struct Line {
+    Point3<double> a, b;                    // the line through a and b
+    const PlaneThroughPoints<double>* cut;  // cut by this plane
+  };
+  struct Planes {
+    const PlaneThroughPoints<double>* h[3];
+  };
+  union {
+    Point3<double> input;
+    Line lpi;
+    Planes tpi;
+  };
+  Kind kind;
+};
+
+// What a fragment edge lies on besides its fragment's plane: the line through two input
+// points (plane == nullptr), or a splitting plane.
+struct ImplicitEdgeLabel {
+  const PlaneThroughPoints<double>* plane;
+  Point3<double> a, b;
+};
+
+struct ImplicitKernel : FilteredKernel {
+  using Point3Type = ImplicitPoint3;
+  using EdgeLabel = ImplicitEdgeLabel;
+  static constexpr PrecisionTag predicate_tag = PrecisionTag::filtered;
+  static constexpr bool exact_constructions = true;  // of its points (FT arithmetic is not used)
+  std::string name() const { return "implicit"; }
+
+  // --- constructions -------------------------------------------------------------------
+  ImplicitPoint3 input_point(const Point3<double>& p) const {
+    ImplicitPoint3 v;
+    v.kind = ImplicitPoint3::Kind::input;
+    v.input = p;
+    return v;
+  }
+  ImplicitEdgeLabel input_edge(const Point3<double>& a, const Point3<double>& b) const { return {nullptr, a, b}; }
+  ImplicitEdgeLabel plane_edge(const PlaneThroughPoints<double>& h) const { return {&h, {}, {}}; }
+
+  // cut_edge — the point where an edge with label `edge`, lying in plane `own`, crosses
+  //   plane `h` (the caller has decided, exactly, that its endpoints lie strictly on
+  //   opposite sides of h, so the point exists and is unique). Exact: no rounding; the
+  //   point is the lpi of the edge's input line and h, or the tpi of own, the edge's plane
+  //   and h. `own` and `h` must outlive the point (they are referred to by address).
+  ImplicitPoint3 cut_edge(const ImplicitEdgeLabel& edge, const PlaneThroughPoints<double>& own,
+                          const PlaneThroughPoints<double>& h) const {
+    ImplicitPoint3 v;
+    if (edge.plane == nullptr) {
+      v.kind = ImplicitPoint3::Kind::lpi;
+      v.lpi = {edge.a, edge.b, &h};
+    } else {
+      v.kind = ImplicitPoint3::Kind::tpi;
+      v.tpi = {{&own, edge.plane, &h}};
+    }
+    return v;
+  }
+
+  // --- predicates on vertices ------------------------------------------------------------
+  using FilteredKernel::side_of_plane;
+  // side_of_plane(h, v) — Exact: the sign of orient3d(h.p, h.q, h.r, v) for the exact
+  //   point v: positive when v lies on the side of h from which h.p, h.q, h.r appear
+  //   counter-clockwise. Input vertices: filtered::orient3d; constructed ones:
+  //   indirect::orient3d (semi-static filter, expansions, GMP; precision blocks there).
+  //   Range: every finite double. Preconditions: the vertex exists (cut_edge's caller
+  //   guarantees it; otherwise Error(degenerate) from the indirect predicate).
+  //   Input vertices (most of them) take the inline filtered path; constructed ones an
+  //   out-of-line call, so that the large indirect predicates do not make every call pay
+  //   their stack frame.
+  Sign side_of_plane(const PlaneThroughPoints<double>& h, const ImplicitPoint3& v) const {
+    if (v.kind == ImplicitPoint3::Kind::input) [[likely]]
+      return orient3d(h.p, h.q, h.r, v.input);
+    return side_of_constructed(h, v);
+  }
+
+  // normal_dot_sign(h, d) — Exact: the sign of ((h.q − h.p) × (h.r − h.p)) · d, the side
+  //   of plane h's normal a direction d points to (the BSP orders for a view direction;
+  //   the coordinate kernels take dot_sign of the constructed normal instead). Degree 3 in
+  //   differences of inputs (d enters as d − 0); indirect.hpp's semi-static filter, then
+  //   expansions or GMP. Range: every finite double. Source: this header.
+  Sign normal_dot_sign(const PlaneThroughPoints<double>& h, const Vector3<double>& d) const {
+    const std::array<double, 13> in{h.p.x, h.p.y, h.p.z, h.q.x, h.q.y, h.q.z, h.r.x, h.r.y, h.r.z, d.x, d.y, d.z, 0.0};
+    return indirect::detail::sign_of_poly([&] { return in; }, [&](auto lift) {
+      using poly::m;
+      auto ux = m(lift(h.q.x) - lift(h.p.x)), uy = m(lift(h.q.y) - lift(h.p.y)), uz = m(lift(h.q.z) - lift(h.p.z));
+      auto vx = m(lift(h.r.x) - lift(h.p.x)), vy = m(lift(h.r.y) - lift(h.p.y)), vz = m(lift(h.r.z) - lift(h.p.z));
+      auto dx = m(lift(d.x) - lift(0.0)), dy = m(lift(d.y) - lift(0.0)), dz = m(lift(d.z) - lift(0.0));
+      return indirect::detail::det3(ux, uy, uz, vx, vy, vz, dx, dy, dz);
+    });
+  }
+
+  // --- output -------------------------------------------------------------------------------
+  using FilteredKernel::to_double;
+  using FilteredKernel::to_rational;
+  // The exact point as rationals.
+  Point3<mpq_class> to_rational(const ImplicitPoint3& v) const {
+    switch (v.kind) {
+      case ImplicitPoint3::Kind::input: return {mpq_class(v.input.x), mpq_class(v.input.y), mpq_class(v.input.z)};
+      case ImplicitPoint3::Kind::lpi: return point(implicit::to_rational(lpi_of(v)));
+      case ImplicitPoint3::Kind::tpi: return point(implicit::to_rational(tpi_of(v)));
+    }
+    return {};
+  }
+  // Each coordinate of the exact point rounded once to the nearest double: a vertex that
+  // two fragments share (or reach through different definitions) rounds identically.
+  Point3<double> to_double(const ImplicitPoint3& v) const {
+    if (v.kind == ImplicitPoint3::Kind::input) return v.input;
+    const Point3<mpq_class> q = to_rational(v);
+    return {round_to_double(q.x), round_to_double(q.y), round_to_double(q.z)};
+  }
+
+ private:
+  [[gnu::noinline]] static Sign side_of_constructed(const PlaneThroughPoints<double>& h, const ImplicitPoint3& v) {
+    if (v.kind == ImplicitPoint3::Kind::lpi) return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), lpi_of(v));
+    return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), tpi_of(v));
+  }
+  static implicit::P3 arr(const Point3<double>& p) { return {p.x, p.y, p.z}; }
+  static implicit::Plane3Points plane_of(const PlaneThroughPoints<double>* h) { return {arr(h->p), arr(h->q), arr(h->r)}; }
+  static implicit::Lpi3 lpi_of(const ImplicitPoint3& v) {
+    const auto* h = v.lpi.cut;
+    return {arr(v.lpi.a), arr(v.lpi.b), arr(h->p), arr(h->q), arr(h->r)};
+  }
+  static implicit::Tpi3 tpi_of(const ImplicitPoint3& v) {
+    return {{plane_of(v.tpi.h[0]), plane_of(v.tpi.h[1]), plane_of(v.tpi.h[2])}};
+  }
+  static Point3<mpq_class> point(const std::array<mpq_class, 3>& q) { return {q[0], q[1], q[2]}; }
+};
+
+}  // namespace sightline

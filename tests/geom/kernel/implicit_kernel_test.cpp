@@ -1,0 +1,153 @@
+// The implicit kernel (geom/kernel/implicit_kernel.hpp) against the exact kernel, the
+// independent reference (GMP rationals constructed coordinate by coordinate by
+// geom/cut.hpp, decided by rational predicates): the same BSP tree (node planes, children,
+// the fragments at each node) with equal rational vertices, the same back-to-front and
+// front-to-back orders, on every generated family, every split heuristic, and on a
+// degenerate family (a pencil of planes through one line, where constructed vertices lie
+// exactly on later splitting planes, so the indirect predicates must decide zeros).
+// to_double is the correctly rounded exact point.
+#include <sightline/geom/kernel/implicit_kernel.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <sightline/fuzz/bsp_scenes.hpp>
+#include <sightline/fuzz/visibility_oracle.hpp>
+#include <sightline/geom/bsp/bsp_tree.hpp>
+#include <sightline/geom/kernel/kernels.hpp>
+#include <sightline/predicates/indirect.hpp>
+#include <sightline/predicates/rounding.hpp>
+
+namespace sightline {
+namespace {
+
+using Q = mpq_class;
+
+// A pencil: `pages` triangles whose planes all contain the line through (0,0,0) and
+// (1, 0.5, 0.25), and `crossers` triangles crossing that line. A crosser split by two pages
+// gets a vertex on the line (a three-plane point), which lies exactly on every other page.
+gen::ScenePoints pencil(Rng& rng, std::size_t pages, std::size_t crossers) {
+  gen::ScenePoints s;
+  for (std::size_t i = 0; i < pages; ++i) {
+    const double a = float(rng.uniform(-1, 1)), b = float(rng.uniform(-1, 1)), c = float(rng.uniform(-1, 1));
+    s.push_back({{0.0, 0.0, 0.0}, {1.0, 0.5, 0.25}, {a, b, c}});
+  }
+  for (std::size_t i = 0; i < crossers; ++i) {
+    const double t = float(rng.uniform(0.2, 0.8));
+    gen::ScenePoints::value_type tri;
+    for (int v = 0; v < 3; ++v)
+      tri.push_back({float(t + rng.uniform(-0.6, 0.6)), float(t / 2 + rng.uniform(-0.6, 0.6)), float(t / 4 + rng.uniform(-0.6, 0.6))});
+    s.push_back(tri);
+  }
+  return s;
+}
+
+struct Counts {
+  std::size_t scenes = 0, splits = 0, constructed = 0, tpi = 0;
+};
+
+// The two trees are equal: same nodes, and each fragment has the same source and the
+// same exact vertices, in order.
+void expect_same_tree(const ImplicitKernel& ik, const BspTree<ImplicitKernel>& it, const BspTree<ExactKernel>& et,
+                      const std::string& where, Counts& counts) {
+  ASSERT_EQ(it.nodes().size(), et.nodes().size()) << where;
+  for (std::size_t n = 0; n < it.nodes().size(); ++n) {
+    const auto& a = it.nodes()[n];
+    const auto& b = et.nodes()[n];
+    EXPECT_EQ(a.plane, b.plane) << where;
+    EXPECT_EQ(a.front, b.front) << where;
+    EXPECT_EQ(a.back, b.back) << where;
+    EXPECT_EQ(a.fragments, b.fragments) << where;
+  }
+  ASSERT_EQ(it.fragments().size(), et.fragments().size()) << where;
+  for (std::size_t f = 0; f < it.fragments().size(); ++f) {
+    const auto& a = it.fragments()[f];
+    const auto& b = et.fragments()[f];
+    EXPECT_EQ(a.source, b.source) << where;
+    ASSERT_EQ(a.polygon.size(), b.polygon.size()) << where << " fragment " << f;
+    for (std::size_t v = 0; v < a.polygon.size(); ++v) {
+      const Point3<Q> p = ik.to_rational(a.polygon[v]);
+      const Point3<Q>& q = b.polygon[v];
+      EXPECT_TRUE(p.x == q.x && p.y == q.y && p.z == q.z) << where << " fragment " << f << " vertex " << v;
+      if (a.polygon[v].kind != ImplicitPoint3::Kind::input) {
+        ++counts.constructed;
+        counts.tpi += a.polygon[v].kind == ImplicitPoint3::Kind::tpi;
+        // to_double: each coordinate of the exact point rounded once to nearest.
+        const Point3<double> d = ik.to_double(a.polygon[v]);
+        EXPECT_EQ(d.x, round_to_double(q.x));
+        EXPECT_EQ(d.y, round_to_double(q.y));
+        EXPECT_EQ(d.z, round_to_double(q.z));
+      }
+    }
+  }
+  counts.splits += et.stats().splits;
+}
+
+void compare_on(const gen::ScenePoints& pts, const std::string& name, Counts& counts) {
+  const ImplicitKernel ik;
+  const ExactKernel ek;
+  const auto iscene = gen::to_scene(ik, pts);
+  const auto escene = gen::to_scene(ek, pts);
+  for (SplitHeuristic h : {SplitHeuristic::input, SplitHeuristic::random, SplitHeuristic::least_splits, SplitHeuristic::balanced}) {
+    BspOptions opt;
+    opt.heuristic = h, opt.seed = 3;
+    const std::string where = name + " heuristic " + std::to_string(int(h));
+    const BspTree<ImplicitKernel> it(ik, iscene, opt);
+    const BspTree<ExactKernel> et(ek, escene, opt);
+    expect_same_tree(ik, it, et, where, counts);
+    EXPECT_EQ(oracle::wrong_side_fragments(ik, it), 0u) << where;
+    for (const auto& eye : {Point3<double>{0.25, -3.5, 7.0}, Point3<double>{0.5, 0.25, 0.125}, Point3<double>{-9, 2, -1}}) {
+      const Point3<Q> qeye{eye.x, eye.y, eye.z};
+      EXPECT_EQ(it.back_to_front(eye), et.back_to_front(qeye)) << where;
+      EXPECT_EQ(it.front_to_back(eye), et.front_to_back(qeye)) << where;
+      const Vector3<double> d{eye.x, eye.y, eye.z};
+      EXPECT_EQ(it.back_to_front_direction(d), et.back_to_front_direction(Vector3<Q>{qeye.x, qeye.y, qeye.z})) << where;
+    }
+    ++counts.scenes;
+  }
+}
+
+TEST(ImplicitKernel, BspEqualsExactOnEveryFamily) {
+  Counts counts;
+  for (int family = 0; family < 3; ++family)
+    for (std::uint64_t seed = 0; seed < 12; ++seed) {
+      Rng rng(seed * 131 + family);
+      const gen::ScenePoints pts = family == 0   ? gen::random_triangles(rng, 2 + seed % 7)
+                                   : family == 1 ? gen::cyclic_sticks(rng)
+                                                 : gen::interpenetrating(rng, 2 + seed % 3);
+      compare_on(pts, "family " + std::to_string(family) + " seed " + std::to_string(seed), counts);
+    }
+  // The comparison saw splits, cut points and cuts of cuts.
+  EXPECT_GT(counts.splits, 100u);
+  EXPECT_GT(counts.constructed, 200u);
+  EXPECT_GT(counts.tpi, 10u);
+}
+
+// Vertices exactly on later planes: the indirect predicates' exact stages must decide.
+TEST(ImplicitKernel, BspEqualsExactOnAPencilOfPlanes) {
+  Counts counts;
+  indirect::stats = {};
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    Rng rng(seed + 500);
+    compare_on(pencil(rng, 3 + seed % 3, 1 + seed % 2), "pencil seed " + std::to_string(seed), counts);
+  }
+  EXPECT_GT(counts.tpi, 10u);
+  EXPECT_GT(indirect::stats.expansion_fallbacks + indirect::stats.gmp_fallbacks, 0u);  // exact zeros were decided
+}
+
+TEST(ImplicitKernel, IsRegisteredAsAKernel) {
+  static_assert(Kernel<ImplicitKernel> && ImplicitPoints<ImplicitKernel>);
+  static_assert(!ImplicitPoints<DoubleKernel> && !ImplicitPoints<FilteredKernel>);
+  static_assert(std::is_same_v<PointOf3<DoubleKernel>, Point3<double>>);
+  EXPECT_EQ(ImplicitKernel{}.name(), "implicit");
+  // Inputs that are not doubles round to nearest and say so, as in filtered.
+  bool inexact = false;
+  EXPECT_EQ(ImplicitKernel{}.number(Q(1, 3), &inexact), 1.0 / 3.0);
+  EXPECT_TRUE(inexact);
+}
+
+}  // namespace
+}  // namespace sightline
