@@ -86,9 +86,11 @@ concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<type
 // implicit points (geom/kernel/implicit_kernel.hpp) declares
 //   using Point3Type = ...;   // its 3D vertex: an input point or a construction on inputs
 //   using EdgeLabel = ...;    // what a fragment edge lies on (an input edge, a cut plane)
-// and provides the constructions and predicates on them (see that header); the algorithms
-// that support such kernels say so with `requires`, the others reject them at compile time
-// (their points are Point3<FT>, which such a kernel never constructs).
+// and provides the constructions and predicates on them (see that header). The algorithms
+// that support such kernels build their vertices through split_fragment (today BspTree's
+// build and orders). The others still compile with such a kernel, since it is a Kernel with
+// FT = double, but they would construct rounded coordinates: the ops refuse it for them
+// (fuzz/engine/with_kernel.hpp), and docs/kernels.md says which bodies support it.
 
 // No edge labels: the per-edge data of a kernel whose points are coordinates. Every
 // operation is a no-op, so algorithms carry labels generically at no cost.
