@@ -101,6 +101,8 @@ void check_config(const CampaignConfig& cfg) {
       throw Error(ErrorCode::bad_argument, "subject name \"" + s->name() + "\" is already a kernel's or another subject's row; give it --subject-name");
     names.push_back(s->name());
   }
+  for (const auto& k : cfg.kernels)
+    if (!cfg.op->supports_kernel(k)) throw_unsupported_kernel(cfg.op->name(), k);
   if (cfg.shards == 0 || cfg.shard >= cfg.shards)
     throw Error(ErrorCode::bad_argument, "shard " + std::to_string(cfg.shard) + "/" + std::to_string(cfg.shards) + " is not valid");
 }
