@@ -117,7 +117,9 @@ struct Raw {
   double v;
 };
 
-template <int K, int D, double S, double NP>
+// S and NP are counts (integers); they are long long rather than double because clang 14 does
+// not accept floating-point template parameters.
+template <int K, int D, long long S, long long NP>
 struct F {
   double v;  // the rounded value
   double m;  // the largest |rounded input difference| it depends on
@@ -125,29 +127,29 @@ struct F {
 
 [[gnu::always_inline]] inline double max2(double a, double b) noexcept { return a > b ? a : b; }
 
-[[gnu::always_inline]] inline F<1, 1, 1.0, 0.0> operator-(Raw a, Raw b) noexcept {
+[[gnu::always_inline]] inline F<1, 1, 1, 0> operator-(Raw a, Raw b) noexcept {
   const double d = a.v - b.v;
   return {d, std::fabs(d)};
 }
 
-template <int K1, int D1, double S1, double N1, int K2, int D2, double S2, double N2>
+template <int K1, int D1, long long S1, long long N1, int K2, int D2, long long S2, long long N2>
 [[gnu::always_inline]] inline auto operator+(const F<K1, D1, S1, N1>& a, const F<K2, D2, S2, N2>& b) noexcept {
   static_assert(D1 == D2, "indirect predicates: a sum of terms of different degree (the polynomial is not homogeneous)");
   return F<(K1 > K2 ? K1 : K2) + 1, D1, S1 + S2, N1 + N2>{a.v + b.v, max2(a.m, b.m)};
 }
-template <int K1, int D1, double S1, double N1, int K2, int D2, double S2, double N2>
+template <int K1, int D1, long long S1, long long N1, int K2, int D2, long long S2, long long N2>
 [[gnu::always_inline]] inline auto operator-(const F<K1, D1, S1, N1>& a, const F<K2, D2, S2, N2>& b) noexcept {
   static_assert(D1 == D2, "indirect predicates: a difference of terms of different degree (the polynomial is not homogeneous)");
   return F<(K1 > K2 ? K1 : K2) + 1, D1, S1 + S2, N1 + N2>{a.v - b.v, max2(a.m, b.m)};
 }
-template <int K1, int D1, double S1, double N1, int K2, int D2, double S2, double N2>
+template <int K1, int D1, long long S1, long long N1, int K2, int D2, long long S2, long long N2>
 [[gnu::always_inline]] inline auto operator*(const F<K1, D1, S1, N1>& a, const F<K2, D2, S2, N2>& b) noexcept {
   return F<K1 + K2 + 1, D1 + D2, S1 * S2, N1 + N2 + 1>{a.v * b.v, max2(a.m, b.m)};
 }
 
 template <class X>
 struct FTraits;
-template <int K_, int D_, double S_, double NP_>
+template <int K_, int D_, long long S_, long long NP_>
 struct FTraits<F<K_, D_, S_, NP_>> {
   static constexpr int K = K_, D = D_;
   static constexpr double S = S_, NP = NP_;
