@@ -47,7 +47,8 @@ std::array<int, 2> differential(const K& k, int n) {
       const auto& bvh = raycases::leak_scene(k, c, RayMethod::watertight, Traversal::bvh);
       const auto& scan = raycases::leak_scene(k, c, RayMethod::watertight, Traversal::scan);
       const auto& ref = raycases::leak_scene(e, c, RayMethod::exact, Traversal::scan);
-      const auto h = bvh.first_hit(case_ray(k, c)), s = scan.first_hit(case_ray(k, c)), r = ref.first_hit(case_ray(e, c));
+      const auto h = bvh.first_hit(case_ray(k, c)), s = scan.first_hit(case_ray(k, c));
+      const auto r = ref.first_hit(case_ray(e, c));  // exact numbers: a different type from h's
       if (h.hit != s.hit || (h.hit && (h.triangle != s.triangle || k.compare(h.t, s.t) != Sign::zero))) ++wrong[1];
       if (h.hit != r.hit || (h.hit && exact_t(bvh.triangles()[h.triangle], c) != exact_t(ref.triangles()[r.triangle], c))) ++wrong[0];
     }
