@@ -14,15 +14,18 @@
 
 namespace {
 
-void run(benchmark::State& state, const char* op, const char* kernel, const char* families) {
+// One thread, no shrinking, no kept failures: cases per second of the campaign as configured.
+sightline::CampaignConfig throughput_config(const char* op, std::uint64_t cases) {
   sightline::CampaignConfig cfg;
   cfg.op = &sightline::find_op(op);
-  cfg.kernels = sightline::parse_kernel_list(kernel);
-  cfg.cases = 1 << 20;
+  cfg.cases = cases;
   cfg.jobs = 1;
   cfg.shrink = false;
   cfg.keep_failures = 0;
-  if (std::string(families) == "random") cfg.families = {0};
+  return cfg;
+}
+
+void measure(benchmark::State& state, const sightline::CampaignConfig& cfg) {
   std::uint64_t cases = 0;
   for (auto _ : state) {
     const auto r = sightline::run_campaign(cfg);
@@ -30,6 +33,13 @@ void run(benchmark::State& state, const char* op, const char* kernel, const char
     benchmark::DoNotOptimize(r.counts);
   }
   state.counters["cases_per_second"] = benchmark::Counter(static_cast<double>(cases), benchmark::Counter::kIsRate);
+}
+
+void run(benchmark::State& state, const char* op, const char* kernel, const char* families) {
+  sightline::CampaignConfig cfg = throughput_config(op, 1 << 20);
+  cfg.kernels = sightline::parse_kernel_list(kernel);
+  if (std::string(families) == "random") cfg.families = {0};
+  measure(state, cfg);
 }
 
 // The naive double orient2d as a callable subject (the same formula as the C++ subject program).
@@ -44,20 +54,9 @@ nlohmann::json naive_orient2d(const nlohmann::json& request) {
 }
 
 void run_subject(benchmark::State& state, sightline::AnswerSource& subject) {
-  sightline::CampaignConfig cfg;
-  cfg.op = &sightline::find_op("orient2d");
+  sightline::CampaignConfig cfg = throughput_config("orient2d", 1 << 17);
   cfg.subjects = {&subject};
-  cfg.cases = 1 << 17;
-  cfg.jobs = 1;
-  cfg.shrink = false;
-  cfg.keep_failures = 0;
-  std::uint64_t cases = 0;
-  for (auto _ : state) {
-    const auto r = sightline::run_campaign(cfg);
-    cases += r.cases_run;
-    benchmark::DoNotOptimize(r.counts);
-  }
-  state.counters["cases_per_second"] = benchmark::Counter(static_cast<double>(cases), benchmark::Counter::kIsRate);
+  measure(state, cfg);
 }
 
 void BM_Orient2dSubject_CppProcess(benchmark::State& s) {
