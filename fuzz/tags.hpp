@@ -91,6 +91,16 @@ inline constexpr TagInfo z_fight{"z-fight",
 inline constexpr TagInfo depth_arithmetic{"depth-arithmetic",
                                           "the compute path stored a different depth than the exact value correctly rounded into the same format, or resolves a step that differs from the exact one by more than two spacings of its own distances: arithmetic error, not storage error",
                                           "compute the projection in higher precision, or use an encoding whose rounding errors stay below the format's step (reversed, float32)"};
+// Rasterization (the raster op): per pixel centre, against the exact coverage and depth.
+inline constexpr TagInfo pixel_gap{"pixel-gap",
+                                   "a pixel centre that the exact rasterizer covers was covered by fewer triangles: a crack between triangles that share an edge, or a lost sliver",
+                                   "decide coverage with exact edge functions on the projected vertices (filtered) and a top-left fill rule: a shared edge then covers each sample exactly once"};
+inline constexpr TagInfo double_cover{"double-cover",
+                                      "a pixel centre was covered by more triangles than the exact rasterizer covers it with: a sample on a shared edge drawn twice (blending and stencil counts go wrong)",
+                                      "apply a top-left fill rule with exact edge-function signs, so that a sample on a shared edge belongs to exactly one triangle"};
+inline constexpr TagInfo wrong_visible_pixel{"wrong-visible-pixel",
+                                             "the triangle shown at a pixel differs from the first one the exact ray through the pixel centre meets",
+                                             "see the pixel's other tags: pixel-gap and double-cover are coverage, z-fight is the depth test; exact coverage and depth remove all three"};
 
 // External subjects (programs answering eval lines, docs/subjects.md): what went wrong with the
 // program itself rather than with its geometry. The offending request is kept as a failure.
@@ -114,6 +124,6 @@ inline constexpr TagInfo all[] = {
     self_hit,          occluder_skipped,  wrong_first_hit,    outside_boundary, behind_near_plane, spurious_empty,
     lost_area,         degenerate_edge,   duplicate_vertex,   crack,           wrong_attribute,  false_cull,
     backface_vertex_dependent, misordered_sample, wrong_side_fragment, fragment_blowup, nontermination, wrong_visibility,
-    rejected_input,    z_fight,           depth_arithmetic, coverage_error, conflation, subject_crash, subject_timeout, subject_bad_answer};
+    rejected_input,    z_fight,           depth_arithmetic, coverage_error, conflation, pixel_gap, double_cover, wrong_visible_pixel, subject_crash, subject_timeout, subject_bad_answer};
 
 }  // namespace sightline::tags

@@ -23,6 +23,9 @@ inline constexpr std::size_t bsp_polygons = 256;                       // bsp_bu
 inline constexpr std::size_t depth_sort_polygons = 256;                  // depth_sort (Newell: quadratic)
 inline constexpr std::size_t bsp_candidates = 16;                        // bsp "candidates"
 inline constexpr std::size_t bsp_fragments = 4096;                     // bsp "max_fragments" (and its default's ceiling)
+inline constexpr std::size_t raster_polygons = 4096;                    // raster: triangles of its scene
+inline constexpr long long raster_side = 1024;                          // raster: pixels per side of its picture
+inline constexpr std::size_t raster_work = std::size_t(1) << 24;        // raster: sample tests (triangles times the pixels they span)
 inline constexpr std::size_t fan_ring_vertices = 64;                    // conflation_*: ring vertices (triangles of the fan)
 inline constexpr std::uintmax_t mesh_file_bytes = std::uintmax_t(64) << 20;  // a {"mesh": PATH} file
 

@@ -216,7 +216,9 @@ std::string string_param(io::Args& req, std::string_view key, std::string_view v
   return v.get<std::string>();
 }
 
-Setup read_setup(io::Args& req, const KernelSpec& kernel) {
+}  // namespace
+
+Setup depth::read_setup(io::Args& req, const KernelSpec& kernel) {
   Setup s;
   s.encoding = parse_depth_encoding(string_param(req, "encoding", depth_encoding_list()));
   s.format = parse_depth_format(string_param(req, "format", depth_format_list()));
@@ -232,6 +234,10 @@ Setup read_setup(io::Args& req, const KernelSpec& kernel) {
   depth::validate(s);
   return s;
 }
+
+namespace {
+
+using depth::read_setup;
 
 mpq_class read_distance(io::Args& req, const Setup& s, std::string_view key) {
   const mpq_class d = io::parse_number(req.input(key), key);

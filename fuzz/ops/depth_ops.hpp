@@ -11,6 +11,7 @@
 
 #include <sightline/fuzz/engine/kernel_spec.hpp>
 #include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/engine/request.hpp>
 #include <sightline/geom/depth/encoding.hpp>
 #include <sightline/predicates/depth_format.hpp>
 
@@ -37,6 +38,11 @@ struct Setup {
   Compute compute = Compute::exact;
   mpq_class near_, far_;  // far_ unused by the infinite encodings
 };
+
+// The setup an eval request names: "encoding", "format" (both required), "compute"
+// (default: the kernel's path), "near", and "far" (refused by the infinite encodings);
+// validated.
+Setup read_setup(io::Args& request, const KernelSpec& kernel);
 
 // Throws Error(bad_argument) unless near > 0, far > near (finite encodings), and the
 // format can hold the encoding (`w` stores D itself: not in a unorm format).

@@ -8,6 +8,7 @@
 #include <sightline/fuzz/ops/bsp_ops.hpp>
 #include <sightline/fuzz/ops/depth_ops.hpp>
 #include <sightline/fuzz/ops/coverage_ops.hpp>
+#include <sightline/fuzz/ops/raster_ops.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -21,6 +22,7 @@ const std::vector<OpPtr>& ops() {
     add_bsp_ops(v);
     add_depth_ops(v);
     add_coverage_ops(v);
+    add_raster_ops(v);
     return v;
   }();
   return all;

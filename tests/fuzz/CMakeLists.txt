@@ -9,3 +9,4 @@ sightline_add_test(ray_ops_test SOURCES ops/ray_ops_test.cpp LIBS sightline_engi
 sightline_add_test(bsp_ops_test SOURCES ops/bsp_ops_test.cpp LIBS sightline_engine)
 sightline_add_test(visibility_oracle_test SOURCES visibility_oracle_test.cpp)
 sightline_add_test(depth_ops_test SOURCES ops/depth_ops_test.cpp LIBS sightline_engine)
+sightline_add_test(raster_ops_test SOURCES ops/raster_ops_test.cpp LIBS sightline_engine)

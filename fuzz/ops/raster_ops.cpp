@@ -1,0 +1,413 @@
+// Rasterization through the depth buffer as an op of the differential oracle (docs/depth.md,
+// "Rasterization"; docs/eval.md "raster"): which triangle wins each pixel centre.
+//
+// The exact answer is the exact kernel's coverage with the exact depth of each sample (the
+// `exact` compute path and format): the first surface the pixel-centre ray meets, with the
+// top-left rule on shared edges. A kernel's row in a campaign is its own rasterizer: its
+// coverage decisions, its own arithmetic for the depth (float: binary32, double: binary64,
+// every other kernel: exact) and the case's encoding, stored unrounded, so that the tags
+// measure the rasterizer's arithmetic; what a depth format's storage adds is the business of
+// depth_resolve, and of eval's "format" here.
+#include <sightline/fuzz/ops/raster_ops.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/limits.hpp>
+#include <sightline/fuzz/engine/request.hpp>
+#include <sightline/fuzz/engine/scene_io.hpp>
+#include <sightline/fuzz/engine/spec_op.hpp>
+#include <sightline/fuzz/engine/with_kernel.hpp>
+#include <sightline/fuzz/generators.hpp>
+#include <sightline/fuzz/hexfloat.hpp>
+#include <sightline/fuzz/ops/depth_ops.hpp>
+#include <sightline/fuzz/tags.hpp>
+#include <sightline/geom/depth/raster.hpp>
+#include <sightline/geom/kernel/double_kernel.hpp>
+#include <sightline/geom/kernel/exact_kernel.hpp>
+#include <sightline/geom/kernel/float_kernel.hpp>
+
+using nlohmann::json;
+
+namespace sightline {
+
+namespace raster_camera {
+
+Frame frame(const std::array<double, 3>& eye, const std::array<double, 3>& target, const std::array<double, 3>& up, double fov_degrees,
+            int width, int height) {
+  if (!(fov_degrees > 0 && fov_degrees < 180))
+    throw Error(ErrorCode::bad_argument, "fov: the vertical field of view must lie strictly between 0 and 180 degrees");
+  auto sub = [](auto a, auto b) { return std::array<double, 3>{a[0] - b[0], a[1] - b[1], a[2] - b[2]}; };
+  auto crs = [](auto a, auto b) { return std::array<double, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; };
+  auto unit = [](std::array<double, 3> a, const char* what) {
+    const double l = std::hypot(a[0], a[1], a[2]);
+    if (!(l > 0) || !std::isfinite(l)) throw Error(ErrorCode::degenerate, std::string("camera: ") + what);
+    return std::array<double, 3>{a[0] / l, a[1] / l, a[2] / l};
+  };
+  Frame f;
+  f.eye = eye;
+  f.forward = unit(sub(target, eye), "the eye and the target coincide");
+  f.right = unit(crs(f.forward, up), "the up vector is zero or parallel to the view direction");
+  f.up = crs(f.right, f.forward);
+  f.tan_y = std::tan(fov_degrees * std::numbers::pi / 360);
+  f.tan_x = f.tan_y * width / height;
+  f.width = width, f.height = height;
+  return f;
+}
+
+}  // namespace raster_camera
+
+namespace {
+
+constexpr const char* kSection = "Depth buffer";
+
+template <Kernel K>
+RasterCamera<typename K::FT> kernel_camera(const K& k, const raster_camera::Frame& f) {
+  auto p = [&](const std::array<double, 3>& a) { return Point3<typename K::FT>{k.number(a[0]), k.number(a[1]), k.number(a[2])}; };
+  auto v = [&](const std::array<double, 3>& a) { return Vector3<typename K::FT>{k.number(a[0]), k.number(a[1]), k.number(a[2])}; };
+  return {p(f.eye), v(f.right), v(f.up), v(f.forward), k.number(f.tan_x), k.number(f.tan_y), f.width, f.height};
+}
+
+// The depth buffer of a rounding format: each window depth stored as the format stores it
+// (predicates/depth_format.hpp), compared exactly.
+template <Kernel C>
+struct FormatDepthStorage {
+  using Stored = mpq_class;
+  const C& c;
+  DepthFormat format;
+  Stored store(const typename C::FT& v) const { return store_depth(c.to_rational(v), format).value; }
+  Sign compare(const Stored& a, const Stored& b) const { return sign_of(cmp(a, b)); }
+  static Sign sign_of(int x) { return x < 0 ? Sign::negative : (x > 0 ? Sign::positive : Sign::zero); }
+};
+
+// A scene, camera and depth range as exact inputs: what every kernel converts.
+struct RasterInput {
+  io::SceneInput scene;
+  raster_camera::Frame frame;
+  depth::Setup setup;  // encoding, format, compute, near, far
+};
+
+template <Kernel K, Kernel C>
+RasterResult run_raster(const K& k, const C& c, const RasterInput& in, bool* inexact) {
+  io::Converter<K> ck{k};
+  io::Converter<C> cc{c};
+  const auto scene = io::to_kernel(ck, in.scene);
+  const auto scene_c = io::to_kernel(cc, in.scene);
+  if (inexact) *inexact = ck.inexact;
+  const RasterDepth<typename C::FT> range{in.setup.encoding, cc(in.setup.near_), is_infinite(in.setup.encoding) ? cc(in.setup.near_ + 1) : cc(in.setup.far_)};
+  RasterOptions options;
+  options.max_work = limits::raster_work;
+  const auto cam = kernel_camera(k, in.frame);
+  const auto cam_c = kernel_camera(c, in.frame);
+  if (in.setup.format == DepthFormat::exact)
+    return raster(k, c, scene, scene_c, cam, cam_c, range, ck(in.setup.near_), UnroundedDepthStorage<C>{c}, options);
+  return raster(k, c, scene, scene_c, cam, cam_c, range, ck(in.setup.near_), FormatDepthStorage<C>{c, in.setup.format}, options);
+}
+
+// The compute path's arithmetic, as a kernel.
+template <class F>
+decltype(auto) with_compute(depth::Compute compute, F&& f) {
+  switch (compute) {
+    case depth::Compute::float32: return f(FloatKernel{});
+    case depth::Compute::double_: return f(DoubleKernel{});
+    case depth::Compute::exact: break;
+  }
+  return f(ExactKernel{});
+}
+
+// The arithmetic a kernel's own rasterizer uses for depth (its campaign row).
+template <class K>
+depth::Compute own_compute() {
+  if constexpr (std::is_same_v<K, FloatKernel>) return depth::Compute::float32;
+  else if constexpr (std::is_same_v<K, DoubleKernel>) return depth::Compute::double_;
+  else return depth::Compute::exact;
+}
+
+std::array<double, 3> double_point(const json& v, std::string_view what) {
+  const auto q = io::parse_coordinates(v, 3, what);
+  std::array<double, 3> d{};
+  for (int i = 0; i < 3; ++i) {
+    d[i] = q[i].get_d();
+    if (mpq_class(d[i]) != q[i])
+      throw Error(ErrorCode::bad_argument, std::string(what) + ": camera coordinates must be doubles (the camera frame is computed in double)");
+  }
+  return d;
+}
+
+// ---- Cases ------------------------------------------------------------------------------------
+// eye (3), target (3), up (3), fov, near, far, encoding index, triangle count, 8 triangles (72).
+constexpr std::size_t kMaxTriangles = 8;
+constexpr int kCaseSize = 16;  // pixels per side of a campaign picture
+
+struct RasterSpec {
+  struct Answer {
+    std::vector<long> ids;
+    std::optional<std::vector<int>> coverage;  // external subjects may omit it
+  };
+  static constexpr std::size_t case_size = 14 + 9 * kMaxTriangles;
+  static constexpr auto tags =
+      spec::tag_table(tags::pixel_gap, tags::double_cover, tags::z_fight, tags::wrong_visible_pixel, tags::non_finite);
+
+  std::string name() const { return "raster"; }
+  std::string summary() const {
+    return "which triangle wins each pixel centre: edge functions with the top-left rule, near-plane clipping, the depth test of an encoding and format";
+  }
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = kSection;
+    return m;
+  }
+  json example() const {
+    return {{"scene", {{"polygons", {{{-1, -1, -3}, {1, -1, -3}, {0, 1, -3}}, {{-1, 1, -4}, {1, 1, -4}, {0, -1, -4}}}}}},
+            {"eye", {0, 0, 0}},
+            {"target", {0, 0, -1}},
+            {"up", {0, 1, 0}},
+            {"fov", 90},
+            {"near", 1},
+            {"far", 100},
+            {"size", {4, 4}},
+            {"encoding", "hyperbolic"},
+            {"format", "unorm24"},
+            {"compute", "float32"}};
+  }
+
+  static RasterInput read(io::Args& req, const KernelSpec& kernel) {
+    RasterInput in;
+    in.scene = io::parse_scene(req, "scene", limits::raster_polygons);
+    for (std::size_t i = 0; i < in.scene.polygons.size(); ++i)
+      if (in.scene.polygons[i].size() != 3)
+        throw Error(ErrorCode::bad_argument, "scene: polygon " + std::to_string(i) + " has " + std::to_string(in.scene.polygons[i].size()) +
+                                                 " vertices; raster takes triangles (its answer names triangles)");
+    const auto eye = double_point(req.input("eye"), "eye"), target = double_point(req.input("target"), "target");
+    const auto up = double_point(req.param("up", json::array({0, 1, 0})), "up");
+    const double fov = io::parse_number(req.param("fov", 60), "fov").get_d();
+    const json& size = req.input("size");
+    if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer())
+      throw Error(ErrorCode::bad_argument, "size: expected [width, height], two positive integers");
+    const long long w = size[0].get<long long>(), h = size[1].get<long long>();
+    if (w < 1 || h < 1) throw Error(ErrorCode::bad_argument, "size: width and height must be at least 1");
+    if (w > limits::raster_side || h > limits::raster_side)
+      throw Error(ErrorCode::limit_exceeded, "size: at most " + std::to_string(limits::raster_side) + " pixels per side");
+    in.frame = raster_camera::frame(eye, target, up, fov, static_cast<int>(w), static_cast<int>(h));
+    in.setup = depth::read_setup(req, kernel);
+    return in;
+  }
+
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    const RasterInput in = read(req, kernel);
+    return with_kernel(kernel, [&](const auto& k) {
+      bool inexact = false;
+      const RasterResult r = with_compute(in.setup.compute, [&](const auto& c) { return run_raster(k, c, in, &inexact); });
+      json a = answer_json({r.ids, r.coverage});
+      if (inexact) a["inexact_input"] = true;
+      return a;
+    });
+  }
+
+  std::vector<std::string> families() const { return {"shared-edge-fan", "near-coplanar-pair", "distant-mesh"}; }
+
+  void generate(std::size_t family, Rng& rng, double* c) const {
+    std::fill(c, c + case_size, 0.0);
+    // The camera looks down -z from the origin; 90 degrees, so a sample's plane-at-1
+    // coordinate is (2i + 1 - 16) / 16 times tan(45 degrees) as double rounds it.
+    c[7] = 1;                  // up (0, 1, 0)
+    c[5] = -1;                 // target (0, 0, -1)
+    c[9] = 90, c[10] = 0.5;    // fov, near
+    c[11] = 1e4;               // far
+    c[12] = double(rng.uniform_int(0, 7));
+    const double tan45 = std::tan(std::numbers::pi / 4);
+    auto sample = [&](int i) { return double(2 * i + 1 - kCaseSize) / kCaseSize * tan45; };
+    double* t = c + 14;
+    auto put = [&](int tri, int v, double sx, double sy, double depth) {
+      double* p = t + 9 * tri + 3 * v;
+      p[0] = sx * depth, p[1] = sy * depth, p[2] = -depth;
+    };
+    // Every family covers the whole picture (its outer boundary lies outside the frame), so
+    // the exact coverage count is the same at every sample and a count that differs is a
+    // crack or a double cover, never a boundary moved by rounding.
+    if (family == 0) {
+      // A fan of eight triangles around a centre on a sample, each edge from the centre along
+      // a lattice direction (through further samples), on a tilted plane; the ring lies far
+      // outside the frame. The rounding of the coordinates puts the samples on the shared
+      // edges within an ulp of them: the edge functions decide near-ties.
+      const double depth = std::ldexp(1.0 + rng.uniform(0, 1), static_cast<int>(rng.uniform_int(0, 6)));
+      const double tilt_x = rng.uniform(-0.04, 0.04), tilt_y = rng.uniform(-0.04, 0.04);  // every vertex stays beyond the near plane
+      const int ci = static_cast<int>(rng.uniform_int(4, 11)), cj = static_cast<int>(rng.uniform_int(4, 11));
+      static constexpr int dirs[8][2] = {{1, 0}, {2, 1}, {1, 1}, {-1, 2}, {-1, 0}, {-1, -1}, {1, -2}, {2, -1}};
+      auto vertex = [&](int tri, int v, int di, int dj, int reach) {
+        const double sx = sample(ci) + (sample(ci + 1) - sample(ci)) * di * reach;
+        const double sy = sample(cj) + (sample(cj + 1) - sample(cj)) * dj * reach;
+        put(tri, v, sx, sy, depth * (1 + tilt_x * sx + tilt_y * sy));
+      };
+      for (int f = 0; f < 8; ++f) {
+        vertex(f, 0, 0, 0, 0);
+        vertex(f, 1, dirs[f][0], dirs[f][1], 40);
+        vertex(f, 2, dirs[(f + 1) % 8][0], dirs[(f + 1) % 8][1], 40);
+      }
+      c[13] = 8;
+      return;
+    }
+    if (family == 1) {
+      // Two triangles that each cover the frame, at nearly the same depth: the second one
+      // ~2^-k farther (k from 10 to 40) and tilted the other way, drawn first or second.
+      const double depth = std::ldexp(1.0 + rng.uniform(0, 1), static_cast<int>(rng.uniform_int(0, 12)));
+      const double gap = std::ldexp(1.0, -static_cast<int>(rng.uniform_int(10, 40)));
+      const double tilt = rng.uniform(-1e-3, 1e-3);
+      const double s[3][2] = {{-4, -4}, {4, -4}, {0, 5}};
+      const int near_first = static_cast<int>(rng.uniform_int(0, 1));
+      for (int v = 0; v < 3; ++v) {
+        put(1 - near_first, v, s[v][0], s[v][1], depth * (1 + tilt * s[v][0]));
+        put(near_first, v, -s[v][0], -s[v][1], depth * (1 + gap) * (1 - tilt * s[v][0]));
+      }
+      c[13] = 2;
+      return;
+    }
+    // A 2 x 2 grid of quads (8 triangles) spanning the frame, far away at a large offset from
+    // the axis, seen from an eye moved there: coordinates whose rounding moves shared edges.
+    const double depth = std::ldexp(1.0 + rng.uniform(0, 1), static_cast<int>(rng.uniform_int(8, 14)));
+    const double ox = std::ldexp(rng.uniform(1, 2), static_cast<int>(rng.uniform_int(10, 20)));
+    c[0] = ox, c[3] = ox;
+    // 3 x 3 corners, computed once (shared by their quads); the inner grid lines run along a
+    // sample column and a sample row, so the shared edges pass through samples.
+    const double xs[3] = {-1.5, sample(static_cast<int>(rng.uniform_int(3, 12))), 1.5};
+    const double ys[3] = {-1.5, sample(static_cast<int>(rng.uniform_int(3, 12))), 1.5};
+    std::array<std::array<double, 2>, 9> grid;
+    for (int gi = 0; gi < 3; ++gi)
+      for (int gj = 0; gj < 3; ++gj) grid[3 * gi + gj] = {xs[gi], ys[gj]};
+    int tri = 0;
+    for (int gi = 0; gi < 2; ++gi)
+      for (int gj = 0; gj < 2; ++gj) {
+        const auto& p00 = grid[3 * gi + gj];
+        const auto& p10 = grid[3 * (gi + 1) + gj];
+        const auto& p01 = grid[3 * gi + gj + 1];
+        const auto& p11 = grid[3 * (gi + 1) + gj + 1];
+        const std::array<std::array<double, 2>, 3> tris[2] = {{p00, p10, p11}, {p00, p11, p01}};
+        for (const auto& q : tris) {
+          for (int v = 0; v < 3; ++v) put(tri, v, q[v][0], q[v][1], depth);
+          ++tri;
+        }
+      }
+    for (int i = 0; i < 8; ++i)
+      for (int v = 0; v < 3; ++v) t[9 * i + 3 * v] += ox;  // the same sum for a shared corner: still shared
+    c[13] = 8;
+  }
+
+  json request(const double* c) const {
+    json polys = json::array();
+    const int n = std::clamp(std::isfinite(c[13]) ? static_cast<int>(std::clamp(c[13], 0.0, double(kMaxTriangles))) : 0, 0, int(kMaxTriangles));
+    const int encoding = std::isfinite(c[12]) ? static_cast<int>(std::clamp(c[12], 0.0, 7.0)) : 0;
+    for (int i = 0; i < n; ++i) polys.push_back(spec::hex_points(c + 14 + 9 * i, 3, 3));
+    json r = {{"scene", {{"polygons", polys}}},
+              {"eye", spec::hex_point(c, 3)},
+              {"target", spec::hex_point(c + 3, 3)},
+              {"up", spec::hex_point(c + 6, 3)},
+              {"fov", hexfloat(c[9])},
+              {"near", hexfloat(c[10])},
+              {"size", {kCaseSize, kCaseSize}},
+              {"encoding", std::string(depth_encoding_names[static_cast<std::size_t>(encoding)])},
+              {"format", "exact"}};
+    if (!is_infinite(static_cast<DepthEncoding>(encoding))) r["far"] = hexfloat(c[11]);
+    return r;
+  }
+
+  // A case that no generator made (libFuzzer's bytes, a shrunk case) is checked first:
+  // Error(bad_argument), which blames no kernel, for an index or count out of range.
+  static int index_in(double x, int count, const char* what) {
+    if (!(x >= 0 && x < count) || x != std::floor(x)) throw Error(ErrorCode::bad_argument, std::string(what) + ": not an index");
+    return static_cast<int>(x);
+  }
+  static int triangle_count(const double* c) { return 1 + index_in(c[13] - 1, static_cast<int>(kMaxTriangles), "triangle count"); }
+
+  static RasterInput case_input(const double* c) {
+    RasterInput in;
+    const int n = triangle_count(c);
+    const int encoding = index_in(c[12], static_cast<int>(depth_encoding_names.size()), "encoding");
+    for (int i = 0; i < n; ++i) {
+      std::vector<std::vector<mpq_class>> poly;
+      for (int v = 0; v < 3; ++v) {
+        const double* p = c + 14 + 9 * i + 3 * v;
+        poly.push_back({mpq_class(p[0]), mpq_class(p[1]), mpq_class(p[2])});
+      }
+      in.scene.polygons.push_back(std::move(poly));
+    }
+    in.frame = raster_camera::frame({c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}, c[9], kCaseSize, kCaseSize);
+    in.setup.encoding = static_cast<DepthEncoding>(encoding);
+    in.setup.format = DepthFormat::exact;
+    in.setup.near_ = mpq_class(c[10]);
+    in.setup.far_ = mpq_class(c[11]);
+    depth::validate(in.setup);
+    return in;
+  }
+
+  template <class K>
+  Answer run(const K& k, const double* c) const {
+    const RasterInput in = case_input(c);
+    const RasterResult r = with_compute(own_compute<K>(), [&](const auto& cc) { return run_raster(k, cc, in, nullptr); });
+    return {r.ids, r.coverage};
+  }
+
+  json answer_json(const Answer& a) const {
+    json j = {{"ids", a.ids}};
+    if (a.coverage) j["coverage"] = *a.coverage;
+    return j;
+  }
+  Answer parse_answer(const json& a) const {
+    Answer out;
+    const json& ids = spec::answer_member(a, "ids");
+    if (!ids.is_array()) throw Error(ErrorCode::bad_argument, "answer: \"ids\" must be an array");
+    for (const auto& v : ids) {
+      if (!v.is_number_integer()) throw Error(ErrorCode::bad_argument, "answer: \"ids\" holds integers");
+      out.ids.push_back(v.get<long>());
+    }
+    if (a.contains("coverage") && a["coverage"].is_array()) {
+      std::vector<int> cov;
+      for (const auto& v : a["coverage"]) cov.push_back(v.is_number_integer() ? v.get<int>() : 0);
+      if (cov.size() == out.ids.size()) out.coverage = std::move(cov);
+    }
+    return out;
+  }
+
+  // Per pixel: fewer covering pieces than exact is a pixel-gap, more a double-cover; a
+  // different winner is a wrong-visible-pixel, and also a z-fight when the coverage count
+  // was right and at least two pieces covered the sample (the depth test chose among them
+  // wrongly; with one piece, a different winner is a sample given to the neighbouring
+  // triangle: coverage, not depth). Without coverage counts (a subject that omits them) an
+  // empty pixel that the exact answer fills is a pixel-gap, and z-fight is not told apart.
+  std::uint32_t judge(const double*, const Answer& got, const Answer& exact) const {
+    if (got.ids.size() != exact.ids.size()) return tags.bit(tags::wrong_visible_pixel);
+    std::uint32_t m = 0;
+    for (std::size_t p = 0; p < exact.ids.size(); ++p) {
+      bool coverage_right = true;
+      if (got.coverage && exact.coverage) {
+        const int g = (*got.coverage)[p], e = (*exact.coverage)[p];
+        if (g < e) m |= tags.bit(tags::pixel_gap);
+        if (g > e) m |= tags.bit(tags::double_cover);
+        coverage_right = g == e;
+      } else if (got.ids[p] < 0 && exact.ids[p] >= 0) {
+        m |= tags.bit(tags::pixel_gap);
+        coverage_right = false;
+      }
+      if (got.ids[p] != exact.ids[p]) {
+        m |= tags.bit(tags::wrong_visible_pixel);
+        // A depth test chose: at least two pieces covered the sample, as many as exactly.
+        const bool depth_decided = got.coverage && exact.coverage && (*exact.coverage)[p] >= 2;
+        if (coverage_right && depth_decided && got.ids[p] >= 0 && exact.ids[p] >= 0) m |= tags.bit(tags::z_fight);
+      }
+    }
+    return m;
+  }
+};
+
+}  // namespace
+
+void add_raster_ops(std::vector<OpPtr>& ops) { ops.push_back(make_spec_op(RasterSpec{})); }
+
+}  // namespace sightline
