@@ -11,13 +11,15 @@
 //      on an edge belongs to the triangle when the edge is a top or a left edge, so two
 //      triangles that share an edge cover each sample on it exactly once.
 // Then, in the compute kernel C (the arithmetic a GPU's depth path uses):
-//   5. the depth at the sample from the triangle's plane: with n = (b - a) × (c - a) in camera
-//      space, 1 / D = n·(s_x, s_y, -1) / n·a (perspective-correct, no vertex division);
-//   6. the window depth v = window_depth(row, D) of the encoding (geom/depth/encoding.hpp);
+//   5. the window depth v of the encoding (geom/depth/encoding.hpp) at each vertex and its
+//      plane in screen space evaluated at the sample, as a GPU interpolates (1 / D instead
+//      for the encodings that are not affine in screen space; the camera-space plane for a
+//      triangle with a vertex behind the eye; see TriangleDepth);
+//   6. fragments beyond the far plane are discarded;
 //   7. the storage (the Storage policy: the value itself, or a depth format) and the depth
 //      test: `less` for increasing encodings, `greater` for decreasing ones; a fragment
 //      replaces the stored one only when strictly nearer (ties keep the earlier triangle, as
-//      GL_LESS / GL_GREATER do). Fragments beyond the far plane (D > far) are discarded.
+//      GL_LESS / GL_GREATER do).
 //
 // Precision: coverage is the sign of orient2d on constructed screen points, exact for the
 // points as stored (kernel contract); the sample positions and the projected vertices are
@@ -130,25 +132,85 @@ bool edge_covers(const K& k, const Point2<typename K::FT>& p, const Point2<typen
   return e == Sign::positive || (e == Sign::zero && top_left(k, p, q));
 }
 
-// The window depth of the triangle (camera-space vertices a, b, c, in C) at sample (sx, sy),
-// or nothing beyond the far plane. Throws Error(non_finite_result) when C's arithmetic
-// makes the plane edge-on at a sample the coverage kernel found inside.
+// The depth of one triangle across the picture, in C's arithmetic. As a GPU does it when
+// every vertex is in front of the eye: per-vertex values, then their plane in screen space
+// evaluated at the sample, q = q0 + dq/dx (sx - x0) + dq/dy (sy - y0), where q is the
+// window depth for the encodings that are affine in screen space (the hyperbolic ones:
+// v = -a + b / D) and 1 / D for the others (linear, linear-complementary, w), whose window
+// depth is then taken of D = 1 / q (perspective-correct interpolation). A triangle with a
+// vertex at or behind the eye (its pieces were clipped) takes the plane instead:
+// 1 / D = n·(sx, sy, -1) / n·a with n = (b - a) × (c - a). Exactly, every way gives the same
+// value; rounded, they round differently.
 template <Kernel C>
-std::optional<typename C::FT> sample_depth(const C& c, const DepthRow<typename C::FT>& row, const RasterDepth<typename C::FT>& range,
-                                           const Point3<typename C::FT>& a, const Point3<typename C::FT>& b,
-                                           const Point3<typename C::FT>& t, const typename C::FT& sx, const typename C::FT& sy) {
+struct TriangleDepth {
   using FT = typename C::FT;
-  const Vector3<FT> n = cross(b - a, t - a);
-  const FT num = dot(n, Vector3<FT>{sx, sy, FT(-c.one())});
-  const FT den = dot(n, Vector3<FT>{a.x, a.y, a.z});
-  if (c.sign(num) == Sign::zero || c.sign(den) == Sign::zero)
-    throw Error(ErrorCode::non_finite_result, "raster: the depth of a covered sample is not finite in the compute arithmetic (the plane is edge-on)");
-  const FT distance = den / num;
-  if (c.sign(distance) != Sign::positive)
-    throw Error(ErrorCode::non_finite_result, "raster: the depth of a covered sample is not positive in the compute arithmetic");
-  if (!is_infinite(range.encoding) && c.compare(distance, range.far_) == Sign::positive) return std::nullopt;
-  return window_depth(c, row, distance);
-}
+  const C& c;
+  const DepthRow<FT>& row;
+  const RasterDepth<FT>& range;
+  bool interpolated = false, affine = false;
+  FT x0, y0, q0, dqdx, dqdy;  // the screen-space plane (interpolated)
+  Vector3<FT> n;              // the camera-space plane (otherwise), through a
+  FT n_dot_a;
+
+  TriangleDepth(const C& kernel, const DepthRow<FT>& r, const RasterDepth<FT>& d, const Point3<FT>& a, const Point3<FT>& b,
+                const Point3<FT>& t)
+      : c(kernel), row(r), range(d) {
+    const DepthEncoding e = range.encoding;
+    affine = !(e == DepthEncoding::linear || e == DepthEncoding::linear_complementary || e == DepthEncoding::w);
+    interpolated = c.sign(a.z) == Sign::negative && c.sign(b.z) == Sign::negative && c.sign(t.z) == Sign::negative;
+    if (interpolated) {
+      const Point3<FT>* v[3] = {&a, &b, &t};
+      FT xs[3], ys[3], qs[3];
+      for (int i = 0; i < 3; ++i) {
+        const FT distance = -v[i]->z;
+        xs[i] = v[i]->x / distance, ys[i] = v[i]->y / distance;
+        qs[i] = affine ? window_depth(c, row, distance) : FT(c.one() / distance);
+      }
+      const FT ex1 = xs[1] - xs[0], ey1 = ys[1] - ys[0], ex2 = xs[2] - xs[0], ey2 = ys[2] - ys[0];
+      const FT eq1 = qs[1] - qs[0], eq2 = qs[2] - qs[0];
+      const FT area = ex1 * ey2 - ex2 * ey1;
+      if (c.sign(area) == Sign::zero) {
+        interpolated = false;  // edge-on in C's arithmetic: the plane decides
+      } else {
+        x0 = xs[0], y0 = ys[0], q0 = qs[0];
+        dqdx = FT(eq1 * ey2 - eq2 * ey1) / area;
+        dqdy = FT(eq2 * ex1 - eq1 * ex2) / area;
+      }
+    }
+    n = cross(b - a, t - a);
+    n_dot_a = dot(n, Vector3<FT>{a.x, a.y, a.z});
+  }
+
+  // The window depth at sample (sx, sy), or nothing beyond the far plane. Throws
+  // Error(non_finite_result) when C's arithmetic has no positive distance there.
+  std::optional<FT> at(const FT& sx, const FT& sy) const {
+    FT distance;
+    if (interpolated) {
+      const FT q = q0 + FT(dqdx * FT(sx - x0)) + FT(dqdy * FT(sy - y0));
+      if (affine) return beyond_far(q) ? std::nullopt : std::optional<FT>(q);
+      if (c.sign(q) != Sign::positive)
+        throw Error(ErrorCode::non_finite_result, "raster: the interpolated 1/D of a covered sample is not positive in the compute arithmetic");
+      distance = c.one() / q;
+    } else {
+      const FT num = dot(n, Vector3<FT>{sx, sy, FT(-c.one())});
+      if (c.sign(num) == Sign::zero || c.sign(n_dot_a) == Sign::zero)
+        throw Error(ErrorCode::non_finite_result, "raster: the depth of a covered sample is not finite in the compute arithmetic (the plane is edge-on)");
+      distance = n_dot_a / num;
+      if (c.sign(distance) != Sign::positive)
+        throw Error(ErrorCode::non_finite_result, "raster: the depth of a covered sample is not positive in the compute arithmetic");
+    }
+    if (!is_infinite(range.encoding) && c.compare(distance, range.far_) == Sign::positive) return std::nullopt;
+    const FT v = window_depth(c, row, distance);
+    return beyond_far(v) && range.encoding != DepthEncoding::w ? std::nullopt : std::optional<FT>(v);
+  }
+
+  // Beyond the depth range [0, 1] that the window value of a finite encoding spans from near
+  // to far (the depth clip a GPU applies); the infinite encodings and w have no far bound.
+  bool beyond_far(const FT& v) const {
+    if (is_infinite(range.encoding) || range.encoding == DepthEncoding::w) return false;
+    return is_decreasing(range.encoding) ? c.sign(v) == Sign::negative : c.compare(v, c.one()) == Sign::positive;
+  }
+};
 
 }  // namespace detail
 
@@ -191,8 +253,8 @@ RasterResult raster(const K& k, const C& c, const Scene<typename K::FT>& scene, 
       const FT depth = -v.point.z;
       screen.push_back({FT(v.point.x / depth), FT(v.point.y / depth)});
     }
-    const Point3<CT> a = detail::camera_point(camera_c, poly_c[0]), b = detail::camera_point(camera_c, poly_c[1]),
-                     t = detail::camera_point(camera_c, poly_c[2]);
+    const detail::TriangleDepth<C> depth_of(c, row, range, detail::camera_point(camera_c, poly_c[0]), detail::camera_point(camera_c, poly_c[1]),
+                                            detail::camera_point(camera_c, poly_c[2]));
     for (std::size_t f = 1; f + 1 < screen.size(); ++f) {
       Point2<FT> p0 = screen[0], p1 = screen[f], p2 = screen[f + 1];
       const Sign o = k.orient2d(p0, p1, p2);
@@ -220,7 +282,7 @@ RasterResult raster(const K& k, const C& c, const Scene<typename K::FT>& scene, 
           if (!detail::edge_covers(k, p0, p1, s) || !detail::edge_covers(k, p1, p2, s) || !detail::edge_covers(k, p2, p0, s)) continue;
           const std::size_t pixel = j * static_cast<std::size_t>(w) + i;
           ++out.coverage[pixel];
-          const auto v = detail::sample_depth(c, row, range, a, b, t, xs_c[i], ys_c[j]);
+          const auto v = depth_of.at(xs_c[i], ys_c[j]);
           if (!v) continue;
           Stored stored = storage.store(*v);
           auto& held = buffer[pixel];

@@ -10,3 +10,12 @@ sightline_add_test(bsp_ops_test SOURCES ops/bsp_ops_test.cpp LIBS sightline_engi
 sightline_add_test(visibility_oracle_test SOURCES visibility_oracle_test.cpp)
 sightline_add_test(depth_ops_test SOURCES ops/depth_ops_test.cpp LIBS sightline_engine)
 sightline_add_test(raster_ops_test SOURCES ops/raster_ops_test.cpp LIBS sightline_engine)
+
+# The raster model against a real depth buffer: Mesa's software rasterizer through OSMesa
+# (Debian libosmesa6-dev, which .ci/install-deps.sh installs, so CI always runs it).
+pkg_check_modules(SL_OSMESA IMPORTED_TARGET osmesa)
+if(SL_OSMESA_FOUND)
+  sightline_add_test(raster_mesa_test SOURCES ops/raster_mesa_test.cpp LIBS sightline_engine PkgConfig::SL_OSMESA)
+else()
+  message(STATUS "OSMesa not found (Debian libosmesa6-dev): the raster op's comparison with Mesa is not built")
+endif()
