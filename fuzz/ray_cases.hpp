@@ -310,6 +310,8 @@ struct SpawnOutcome {
   bool occluder_hit = false;  // the spawned ray hit the occluder
   mpq_class offset = 0;       // |bumped origin - hit point|, max norm, exact
   mpq_class scale = 0;        // the hit point's largest coordinate magnitude
+  Point3<mpq_class> point{0, 0, 0};   // the primary hit point, exact
+  Point3<mpq_class> origin{0, 0, 0};  // the spawned ray's (bumped) origin, exact
 };
 
 inline bool spawn_case_ok(const double* c) {
@@ -357,6 +359,8 @@ SpawnOutcome run_spawn(const K& k, const double* c, BumpPolicy policy, double ep
   const mpq_class dx = abs(k.to_rational(start.x) - k.to_rational(h.point.x)), dy = abs(k.to_rational(start.y) - k.to_rational(h.point.y)),
                   dz = abs(k.to_rational(start.z) - k.to_rational(h.point.z));
   out.offset = std::max({dx, dy, dz});
+  out.point = {k.to_rational(h.point.x), k.to_rational(h.point.y), k.to_rational(h.point.z)};
+  out.origin = {k.to_rational(start.x), k.to_rational(start.y), k.to_rational(start.z)};
   out.scale = std::max({abs(k.to_rational(h.point.x)), abs(k.to_rational(h.point.y)), abs(k.to_rational(h.point.z))});
   return out;
 }

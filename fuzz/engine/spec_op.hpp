@@ -12,6 +12,7 @@
 //   static constexpr std::size_t case_size;
 //   void generate(std::size_t family, Rng&, double* out) const;
 //   nlohmann::json request(const double* c) const;   // the eval request, without "op"
+//       // (or naming another op whose eval replays the case: bump's are error-bound spawns)
 //   nlohmann::json example() const;                  // a documented request, without "op"
 //   nlohmann::json eval(io::Args&, const KernelSpec&) const;  // spec::evaluate dispatches
 //   using Answer = ...;                               // what run() returns: eval's answer
@@ -20,7 +21,14 @@
 //   Answer parse_answer(const nlohmann::json&) const; // and back (external subjects)
 //   std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const;
 // and optionally:
-//   std::uint32_t error_mask(const Error&) const;     // default: the non-finite tag
+//   std::uint32_t error_mask(const Error&) const;     // default: the non-finite tag; the
+//                                                     // spec may choose by e.code()
+//   Answer reference(const double* c) const;          // the exact answer, computed by the
+//       // spec itself (a brute-force scan, a count by exact predicates on a stabler line)
+//       // instead of run() under the reference kernel; throws Error where no answer is
+//       // judged (a malformed replayed case, a case the reference cannot decide)
+//   std::uint32_t exact_guarantee(const double* c) const;  // the tags that exact kernels
+//       // must never show on c (libFuzzer aborts); default: every tag
 //   std::optional<std::string> invariant_violation(const double* c) const;  // libFuzzer
 //   std::string picture(const double* c, const std::optional<Answer>& got,
 //                       const std::optional<Answer>& exact, const std::string& kernel,
@@ -32,6 +40,7 @@
 #pragma once
 
 #include <array>
+#include <concepts>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -144,6 +153,12 @@ inline ErrorCode error_code_named(std::string_view name) {
   return ErrorCode::internal;
 }
 
+// Whether an answer says its subject had none: {"error": CODE}, a string (an answer's own
+// "error" member, first_hit's error bound, is not a code).
+inline bool is_error_answer(const nlohmann::json& answer) {
+  return answer.is_object() && answer.contains("error") && answer["error"].is_string();
+}
+
 // A required member of an answer, for parse_answer (Error(bad_argument) when absent).
 inline const nlohmann::json& answer_member(const nlohmann::json& answer, std::string_view key) {
   if (!answer.is_object() || !answer.contains(key))
@@ -160,6 +175,10 @@ class SpecOp final : public Op {
  public:
   using Answer = typename Spec::Answer;
   static constexpr auto& kTags = Spec::tags;
+  // Whether the spec computes its exact answers itself (Spec::reference(c)).
+  static constexpr bool kOwnReference = requires(const Spec& s, const double* c) {
+    { s.reference(c) } -> std::convertible_to<Answer>;
+  };
 
   explicit SpecOp(Spec spec = {}) : spec_(std::move(spec)), meta_(spec_.metadata()) {}
 
@@ -186,7 +205,7 @@ class SpecOp final : public Op {
   void generate(std::size_t family, Rng& rng, double* out) const override { spec_.generate(family, rng, out); }
   nlohmann::json case_request(const double* c) const override {
     nlohmann::json r = spec_.request(c);
-    r["op"] = spec_.name();
+    if (!r.contains("op")) r["op"] = spec_.name();
     return r;
   }
 
@@ -198,18 +217,15 @@ class SpecOp final : public Op {
   }
 
   std::uint32_t judge_answer(const double* c, const nlohmann::json& answer, const nlohmann::json& exact) const override {
-    if (exact.is_object() && exact.contains("error")) return 0;  // the case is invalid input
-    if (answer.is_object() && answer.contains("error")) {
-      const auto& e = answer["error"];
-      return error_mask(Error(spec::error_code_named(e.is_string() ? e.get<std::string>() : std::string()), "answer"));
-    }
+    if (spec::is_error_answer(exact)) return 0;  // the case is invalid input
+    if (spec::is_error_answer(answer)) return error_mask(Error(spec::error_code_named(answer["error"].get<std::string>()), "answer"));
     return spec_.judge(c, spec_.parse_answer(answer), spec_.parse_answer(exact));
   }
 
   nlohmann::json reference_answer(const double* c) const override {
     const KernelSpec ref = reference(KernelSpec{KernelFamily::exact, 0});
     try {
-      return spec_.answer_json(run(ref, c));
+      return spec_.answer_json(reference_run(ref, c));
     } catch (const Error& e) {
       return {{"error", std::string(to_string(e.code()))}};
     }
@@ -217,7 +233,7 @@ class SpecOp final : public Op {
 
   std::string picture(const double* c, const KernelSpec& kernel, int w, int h) const override {
     if constexpr (requires { spec_.picture(c, std::optional<Answer>{}, std::optional<Answer>{}, std::string{}, w, h); }) {
-      const auto exact = spec::attempt([&] { return run(reference(kernel), c); });
+      const auto exact = spec::attempt([&] { return reference_run(reference(kernel), c); });
       const auto got = spec::attempt([&] { return run(kernel, c); });
       return spec_.picture(c, got, exact, kernel.name(), w, h);
     } else {
@@ -229,11 +245,15 @@ class SpecOp final : public Op {
   // libFuzzer: the spec's own invariant first (an independent reference, where it has
   // one), then the kernels whose answers must equal the reference's (filtered and
   // cgal-epick for predicates; exact and cgal-epeck for constructions, unless the op is a
-  // heuristic), then the inexact kernels, counted.
+  // heuristic) on the tags the spec guarantees for the case, then the inexact kernels,
+  // counted. A kernel that is its own reference is skipped: comparing it with itself
+  // could never fail.
   int check_invariants(const double* c) const override {
     if constexpr (requires { spec_.invariant_violation(c); }) {
       if (const auto v = spec_.invariant_violation(c)) abort_on(c, "the exact kernel", *v);
     }
+    std::uint32_t guaranteed = ~0u;
+    if constexpr (requires { spec_.exact_guarantee(c); }) guaranteed = spec_.exact_guarantee(c);
     std::vector<KernelFamily> must, counted{KernelFamily::float_, KernelFamily::double_};
     if (meta_.answers_are_predicates) must = {KernelFamily::filtered, KernelFamily::cgal_epick};
     else {
@@ -241,9 +261,12 @@ class SpecOp final : public Op {
       counted.push_back(KernelFamily::filtered);
     }
     for (const auto k : must) {
+      const KernelSpec kernel{k, 0};
+      if (!kOwnReference && reference(kernel) == kernel) continue;
       std::uint32_t mask = 0;
-      differential(KernelSpec{k, 0}, c, 1, &mask);
-      if (mask != 0) abort_on(c, KernelSpec{k, 0}.name(), "disagrees with " + reference(KernelSpec{k, 0}).name());
+      differential(kernel, c, 1, &mask);
+      if ((mask & guaranteed) != 0)
+        abort_on(c, kernel.name(), "disagrees with " + (kOwnReference ? std::string("the op's reference") : reference(kernel).name()));
     }
     int disagreements = 0;
     for (const auto k : counted) {
@@ -260,6 +283,15 @@ class SpecOp final : public Op {
   Answer run(const KernelSpec& kernel, const double* c) const {
     return with_kernel(kernel, [&](const auto& k) { return spec_.run(k, c); });
   }
+  // The exact answer: the spec's own reference, or run() under the reference kernel.
+  Answer reference_run(const KernelSpec& ref, const double* c) const {
+    if constexpr (kOwnReference) {
+      (void)ref;
+      return spec_.reference(c);
+    } else {
+      return run(ref, c);
+    }
+  }
 
   std::uint32_t error_mask(const Error& e) const {
     if constexpr (requires { spec_.error_mask(e); }) return spec_.error_mask(e);
@@ -269,7 +301,7 @@ class SpecOp final : public Op {
   // The reference's answer, or nullopt when it rejects the case (invalid input, which no
   // kernel is blamed for: a shrunk case may no longer be valid).
   std::optional<Answer> exact_answer(const KernelSpec& ref, const double* c) const {
-    if (meta_.cost == Cost::predicate) return spec::attempt([&] { return run(ref, c); });
+    if (meta_.cost == Cost::predicate) return spec::attempt([&] { return reference_run(ref, c); });
     // A campaign runs every kernel on the same chunk of cases, and the exact answer costs
     // more than most kernels': computed once per thread, op instance, reference and case.
     thread_local std::unordered_map<std::string, std::optional<Answer>> cache;
@@ -282,7 +314,7 @@ class SpecOp final : public Op {
     std::memcpy(p, c, Spec::case_size * sizeof(double));
     if (const auto it = cache.find(key); it != cache.end()) return it->second;
     if (cache.size() >= 8192) cache.clear();
-    auto r = spec::attempt([&] { return run(ref, c); });
+    auto r = spec::attempt([&] { return reference_run(ref, c); });
     cache.emplace(std::move(key), r);
     return r;
   }

@@ -1,9 +1,13 @@
-// Ray casting and bumping as differential-oracle ops. Every op answers eval requests with
-// any kernel and method; the differential ops compare with the exact kernel (not filtered:
-// hit points, t and bumped origins are constructions, which filtered rounds).
+// Ray casting and bumping as differential-oracle ops, each a spec (fuzz/engine/spec_op.hpp).
+// Every op answers eval requests with any kernel and method; the judges compare with an
+// exact answer (not filtered's: hit points, t and bumped origins are constructions, which
+// filtered rounds): the exact kernel's for ray_triangle, and for the others a reference the
+// spec computes itself (a brute-force scan of the mesh by the exact method, crossings
+// counted with exact predicates, the spawn policy in exact arithmetic).
 #include <sightline/fuzz/ops/ray_ops.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -12,8 +16,7 @@
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/limits.hpp>
 #include <sightline/fuzz/engine/scene_io.hpp>
-#include <sightline/fuzz/engine/svg.hpp>
-#include <sightline/fuzz/engine/with_kernel.hpp>
+#include <sightline/fuzz/engine/spec_op.hpp>
 #include <sightline/fuzz/generators.hpp>
 #include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/fuzz/ray_cases.hpp>
@@ -27,13 +30,57 @@ using nlohmann::json;
 namespace sightline {
 namespace {
 
-const std::string kSection = "Rays and visibility";
+using spec::hex_point;
+using spec::hex_points;
 
-json hex_point(const double* c) { return json::array({hexfloat(c[0]), hexfloat(c[1]), hexfloat(c[2])}); }
+const char* const kSection = "Rays and visibility";
 
 template <class K>
 json point_json(const K& k, const Point3<typename K::FT>& p) {
   return json::array({io::coordinate(k.to_rational(p.x)), io::coordinate(k.to_rational(p.y)), io::coordinate(k.to_rational(p.z))});
+}
+json point_json(const Point3<mpq_class>& p) { return json::array({io::coordinate(p.x), io::coordinate(p.y), io::coordinate(p.z)}); }
+template <class K>
+Point3<mpq_class> rational_point(const K& k, const Point3<typename K::FT>& p) {
+  return {k.to_rational(p.x), k.to_rational(p.y), k.to_rational(p.z)};
+}
+
+// How an answer holds a kernel's constructions (t, hit points): eval writes them and has no
+// answer when one is not finite (non_finite_result); the campaigns' judges decide on the
+// hit and the primitive, so there a construction that overflowed is only left out.
+enum class Constructions { strict, when_finite };
+template <class K>
+std::optional<mpq_class> rational(const K& k, const typename K::FT& x, Constructions how) {
+  if (how == Constructions::strict) return k.to_rational(x);
+  return spec::attempt([&] { return k.to_rational(x); });
+}
+template <class K>
+std::optional<Point3<mpq_class>> rational_point(const K& k, const Point3<typename K::FT>& p, Constructions how) {
+  if (how == Constructions::strict) return rational_point(k, p);
+  return spec::attempt([&] { return rational_point(k, p); });
+}
+
+// Members of answers (parse_answer): Error(bad_argument) when absent or of the wrong type.
+bool answer_bool(const json& answer, std::string_view key) {
+  const json& v = spec::answer_member(answer, key);
+  if (!v.is_boolean()) throw Error(ErrorCode::bad_argument, "answer: \"" + std::string(key) + "\" must be true or false");
+  return v.get<bool>();
+}
+std::size_t answer_count(const json& answer, std::string_view key) {
+  const json& v = spec::answer_member(answer, key);
+  if (!v.is_number_unsigned()) throw Error(ErrorCode::bad_argument, "answer: \"" + std::string(key) + "\" must be a count");
+  return v.get<std::size_t>();
+}
+Point3<mpq_class> answer_point(const json& answer, std::string_view key) {
+  const auto c = io::parse_coordinates(spec::answer_member(answer, key), 3, "answer." + std::string(key));
+  return {c[0], c[1], c[2]};
+}
+
+spec::Metadata ray_metadata(bool exact_in_every_kernel) {
+  spec::Metadata m;
+  m.section = kSection;
+  m.exact_in_every_kernel = exact_in_every_kernel;
+  return m;
 }
 
 RayMethod method_of(io::Args& req) {
@@ -79,76 +126,26 @@ Ray3<typename K::FT> ray_of(const RayInput& r, io::Converter<K>& conv) {
   return {conv.point3(r.origin), conv.vector3(r.direction), {}};
 }
 
-// Runs f(k) for the kernel and returns its answer with "inexact_input" when conversions rounded.
-template <class F>
-json with_converter(const KernelSpec& kernel, F&& f) {
-  return with_kernel(kernel, [&](const auto& k) {
-    io::Converter<std::decay_t<decltype(k)>> conv{k};
-    json answer = f(conv);
-    if (conv.inexact) answer["inexact_input"] = true;
-    return answer;
-  });
-}
-
-// --- Op base: the shared plumbing --------------------------------------------------------
-
-class RayOp : public Op {
- public:
-  std::string section() const override { return kSection; }
-  // What libFuzzer asserts: the exact kernel never shows the tags in exact_guarantee().
-  int check_invariants(const double* c) const override {
-    std::uint32_t mask = 0;
-    differential(KernelSpec{KernelFamily::exact, 0}, c, 1, &mask);
-    if ((mask & exact_guarantee(c)) != 0) {
-      std::fprintf(stderr, "sightline invariant violated: %s under exact on %s\n", name().c_str(), case_request(c).dump().c_str());
-      std::abort();
-    }
-    return inexact_disagreements(c);
-  }
-
- protected:
-  virtual std::uint32_t exact_guarantee(const double*) const { return 0; }
-  // How many of float and double disagree with the reference on the case (counted, not asserted).
-  int inexact_disagreements(const double* c) const {
-    int disagreements = 0;
-    for (const auto k : {KernelFamily::float_, KernelFamily::double_}) {
-      std::uint32_t mask = 0;
-      differential(KernelSpec{k, 0}, c, 1, &mask);
-      disagreements += mask != 0;
-    }
-    return disagreements;
-  }
-};
-
 // --- ray_triangle --------------------------------------------------------------------------
 
 // Case: origin (3), direction (3), triangle (9), method (0, 1, 2).
-class RayTriangleOp final : public RayOp {
- public:
-  std::string name() const override { return "ray_triangle"; }
-  std::string summary() const override { return "does the ray (t > 0) hit the triangle, and at which t (moller-trumbore, watertight or exact)"; }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
-    const RayInput ri = ray_input(req);
-    const auto pts = io::parse_points(req.input("triangle"), 3, 3, "triangle");
-    const RayMethod method = method_of(req);
-    return with_converter(kernel, [&](auto& conv) {
-      const auto& k = conv.k;
-      using FT = typename std::decay_t<decltype(k)>::FT;
-      const auto ray = ray_of(ri, conv);
-      const Triangle3<FT> tri{conv.point3(pts[0]), conv.point3(pts[1]), conv.point3(pts[2])};
-      const auto h = ray_triangle(k, ray, tri, {method});
-      json a = {{"hit", h.hit}, {"t", nullptr}};
-      if (h.hit) a["t"] = io::coordinate(k.to_rational(h.t));
-      return a;
-    });
-  }
-  json example_request() const override {
-    return {{"method", "watertight"}, {"origin", {0.25, 0.25, 1}}, {"direction", {0, 0, -1}}, {"triangle", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}};
-  }
-  std::size_t case_size() const override { return 16; }
-  std::vector<std::string> families() const override { return {"random", "through-vertex", "through-edge"}; }
-  std::vector<std::string> tags() const override { return {std::string(tags::wrong_first_hit.id)}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+RayMethod ray_triangle_method(const double* c) {
+  return c[15] == 0 ? RayMethod::moller_trumbore : (c[15] == 1 ? RayMethod::watertight : RayMethod::exact);
+}
+
+struct RayTriangleSpec {
+  struct Answer {
+    bool hit = false;
+    std::optional<mpq_class> t;  // of a hit, when finite
+  };
+  static constexpr std::size_t case_size = 16;
+  static constexpr auto tags = spec::tag_table(tags::wrong_first_hit);
+
+  std::string name() const { return "ray_triangle"; }
+  std::string summary() const { return "does the ray (t > 0) hit the triangle, and at which t (moller-trumbore, watertight or exact)"; }
+  spec::Metadata metadata() const { return ray_metadata(false); }
+  std::vector<std::string> families() const { return {"random", "through-vertex", "through-edge"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     if (family == 0) {
       gen::uniform_coordinates(rng, c, 15);
     } else {
@@ -158,54 +155,63 @@ class RayTriangleOp final : public RayOp {
     }
     c[15] = static_cast<double>(rng.uniform_int(0, 2));
   }
-  static RayMethod case_method(const double* c) {
-    return c[15] == 0 ? RayMethod::moller_trumbore : (c[15] == 1 ? RayMethod::watertight : RayMethod::exact);
+  json request(const double* c) const {
+    return {{"method", std::string(to_string(ray_triangle_method(c)))},
+            {"origin", hex_point(c, 3)},
+            {"direction", hex_point(c + 3, 3)},
+            {"triangle", hex_points(c + 6, 3, 3)}};
   }
-  template <class K>
-  static int run(const K& k, const double* c) {  // -1 no answer, 0 miss, 1 hit
+  json example() const {
+    return {{"method", "watertight"}, {"origin", {0.25, 0.25, 1}}, {"direction", {0, 0, -1}}, {"triangle", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}};
+  }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    const RayInput ri = ray_input(req);
+    const auto pts = io::parse_points(req.input("triangle"), 3, 3, "triangle");
+    const RayMethod method = method_of(req);
+    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+      using FT = typename std::decay_t<decltype(k)>::FT;
+      const auto ray = ray_of(ri, conv);
+      const Triangle3<FT> tri{conv.point3(pts[0]), conv.point3(pts[1]), conv.point3(pts[2])};
+      return answer_json(answer_of(k, ray_triangle(k, ray, tri, {method}), Constructions::strict));
+    });
+  }
+  template <Kernel K>
+  Answer run(const K& k, const double* c) const {
     using FT = typename K::FT;
     auto pt = [&](const double* p) { return Point3<FT>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
     const Ray3<FT> ray{pt(c), Vector3<FT>{k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}};
-    return ray_triangle(k, ray, Triangle3<FT>{pt(c + 6), pt(c + 9), pt(c + 12)}, {case_method(c)}).hit ? 1 : 0;
+    return answer_of(k, ray_triangle(k, ray, Triangle3<FT>{pt(c + 6), pt(c + 9), pt(c + 12)}, {ray_triangle_method(c)}),
+                     Constructions::when_finite);
   }
-  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    with_kernel(kernel, [&](const auto& k) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const double* c = cases + i * 16;
-        int want;
-        try {
-          want = run(ExactKernel{}, c);
-        } catch (const Error&) {
-          masks[i] = 0;  // no exact answer (a zero direction): nothing to compare
-          continue;
-        }
-        try {
-          masks[i] = run(k, c) != want ? 1u : 0u;
-        } catch (const Error&) {
-          masks[i] = 1u;
-        }
-      }
-    });
+  template <class K, class Hit>
+  static Answer answer_of(const K& k, const Hit& h, Constructions how) {
+    Answer a;
+    a.hit = h.hit;
+    if (h.hit) a.t = rational(k, h.t, how);
+    return a;
   }
-  json case_request(const double* c) const override {
-    return {{"op", name()}, {"method", std::string(to_string(case_method(c)))}, {"origin", hex_point(c)}, {"direction", hex_point(c + 3)},
-            {"triangle", json::array({hex_point(c + 6), hex_point(c + 9), hex_point(c + 12)})}};
+  json answer_json(const Answer& a) const {
+    json j = {{"hit", a.hit}, {"t", nullptr}};
+    if (a.t) j["t"] = io::coordinate(*a.t);
+    return j;
   }
-  // libFuzzer: the exact kernel against the independent Cramer's-rule reference (comparing
-  // the exact kernel with itself, as differential() would, could never fail).
-  int check_invariants(const double* c) const override {
-    if (const auto v = ray_triangle_reference_violation(c)) {
-      std::fprintf(stderr, "sightline invariant violated: %s under exact on %s: %s\n", name().c_str(), case_request(c).dump().c_str(),
-                   v->c_str());
-      std::abort();
-    }
-    return inexact_disagreements(c);
+  Answer parse_answer(const json& j) const {
+    Answer a;
+    a.hit = answer_bool(j, "hit");
+    if (a.hit && j.contains("t") && !j["t"].is_null()) a.t = io::parse_number(j["t"], "answer.t");
+    return a;
   }
+  // Hit against miss (the t of a hit is a construction, measured by first_hit).
+  std::uint32_t judge(const double*, const Answer& got, const Answer& exact) const {
+    return got.hit != exact.hit ? tags.bit(tags::wrong_first_hit) : 0;
+  }
+  // No answer: the ray got nowhere.
+  std::uint32_t error_mask(const Error&) const { return tags.bit(tags::wrong_first_hit); }
+  // libFuzzer: the exact kernel against the independent Cramer's-rule reference.
+  std::optional<std::string> invariant_violation(const double* c) const { return ray_triangle_reference_violation(c); }
 };
 
 // --- closed-mesh leak cases (first_hit, visible, depth_complexity, quantitative_invisibility, leak_*) ---
-
-enum : std::uint32_t { kLeak = 1u, kDouble = 2u };
 
 // The leak-case scene as an eval request scene (the mesh's polygons, hex floats).
 json leak_scene_json(const double* c) {
@@ -214,7 +220,7 @@ json leak_scene_json(const double* c) {
   json polys = json::array();
   for (const auto& f : m.faces) {
     json poly = json::array();
-    for (std::size_t i : f) poly.push_back(hex_point(m.points[i].data()));
+    for (std::size_t i : f) poly.push_back(hex_point(m.points[i].data(), 3));
     polys.push_back(poly);
   }
   return {{"polygons", polys}};
@@ -231,6 +237,11 @@ Point3<double> leak_far_end(const double* c) {
   const double t = std::ldexp(1.0, e + 1);
   return {c[2] + t * c[5], c[3] + t * c[6], c[4] + t * c[7]};
 }
+json leak_far_end_json(const double* c) {
+  const auto q = leak_far_end(c);
+  const double qq[3] = {q.x, q.y, q.z};
+  return hex_point(qq, 3);
+}
 
 // Whether the segment (o, leak_far_end) stays on the case's line to within 2^(s-22) over
 // the mesh: between o and q it is at most |fl(q) - q| <= 2^-53 |q| away, so the stability
@@ -241,74 +252,44 @@ bool leak_far_end_close(const double* c) {
   return std::isfinite(m) && m * 0x1p-52 <= std::ldexp(1.0, raycases::leak_mesh_id(c).second - 22);
 }
 
-const std::vector<std::string> kLeakFamilies = {"random", "through-vertex", "through-edge"};
-
-// Ops whose differential runs on leak cases (raycases::leak_case_size doubles).
-class LeakCaseOp : public RayOp {
- public:
-  std::size_t case_size() const override { return raycases::leak_case_size; }
-  std::vector<std::string> families() const override { return kLeakFamilies; }
-  void generate(std::size_t family, Rng& rng, double* c) const override { raycases::generate_leak(rng, static_cast<int>(family), c); }
-  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    with_kernel(kernel, [&](const auto& k) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const double* c = cases + i * raycases::leak_case_size;
-        masks[i] = 0;
-        if (!raycases::leak_case_valid(c)) continue;  // a malformed replayed case: no answer to compare
-        try {
-          masks[i] = compare(k, c);
-        } catch (const Error&) {
-          masks[i] = kLeak;  // no answer: counted as a leak (the ray got nowhere)
-        }
-      }
-    });
-  }
-  json mesh_request(const double* c) const {
-    return {{"op", name()}, {"scene", leak_scene_json(c)}, {"origin", hex_point(c + 2)}, {"direction", hex_point(c + 5)}};
-  }
-
- protected:
-  virtual std::uint32_t compare_double(const DoubleKernel& k, const double* c) const = 0;
-  // One dispatch per kernel type (templates cannot be virtual): run<K> calls compare(k, c),
-  // which calls the compare_* override for K.
-  template <class K>
-  std::uint32_t compare(const K& k, const double* c) const;
-  virtual std::uint32_t compare_float(const FloatKernel&, const double*) const = 0;
-  virtual std::uint32_t compare_filtered(const FilteredKernel&, const double*) const = 0;
-  virtual std::uint32_t compare_exact(const ExactKernel&, const double*) const = 0;
-  virtual std::uint32_t compare_mpfr(const MpfrKernel&, const double*) const = 0;
-  virtual std::uint32_t compare_epick(const CgalEpickKernel&, const double*) const = 0;
-  virtual std::uint32_t compare_epeck(const CgalEpeckKernel&, const double*) const = 0;
-};
-
-template <class K>
-std::uint32_t LeakCaseOp::compare(const K& k, const double* c) const {
-  if constexpr (std::is_same_v<K, FloatKernel>) return compare_float(k, c);
-  else if constexpr (std::is_same_v<K, DoubleKernel>) return compare_double(k, c);
-  else if constexpr (std::is_same_v<K, FilteredKernel>) return compare_filtered(k, c);
-  else if constexpr (std::is_same_v<K, ExactKernel>) return compare_exact(k, c);
-  else if constexpr (std::is_same_v<K, MpfrKernel>) return compare_mpfr(k, c);
-  else if constexpr (std::is_same_v<K, CgalEpickKernel>) return compare_epick(k, c);
-  else return compare_epeck(k, c);
+// A replayed case that is no leak case (an unknown mesh, a zero direction) has no
+// reference answer: nothing is judged on it.
+void require_leak_case(const double* c) {
+  if (!raycases::leak_case_valid(c)) throw Error(ErrorCode::bad_argument, "not a leak case (a known mesh, a finite nonzero direction)");
 }
 
-// CRTP: Derived::mask(k, c) gives the outcome mask; this fills in the compare_* overrides.
-template <class Derived>
-class LeakCaseOpT : public LeakCaseOp {
- protected:
-  std::uint32_t compare_float(const FloatKernel& k, const double* c) const override { return self().mask(k, c); }
-  std::uint32_t compare_double(const DoubleKernel& k, const double* c) const override { return self().mask(k, c); }
-  std::uint32_t compare_filtered(const FilteredKernel& k, const double* c) const override { return self().mask(k, c); }
-  std::uint32_t compare_exact(const ExactKernel& k, const double* c) const override { return self().mask(k, c); }
-  std::uint32_t compare_mpfr(const MpfrKernel& k, const double* c) const override { return self().mask(k, c); }
-  std::uint32_t compare_epick(const CgalEpickKernel& k, const double* c) const override { return self().mask(k, c); }
-  std::uint32_t compare_epeck(const CgalEpeckKernel& k, const double* c) const override { return self().mask(k, c); }
+template <class K>
+Ray3<typename K::FT> leak_ray(const K& k, const double* c) {
+  return {{k.number(c[2]), k.number(c[3]), k.number(c[4])}, {k.number(c[5]), k.number(c[6]), k.number(c[7])}, {}};
+}
+template <class K>
+Point3<typename K::FT> leak_point(const K& k, const Point3<double>& p) {
+  return {k.number(p.x), k.number(p.y), k.number(p.z)};
+}
 
- private:
-  const Derived& self() const { return static_cast<const Derived&>(*this); }
+// What the ops on leak cases share: the layout (raycases::leak_case_size doubles), the
+// families and the generator, and the case's mesh as an eval scene.
+struct LeakCaseSpec {
+  static constexpr std::size_t case_size = raycases::leak_case_size;
+  std::vector<std::string> families() const { return {"random", "through-vertex", "through-edge"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const { raycases::generate_leak(rng, static_cast<int>(family), c); }
+  static json mesh_request(const double* c) { return {{"scene", leak_scene_json(c)}, {"origin", hex_point(c + 2, 3)}, {"direction", hex_point(c + 5, 3)}}; }
 };
 
-std::uint32_t count_mask(std::size_t got, std::size_t want) { return got < want ? kLeak : (got > want ? kDouble : 0u); }
+// The ops that count crossings: fewer than the reference's count is a leak, more a double hit.
+struct CountSpec : LeakCaseSpec {
+  using Answer = std::size_t;
+  static constexpr auto tags = spec::tag_table(tags::edge_leak, tags::double_hit);
+  json answer_json(std::size_t count) const { return {{"count", count}}; }
+  std::size_t parse_answer(const json& j) const { return answer_count(j, "count"); }
+  std::uint32_t judge(const double*, std::size_t got, std::size_t exact) const {
+    return got < exact ? tags.bit(tags::edge_leak) : (got > exact ? tags.bit(tags::double_hit) : 0u);
+  }
+  std::uint32_t error_mask(const Error&) const { return tags.bit(tags::edge_leak); }  // no answer: the ray got nowhere
+  // Exact kernels count right on stable cases (raycases::leak_case_stable); on the others
+  // no count is right for every line the kernels may see.
+  static std::uint32_t stable_guarantee(bool stable) { return stable ? tags.bit(tags::edge_leak) | tags.bit(tags::double_hit) : 0u; }
+};
 
 // depth_complexity's answer; the leak_<method> ops fix the method (then "method" is not one
 // of their keys, and the params echo the fixed one).
@@ -323,127 +304,176 @@ json depth_complexity_answer(io::Args& req, const KernelSpec& kernel, std::optio
   } else {
     method = method_of(req);
   }
-  return with_converter(kernel, [&](auto& conv) {
+  return spec::evaluate(kernel, [&](const auto&, auto& conv) {
     const auto scene = scene_of(in, method, conv);
     return json{{"count", scene.depth_complexity(ray_of(ri, conv), backfaces)}};
   });
 }
 
 // leak_<method>: crossings of a closed mesh by a ray through a shared vertex or edge.
-class LeakOp final : public LeakCaseOpT<LeakOp> {
- public:
-  explicit LeakOp(RayMethod m) : method_(m) {}
-  std::string name() const override {
-    std::string n = "leak_" + std::string(to_string(method_));
+struct LeakSpec : CountSpec {
+  RayMethod method = RayMethod::watertight;
+
+  LeakSpec() = default;
+  explicit LeakSpec(RayMethod m) : method(m) {}
+  std::string name() const {
+    std::string n = "leak_" + std::string(to_string(method));
     std::replace(n.begin(), n.end(), '-', '_');
     return n;
   }
-  std::string summary() const override {
-    return "crossings of a closed mesh (1e-8..1e8) by rays exactly through shared edges and vertices, " + std::string(to_string(method_)) +
+  std::string summary() const {
+    return "crossings of a closed mesh (1e-8..1e8) by rays exactly through shared edges and vertices, " + std::string(to_string(method)) +
            " test; fewer is a leak, more a double hit";
-  }
-  std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
-    return depth_complexity_answer(req, kernel, method_);
-  }
-  json example_request() const override {
-    json r = mesh_request(example_case().data());
-    r.erase("op");
-    return r;
-  }
-  json case_request(const double* c) const override { return mesh_request(c); }
-  template <class K>
-  std::uint32_t mask(const K& k, const double* c) const {
-    return count_mask(raycases::leak_crossings(k, c, method_), raycases::leak_reference(c, method_));
-  }
-  std::uint32_t exact_guarantee(const double* c) const override {
-    return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u;
   }
   // watertight and exact decide with exact predicates in every kernel (det2_sign,
   // orient3d_exact); Möller–Trumbore does not.
-  bool exact_in_every_kernel() const override { return method_ != RayMethod::moller_trumbore; }
-
- private:
-  static std::array<double, raycases::leak_case_size> example_case() {
+  spec::Metadata metadata() const { return ray_metadata(method != RayMethod::moller_trumbore); }
+  json request(const double* c) const { return mesh_request(c); }
+  json example() const {
     // A ray through a corner of the box mesh (kind 3, scale 2^0), shared by three quads.
     std::array<double, raycases::leak_case_size> c{};
     c[0] = 3, c[1] = 0;
     const double x[3] = {-1, -0.5, -0.75};
     c[5] = 2, c[6] = 1, c[7] = 1;
     for (int i = 0; i < 3; ++i) c[2 + i] = x[i] - 2 * c[5 + i];
-    return c;
+    return mesh_request(c.data());
   }
-  RayMethod method_;
+  json eval(io::Args& req, const KernelSpec& kernel) const { return depth_complexity_answer(req, kernel, method); }
+  template <Kernel K>
+  std::size_t run(const K& k, const double* c) const { return raycases::leak_crossings(k, c, method); }
+  std::size_t reference(const double* c) const {
+    require_leak_case(c);
+    return raycases::leak_reference(c, method);
+  }
+  std::uint32_t exact_guarantee(const double* c) const { return stable_guarantee(raycases::leak_case_stable(c)); }
 };
 
 // --- first_hit -------------------------------------------------------------------------------
 
-class FirstHitOp final : public LeakCaseOpT<FirstHitOp> {
- public:
-  std::string name() const override { return "first_hit"; }
+// Where the plane of the case mesh's polygon `primitive` meets the case's exact line
+// o + t d; nullopt for no such polygon or a line parallel to its plane.
+std::optional<mpq_class> polygon_plane_t(const double* c, std::size_t primitive) {
+  const auto [kind, s] = raycases::leak_mesh_id(c);
+  const auto& m = raycases::leak_mesh(kind, s);
+  if (primitive >= m.faces.size()) return std::nullopt;
+  const auto& f = m.faces[primitive];
+  const ExactKernel e;
+  const auto q = [&](std::size_t i) { return Point3<mpq_class>{m.points[f[i]][0], m.points[f[i]][1], m.points[f[i]][2]}; };
+  const Point3<mpq_class> o{c[2], c[3], c[4]};
+  const Vector3<mpq_class> d{c[5], c[6], c[7]};
+  // The polygon is planar (a scene's polygons are checked): the first fan triangle with a
+  // normal spans its plane.
+  for (std::size_t i = 1; i + 1 < f.size(); ++i) {
+    const auto a = q(0);
+    const auto n = cross(q(i) - a, q(i + 1) - a);
+    if (e.sign(n.x) == Sign::zero && e.sign(n.y) == Sign::zero && e.sign(n.z) == Sign::zero) continue;
+    const mpq_class dn = dot(d, n);
+    if (e.sign(dn) == Sign::zero) return std::nullopt;
+    return mpq_class(dot(a - o, n) / dn);
+  }
+  return std::nullopt;
+}
+
+struct FirstHitSpec : LeakCaseSpec {
+  struct Answer {
+    bool hit = false;  // the rest when hit
+    std::size_t primitive = 0;
+    std::optional<mpq_class> t;  // the constructions, when finite
+    std::optional<Point3<mpq_class>> point;
+    std::optional<Point3<mpq_class>> error;  // inexact kernels' error bound on the point
+  };
+  static constexpr auto tags = spec::tag_table(tags::wrong_first_hit);
+
+  std::string name() const { return "first_hit"; }
+  std::string summary() const { return "the nearest hit of a ray in a scene: primitive, t, point (and its error bound in inexact kernels)"; }
   // Not exact in every kernel (rounded depths can swap two surfaces closer than their error
   // bound), but its families, rays through shared features of closed meshes, have no such
   // pair: watertight decides them exactly, and 0 of 30,000 fail in float (docs/rays.md).
-  bool float_fails_on_its_families() const override { return false; }
-  std::string summary() const override { return "the nearest hit of a ray in a scene: primitive, t, point (and its error bound in inexact kernels)"; }
-  std::vector<std::string> tags() const override { return {std::string(tags::wrong_first_hit.id)}; }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
-    const io::SceneInput in = scene_input(req);
-    const RayInput ri = ray_input(req);
-    const RayMethod method = method_of(req);
-    return with_converter(kernel, [&](auto& conv) {
-      const auto& k = conv.k;
-      using K = std::decay_t<decltype(k)>;
-      const RayScene<K> scene = scene_of(in, method, conv);
-      const auto h = scene.first_hit(ray_of(ri, conv));
-      json a = {{"hit", h.hit}, {"primitive", nullptr}, {"t", nullptr}, {"point", nullptr}};
-      if (h.hit) {
-        a["primitive"] = h.primitive;
-        a["t"] = io::coordinate(k.to_rational(h.t));
-        a["point"] = point_json(k, h.point);
-        if constexpr (!K::exact_constructions) a["error"] = point_json(k, Point3<typename K::FT>{h.error.x, h.error.y, h.error.z});
-      }
-      return a;
-    });
+  spec::Metadata metadata() const {
+    spec::Metadata m = ray_metadata(false);
+    m.float_fails_on_its_families = false;
+    return m;
   }
-  json example_request() const override {
+  json request(const double* c) const { return mesh_request(c); }
+  json example() const {
     return {{"scene", {{"triangles", {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}}}}},
             {"origin", {0.25, 0.25, 2}},
             {"direction", {0, 0, -1}}};
   }
-  json case_request(const double* c) const override { return mesh_request(c); }
-  // Wrong when hit and miss differ, or when the chosen triangle's plane meets the exact line
-  // at another t than the exact first hit (triangles around a shared vertex or edge meet it
-  // at the same t, so any of them is right there). The kernel's answer comes from its BVH;
-  // the reference is a brute-force scan of every triangle by the exact method, so the op
-  // also checks the BVH's box filter (a box skipped wrongly is a wrong first hit).
-  template <class K>
-  std::uint32_t mask(const K& k, const double* c) const {
-    const auto h = raycases::leak_scene(k, c, RayMethod::watertight).first_hit(ray(k, c));
-    return raycases::with_reference_kernel(c, [&](const auto& rk, const double* rc) {
-      const auto& ref_scene = raycases::leak_scene(rk, rc, RayMethod::exact, Traversal::scan);
-      const auto r = ref_scene.first_hit(ray(rk, rc));
-      if (h.hit != r.hit) return 1u;
-      if (!h.hit) return 0u;
-      const auto& tris = ref_scene.triangles();
-      return exact_t(tris[h.triangle], c) == exact_t(tris[r.triangle], c) ? 0u : 1u;
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    const io::SceneInput in = scene_input(req);
+    const RayInput ri = ray_input(req);
+    const RayMethod method = method_of(req);
+    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+      return answer_json(answer_of(k, scene_of(in, method, conv).first_hit(ray_of(ri, conv)), Constructions::strict));
     });
   }
-  template <class FT>
-  static mpq_class exact_t(const Triangle3<FT>& t, const double* c) {
-    const ExactKernel e;
-    const auto q = [](const Point3<FT>& p) { return Point3<mpq_class>{mpq_class(p.x), mpq_class(p.y), mpq_class(p.z)}; };
-    const Point3<mpq_class> a = q(t.a), b = q(t.b), cc = q(t.c), o{c[2], c[3], c[4]};
-    const Vector3<mpq_class> d{c[5], c[6], c[7]};
-    const auto n = cross(b - a, cc - a);
-    const mpq_class dn = dot(d, n);
-    if (e.sign(dn) == Sign::zero) return -1;
-    return mpq_class(dot(a - o, n) / dn);
-  }
   template <class K>
-  static Ray3<typename K::FT> ray(const K& k, const double* c) {
-    return {{k.number(c[2]), k.number(c[3]), k.number(c[4])}, {k.number(c[5]), k.number(c[6]), k.number(c[7])}, {}};
+  static Answer answer_of(const K& k, const FirstHit<typename K::FT>& h, Constructions how) {
+    Answer a;
+    a.hit = h.hit;
+    if (!h.hit) return a;
+    a.primitive = h.primitive;
+    a.t = rational(k, h.t, how);
+    a.point = rational_point(k, h.point, how);
+    if constexpr (!K::exact_constructions) a.error = rational_point(k, Point3<typename K::FT>{h.error.x, h.error.y, h.error.z}, how);
+    return a;
   }
+  // The kernel's answer comes from its BVH (so the op also checks the BVH's box filter: a
+  // box skipped wrongly is a wrong first hit).
+  template <Kernel K>
+  Answer run(const K& k, const double* c) const {
+    return answer_of(k, raycases::leak_scene(k, c, RayMethod::watertight).first_hit(leak_ray(k, c)), Constructions::when_finite);
+  }
+  // The reference: a brute-force scan of every triangle by the exact method, with t and the
+  // point on the case's own line (the reference kernel may run a stabler copy of it).
+  Answer reference(const double* c) const {
+    require_leak_case(c);
+    Answer a;
+    raycases::with_reference_kernel(c, [&](const auto& rk, const double* rc) {
+      const auto r = raycases::leak_scene(rk, rc, RayMethod::exact, Traversal::scan).first_hit(leak_ray(rk, rc));
+      a.hit = r.hit;
+      a.primitive = r.primitive;
+      return 0;
+    });
+    if (!a.hit) return Answer{};
+    const auto t = polygon_plane_t(c, a.primitive);
+    if (!t) throw Error(ErrorCode::degenerate, "first_hit: the reference hit a polygon in the line's own plane");
+    a.t = *t;
+    a.point = Point3<mpq_class>{mpq_class(c[2] + *t * c[5]), mpq_class(c[3] + *t * c[6]), mpq_class(c[4] + *t * c[7])};
+    return a;
+  }
+  json answer_json(const Answer& a) const {
+    json j = {{"hit", a.hit}, {"primitive", nullptr}, {"t", nullptr}, {"point", nullptr}};
+    if (!a.hit) return j;
+    j["primitive"] = a.primitive;
+    if (a.t) j["t"] = io::coordinate(*a.t);
+    if (a.point) j["point"] = point_json(*a.point);
+    if (a.error) j["error"] = point_json(*a.error);
+    return j;
+  }
+  Answer parse_answer(const json& j) const {
+    Answer a;
+    a.hit = answer_bool(j, "hit");
+    if (!a.hit) return a;
+    a.primitive = answer_count(j, "primitive");
+    if (const json& t = spec::answer_member(j, "t"); !t.is_null()) a.t = io::parse_number(t, "answer.t");
+    if (const json& p = spec::answer_member(j, "point"); !p.is_null()) a.point = answer_point(j, "point");
+    return a;
+  }
+  // Wrong when hit and miss differ, or when the chosen polygon's plane meets the exact line
+  // at another t than the exact first hit (polygons around a shared vertex or edge meet it
+  // at the same t, so any of them is right there).
+  std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const {
+    if (got.hit != exact.hit) return tags.bit(tags::wrong_first_hit);
+    if (!got.hit) return 0;
+    const auto t = polygon_plane_t(c, got.primitive);
+    return t && t == exact.t ? 0u : tags.bit(tags::wrong_first_hit);
+  }
+  std::uint32_t error_mask(const Error&) const { return tags.bit(tags::wrong_first_hit); }
+  // The exact kernels' watertight tie-breaks are not judged against the scan's (no
+  // guarantee: measured only).
+  std::uint32_t exact_guarantee(const double*) const { return 0; }
 };
 
 // --- visible ---------------------------------------------------------------------------------
@@ -472,13 +502,23 @@ std::optional<std::vector<mpq_class>> optional_vector(io::Args& a, std::string_v
   return io::parse_coordinates(*v, 3, a.name(key));
 }
 
-class VisibleOp final : public LeakCaseOpT<VisibleOp> {
- public:
-  bool exact_in_every_kernel() const override { return true; }  // watertight in every kernel
-  std::string name() const override { return "visible"; }
-  std::string summary() const override { return "V(p, q): no scene point on the open segment between the bumped ends; tested on segments through closed meshes"; }
-  std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id)}; }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+struct VisibleSpec : LeakCaseSpec {
+  using Answer = bool;
+  static constexpr auto tags = spec::tag_table(tags::edge_leak);
+
+  std::string name() const { return "visible"; }
+  std::string summary() const { return "V(p, q): no scene point on the open segment between the bumped ends; tested on segments through closed meshes"; }
+  spec::Metadata metadata() const { return ray_metadata(true); }  // watertight in every kernel
+  json request(const double* c) const {
+    return {{"scene", leak_scene_json(c)}, {"p", hex_point(c + 2, 3)}, {"q", leak_far_end_json(c)}, {"bump", {{"policy", "none"}}}};
+  }
+  json example() const {
+    return {{"scene", {{"triangles", {{{-1, -1, 1}, {1, -1, 1}, {0, 1, 1}}}}}},
+            {"p", {0, 0, 0}},
+            {"q", {0, 0, 2}},
+            {"bump", {{"policy", "none"}}}};
+  }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     // V(p, q) is decided by closed segment-triangle tests (RayScene::visible): no ray
     // method applies, and "method" is not a key of this op.
     const io::SceneInput in = scene_input(req);
@@ -499,34 +539,27 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
       req.consume("bump");
       req.echo("bump", {{"policy", "none"}});
     }
-    return with_converter(kernel, [&](auto& conv) {
-      using K = std::decay_t<decltype(conv.k)>;
-      using FT = typename K::FT;
-      const RayScene<K> scene = scene_of(in, RayMethod::exact, conv);
+    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+      using FT = typename std::decay_t<decltype(k)>::FT;
+      const auto scene = scene_of(in, RayMethod::exact, conv);
       SegmentEnd<FT> pe, qe;
       if (normal_p) pe.normal = conv.vector3(*normal_p);
       if (normal_q) qe.normal = conv.vector3(*normal_q);
       if (error_p) pe.error = conv.vector3(*error_p);
       if (error_q) qe.error = conv.vector3(*error_q);
-      return json{{"visible", scene.visible(conv.point3(pc), conv.point3(qc), policy, conv(eps), pe, qe)}};
+      return answer_json(scene.visible(conv.point3(pc), conv.point3(qc), policy, conv(eps), pe, qe));
     });
   }
-  json example_request() const override {
-    return {{"scene", {{"triangles", {{{-1, -1, 1}, {1, -1, 1}, {0, 1, 1}}}}}},
-            {"p", {0, 0, 0}},
-            {"q", {0, 0, 2}},
-            {"bump", {{"policy", "none"}}}};
-  }
-  json case_request(const double* c) const override {
-    const auto q = leak_far_end(c);
-    const double qq[3] = {q.x, q.y, q.z};
-    return {{"op", name()}, {"scene", leak_scene_json(c)}, {"p", hex_point(c + 2)}, {"q", hex_point(qq)}, {"bump", {{"policy", "none"}}}};
+  template <Kernel K>
+  bool run(const K& k, const double* c) const {
+    const auto& s = raycases::leak_scene(k, c, RayMethod::watertight);
+    return s.visible(leak_point(k, {c[2], c[3], c[4]}), leak_point(k, leak_far_end(c)), BumpPolicy::none, k.zero());
   }
   // V by exact predicates on the case as given (closed triangles; see RayScene::visible).
-  static bool run_reference(const double* c) {
+  bool reference(const double* c) const {
+    require_leak_case(c);
     const FilteredKernel f;
-    const auto q = leak_far_end(c);
-    return raycases::leak_scene(f, c, RayMethod::exact).visible(Point3<double>{c[2], c[3], c[4]}, q, BumpPolicy::none, 0.0);
+    return raycases::leak_scene(f, c, RayMethod::exact).visible(Point3<double>{c[2], c[3], c[4]}, leak_far_end(c), BumpPolicy::none, 0.0);
   }
   // The same V through a BSP tree of the mesh's polygons under the exact kernel (what
   // bsp_visible answers): an independent algorithm for the same definition.
@@ -547,110 +580,89 @@ class VisibleOp final : public LeakCaseOpT<VisibleOp> {
     const auto q = leak_far_end(c);
     return it->second.visible({c[2], c[3], c[4]}, {q.x, q.y, q.z});
   }
-  // libFuzzer: besides the generic invariants, visible and bsp_visible agree under exact.
-  int check_invariants(const double* c) const override {
-    if (raycases::leak_case_valid(c) && run_reference(c) != bsp_reference(c)) {
-      std::fprintf(stderr, "sightline invariant violated: visible != bsp_visible under exact on %s\n", case_request(c).dump().c_str());
-      std::abort();
-    }
-    return RayOp::check_invariants(c);
+  json answer_json(bool visible) const { return {{"visible", visible}}; }
+  bool parse_answer(const json& j) const { return answer_bool(j, "visible"); }
+  // A segment seen as clear that the exact V blocks leaked through the mesh.
+  std::uint32_t judge(const double*, bool got, bool exact) const { return got && !exact ? tags.bit(tags::edge_leak) : 0u; }
+  std::uint32_t error_mask(const Error&) const { return tags.bit(tags::edge_leak); }
+  std::uint32_t exact_guarantee(const double* c) const {
+    return raycases::leak_case_stable(c) && leak_far_end_close(c) ? tags.bit(tags::edge_leak) : 0u;
   }
-  template <class K>
-  static bool run(const K& k, const double* c) {
-    const auto q = leak_far_end(c);
-    const auto& s = raycases::leak_scene(k, c, RayMethod::watertight);
-    return s.visible({k.number(c[2]), k.number(c[3]), k.number(c[4])}, {k.number(q.x), k.number(q.y), k.number(q.z)}, BumpPolicy::none,
-                     k.zero());
-  }
-  template <class K>
-  std::uint32_t mask(const K& k, const double* c) const {
-    return run(k, c) && !run_reference(c) ? 1u : 0u;
-  }
-  std::uint32_t exact_guarantee(const double* c) const override {
-    return raycases::leak_case_stable(c) && leak_far_end_close(c) ? 1u : 0u;
+  // libFuzzer: visible and bsp_visible agree under exact.
+  std::optional<std::string> invariant_violation(const double* c) const {
+    if (raycases::leak_case_valid(c) && reference(c) != bsp_reference(c)) return std::string("disagrees with bsp_visible (V through a BSP tree)");
+    return std::nullopt;
   }
 };
 
 // --- depth_complexity, quantitative_invisibility ----------------------------------------------
 
-class DepthComplexityOp final : public LeakCaseOpT<DepthComplexityOp> {
- public:
-  bool exact_in_every_kernel() const override { return true; }  // watertight in every kernel
-  std::string name() const override { return "depth_complexity"; }
-  std::string summary() const override { return "how many triangles a ray crosses (backfaces counted or ignored); front faces of rays through closed meshes"; }
-  std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
-    return depth_complexity_answer(req, kernel, std::nullopt);
+struct DepthComplexitySpec : CountSpec {
+  std::string name() const { return "depth_complexity"; }
+  std::string summary() const { return "how many triangles a ray crosses (backfaces counted or ignored); front faces of rays through closed meshes"; }
+  spec::Metadata metadata() const { return ray_metadata(true); }  // watertight in every kernel
+  json request(const double* c) const {
+    json r = mesh_request(c);
+    r["backfaces"] = "ignore";
+    return r;
   }
-  json example_request() const override {
+  json example() const {
     return {{"scene", {{"triangles", {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {0, 1, 1}, {1, 0, 1}}}}}},
             {"origin", {0.25, 0.25, 2}},
             {"direction", {0, 0, -1}},
             {"backfaces", "ignore"}};
   }
-  json case_request(const double* c) const override {
-    json r = mesh_request(c);
-    r["backfaces"] = "ignore";
-    return r;
-  }
+  json eval(io::Args& req, const KernelSpec& kernel) const { return depth_complexity_answer(req, kernel, std::nullopt); }
   template <class K>
-  static std::size_t run(const K& k, const double* c, RayMethod m) {
-    const auto& s = raycases::leak_scene(k, c, m);
-    return s.depth_complexity(FirstHitOp::ray(k, c), Backfaces::ignore);
+  static std::size_t count(const K& k, const double* c, RayMethod m) {
+    return raycases::leak_scene(k, c, m).depth_complexity(leak_ray(k, c), Backfaces::ignore);
   }
-  template <class K>
-  std::uint32_t mask(const K& k, const double* c) const {
-    return count_mask(run(k, c, RayMethod::watertight),
-                      raycases::with_reference_kernel(c, [&](const auto& rk, const double* rc) { return run(rk, rc, RayMethod::exact); }));
+  template <Kernel K>
+  std::size_t run(const K& k, const double* c) const { return count(k, c, RayMethod::watertight); }
+  std::size_t reference(const double* c) const {
+    require_leak_case(c);
+    return raycases::with_reference_kernel(c, [&](const auto& rk, const double* rc) { return count(rk, rc, RayMethod::exact); });
   }
-  std::uint32_t exact_guarantee(const double* c) const override { return raycases::leak_case_stable(c) ? (kLeak | kDouble) : 0u; }
+  std::uint32_t exact_guarantee(const double* c) const { return stable_guarantee(raycases::leak_case_stable(c)); }
 };
 
-class QuantitativeInvisibilityOp final : public LeakCaseOpT<QuantitativeInvisibilityOp> {
- public:
-  bool exact_in_every_kernel() const override { return true; }  // watertight in every kernel
-  std::string name() const override { return "quantitative_invisibility"; }
-  std::string summary() const override { return "the number of surface crossings strictly between a and b, on segments through closed meshes"; }
-  std::vector<std::string> tags() const override { return {std::string(tags::edge_leak.id), std::string(tags::double_hit.id)}; }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+struct QuantitativeInvisibilitySpec : CountSpec {
+  std::string name() const { return "quantitative_invisibility"; }
+  std::string summary() const { return "the number of surface crossings strictly between a and b, on segments through closed meshes"; }
+  spec::Metadata metadata() const { return ray_metadata(true); }  // watertight in every kernel
+  json request(const double* c) const { return {{"scene", leak_scene_json(c)}, {"a", hex_point(c + 2, 3)}, {"b", leak_far_end_json(c)}}; }
+  json example() const {
+    return {{"scene", {{"triangles", {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}}}}},
+            {"a", {0.25, 0.25, 2}},
+            {"b", {0.25, 0.25, -1}}};
+  }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const io::SceneInput in = scene_input(req);
     const auto ac = io::parse_coordinates(req.input("a"), 3, "a");
     const auto bc = io::parse_coordinates(req.input("b"), 3, "b");
     const Backfaces backfaces = backfaces_of(req);
     const RayMethod method = method_of(req);
-    return with_converter(kernel, [&](auto& conv) {
+    return spec::evaluate(kernel, [&](const auto&, auto& conv) {
       const auto scene = scene_of(in, method, conv);
-      return json{{"count", scene.quantitative_invisibility(conv.point3(ac), conv.point3(bc), backfaces)}};
+      return answer_json(scene.quantitative_invisibility(conv.point3(ac), conv.point3(bc), backfaces));
     });
   }
-  json example_request() const override {
-    return {{"scene", {{"triangles", {{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}}}}},
-            {"a", {0.25, 0.25, 2}},
-            {"b", {0.25, 0.25, -1}}};
-  }
-  json case_request(const double* c) const override {
-    const auto q = leak_far_end(c);
-    const double qq[3] = {q.x, q.y, q.z};
-    return {{"op", name()}, {"scene", leak_scene_json(c)}, {"a", hex_point(c + 2)}, {"b", hex_point(qq)}};
-  }
   template <class K>
-  static std::size_t run(const K& k, const double* c, RayMethod m) {
-    const auto q = leak_far_end(c);
-    const auto& s = raycases::leak_scene(k, c, m);
-    return s.quantitative_invisibility({k.number(c[2]), k.number(c[3]), k.number(c[4])}, {k.number(q.x), k.number(q.y), k.number(q.z)});
+  static std::size_t count(const K& k, const double* c, RayMethod m) {
+    return raycases::leak_scene(k, c, m).quantitative_invisibility(leak_point(k, {c[2], c[3], c[4]}), leak_point(k, leak_far_end(c)));
   }
-  template <class K>
-  std::uint32_t mask(const K& k, const double* c) const {
-    return count_mask(run(k, c, RayMethod::watertight), run(FilteredKernel{}, c, RayMethod::exact));
+  template <Kernel K>
+  std::size_t run(const K& k, const double* c) const { return count(k, c, RayMethod::watertight); }
+  std::size_t reference(const double* c) const {
+    require_leak_case(c);
+    return count(FilteredKernel{}, c, RayMethod::exact);
   }
-  std::uint32_t exact_guarantee(const double* c) const override {
-    return raycases::leak_case_stable(c) && leak_far_end_close(c) ? (kLeak | kDouble) : 0u;
+  std::uint32_t exact_guarantee(const double* c) const {
+    return stable_guarantee(raycases::leak_case_stable(c) && leak_far_end_close(c));
   }
 };
 
 // --- spawned rays: bump and spawn_<policy> -------------------------------------------------------
-
-enum : std::uint32_t { kSelfHit = 1u, kSkipped = 2u };
 
 // The epsilon each spawn op uses for the policies that take one (typical scene values).
 double spawn_epsilon(BumpPolicy p) {
@@ -662,135 +674,136 @@ double spawn_epsilon(BumpPolicy p) {
   }
 }
 
-class SpawnCaseOp : public RayOp {
- public:
-  std::size_t case_size() const override { return raycases::spawn_case_size; }
-  std::vector<std::string> families() const override { return {"random", "multiscale", "far-from-origin"}; }
-  std::vector<std::string> tags() const override { return {std::string(tags::self_hit.id), std::string(tags::occluder_skipped.id)}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override { raycases::generate_spawn(rng, static_cast<int>(family), c); }
-  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    with_kernel(kernel, [&](const auto& k) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const double* c = cases + i * raycases::spawn_case_size;
-        masks[i] = 0;
-        if (!raycases::spawn_case_ok(c)) continue;
-        raycases::SpawnOutcome ref;
-        try {
-          ref = raycases::spawn_reference(c, policy_, spawn_epsilon(policy_));
-        } catch (const Error&) {
-          continue;  // no exact answer (a zero direction): nothing to compare
-        }
-        if (!ref.valid) continue;
-        try {
-          const auto got = raycases::run_spawn(k, c, policy_, spawn_epsilon(policy_));
-          if (!got.valid) continue;  // the kernel's primary ray missed: nothing was spawned
-          if (got.self_hit) masks[i] |= kSelfHit;
-          if (ref.occluder_hit && !got.occluder_hit) masks[i] |= kSkipped;
-        } catch (const Error&) {
-          masks[i] = kSelfHit;
-        }
-      }
-    });
-  }
-  std::uint32_t exact_guarantee(const double*) const override { return kSelfHit; }
+// spawn_<policy>: pbrt's Reintersect test for one policy, plus a parallel occluder. Eval
+// answers the primary hit, the bumped origin, and whether the spawned ray hits the triangle
+// and the occluder.
+struct SpawnSpec {
+  using Answer = raycases::SpawnOutcome;
+  static constexpr std::size_t case_size = raycases::spawn_case_size;
+  static constexpr auto tags = spec::tag_table(tags::self_hit, tags::occluder_skipped);
+  BumpPolicy policy = BumpPolicy::none;
 
- protected:
-  explicit SpawnCaseOp(BumpPolicy p) : policy_(p) {}
-  json spawn_request(const double* c) const {
-    const auto occ = raycases::spawn_occluder(c);
-    return {{"op", name()},
-            {"triangle", json::array({hex_point(c), hex_point(c + 3), hex_point(c + 6)})},
-            {"origin", hex_point(c + 9)},
-            {"direction", hex_point(c + 12)},
-            {"spawn_direction", hex_point(c + 15)},
-            {"occluder", json::array({hex_point(occ.data()), hex_point(occ.data() + 3), hex_point(occ.data() + 6)})}};
-  }
-  BumpPolicy policy_;
-};
-
-// spawn_<policy>: pbrt's Reintersect test for one policy, plus a parallel occluder.
-class SpawnOp final : public SpawnCaseOp {
- public:
-  explicit SpawnOp(BumpPolicy p) : SpawnCaseOp(p) {}
-  std::string name() const override {
-    std::string n = "spawn_" + std::string(to_string(policy_));
+  SpawnSpec() = default;
+  explicit SpawnSpec(BumpPolicy p) : policy(p) {}
+  std::string name() const {
+    std::string n = "spawn_" + std::string(to_string(policy));
     std::replace(n.begin(), n.end(), '-', '_');
     return n;
   }
-  std::string summary() const override {
-    std::string s = "rays spawned from hit points (coordinates 1e-8..1e8) with the " + std::string(to_string(policy_)) + " bump";
-    if (uses_epsilon(policy_)) s += " (epsilon " + json(spawn_epsilon(policy_)).dump() + ")";
+  std::string summary() const {
+    std::string s = "rays spawned from hit points (coordinates 1e-8..1e8) with the " + std::string(to_string(policy)) + " bump";
+    if (uses_epsilon(policy)) s += " (epsilon " + json(spawn_epsilon(policy)).dump() + ")";
     return s + ": do they hit their own triangle, or skip a parallel occluder a few ulps away";
   }
-  // Eval: the primary hit, the bumped origin, and whether the spawned ray hits the triangle
-  // and the occluder.
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  spec::Metadata metadata() const { return ray_metadata(false); }
+  std::vector<std::string> families() const { return {"random", "multiscale", "far-from-origin"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const { raycases::generate_spawn(rng, static_cast<int>(family), c); }
+  json request(const double* c) const {
+    const auto occ = raycases::spawn_occluder(c);
+    return {{"triangle", hex_points(c, 3, 3)},
+            {"origin", hex_point(c + 9, 3)},
+            {"direction", hex_point(c + 12, 3)},
+            {"spawn_direction", hex_point(c + 15, 3)},
+            {"occluder", hex_points(occ.data(), 3, 3)}};
+  }
+  json example() const {
+    const std::array<double, raycases::spawn_case_size> c = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.25, 0.25, 1, 0, 0, -1, 0.5, 0.25, 1, 4};
+    return request(c.data());
+  }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const auto tp = io::parse_points(req.input("triangle"), 3, 3, "triangle");
     const auto op = io::parse_points(req.input("occluder"), 3, 3, "occluder");
     const RayInput ri = ray_input(req);
     const auto wc = io::parse_coordinates(req.input("spawn_direction"), 3, "spawn_direction");
-    return with_converter(kernel, [&](auto& conv) {
-      const auto& k = conv.k;
+    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
       using K = std::decay_t<decltype(k)>;
       using FT = typename K::FT;
       const Triangle3<FT> tri{conv.point3(tp[0]), conv.point3(tp[1]), conv.point3(tp[2])};
       const Triangle3<FT> occ{conv.point3(op[0]), conv.point3(op[1]), conv.point3(op[2])};
       const RayScene<K> scene(k, std::vector<SceneTriangle<FT>>{{tri, 0}}, {RayMethod::watertight, Traversal::scan});
       const auto h = scene.first_hit(ray_of(ri, conv));
-      json a = {{"hit", h.hit}};
-      if (!h.hit) return a;
+      Answer a;
+      a.valid = h.hit;
+      if (!h.hit) return answer_json(a);
       const auto w = conv.vector3(wc);
-      const Point3<FT> o = bump_origin(k, SurfacePoint<FT>{h.point, h.normal, h.error}, w, BumpOptions<FT>{policy_, k.number(spawn_epsilon(policy_))});
+      const Point3<FT> o = bump_origin(k, SurfacePoint<FT>{h.point, h.normal, h.error}, w, BumpOptions<FT>{policy, k.number(spawn_epsilon(policy))});
       const Ray3<FT> spawned{o, w, {}};
-      a["point"] = point_json(k, h.point);
-      a["origin"] = point_json(k, o);
-      a["self_hit"] = ray_triangle(k, spawned, tri, {RayMethod::watertight}).hit;
-      a["occluder_hit"] = ray_triangle(k, spawned, occ, {RayMethod::watertight}).hit;
-      return a;
+      a.point = rational_point(k, h.point);
+      a.origin = rational_point(k, o);
+      a.self_hit = ray_triangle(k, spawned, tri, {RayMethod::watertight}).hit;
+      a.occluder_hit = ray_triangle(k, spawned, occ, {RayMethod::watertight}).hit;
+      return answer_json(a);
     });
   }
-  json example_request() const override {
-    json r = spawn_request(example_case().data());
-    r.erase("op");
+  template <Kernel K>
+  Answer run(const K& k, const double* c) const { return raycases::run_spawn(k, c, policy, spawn_epsilon(policy)); }
+  // The same policy in exact arithmetic; a case whose exact primary ray misses spawns no
+  // ray, and nothing is judged on it.
+  Answer reference(const double* c) const {
+    if (!raycases::spawn_case_ok(c)) throw Error(ErrorCode::bad_argument, "not a spawn case (finite coordinates, a gap exponent in [0, 60])");
+    Answer r = raycases::spawn_reference(c, policy, spawn_epsilon(policy));
+    if (!r.valid) throw Error(ErrorCode::degenerate, "the exact primary ray misses the triangle: no ray is spawned");
     return r;
   }
-  json case_request(const double* c) const override { return spawn_request(c); }
-
- private:
-  static std::array<double, raycases::spawn_case_size> example_case() {
-    return {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.25, 0.25, 1, 0, 0, -1, 0.5, 0.25, 1, 4};
+  json answer_json(const Answer& a) const {
+    json j = {{"hit", a.valid}};
+    if (!a.valid) return j;
+    j["point"] = point_json(a.point);
+    j["origin"] = point_json(a.origin);
+    j["self_hit"] = a.self_hit;
+    j["occluder_hit"] = a.occluder_hit;
+    return j;
   }
+  Answer parse_answer(const json& j) const {
+    Answer a;
+    a.valid = answer_bool(j, "hit");
+    if (!a.valid) return a;
+    a.self_hit = answer_bool(j, "self_hit");
+    a.occluder_hit = answer_bool(j, "occluder_hit");
+    a.point = answer_point(j, "point");
+    a.origin = answer_point(j, "origin");
+    return a;
+  }
+  // A kernel whose primary ray missed spawned nothing: nothing to judge.
+  std::uint32_t judge(const double*, const Answer& got, const Answer& exact) const {
+    if (!got.valid) return 0;
+    std::uint32_t m = 0;
+    if (got.self_hit) m |= tags.bit(tags::self_hit);
+    if (exact.occluder_hit && !got.occluder_hit) m |= tags.bit(tags::occluder_skipped);
+    return m;
+  }
+  std::uint32_t error_mask(const Error&) const { return tags.bit(tags::self_hit); }
+  // Exact kernels never self-hit; whether they skip the occluder is the policy's own doing.
+  std::uint32_t exact_guarantee(const double*) const { return tags.bit(tags::self_hit); }
 };
 
-// bump: the bumped origin of a point (eval); its differential is the error-bound spawn test.
-class BumpOp final : public SpawnCaseOp {
- public:
-  BumpOp() : SpawnCaseOp(BumpPolicy::error_bound) {}
-  std::string name() const override { return "bump"; }
-  std::string summary() const override { return "the origin of a ray leaving a surface point, offset by a bumping policy (differential: error-bound on spawned rays)"; }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
-    const BumpPolicy policy = policy_of(req);
+// bump: the bumped origin of a point (eval); its cases are the error-bound spawn test, and
+// they replay as spawn_error_bound requests (whose answers bump's judge reads).
+struct BumpSpec : SpawnSpec {
+  BumpSpec() : SpawnSpec(BumpPolicy::error_bound) {}
+  std::string name() const { return "bump"; }
+  std::string summary() const { return "the origin of a ray leaving a surface point, offset by a bumping policy (differential: error-bound on spawned rays)"; }
+  json request(const double* c) const {
+    json r = SpawnSpec::request(c);
+    r["op"] = SpawnSpec::name();
+    return r;
+  }
+  json example() const { return {{"policy", "normal"}, {"point", {1, 2, 3}}, {"normal", {0, 0, 2}}, {"epsilon", 0.125}}; }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    const BumpPolicy p = policy_of(req);
     const auto pc = io::parse_coordinates(req.input("point"), 3, "point");
     const auto nc = io::parse_coordinates(req.input("normal"), 3, "normal");
     const auto wc = optional_vector(req, "direction"), ec = optional_vector(req, "error");
-    const mpq_class eps = epsilon_of(req, policy);
-    return with_converter(kernel, [&](auto& conv) {
-      const auto& k = conv.k;
+    const mpq_class eps = epsilon_of(req, p);
+    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
       using FT = typename std::decay_t<decltype(k)>::FT;
-      const auto p = conv.point3(pc);
+      const auto pt = conv.point3(pc);
       const auto n = conv.vector3(nc);
       const auto w = wc ? conv.vector3(*wc) : n;
       const Vector3<FT> zero{k.zero(), k.zero(), k.zero()};
       const auto err = ec ? conv.vector3(*ec) : zero;
-      return json{{"point", point_json(k, bump_origin(k, SurfacePoint<FT>{p, n, err}, w, BumpOptions<FT>{policy, conv(eps)}))}};
+      return json{{"point", point_json(k, bump_origin(k, SurfacePoint<FT>{pt, n, err}, w, BumpOptions<FT>{p, conv(eps)}))}};
     });
-  }
-  json example_request() const override { return {{"policy", "normal"}, {"point", {1, 2, 3}}, {"normal", {0, 0, 2}}, {"epsilon", 0.125}}; }
-  json case_request(const double* c) const override {
-    // The error-bound spawn of the case, as the spawn_error_bound op replays it.
-    json r = spawn_request(c);
-    r["op"] = "spawn_error_bound";
-    return r;
   }
 };
 
@@ -834,7 +847,7 @@ std::optional<std::string> ray_triangle_reference_violation(const double* c) {
   if (!want) return std::nullopt;
   const ExactKernel k;
   auto pt = [&](const double* p) { return Point3<mpq_class>{k.number(p[0]), k.number(p[1]), k.number(p[2])}; };
-  const RayMethod m = RayTriangleOp::case_method(c);
+  const RayMethod m = ray_triangle_method(c);
   const auto h = ray_triangle(k, Ray3<mpq_class>{pt(c), Vector3<mpq_class>{k.number(c[3]), k.number(c[4]), k.number(c[5])}, {}},
                               Triangle3<mpq_class>{pt(c + 6), pt(c + 9), pt(c + 12)}, {m});
   const std::string method(to_string(m));
@@ -845,14 +858,14 @@ std::optional<std::string> ray_triangle_reference_violation(const double* c) {
 }
 
 void add_ray_ops(std::vector<OpPtr>& ops) {
-  ops.push_back(std::make_unique<RayTriangleOp>());
-  ops.push_back(std::make_unique<FirstHitOp>());
-  ops.push_back(std::make_unique<VisibleOp>());
-  ops.push_back(std::make_unique<DepthComplexityOp>());
-  ops.push_back(std::make_unique<QuantitativeInvisibilityOp>());
-  ops.push_back(std::make_unique<BumpOp>());
-  for (RayMethod m : {RayMethod::moller_trumbore, RayMethod::watertight, RayMethod::exact}) ops.push_back(std::make_unique<LeakOp>(m));
-  for (BumpPolicy p : all_bump_policies) ops.push_back(std::make_unique<SpawnOp>(p));
+  ops.push_back(make_spec_op<RayTriangleSpec>());
+  ops.push_back(make_spec_op<FirstHitSpec>());
+  ops.push_back(make_spec_op<VisibleSpec>());
+  ops.push_back(make_spec_op<DepthComplexitySpec>());
+  ops.push_back(make_spec_op<QuantitativeInvisibilitySpec>());
+  ops.push_back(make_spec_op<BumpSpec>());
+  for (RayMethod m : {RayMethod::moller_trumbore, RayMethod::watertight, RayMethod::exact}) ops.push_back(make_spec_op(LeakSpec(m)));
+  for (BumpPolicy p : all_bump_policies) ops.push_back(make_spec_op(SpawnSpec(p)));
 }
 
 }  // namespace sightline
