@@ -57,6 +57,10 @@ class Op {
   // reference's answer: the same judge as differential()'s, on JSON. Ops written as a spec
   // (fuzz/engine/spec_op.hpp) have it; any other op throws Error(internal) saying so.
   virtual std::uint32_t judge_answer(const double* c, const nlohmann::json& answer, const nlohmann::json& exact) const;
+  // The tags (bits of tags()) that one eval answer cannot show, so judge_answer() gives a
+  // subset of differential()'s there: backface's vertex dependence needs the answers for
+  // every vertex; a BSP tree's wrong-side fragments are not in eval's answer.
+  virtual std::uint32_t tags_unseen_in_one_answer() const { return 0; }
   // The answer judge_answer() compares with: the reference's outcome ({"error": CODE} when
   // it rejects the case). Specs compute it without the eval round trip (subjects' throughput).
   virtual nlohmann::json reference_answer(const double* c) const { return outcome(reference(KernelSpec{KernelFamily::exact, 0}), c); }

@@ -30,6 +30,8 @@
 //   std::uint32_t exact_guarantee(const double* c) const;  // the tags that exact kernels
 //       // must never show on c (libFuzzer aborts); default: every tag
 //   std::optional<std::string> invariant_violation(const double* c) const;  // libFuzzer
+//   bool supports_kernel(const KernelSpec&) const;    // default: Op's (every kernel but implicit)
+//   static constexpr bool implicit_points = true;     // run() compiles under ImplicitKernel
 //   std::string picture(const double* c, const std::optional<Answer>& got,
 //                       const std::optional<Answer>& exact, const std::string& kernel,
 //                       int w, int h) const;
@@ -109,6 +111,8 @@ struct Metadata {
   bool exact_in_every_kernel = false;
   bool float_fails_on_its_families = true;  // read only when !exact_in_every_kernel
   Reference reference = Reference::exact;
+  // Tags (bits of the table) that one eval answer cannot show (Op::tags_unseen_in_one_answer).
+  std::uint32_t unseen_in_one_answer = 0;
 };
 
 // A point or a list of points of a case as hex-float strings (bit-exact requests).
@@ -192,6 +196,11 @@ class SpecOp final : public Op {
   bool float_fails_on_its_families() const override {
     return !meta_.exact_in_every_kernel && meta_.float_fails_on_its_families;
   }
+  std::uint32_t tags_unseen_in_one_answer() const override { return meta_.unseen_in_one_answer; }
+  bool supports_kernel(const KernelSpec& kernel) const override {
+    if constexpr (requires { spec_.supports_kernel(kernel); }) return spec_.supports_kernel(kernel);
+    else return Op::supports_kernel(kernel);
+  }
   KernelSpec reference(const KernelSpec& kernel) const override {
     return meta_.reference == spec::Reference::kernel_reference ? kernel.reference() : KernelSpec{KernelFamily::exact, 0};
   }
@@ -211,7 +220,7 @@ class SpecOp final : public Op {
 
   void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
     const KernelSpec ref = reference(kernel);
-    with_kernel(kernel, [&](const auto& k) {
+    dispatch(kernel, [&](const auto& k) {
       for (std::size_t i = 0; i < n; ++i) masks[i] = judge_kernel(k, ref, cases + i * Spec::case_size);
     });
   }
@@ -280,8 +289,18 @@ class SpecOp final : public Op {
   const Spec& spec() const { return spec_; }
 
  private:
+  // with_kernel, or with_kernel_or_implicit for specs whose run() takes implicit points.
+  template <class F>
+  static decltype(auto) dispatch(const KernelSpec& kernel, F&& f) {
+    if constexpr (requires { Spec::implicit_points; }) {
+      if constexpr (Spec::implicit_points) return with_kernel_or_implicit(kernel, std::forward<F>(f));
+      else return with_kernel(kernel, std::forward<F>(f));
+    } else {
+      return with_kernel(kernel, std::forward<F>(f));
+    }
+  }
   Answer run(const KernelSpec& kernel, const double* c) const {
-    return with_kernel(kernel, [&](const auto& k) { return spec_.run(k, c); });
+    return dispatch(kernel, [&](const auto& k) { return spec_.run(k, c); });
   }
   // The exact answer: the spec's own reference, or run() under the reference kernel.
   Answer reference_run(const KernelSpec& ref, const double* c) const {

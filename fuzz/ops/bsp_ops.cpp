@@ -1,23 +1,24 @@
-// BSP trees, Newell's depth sort and the painter's sorts as differential-oracle ops:
-// bsp_build, bsp_order, depth_sort, painter, bsp_visible. Every op's outcome involves
-// constructed fragments, so each kernel is compared with `exact`, and orders are judged by
-// the exact sample oracle (fuzz/visibility_oracle.hpp).
+// BSP trees, Newell's depth sort and the painter's sorts as differential-oracle ops, one
+// spec (fuzz/engine/spec_op.hpp) per kind: bsp_build, bsp_order, depth_sort, painter,
+// bsp_visible. Every op's outcome involves constructed fragments, so each kernel is
+// compared with `exact`, and orders are judged by the exact sample oracle
+// (fuzz/visibility_oracle.hpp).
 #include <sightline/fuzz/ops/bsp_ops.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <string>
-#include <unordered_map>
 
 #include <sightline/fuzz/bsp_scenes.hpp>
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/limits.hpp>
 #include <sightline/fuzz/engine/scene_io.hpp>
+#include <sightline/fuzz/engine/spec_op.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
 #include <sightline/fuzz/engine/with_kernel.hpp>
-#include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/fuzz/tags.hpp>
 #include <sightline/fuzz/visibility_oracle.hpp>
 #include <sightline/geom/bsp/bsp_tree.hpp>
@@ -154,7 +155,7 @@ Outcome run_paint_order(const K& k, Kind kind, const Scene<typename K::FT>& scen
 }
 
 template <class K>
-Outcome run(const K& k, Kind kind, const CaseView& v) {
+Outcome run_bsp(const K& k, Kind kind, const CaseView& v) {
   using FT = typename K::FT;
   io::Converter<K> conv{k};
   const Scene<FT> scene = io::to_kernel(conv, v.scene);
@@ -273,16 +274,95 @@ CaseView parse_request(io::Args& req, Kind kind) {
   return v;
 }
 
-json point_json(const std::array<double, 3>& p) { return json::array({hexfloat(p[0]), hexfloat(p[1]), hexfloat(p[2])}); }
+// A kernel's painted order projected by the exact view and filled per source polygon
+// (later fragments on top); empty when nothing was painted (bsp_visible).
+std::string painted_picture(const Reference& ref, const Outcome& got, const std::string& kernel, int w, int h) {
+  static const char* colors[] = {"#4e79a7", "#f28e2b", "#e15759", "#76b7b2", "#59a14f", "#edc948"};
+  if (got.painted.empty()) return {};
+  const ExactKernel ek;
+  std::vector<std::vector<std::array<double, 2>>> polys;
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const auto& f : got.painted) {
+    std::vector<std::array<double, 2>> pts;
+    for (const auto& p : f.polygon) {
+      const auto s = screen_point(ek, ref.view, p);
+      const double x = s.x.get_d(), y = s.y.get_d();
+      pts.push_back({x, y});
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    polys.push_back(std::move(pts));
+  }
+  const double sc = std::min((w - 20) / std::max(x1 - x0, 1e-300), (h - 40) / std::max(y1 - y0, 1e-300));
+  std::string s = svg::open(w, h) + svg::rect(0, 0, w, h, "#fbfbf8", "#ddd");
+  for (std::size_t i = 0; i < polys.size(); ++i) {
+    std::string pts;
+    for (const auto& p : polys[i]) pts += svg::num(10 + (p[0] - x0) * sc) + "," + svg::num(h - 10 - (p[1] - y0) * sc) + " ";
+    s += svg::polygon(pts, colors[got.painted[i].source % 6], "#222");
+  }
+  s += svg::text(6, 14, kernel + ": " + std::to_string(got.painted.size()) + " fragments painted back to front", 11);
+  return s + svg::close();
+}
 
-// --- The op --------------------------------------------------------------------------------
+// --- The specs -----------------------------------------------------------------------------
 
-class BspOp final : public Op {
- public:
-  explicit BspOp(Kind kind) : kind_(kind) {}
+// What a BSP op answers: the kernel's outcome, and which parts of it are known. run()
+// knows everything; an eval answer (parsed from JSON) has no tree, so its wrong-side
+// fragments are unknown, and bsp_build's answer has only counts (no fragments to check for
+// cracks). The spec's reference carries the exact scene and view the oracle judges with.
+struct BspAnswer {
+  Outcome outcome;
+  bool painted_known = true;
+  bool wrong_side_known = true;
+  std::shared_ptr<const Reference> ref;
+};
 
-  std::string name() const override {
-    switch (kind_) {
+template <Kind kind>
+constexpr auto bsp_tags() {
+  if constexpr (kind == Kind::build) return spec::tag_table(tags::fragment_blowup, tags::wrong_side_fragment, tags::crack, tags::rejected_input);
+  else if constexpr (kind == Kind::order)
+    return spec::tag_table(tags::misordered_sample, tags::crack, tags::wrong_side_fragment, tags::fragment_blowup, tags::rejected_input);
+  else if constexpr (kind == Kind::depth_sort)
+    return spec::tag_table(tags::misordered_sample, tags::crack, tags::fragment_blowup, tags::nontermination, tags::rejected_input);
+  else if constexpr (kind == Kind::painter) return spec::tag_table(tags::misordered_sample, tags::rejected_input);
+  else return spec::tag_table(tags::wrong_visibility, tags::rejected_input);
+}
+
+std::vector<oracle::Painted> parse_fragments(const json& answer) {
+  const json& list = spec::answer_member(answer, "fragments");
+  if (!list.is_array()) throw Error(ErrorCode::bad_argument, "answer: \"fragments\" must be an array");
+  std::vector<oracle::Painted> painted;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string what = "answer.fragments[" + std::to_string(i) + "]";
+    const json& source = spec::answer_member(list[i], "source");
+    if (!source.is_number_unsigned()) throw Error(ErrorCode::bad_argument, what + ".source: expected a polygon index");
+    const json& poly = spec::answer_member(list[i], "polygon");
+    if (!poly.is_array()) throw Error(ErrorCode::bad_argument, what + ".polygon: expected an array of points");
+    oracle::Painted f{source.get<std::size_t>(), {}};
+    for (std::size_t j = 0; j < poly.size(); ++j) {
+      const auto p = io::parse_coordinates(poly[j], 3, what + ".polygon[" + std::to_string(j) + "]");
+      f.polygon.push_back({p[0], p[1], p[2]});
+    }
+    painted.push_back(std::move(f));
+  }
+  return painted;
+}
+
+std::size_t answer_count(const json& answer, const char* key) {
+  const json& v = spec::answer_member(answer, key);
+  if (!v.is_number_unsigned()) throw Error(ErrorCode::bad_argument, std::string("answer: \"") + key + "\" must be a count");
+  return v.get<std::size_t>();
+}
+
+template <Kind kind>
+struct BspSpec {
+  using Answer = BspAnswer;
+  static constexpr std::size_t case_size = kSize;
+  static constexpr auto tags = bsp_tags<kind>();
+  // run() compiles under the implicit kernel (supports_kernel says where it answers).
+  static constexpr bool implicit_points = true;
+
+  std::string name() const {
+    switch (kind) {
       case Kind::build: return "bsp_build";
       case Kind::order: return "bsp_order";
       case Kind::depth_sort: return "depth_sort";
@@ -291,8 +371,8 @@ class BspOp final : public Op {
     }
     return "";
   }
-  std::string summary() const override {
-    switch (kind_) {
+  std::string summary() const {
+    switch (kind) {
       case Kind::build: return "a BSP tree of convex polygons: nodes, fragments and depth for a split heuristic";
       case Kind::order: return "the back-to-front order of a BSP tree's fragments for an eye point or a view direction";
       case Kind::depth_sort: return "Newell's depth sort: fragments back to front, splitting cycles and interpenetrations";
@@ -301,63 +381,26 @@ class BspOp final : public Op {
     }
     return "";
   }
-  std::string section() const override { return "BSP trees and depth sort"; }
-  Cost case_cost() const override { return Cost::scene; }
-  bool exact_under_exact_kernels() const override { return kind_ != Kind::painter; }  // a heuristic
-
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = "BSP trees and depth sort";
+    m.cost = Op::Cost::scene;
+    m.exact_under_exact_kernels = kind != Kind::painter;  // a heuristic
+    // Eval's answers hold no tree (wrong-side fragments), and bsp_build's no fragments.
+    if constexpr (kind == Kind::build) m.unseen_in_one_answer = tags.bit(tags::wrong_side_fragment) | tags.bit(tags::crack);
+    if constexpr (kind == Kind::order) m.unseen_in_one_answer = tags.bit(tags::wrong_side_fragment);
+    return m;
+  }
   // implicit: the BSP build and its orders (geom/split.hpp's split_fragment); bsp_visible,
   // depth_sort and painter refuse it.
-  bool supports_kernel(const KernelSpec& kernel) const override {
-    return kernel.family != KernelFamily::implicit || kind_ == Kind::build || kind_ == Kind::order;
+  bool supports_kernel(const KernelSpec& kernel) const {
+    return kernel.family != KernelFamily::implicit || kind == Kind::build || kind == Kind::order;
   }
-
-  json eval(io::Args& request, const KernelSpec& kernel) const override {
-    const CaseView v = parse_request(request, kind_);
-    return with_kernel_or_implicit(kernel, [&](const auto& k) {
-      const Outcome o = run(k, kind_, v);
-      json a;
-      switch (kind_) {
-        case Kind::build: a = {{"nodes", o.nodes}, {"fragments", o.fragments}, {"depth", o.depth}, {"splits", o.splits}}; break;
-        case Kind::order:
-        case Kind::painter: a = {{"fragments", fragments_json(o.painted)}}; break;
-        case Kind::depth_sort: a = {{"fragments", fragments_json(o.painted)}, {"splits", o.splits}}; break;
-        case Kind::visible: a = {{"visible", o.visible}}; break;
-      }
-      return a;
-    });
-  }
-
-  json example_request() const override {
-    const json tri = {{"triangles", {{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}}, {{0, 0, 1}, {2, 0, -1}, {0, 2, 1}}}}};
-    switch (kind_) {
-      case Kind::build: return {{"scene", tri}, {"heuristic", "least-splits"}, {"seed", 1}, {"candidates", 10}};
-      case Kind::order: return {{"scene", tri}, {"eye", {0.5, 0.5, 10}}, {"heuristic", "input"}};
-      case Kind::depth_sort: return {{"scene", tri}, {"eye", {0.5, 0.5, 10}}};
-      case Kind::painter: return {{"scene", tri}, {"direction", {0, 0, -1}}, {"key", "centroid"}};
-      case Kind::visible: return {{"scene", tri}, {"p", {0.25, 0.25, 2}}, {"q", {0.25, 0.25, -2}}};
-    }
-    return {};
-  }
-
-  std::size_t case_size() const override { return kSize; }
-  std::vector<std::string> families() const override {
-    if (kind_ == Kind::visible) return {"random", "cyclic", "interpenetrating", "on-plane"};
+  std::vector<std::string> families() const {
+    if (kind == Kind::visible) return {"random", "cyclic", "interpenetrating", "on-plane"};
     return {"random", "cyclic", "interpenetrating"};
   }
-  std::vector<std::string> tags() const override {
-    switch (kind_) {
-      case Kind::build: return {id(tags::fragment_blowup), id(tags::wrong_side_fragment), id(tags::crack), id(tags::rejected_input)};
-      case Kind::order:
-        return {id(tags::misordered_sample), id(tags::crack), id(tags::wrong_side_fragment), id(tags::fragment_blowup), id(tags::rejected_input)};
-      case Kind::depth_sort:
-        return {id(tags::misordered_sample), id(tags::crack), id(tags::fragment_blowup), id(tags::nontermination), id(tags::rejected_input)};
-      case Kind::painter: return {id(tags::misordered_sample), id(tags::rejected_input)};
-      case Kind::visible: return {id(tags::wrong_visibility), id(tags::rejected_input)};
-    }
-    return {};
-  }
-
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  void generate(std::size_t family, Rng& rng, double* c) const {
     gen::ScenePoints s;
     if (family == 1) s = gen::cyclic_sticks(rng);
     else if (family == 2) s = gen::interpenetrating(rng, std::size_t(rng.uniform_int(2, 4)));
@@ -369,191 +412,176 @@ class BspOp final : public Op {
     c[kSeed] = double(rng.uniform_int(0, 1000));
     c[kKey] = double(rng.uniform_int(0, 2));
   }
-
-  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    with_kernel_or_implicit(kernel, [&](const auto& k) {
-      for (std::size_t i = 0; i < n; ++i) masks[i] = compare(k, cases + i * kSize);
-    });
-  }
-
-  json case_request(const double* c) const override {
-    json r = {{"op", name()}};
+  json request(const double* c) const {
+    json r = json::object();
     const auto v = decode(c);
     if (!v) return r;
     json polys = json::array();
-    for (std::size_t i = 0; i < std::size_t(c[0]); ++i) {
-      json poly = json::array();
-      for (std::size_t j = 0; j < std::size_t(c[1 + i]); ++j) {
-        const double* x = c + kCoords + (i * 4 + j) * 3;
-        poly.push_back(json::array({hexfloat(x[0]), hexfloat(x[1]), hexfloat(x[2])}));
-      }
-      polys.push_back(std::move(poly));
-    }
+    for (std::size_t i = 0; i < std::size_t(c[0]); ++i) polys.push_back(spec::hex_points(c + kCoords + i * 4 * 3, std::size_t(c[1 + i]), 3));
     r["scene"] = {{"polygons", polys}};
-    if (kind_ == Kind::order || kind_ == Kind::depth_sort || kind_ == Kind::painter) r[v->direction ? "direction" : "eye"] = point_json(v->eye);
-    if (kind_ == Kind::build || kind_ == Kind::order || kind_ == Kind::visible) {
+    if (kind == Kind::order || kind == Kind::depth_sort || kind == Kind::painter) r[v->direction ? "direction" : "eye"] = spec::hex_point(v->eye.data(), 3);
+    if (kind == Kind::build || kind == Kind::order || kind == Kind::visible) {
       r["heuristic"] = kHeuristics[int(v->bsp.heuristic)];
       r["seed"] = v->bsp.seed;
       r["candidates"] = v->bsp.candidates;
     }
-    if (kind_ == Kind::painter) r["key"] = kKeys[int(v->key)];
-    if (kind_ == Kind::visible) r["p"] = point_json(v->p), r["q"] = point_json(v->q);
+    if (kind == Kind::painter) r["key"] = kKeys[int(v->key)];
+    if (kind == Kind::visible) r["p"] = spec::hex_point(v->p.data(), 3), r["q"] = spec::hex_point(v->q.data(), 3);
     return r;
   }
-
-  std::string picture(const double* c, const KernelSpec& kernel, int w, int h) const override;
-
-  int check_invariants(const double* c) const override {
-    // Under the exact kernel, the exact methods pass the oracle on every valid case.
-    if (kind_ != Kind::painter) {
-      const std::uint32_t m = compare(ExactKernel{}, c);
-      if (m != 0) {
-        std::fprintf(stderr, "sightline invariant violated: %s exact fails the oracle on %s\n", name().c_str(), case_request(c).dump().c_str());
-        std::abort();
-      }
+  json example() const {
+    const json tri = {{"triangles", {{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}}, {{0, 0, 1}, {2, 0, -1}, {0, 2, 1}}}}};
+    switch (kind) {
+      case Kind::build: return {{"scene", tri}, {"heuristic", "least-splits"}, {"seed", 1}, {"candidates", 10}};
+      case Kind::order: return {{"scene", tri}, {"eye", {0.5, 0.5, 10}}, {"heuristic", "input"}};
+      case Kind::depth_sort: return {{"scene", tri}, {"eye", {0.5, 0.5, 10}}};
+      case Kind::painter: return {{"scene", tri}, {"direction", {0, 0, -1}}, {"key", "centroid"}};
+      case Kind::visible: return {{"scene", tri}, {"p", {0.25, 0.25, 2}}, {"q", {0.25, 0.25, -2}}};
     }
-    if (kind_ == Kind::visible) {  // bsp_visible and visible agree under exact (same V, two algorithms)
-      if (const auto v = decode(c); v && v->p != v->q && expected(c, *v).valid) {
-        const ExactKernel k;
-        io::Converter<ExactKernel> conv{k};
-        const RayScene<ExactKernel> rays(k, io::to_kernel(conv, v->scene), {RayMethod::exact});
-        const Point3<mpq_class> p{v->p[0], v->p[1], v->p[2]}, q{v->q[0], v->q[1], v->q[2]};
-        if (rays.visible(p, q, BumpPolicy::none, mpq_class(0)) != expected(c, *v).exact.visible) {
-          std::fprintf(stderr, "sightline invariant violated: bsp_visible != visible under exact on %s\n", case_request(c).dump().c_str());
-          std::abort();
-        }
-      }
-    }
-    // The implicit kernel answers exactly what the exact kernel answers (fragments as
-    // rationals, order, tree statistics).
-    if (kind_ == Kind::build || kind_ == Kind::order) {
-      const KernelSpec implicit{KernelFamily::implicit, 0};
-      if (outcome(implicit, c) != outcome(KernelSpec{KernelFamily::exact, 0}, c)) {
-        std::fprintf(stderr, "sightline invariant violated: %s implicit != exact on %s\n", name().c_str(), case_request(c).dump().c_str());
-        std::abort();
-      }
-    }
-    int disagreements = 0;
-    for (const auto f : {KernelFamily::float_, KernelFamily::double_}) {
-      std::uint32_t mask = 0;
-      differential(KernelSpec{f, 0}, c, 1, &mask);
-      disagreements += mask != 0;
-    }
-    return disagreements;
-  }
-
- private:
-  static std::string id(const tags::TagInfo& t) { return std::string(t.id); }
-
-  std::uint32_t bit(const tags::TagInfo& t) const {
-    const auto ts = tags();
-    for (std::size_t i = 0; i < ts.size(); ++i)
-      if (ts[i] == t.id) return 1u << i;
-    return 0;
-  }
-
-  // The exact outcome and reference of a case, computed once per case and thread: the engine
-  // runs one batch of cases per kernel in turn, so every kernel after the first reuses them.
-  struct Expected {
-    bool valid = false;
-    Outcome exact;
-    Reference ref;
-  };
-  const Expected& expected(const double* c, const CaseView& v) const {
-    thread_local std::unordered_map<std::string, Expected> cache;
-    std::string key(reinterpret_cast<const char*>(c), kSize * sizeof(double));
-    key += static_cast<char>(kind_);
-    if (auto it = cache.find(key); it != cache.end()) return it->second;
-    if (cache.size() > 8192) cache.clear();
-    Expected e;
-    try {
-      e.exact = run(ExactKernel{}, kind_, v);
-      if (kind_ != Kind::build && kind_ != Kind::visible) {
-        e.ref = reference_of(v);
-        source_planes(ExactKernel{}, e.ref.scene);  // the painter's sort itself checks no polygon
-      }
-      e.valid = true;
-    } catch (const Error&) {
-      e.valid = false;  // not a valid case (degenerate polygon, eye inside the scene, ...)
-    }
-    return cache.emplace(std::move(key), std::move(e)).first->second;
-  }
-
-  // The tags that apply to kernel k on case c (0 for cases the exact kernel rejects).
-  template <class K>
-  std::uint32_t compare(const K& k, const double* c) const {
-    const auto v = decode(c);
-    if (!v) return 0;
-    const Expected& e = expected(c, *v);
-    if (!e.valid) return 0;
-    const Outcome& exact = e.exact;
-    const Reference& ref = e.ref;
-    Outcome got;
-    try {
-      got = run(k, kind_, *v);
-    } catch (const Error& e) {
-      switch (classify_error(e)) {
-        case RunError::nontermination: return bit(tags::nontermination);
-        case RunError::fragment_limit: return bit(tags::fragment_blowup);
-        default: return bit(tags::rejected_input);
-      }
-    }
-    std::uint32_t m = 0;
-    if (kind_ == Kind::visible) return got.visible != exact.visible ? bit(tags::wrong_visibility) : 0;
-    if (got.fragments > exact.fragments && kind_ != Kind::painter) m |= bit(tags::fragment_blowup);
-    if (got.wrong_side > 0) m |= bit(tags::wrong_side_fragment);
-    if (kind_ != Kind::painter) {
-      io::Converter<ExactKernel> conv{ExactKernel{}};
-      const auto scene = io::to_kernel(conv, v->scene);
-      if (!oracle::coverage_failures(scene, got.painted).empty()) m |= bit(tags::crack);
-    }
-    if (kind_ != Kind::build) {
-      const auto rep = oracle::check_samples(ref.scene, got.painted, ref.view, kGrid);
-      if (rep.misordered > 0) m |= bit(tags::misordered_sample);
-      if (rep.uncovered > 0) m |= bit(tags::crack);
-    }
-    return m;
-  }
-
-  Kind kind_;
-};
-
-// The kernel's painted order, projected by the exact view and filled per source polygon
-// (later fragments on top).
-std::string BspOp::picture(const double* c, const KernelSpec& kernel, int w, int h) const {
-  const auto v = decode(c);
-  if (!v) return {};
-  static const char* colors[] = {"#4e79a7", "#f28e2b", "#e15759", "#76b7b2", "#59a14f", "#edc948"};
-  try {
-    const Reference ref = reference_of(*v);
-    Outcome got = with_kernel_or_implicit(kernel, [&](const auto& k) { return run(k, kind_ == Kind::build ? Kind::order : kind_, *v); });
-    if (got.painted.empty()) return {};  // bsp_visible: nothing painted to draw
-    const ExactKernel ek;
-    std::vector<std::vector<std::array<double, 2>>> polys;
-    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-    for (const auto& f : got.painted) {
-      std::vector<std::array<double, 2>> pts;
-      for (const auto& p : f.polygon) {
-        const auto s = screen_point(ek, ref.view, p);
-        const double x = s.x.get_d(), y = s.y.get_d();
-        pts.push_back({x, y});
-        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-      }
-      polys.push_back(std::move(pts));
-    }
-    const double sc = std::min((w - 20) / std::max(x1 - x0, 1e-300), (h - 40) / std::max(y1 - y0, 1e-300));
-    std::string s = svg::open(w, h) + svg::rect(0, 0, w, h, "#fbfbf8", "#ddd");
-    for (std::size_t i = 0; i < polys.size(); ++i) {
-      std::string pts;
-      for (const auto& p : polys[i]) pts += svg::num(10 + (p[0] - x0) * sc) + "," + svg::num(h - 10 - (p[1] - y0) * sc) + " ";
-      s += svg::polygon(pts, colors[got.painted[i].source % 6], "#222");
-    }
-    s += svg::text(6, 14, kernel.name() + ": " + std::to_string(got.painted.size()) + " fragments painted back to front", 11);
-    return s + svg::close();
-  } catch (const Error&) {
     return {};
   }
-}
+  json eval(io::Args& request, const KernelSpec& kernel) const {
+    const CaseView v = parse_request(request, kind);
+    return with_kernel_or_implicit(kernel, [&](const auto& k) { return answer_json(BspAnswer{run_bsp(k, kind, v), true, true, nullptr}); });
+  }
+
+  template <class K>
+  Answer run(const K& k, const double* c) const {
+    const auto v = decode(c);
+    if (!v) throw Error(ErrorCode::bad_argument, "not a case of the BSP ops' layout");
+    return BspAnswer{run_bsp(k, kind, *v), true, true, nullptr};
+  }
+  // The exact kernel's outcome, with the exact scene and view the oracle judges against;
+  // a case they reject (a degenerate polygon, an eye inside the scene) is not judged.
+  Answer reference(const double* c) const {
+    const auto v = decode(c);
+    if (!v) throw Error(ErrorCode::bad_argument, "not a case of the BSP ops' layout");
+    BspAnswer a{run_bsp(ExactKernel{}, kind, *v), true, true, nullptr};
+    if (kind != Kind::build && kind != Kind::visible) {
+      auto ref = std::make_shared<Reference>(reference_of(*v));
+      source_planes(ExactKernel{}, ref->scene);  // the painter's sort itself checks no polygon
+      a.ref = std::move(ref);
+    }
+    return a;
+  }
+
+  json answer_json(const Answer& a) const {
+    const Outcome& o = a.outcome;
+    switch (kind) {
+      case Kind::build: return {{"nodes", o.nodes}, {"fragments", o.fragments}, {"depth", o.depth}, {"splits", o.splits}};
+      case Kind::order:
+      case Kind::painter: return {{"fragments", fragments_json(o.painted)}};
+      case Kind::depth_sort: return {{"fragments", fragments_json(o.painted)}, {"splits", o.splits}};
+      case Kind::visible: return {{"visible", o.visible}};
+    }
+    return {};
+  }
+  Answer parse_answer(const json& j) const {
+    BspAnswer a;
+    a.wrong_side_known = false;
+    Outcome& o = a.outcome;
+    if (kind == Kind::visible) {
+      const json& v = spec::answer_member(j, "visible");
+      if (!v.is_boolean()) throw Error(ErrorCode::bad_argument, "answer: \"visible\" must be true or false");
+      o.visible = v.get<bool>();
+    } else if (kind == Kind::build) {
+      o.nodes = answer_count(j, "nodes"), o.fragments = answer_count(j, "fragments");
+      o.depth = answer_count(j, "depth"), o.splits = answer_count(j, "splits");
+      a.painted_known = false;
+    } else {
+      o.painted = parse_fragments(j);
+      o.fragments = o.painted.size();
+      if (kind == Kind::depth_sort) o.splits = answer_count(j, "splits");
+    }
+    return a;
+  }
+
+  std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const {
+    if constexpr (kind == Kind::visible) {
+      (void)c;
+      return got.outcome.visible != exact.outcome.visible ? tags.bit(tags::wrong_visibility) : 0u;
+    } else {
+      std::uint32_t m = 0;
+      if constexpr (tags.contains(tags::fragment_blowup))
+        if (got.outcome.fragments > exact.outcome.fragments) m |= tags.bit(tags::fragment_blowup);
+      if constexpr (tags.contains(tags::wrong_side_fragment))
+        if (got.wrong_side_known && got.outcome.wrong_side > 0) m |= tags.bit(tags::wrong_side_fragment);
+      const auto v = decode(c);
+      if (!got.painted_known || !v) return m;
+      if constexpr (tags.contains(tags::crack)) {
+        io::Converter<ExactKernel> conv{ExactKernel{}};
+        if (!oracle::coverage_failures(io::to_kernel(conv, v->scene), got.outcome.painted).empty()) m |= tags.bit(tags::crack);
+      }
+      if constexpr (kind != Kind::build) {
+        // The exact scene and view: the reference's, or (for an exact answer read back from
+        // JSON) built again from the case.
+        std::shared_ptr<const Reference> ref = exact.ref;
+        if (!ref) {
+          auto r = std::make_shared<Reference>(reference_of(*v));
+          source_planes(ExactKernel{}, r->scene);
+          ref = std::move(r);
+        }
+        const auto rep = oracle::check_samples(ref->scene, got.outcome.painted, ref->view, kGrid);
+        if (rep.misordered > 0) m |= tags.bit(tags::misordered_sample);
+        if constexpr (tags.contains(tags::crack))
+          if (rep.uncovered > 0) m |= tags.bit(tags::crack);
+      }
+      return m;
+    }
+  }
+  // By code only (never by message): each kind of failure has its own ErrorCode; a code
+  // whose tag the op does not have tags nothing.
+  std::uint32_t error_mask(const Error& e) const {
+    switch (classify_error(e)) {
+      case RunError::nontermination:
+        if constexpr (tags.contains(tags::nontermination)) return tags.bit(tags::nontermination);
+        return 0;
+      case RunError::fragment_limit:
+        if constexpr (tags.contains(tags::fragment_blowup)) return tags.bit(tags::fragment_blowup);
+        return 0;
+      default: return tags.bit(tags::rejected_input);
+    }
+  }
+
+  // libFuzzer, besides the exact kernels against the oracle: bsp_visible and visible agree
+  // under exact (same V, two algorithms); the implicit kernel answers exactly what the
+  // exact kernel answers (fragments as rationals, order, tree statistics).
+  std::optional<std::string> invariant_violation(const double* c) const {
+    const auto v = decode(c);
+    if (!v) return std::nullopt;
+    if constexpr (kind == Kind::visible) {
+      const auto exact = spec::attempt([&] { return reference(c); });
+      if (!exact || v->p == v->q) return std::nullopt;
+      const ExactKernel k;
+      io::Converter<ExactKernel> conv{k};
+      const RayScene<ExactKernel> rays(k, io::to_kernel(conv, v->scene), {RayMethod::exact});
+      const Point3<mpq_class> p{v->p[0], v->p[1], v->p[2]}, q{v->q[0], v->q[1], v->q[2]};
+      if (rays.visible(p, q, BumpPolicy::none, mpq_class(0)) != exact->outcome.visible) return std::string("disagrees with visible");
+    }
+    if constexpr (kind == Kind::build || kind == Kind::order) {
+      const auto ex = spec::attempt([&] { return run(ExactKernel{}, c); });
+      const auto im = spec::attempt([&] { return run(ImplicitKernel{}, c); });
+      if (ex.has_value() != im.has_value() || (ex && answer_json(*ex) != answer_json(*im)))
+        return std::string("differs from the implicit kernel's answer");
+    }
+    return std::nullopt;
+  }
+
+  // The kernel's painted order (bsp_build's tree drawn in bsp_order's order), projected by
+  // the exact view and filled per source polygon (later fragments on top).
+  std::string picture(const double* c, const std::optional<Answer>&, const std::optional<Answer>&, const std::string& kernel, int w,
+                      int h) const {
+    const auto v = decode(c);
+    if (!v) return {};
+    try {
+      const Reference ref = reference_of(*v);
+      const Outcome got = with_kernel_or_implicit(parse_kernel(kernel), [&](const auto& k) { return run_bsp(k, kind == Kind::build ? Kind::order : kind, *v); });
+      return painted_picture(ref, got, kernel, w, h);
+    } catch (const Error&) {
+      return {};
+    }
+  }
+};
 
 }  // namespace
 
@@ -566,7 +594,11 @@ std::string_view bsp_error_tag(const Error& e) {
 }
 
 void add_bsp_ops(std::vector<OpPtr>& ops) {
-  for (Kind k : {Kind::build, Kind::order, Kind::depth_sort, Kind::painter, Kind::visible}) ops.push_back(std::make_unique<BspOp>(k));
+  ops.push_back(make_spec_op<BspSpec<Kind::build>>());
+  ops.push_back(make_spec_op<BspSpec<Kind::order>>());
+  ops.push_back(make_spec_op<BspSpec<Kind::depth_sort>>());
+  ops.push_back(make_spec_op<BspSpec<Kind::painter>>());
+  ops.push_back(make_spec_op<BspSpec<Kind::visible>>());
 }
 
 }  // namespace sightline

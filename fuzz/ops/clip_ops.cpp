@@ -1087,6 +1087,12 @@ struct BackfaceSpec : ClipSpec {
   static constexpr auto tags =
       spec::tag_table(tags::backface_vertex_dependent, tags::sign_flip, tags::false_zero, tags::false_nonzero, tags::non_finite);
   std::string name() const { return "backface"; }
+  // One answer (for one vertex) cannot show vertex dependence.
+  spec::Metadata metadata() const {
+    spec::Metadata m = ClipSpec::metadata();
+    m.unseen_in_one_answer = tags.bit(tags::backface_vertex_dependent);
+    return m;
+  }
   std::string summary() const {
     return "front, back or contour of a planar polygon seen from an eye, tested against the plane through a chosen vertex";
   }

@@ -19,16 +19,6 @@
 namespace sightline {
 namespace {
 
-// The bits of tags that one answer cannot show: vertex dependence needs the answers for
-// every choice of vertex, which one request (for vertex 0) does not ask for.
-std::uint32_t unseen_in_one_answer(const Op& op) {
-  std::uint32_t m = 0;
-  const auto t = op.tags();
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (t[i] == tags::backface_vertex_dependent.id) m |= 1u << i;
-  return m;
-}
-
 // What sightline eval answers to the case's request under `kernel`, as a subject's reply.
 SubjectReply eval_reply(const Op& op, const KernelSpec& kernel, const double* c) {
   nlohmann::json request = op.case_request(c);
@@ -70,7 +60,7 @@ TEST(SpecOp, JudgingEvalAnswersGivesTheCampaignsTagsOnEveryFamily) {
     std::vector<double> c(op->case_size());
     if (!judges_answers(*op, c.data())) continue;
     ++ops_judged;
-    const std::uint32_t unseen = unseen_in_one_answer(*op);
+    const std::uint32_t unseen = op->tags_unseen_in_one_answer();
     int tagged = 0, judged_cases = 0, unwritten = 0;
     for (std::size_t f = 0; f < op->families().size(); ++f) {
       Rng rng(4242 + f);
@@ -95,8 +85,9 @@ TEST(SpecOp, JudgingEvalAnswersGivesTheCampaignsTagsOnEveryFamily) {
           } else if (unseen == 0) {
             ASSERT_EQ(judged, mask) << where;
           } else {
-            // The campaign's kernels answer for every vertex (and may fail on another one):
-            // one answer's tags are a subset, never a tag the campaign does not give.
+            // What one answer cannot show (Op::tags_unseen_in_one_answer: backface's other
+            // vertices, a BSP tree's wrong-side fragments) is left out: the judged tags are a
+            // subset of the campaign's, never a tag the campaign does not give.
             ASSERT_EQ(judged & ~mask, 0u) << where;
           }
           tagged += mask != 0;
