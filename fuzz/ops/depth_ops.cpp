@@ -16,6 +16,7 @@
 
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/request.hpp>
+#include <sightline/fuzz/engine/spec_op.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
 #include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/fuzz/tags.hpp>
@@ -269,12 +270,12 @@ mpq_class case_distance(const Setup& s, double x) {
 
 // The request of a case; an index that names no encoding or format (a case that no
 // generator made) is passed on as the number, for eval to refuse.
-json case_base(const double* c, const char* op) {
+json case_base(const double* c) {
   auto name = [](double x, const auto& names) -> json {
     if (x >= 0 && x < double(names.size()) && x == std::floor(x)) return std::string(names[static_cast<std::size_t>(x)]);
     return hexfloat(x);
   };
-  json r = {{"op", op}, {"encoding", name(c[0], depth_encoding_names)}, {"format", name(c[1], depth_format_names)}, {"near", hexfloat(c[2])}};
+  json r = {{"encoding", name(c[0], depth_encoding_names)}, {"format", name(c[1], depth_format_names)}, {"near", hexfloat(c[2])}};
   const bool infinite = r["encoding"] == "hyperbolic-infinite" || r["encoding"] == "reversed-infinite";
   if (!infinite) r["far"] = hexfloat(c[3]);
   return r;
@@ -303,85 +304,96 @@ double log_uniform(Rng& rng, double near, double far) {
 
 double clamp_float(double d, double near, double far) { return std::clamp(static_cast<double>(to_float(d)), near, far); }
 
-// --- The ops ---------------------------------------------------------------------------------
+// --- The specs -------------------------------------------------------------------------------
 
-enum : std::uint32_t { kFirst = 1u, kNonFinite = 2u };
+// The compute path a kernel stands for (depth::default_compute, by the kernel's type).
+template <class K>
+depth::Compute compute_of(const K&) {
+  if constexpr (std::is_same_v<K, FloatKernel>) return depth::Compute::float32;
+  else if constexpr (std::is_same_v<K, DoubleKernel>) return depth::Compute::double_;
+  else return depth::Compute::exact;
+}
 
-class DepthOp : public Op {
- public:
-  std::string section() const override { return "Depth buffer"; }
-  Cost case_cost() const override { return Cost::construction; }
-  // Values and steps are constructions of the compute path; the exact path is the reference.
-  bool answers_are_predicates() const override { return false; }
-  std::vector<std::string> tags() const override { return {std::string(first_tag().id), std::string(tags::non_finite.id)}; }
-  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    const depth::Compute compute = depth::default_compute(kernel);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double* c = cases + i * case_size();
-      masks[i] = 0;
-      std::optional<json> exact;
-      try {
-        exact = answer(case_setup(c, depth::Compute::exact), c);
-      } catch (const Error&) {
-        continue;  // not a valid case (a shrunk one, say): nothing to compare
-      }
-      try {
-        if (failed(answer(case_setup(c, compute), c), *exact, c, compute)) masks[i] = kFirst;
-      } catch (const Error&) {
-        masks[i] = kNonFinite;
-      }
+// An answer: the op's result keys as eval writes them, and the compute path that made it
+// (an eval answer echoes it in "params"; one without it is judged as the exact path's).
+struct DepthAnswer {
+  json value;
+  depth::Compute compute = depth::Compute::exact;
+};
+
+// What the depth ops share: the section, the metadata, the answer's keys and the path.
+// Self provides the tags (first: what a wrong answer is), keys, answer(s, c) and failed.
+template <class Self>
+struct DepthSpec {
+  using Answer = DepthAnswer;
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = "Depth buffer";  // values and steps are constructions of the compute path
+    m.exact_under_exact_kernels = Self::exact_under_exact_kernels;
+    return m;
+  }
+  template <Kernel K>
+  Answer run(const K& k, const double* c) const {
+    const depth::Compute compute = compute_of(k);
+    return {self().answer(case_setup(c, compute), c), compute};
+  }
+  json answer_json(const Answer& a) const { return a.value; }
+  Answer parse_answer(const json& j) const {
+    Answer a{json::object(), depth::Compute::exact};
+    for (const char* key : Self::keys) {
+      if (Self::optional_key(key) && (!j.is_object() || !j.contains(key))) continue;
+      a.value[key] = spec::answer_member(j, key);
     }
+    if (j.contains("params") && j["params"].is_object() && j["params"].contains("compute") && j["params"]["compute"].is_string())
+      a.compute = depth::parse_compute(j["params"]["compute"].get<std::string>());
+    return a;
+  }
+  std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const {
+    return self().failed(got.value, exact.value, c, got.compute) ? Self::tags.bit(Self::first_tag) : 0u;
   }
 
- protected:
-  virtual const tags::TagInfo& first_tag() const = 0;
-  // The op's answer on a valid case under a setup.
-  virtual json answer(const Setup& s, const double* c) const = 0;
-  // Whether the kernel's answer carries the first tag, given the exact path's.
-  virtual bool failed(const json& kernel, const json& exact, const double* c, depth::Compute compute) const {
-    (void)c, (void)compute;
-    return kernel != exact;
-  }
+ private:
+  const Self& self() const { return static_cast<const Self&>(*this); }
 };
 
 // depth_encode and depth_precision: (encoding, format, near, far, depth).
-class DistanceOp : public DepthOp {
- public:
-  std::size_t case_size() const override { return 5; }
-  std::vector<std::string> families() const override { return {"log-spaced", "near-plane", "far-plane"}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+template <class Self>
+struct DistanceSpec : DepthSpec<Self> {
+  static constexpr std::size_t case_size = 5;
+  static constexpr bool exact_under_exact_kernels = true;
+  std::vector<std::string> families() const { return {"log-spaced", "near-plane", "far-plane"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     generate_setup(rng, c);
     const double near = c[2], far = c[3];
     if (family == 0) c[4] = log_uniform(rng, near, far);
     else if (family == 1) c[4] = clamp_float(near * (1 + std::ldexp(double(rng.uniform_int(0, 255)), -23)), near, far);
     else c[4] = clamp_float(far * (1 - std::ldexp(double(rng.uniform_int(0, 255)), -23)), near, far);
   }
-
- protected:
-  const tags::TagInfo& first_tag() const override { return tags::depth_arithmetic; }
-};
-
-class DepthEncodeOp final : public DistanceOp {
- public:
-  std::string name() const override { return "depth_encode"; }
-  std::string summary() const override {
-    return "the depth buffer's stored value and code for a surface at distance `depth` under an encoding, a format and a compute path";
-  }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
-    const Setup s = read_setup(req, kernel);
-    return encode(s, read_distance(req, s, "depth"));
-  }
-  json example_request() const override {
-    return {{"encoding", "hyperbolic"}, {"format", "unorm24"}, {"compute", "exact"}, {"near", 1}, {"far", 101}, {"depth", "101/11"}};
-  }
-  json case_request(const double* c) const override {
-    json r = case_base(c, "depth_encode");
+  json request(const double* c) const {
+    json r = case_base(c);
     r["depth"] = hexfloat(c[4]);
     return r;
   }
+};
 
- protected:
-  json answer(const Setup& s, const double* c) const override { return encode(s, case_distance(s, c[4])); }
+struct DepthEncodeSpec : DistanceSpec<DepthEncodeSpec> {
+  static constexpr auto tags = spec::tag_table(tags::depth_arithmetic, tags::non_finite);
+  static constexpr const tags::TagInfo& first_tag = tags::depth_arithmetic;
+  static constexpr const char* keys[] = {"value", "code"};
+  static bool optional_key(std::string_view key) { return key == "code"; }  // the float formats store no code
+  std::string name() const { return "depth_encode"; }
+  std::string summary() const {
+    return "the depth buffer's stored value and code for a surface at distance `depth` under an encoding, a format and a compute path";
+  }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    const Setup s = read_setup(req, kernel);
+    return encode(s, read_distance(req, s, "depth"));
+  }
+  json example() const {
+    return {{"encoding", "hyperbolic"}, {"format", "unorm24"}, {"compute", "exact"}, {"near", 1}, {"far", 101}, {"depth", "101/11"}};
+  }
+  json answer(const Setup& s, const double* c) const { return encode(s, case_distance(s, c[4])); }
+  bool failed(const json& kernel, const json& exact, const double*, depth::Compute) const { return kernel != exact; }
 
  private:
   static json encode(const Setup& s, const mpq_class& d) {
@@ -394,37 +406,32 @@ class DepthEncodeOp final : public DistanceOp {
 
 json step_json(const std::optional<mpq_class>& step) { return step ? io::coordinate(*step) : json(nullptr); }
 
-class DepthPrecisionOp final : public DistanceOp {
- public:
-  std::string name() const override { return "depth_precision"; }
-  std::string summary() const override {
+struct DepthPrecisionSpec : DistanceSpec<DepthPrecisionSpec> {
+  static constexpr auto tags = spec::tag_table(tags::depth_arithmetic, tags::non_finite);
+  static constexpr const tags::TagInfo& first_tag = tags::depth_arithmetic;
+  static constexpr const char* keys[] = {"step"};
+  static bool optional_key(std::string_view) { return false; }
+  std::string name() const { return "depth_precision"; }
+  std::string summary() const {
     return "the resolvable step at distance `depth`: how much farther the next distance stored differently is (null: none in range)";
   }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const Setup s = read_setup(req, kernel);
     return {{"step", step_json(depth::step(s, read_distance(req, s, "depth")))}};
   }
-  json example_request() const override {
+  json example() const {
     return {{"encoding", "reversed"}, {"format", "float32"}, {"compute", "float32"}, {"near", "1/10"}, {"far", 1000}, {"depth", 500}};
   }
-  json case_request(const double* c) const override {
-    json r = case_base(c, "depth_precision");
-    r["depth"] = hexfloat(c[4]);
-    return r;
-  }
-
- protected:
-  json answer(const Setup& s, const double* c) const override { return {{"step", step_json(depth::step(s, case_distance(s, c[4])))}}; }
+  json answer(const Setup& s, const double* c) const { return {{"step", step_json(depth::step(s, case_distance(s, c[4])))}}; }
   // A rounded path resolves distances of its own precision only: its step ends half-way
   // between two of them. It fails when it differs from the exact step by more than two
   // spacings of its distances there (or one step is null and the other not).
-  bool failed(const json& kernel, const json& exact, const double* c, depth::Compute compute) const override {
+  bool failed(const json& kernel, const json& exact, const double* c, depth::Compute compute) const {
     const json& k = kernel.at("step");
     const json& e = exact.at("step");
     if (k.is_null() || e.is_null()) return k.is_null() != e.is_null();
     if (compute == depth::Compute::exact) return k != e;
-    auto rational = [](const json& v) { return v.is_string() ? io::parse_number_text(v.get<std::string>(), "step") : mpq_class(v.get<double>()); };
-    const mpq_class ks = rational(k), es = rational(e);
+    const mpq_class ks = io::parse_number(k, "answer.step"), es = io::parse_number(e, "step");
     const double at = mpq_class(es + c[4]).get_d();
     const int bits = compute == depth::Compute::float32 ? 23 : 52;
     const mpq_class spacing(std::ldexp(2.0, std::ilogb(at) - bits));
@@ -432,27 +439,32 @@ class DepthPrecisionOp final : public DistanceOp {
   }
 };
 
+std::string nearer_word(int r) { return r < 0 ? "a" : (r > 0 ? "b" : "tie"); }
+
 // depth_resolve: (encoding, format, near, far, a, b).
-class DepthResolveOp final : public DepthOp {
- public:
-  std::string name() const override { return "depth_resolve"; }
-  std::string summary() const override {
+struct DepthResolveSpec : DepthSpec<DepthResolveSpec> {
+  static constexpr std::size_t case_size = 6;
+  static constexpr auto tags = spec::tag_table(tags::z_fight, tags::non_finite);
+  static constexpr const tags::TagInfo& first_tag = tags::z_fight;
+  static constexpr const char* keys[] = {"nearer"};
+  static bool optional_key(std::string_view) { return false; }
+  // Storage rounding ties surfaces even in exact arithmetic: z-fighting is measured there too.
+  static constexpr bool exact_under_exact_kernels = false;
+  std::string name() const { return "depth_resolve"; }
+  std::string summary() const {
     return "which of two surfaces at distances a and b the depth test keeps (less, or greater for the reversed encodings); tie when "
            "their stored depths are equal";
   }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const Setup s = read_setup(req, kernel);
     const mpq_class a = read_distance(req, s, "a"), b = read_distance(req, s, "b");
-    return {{"nearer", word(depth::resolve(s, a, b))}};
+    return {{"nearer", nearer_word(depth::resolve(s, a, b))}};
   }
-  json example_request() const override {
+  json example() const {
     return {{"encoding", "hyperbolic"}, {"format", "unorm16"}, {"compute", "float32"}, {"near", "1/10"}, {"far", 1000}, {"a", 500}, {"b", 500.5}};
   }
-  std::size_t case_size() const override { return 6; }
-  std::vector<std::string> families() const override { return {"near-coplanar", "separated", "random"}; }
-  // Storage rounding ties surfaces even in exact arithmetic: z-fighting is measured there too.
-  bool exact_under_exact_kernels() const override { return false; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  std::vector<std::string> families() const { return {"near-coplanar", "separated", "random"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     generate_setup(rng, c);
     const double near = c[2], far = c[3];
     const double a = log_uniform(rng, near, far);
@@ -468,17 +480,39 @@ class DepthResolveOp final : public DepthOp {
     }
     c[4] = a, c[5] = b;
   }
-  json case_request(const double* c) const override {
-    json r = case_base(c, "depth_resolve");
+  json request(const double* c) const {
+    json r = case_base(c);
     r["a"] = hexfloat(c[4]);
     r["b"] = hexfloat(c[5]);
     return r;
   }
+  json answer(const Setup& s, const double* c) const {
+    return {{"nearer", nearer_word(depth::resolve(s, case_distance(s, c[4]), case_distance(s, c[5])))}};
+  }
+  // The exact answer is the nearer surface (tie only for equal distances), whatever the
+  // exact path's storage says.
+  bool failed(const json& kernel, const json&, const double* c, depth::Compute) const {
+    const int truth = c[4] < c[5] ? -1 : (c[4] > c[5] ? 1 : 0);
+    return kernel.at("nearer") != nearer_word(truth);
+  }
+  // Invariant: with the exact format and the exact path the test always keeps the nearer.
+  std::optional<std::string> invariant_violation(const double* c) const {
+    try {
+      Setup s = case_setup(c, depth::Compute::exact);
+      s.format = DepthFormat::exact;
+      const mpq_class a = case_distance(s, c[4]), b = case_distance(s, c[5]);
+      const int truth = a < b ? -1 : (a > b ? 1 : 0);
+      if (depth::resolve(s, a, b) != truth) return std::string("misorders the surfaces with the exact format and path");
+    } catch (const Error&) {
+    }
+    return std::nullopt;
+  }
   // The two surfaces on a distance axis around them, the edges of the depth cells there
   // (as the kernel's path stores them), and what the test kept.
-  std::string picture(const double* c, const KernelSpec& kernel, int w, int h) const override {
+  std::string picture(const double* c, const std::optional<Answer>&, const std::optional<Answer>&, const std::string& kernel, int w,
+                      int h) const {
     try {
-      const Setup s = case_setup(c, depth::default_compute(kernel));
+      const Setup s = case_setup(c, depth::default_compute(parse_kernel(kernel)));
       const mpq_class a = case_distance(s, c[4]), b = case_distance(s, c[5]);
       const double lo = std::min(c[4], c[5]), hi = std::max(c[4], c[5]);
       const double pad = hi > lo ? (hi - lo) * 1.5 : std::max(lo * 1e-6, 1e-300);
@@ -500,58 +534,24 @@ class DepthResolveOp final : public DepthOp {
       body += svg::circle(X(c[5]), y, 5, "#d1242f") + svg::text(X(c[5]), y + 26, "b", 12, "#d1242f", "middle");
       const int truth = a < b ? -1 : (a > b ? 1 : 0);
       std::string out = svg::open(w, h) + svg::rect(0, 0, w, h, "#fbfbf8", "#ddd") + body;
-      out += svg::text(6, 14, "exact: " + word(truth) + " nearer; " + std::string(to_string(s.encoding)) + " " +
+      out += svg::text(6, 14, "exact: " + nearer_word(truth) + " nearer; " + std::string(to_string(s.encoding)) + " " +
                                   std::string(to_string(s.format)) + " (" + std::string(depth::to_string(s.compute)) + ")",
                        11);
-      out += svg::text(6, 28, kernel.name() + ": " + word(depth::resolve(s, a, b)), 11, "#d1242f");
+      out += svg::text(6, 28, kernel + ": " + nearer_word(depth::resolve(s, a, b)), 11, "#d1242f");
       out += svg::text(6, h - 6, "orange: edges of the stored depth cells", 9, "#777");
       return out + svg::close();
     } catch (const Error&) {
       return {};
     }
   }
-  // Invariant: with the exact format and the exact path the test always keeps the nearer.
-  int check_invariants(const double* c) const override {
-    try {
-      Setup s = case_setup(c, depth::Compute::exact);
-      s.format = DepthFormat::exact;
-      const mpq_class a = case_distance(s, c[4]), b = case_distance(s, c[5]);
-      const int truth = a < b ? -1 : (a > b ? 1 : 0);
-      if (depth::resolve(s, a, b) != truth) {
-        std::fprintf(stderr, "sightline invariant violated: depth_resolve exact/exact misordered %s\n", case_request(c).dump().c_str());
-        std::abort();
-      }
-    } catch (const Error&) {
-      return 0;
-    }
-    std::uint32_t masks[2] = {};
-    differential(KernelSpec{KernelFamily::float_, 0}, c, 1, &masks[0]);  // counted, not asserted
-    differential(KernelSpec{KernelFamily::double_, 0}, c, 1, &masks[1]);
-    return (masks[0] != 0) + (masks[1] != 0);
-  }
-
- protected:
-  const tags::TagInfo& first_tag() const override { return tags::z_fight; }
-  json answer(const Setup& s, const double* c) const override {
-    return {{"nearer", word(depth::resolve(s, case_distance(s, c[4]), case_distance(s, c[5])))}};
-  }
-  // The exact answer is the nearer surface (tie only for equal distances), whatever the
-  // exact path's storage says.
-  bool failed(const json& kernel, const json&, const double* c, depth::Compute) const override {
-    const int truth = c[4] < c[5] ? -1 : (c[4] > c[5] ? 1 : 0);
-    return kernel.at("nearer") != word(truth);
-  }
-
- private:
-  static std::string word(int r) { return r < 0 ? "a" : (r > 0 ? "b" : "tie"); }
 };
 
 }  // namespace
 
 void add_depth_ops(std::vector<OpPtr>& ops) {
-  ops.push_back(std::make_unique<DepthEncodeOp>());
-  ops.push_back(std::make_unique<DepthResolveOp>());
-  ops.push_back(std::make_unique<DepthPrecisionOp>());
+  ops.push_back(make_spec_op<DepthEncodeSpec>());
+  ops.push_back(make_spec_op<DepthResolveSpec>());
+  ops.push_back(make_spec_op<DepthPrecisionSpec>());
 }
 
 }  // namespace sightline
