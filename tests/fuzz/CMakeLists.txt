@@ -15,7 +15,10 @@ sightline_add_test(raster_ops_test SOURCES ops/raster_ops_test.cpp LIBS sightlin
 # (Debian libosmesa6-dev, which .ci/install-deps.sh installs, so CI always runs it).
 pkg_check_modules(SL_OSMESA IMPORTED_TARGET osmesa)
 if(SL_OSMESA_FOUND)
-  sightline_add_test(raster_mesa_test SOURCES ops/raster_mesa_test.cpp LIBS sightline_engine PkgConfig::SL_OSMESA)
+  # Mesa keeps a few context allocations until exit: LeakSanitizer is told to ignore them
+  # (only libOSMesa's; a leak of sightline's own still fails the test).
+  sightline_add_test(raster_mesa_test SOURCES ops/raster_mesa_test.cpp LIBS sightline_engine PkgConfig::SL_OSMESA
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/osmesa.lsan.supp")
 else()
   message(STATUS "OSMesa not found (Debian libosmesa6-dev): the raster op's comparison with Mesa is not built")
 endif()
