@@ -58,8 +58,8 @@ endif()
 if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS OR SIGHTLINE_BUILD_BENCH OR SIGHTLINE_FUZZERS)
   add_subdirectory(fuzz)  # the differential engine
 endif()
-if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS)
-  add_subdirectory(cli)
+if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS OR SIGHTLINE_BUILD_BENCH)
+  add_subdirectory(cli)  # render_bench runs the render command's pipeline
 endif()
 if(SIGHTLINE_BUILD_TESTS)
   enable_testing()

@@ -56,6 +56,7 @@ target_link_libraries(bsp_bench PRIVATE sightline::sightline CGAL::CGAL benchmar
 add_executable(indirect_bench indirect_bench.cpp)
 target_link_libraries(indirect_bench PRIVATE sightline::sightline benchmark::benchmark)
 # sightline render's ordering at 10^5 triangles: cull + bsp (sampled split choice) against
-# cull + painter, time and peak heap, ratios in one run.
+# cull + painter, time and peak heap, ratios in one run; and the whole command on a 20k
+# terrain: --visible-only's SVG against painter's (size and time).
 add_executable(render_bench render_bench.cpp)
-target_link_libraries(render_bench PRIVATE sightline::sightline benchmark::benchmark)
+target_link_libraries(render_bench PRIVATE sightline::sightline sightline_cli_support benchmark::benchmark)

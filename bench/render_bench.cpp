@@ -10,9 +10,15 @@
 // `bsp-nocull` and `painter-nocull`. Each run reports its time and the peak heap in use
 // during an iteration (counted by this program's operator new). The table at the end gives
 // default / painter for time and peak memory, from the same run (the target: ≤ 10).
+//
+// The `svg/` runs time the whole render command (run_render: read, cull, order, draw, write)
+// on a 20,000-triangle terrain block written as an OFF file, for painter's SVG, the default
+// (bsp) SVG and the default with --visible-only, and report the SVG's size; the second table
+// gives --visible-only's size and time against painter's (the target: size ≤ 1).
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -29,6 +35,11 @@
 #include <sightline/geom/clip/backface_cull.hpp>
 #include <sightline/geom/depth_sort/paint_order.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "render.hpp"
 
 // Heap accounting: bytes in use and the peak since the last reset.
 namespace {
@@ -214,8 +225,42 @@ void run(benchmark::State& st, const Case& c, Method method) {
   st.counters["peak_MB"] = static_cast<double>(peak) / (1 << 20);
 }
 
+// The whole command on a mesh file: `variant` is painter, bsp or visible-only.
+const std::string& terrain_file() {
+  static const std::string path = [] {
+    const Mesh m = terrain(100);  // 20,000 top triangles, as the terrain
+    const auto p = std::filesystem::temp_directory_path() / ("sightline-render-bench-terrain-" + std::to_string(::getpid()) + ".off");
+    std::ofstream out(p);
+    out.precision(17);
+    out << "OFF\n" << m.points.size() << " " << m.faces.size() << " 0\n";
+    for (const auto& q : m.points) out << q[0] << " " << q[1] << " " << q[2] << "\n";
+    for (const auto& f : m.faces) {
+      out << f.size();
+      for (std::size_t i : f) out << " " << i;
+      out << "\n";
+    }
+    return p.string();
+  }();
+  return path;
+}
+
+void run_svg(benchmark::State& st, const std::string& variant) {
+  RenderOptions o;
+  o.mesh = terrain_file();
+  o.out = o.mesh + "." + variant + ".svg";
+  o.method = variant == "painter" ? "painter" : "bsp";
+  o.visible_only = variant == "visible-only";
+  std::string log;
+  for (auto _ : st) run_render(o, &log);
+  st.counters["svg_bytes"] = static_cast<double>(std::filesystem::file_size(o.out));
+  st.counters["peak_MB"] = 0;
+  st.counters["fragments"] = 0;
+  st.SetLabel(log.substr(log.rfind(';') + 2));
+  std::filesystem::remove(o.out);
+}
+
 struct Result {
-  double seconds = 0, peak_mb = 0, fragments = 0;
+  double seconds = 0, peak_mb = 0, fragments = 0, svg_bytes = 0;
 };
 
 class TableReporter : public benchmark::ConsoleReporter {
@@ -228,6 +273,7 @@ class TableReporter : public benchmark::ConsoleReporter {
       out.seconds = r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
       out.peak_mb = r.counters.at("peak_MB");
       out.fragments = r.counters.at("fragments");
+      if (r.counters.count("svg_bytes")) out.svg_bytes = r.counters.at("svg_bytes");
     }
   }
   std::map<std::string, Result> results;
@@ -243,6 +289,10 @@ int main(int argc, char** argv) {
     for (Method m : methods)
       benchmark::RegisterBenchmark((c.name + "/" + method_name(m)).c_str(), [&c, m](benchmark::State& st) { run(st, c, m); })
           ->Unit(benchmark::kMillisecond);
+  for (const std::string v : {"painter", "bsp", "visible-only"})
+    benchmark::RegisterBenchmark(("svg/terrain-20k/" + v).c_str(), [v](benchmark::State& st) { run_svg(st, v); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   TableReporter rep;
@@ -257,5 +307,14 @@ int main(int argc, char** argv) {
                 1e3 * p->second.seconds, d->second.seconds / p->second.seconds, d->second.peak_mb, p->second.peak_mb,
                 d->second.peak_mb / p->second.peak_mb, d->second.fragments);
   }
+  std::printf("\n| terrain 20k, whole command | SVG bytes | ms | size / painter's | time / painter's |\n|---|---:|---:|---:|---:|\n");
+  const auto p = rep.results.find("svg/terrain-20k/painter");
+  for (const std::string v : {"painter", "bsp", "visible-only"}) {
+    const auto r = rep.results.find("svg/terrain-20k/" + v);
+    if (r == rep.results.end() || p == rep.results.end()) continue;
+    std::printf("| %s | %.0f | %.0f | %.3f | %.1f |\n", v.c_str(), r->second.svg_bytes, 1e3 * r->second.seconds, r->second.svg_bytes / p->second.svg_bytes,
+                r->second.seconds / p->second.seconds);
+  }
+  std::filesystem::remove(terrain_file());
   return 0;
 }

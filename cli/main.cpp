@@ -85,6 +85,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--size", render_size, "picture size WxH in pixels")->capture_default_str();
   render_cmd->add_flag("--outline", render.outline, "draw polygon outlines");
   render_cmd->add_flag("!--no-cull", render.cull, "keep the back faces of closed, consistently oriented meshes (culled by default)");
+  render_cmd->add_flag("--visible-only", render.visible_only,
+                       "draw each face's exactly visible region once (no overdraw; neighbours share their vertices exactly) instead of painting fragments over each other");
   render_cmd->add_option("--color-by", render.color_by, "normal (flat shading) or id (a colour per face)")->capture_default_str();
 
   DepthCommandOptions depth;

@@ -14,7 +14,9 @@
 #include <iostream>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 #include <cairo-pdf.h>
@@ -31,6 +33,7 @@
 #include <sightline/predicates/error.hpp>
 
 #include "progress.hpp"
+#include "visible_regions.hpp"
 
 namespace sightline {
 namespace {
@@ -129,6 +132,7 @@ std::vector<Face> usable_faces(const K& k, const io::PolygonSoup& soup, const st
 struct Painted {
   std::size_t face;  // index into the usable faces
   std::vector<V3> points;
+  std::vector<std::array<mpq_class, 3>> exact;  // the points as the kernel holds them, exactly (--visible-only only)
 };
 
 // How many polygons back-face culling removed, and from how many closed components.
@@ -169,7 +173,11 @@ std::vector<Painted> order_faces(const K& k, const std::vector<Face>& faces, con
   const PaintOrder<FT> order = paint_order(k, kept, viewpoint, options);
   splits = order.splits;
   std::vector<Painted> out;
-  for (const auto& f : order.fragments) out.push_back({kept_face[f.source], to_double(f.polygon)});
+  for (const auto& f : order.fragments) {
+    out.push_back({kept_face[f.source], to_double(f.polygon), {}});
+    if (o.visible_only)
+      for (const auto& p : f.polygon) out.back().exact.push_back({k.to_rational(p.x), k.to_rational(p.y), k.to_rational(p.z)});
+  }
   return out;
 }
 
@@ -328,9 +336,10 @@ std::string camera_metadata(Camera cam, int e) {
          triple(cam.right) + "\" up=\"" + triple(cam.up) + "\" " + cam_buf + "/>\n";
 }
 
-// One painted fragment as drawn: its projected points (pixels), fill and stroke.
+// One painted fragment or one visible region as drawn: its projected rings (pixels; a
+// fragment has one, a region may have several, read with the even-odd rule), fill and stroke.
 struct DrawItem {
-  std::vector<std::array<double, 2>> points;
+  std::vector<std::vector<std::array<double, 2>>> rings;
   std::array<double, 3> fill, stroke;  // RGB in [0, 1]
   double stroke_width;
   std::size_t face_id;
@@ -345,41 +354,112 @@ std::array<double, 3> id_rgb(std::size_t id) {
 
 std::string hex_color(const std::array<double, 3>& c) { return hex_color(c[0], c[1], c[2]); }
 
-// The painted fragments as drawn, flat-shaded by their source face's normal (two-sided: the
-// side facing the eye); a face seen edge-on (no area) is not drawn. A hairline stroke in
-// the fill colour hides anti-aliasing seams between neighbours (--outline: dark outlines).
+// A face's look: flat-shaded by its normal (two-sided: the side facing the eye); nothing
+// for a face seen edge-on (no area). A hairline stroke in the fill colour hides
+// anti-aliasing seams between neighbours (--outline: dark outlines); with --visible-only
+// there is no such stroke (it would paint over the neighbours: overdraw), only --outline's.
+std::optional<DrawItem> face_style(const Face& face, const Camera& cam, const RenderOptions& o) {
+  const V3 n = crossd(sub(face.points[1], face.points[0]), sub(face.points[2], face.points[0]));
+  const V3 to_eye = o.ortho ? mul(-1, cam.forward) : sub(cam.eye, face.points[0]);
+  const double ln = norm(n);
+  const double lambert = ln > 0 ? std::fabs(dotd(n, to_eye)) / (ln * norm(to_eye)) : 0;
+  if (!o.ortho && ln > 0 && dotd(n, to_eye) == 0) return std::nullopt;
+  const double s = 0.25 + 0.75 * lambert;
+  DrawItem item;
+  item.fill = o.color_by == "id" ? id_rgb(face.id) : std::array<double, 3>{0.55 * s + 0.05, 0.68 * s + 0.05, 0.85 * s + 0.05};
+  item.stroke = o.outline ? std::array<double, 3>{0x1a / 255.0, 0x1a / 255.0, 0x1a / 255.0} : item.fill;
+  item.stroke_width = o.outline ? 0.6 : o.visible_only ? 0 : 0.35;
+  item.face_id = face.id;
+  return item;
+}
+
+// The painted fragments as drawn, back to front.
 std::vector<DrawItem> draw_items(const std::vector<Face>& faces, const std::vector<Painted>& painted, const Camera& cam, const RenderOptions& o) {
   std::vector<DrawItem> out;
   for (const auto& p : painted) {
-    const Face& face = faces[p.face];
-    const V3 n = crossd(sub(face.points[1], face.points[0]), sub(face.points[2], face.points[0]));
-    const V3 to_eye = o.ortho ? mul(-1, cam.forward) : sub(cam.eye, face.points[0]);
-    const double ln = norm(n);
-    const double lambert = ln > 0 ? std::fabs(dotd(n, to_eye)) / (ln * norm(to_eye)) : 0;
-    if (!o.ortho && ln > 0 && dotd(n, to_eye) == 0) continue;
-    const double s = 0.25 + 0.75 * lambert;
-    DrawItem item;
-    item.fill = o.color_by == "id" ? id_rgb(face.id) : std::array<double, 3>{0.55 * s + 0.05, 0.68 * s + 0.05, 0.85 * s + 0.05};
-    item.stroke = o.outline ? std::array<double, 3>{0x1a / 255.0, 0x1a / 255.0, 0x1a / 255.0} : item.fill;
-    item.stroke_width = o.outline ? 0.6 : 0.35;
-    item.face_id = face.id;
-    for (const auto& q : p.points) item.points.push_back(cam.project(q));
+    std::optional<DrawItem> item = face_style(faces[p.face], cam, o);
+    if (!item) continue;
+    item->rings.emplace_back();
+    for (const auto& q : p.points) item->rings.back().push_back(cam.project(q));
+    out.push_back(std::move(*item));
+  }
+  return out;
+}
+
+// The exact screen point of a (scaled) mesh point: the camera's double numbers taken as
+// rationals, the projection computed in rationals (a perspective division of rationals is
+// a rational). A point not strictly in front of the eye is an error (the framing checked
+// the mesh's vertices in double).
+ScreenPoint exact_project(const Camera& cam, const std::array<mpq_class, 3>& p) {
+  mpq_class x = 0, y = 0, z = 0;
+  for (int a = 0; a < 3; ++a) {
+    const mpq_class d = p[a] - mpq_class(cam.eye[a]);
+    x += d * mpq_class(cam.right[a]), y += d * mpq_class(cam.up[a]), z += d * mpq_class(cam.forward[a]);
+  }
+  const mpq_class f(cam.focal), cx(cam.cx), cy(cam.cy);
+  if (cam.ortho) return {cx + f * x, cy - f * y};
+  if (sgn(z) <= 0)
+    throw Error(ErrorCode::degenerate, "camera: part of the mesh is behind the eye (perspective rendering needs the whole mesh in front); move --eye back or use --ortho");
+  mpq_class sx = cx * z + f * x, sy = cy * z - f * y;  // dyadic rationals so far; one division each
+  sx /= z, sy /= z;
+  return {sx, sy};
+}
+
+// --visible-only: each drawn face's exactly visible region (cli/visible_regions.hpp), from
+// the fragments front to back. With rounded cut points (an inexact kernel that split
+// polygons) the fragments are clipped to their faces and the faces fill what they leave,
+// so that the regions cover exactly the union of the front faces.
+std::vector<DrawItem> visible_items(const std::vector<Face>& faces, const std::vector<Painted>& painted, const Camera& cam,
+                                    const RenderOptions& o, bool rounded_cuts, VisibleRegionsResult& result) {
+  std::vector<ScreenPolygon> fragments, face_polys(faces.size());
+  std::vector<char> drawn(faces.size(), 0);
+  std::vector<std::optional<DrawItem>> style(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) style[f] = face_style(faces[f], cam, o);
+  for (auto p = painted.rbegin(); p != painted.rend(); ++p) {
+    if (!style[p->face]) continue;
+    ScreenPolygon s{p->face, {}};
+    for (const auto& q : p->exact) s.ring.push_back(exact_project(cam, q));
+    fragments.push_back(std::move(s));
+    drawn[p->face] = 1;
+  }
+  if (rounded_cuts)
+    for (std::size_t f = 0; f < faces.size(); ++f)
+      if (drawn[f]) {
+        face_polys[f].face = f;
+        for (const auto& q : faces[f].points) face_polys[f].ring.push_back(exact_project(cam, {mpq_class(q[0]), mpq_class(q[1]), mpq_class(q[2])}));
+      }
+  result = visible_regions(fragments, face_polys, {rounded_cuts});
+  std::vector<DrawItem> out;
+  for (const auto& r : result.regions) {
+    DrawItem item = *style[r.face];
+    for (const auto& ring : r.rings) {
+      item.rings.emplace_back();
+      for (const auto& q : ring) item.rings.back().push_back({q[0].get_d(), q[1].get_d()});
+    }
     out.push_back(std::move(item));
   }
   return out;
 }
 
+// A fragment as an SVG polygon; a region of several rings as a path (even-odd).
 std::string polygon_element(const DrawItem& d) {
-  std::string e = "<polygon points=\"";
+  std::string e = d.rings.size() == 1 ? "<polygon points=\"" : "<path fill-rule=\"evenodd\" d=\"";
   char buf[64];
-  for (std::size_t i = 0; i < d.points.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%s%.3f,%.3f", i ? " " : "", d.points[i][0], d.points[i][1]);
-    e += buf;
+  for (const auto& ring : d.rings) {
+    if (d.rings.size() != 1) e += e.back() == '"' ? "M" : " M";
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%s%.3f,%.3f", i ? " " : "", ring[i][0], ring[i][1]);
+      e += buf;
+    }
+    if (d.rings.size() != 1) e += "Z";
   }
-  char width[16];
-  std::snprintf(width, sizeof width, "%g", d.stroke_width);
-  e += "\" fill=\"" + hex_color(d.fill) + "\" stroke=\"" + hex_color(d.stroke) + "\" stroke-width=\"" + width +
-       "\" stroke-linejoin=\"round\" data-face=\"" + std::to_string(d.face_id) + "\"/>\n";
+  e += "\" fill=\"" + hex_color(d.fill) + "\"";
+  if (d.stroke_width > 0) {
+    char width[16];
+    std::snprintf(width, sizeof width, "%g", d.stroke_width);
+    e += " stroke=\"" + hex_color(d.stroke) + "\" stroke-width=\"" + width + "\" stroke-linejoin=\"round\"";
+  }
+  e += " data-face=\"" + std::to_string(d.face_id) + "\"/>\n";
   return e;
 }
 
@@ -389,8 +469,12 @@ std::string svg_document(std::size_t face_count, const std::vector<DrawItem>& it
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height << "\" viewBox=\"0 0 "
       << o.width << " " << o.height << "\">\n";
-  svg << "<!-- sightline render: " << face_count << " faces, " << fragments << " fragments painted back to front by "
-      << o.method << " in kernel " << spec.name() << " -->\n";
+  if (o.visible_only)
+    svg << "<!-- sightline render: " << face_count << " faces, " << items.size() << " exactly visible regions of " << fragments << " fragments ("
+        << o.method << ", kernel " << spec.name() << ") -->\n";
+  else
+    svg << "<!-- sightline render: " << face_count << " faces, " << fragments << " fragments painted back to front by " << o.method
+        << " in kernel " << spec.name() << " -->\n";
   svg << camera_metadata(cam, e);
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
   for (const auto& d : items) svg << polygon_element(d);
@@ -407,16 +491,22 @@ void write_cairo(const std::string& path, bool pdf, const std::vector<DrawItem>&
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
   for (const auto& d : items) {
     cairo_new_path(cr);
-    for (std::size_t i = 0; i < d.points.size(); ++i)
-      (i ? cairo_line_to : cairo_move_to)(cr, d.points[i][0], d.points[i][1]);
-    cairo_close_path(cr);
+    for (const auto& ring : d.rings) {
+      for (std::size_t i = 0; i < ring.size(); ++i) (i ? cairo_line_to : cairo_move_to)(cr, ring[i][0], ring[i][1]);
+      cairo_close_path(cr);
+    }
     cairo_set_source_rgb(cr, d.fill[0], d.fill[1], d.fill[2]);
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, d.stroke[0], d.stroke[1], d.stroke[2]);
-    cairo_set_line_width(cr, d.stroke_width);
-    cairo_stroke(cr);
+    if (d.stroke_width > 0) {
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgb(cr, d.stroke[0], d.stroke[1], d.stroke[2]);
+      cairo_set_line_width(cr, d.stroke_width);
+      cairo_stroke(cr);
+    } else {
+      cairo_fill(cr);
+    }
   }
   cairo_destroy(cr);
   cairo_status_t status = CAIRO_STATUS_SUCCESS;
@@ -458,7 +548,11 @@ int run_render(const RenderOptions& o, std::string* log) {
   progress.stage("ordering " + std::to_string(mesh.faces.size()) + " polygons by " + o.method + " in " + spec.name(), 1, 3);
   const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, mesh.faces, o, cam, splits, cull); });
   progress.stage("writing " + std::to_string(painted.size()) + " fragments", 2, 3);
-  const std::vector<DrawItem> items = draw_items(mesh.faces, painted, cam, o);
+  VisibleRegionsResult regions;
+  const bool rounded_cuts = splits > 0 && !with_kernel(spec, [](const auto& k) { return std::decay_t<decltype(k)>::exact_constructions; });
+  if (o.visible_only) progress.stage("computing the visible regions of " + std::to_string(painted.size()) + " fragments", 2, 3);
+  const std::vector<DrawItem> items =
+      o.visible_only ? visible_items(mesh.faces, painted, cam, o, rounded_cuts, regions) : draw_items(mesh.faces, painted, cam, o);
   std::string ext = o.out == "-" ? ".svg" : std::filesystem::path(o.out).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".svg")
@@ -477,7 +571,12 @@ int run_render(const RenderOptions& o, std::string* log) {
                                             std::to_string(cull.components) + " components closed); "
                                       : "no culling; ";
     *log = "sightline render: " + std::to_string(mesh.faces.size()) + " polygons from " + faces + "; " + culled + std::to_string(painted.size()) +
-           " fragments (" + std::to_string(splits) + " splits) by " + o.method + " in " + spec.name() + " -> " + (o.out == "-" ? std::string("standard output") : o.out);
+           " fragments (" + std::to_string(splits) + " splits) by " + o.method + " in " + spec.name() +
+           (o.visible_only ? "; " + std::to_string(regions.regions.size()) + " visible regions (" + std::to_string(regions.junction_vertices) +
+                                 " shared vertices inserted" +
+                                 (rounded_cuts ? ", rounded cuts: fragments clipped to their faces, " + std::to_string(regions.filled_pieces) + " pieces filled" : std::string()) + ")"
+                           : std::string()) +
+           " -> " + (o.out == "-" ? std::string("standard output") : o.out);
   }
   return 0;
 }

@@ -22,6 +22,7 @@ struct RenderOptions {
   bool outline = false;
   bool cull = true;  // cull the back faces of closed, consistently oriented meshes (--no-cull)
   std::string color_by = "normal";  // normal | id
+  bool visible_only = false;  // each face's exactly visible region instead of fragments painted over each other (cli/visible_regions.hpp)
   // Whether --fov and --key were given (an option that does not apply is an error).
   bool fov_given = false, key_given = false;
 };

@@ -4,6 +4,8 @@ target_compile_definitions(cli_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightli
 add_dependencies(cli_test sightline_cli)
 # The report's pieces, in process.
 sightline_add_test(heat_map_test SOURCES heat_map_test.cpp LIBS sightline_cli_support)
+# render --visible-only's exact regions, judged by the test's own exact slab reference.
+sightline_add_test(visible_regions_test SOURCES visible_regions_test.cpp LIBS sightline_cli_support)
 find_program(CHROMIUM NAMES chromium chromium-browser)
 if(CHROMIUM)
   add_executable(report_browser_test report_browser_test.cpp)

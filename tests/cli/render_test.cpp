@@ -132,7 +132,7 @@ Check render_and_check_file(const std::string& mesh, const std::vector<std::vect
   int polygons = 0;
   for (const auto* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
     if (std::string(e->Name()) == "metadata") camera = e;
-    if (std::string(e->Name()) == "polygon") {
+    if (std::string(e->Name()) == "polygon" || std::string(e->Name()) == "path") {
       ++polygons;
       fill[e->IntAttribute("data-face")] = e->Attribute("fill");
     }
@@ -290,14 +290,8 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path.string();
 }
 
-// A torus beside a box: two closed, consistently oriented meshes (not interpenetrating:
-// the check skips pixels near edges, not near intersection curves). Their back faces are
-// culled by default (the summary says so; the SVG has that many polygons fewer than with
-// --no-cull) and the picture still matches the exact rays through its pixels. (Newell's
-// sort here: bsp's split seams, which the check does not skip, leave a pixel of blended
-// colour on this mesh; bsp's order with axis planes is checked exactly in
-// tests/geom/bsp/split_choice_test.cpp.)
-TEST_F(RenderTest, BackFacesOfClosedMeshesAreCulledAndThePictureStays) {
+// A torus beside a box, as an OFF file.
+std::string torus_beside_box() {
   meshes::Mesh m = meshes::torus(16, 8);
   const meshes::Mesh b = meshes::box({-0.5, -0.5, -2}, {0.5, 0.5, -1});
   const std::size_t base = m.points.size();
@@ -315,7 +309,18 @@ TEST_F(RenderTest, BackFacesOfClosedMeshesAreCulledAndThePictureStays) {
     for (std::size_t i : f) off << " " << i;
     off << "\n";
   }
-  const std::string mesh = write_temp("torus_beside_box.off", off.str());
+  return write_temp("torus_beside_box.off", off.str());
+}
+
+// A torus beside a box: two closed, consistently oriented meshes (not interpenetrating:
+// the check skips pixels near edges, not near intersection curves). Their back faces are
+// culled by default (the summary says so; the SVG has that many polygons fewer than with
+// --no-cull) and the picture still matches the exact rays through its pixels. (Newell's
+// sort here: bsp's split seams, which the check does not skip, leave a pixel of blended
+// colour on this mesh; bsp's order with axis planes is checked exactly in
+// tests/geom/bsp/split_choice_test.cpp.)
+TEST_F(RenderTest, BackFacesOfClosedMeshesAreCulledAndThePictureStays) {
+  const std::string mesh = torus_beside_box();
   const auto faces = read_off(mesh);
   for (const auto& [method, extra] : std::vector<std::pair<std::string, std::string>>{
            {"newell", ""}, {"newell", "--no-cull"}, {"newell", "--eye 0.3,-0.2,4 --fov 60"}}) {
@@ -343,6 +348,43 @@ TEST_F(RenderTest, BackFacesOfClosedMeshesAreCulledAndThePictureStays) {
   std::filesystem::remove_all(dir);
 }
 
+// --visible-only: each face's exactly visible region, drawn once (one element per face, so
+// nothing is painted over anything), and the pixels are those of the exact rays, through
+// rsvg and through render's own cairo PNG. The regions' exactness (they tile the
+// silhouette, no overlap, shared vertices) is checked in tests/cli/visible_regions_test.cpp.
+TEST_F(RenderTest, VisibleOnlyPixelsMatchExactRayCasts) {
+  const std::string torus = torus_beside_box();
+  const auto torus_faces = read_off(torus);
+  struct Case {
+    std::string mesh, method, extra;
+    bool cairo;
+  };
+  const std::string scenes = SIGHTLINE_SCENES;
+  for (const Case& k : std::vector<Case>{{scenes + "/cyclic.off", "bsp", "--eye 20,-30,900 --fov 32", false},
+                                         {scenes + "/cyclic.off", "newell", "--eye 20,-30,900 --fov 32 --kernel exact", false},
+                                         {scenes + "/interpenetrating.off", "bsp", "--eye 20,-30,900 --fov 32", true},
+                                         {torus, "bsp", "", false},
+                                         {torus, "newell", "--no-cull --eye 0.3,-0.2,4 --fov 60", false}}) {
+    const auto faces = k.mesh == torus ? torus_faces : read_off(k.mesh);
+    const Check c = render_and_check_file(k.mesh, faces, k.method, "--visible-only " + k.extra, k.cairo);
+    EXPECT_GT(c.checked, 200) << k.mesh << " " << k.method << " " << k.extra;
+    EXPECT_EQ(c.wrong, 0) << k.mesh << " " << k.method << " " << k.extra;
+    EXPECT_NE(c.log.find("visible regions"), std::string::npos) << c.log;
+  }
+  // One element per face.
+  const auto dir = test::temp_dir("render-visible");
+  const std::string svg = (dir / "v.svg").string();
+  const auto r = test::run(std::string(SIGHTLINE_CLI) + " render " + torus + " -o " + svg + " --visible-only --no-cull");
+  ASSERT_EQ(r.status, 0) << r.out;
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile(svg.c_str()), tinyxml2::XML_SUCCESS);
+  std::map<int, int> per_face;
+  for (const auto* e = doc.RootElement()->FirstChildElement(); e; e = e->NextSiblingElement())
+    if (e->Attribute("data-face")) ++per_face[e->IntAttribute("data-face")];
+  EXPECT_GT(per_face.size(), 50u);
+  for (const auto& [face, n] : per_face) EXPECT_EQ(n, 1) << "face " << face;
+  std::filesystem::remove_all(dir);
+}
 
 // A planar concave face (issue 14's chevron): its notch must be background, and the
 // summary must call it concave, not non-planar.
