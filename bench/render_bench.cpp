@@ -114,15 +114,7 @@ Mesh terrain(int n) {
 
 // docs/bsp/torus_box.off at scale: a torus (nu × nv quads as triangles) through a thin box.
 Mesh torus_box(int nu, int nv) {
-  Mesh m = meshes::torus(nu, nv, 1.0, 0.35);
-  const Mesh b = meshes::box({-1.6, -0.12, -0.6}, {1.6, 0.12, 0.6});
-  const std::size_t base = m.points.size();
-  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
-  for (auto f : b.faces) {
-    for (auto& i : f) i += base;
-    m.faces.push_back(f);
-  }
-  return m;
+  return meshes::joined(meshes::torus(nu, nv, 1.0, 0.35), meshes::box({-1.6, -0.12, -0.6}, {1.6, 0.12, 0.6}));
 }
 
 // A CAD-like part: a g×g grid of blocks (12 triangles each) of three heights on one plane,
@@ -230,15 +222,7 @@ const std::string& terrain_file() {
   static const std::string path = [] {
     const Mesh m = terrain(100);  // 20,000 top triangles, as the terrain
     const auto p = std::filesystem::temp_directory_path() / ("sightline-render-bench-terrain-" + std::to_string(::getpid()) + ".off");
-    std::ofstream out(p);
-    out.precision(17);
-    out << "OFF\n" << m.points.size() << " " << m.faces.size() << " 0\n";
-    for (const auto& q : m.points) out << q[0] << " " << q[1] << " " << q[2] << "\n";
-    for (const auto& f : m.faces) {
-      out << f.size();
-      for (std::size_t i : f) out << " " << i;
-      out << "\n";
-    }
+    std::ofstream(p) << meshes::off_text(m);
     return p.string();
   }();
   return path;

@@ -78,16 +78,20 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--up", render_up, "up direction x,y,z (default 0,1,0)");
   auto* render_fov = render_cmd->add_option("--fov", render.fov, "vertical field of view in degrees (perspective only)")->capture_default_str();
   render_cmd->add_flag("--ortho", render.ortho, "orthographic projection along target - eye");
-  render_cmd->add_option("--method", render.method, "bsp, newell or painter")->capture_default_str();
+  auto* render_method = render_cmd->add_option("--method", render.method, "bsp, newell or painter")->capture_default_str();
   auto* render_key =
       render_cmd->add_option("--key", render.painter_key, "painter's depth key: centroid, min or max (--method painter only)")->capture_default_str();
-  render_cmd->add_option("--kernel", render.kernel, "the kernel that orders the polygons")->capture_default_str();
+  auto* render_kernel = render_cmd->add_option("--kernel", render.kernel, "the kernel that orders the polygons")->capture_default_str();
   render_cmd->add_option("--size", render_size, "picture size WxH in pixels")->capture_default_str();
   render_cmd->add_flag("--outline", render.outline, "draw polygon outlines");
   render_cmd->add_flag("!--no-cull", render.cull, "keep the back faces of closed, consistently oriented meshes (culled by default)");
   render_cmd->add_flag("--visible-only", render.visible_only,
                        "draw each face's exactly visible region once (no overdraw; neighbours share their vertices exactly) instead of painting fragments over each other");
-  render_cmd->add_option("--color-by", render.color_by, "normal (flat shading) or id (a colour per face)")->capture_default_str();
+  auto* render_color = render_cmd->add_option("--color-by", render.color_by, "normal (flat shading) or id (a colour per face)")->capture_default_str();
+  render_cmd->add_option("--lines", render.lines,
+                         "visible or visible+hidden: a line drawing of the feature edges (boundaries, creases, silhouettes) of all faces, exactly clipped; "
+                         "visible+hidden adds the hidden parts dashed");
+  auto* render_crease = render_cmd->add_option("--crease", render.crease, "with --lines: an edge whose faces' normals differ by more degrees is a crease")->capture_default_str();
 
   DepthCommandOptions depth;
   auto* depth_cmd = app.add_subcommand("depth", "print and plot the resolvable step of depth encodings and formats (docs/depth.md)");
@@ -128,6 +132,8 @@ int main(int argc, char** argv) {
       parse_size(render_size, render.width, render.height);
       render.fov_given = render_fov->count() > 0;
       render.key_given = render_key->count() > 0;
+      render.method_given = render_method->count() > 0, render.kernel_given = render_kernel->count() > 0;
+      render.color_by_given = render_color->count() > 0, render.crease_given = render_crease->count() > 0;
       if (render.out.empty()) {
         const auto dot = render.mesh.find_last_of('.');
         render.out = (dot == std::string::npos ? render.mesh : render.mesh.substr(0, dot)) + ".svg";

@@ -33,6 +33,7 @@
 #include <sightline/predicates/error.hpp>
 
 #include "progress.hpp"
+#include "hidden_lines.hpp"
 #include "visible_regions.hpp"
 
 namespace sightline {
@@ -222,6 +223,25 @@ void check_render_options(const RenderOptions& o) {
     throw Error(ErrorCode::bad_argument, "--key \"" + o.painter_key + "\": expected centroid, min or max");
   if (o.color_by != "normal" && o.color_by != "id") throw Error(ErrorCode::bad_argument, "--color-by \"" + o.color_by + "\": expected normal or id");
   if (!(o.fov > 0 && o.fov < 179)) throw Error(ErrorCode::bad_argument, "--fov must be between 0 and 179 degrees");
+  if (!o.lines.empty() && o.lines != "visible" && o.lines != "visible+hidden")
+    throw Error(ErrorCode::bad_argument, "--lines \"" + o.lines + "\": expected visible or visible+hidden");
+  if (o.crease_given && o.lines.empty()) throw Error(ErrorCode::bad_argument, "--crease applies to --lines only (the feature edges of a line drawing)");
+  if (!(o.crease >= 0 && o.crease <= 180)) throw Error(ErrorCode::bad_argument, "--crease must be between 0 and 180 degrees");
+  if (!o.lines.empty()) {
+    // A line drawing's visibility is decided exactly from the faces themselves: no paint
+    // order, kernel, face colours or culling (back faces' edges are drawn too).
+    const char* why = "; --lines decides the visibility of each edge piece exactly from the faces, with no paint order, kernel, colours or culling";
+    auto reject = [&](bool given, const std::string& option) {
+      if (given) throw Error(ErrorCode::bad_argument, option + " does not apply to --lines" + why);
+    };
+    reject(o.method_given, "--method");
+    reject(o.key_given, "--key");
+    reject(o.kernel_given, "--kernel");
+    reject(o.color_by_given, "--color-by");
+    reject(o.outline, "--outline");
+    reject(!o.cull, "--no-cull");
+    reject(o.visible_only, "--visible-only");
+  }
   if (o.ortho && o.fov_given)
     throw Error(ErrorCode::bad_argument, "--fov applies to the perspective projection only; --ortho has no field of view (the mesh is fitted to the picture)");
   if (o.key_given && o.method != "painter")
@@ -482,32 +502,16 @@ std::string svg_document(std::size_t face_count, const std::vector<DrawItem>& it
   return svg.str();
 }
 
-// The same drawing through cairo: a PNG (ARGB, anti-aliased like rsvg) or a PDF page of
-// width × height points.
-void write_cairo(const std::string& path, bool pdf, const std::vector<DrawItem>& items, const RenderOptions& o) {
+// A cairo picture (a PNG, ARGB, anti-aliased like rsvg, or a PDF page of width × height
+// points) on a white background, drawn by `draw`.
+template <class Draw>
+void with_cairo(const std::string& path, bool pdf, const RenderOptions& o, Draw draw) {
   cairo_surface_t* surface = pdf ? cairo_pdf_surface_create(path.c_str(), o.width, o.height)
                                  : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, o.width, o.height);
   cairo_t* cr = cairo_create(surface);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
-  for (const auto& d : items) {
-    cairo_new_path(cr);
-    for (const auto& ring : d.rings) {
-      for (std::size_t i = 0; i < ring.size(); ++i) (i ? cairo_line_to : cairo_move_to)(cr, ring[i][0], ring[i][1]);
-      cairo_close_path(cr);
-    }
-    cairo_set_source_rgb(cr, d.fill[0], d.fill[1], d.fill[2]);
-    if (d.stroke_width > 0) {
-      cairo_fill_preserve(cr);
-      cairo_set_source_rgb(cr, d.stroke[0], d.stroke[1], d.stroke[2]);
-      cairo_set_line_width(cr, d.stroke_width);
-      cairo_stroke(cr);
-    } else {
-      cairo_fill(cr);
-    }
-  }
+  draw(cr);
   cairo_destroy(cr);
   cairo_status_t status = CAIRO_STATUS_SUCCESS;
   if (pdf) {
@@ -519,6 +523,104 @@ void write_cairo(const std::string& path, bool pdf, const std::vector<DrawItem>&
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS)
     throw Error(ErrorCode::io_error, "cannot write \"" + path + "\": " + cairo_status_to_string(status));
+}
+
+// The same drawing as the SVG through cairo.
+void write_cairo(const std::string& path, bool pdf, const std::vector<DrawItem>& items, const RenderOptions& o) {
+  with_cairo(path, pdf, o, [&](cairo_t* cr) {
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+    for (const auto& d : items) {
+      cairo_new_path(cr);
+      for (const auto& ring : d.rings) {
+        for (std::size_t i = 0; i < ring.size(); ++i) (i ? cairo_line_to : cairo_move_to)(cr, ring[i][0], ring[i][1]);
+        cairo_close_path(cr);
+      }
+      cairo_set_source_rgb(cr, d.fill[0], d.fill[1], d.fill[2]);
+      if (d.stroke_width > 0) {
+        cairo_fill_preserve(cr);
+        cairo_set_source_rgb(cr, d.stroke[0], d.stroke[1], d.stroke[2]);
+        cairo_set_line_width(cr, d.stroke_width);
+        cairo_stroke(cr);
+      } else {
+        cairo_fill(cr);
+      }
+    }
+  });
+}
+
+// --lines: one drawn piece of a feature edge.
+struct LineItem {
+  std::array<double, 2> a, b;  // pixels
+  bool visible;
+  std::size_t va, vb;      // the edge's mesh vertices (indices into the file's vertices)
+  std::string t0, t1;      // the piece's ends as exact rationals along the edge from va
+};
+
+// The feature edges' pieces (cli/hidden_lines.hpp), hidden ones only with visible+hidden.
+std::vector<LineItem> line_items(const std::vector<Face>& faces, const Camera& cam, const RenderOptions& o, HiddenLinesResult& r) {
+  std::vector<LineFace> lf;
+  for (const auto& f : faces) lf.push_back({f.points, f.vertices});
+  r = hidden_lines(lf, LineView{cam.eye, cam.forward, cam.right, cam.up, cam.ortho}, {o.crease});
+  std::vector<LineItem> out;
+  for (const auto& piece : r.pieces) {
+    if (!piece.visible && o.lines == "visible") continue;
+    const FeatureEdge& e = r.edges[piece.edge];
+    auto at = [&](const mpq_class& t) {
+      std::array<mpq_class, 3> p;
+      for (int i = 0; i < 3; ++i) p[i] = mpq_class(e.pa[i]) + t * (mpq_class(e.pb[i]) - mpq_class(e.pa[i]));
+      const ScreenPoint s = exact_project(cam, p);
+      return std::array<double, 2>{s[0].get_d(), s[1].get_d()};
+    };
+    out.push_back({at(piece.t0), at(piece.t1), piece.visible, e.a, e.b, piece.t0.get_str(), piece.t1.get_str()});
+  }
+  return out;
+}
+
+// The line drawing: hidden pieces dashed and grey under the visible ones, black.
+std::string lines_svg(const std::vector<LineItem>& items, const Camera& cam, const RenderOptions& o, int e, const std::string& summary) {
+  std::ostringstream svg;
+  svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height << "\" viewBox=\"0 0 " << o.width << " "
+      << o.height << "\">\n";
+  svg << "<!-- sightline render, line drawing (" << o.lines << "): " << summary << " -->\n";
+  svg << camera_metadata(cam, e);
+  svg << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+  char buf[160];
+  for (const bool visible : {false, true}) {
+    if (!visible && o.lines == "visible") continue;
+    svg << (visible ? "<g data-lines=\"visible\" fill=\"none\" stroke=\"#1a1a1a\" stroke-width=\"1\" stroke-linecap=\"round\">\n"
+                    : "<g data-lines=\"hidden\" fill=\"none\" stroke=\"#8a8a8a\" stroke-width=\"0.7\" stroke-dasharray=\"4 3\">\n");
+    for (const auto& l : items)
+      if (l.visible == visible) {
+        std::snprintf(buf, sizeof buf, "<line x1=\"%.3f\" y1=\"%.3f\" x2=\"%.3f\" y2=\"%.3f\" data-edge=\"%zu %zu\" data-t=\"", l.a[0], l.a[1], l.b[0], l.b[1],
+                      l.va, l.vb);
+        svg << buf << l.t0 << " " << l.t1 << "\"/>\n";
+      }
+    svg << "</g>\n";
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+// The line drawing through cairo (PNG or PDF).
+void write_cairo_lines(const std::string& path, bool pdf, const std::vector<LineItem>& items, const RenderOptions& o) {
+  with_cairo(path, pdf, o, [&](cairo_t* cr) {
+    for (const bool visible : {false, true}) {
+      const double dash[2] = {4, 3};
+      cairo_set_dash(cr, dash, visible ? 0 : 2, 0);
+      cairo_set_line_width(cr, visible ? 1 : 0.7);
+      cairo_set_line_cap(cr, visible ? CAIRO_LINE_CAP_ROUND : CAIRO_LINE_CAP_BUTT);
+      const double grey = visible ? 0x1a / 255.0 : 0x8a / 255.0;
+      cairo_set_source_rgb(cr, grey, grey, grey);
+      for (const auto& l : items)
+        if (l.visible == visible) {
+          cairo_move_to(cr, l.a[0], l.a[1]);
+          cairo_line_to(cr, l.b[0], l.b[1]);
+          cairo_stroke(cr);
+        }
+    }
+  });
 }
 
 void write_file(const std::string& path, const std::string& text) {
@@ -543,6 +645,27 @@ int run_render(const RenderOptions& o, std::string* log) {
   int e = 0;
   const Mesh mesh = read_mesh(o, spec, e);
   const Camera cam = frame_camera(mesh.faces, o, e);
+  std::string ext = o.out == "-" ? ".svg" : std::filesystem::path(o.out).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!o.lines.empty()) {
+    progress.stage("finding the visible parts of the feature edges of " + std::to_string(mesh.faces.size()) + " polygons", 1, 3);
+    HiddenLinesResult r;
+    const std::vector<LineItem> items = line_items(mesh.faces, cam, o, r);
+    std::size_t visible = 0;
+    for (const auto& l : items) visible += l.visible;
+    char crease[32];
+    std::snprintf(crease, sizeof crease, "%g", o.crease);
+    const std::string summary = std::to_string(r.edges.size()) + " feature edges (" + std::to_string(r.boundary) + " boundary, " +
+                                std::to_string(r.creases) + " creases over " + crease + " degrees, " + std::to_string(r.silhouettes) +
+                                " silhouettes): " + std::to_string(visible) + " visible and " + std::to_string(items.size() - visible) + " hidden segments drawn";
+    progress.stage("writing " + std::to_string(items.size()) + " segments", 2, 3);
+    if (ext == ".svg")
+      write_file(o.out, lines_svg(items, cam, o, e, summary));
+    else
+      write_cairo_lines(o.out, ext == ".pdf", items, o);
+    if (log) *log = "sightline render: " + std::to_string(mesh.faces.size()) + " polygons; " + summary + " -> " + (o.out == "-" ? std::string("standard output") : o.out);
+    return 0;
+  }
   std::size_t splits = 0;
   CullCounts cull;
   progress.stage("ordering " + std::to_string(mesh.faces.size()) + " polygons by " + o.method + " in " + spec.name(), 1, 3);
@@ -553,8 +676,6 @@ int run_render(const RenderOptions& o, std::string* log) {
   if (o.visible_only) progress.stage("computing the visible regions of " + std::to_string(painted.size()) + " fragments", 2, 3);
   const std::vector<DrawItem> items =
       o.visible_only ? visible_items(mesh.faces, painted, cam, o, rounded_cuts, regions) : draw_items(mesh.faces, painted, cam, o);
-  std::string ext = o.out == "-" ? ".svg" : std::filesystem::path(o.out).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".svg")
     write_file(o.out, svg_document(mesh.faces.size(), items, painted.size(), cam, o, spec, e));
   else

@@ -22,9 +22,13 @@ struct RenderOptions {
   bool outline = false;
   bool cull = true;  // cull the back faces of closed, consistently oriented meshes (--no-cull)
   std::string color_by = "normal";  // normal | id
-  bool visible_only = false;  // each face's exactly visible region instead of fragments painted over each other (cli/visible_regions.hpp)
+  bool visible_only = false;
+  std::string lines;    // "" (faces), "visible" or "visible+hidden": a line drawing of the feature edges (cli/hidden_lines.hpp)
+  double crease = 30;   // degrees: an edge between faces whose normals differ by more is a crease (--lines)  // each face's exactly visible region instead of fragments painted over each other (cli/visible_regions.hpp)
   // Whether --fov and --key were given (an option that does not apply is an error).
   bool fov_given = false, key_given = false;
+  // Whether options that --lines has no use for were given.
+  bool method_given = false, kernel_given = false, color_by_given = false, crease_given = false;
 };
 
 // Parses "x,y,z" and "WxH" (Error(bad_argument) otherwise).

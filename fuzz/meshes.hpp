@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstddef>
 #include <map>
+#include <sstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -110,6 +112,31 @@ inline Mesh box(std::array<double, 3> lo, std::array<double, 3> hi) {
   m.faces = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   round_to_float(m);
   return m;
+}
+
+// Both meshes in one (b's vertex indices shifted past a's).
+inline Mesh joined(Mesh a, const Mesh& b) {
+  const std::size_t base = a.points.size();
+  a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+  for (auto f : b.faces) {
+    for (auto& i : f) i += base;
+    a.faces.push_back(f);
+  }
+  return a;
+}
+
+// The mesh as an OFF file's text (coordinates to 17 digits: the doubles exactly).
+inline std::string off_text(const Mesh& m) {
+  std::ostringstream off;
+  off.precision(17);
+  off << "OFF\n" << m.points.size() << " " << m.faces.size() << " 0\n";
+  for (const auto& p : m.points) off << p[0] << " " << p[1] << " " << p[2] << "\n";
+  for (const auto& f : m.faces) {
+    off << f.size();
+    for (std::size_t i : f) off << " " << i;
+    off << "\n";
+  }
+  return off.str();
 }
 
 }  // namespace sightline::meshes

@@ -292,24 +292,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 
 // A torus beside a box, as an OFF file.
 std::string torus_beside_box() {
-  meshes::Mesh m = meshes::torus(16, 8);
-  const meshes::Mesh b = meshes::box({-0.5, -0.5, -2}, {0.5, 0.5, -1});
-  const std::size_t base = m.points.size();
-  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
-  for (auto f : b.faces) {
-    for (auto& i : f) i += base;
-    m.faces.push_back(f);
-  }
-  std::ostringstream off;
-  off.precision(17);
-  off << "OFF\n" << m.points.size() << " " << m.faces.size() << " 0\n";
-  for (const auto& p : m.points) off << p[0] << " " << p[1] << " " << p[2] << "\n";
-  for (const auto& f : m.faces) {
-    off << f.size();
-    for (std::size_t i : f) off << " " << i;
-    off << "\n";
-  }
-  return write_temp("torus_beside_box.off", off.str());
+  return write_temp("torus_beside_box.off", meshes::off_text(meshes::joined(meshes::torus(16, 8), meshes::box({-0.5, -0.5, -2}, {0.5, 0.5, -1}))));
 }
 
 // A torus beside a box: two closed, consistently oriented meshes (not interpenetrating:
@@ -405,13 +388,7 @@ TEST_F(RenderTest, ConcaveFaceIsTriangledNotFanned) {
 // writes none. The 1280-face icosphere in the exact kernel without culling takes seconds.
 TEST(Render, ProgressBarOnATerminalOnly) {
   if (test::run("command -v script").status != 0) GTEST_SKIP() << "util-linux script is not installed";
-  meshes::Mesh m = meshes::icosphere(3);
-  std::ostringstream off;
-  off.precision(17);
-  off << "OFF\n" << m.points.size() << " " << m.faces.size() << " 0\n";
-  for (const auto& p : m.points) off << p[0] << " " << p[1] << " " << p[2] << "\n";
-  for (const auto& f : m.faces) off << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
-  const std::string mesh = write_temp("progress.off", off.str());
+  const std::string mesh = write_temp("progress.off", meshes::off_text(meshes::icosphere(3)));
   const std::string cmd = std::string(SIGHTLINE_CLI) + " render " + mesh + " -o /tmp/sightline-progress.svg --kernel exact --no-cull";
   const auto tty = test::run("script -qec '" + cmd + "' /dev/null");
   EXPECT_EQ(tty.status, 0) << tty.out;
@@ -558,6 +535,24 @@ TEST(Render, OptionsThatDoNotApplyAreErrors) {
   r = test::run(cli + " render " + mesh + out + " --key min --method painter");
   EXPECT_EQ(r.status, 0) << r.out;
   r = test::run(cli + " render " + mesh + out + " --fov 20");
+  EXPECT_EQ(r.status, 0) << r.out;
+  // --lines decides visibility from the faces alone: the options of the paint order and of
+  // the faces' look do not apply to it, and --crease applies to it only.
+  for (const std::string option : {"--method painter", "--method bsp", "--key min", "--kernel exact", "--color-by id", "--outline", "--no-cull",
+                                   "--visible-only"}) {
+    r = test::run(cli + " render " + mesh + out + " --lines visible " + option);
+    EXPECT_EQ(r.status, 2) << option << ": " << r.out;
+    EXPECT_NE(r.out.find(option.substr(0, option.find(' ')) + " does not apply to --lines"), std::string::npos) << r.out;
+  }
+  r = test::run(cli + " render " + mesh + out + " --crease 20");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--crease applies to --lines only"), std::string::npos) << r.out;
+  r = test::run(cli + " render " + mesh + out + " --lines dashed");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("expected visible or visible+hidden"), std::string::npos) << r.out;
+  r = test::run(cli + " render " + mesh + out + " --lines visible+hidden --crease 200");
+  EXPECT_EQ(r.status, 2) << r.out;
+  r = test::run(cli + " render " + mesh + out + " --lines visible+hidden --crease 45 --fov 30");
   EXPECT_EQ(r.status, 0) << r.out;
 }
 
