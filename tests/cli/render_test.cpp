@@ -130,11 +130,20 @@ Check render_and_check_file(const std::string& mesh, const std::vector<std::vect
   std::map<int, std::string> fill;  // face id → colour
   const tinyxml2::XMLElement* camera = nullptr;
   int polygons = 0;
+  std::vector<std::vector<double>> drawn;  // the painted polygons' pixel coordinates (x, y, x, y, ...)
   for (const auto* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
     if (std::string(e->Name()) == "metadata") camera = e;
     if (std::string(e->Name()) == "polygon" || std::string(e->Name()) == "path") {
       ++polygons;
       fill[e->IntAttribute("data-face")] = e->Attribute("fill");
+    }
+    if (std::string(e->Name()) == "polygon") {
+      std::string text = e->Attribute("points");
+      for (char& ch : text)
+        if (ch == ',') ch = ' ';
+      std::istringstream in(text);
+      drawn.emplace_back();
+      for (double v; in >> v;) drawn.back().push_back(v);
     }
   }
   EXPECT_GE(polygons, 1);
@@ -171,6 +180,14 @@ Check render_and_check_file(const std::string& mesh, const std::vector<std::vect
         for (std::size_t i = 0; i < f.size() && !near_edge; ++i) {
           const auto a = project(f[i]), b = project(f[(i + 1) % f.size()]);
           near_edge = segment_distance(sx, sy, a[0], a[1], b[0], b[1]) < 2.5;
+        }
+      // Split seams too: where two fragments of one face meet, anti-aliasing blends the
+      // pixel with what is under the seam (each fragment covers part of it), whatever the
+      // order.
+      for (const auto& d : drawn)
+        for (std::size_t i = 0; i + 1 < d.size() && !near_edge; i += 2) {
+          const std::size_t j = (i + 2) % d.size();
+          near_edge = segment_distance(sx, sy, d[i], d[i + 1], d[j], d[j + 1]) < 1.5;
         }
       if (near_edge) continue;
       // The exact ray from the eye through the pixel centre (its second point rounded to
@@ -298,15 +315,16 @@ std::string torus_beside_box() {
 // A torus beside a box: two closed, consistently oriented meshes (not interpenetrating:
 // the check skips pixels near edges, not near intersection curves). Their back faces are
 // culled by default (the summary says so; the SVG has that many polygons fewer than with
-// --no-cull) and the picture still matches the exact rays through its pixels. (Newell's
-// sort here: bsp's split seams, which the check does not skip, leave a pixel of blended
-// colour on this mesh; bsp's order with axis planes is checked exactly in
-// tests/geom/bsp/split_choice_test.cpp.)
+// --no-cull) and the picture still matches the exact rays through its pixels, by bsp (the
+// default) and newell. (Before the check skipped split seams, one pixel 0.23 px from a seam
+// between two fragments of one box face showed 8 % of the white background: anti-aliasing
+// conflation at the seam, not a wrong order.)
 TEST_F(RenderTest, BackFacesOfClosedMeshesAreCulledAndThePictureStays) {
   const std::string mesh = torus_beside_box();
   const auto faces = read_off(mesh);
   for (const auto& [method, extra] : std::vector<std::pair<std::string, std::string>>{
-           {"newell", ""}, {"newell", "--no-cull"}, {"newell", "--eye 0.3,-0.2,4 --fov 60"}}) {
+           {"bsp", ""}, {"bsp", "--no-cull"}, {"bsp", "--eye 0.3,-0.2,4 --fov 60"}, {"newell", ""}, {"newell", "--no-cull"},
+           {"newell", "--eye 0.3,-0.2,4 --fov 60"}}) {
       const Check c = render_and_check_file(mesh, faces, method, extra);
       EXPECT_GT(c.checked, 200) << method << " " << extra;
       EXPECT_EQ(c.wrong, 0) << method << " " << extra;
