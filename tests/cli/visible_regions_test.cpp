@@ -15,6 +15,11 @@
 #include <string>
 #include <vector>
 
+#include <sightline/fuzz/meshes.hpp>
+#include <sightline/geom/depth_sort/paint_order.hpp>
+#include <sightline/geom/kernel/exact_kernel.hpp>
+#include <sightline/geom/kernel/filtered_kernel.hpp>
+
 #include "visible_regions.hpp"
 
 namespace sightline {
@@ -212,6 +217,50 @@ TEST(VisibleRegions, RoundedCutsAreClippedAndFilled) {
   EXPECT_EQ(v.excess, 0);
   EXPECT_GT(r.filled_pieces, 0u);
   EXPECT_EQ(t_junctions(r), 0);
+}
+
+// A real paint order: a torus beside a box seen from an eye at (0.3, -0.2, 4) down -z, the
+// BSP's fragments front to back, projected exactly (x, y divided by the depth 4 - z, in
+// rationals). The regions tile the union of the projected faces exactly: with the exact
+// kernel's exact cut points as they are, with the filtered kernel's rounded ones after
+// clipping and filling.
+template <class K>
+void check_bsp_scene(const K& k, bool rounded) {
+  const meshes::Mesh m = meshes::joined(meshes::torus(8, 4), meshes::box({-0.5, -0.5, -2}, {0.5, 0.5, -1}));
+  using FT = typename K::FT;
+  Scene<FT> scene;
+  for (const auto& f : m.faces) {
+    Polygon3<FT> p;
+    for (std::size_t i : f) p.push_back({k.number(m.points[i][0]), k.number(m.points[i][1]), k.number(m.points[i][2])});
+    scene.polygons.push_back(p);
+  }
+  const Q ex(0.3), ey(-0.2), ez(4);
+  auto project = [&](const Q& x, const Q& y, const Q& z) { return Pt{(x - ex) / (ez - z), (y - ey) / (ez - z)}; };
+  const PaintOrder<FT> order =
+      paint_order(k, scene, Viewpoint<FT>::from_eye({k.number(0.3), k.number(-0.2), k.number(4.0)}), PaintOrderOptions{});
+  EXPECT_GT(order.splits, 0u);
+  std::vector<ScreenPolygon> fragments, faces;
+  for (auto f = order.fragments.rbegin(); f != order.fragments.rend(); ++f) {
+    ScreenPolygon s{f->source, {}};
+    for (const auto& p : f->polygon) s.ring.push_back(project(k.to_rational(p.x), k.to_rational(p.y), k.to_rational(p.z)));
+    fragments.push_back(std::move(s));
+  }
+  for (std::size_t i = 0; i < m.faces.size(); ++i) {
+    faces.push_back({i, {}});
+    for (std::size_t v : m.faces[i]) faces.back().ring.push_back(project(Q(m.points[v][0]), Q(m.points[v][1]), Q(m.points[v][2])));
+  }
+  const VisibleRegionsResult r = visible_regions(fragments, faces, {rounded});
+  const Verdict v = judge(r, faces);
+  EXPECT_EQ(v.overlaps, 0);
+  EXPECT_EQ(v.gaps, 0);
+  EXPECT_EQ(v.excess, 0);
+  EXPECT_EQ(t_junctions(r), 0);
+  if (!rounded) EXPECT_EQ(r.filled_pieces, 0u);
+}
+
+TEST(VisibleRegions, BspFragmentsOfATorusBesideABoxTileItsPicture) {
+  check_bsp_scene(ExactKernel{}, false);
+  check_bsp_scene(FilteredKernel{}, true);
 }
 
 }  // namespace
