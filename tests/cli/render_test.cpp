@@ -130,11 +130,20 @@ Check render_and_check_file(const std::string& mesh, const std::vector<std::vect
   std::map<int, std::string> fill;  // face id → colour
   const tinyxml2::XMLElement* camera = nullptr;
   int polygons = 0;
+  std::vector<std::vector<double>> drawn;  // the painted polygons' pixel coordinates (x, y, x, y, ...)
   for (const auto* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
     if (std::string(e->Name()) == "metadata") camera = e;
-    if (std::string(e->Name()) == "polygon") {
+    if (std::string(e->Name()) == "polygon" || std::string(e->Name()) == "path") {
       ++polygons;
       fill[e->IntAttribute("data-face")] = e->Attribute("fill");
+    }
+    if (std::string(e->Name()) == "polygon") {
+      std::string text = e->Attribute("points");
+      for (char& ch : text)
+        if (ch == ',') ch = ' ';
+      std::istringstream in(text);
+      drawn.emplace_back();
+      for (double v; in >> v;) drawn.back().push_back(v);
     }
   }
   EXPECT_GE(polygons, 1);
@@ -171,6 +180,14 @@ Check render_and_check_file(const std::string& mesh, const std::vector<std::vect
         for (std::size_t i = 0; i < f.size() && !near_edge; ++i) {
           const auto a = project(f[i]), b = project(f[(i + 1) % f.size()]);
           near_edge = segment_distance(sx, sy, a[0], a[1], b[0], b[1]) < 2.5;
+        }
+      // Split seams too: where two fragments of one face meet, anti-aliasing blends the
+      // pixel with what is under the seam (each fragment covers part of it), whatever the
+      // order.
+      for (const auto& d : drawn)
+        for (std::size_t i = 0; i + 1 < d.size() && !near_edge; i += 2) {
+          const std::size_t j = (i + 2) % d.size();
+          near_edge = segment_distance(sx, sy, d[i], d[i + 1], d[j], d[j + 1]) < 1.5;
         }
       if (near_edge) continue;
       // The exact ray from the eye through the pixel centre (its second point rounded to
@@ -290,35 +307,24 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path.string();
 }
 
+// A torus beside a box, as an OFF file.
+std::string torus_beside_box() {
+  return write_temp("torus_beside_box.off", meshes::off_text(meshes::joined(meshes::torus(16, 8), meshes::box({-0.5, -0.5, -2}, {0.5, 0.5, -1}))));
+}
+
 // A torus beside a box: two closed, consistently oriented meshes (not interpenetrating:
 // the check skips pixels near edges, not near intersection curves). Their back faces are
 // culled by default (the summary says so; the SVG has that many polygons fewer than with
-// --no-cull) and the picture still matches the exact rays through its pixels. (Newell's
-// sort here: bsp's split seams, which the check does not skip, leave a pixel of blended
-// colour on this mesh; bsp's order with axis planes is checked exactly in
-// tests/geom/bsp/split_choice_test.cpp.)
+// --no-cull) and the picture still matches the exact rays through its pixels, by bsp (the
+// default) and newell. (Before the check skipped split seams, one pixel 0.23 px from a seam
+// between two fragments of one box face showed 8 % of the white background: anti-aliasing
+// conflation at the seam, not a wrong order.)
 TEST_F(RenderTest, BackFacesOfClosedMeshesAreCulledAndThePictureStays) {
-  meshes::Mesh m = meshes::torus(16, 8);
-  const meshes::Mesh b = meshes::box({-0.5, -0.5, -2}, {0.5, 0.5, -1});
-  const std::size_t base = m.points.size();
-  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
-  for (auto f : b.faces) {
-    for (auto& i : f) i += base;
-    m.faces.push_back(f);
-  }
-  std::ostringstream off;
-  off.precision(17);
-  off << "OFF\n" << m.points.size() << " " << m.faces.size() << " 0\n";
-  for (const auto& p : m.points) off << p[0] << " " << p[1] << " " << p[2] << "\n";
-  for (const auto& f : m.faces) {
-    off << f.size();
-    for (std::size_t i : f) off << " " << i;
-    off << "\n";
-  }
-  const std::string mesh = write_temp("torus_beside_box.off", off.str());
+  const std::string mesh = torus_beside_box();
   const auto faces = read_off(mesh);
   for (const auto& [method, extra] : std::vector<std::pair<std::string, std::string>>{
-           {"newell", ""}, {"newell", "--no-cull"}, {"newell", "--eye 0.3,-0.2,4 --fov 60"}}) {
+           {"bsp", ""}, {"bsp", "--no-cull"}, {"bsp", "--eye 0.3,-0.2,4 --fov 60"}, {"newell", ""}, {"newell", "--no-cull"},
+           {"newell", "--eye 0.3,-0.2,4 --fov 60"}}) {
       const Check c = render_and_check_file(mesh, faces, method, extra);
       EXPECT_GT(c.checked, 200) << method << " " << extra;
       EXPECT_EQ(c.wrong, 0) << method << " " << extra;
@@ -343,6 +349,43 @@ TEST_F(RenderTest, BackFacesOfClosedMeshesAreCulledAndThePictureStays) {
   std::filesystem::remove_all(dir);
 }
 
+// --visible-only: each face's exactly visible region, drawn once (one element per face, so
+// nothing is painted over anything), and the pixels are those of the exact rays, through
+// rsvg and through render's own cairo PNG. The regions' exactness (they tile the
+// silhouette, no overlap, shared vertices) is checked in tests/cli/visible_regions_test.cpp.
+TEST_F(RenderTest, VisibleOnlyPixelsMatchExactRayCasts) {
+  const std::string torus = torus_beside_box();
+  const auto torus_faces = read_off(torus);
+  struct Case {
+    std::string mesh, method, extra;
+    bool cairo;
+  };
+  const std::string scenes = SIGHTLINE_SCENES;
+  for (const Case& k : std::vector<Case>{{scenes + "/cyclic.off", "bsp", "--eye 20,-30,900 --fov 32", false},
+                                         {scenes + "/cyclic.off", "newell", "--eye 20,-30,900 --fov 32 --kernel exact", false},
+                                         {scenes + "/interpenetrating.off", "bsp", "--eye 20,-30,900 --fov 32", true},
+                                         {torus, "bsp", "", false},
+                                         {torus, "newell", "--no-cull --eye 0.3,-0.2,4 --fov 60", false}}) {
+    const auto faces = k.mesh == torus ? torus_faces : read_off(k.mesh);
+    const Check c = render_and_check_file(k.mesh, faces, k.method, "--visible-only " + k.extra, k.cairo);
+    EXPECT_GT(c.checked, 200) << k.mesh << " " << k.method << " " << k.extra;
+    EXPECT_EQ(c.wrong, 0) << k.mesh << " " << k.method << " " << k.extra;
+    EXPECT_NE(c.log.find("visible regions"), std::string::npos) << c.log;
+  }
+  // One element per face.
+  const auto dir = test::temp_dir("render-visible");
+  const std::string svg = (dir / "v.svg").string();
+  const auto r = test::run(std::string(SIGHTLINE_CLI) + " render " + torus + " -o " + svg + " --visible-only --no-cull");
+  ASSERT_EQ(r.status, 0) << r.out;
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile(svg.c_str()), tinyxml2::XML_SUCCESS);
+  std::map<int, int> per_face;
+  for (const auto* e = doc.RootElement()->FirstChildElement(); e; e = e->NextSiblingElement())
+    if (e->Attribute("data-face")) ++per_face[e->IntAttribute("data-face")];
+  EXPECT_GT(per_face.size(), 50u);
+  for (const auto& [face, n] : per_face) EXPECT_EQ(n, 1) << "face " << face;
+  std::filesystem::remove_all(dir);
+}
 
 // A planar concave face (issue 14's chevron): its notch must be background, and the
 // summary must call it concave, not non-planar.
@@ -363,13 +406,7 @@ TEST_F(RenderTest, ConcaveFaceIsTriangledNotFanned) {
 // writes none. The 1280-face icosphere in the exact kernel without culling takes seconds.
 TEST(Render, ProgressBarOnATerminalOnly) {
   if (test::run("command -v script").status != 0) GTEST_SKIP() << "util-linux script is not installed";
-  meshes::Mesh m = meshes::icosphere(3);
-  std::ostringstream off;
-  off.precision(17);
-  off << "OFF\n" << m.points.size() << " " << m.faces.size() << " 0\n";
-  for (const auto& p : m.points) off << p[0] << " " << p[1] << " " << p[2] << "\n";
-  for (const auto& f : m.faces) off << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
-  const std::string mesh = write_temp("progress.off", off.str());
+  const std::string mesh = write_temp("progress.off", meshes::off_text(meshes::icosphere(3)));
   const std::string cmd = std::string(SIGHTLINE_CLI) + " render " + mesh + " -o /tmp/sightline-progress.svg --kernel exact --no-cull";
   const auto tty = test::run("script -qec '" + cmd + "' /dev/null");
   EXPECT_EQ(tty.status, 0) << tty.out;
@@ -516,6 +553,24 @@ TEST(Render, OptionsThatDoNotApplyAreErrors) {
   r = test::run(cli + " render " + mesh + out + " --key min --method painter");
   EXPECT_EQ(r.status, 0) << r.out;
   r = test::run(cli + " render " + mesh + out + " --fov 20");
+  EXPECT_EQ(r.status, 0) << r.out;
+  // --lines decides visibility from the faces alone: the options of the paint order and of
+  // the faces' look do not apply to it, and --crease applies to it only.
+  for (const std::string option : {"--method painter", "--method bsp", "--key min", "--kernel exact", "--color-by id", "--outline", "--no-cull",
+                                   "--visible-only"}) {
+    r = test::run(cli + " render " + mesh + out + " --lines visible " + option);
+    EXPECT_EQ(r.status, 2) << option << ": " << r.out;
+    EXPECT_NE(r.out.find(option.substr(0, option.find(' ')) + " does not apply to --lines"), std::string::npos) << r.out;
+  }
+  r = test::run(cli + " render " + mesh + out + " --crease 20");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--crease applies to --lines only"), std::string::npos) << r.out;
+  r = test::run(cli + " render " + mesh + out + " --lines dashed");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("expected visible or visible+hidden"), std::string::npos) << r.out;
+  r = test::run(cli + " render " + mesh + out + " --lines visible+hidden --crease 200");
+  EXPECT_EQ(r.status, 2) << r.out;
+  r = test::run(cli + " render " + mesh + out + " --lines visible+hidden --crease 45 --fov 30");
   EXPECT_EQ(r.status, 0) << r.out;
 }
 
