@@ -380,7 +380,7 @@ std::uint32_t judge_reply(const Op& op, const double* c, const SubjectReply& rep
       throw Error(ErrorCode::bad_argument, "an answer with \"ok\": false needs \"error\": {\"code\": ...}");
     return op.judge_answer(c, nlohmann::json{{"error", (*e)["code"]}}, exact);
   } catch (const Error& e) {
-    if (e.code() == ErrorCode::internal) throw;  // an op that cannot judge answers: not the subject's fault
+    if (e.code() == ErrorCode::internal) throw;  // a bug in sightline: not the subject's fault
     return 1u << (base + 2);
   }
 }

@@ -54,16 +54,18 @@ class Op {
   nlohmann::json outcome(const KernelSpec& kernel, const double* c) const;
   // The tags (bits of tags()) that apply to `answer`, an eval answer to case_request(c)
   // from any subject ({"error": CODE} when it had none), judged against `exact`, the
-  // reference's answer: the same judge as differential()'s, on JSON. Ops written as a spec
-  // (fuzz/engine/spec_op.hpp) have it; any other op throws Error(internal) saying so.
-  virtual std::uint32_t judge_answer(const double* c, const nlohmann::json& answer, const nlohmann::json& exact) const;
+  // reference's answer: the same judge as differential()'s, on JSON (every op is a spec,
+  // fuzz/engine/spec_op.hpp, whose adapter implements it).
+  virtual std::uint32_t judge_answer(const double* c, const nlohmann::json& answer, const nlohmann::json& exact) const = 0;
   // The tags (bits of tags()) that one eval answer cannot show, so judge_answer() gives a
   // subset of differential()'s there: backface's vertex dependence needs the answers for
   // every vertex; a BSP tree's wrong-side fragments are not in eval's answer.
   virtual std::uint32_t tags_unseen_in_one_answer() const { return 0; }
-  // The answer judge_answer() compares with: the reference's outcome ({"error": CODE} when
-  // it rejects the case). Specs compute it without the eval round trip (subjects' throughput).
-  virtual nlohmann::json reference_answer(const double* c) const { return outcome(reference(KernelSpec{KernelFamily::exact, 0}), c); }
+  // The answer judge_answer() compares with: the reference's answer ({"error": CODE} when
+  // it rejects the case: nothing is judged there), computed without the eval round trip
+  // (subjects' throughput). For most ops it is the exact kernel's; ops whose judge needs
+  // more (a brute-force scan, a count on a stabler line) compute their own.
+  virtual nlohmann::json reference_answer(const double* c) const = 0;
   // The kernel whose answer is shown as the exact one next to `kernel`'s (failure records,
   // the report): `exact` by default, since most ops construct geometry that `filtered`
   // rounds; predicate ops answer with `kernel.reference()` (filtered decides exactly).
@@ -97,13 +99,8 @@ class Op {
   virtual bool float_fails_on_its_families() const { return !exact_in_every_kernel(); }
   // libFuzzer: the invariants that must hold under exact kernels (a violation is a bug in
   // sightline and aborts). Returns the number of inexact kernels that disagreed (counted).
-  virtual int check_invariants(const double* c) const;
+  virtual int check_invariants(const double* c) const = 0;
 };
-
-// The libFuzzer invariant of an op whose answers are constructions: under `exact` and
-// `cgal-epeck` no tag may apply (a violation is a bug in sightline and aborts); returns how
-// many of float, double and filtered disagreed with exact.
-int check_exact_construction_invariants(const Op& op, const double* c);
 
 using OpPtr = std::unique_ptr<Op>;
 

@@ -1,4 +1,5 @@
-// Partial coverage as ops of the differential oracle (issue 18). pixel_coverage answers
+// Partial coverage as ops of the differential oracle (issue 18), each a spec
+// (fuzz/engine/spec_op.hpp). pixel_coverage answers
 // the area of a simple polygon inside the pixel [x, x + 1] × [y, y + 1]; its differential
 // compares a kernel's coverage with the exact one (docs/coverage.md).
 #include <sightline/fuzz/ops/coverage_ops.hpp>
@@ -19,8 +20,8 @@
 
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/limits.hpp>
+#include <sightline/fuzz/engine/spec_op.hpp>
 #include <sightline/fuzz/engine/with_kernel.hpp>
-#include <sightline/fuzz/hexfloat.hpp>
 #include <sightline/fuzz/tags.hpp>
 #include <sightline/fuzz/generators.hpp>
 #include <sightline/geom/coverage/abuffer.hpp>
@@ -110,30 +111,37 @@ void reverse_vertices(double* v) {
   for (std::size_t i = 0, j = kVertices - 1; i < j; ++i, --j) std::swap(v[2 * i], v[2 * j]), std::swap(v[2 * i + 1], v[2 * j + 1]);
 }
 
-class PixelCoverageOp final : public Op {
- public:
-  std::string name() const override { return "pixel_coverage"; }
-  std::string summary() const override {
+// The coverage an answer states ({"coverage": c}), for parse_answer.
+Rat answer_coverage(const json& answer, const char* key) { return io::parse_number(spec::answer_member(answer, key), std::string("answer.") + key); }
+
+struct PixelCoverageSpec {
+  using Answer = Rat;
+  static constexpr std::size_t case_size = 2 + 2 * kVertices;
+  static constexpr auto tags = spec::tag_table(tags::coverage_error, tags::non_finite);
+
+  std::string name() const { return "pixel_coverage"; }
+  std::string summary() const {
     return "exact analytic coverage: the area of a simple polygon (either orientation, convex or not) inside the pixel [x, x+1] x [y, y+1]";
   }
-  std::string section() const override { return "Coverage"; }
-  json example_request() const override { return {{"polygon", {{0, 0}, {2, 0}, {0, 2}}}, {"pixel", {0, 0}}}; }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = "Coverage";
+    return m;
+  }
+  json example() const { return {{"polygon", {{0, 0}, {2, 0}, {0, 2}}}, {"pixel", {0, 0}}}; }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const auto poly = parse_polygon(req.input("polygon"));
     const auto pixel = parse_pixel(req.input("pixel"));
     check_simple(poly);
     return with_kernel(kernel, [&](const auto& k) {
       bool inexact = false;
-      json answer = {{"coverage", io::coordinate(coverage_of(k, poly, pixel, &inexact))}};
+      json answer = answer_json(coverage_of(k, poly, pixel, &inexact));
       if (inexact) answer["inexact_input"] = true;
       return answer;
     });
   }
-
-  std::size_t case_size() const override { return 2 + 2 * kVertices; }
-  std::vector<std::string> families() const override { return {"random", "corners", "along-edges", "slivers"}; }
-  std::vector<std::string> tags() const override { return {std::string(tags::coverage_error.id), std::string(tags::non_finite.id)}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  std::vector<std::string> families() const { return {"random", "corners", "along-edges", "slivers"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     // The pixel: an integer corner anywhere from the origin out to 2^20.
     const double reach = std::ldexp(1.0, static_cast<int>(rng.uniform_int(0, 20)));
     c[0] = std::round(rng.uniform(-reach, reach)), c[1] = std::round(rng.uniform(-reach, reach));
@@ -173,49 +181,31 @@ class PixelCoverageOp final : public Op {
     }
     if (rng.coin()) reverse_vertices(v);
   }
-  json case_request(const double* c) const override {
-    json poly = json::array();
-    for (std::size_t i = 0; i < kVertices; ++i) poly.push_back(json::array({hexfloat(c[2 + 2 * i]), hexfloat(c[3 + 2 * i])}));
-    return {{"op", name()}, {"polygon", poly}, {"pixel", json::array({hexfloat(c[0]), hexfloat(c[1])})}};
-  }
+  json request(const double* c) const { return {{"polygon", spec::hex_points(c + 2, kVertices, 2)}, {"pixel", spec::hex_point(c, 2)}}; }
 
   static RatPoints polygon_of(const double* c) {
     RatPoints r;
     for (std::size_t i = 0; i < kVertices; ++i) r.push_back({Rat(c[2 + 2 * i]), Rat(c[3 + 2 * i])});
     return r;
   }
-  // The exact coverage, or nullopt for a case that is not valid input (not simple, no
-  // area, a pixel that is not an integer: shrinking can make any of these).
-  static std::optional<Rat> exact(const double* c) {
-    try {
-      const auto poly = polygon_of(c);
-      const std::vector<Rat> pixel{Rat(c[0]), Rat(c[1])};
-      if (pixel[0].get_den() != 1 || pixel[1].get_den() != 1) return std::nullopt;
-      check_simple(poly);
-      return coverage_of(ExactKernel{}, poly, pixel);
-    } catch (const Error&) {
-      return std::nullopt;
-    }
+  template <Kernel K>
+  Rat run(const K& k, const double* c) const { return coverage_of(k, polygon_of(c), {Rat(c[0]), Rat(c[1])}); }
+  // The exact coverage; a case that is not valid input (not simple, no area, a pixel that
+  // is not an integer: shrinking can make any of these) is not judged.
+  Rat reference(const double* c) const {
+    const auto poly = polygon_of(c);
+    const std::vector<Rat> pixel{Rat(c[0]), Rat(c[1])};
+    if (pixel[0].get_den() != 1 || pixel[1].get_den() != 1) throw Error(ErrorCode::bad_argument, "pixel: coordinates must be integers");
+    check_simple(poly);
+    return coverage_of(ExactKernel{}, poly, pixel);
   }
-  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    with_kernel(kernel, [&](const auto& k) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const double* c = cases + i * case_size();
-        masks[i] = 0;
-        const auto want = exact(c);
-        if (!want) continue;
-        try {
-          const Rat got = coverage_of(k, polygon_of(c), {Rat(c[0]), Rat(c[1])});
-          if (abs(got - *want) > kCoverageTolerance) masks[i] = 1u;
-        } catch (const Error&) {
-          masks[i] = 2u;  // non-finite: an overflow, or input the kernel's numbers cannot hold
-        }
-      }
-    });
+  json answer_json(const Rat& coverage) const { return {{"coverage", io::coordinate(coverage)}}; }
+  Rat parse_answer(const json& a) const { return answer_coverage(a, "coverage"); }
+  std::uint32_t judge(const double*, const Rat& got, const Rat& exact) const {
+    return abs(got - exact) > kCoverageTolerance ? tags.bit(tags::coverage_error) : 0u;
   }
-  // Under the exact kernels the coverage must equal exact (a violation aborts the fuzzer);
-  // the rounded kernels' disagreements are counted.
-  int check_invariants(const double* c) const override { return check_exact_construction_invariants(*this, c); }
+  // A kernel that throws (an overflow, or input its numbers cannot hold): non-finite, the
+  // default error_mask.
 };
 
 
@@ -249,12 +239,17 @@ struct FanCoverage {
   Rat coverage, union_coverage;
 };
 
-class ConflationOp final : public Op {
- public:
-  explicit ConflationOp(Scheme s) : scheme_(s) {}
-  std::string name() const override { return "conflation_" + scheme_name(); }
-  std::string summary() const override {
-    switch (scheme_) {
+struct ConflationSpec {
+  using Answer = FanCoverage;
+  static constexpr std::size_t case_size = 4 + 2 * kRing;
+  static constexpr auto tags = spec::tag_table(tags::conflation, tags::non_finite);
+  Scheme scheme = Scheme::over;
+
+  ConflationSpec() = default;
+  explicit ConflationSpec(Scheme s) : scheme(s) {}
+  std::string name() const { return "conflation_" + scheme_name(); }
+  std::string summary() const {
+    switch (scheme) {
       case Scheme::over: return "a fan of triangles sharing edges and a vertex, exact analytic coverage composited with OVER: the seam (conflation) of vector rasterizers";
       case Scheme::msaa: return "a fan of triangles sharing edges and a vertex resolved by MSAA (standard 2/4/8/16-sample patterns, the fill rule at shared edges)";
       case Scheme::abuffer: return "a fan of triangles sharing edges and a vertex resolved by Carpenter's A-buffer (4x8 masks, front to back)";
@@ -262,32 +257,36 @@ class ConflationOp final : public Op {
     }
     return {};
   }
-  std::string section() const override { return "Coverage"; }
-  json example_request() const override {
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = "Coverage";
+    m.exact_under_exact_kernels = exact_under_exact_kernels();
+    // The sampling schemes conflate only when a rounded predicate loses a sample at a
+    // shared edge; whether float does on these families is measured, not required.
+    m.float_fails_on_its_families = !exact_under_exact_kernels();
+    return m;
+  }
+  json example() const {
     json r = {{"centre", {0.5, 0.5}}, {"ring", {{-2, -2}, {3, -2}, {3, 3}, {-2, 3}}}, {"pixel", {0, 0}}};
-    if (scheme_ == Scheme::msaa) r["samples"] = 4;
+    if (scheme == Scheme::msaa) r["samples"] = 4;
     return r;
   }
-  json eval(io::Args& req, const KernelSpec& kernel) const override {
+  json eval(io::Args& req, const KernelSpec& kernel) const {
     const auto centre = io::parse_coordinates(req.input("centre"), 2, "centre");
     const auto ring = parse_ring(req.input("ring"));
     const auto pixel = parse_pixel(req.input("pixel"));
-    const int samples = scheme_ == Scheme::msaa ? parse_samples(req) : 0;
+    const int samples = scheme == Scheme::msaa ? parse_samples(req) : 0;
     check_fan(centre, ring);
     return with_kernel(kernel, [&](const auto& k) {
       bool inexact = false;
-      const FanCoverage r = run(k, centre, ring, pixel, samples, &inexact);
-      json answer = {{"coverage", io::coordinate(r.coverage)}, {"union_coverage", io::coordinate(r.union_coverage)},
-                     {"conflation", r.coverage < r.union_coverage}};
+      json answer = answer_json(fan_coverage(k, centre, ring, pixel, samples, &inexact));
       if (inexact) answer["inexact_input"] = true;
       return answer;
     });
   }
 
-  std::size_t case_size() const override { return 4 + 2 * kRing; }
-  std::vector<std::string> families() const override { return {"fan", "fan-on-samples", "near-samples"}; }
-  std::vector<std::string> tags() const override { return {std::string(tags::conflation.id), std::string(tags::non_finite.id)}; }
-  void generate(std::size_t family, Rng& rng, double* c) const override {
+  std::vector<std::string> families() const { return {"fan", "fan-on-samples", "near-samples"}; }
+  void generate(std::size_t family, Rng& rng, double* c) const {
     const double reach = std::ldexp(1.0, static_cast<int>(rng.uniform_int(0, 16)));
     c[0] = std::round(rng.uniform(-reach, reach)), c[1] = std::round(rng.uniform(-reach, reach));
     double* ring = c + 4;
@@ -326,58 +325,37 @@ class ConflationOp final : public Op {
     if (rng.coin())
       for (std::size_t i = 0, j = kRing - 1; i < j; ++i, --j) std::swap(ring[2 * i], ring[2 * j]), std::swap(ring[2 * i + 1], ring[2 * j + 1]);
   }
-  json case_request(const double* c) const override {
-    json ring = json::array();
-    for (std::size_t i = 0; i < kRing; ++i) ring.push_back(json::array({hexfloat(c[4 + 2 * i]), hexfloat(c[5 + 2 * i])}));
-    json r = {{"op", name()}, {"centre", json::array({hexfloat(c[2]), hexfloat(c[3])})}, {"ring", ring}, {"pixel", json::array({hexfloat(c[0]), hexfloat(c[1])})}};
-    if (scheme_ == Scheme::msaa) r["samples"] = kCaseSamples;
+  json request(const double* c) const {
+    json r = {{"centre", spec::hex_point(c + 2, 2)}, {"ring", spec::hex_points(c + 4, kRing, 2)}, {"pixel", spec::hex_point(c, 2)}};
+    if (scheme == Scheme::msaa) r["samples"] = kCaseSamples;
     return r;
   }
-  void differential(const KernelSpec& kernel, const double* cases, std::size_t n, std::uint32_t* masks) const override {
-    with_kernel(kernel, [&](const auto& k) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const double* c = cases + i * case_size();
-        masks[i] = 0;
-        const std::vector<Rat> centre{Rat(c[2]), Rat(c[3])}, pixel{Rat(c[0]), Rat(c[1])};
-        RatPoints ring;
-        for (std::size_t j = 0; j < kRing; ++j) ring.push_back({Rat(c[4 + 2 * j]), Rat(c[5 + 2 * j])});
-        std::optional<Rat> want;
-        try {
-          if (pixel[0].get_den() != 1 || pixel[1].get_den() != 1) continue;
-          check_fan(centre, ring);
-          want = run(ExactKernel{}, centre, ring, pixel, kCaseSamples).union_coverage;
-        } catch (const Error&) {
-          continue;  // not a valid fan (shrinking can make one)
-        }
-        try {
-          if (run(k, centre, ring, pixel, kCaseSamples).coverage < *want) masks[i] = 1u;
-        } catch (const Error&) {
-          masks[i] = 2u;
-        }
-      }
-    });
+  template <Kernel K>
+  FanCoverage run(const K& k, const double* c) const {
+    return fan_coverage(k, {Rat(c[2]), Rat(c[3])}, ring_of(c), {Rat(c[0]), Rat(c[1])}, kCaseSamples);
   }
-  bool exact_under_exact_kernels() const override { return scheme_ == Scheme::msaa || scheme_ == Scheme::abuffer; }
-  // The sampling schemes conflate only when a rounded predicate loses a sample at a shared
-  // edge; whether float does on these families is measured, not required.
-  bool float_fails_on_its_families() const override { return !exact_under_exact_kernels(); }
-  int check_invariants(const double* c) const override {
-    if (exact_under_exact_kernels()) return check_exact_construction_invariants(*this, c);
-    std::uint32_t want = 0;
-    differential(KernelSpec{KernelFamily::exact, 0}, c, 1, &want);
-    int disagreements = 0;
-    for (const auto k : {KernelFamily::float_, KernelFamily::double_, KernelFamily::filtered}) {
-      std::uint32_t mask = 0;
-      differential(KernelSpec{k, 0}, c, 1, &mask);
-      disagreements += mask != want;
-    }
-    return disagreements;
+  // The exact coverages; a case that is not a valid fan (shrinking can make one) is not judged.
+  FanCoverage reference(const double* c) const {
+    const std::vector<Rat> centre{Rat(c[2]), Rat(c[3])}, pixel{Rat(c[0]), Rat(c[1])};
+    const RatPoints ring = ring_of(c);
+    if (pixel[0].get_den() != 1 || pixel[1].get_den() != 1) throw Error(ErrorCode::bad_argument, "pixel: coordinates must be integers");
+    check_fan(centre, ring);
+    return fan_coverage(ExactKernel{}, centre, ring, pixel, kCaseSamples);
   }
+  json answer_json(const FanCoverage& r) const {
+    return {{"coverage", io::coordinate(r.coverage)}, {"union_coverage", io::coordinate(r.union_coverage)}, {"conflation", r.coverage < r.union_coverage}};
+  }
+  FanCoverage parse_answer(const json& a) const { return {answer_coverage(a, "coverage"), answer_coverage(a, "union_coverage")}; }
+  // Conflation: the fan's coverage is below the union's exact one (a seam shows through).
+  std::uint32_t judge(const double*, const FanCoverage& got, const FanCoverage& exact) const {
+    return got.coverage < exact.union_coverage ? tags.bit(tags::conflation) : 0u;
+  }
+  bool exact_under_exact_kernels() const { return scheme == Scheme::msaa || scheme == Scheme::abuffer; }
 
   // The fan's and the union's coverage of the pixel under kernel k and this scheme.
   template <class K>
-  FanCoverage run(const K& k, const std::vector<Rat>& centre, const RatPoints& ring, const std::vector<Rat>& pixel, int samples,
-                  bool* inexact = nullptr) const {
+  FanCoverage fan_coverage(const K& k, const std::vector<Rat>& centre, const RatPoints& ring, const std::vector<Rat>& pixel, int samples,
+                           bool* inexact = nullptr) const {
     using FT = typename K::FT;
     using P = Point2<FT>;
     io::Converter<K> conv{k};
@@ -388,15 +366,15 @@ class ConflationOp final : public Op {
     for (std::size_t i = 0, n = union_polygon.size(); i < n; ++i) fan.push_back({o, union_polygon[i], union_polygon[(i + 1) % n]});
     if (inexact) *inexact = conv.inexact;
     FanCoverage r;
-    if (scheme_ == Scheme::over) {
+    if (scheme == Scheme::over) {
       std::vector<FT> a;
       for (const auto& t : fan) a.push_back(pixel_coverage(k, t, corner).coverage);
       r.coverage = k.to_rational(composite_over(k, a).alpha);
       r.union_coverage = k.to_rational(pixel_coverage(k, union_polygon, corner).coverage);
       return r;
     }
-    const SamplePattern pattern = scheme_ == Scheme::msaa ? sample_patterns::standard(samples)
-                                  : scheme_ == Scheme::abuffer ? sample_patterns::abuffer()
+    const SamplePattern pattern = scheme == Scheme::msaa ? sample_patterns::standard(samples)
+                                  : scheme == Scheme::abuffer ? sample_patterns::abuffer()
                                                                : sample_patterns::standard(16);
     auto bits = [&](const std::vector<P>& poly) {
       const auto m = sample_coverage(k, poly, corner, pattern).mask;
@@ -408,11 +386,11 @@ class ConflationOp final : public Op {
     r.union_coverage = Rat(std::popcount(bits(union_polygon))) / n;
     std::vector<std::uint32_t> masks;
     for (const auto& t : fan) masks.push_back(bits(t));
-    if (scheme_ == Scheme::msaa) {
+    if (scheme == Scheme::msaa) {
       std::uint32_t all = 0;
       for (auto m : masks) all |= m;  // each sample shows the last fragment that covered it
       r.coverage = Rat(std::popcount(all)) / n;
-    } else if (scheme_ == Scheme::abuffer) {
+    } else if (scheme == Scheme::abuffer) {
       std::vector<AbufferFragment<FT>> frags;
       for (auto m : masks) frags.push_back({m, k.one()});
       r.coverage = k.to_rational(abuffer_resolve(k, frags).coverage);
@@ -426,10 +404,14 @@ class ConflationOp final : public Op {
     return r;
   }
 
- private:
   static constexpr int kCaseSamples = 4;  // conflation_msaa's campaign cases: 4x MSAA
+  static RatPoints ring_of(const double* c) {
+    RatPoints ring;
+    for (std::size_t j = 0; j < kRing; ++j) ring.push_back({Rat(c[4 + 2 * j]), Rat(c[5 + 2 * j])});
+    return ring;
+  }
   std::string scheme_name() const {
-    switch (scheme_) {
+    switch (scheme) {
       case Scheme::over: return "over";
       case Scheme::msaa: return "msaa";
       case Scheme::abuffer: return "abuffer";
@@ -451,14 +433,13 @@ class ConflationOp final : public Op {
       throw Error(ErrorCode::bad_argument, "samples: " + std::to_string(n) + " is not one of 1, 2, 4, 8, 16 (the standard patterns)");
     return static_cast<int>(n);
   }
-  Scheme scheme_;
 };
 
 }  // namespace
 
 void add_coverage_ops(std::vector<OpPtr>& ops) {
-  ops.push_back(std::make_unique<PixelCoverageOp>());
-  for (const Scheme s : {Scheme::over, Scheme::msaa, Scheme::abuffer, Scheme::csaa}) ops.push_back(std::make_unique<ConflationOp>(s));
+  ops.push_back(make_spec_op<PixelCoverageSpec>());
+  for (const Scheme s : {Scheme::over, Scheme::msaa, Scheme::abuffer, Scheme::csaa}) ops.push_back(make_spec_op(ConflationSpec(s)));
 }
 
 }  // namespace sightline

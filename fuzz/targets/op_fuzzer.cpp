@@ -6,9 +6,10 @@
 // The bytes become a case: four bytes per coordinate, read as an IEEE float (so every
 // kernel sees the same geometry); non-finite floats become 0.
 //
-// Exact-kernel invariants are assertions: Op::check_invariants aborts when the filtered
-// kernel disagrees with exact GMP arithmetic (a bug in sightline). Disagreements of float
-// and double are expected and only counted.
+// Exact-kernel invariants are assertions: Op::check_invariants (SpecOp's, from the op's
+// spec: docs/engine.md) aborts when a kernel whose answers must equal the reference's
+// disagrees, or when the op's independent check of the exact kernel fails (a bug in
+// sightline). Disagreements of the inexact kernels are expected and only counted.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>

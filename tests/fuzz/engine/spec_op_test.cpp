@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,16 +36,6 @@ bool unwritable(const SubjectReply& r) {
   return a.value("ok", true) == false && a.contains("error") && a["error"].value("code", "") == "non_finite_result";
 }
 
-// Whether the op is a spec yet (the others throw internal).
-bool judges_answers(const Op& op, const double* c) {
-  try {
-    op.judge_answer(c, nlohmann::json::object(), nlohmann::json{{"error", "degenerate"}});
-    return true;
-  } catch (const Error& e) {
-    return e.code() != ErrorCode::internal;
-  }
-}
-
 int cases_per_family(const Op& op) {
   switch (op.case_cost()) {
     case Op::Cost::predicate: return 300;
@@ -53,13 +45,26 @@ int cases_per_family(const Op& op) {
   return 0;
 }
 
+// Every op of the registry judges answers and has a reference answer (no op is left
+// outside the spec design: external subjects can be judged on each).
+TEST(SpecOp, EveryOpJudgesAnswers) {
+  for (const auto& op : ops()) {
+    std::vector<double> c(op->case_size());
+    Rng rng(5);
+    op->generate(0, rng, c.data());
+    try {
+      (void)op->judge_answer(c.data(), nlohmann::json{{"error", "non_finite_result"}}, op->reference_answer(c.data()));
+    } catch (const Error& e) {
+      ADD_FAILURE() << op->name() << " cannot judge an answer: " << e.what();
+    }
+  }
+}
+
 TEST(SpecOp, JudgingEvalAnswersGivesTheCampaignsTagsOnEveryFamily) {
-  int ops_judged = 0, ops_tagged = 0;
+  int ops_tagged = 0;
   for (const auto& op : ops()) {
     SCOPED_TRACE(op->name());
     std::vector<double> c(op->case_size());
-    if (!judges_answers(*op, c.data())) continue;
-    ++ops_judged;
     const std::uint32_t unseen = op->tags_unseen_in_one_answer();
     int tagged = 0, judged_cases = 0, unwritten = 0;
     for (std::size_t f = 0; f < op->families().size(); ++f) {
@@ -100,13 +105,56 @@ TEST(SpecOp, JudgingEvalAnswersGivesTheCampaignsTagsOnEveryFamily) {
     ops_tagged += tagged > 0;
   }
   // Not vacuous: most ops' inexact kernels fail on some of these cases.
-  EXPECT_GT(2 * ops_tagged, ops_judged);
+  EXPECT_GT(2 * ops_tagged, static_cast<int>(ops().size()));
+}
+
+// The campaigns' tag counts as recorded before the ray, BSP, depth and coverage ops became
+// specs (tests/fuzz/data/campaign_tags.jsonl: sightline fuzz --kernels float,double,filtered
+// --seed 11 --no-shrink, one line per op): the specs' judges give the same tags on the same
+// cases. With the test above (judging eval's JSON answers gives these campaigns' tags),
+// a judge that names the wrong tag, or reads an answer wrong, fails here or there.
+TEST(SpecOp, CampaignsGiveTheRecordedTagsOnEveryFamily) {
+  std::map<std::string, nlohmann::json> recorded;
+  std::ifstream in(SIGHTLINE_SOURCE_DIR "/tests/fuzz/data/campaign_tags.jsonl");
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) {
+      nlohmann::json r = nlohmann::json::parse(line);
+      const std::string name = r["op"].get<std::string>();
+      recorded[name] = std::move(r);
+    }
+  ASSERT_FALSE(recorded.empty());
+  for (const auto& op : ops()) {
+    SCOPED_TRACE(op->name());
+    const auto it = recorded.find(op->name());
+    ASSERT_NE(it, recorded.end()) << "no recorded campaign for the op";
+    const nlohmann::json& want = it->second;
+    CampaignConfig cfg;
+    cfg.op = op.get();
+    cfg.kernels = parse_kernel_list("float,double,filtered");
+    cfg.cases = want["cases"].get<std::uint64_t>();
+    cfg.seed = want["seed"].get<std::uint64_t>();
+    cfg.jobs = 1;
+    cfg.shrink = false;
+    cfg.keep_failures = 0;
+    const CampaignResult got = run_campaign(cfg);
+    ASSERT_EQ(got.tag_names, want["tags"].get<std::vector<std::string>>());
+    const nlohmann::json& rows = want["counts"];
+    ASSERT_EQ(rows.size(), got.kernel_names.size() * got.family_names.size());
+    std::size_t row = 0;
+    for (std::size_t k = 0; k < got.kernel_names.size(); ++k)
+      for (std::size_t f = 0; f < got.family_names.size(); ++f, ++row) {
+        const nlohmann::json& w = rows[row];
+        ASSERT_EQ(w[0].get<std::string>(), got.kernel_names[k]);
+        ASSERT_EQ(w[1].get<std::string>(), got.family_names[f]);
+        EXPECT_EQ(got.counts[k][f].cases, w[2].get<std::uint64_t>()) << got.kernel_names[k] << " " << got.family_names[f];
+        EXPECT_EQ(got.counts[k][f].tags, w[3].get<std::vector<std::uint64_t>>()) << got.kernel_names[k] << " " << got.family_names[f];
+      }
+  }
 }
 
 TEST(SpecOp, AnAnswerOfTheWrongShapeIsABadArgument) {
   for (const auto& op : ops()) {
     std::vector<double> c(op->case_size());
-    if (!judges_answers(*op, c.data())) continue;
     Rng rng(9);
     op->generate(0, rng, c.data());
     const nlohmann::json exact = op->reference_answer(c.data());
@@ -125,7 +173,6 @@ TEST(SpecOp, AnAnswerOfTheWrongShapeIsABadArgument) {
 TEST(SpecOp, AnErrorAnswerIsTagged) {
   for (const auto& op : ops()) {
     std::vector<double> c(op->case_size());
-    if (!judges_answers(*op, c.data())) continue;
     Rng rng(7);
     op->generate(0, rng, c.data());
     const auto exact = op->reference_answer(c.data());
