@@ -110,8 +110,8 @@ TEST(SpecOp, JudgingEvalAnswersGivesTheCampaignsTagsOnEveryFamily) {
 
 // The campaigns' tag counts as recorded before the ray, BSP, depth and coverage ops became
 // specs (tests/fuzz/data/campaign_tags.jsonl: sightline fuzz --kernels float,double,filtered
-// --seed 11 --no-shrink, one line per op): the specs' judges give the same tags on the same
-// cases. With the test above (judging eval's JSON answers gives these campaigns' tags),
+// --seed 11 --no-shrink, one line per op; raster, written as a spec from the start, was
+// recorded when it was added): the specs' judges give the same tags on the same cases. With the test above (judging eval's JSON answers gives these campaigns' tags),
 // a judge that names the wrong tag, or reads an answer wrong, fails here or there.
 TEST(SpecOp, CampaignsGiveTheRecordedTagsOnEveryFamily) {
   std::map<std::string, nlohmann::json> recorded;
