@@ -10,7 +10,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libpng-dev
   clang libclang-rt-14-dev
   chromium
-  libembree-dev libpolyclipping-dev librsvg2-bin python3-matplotlib libtinyxml2-dev libcairo2-dev
+  libembree-dev libpolyclipping-dev libgeos-dev librsvg2-bin python3-matplotlib libtinyxml2-dev libcairo2-dev
 )
 
 missing=()

@@ -25,6 +25,10 @@
 //   std::string picture(const double* c, const std::optional<Answer>& got,
 //                       const std::optional<Answer>& exact, const std::string& kernel,
 //                       int w, int h) const;
+//   std::optional<std::uint32_t> refusal_mask(const double* c, ErrorCode code,
+//                       const Answer& exact) const;  // an external subject's refusal
+//                       // (an answer with an error) the op judges itself; nullopt: as
+//                       // error_mask judges a kernel's error
 //
 // The judge works on answers, the values eval returns: the campaign's fast path hands it
 // the answers of run() directly, and judge_answer() parses the JSON an external subject
@@ -201,7 +205,11 @@ class SpecOp final : public Op {
     if (exact.is_object() && exact.contains("error")) return 0;  // the case is invalid input
     if (answer.is_object() && answer.contains("error")) {
       const auto& e = answer["error"];
-      return error_mask(Error(spec::error_code_named(e.is_string() ? e.get<std::string>() : std::string()), "answer"));
+      const ErrorCode code = spec::error_code_named(e.is_string() ? e.get<std::string>() : std::string());
+      if constexpr (requires { spec_.refusal_mask(c, code, std::declval<const Answer&>()); }) {
+        if (const auto m = spec_.refusal_mask(c, code, spec_.parse_answer(exact))) return *m;
+      }
+      return error_mask(Error(code, "answer"));
     }
     return spec_.judge(c, spec_.parse_answer(answer), spec_.parse_answer(exact));
   }

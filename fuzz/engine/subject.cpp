@@ -176,7 +176,7 @@ std::size_t Subject::run_until_failure(const std::vector<std::string>& requests,
           return fail(SubjectOutcome::bad_answer, "answered with a line that is not a JSON object: " + line);
         }
         replies[next_answer++] = {SubjectOutcome::answered, std::move(answer), {}};
-        answered_since_start_ = true;
+        answered_since_start_ = ever_answered_ = true;
         silent_deaths_ = 0;
         deadline = deadline_from(Clock::now());
       }
@@ -191,8 +191,8 @@ std::vector<SubjectReply> Subject::ask(const std::vector<std::string>& requests)
   std::vector<SubjectReply> replies(requests.size());
   for (std::size_t i = 0; i < requests.size();) {
     i = run_until_failure(requests, i, replies);
-    if (silent_deaths_ >= 3)
-      throw Error(ErrorCode::io_error, "subject " + options_.name + " exited three times without answering: " +
+    if (silent_deaths_ >= 3 && !ever_answered_)
+      throw Error(ErrorCode::io_error, "subject " + options_.name + " exited three times without ever answering: " +
                                            replies[i - 1].detail);
   }
   return replies;

@@ -62,7 +62,9 @@ class Subject final : public AnswerSource {
 
   // Sends each request (one JSON text, no newline) and returns one reply per request, in
   // order. Throws Error(io_error) only when the program cannot be started at all, or exits
-  // three times in a row without answering anything (a broken command, not a finding).
+  // three times in a row without ever having answered anything (a broken command, not a
+  // finding; a program that answered once is one whose crashes are findings: a library that
+  // crashes on a quarter of the cases crashes three times in a row now and then).
   std::vector<SubjectReply> ask(const std::vector<std::string>& requests);
 
   // How often the program was (re)started, for the campaign's log.
@@ -79,7 +81,7 @@ class Subject final : public AnswerSource {
   SubjectOptions options_;
   pid_t pid_ = -1;
   int to_child_ = -1, from_child_ = -1, child_err_ = -1;
-  bool answered_since_start_ = false;
+  bool answered_since_start_ = false, ever_answered_ = false;
   std::string out_buffer_, err_tail_;
   std::size_t starts_ = 0, silent_deaths_ = 0;
 };

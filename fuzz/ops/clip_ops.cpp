@@ -361,6 +361,31 @@ void subject_on_boundary(Rng& rng, const double* boundary, std::size_t count, do
   if (near) gen::nudge(rng, out, 2 * count);
 }
 
+// Whether a polygon is simple, by exact orientation tests: distinct vertices, no vertex on
+// an edge it does not bound, and no two edges crossing.
+bool simple_polygon(const std::vector<Point2<Rat>>& p) {
+  const ExactKernel e;
+  const std::size_t n = p.size();
+  auto on_segment = [&](const Point2<Rat>& a, const Point2<Rat>& b, const Point2<Rat>& q) {
+    return e.orient2d(a, b, q) == Sign::zero && std::min(a.x, b.x) <= q.x && q.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= q.y &&
+           q.y <= std::max(a.y, b.y);
+  };
+  auto opposite = [](Sign s, Sign t) { return to_int(s) * to_int(t) < 0; };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (p[i].x == p[j].x && p[i].y == p[j].y) return false;
+    for (std::size_t j = 0; j < n; ++j)  // edge j runs from p[j] to p[j + 1]
+      if (j != i && (j + 1) % n != i && on_segment(p[j], p[(j + 1) % n], p[i])) return false;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if ((j + 1) % n == i) continue;  // adjacent edges meet at a vertex
+      const auto &a = p[i], &b = p[(i + 1) % n], &q = p[j], &r = p[(j + 1) % n];
+      if (opposite(e.orient2d(a, b, q), e.orient2d(a, b, r)) && opposite(e.orient2d(q, r, a), e.orient2d(q, r, b))) return false;
+    }
+  return true;
+}
+
 void scale_case(double* c, std::size_t n, double s) {
   for (std::size_t i = 0; i < n; ++i) c[i] *= s;
 }
@@ -465,6 +490,18 @@ struct Clip2dSpec : ClipSpec {
     return {m, mark};
   }
   std::uint32_t judge(const double* c, const RatPolygon& got, const RatPolygon& exact) const { return judge_marked(c, got, exact).first; }
+  // A library's Boolean operation is defined on simple polygons only (its fill rule decides
+  // what a self-intersecting ring covers, where Sutherland-Hodgman sums the winding), so an
+  // external subject may refuse a subject polygon that is not simple with bad_argument
+  // (docs/peers.md). The refusal passes exactly when the polygon is not simple; refusing a
+  // simple one loses its area (spurious-empty when the exact clip has area).
+  std::optional<std::uint32_t> refusal_mask(const double* c, ErrorCode code, const RatPolygon& exact) const {
+    if (code != ErrorCode::bad_argument) return std::nullopt;
+    std::vector<Point2<Rat>> s;
+    for (int i = 0; i < 4; ++i) s.push_back({Rat(c[2 * i]), Rat(c[2 * i + 1])});
+    if (!simple_polygon(s)) return 0u;
+    return exact.empty() ? 0u : tags.bit(tags::spurious_empty);
+  }
   std::string picture(const double* c, const std::optional<RatPolygon>& got, const std::optional<RatPolygon>& exact, const std::string& kernel,
                       int w, int h) const {
     ClipPicture p;

@@ -100,6 +100,17 @@ TEST(Subject, ACommandThatNeverAnswersIsAnErrorNotAnEndlessRestart) {
   }
 }
 
+// A library that crashes on many cases may crash on several in a row: once it has answered
+// anything, its crashes are findings, each on its own request, not a broken command.
+TEST(Subject, ASubjectThatAnsweredOnceMayCrashManyTimesInARow) {
+  Subject s(shell_subject("*boom*) kill -KILL $$;;"));
+  const auto replies = s.ask(requests({"fine", "boom", "boom", "boom", "boom", "fine"}));
+  EXPECT_EQ(replies[0].outcome, SubjectOutcome::answered);
+  for (std::size_t i = 1; i <= 4; ++i) EXPECT_EQ(replies[i].outcome, SubjectOutcome::crash) << i;
+  EXPECT_EQ(replies[5].outcome, SubjectOutcome::answered);
+  EXPECT_EQ(s.starts(), 5u);
+}
+
 TEST(Subject, BadOptionsAreErrors) {
   EXPECT_THROW(Subject(SubjectOptions{}), Error);
   SubjectOptions o = shell_subject("");

@@ -3,6 +3,8 @@
 // input family (the comparisons are themselves exact, so any tag there is a bug).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -168,6 +170,39 @@ TEST(ClipOps, CaseRequestsReplayAndDraw) {
     const std::string svg = op.picture(c.data(), KernelSpec{KernelFamily::float_, 0}, 320, 240);
     EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
   }
+}
+
+}  // namespace
+
+namespace {
+
+using namespace sightline;
+using nlohmann::json;
+
+// An external subject may refuse a clip2d subject polygon that is not simple (a library's
+// Boolean operations take simple polygons only): the refusal passes exactly when the
+// polygon is not simple, by an exact test; refusing a simple one loses its area.
+TEST(ClipOps, Clip2dAcceptsARefusalExactlyWhenTheSubjectIsNotSimple) {
+  const Op& op = find_op("clip2d");
+  const json refusal = {{"error", "bad_argument"}};
+  const std::vector<std::string> tags = op.tags();
+  const auto spurious = std::uint32_t(1) << (std::find(tags.begin(), tags.end(), "spurious-empty") - tags.begin());
+  auto judged = [&](std::vector<double> subject) {
+    std::vector<double> c = subject;
+    for (const double b : {0.0, 0.0, 4.0, 0.0, 4.0, 4.0, 0.0, 4.0, 0.0, 0.0, 1.0}) c.push_back(b);  // boundary, attribute
+    return op.judge_answer(c.data(), refusal, op.reference_answer(c.data()));
+  };
+  EXPECT_EQ(judged({-1, -1, 2, 2, 2, -1, -1, 2}), 0u);                            // a bow tie
+  EXPECT_EQ(judged({0, 0, 2, 0, 1, 0, 1, 2}), 0u);                                // a vertex on another edge
+  EXPECT_EQ(judged({1, 1, 2, 1, 1, 1, 1, 2}), 0u);                                // a repeated vertex
+  EXPECT_EQ(judged({0, 0, 1, 0, 2, 0, 3, 0}), 0u);                                // all on one line
+  EXPECT_EQ(judged({-1, -1, 2, -1, 2, 2, -1, 2}), spurious);                      // a square
+  EXPECT_EQ(judged({1, 1, 1, 3, 1.5, 1.5, 3, 1}), spurious);                      // concave, clockwise
+  EXPECT_EQ(judged({5, 5, 6, 5, 6, 6, 5, 6}), 0u);                                // simple, outside: no area lost
+  EXPECT_EQ(judged({0x1p-30, 1, 2, 1, 1, 1 + 0x1p-30, 1, 2}), spurious);          // a hair from touching
+  // Any other error is judged as a kernel's error is.
+  std::vector<double> c = {-1, -1, 2, 2, 2, -1, -1, 2, 0, 0, 4, 0, 4, 4, 0, 4, 0, 0, 1};
+  EXPECT_NE(op.judge_answer(c.data(), json{{"error", "non_finite_result"}}, op.reference_answer(c.data())), 0u);
 }
 
 }  // namespace

@@ -1,0 +1,38 @@
+# Peer subjects (docs/peers.md): programs that answer eval requests with a widely used
+# library, so that `sightline fuzz --subject` and `sightline report` judge the library on
+# the same cases as the built-in kernels. Each peer is built only when its Debian package is
+# present (.ci/install-deps.sh installs them all); SIGHTLINE_PEERS lists the ones built, as
+# `name|op,op|program` entries, for the report and the tests.
+set(SIGHTLINE_PEERS "")
+set(SIGHTLINE_PEER_TARGETS "")
+
+function(sightline_peer target name ops source)
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json ${ARGN})
+  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY SIGHTLINE_PEER_LIST "${name}|${ops}|$<TARGET_FILE:${target}>")
+  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY SIGHTLINE_PEER_TARGET_LIST ${target})
+endfunction()
+
+# clip2d: Clipper 1 (libpolyclipping-dev), Boost.Geometry (libboost-dev), GEOS's C API
+# (libgeos-dev), CGAL's 2D Booleans (libcgal-dev).
+pkg_check_modules(SL_POLYCLIPPING IMPORTED_TARGET polyclipping)
+if(SL_POLYCLIPPING_FOUND)
+  sightline_peer(peer_clipper clipper clip2d clip2d/clipper_subject.cpp PkgConfig::SL_POLYCLIPPING)
+endif()
+find_package(Boost 1.74 QUIET)
+if(Boost_FOUND)
+  sightline_peer(peer_boost_geometry boost-geometry clip2d clip2d/boost_geometry_subject.cpp Boost::headers)
+endif()
+find_package(GEOS 3.11 CONFIG QUIET)
+if(GEOS_FOUND)
+  sightline_peer(peer_geos geos clip2d clip2d/geos_subject.cpp GEOS::geos_c)
+endif()
+if(CGAL_FOUND)
+  sightline_peer(peer_cgal_booleans cgal-booleans clip2d clip2d/cgal_subject.cpp CGAL::CGAL)
+endif()
+
+get_property(peers DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY SIGHTLINE_PEER_LIST)
+get_property(peer_targets DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY SIGHTLINE_PEER_TARGET_LIST)
+set(SIGHTLINE_PEERS "${peers}" PARENT_SCOPE)
+set(SIGHTLINE_PEER_TARGETS "${peer_targets}" PARENT_SCOPE)
+message(STATUS "sightline peers: ${peer_targets}")
