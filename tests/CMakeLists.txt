@@ -17,6 +17,9 @@ add_subdirectory(predicates)
 add_subdirectory(geom)
 add_subdirectory(fuzz)
 add_subdirectory(cli)
+if(SIGHTLINE_BUILD_PEERS AND TARGET sightline_engine)
+  add_subdirectory(peers)
+endif()
 
 # Every header that `cmake --install` installs, in one translation unit (the consumer
 # project in tests/consumer does the same against the installed copy).
