@@ -31,6 +31,16 @@ if(CGAL_FOUND)
   sightline_peer(peer_cgal_booleans cgal-booleans clip2d clip2d/cgal_subject.cpp CGAL::CGAL)
 endif()
 
+# The ray ops: Embree 3 (libembree-dev) for ray_triangle, first_hit and the crossing counts;
+# CGAL's segment-triangle tests for visible.
+find_package(embree 3 CONFIG QUIET)
+if(embree_FOUND)
+  sightline_peer(peer_embree embree ray_triangle,first_hit,depth_complexity,leak_moller_trumbore,leak_watertight,leak_exact ray/embree_subject.cpp embree)
+endif()
+if(CGAL_FOUND)
+  sightline_peer(peer_cgal_visible cgal-segment-triangle visible ray/cgal_visible_subject.cpp CGAL::CGAL)
+endif()
+
 get_property(peers DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY SIGHTLINE_PEER_LIST)
 get_property(peer_targets DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY SIGHTLINE_PEER_TARGET_LIST)
 set(SIGHTLINE_PEERS "${peers}" PARENT_SCOPE)
