@@ -1,6 +1,10 @@
 # The sightline command: eval, fuzz, fuzz merge, report.
 add_library(sightline_cli_support STATIC png.cpp report.cpp heat_map.cpp fuzz_command.cpp table.cpp render.cpp progress.cpp usage.cpp depth_command.cpp coverage_tables.cpp)
 target_include_directories(sightline_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The peer subjects' manifest (peers/CMakeLists.txt): the report's Libraries section.
+if(SIGHTLINE_BUILD_PEERS)
+  target_compile_definitions(sightline_cli_support PRIVATE SIGHTLINE_PEERS_MANIFEST="${PROJECT_BINARY_DIR}/peers/peers.txt")
+endif()
 # cairo (Debian libcairo2-dev) writes render's .png and .pdf; SVG is sightline's own writer.
 pkg_check_modules(SL_CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(sightline_cli_support PUBLIC sightline_engine PNG::PNG CLI11::CLI11 PkgConfig::SL_CAIRO)

@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--jobs", report.jobs, "worker threads (0: all cores)")->capture_default_str()->check(whole_number(0, kMaxJobs));
   report_cmd->add_option("--seed", report.seed, "seed")->capture_default_str();
   report_cmd->add_option("--markdown", report.markdown, "also write the failure-mode catalogue (markdown) to this file");
+  report_cmd->add_option("--peers", report.peers_manifest, "the peer subjects for the Libraries section: a file of name|op,op|program lines (\"\": none)")
+      ->capture_default_str();
 
   RenderOptions render;
   std::string render_eye, render_target, render_up, render_size = "800x600";

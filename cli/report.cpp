@@ -4,7 +4,10 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
+#include <memory>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -14,6 +17,7 @@
 
 #include <sightline/fuzz/engine/campaign.hpp>
 #include <sightline/fuzz/engine/stats.hpp>
+#include <sightline/fuzz/engine/subject.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
 #include <sightline/fuzz/orientation_map.hpp>
 #include <sightline/fuzz/tags.hpp>
@@ -308,10 +312,55 @@ struct OpResult {
   CampaignResult sweep;  // mpfr:N over kSweepBits
 };
 
+// A built peer subject (peers/, docs/peers.md): a library answering eval requests.
+struct PeerProgram {
+  std::string name, program, version;
+  std::vector<std::string> ops;
+};
+
+// The peers of one op, run as subjects on the first cases of the kernels' campaign.
+struct LibraryResult {
+  const Op* op;
+  std::vector<PeerProgram> peers;
+  std::optional<CampaignResult> result;
+  std::string note;  // why there is no result
+};
+
+// What `program --version` prints (its first line), or "" when it prints nothing.
+std::string program_version(const std::string& program) {
+  std::string out;
+  if (FILE* f = ::popen((shell_quote(program) + " --version 2>/dev/null").c_str(), "r")) {
+    char buf[256];
+    if (std::fgets(buf, sizeof buf, f)) out = buf;
+    ::pclose(f);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+std::vector<PeerProgram> read_peers(const std::string& manifest) {
+  std::vector<PeerProgram> peers;
+  if (manifest.empty()) return peers;
+  std::ifstream in(manifest);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto a = line.find('|'), b = line.find('|', a == std::string::npos ? a : a + 1);
+    if (a == std::string::npos || b == std::string::npos) continue;
+    PeerProgram p{line.substr(0, a), line.substr(b + 1), {}, {}};
+    std::stringstream ops(line.substr(a + 1, b - a - 1));
+    for (std::string op; std::getline(ops, op, ',');) p.ops.push_back(op);
+    if (!std::filesystem::exists(p.program)) continue;
+    p.version = program_version(p.program);
+    peers.push_back(std::move(p));
+  }
+  return peers;
+}
+
 // Everything the page and the summary show.
 struct ReportData {
   unsigned jobs = 1;
   std::vector<OpResult> results;
+  std::vector<LibraryResult> libraries;
   std::vector<MapPanel> maps;
   std::vector<FilterStats> filter_stats;
   double seconds = 0;
@@ -361,15 +410,81 @@ OpResult measure_op(const Op& op, double per_op, const ReportOptions& o, unsigne
   return res;
 }
 
+// Whether the op can judge an external subject's answer (ops written as specs can; the
+// others' judge_answer is an internal error).
+bool judges_answers(const Op& op) {
+  std::vector<double> c(op.case_size(), 0.0);
+  try {
+    op.judge_answer(c.data(), json{{"error", "internal"}}, json{{"error", "degenerate"}});
+    return true;
+  } catch (const Error& e) {
+    return e.code() != ErrorCode::internal;
+  }
+}
+
+// The op's peers on the first `cases` cases of the kernels' campaign (same seed, same case
+// indices), within `seconds`. An op whose judge cannot take external answers yet (not a
+// spec) is noted, not measured.
+void measure_library(LibraryResult& lib, std::uint64_t cases, double seconds, const ReportOptions& o, Clock::time_point start) {
+  std::vector<std::unique_ptr<Subject>> subjects;
+  CampaignConfig cfg;
+  cfg.op = lib.op;
+  for (const auto& p : lib.peers) {
+    SubjectOptions so;
+    so.command = shell_quote(p.program);
+    so.name = p.name;
+    subjects.push_back(std::make_unique<Subject>(so));
+    cfg.subjects.push_back(subjects.back().get());
+  }
+  cfg.cases = std::max<std::uint64_t>(cases, 1);
+  cfg.seed = o.seed;
+  cfg.time_budget_seconds = seconds;
+  cfg.keep_failures = 1;
+  cfg.stop = &stop_requested();
+  ProgressBar bar("libraries " + lib.op->name());
+  cfg.progress = [&](std::uint64_t, std::uint64_t) {
+    const double t = seconds_since(start);
+    bar.update(static_cast<std::uint64_t>(std::min(t, o.budget_seconds) * 1000), static_cast<std::uint64_t>(o.budget_seconds * 1000));
+  };
+  try {
+    lib.result = run_campaign(cfg);
+  } catch (const Error& e) {
+    lib.note = e.code() == ErrorCode::internal ? "not measured yet: the op's judge does not take external answers (it is not a spec yet)"
+                                               : std::string("not measured: ") + e.what();
+  }
+  bar.finish();
+}
+
 ReportData measure(const ReportOptions& o) {
   const auto start = Clock::now();
   ReportData d;
   d.jobs = o.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : o.jobs;
   const auto& all_ops = ops();
-  const double per_op = o.budget_seconds * 0.92 / static_cast<double>(all_ops.size());
+  const std::vector<PeerProgram> peers = read_peers(o.peers_manifest);
+  for (const auto& op : all_ops) {
+    LibraryResult lib{op.get(), {}, std::nullopt, {}};
+    for (const auto& p : peers)
+      if (std::find(p.ops.begin(), p.ops.end(), op->name()) != p.ops.end()) lib.peers.push_back(p);
+    if (!lib.peers.empty()) d.libraries.push_back(std::move(lib));
+  }
+  // The libraries get a tenth of the budget, shared by the ops they answer whose judge takes
+  // external answers (the others are listed as not measured).
+  std::size_t measurable = 0;
+  for (auto& lib : d.libraries) {
+    if (judges_answers(*lib.op)) ++measurable;
+    else lib.note = "not measured yet: the op's judge does not take external answers (it is not a spec yet)";
+  }
+  const double library_share = measurable == 0 ? 0.0 : 0.1;
+  const double per_op = o.budget_seconds * 0.92 * (1 - library_share) / static_cast<double>(all_ops.size());
   for (const auto& op : all_ops) {
     d.results.push_back(measure_op(*op, per_op, o, d.jobs, start));
     if (stop_requested().load()) break;
+  }
+  for (auto& lib : d.libraries) {
+    const auto it = std::find_if(d.results.begin(), d.results.end(), [&](const OpResult& r) { return r.op == lib.op; });
+    if (it == d.results.end() || stop_requested().load()) break;
+    if (lib.note.empty())
+      measure_library(lib, it->main.cases_run, o.budget_seconds * 0.92 * library_share / static_cast<double>(measurable), o, start);
   }
   d.maps = {map_panel(FloatKernel{}, 0x1p-24, "2^-24"), map_panel(DoubleKernel{}, 0x1p-53, "2^-53"),
             map_panel(FilteredKernel{}, 0x1p-53, "2^-53")};
@@ -398,6 +513,22 @@ void print_summary(std::ostream& out, const ReportData& d, const ReportOptions& 
         out << std::setw(36) << cell.str();
       }
       out << "\n";
+    }
+  }
+  for (const auto& lib : d.libraries) {
+    out << "\nlibraries on " << lib.op->name() << ":";
+    for (const auto& p : lib.peers) out << " " << p.name << " (" << p.version << ")";
+    out << "\n";
+    if (!lib.result) {
+      out << "  " << lib.note << "\n";
+      continue;
+    }
+    for (std::size_t k = 0; k < lib.result->kernel_names.size(); ++k) {
+      std::uint64_t n = 0, failing = 0;
+      for (const auto& c : lib.result->counts[k]) n += c.cases, failing += c.failing;
+      const Interval iv = wilson95(failing, n);
+      out << "  " << std::left << std::setw(16) << lib.result->kernel_names[k] << percent(iv.rate) << " [" << percent(iv.low) << ", "
+          << percent(iv.high) << "] failing, n=" << n << "\n";
     }
   }
   out << std::right;
@@ -563,8 +694,40 @@ std::string coverage_section(const ReportOptions& o) {
   return "<h2 id=\"coverage-schemes\">Coverage schemes</h2>" + markdown_tables_html(coverage_tables(c));
 }
 
+// Widely used libraries as subjects (docs/peers.md): each op's peers on the kernels' cases.
+std::string libraries_section(const ReportData& d, const ReportOptions& o) {
+  std::ostringstream h;
+  h << "<h2>Libraries</h2><p>Widely used libraries, each wrapped in a peer program (<code>peers/</code>, docs/peers.md) that "
+       "answers eval requests, judged like the kernels on the first cases of the same campaign (seed "
+    << o.seed << "). Rates are of failing cases with their 95% intervals; a peer may refuse a subject outside its library's "
+                 "preconditions (clip2d: a polygon that is not simple), which passes exactly when the precondition fails.</p>";
+  if (d.libraries.empty()) return h.str() + "<p>No peer was built (they are built when their Debian packages are present).</p>";
+  for (const auto& lib : d.libraries) {
+    h << "<h3>" << html_escape(lib.op->name()) << "</h3><ul>";
+    for (const auto& p : lib.peers) h << "<li><b>" << html_escape(p.name) << "</b>: " << html_escape(p.version) << " (<code>" << html_escape(p.program) << "</code>)</li>";
+    h << "</ul>";
+    if (!lib.result) {
+      h << "<p>" << html_escape(lib.note) << "</p>";
+      continue;
+    }
+    const CampaignResult& r = *lib.result;
+    h << counts_table(r);
+    for (const auto& m : r.minimal) {
+      const PeerProgram& p = lib.peers.at(m.kernel);
+      const json request = lib.op->case_request(m.input.data());
+      h << "<div class=\"cx\">" << lib.op->answer_picture(m.input.data(), m.answer, p.name, 260, 170) << "<div><b>" << r.tag_names[m.tag]
+        << "</b> from <b>" << html_escape(p.name) << "</b> (" << r.family_names[m.family] << " input; " << html_escape(tag_meaning(r.tag_names[m.tag]))
+        << ")<pre>" << html_escape(request.dump()) << "</pre><div>answer " << html_escape(m.answer.dump()) << ", exact "
+        << html_escape(lib.op->reference_answer(m.input.data()).dump()) << "</div>";
+      if (!m.detail.empty()) h << "<div>" << html_escape(m.detail) << "</div>";
+      h << "<div>reproduce: <pre>echo " << html_escape(shell_quote(request.dump())) << " | " << html_escape(shell_quote(p.program)) << "</pre></div></div></div>";
+    }
+  }
+  return h.str();
+}
+
 std::string page_html(const ReportData& d, const ReportOptions& o) {
-  return page_header(d, o) + heat_map_section(d) + introduction() + summary_section(d) + op_sections(d) +
+  return page_header(d, o) + heat_map_section(d) + introduction() + summary_section(d) + op_sections(d) + libraries_section(d, o) +
          orientation_maps_section(d) + filter_section(d) + coverage_section(o) + failure_modes_section() + kRenderCheck + "</body></html>\n";
 }
 
@@ -575,6 +738,14 @@ void write_text_file(const std::string& path, const std::string& text) {
 }
 
 }  // namespace
+
+std::string ReportOptions::default_peers_manifest() {
+#ifdef SIGHTLINE_PEERS_MANIFEST
+  return SIGHTLINE_PEERS_MANIFEST;
+#else
+  return {};
+#endif
+}
 
 int run_report(const ReportOptions& o) {
   check_options(o);

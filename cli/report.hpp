@@ -14,6 +14,10 @@ struct ReportOptions {
   std::uint64_t seed = 1;
   std::string command_line;  // shown on the page
   std::string markdown;      // if set, also write the failure-mode catalogue (docs/failure-modes.md) here
+  // The peer subjects to measure in the Libraries section: a file of `name|op,op|program`
+  // lines (the build writes build/peers/peers.txt); empty or absent: no Libraries campaigns.
+  std::string peers_manifest = default_peers_manifest();
+  static std::string default_peers_manifest();
 };
 
 int run_report(const ReportOptions& options);

@@ -46,3 +46,6 @@ get_property(peer_targets DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY SIGHTLINE_PEE
 set(SIGHTLINE_PEERS "${peers}" PARENT_SCOPE)
 set(SIGHTLINE_PEER_TARGETS "${peer_targets}" PARENT_SCOPE)
 message(STATUS "sightline peers: ${peer_targets}")
+# The manifest `sightline report` reads (its Libraries section): one `name|ops|program` a line.
+string(REPLACE ";" "\n" manifest "${peers}")
+file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/peers/peers.txt CONTENT "${manifest}\n")

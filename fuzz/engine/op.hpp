@@ -72,6 +72,11 @@ class Op {
     (void)c, (void)kernel, (void)width, (void)height;
     return {};
   }
+  // The same picture for an external subject's answer (an eval answer object), named `who`.
+  virtual std::string answer_picture(const double* c, const nlohmann::json& answer, const std::string& who, int width, int height) const {
+    (void)c, (void)answer, (void)who, (void)width, (void)height;
+    return {};
+  }
   // True for ops whose algorithm is designed to show no failure in any kernel (watertight ray
   // casting): the campaign tests then expect none from float instead of some.
   virtual bool exact_in_every_kernel() const { return false; }

@@ -234,6 +234,18 @@ class SpecOp final : public Op {
     }
   }
 
+  std::string answer_picture(const double* c, const nlohmann::json& answer, const std::string& who, int w, int h) const override {
+    if constexpr (requires { spec_.picture(c, std::optional<Answer>{}, std::optional<Answer>{}, std::string{}, w, h); }) {
+      const auto exact = spec::attempt([&] { return run(reference(KernelSpec{KernelFamily::exact, 0}), c); });
+      std::optional<Answer> got;
+      if (answer.is_object() && answer.value("ok", false)) got = spec::attempt([&] { return spec_.parse_answer(answer); });
+      return spec_.picture(c, got, exact, who, w, h);
+    } else {
+      (void)c, (void)answer, (void)who, (void)w, (void)h;
+      return {};
+    }
+  }
+
   // libFuzzer: the spec's own invariant first (an independent reference, where it has
   // one), then the kernels whose answers must equal the reference's (filtered and
   // cgal-epick for predicates; exact and cgal-epeck for constructions, unless the op is a

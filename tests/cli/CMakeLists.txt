@@ -21,3 +21,8 @@ if(SL_TINYXML2_FOUND)
     SIGHTLINE_SCENES="${PROJECT_SOURCE_DIR}/docs/bsp" RSVG_CONVERT="${RSVG_CONVERT}")
   add_dependencies(render_test sightline_cli)
 endif()
+# The report's Libraries section, measured with one peer subject (peers/) when it is built.
+if(TARGET peer_geos)
+  target_compile_definitions(cli_test PRIVATE SIGHTLINE_TEST_PEER="$<TARGET_FILE:peer_geos>")
+  add_dependencies(cli_test peer_geos)
+endif()

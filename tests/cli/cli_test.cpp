@@ -239,13 +239,39 @@ TEST(Cli, ReportOnATinyBudgetHasEverySection) {
     EXPECT_NE(html.find("<g data-op=\"" + op + "\""), std::string::npos) << op;
     EXPECT_NE(r.out.find("\n" + op + "\n"), std::string::npos) << op;  // in the summary on standard output
   }
-  for (const char* needle : {"<h2>Summary</h2>", "<h2>Orientation maps</h2>", "<h2>The filter at work</h2>", "<h2>Failure modes</h2>",
+  for (const char* needle : {"<h2>Summary</h2>", "<h2>Libraries</h2>", "<h2>Orientation maps</h2>", "<h2>The filter at work</h2>", "<h2>Failure modes</h2>",
                              "<h2 id=\"coverage-schemes\">Coverage schemes</h2>"})
     EXPECT_NE(html.find(needle), std::string::npos) << needle;
   std::size_t maps = 0;
   for (auto at = html.find("data:image/png;base64,"); at != std::string::npos; at = html.find("data:image/png;base64,", at + 1)) ++maps;
   EXPECT_EQ(maps, 3u);
   EXPECT_NE(html.find("</body></html>"), std::string::npos);
+}
+
+// The Libraries section runs the manifest's peers on their op's cases: a row per peer, the
+// version it reports, the summary line, and a counterexample that reproduces through the peer.
+TEST(Cli, ReportMeasuresThePeersOfItsManifest) {
+#ifndef SIGHTLINE_TEST_PEER
+  GTEST_SKIP() << "the GEOS peer is not built";
+#else
+  const auto dir = temp_dir("report-peers");
+  {
+    std::ofstream manifest(dir / "peers.txt");
+    manifest << "geos|clip2d|" << SIGHTLINE_TEST_PEER << "\n";
+  }
+  const ProcessResult r = run(cli + " report --budget 2 --peers " + (dir / "peers.txt").string() + " --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("libraries on clip2d: geos (GEOS 3."), std::string::npos) << r.out;
+  const std::string html = read_file(dir / "index.html");
+  const auto section = html.find("<h2>Libraries</h2>");
+  ASSERT_NE(section, std::string::npos);
+  for (const char* needle : {"<h3>clip2d</h3>", "<td class=\"k\">geos</td>", "</b> from <b>geos</b>", "reproduce: <pre>echo "})
+    EXPECT_NE(html.find(needle, section), std::string::npos) << needle;
+  // Without a manifest there is no library campaign.
+  const ProcessResult none = run(cli + " report --budget 1 --peers '' --out " + (dir / "none").string());
+  ASSERT_EQ(none.status, 0) << none.out;
+  EXPECT_EQ(none.out.find("libraries on"), std::string::npos) << none.out;
+#endif
 }
 
 TEST(Cli, ReportWritesThePageAndTheCatalogue) {
