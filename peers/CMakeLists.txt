@@ -41,6 +41,14 @@ if(CGAL_FOUND)
   sightline_peer(peer_cgal_visible cgal-segment-triangle visible ray/cgal_visible_subject.cpp CGAL::CGAL)
 endif()
 
+# painter: matplotlib's mplot3d sort (python3-matplotlib), a Python program run as it is,
+# by the Debian interpreter its shebang names.
+execute_process(COMMAND /usr/bin/python3 -c "import mpl_toolkits.mplot3d" RESULT_VARIABLE mplot3d_missing OUTPUT_QUIET ERROR_QUIET)
+if(mplot3d_missing EQUAL 0)
+  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY SIGHTLINE_PEER_LIST "mplot3d|painter|${CMAKE_CURRENT_SOURCE_DIR}/painter/mplot3d_subject.py")
+  set(SIGHTLINE_MPLOT3D_PEER ${CMAKE_CURRENT_SOURCE_DIR}/painter/mplot3d_subject.py PARENT_SCOPE)
+endif()
+
 get_property(peers DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY SIGHTLINE_PEER_LIST)
 get_property(peer_targets DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTY SIGHTLINE_PEER_TARGET_LIST)
 set(SIGHTLINE_PEERS "${peers}" PARENT_SCOPE)
