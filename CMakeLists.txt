@@ -12,6 +12,7 @@ option(SIGHTLINE_BUILD_CLI "Build the sightline command" ON)
 option(SIGHTLINE_BUILD_TESTS "Build the tests" ON)
 option(SIGHTLINE_BUILD_BENCH "Build the benchmarks" ON)
 option(SIGHTLINE_BUILD_EXAMPLES "Build the examples" ON)
+option(SIGHTLINE_BUILD_PEERS "Build the peer subjects: widely used libraries as fuzz subjects (docs/peers.md)" ON)
 option(SIGHTLINE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SIGHTLINE_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(SIGHTLINE_FILTER_STATS "Count every filtered predicate call, not only the fallbacks" OFF)
@@ -60,6 +61,9 @@ if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS OR SIGHTLINE_BUILD_BENCH OR SIGH
 endif()
 if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS OR SIGHTLINE_BUILD_BENCH)
   add_subdirectory(cli)  # render_bench runs the render command's pipeline
+endif()
+if(SIGHTLINE_BUILD_PEERS)
+  add_subdirectory(peers)  # before tests: the peer tests run the peer programs
 endif()
 if(SIGHTLINE_BUILD_TESTS)
   enable_testing()

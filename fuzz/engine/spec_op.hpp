@@ -35,6 +35,10 @@
 //   std::string picture(const double* c, const std::optional<Answer>& got,
 //                       const std::optional<Answer>& exact, const std::string& kernel,
 //                       int w, int h) const;
+//   std::optional<std::uint32_t> refusal_mask(const double* c, ErrorCode code,
+//                       const Answer& exact) const;  // an external subject's refusal
+//                       // (an answer with an error) the op judges itself; nullopt: as
+//                       // error_mask judges a kernel's error
 //
 // The judge works on answers, the values eval returns: the campaign's fast path hands it
 // the answers of run() directly, and judge_answer() parses the JSON an external subject
@@ -227,7 +231,13 @@ class SpecOp final : public Op {
 
   std::uint32_t judge_answer(const double* c, const nlohmann::json& answer, const nlohmann::json& exact) const override {
     if (spec::is_error_answer(exact)) return 0;  // the case is invalid input
-    if (spec::is_error_answer(answer)) return error_mask(Error(spec::error_code_named(answer["error"].get<std::string>()), "answer"));
+    if (spec::is_error_answer(answer)) {
+      const ErrorCode code = spec::error_code_named(answer["error"].get<std::string>());
+      if constexpr (requires { spec_.refusal_mask(c, code, std::declval<const Answer&>()); }) {
+        if (const auto m = spec_.refusal_mask(c, code, spec_.parse_answer(exact))) return *m;
+      }
+      return error_mask(Error(code, "answer"));
+    }
     return spec_.judge(c, spec_.parse_answer(answer), spec_.parse_answer(exact));
   }
 
@@ -247,6 +257,18 @@ class SpecOp final : public Op {
       return spec_.picture(c, got, exact, kernel.name(), w, h);
     } else {
       (void)c, (void)kernel, (void)w, (void)h;
+      return {};
+    }
+  }
+
+  std::string answer_picture(const double* c, const nlohmann::json& answer, const std::string& who, int w, int h) const override {
+    if constexpr (requires { spec_.picture(c, std::optional<Answer>{}, std::optional<Answer>{}, std::string{}, w, h); }) {
+      const auto exact = spec::attempt([&] { return reference_run(reference(KernelSpec{KernelFamily::exact, 0}), c); });
+      std::optional<Answer> got;
+      if (answer.is_object() && answer.value("ok", false)) got = spec::attempt([&] { return spec_.parse_answer(answer); });
+      return spec_.picture(c, got, exact, who, w, h);
+    } else {
+      (void)c, (void)answer, (void)who, (void)w, (void)h;
       return {};
     }
   }

@@ -27,3 +27,8 @@ if(SL_TINYXML2_FOUND)
   target_compile_definitions(hidden_lines_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")
   add_dependencies(hidden_lines_test sightline_cli)
 endif()
+# The report's Libraries section, measured with one peer subject (peers/) when it is built.
+if(TARGET peer_geos)
+  target_compile_definitions(cli_test PRIVATE SIGHTLINE_TEST_PEER="$<TARGET_FILE:peer_geos>")
+  add_dependencies(cli_test peer_geos)
+endif()
