@@ -529,6 +529,19 @@ struct BspSpec {
       return m;
     }
   }
+  // An external subject's refusal: a painter's sort that has no perspective camera or no
+  // such depth key (matplotlib's mplot3d projects orthographically and is asked for its
+  // average depth only) may refuse, with bad_argument, a case seen from an eye point or
+  // keyed by the minimum or maximum depth; such a case is not judged (docs/peers.md). Every
+  // other refusal is judged as a kernel's error is.
+  std::optional<std::uint32_t> refusal_mask(const double* c, ErrorCode code, const Answer&) const {
+    if constexpr (kind == Kind::painter) {
+      if (code == ErrorCode::bad_argument && (c[kMode] != 1 || c[kKey] != 0)) return 0u;
+    } else {
+      (void)c, (void)code;
+    }
+    return std::nullopt;
+  }
   // By code only (never by message): each kind of failure has its own ErrorCode; a code
   // whose tag the op does not have tags nothing.
   std::uint32_t error_mask(const Error& e) const {

@@ -120,7 +120,13 @@ void only_keys(const json& r, std::initializer_list<const char*> keys) {
   }
 }
 
-json hit_t(const RTCRayHit& rh) { return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? json(nullptr) : peers::hex(rh.ray.tfar); }
+// The hit's distance; null for a miss, and for a hit that Embree reports at an infinite
+// distance (it does, for rays from near 2^48 in float), which the protocol cannot write:
+// the hit itself is still Embree's answer and is judged.
+json hit_t(const RTCRayHit& rh) {
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || !std::isfinite(rh.ray.tfar)) return json(nullptr);
+  return peers::hex(rh.ray.tfar);
+}
 
 json ray_triangle(const json& r) {
   only_keys(r, {"method", "origin", "direction", "triangle"});
