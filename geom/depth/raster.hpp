@@ -95,6 +95,18 @@ Point3<FT> camera_point(const RasterCamera<FT>& cam, const Point3<FT>& p) {
   return {dot(w, cam.right), dot(w, cam.up), FT(-dot(w, cam.forward))};
 }
 
+// The integer n as a number of K, by doubling and adding ones: exact in every kernel for
+// |n| < 2^24 (the picture's sides are at most a few thousand pixels).
+template <Kernel K>
+typename K::FT small_integer(const K& k, int n) {
+  typename K::FT r = k.zero(), p = k.one();
+  for (int m = n < 0 ? -n : n; m != 0; m >>= 1) {
+    if (m & 1) r = r + p;
+    p = p + p;
+  }
+  return n < 0 ? typename K::FT(-r) : r;
+}
+
 // Sample coordinates on the plane at distance 1: x_i = (2i + 1 - w) / w · tan_x for the
 // columns, y_j = (h - 2j - 1) / h · tan_y for the rows (top row first).
 template <Kernel K>
@@ -102,10 +114,10 @@ std::vector<typename K::FT> sample_positions(const K& k, int count, const typena
   using FT = typename K::FT;
   std::vector<FT> s;
   s.reserve(static_cast<std::size_t>(count));
-  const FT n = k.number(static_cast<double>(count), nullptr);
+  const FT n = small_integer(k, count);
   for (int i = 0; i < count; ++i) {
     const int num = descending ? count - 2 * i - 1 : 2 * i + 1 - count;
-    s.push_back(FT(FT(k.number(static_cast<double>(num), nullptr) / n) * half_extent));
+    s.push_back(FT(FT(small_integer(k, num) / n) * half_extent));
   }
   return s;
 }
