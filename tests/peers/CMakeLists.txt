@@ -1,6 +1,7 @@
 # The peer subjects (peers/) on bounded campaigns: each runs through `sightline fuzz`'s engine
-# on a few hundred clip2d cases, and a known counterexample per library is judged wrong and
-# checked wrong independently. Only the peers that were built are tested.
+# on a few hundred cases of its ops (clip2d; the ray ops; painter), and a known clip2d
+# counterexample per library is judged wrong and checked wrong independently. Only the
+# peers that were built are tested.
 set(peer_defs "")
 foreach(target IN LISTS SIGHTLINE_PEER_TARGETS)
   string(TOUPPER ${target} macro)
@@ -15,6 +16,16 @@ if(TARGET peer_embree OR TARGET peer_cgal_visible)
   sightline_add_test(ray_peers_test SOURCES ray/ray_peers_test.cpp LIBS sightline_engine)
   target_compile_definitions(ray_peers_test PRIVATE ${peer_defs})
   add_dependencies(ray_peers_test ${SIGHTLINE_PEER_TARGETS})
+endif()
+if(TARGET peer_embree OR TARGET peer_cgal_visible OR SIGHTLINE_MPLOT3D_PEER)
+  sightline_add_test(ray_peer_campaigns_test SOURCES ray/ray_peer_campaigns_test.cpp LIBS sightline_engine)
+  target_compile_definitions(ray_peer_campaigns_test PRIVATE ${peer_defs})
+  if(SIGHTLINE_MPLOT3D_PEER)
+    target_compile_definitions(ray_peer_campaigns_test PRIVATE "SIGHTLINE_MPLOT3D_SUBJECT=\"${SIGHTLINE_MPLOT3D_PEER}\"")
+  endif()
+  if(SIGHTLINE_PEER_TARGETS)
+    add_dependencies(ray_peer_campaigns_test ${SIGHTLINE_PEER_TARGETS})
+  endif()
 endif()
 if(SIGHTLINE_MPLOT3D_PEER)
   add_test(NAME peers.mplot3d_subject COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/painter/mplot3d_subject_test.py ${SIGHTLINE_MPLOT3D_PEER})
