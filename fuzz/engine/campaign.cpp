@@ -347,9 +347,17 @@ void pick_counterexamples(CampaignResult& r, Shared& sh) {
     } else if (cfg.shrink) {  // a subject: the shrinker asks it again for every candidate
       AnswerSource& subject = *cfg.subjects[f.kernel - cfg.kernels.size()];
       SubjectReply last;
-      auto judge = [&](const double* c) {
+      auto judge = [&](const double* c) -> std::uint32_t {
+        // A candidate that no request can express (an op whose case holds an index, such as
+        // a leak case's mesh kind) is invalid input: not a failure, so the shrinker drops it.
+        nlohmann::json request;
+        try {
+          request = cfg.op->case_request(c);
+        } catch (const Error&) {
+          return 0;
+        }
         std::lock_guard lock(sh.subject_mutexes[f.kernel - cfg.kernels.size()]);
-        last = subject.answer({cfg.op->case_request(c)}).at(0);
+        last = subject.answer({request}).at(0);
         return judge_reply(*cfg.op, c, last, cfg.op->reference_answer(c));
       };
       m.input = shrink_case(judge, 1u << f.tag, f.input, 300, limit);

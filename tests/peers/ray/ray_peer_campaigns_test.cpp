@@ -35,7 +35,8 @@ CampaignResult bounded_campaign(const std::string& op, const std::string& comman
   cfg.subjects = {&subject};
   cfg.cases = cases;
   cfg.seed = 5;
-  cfg.shrink = false;
+  cfg.shrink = true;  // the shrinker asks the subject again, on candidates the op may reject
+  cfg.shrink_seconds = 2;
   const CampaignResult r = run_campaign(cfg);
   std::uint64_t judged = 0;
   for (const TagCounts& t : r.counts[0]) {
