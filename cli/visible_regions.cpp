@@ -89,8 +89,10 @@ std::optional<IdPoly> to_polygon(const ScreenRing& ring, Points& points, bool& n
   if (ids.size() < 3) return std::nullopt;
   IdPoly out;
   for (std::size_t i : ids) out.poly.push_back(points.point(i));
-  if (ids.size() > 3 && !out.poly.is_simple()) {
-    not_simple = true;
+  // (CGAL's orientation() requires a simple polygon; a triangle that is not simple has its
+  // three vertices on a line: no area, which is not the ring crossing itself.)
+  if (!out.poly.is_simple()) {
+    not_simple = ids.size() > 3;
     return std::nullopt;
   }
   const CGAL::Orientation o = out.poly.orientation();

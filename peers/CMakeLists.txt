@@ -9,6 +9,10 @@ set(SIGHTLINE_PEER_TARGETS "")
 function(sightline_peer target name ops source)
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json ${ARGN})
+  # Each library is measured as its users ship it, a release build, in every tree: without
+  # this the sanitized (non-NDEBUG) tree would enable CGAL's and Boost's debug-only
+  # precondition checks and measure a different program.
+  target_compile_definitions(${target} PRIVATE NDEBUG CGAL_NDEBUG)
   set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY SIGHTLINE_PEER_LIST "${name}|${ops}|$<TARGET_FILE:${target}>")
   set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY SIGHTLINE_PEER_TARGET_LIST ${target})
 endfunction()
