@@ -8,7 +8,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libgtest-dev libgmock-dev googletest librapidcheck-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libpng-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev lld
   chromium
   libembree-dev libpolyclipping-dev libgeos-dev librsvg2-bin python3-matplotlib libtinyxml2-dev libcairo2-dev
   libosmesa6-dev

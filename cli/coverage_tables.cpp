@@ -125,7 +125,9 @@ std::string edges_table(const CoverageTableOptions& o) {
   Rng rng(o.seed);
   for (std::uint64_t i = 0; i < o.edges; ++i) {
     const double theta = 3.141592653589793 * (static_cast<double>(i) + rng.uniform(0, 1)) / static_cast<double>(o.edges) * 2;
-    const Poly p = edge_polygon(theta, rng.uniform(0, 1), rng.uniform(0, 1));
+    // One draw per statement (a call's argument order is unspecified), in the order GCC drew them.
+    const double second = rng.uniform(0, 1), first = rng.uniform(0, 1);
+    const Poly p = edge_polygon(theta, first, second);
     const Q exact = exact_coverage(p);
     const double slope_deg = std::fmod(theta * 180 / 3.141592653589793, 90.0);
     const bool near_axis = slope_deg < 3 || slope_deg > 87, near_diag = std::fabs(slope_deg - 45) < 3;

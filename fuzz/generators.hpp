@@ -70,7 +70,8 @@ inline void nudge(Rng& rng, double* c, std::size_t n) {
 template <class P, std::size_t N>
 void nudge(Rng& rng, std::array<P, N>& pts) {
   P& p = pts[static_cast<std::size_t>(rng.uniform_int(0, N - 1))];
-  const int k = static_cast<int>(rng.uniform_int(1, 4)) * (rng.coin() ? 1 : -1);
+  const int ulps = static_cast<int>(rng.uniform_int(1, 4));  // one draw per statement: operand order is unspecified
+  const int k = rng.coin() ? ulps : -ulps;
   constexpr int dim = requires { p.z; } ? 3 : 2;  // Point2 or Point3
   switch (rng.uniform_int(0, dim - 1)) {
     case 0: p.x = float_ulps(p.x, k); break;

@@ -116,7 +116,13 @@ void place_segment(Rng& rng, const gen::ScenePoints& s, bool on_planes, double* 
     const auto& a = poly[rng.uniform_int(0, long(poly.size()) - 1)];
     const auto& b = poly[rng.uniform_int(0, long(poly.size()) - 1)];
     for (int i = 0; i < 3; ++i) {
-      out[i] = on_planes ? float((a[i] + b[i]) / 2) : float(a[i] + (b[i] - a[i]) * rng.uniform(-1, 2) + rng.uniform(-0.5, 0.5) * std::fabs(a[i] - b[i]));
+      if (on_planes) {
+        out[i] = float((a[i] + b[i]) / 2);
+        continue;
+      }
+      const double along = rng.uniform(-1, 2);  // one draw per statement: operand order is unspecified
+      const double across = rng.uniform(-0.5, 0.5);
+      out[i] = float(a[i] + (b[i] - a[i]) * along + across * std::fabs(a[i] - b[i]));
     }
   }
 }

@@ -294,7 +294,11 @@ void generate_setup(Rng& rng, double* c) {
   const auto enc = rng.uniform_int(0, static_cast<std::int64_t>(depth_encoding_names.size()) - 1);
   auto fmt = rng.uniform_int(0, static_cast<std::int64_t>(depth_format_names.size()) - 1);
   if (static_cast<DepthEncoding>(enc) == DepthEncoding::w && is_unorm(static_cast<DepthFormat>(fmt))) fmt += 3;  // a float format
-  const double near = std::ldexp(1.0 + double(rng.uniform_int(0, 15)) / 16, static_cast<int>(rng.uniform_int(-10, 4)));
+  // One draw per statement: the order of a call's arguments is unspecified, so two draws in one call
+  // would make a seed's cases depend on the compiler. This order (exponent first) is the one GCC used
+  // when the recorded campaigns were made.
+  const int near_exponent = static_cast<int>(rng.uniform_int(-10, 4));
+  const double near = std::ldexp(1.0 + double(rng.uniform_int(0, 15)) / 16, near_exponent);
   int span = static_cast<int>(rng.uniform_int(2, 24));
   if (static_cast<DepthEncoding>(enc) == DepthEncoding::w && static_cast<DepthFormat>(fmt) == DepthFormat::float16)
     span = std::min(span, 14 - std::max(0, std::ilogb(near)));  // keep far below 65504

@@ -238,7 +238,8 @@ struct RasterSpec {
       // a lattice direction (through further samples), on a tilted plane; the ring lies far
       // outside the frame. The rounding of the coordinates puts the samples on the shared
       // edges within an ulp of them: the edge functions decide near-ties.
-      const double depth = std::ldexp(1.0 + rng.uniform(0, 1), static_cast<int>(rng.uniform_int(0, 6)));
+      const int depth_exponent = static_cast<int>(rng.uniform_int(0, 6));  // one draw per statement, exponent first (see generate_setup in depth_ops.cpp)
+      const double depth = std::ldexp(1.0 + rng.uniform(0, 1), depth_exponent);
       const double tilt_x = rng.uniform(-0.04, 0.04), tilt_y = rng.uniform(-0.04, 0.04);  // every vertex stays beyond the near plane
       const int ci = static_cast<int>(rng.uniform_int(4, 11)), cj = static_cast<int>(rng.uniform_int(4, 11));
       static constexpr int dirs[8][2] = {{1, 0}, {2, 1}, {1, 1}, {-1, 2}, {-1, 0}, {-1, -1}, {1, -2}, {2, -1}};
@@ -258,7 +259,8 @@ struct RasterSpec {
     if (family == 1) {
       // Two triangles that each cover the frame, at nearly the same depth: the second one
       // ~2^-k farther (k from 10 to 40) and tilted the other way, drawn first or second.
-      const double depth = std::ldexp(1.0 + rng.uniform(0, 1), static_cast<int>(rng.uniform_int(0, 12)));
+      const int depth_exponent = static_cast<int>(rng.uniform_int(0, 12));  // one draw per statement, exponent first (see generate_setup in depth_ops.cpp)
+      const double depth = std::ldexp(1.0 + rng.uniform(0, 1), depth_exponent);
       const double gap = std::ldexp(1.0, -static_cast<int>(rng.uniform_int(10, 40)));
       const double tilt = rng.uniform(-1e-3, 1e-3);
       const double s[3][2] = {{-4, -4}, {4, -4}, {0, 5}};
@@ -272,8 +274,10 @@ struct RasterSpec {
     }
     // A 2 x 2 grid of quads (8 triangles) spanning the frame, far away at a large offset from
     // the axis, seen from an eye moved there: coordinates whose rounding moves shared edges.
-    const double depth = std::ldexp(1.0 + rng.uniform(0, 1), static_cast<int>(rng.uniform_int(8, 14)));
-    const double ox = std::ldexp(rng.uniform(1, 2), static_cast<int>(rng.uniform_int(10, 20)));
+    const int depth_exponent = static_cast<int>(rng.uniform_int(8, 14));  // one draw per statement, exponent first (see generate_setup in depth_ops.cpp)
+    const double depth = std::ldexp(1.0 + rng.uniform(0, 1), depth_exponent);
+    const int ox_exponent = static_cast<int>(rng.uniform_int(10, 20));  // one draw per statement, exponent first (see generate_setup in depth_ops.cpp)
+    const double ox = std::ldexp(rng.uniform(1, 2), ox_exponent);
     c[0] = ox, c[3] = ox;
     // 3 x 3 corners, computed once (shared by their quads); the inner grid lines run along a
     // sample column and a sample row, so the shared edges pass through samples.

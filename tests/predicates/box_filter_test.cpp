@@ -111,7 +111,8 @@ TEST(BoxFilter, RaysThroughCornersAndEdgesAreKept) {
       r.d[a] = p[a] - r.o[a];
       if (i % 5 == 0 && a == 2) r.d[a] = 0, r.o[a] = p[a];  // parallel to a slab, on its plane
     }
-    const mpq_class scale = mpq_class(static_cast<long>(rng.uniform_int(1, 9)), static_cast<long>(rng.uniform_int(1, 9)));
+    const long den = static_cast<long>(rng.uniform_int(1, 9)), num = static_cast<long>(rng.uniform_int(1, 9));  // one draw each, GCC's order
+    const mpq_class scale = mpq_class(num, den);
     for (auto& x : r.d) x *= scale;
     if (i % 2) r.bounded = true, r.tmax = mpq_class(1) / scale + mpq_class(1, 1 << 20);
     if (!exact_crosses(r, b)) continue;

@@ -114,12 +114,9 @@ TEST(SpecOp, JudgingEvalAnswersGivesTheCampaignsTagsOnEveryFamily) {
 // recorded when it was added): the specs' judges give the same tags on the same cases. With the test above (judging eval's JSON answers gives these campaigns' tags),
 // a judge that names the wrong tag, or reads an answer wrong, fails here or there.
 TEST(SpecOp, CampaignsGiveTheRecordedTagsOnEveryFamily) {
-#if defined(__clang__)
-  // The counts are bit-exact records of a GCC 12 build's float and double arithmetic; the
-  // clang build (CI's sanitized tree) gives slightly different counts for some ops (seen:
-  // depth_encode, depth_resolve, depth_sort), so the GCC tree alone checks them.
-  GTEST_SKIP() << "recorded with GCC 12; the clang build's inexact kernels round differently on some cases";
-#endif
+  // The counts are bit-exact records, and both trees (GCC release, clang sanitized) must give
+  // them: a seed reproduces a campaign whatever the compiler. (They once differed because some
+  // generators drew two random numbers in one call's arguments, whose order is unspecified.)
   std::map<std::string, nlohmann::json> recorded;
   std::ifstream in(SIGHTLINE_SOURCE_DIR "/tests/fuzz/data/campaign_tags.jsonl");
   for (std::string line; std::getline(in, line);)

@@ -112,7 +112,8 @@ TEST(PixelCoverage, RandomPolygonsMatchTheIndependentIntegral) {
   Rng rng(18);
   for (int trial = 0; trial < 400; ++trial) {
     const int n = static_cast<int>(rng.uniform_int(3, 9));
-    auto poly = random_star(rng, n, rng.uniform(-1, 2), rng.uniform(-1, 2), rng.uniform(0.3, 3), 64);
+    const double radius = rng.uniform(0.3, 3), cy = rng.uniform(-1, 2), cx = rng.uniform(-1, 2);  // GCC's argument order
+    auto poly = random_star(rng, n, cx, cy, radius, 64);
     if (rng.coin()) std::reverse(poly.begin(), poly.end());
     for (long x = -2; x <= 3; ++x)
       for (long y = -2; y <= 3; ++y) ASSERT_NO_FATAL_FAILURE(expect_matches_reference(poly, x, y)) << trial;

@@ -44,7 +44,8 @@ TYPED_TEST(KernelInput, NonFiniteCoordinatesAreRejected) {
 TYPED_TEST(KernelInput, FloatGridValuesConvertExactly) {
   sightline::Rng rng(50);
   for (int i = 0; i < 2000; ++i) {
-    const double x = sightline::gen::uniform_coordinate(rng) * sightline::gen::random_scale(rng, -100, 100);
+    const double unit = sightline::gen::uniform_coordinate(rng);  // one draw per statement: operand order is unspecified
+    const double x = unit * sightline::gen::random_scale(rng, -100, 100);
     bool inexact = true;
     const auto v = this->k.number(x, &inexact);
     EXPECT_FALSE(inexact) << hex(x);

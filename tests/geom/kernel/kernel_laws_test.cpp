@@ -61,7 +61,8 @@ TYPED_TEST(EveryKernel, CompareCoordinateIsExact) {
   Failures f;
   Rng rng(31);
   for (int i = 0; i < 20000; ++i) {
-    const float a = static_cast<float>(gen::uniform_coordinate(rng) * gen::random_scale(rng, -100, 100));
+    const double unit = gen::uniform_coordinate(rng);  // one draw per statement: operand order is unspecified
+    const float a = static_cast<float>(unit * gen::random_scale(rng, -100, 100));
     float b;
     switch (rng.uniform_int(0, 3)) {
       case 0: b = a; break;
