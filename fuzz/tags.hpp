@@ -59,8 +59,9 @@ inline constexpr TagInfo crack{"crack",
                                "cut every edge from a canonical endpoint (geom/cut.hpp: lexicographic order, or outside to inside as Mesa does), and construct cut points exactly where coverage must be exact"};
 inline constexpr TagInfo wrong_attribute{"wrong-attribute", "an interpolated attribute is off the exact (affine) attribute function at its vertex by more than 1 ppm of its magnitude",
                                          "interpolate attributes with the same parameter as the point, in clip space for perspective correctness"};
-inline constexpr TagInfo false_cull{"false-cull", "a visible object (not entirely outside any plane, by exact tests) was culled",
-                                    "decide culling with exact predicates; avoid square roots (compare squared distances)"};
+inline constexpr TagInfo false_cull{"false-cull",
+                                    "a visible object was culled (cull_frustum: not entirely outside any plane, by exact tests; occlusion_query: the exact ray through some pixel centre meets it strictly in front of every occluder)",
+                                    "decide culling with exact predicates; avoid square roots (compare squared distances); test occlusion against the full-resolution depth buffer, conservatively (hzb)"};
 inline constexpr TagInfo backface_vertex_dependent{"backface-vertex-dependent", "the backface answer changed with the vertex chosen to define the polygon's plane",
                                                    "decide with exact orient3d (filtered); the textbook claim of vertex independence only holds exactly"};
 
@@ -98,6 +99,10 @@ inline constexpr TagInfo pixel_gap{"pixel-gap",
 inline constexpr TagInfo double_cover{"double-cover",
                                       "a pixel centre was covered by more triangles than the exact rasterizer covers it with: a sample on a shared edge drawn twice (blending and stencil counts go wrong)",
                                       "apply a top-left fill rule with exact edge-function signs, so that a sample on a shared edge belongs to exactly one triangle"};
+// Occlusion queries (the occlusion_query op): against the exact ray through every pixel centre.
+inline constexpr TagInfo missed_cull{"missed-cull",
+                                     "an object that no pixel centre sees (the exact ray through every centre meets an occluder first, or misses it) was kept as visible: culling work left undone, not a wrong picture",
+                                     "query a full-resolution hierarchical Z (hzb culls what an unbroken occluder hides); boxes and coarse buffers keep objects near silhouettes and edges"};
 inline constexpr TagInfo wrong_visible_pixel{"wrong-visible-pixel",
                                              "the triangle shown at a pixel differs from the first one the exact ray through the pixel centre meets",
                                              "see the pixel's other tags: pixel-gap and double-cover are coverage, z-fight is the depth test; exact coverage and depth remove all three"};
@@ -124,6 +129,6 @@ inline constexpr TagInfo all[] = {
     self_hit,          occluder_skipped,  wrong_first_hit,    outside_boundary, behind_near_plane, spurious_empty,
     lost_area,         degenerate_edge,   duplicate_vertex,   crack,           wrong_attribute,  false_cull,
     backface_vertex_dependent, misordered_sample, wrong_side_fragment, fragment_blowup, nontermination, wrong_visibility,
-    rejected_input,    z_fight,           depth_arithmetic, coverage_error, conflation, pixel_gap, double_cover, wrong_visible_pixel, subject_crash, subject_timeout, subject_bad_answer};
+    rejected_input,    z_fight,           depth_arithmetic, coverage_error, conflation, pixel_gap, double_cover, wrong_visible_pixel, missed_cull, subject_crash, subject_timeout, subject_bad_answer};
 
 }  // namespace sightline::tags

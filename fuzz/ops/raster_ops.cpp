@@ -28,9 +28,12 @@
 #include <sightline/fuzz/engine/with_kernel.hpp>
 #include <sightline/fuzz/generators.hpp>
 #include <sightline/fuzz/hexfloat.hpp>
+#include <sightline/fuzz/occlusion_oracle.hpp>
 #include <sightline/fuzz/ops/depth_ops.hpp>
 #include <sightline/fuzz/tags.hpp>
+#include <sightline/geom/depth/hzb.hpp>
 #include <sightline/geom/depth/raster.hpp>
+#include <sightline/geom/depth/raycast_buffer.hpp>
 #include <sightline/geom/kernel/double_kernel.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
 #include <sightline/geom/kernel/float_kernel.hpp>
@@ -142,6 +145,21 @@ std::array<double, 3> double_point(const json& v, std::string_view what) {
   return d;
 }
 
+// The camera and picture of a request: eye, target, up, fov and size, as `sightline render`.
+raster_camera::Frame read_frame(io::Args& req) {
+  const auto eye = double_point(req.input("eye"), "eye"), target = double_point(req.input("target"), "target");
+  const auto up = double_point(req.param("up", json::array({0, 1, 0})), "up");
+  const double fov = io::parse_number(req.param("fov", 60), "fov").get_d();
+  const json& size = req.input("size");
+  if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer())
+    throw Error(ErrorCode::bad_argument, "size: expected [width, height], two positive integers");
+  const long long w = size[0].get<long long>(), h = size[1].get<long long>();
+  if (w < 1 || h < 1) throw Error(ErrorCode::bad_argument, "size: width and height must be at least 1");
+  if (w > limits::raster_side || h > limits::raster_side)
+    throw Error(ErrorCode::limit_exceeded, "size: at most " + std::to_string(limits::raster_side) + " pixels per side");
+  return raster_camera::frame(eye, target, up, fov, static_cast<int>(w), static_cast<int>(h));
+}
+
 // ---- Cases ------------------------------------------------------------------------------------
 // eye (3), target (3), up (3), fov, near, far, encoding index, triangle count, 8 triangles (72).
 constexpr std::size_t kMaxTriangles = 8;
@@ -186,17 +204,7 @@ struct RasterSpec {
       if (in.scene.polygons[i].size() != 3)
         throw Error(ErrorCode::bad_argument, "scene: polygon " + std::to_string(i) + " has " + std::to_string(in.scene.polygons[i].size()) +
                                                  " vertices; raster takes triangles (its answer names triangles)");
-    const auto eye = double_point(req.input("eye"), "eye"), target = double_point(req.input("target"), "target");
-    const auto up = double_point(req.param("up", json::array({0, 1, 0})), "up");
-    const double fov = io::parse_number(req.param("fov", 60), "fov").get_d();
-    const json& size = req.input("size");
-    if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer())
-      throw Error(ErrorCode::bad_argument, "size: expected [width, height], two positive integers");
-    const long long w = size[0].get<long long>(), h = size[1].get<long long>();
-    if (w < 1 || h < 1) throw Error(ErrorCode::bad_argument, "size: width and height must be at least 1");
-    if (w > limits::raster_side || h > limits::raster_side)
-      throw Error(ErrorCode::limit_exceeded, "size: at most " + std::to_string(limits::raster_side) + " pixels per side");
-    in.frame = raster_camera::frame(eye, target, up, fov, static_cast<int>(w), static_cast<int>(h));
+    in.frame = read_frame(req);
     in.setup = depth::read_setup(req, kernel);
     return in;
   }
@@ -406,8 +414,342 @@ struct RasterSpec {
   }
 };
 
+// ---- occlusion_query ----------------------------------------------------------------------------
+// The exact answer is fuzz/occlusion_oracle.hpp (a rational ray per pixel centre). A kernel's
+// row runs the case's method with coverage in the kernel and distances in its own arithmetic
+// (as raster's rows do); `hzb` must never false-cull under exact kernels (the libFuzzer
+// invariant), `raycast-buffer` false-culls by design, and both are measured for missed-cull.
+
+enum class OcclusionMethod { hzb, raycast_buffer };
+constexpr std::array<const char*, 2> occlusion_method_names = {"hzb", "raycast-buffer"};
+
+struct OcclusionInput {
+  io::SceneInput occluders, object;
+  raster_camera::Frame frame;
+  mpq_class near_, far_;
+  OcclusionMethod method = OcclusionMethod::hzb;
+  int resolution = 1;
+};
+
+// An axis-aligned box as six quads (each face's corners in cyclic order; corner m has the
+// high x when bit 0 is set, the high y for bit 1, the high z for bit 2).
+io::SceneInput box_scene(const std::vector<mpq_class>& lo, const std::vector<mpq_class>& hi) {
+  static constexpr int faces[6][4] = {{0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
+  io::SceneInput s;
+  for (const auto& f : faces) {
+    std::vector<std::vector<mpq_class>> quad;
+    for (int m : f) quad.push_back({(m & 1 ? hi : lo)[0], (m & 2 ? hi : lo)[1], (m & 4 ? hi : lo)[2]});
+    s.polygons.push_back(std::move(quad));
+  }
+  return s;
+}
+
+template <Kernel K, Kernel C>
+OcclusionAnswer run_occlusion(const K& k, const C& c, const OcclusionInput& in, bool* inexact) {
+  io::Converter<K> ck{k};
+  io::Converter<C> cc{c};
+  const auto occ = io::to_kernel(ck, in.occluders), obj = io::to_kernel(ck, in.object);
+  const auto occ_c = io::to_kernel(cc, in.occluders), obj_c = io::to_kernel(cc, in.object);
+  const auto near_k = ck(in.near_);
+  const auto near_c = cc(in.near_), far_c = cc(in.far_);
+  if (inexact) *inexact = ck.inexact;
+  RasterOptions options;
+  options.max_work = limits::raster_work;
+  const auto cam = kernel_camera(k, in.frame);
+  const auto cam_c = kernel_camera(c, in.frame);
+  if (in.method == OcclusionMethod::raycast_buffer)
+    return raycast_buffer_query(k, c, occ, occ_c, obj, obj_c, cam, cam_c, near_k, near_c, far_c, in.resolution, options);
+  const auto pyramid = build_hzb(k, c, occ, occ_c, cam, cam_c, near_k, near_c, far_c, options);
+  return hzb_query(k, c, pyramid, obj, obj_c, cam, cam_c, near_k, near_c, far_c);
+}
+
+constexpr std::size_t kMaxOccluders = 8, kMaxObjectTriangles = 4;
+
+struct OcclusionQuerySpec {
+  using Answer = OcclusionAnswer;
+  // eye, target, up (9), fov, near, far, method, resolution, occluder count, object triangle
+  // count (0: the box), occluders (72), box min and max (6), object triangles (36).
+  static constexpr std::size_t kOccluders = 16, kBox = kOccluders + 9 * kMaxOccluders, kObject = kBox + 6;
+  static constexpr std::size_t case_size = kObject + 9 * kMaxObjectTriangles;
+  static constexpr auto tags = spec::tag_table(tags::false_cull, tags::missed_cull, tags::non_finite);
+
+  std::string name() const { return "occlusion_query"; }
+  std::string summary() const {
+    return "whether an object may be visible past occluders: sightline's conservative hierarchical Z (hzb) or Godot 4's coarse ray-cast buffer";
+  }
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = kSection;
+    m.cost = Op::Cost::scene;
+    m.exact_under_exact_kernels = false;  // raycast-buffer false-culls and hzb misses culls in exact arithmetic
+    return m;
+  }
+  json example() const {
+    auto quad = [](double x0, double x1, double d) {
+      return json::array({json::array({{x0 * d, -2 * d, -d}, {x1 * d, -2 * d, -d}, {x1 * d, 2 * d, -d}}),
+                          json::array({{x0 * d, -2 * d, -d}, {x1 * d, 2 * d, -d}, {x0 * d, 2 * d, -d}})});
+    };
+    // A gap 0.02 wide (on the plane at distance 1) around x = 1/8, the centres of column 4.
+    json polys = quad(-2, 0.115, 4);
+    for (auto& t : quad(0.135, 2, 4)) polys.push_back(t);
+    return {{"occluders", {{"polygons", polys}}},
+            {"object", {{"min", {-2, -2, -12}}, {"max", {2, 2, -10}}}},
+            {"eye", {0, 0, 0}},
+            {"target", {0, 0, -1}},
+            {"up", {0, 1, 0}},
+            {"fov", 90},
+            {"near", 1},
+            {"far", 100},
+            {"size", {8, 8}},
+            {"method", "raycast-buffer"},
+            {"resolution", 2}};
+  }
+
+  static OcclusionInput read(io::Args& req) {
+    OcclusionInput in;
+    in.occluders = io::parse_scene(req, "occluders", limits::raster_polygons);
+    const json& object = req.input("object");
+    if (object.is_object() && (object.contains("min") || object.contains("max"))) {
+      io::Args& box = req.object("object");
+      const auto lo = io::parse_coordinates(box.input("min"), 3, "object.min"), hi = io::parse_coordinates(box.input("max"), 3, "object.max");
+      for (int a = 0; a < 3; ++a)
+        if (lo[a] > hi[a]) throw Error(ErrorCode::bad_argument, "object: the box's min exceeds its max in coordinate " + std::to_string(a));
+      in.object = box_scene(lo, hi);
+    } else {
+      in.object = io::parse_scene(req, "object", limits::raster_polygons);
+    }
+    in.frame = read_frame(req);
+    in.near_ = io::parse_number(req.input("near"), "near");
+    in.far_ = io::parse_number(req.input("far"), "far");
+    if (sgn(in.near_) <= 0) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive");
+    if (in.far_ <= in.near_) throw Error(ErrorCode::bad_argument, "far: the far distance must exceed the near distance");
+    in.method = req.choice("method", "hzb", {"hzb", "raycast-buffer"}) == "hzb" ? OcclusionMethod::hzb : OcclusionMethod::raycast_buffer;
+    in.resolution = static_cast<int>(req.integer("resolution", 1, 1, limits::raster_side));
+    if (in.method == OcclusionMethod::hzb && in.resolution != 1)
+      throw Error(ErrorCode::bad_argument,
+                  "resolution: hzb reads the full-resolution buffer (it is conservative only there); a coarser buffer is the raycast-buffer method's");
+    return in;
+  }
+
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    const OcclusionInput in = read(req);
+    return with_kernel(kernel, [&](const auto& k) {
+      bool inexact = false;
+      using K = std::decay_t<decltype(k)>;
+      const Answer a = with_compute(own_compute<K>(), [&](const auto& c) { return run_occlusion(k, c, in, &inexact); });
+      json j = answer_json(a);
+      if (inexact) j["inexact_input"] = true;
+      return j;
+    });
+  }
+
+  std::vector<std::string> families() const { return {"sub-pixel-gap", "grazing-silhouette", "near-coplanar", "unbroken-occluder"}; }
+
+  void generate(std::size_t family, Rng& rng, double* c) const {
+    std::fill(c, c + case_size, 0.0);
+    // The camera looks down -z from the origin, 90 degrees: a sample's plane-at-1 coordinate
+    // is (2i + 1 - 16) / 16 times tan(45 degrees) as double rounds it.
+    c[5] = -1, c[7] = 1, c[9] = 90, c[10] = 0.5, c[11] = 1e4;
+    const bool raycast = rng.uniform_int(0, 1) == 1;
+    c[12] = raycast ? 1 : 0;
+    c[13] = raycast ? double(rng.uniform_int(2, 4)) : 1;
+    const double tan45 = std::tan(std::numbers::pi / 4);
+    const double pixel = 2.0 / kCaseSize * tan45;
+    auto sample = [&](int i) { return double(2 * i + 1 - kCaseSize) / kCaseSize * tan45; };
+    // Rows instead of columns for half of the cases (x and y swapped throughout).
+    const bool transpose = family != 3 && rng.uniform_int(0, 1) == 1;
+    int occluders = 0;
+    auto put = [&](double* p, double sx, double sy, double depth) {
+      if (transpose) std::swap(sx, sy);
+      p[0] = sx * depth, p[1] = sy * depth, p[2] = -depth;
+    };
+    auto triangle = [&](const std::array<std::array<double, 3>, 3>& t) {  // screen x, screen y, depth
+      double* p = c + kOccluders + 9 * occluders++;
+      for (int v = 0; v < 3; ++v) put(p + 3 * v, t[v][0], t[v][1], t[v][2]);
+    };
+    auto quad = [&](double x0, double x1, double y0, double y1, double depth) {
+      triangle({{{x0, y0, depth}, {x1, y0, depth}, {x1, y1, depth}}});
+      triangle({{{x0, y0, depth}, {x1, y1, depth}, {x0, y1, depth}}});
+    };
+    // The object's box: its front face (at `front`) spans the screen rectangle given.
+    auto box = [&](double x0, double x1, double y0, double y1, double front, double back) {
+      double lo[3], hi[3];
+      put(lo, x0, y0, front), put(hi, x1, y1, front);
+      for (int a = 0; a < 2; ++a)
+        if (lo[a] > hi[a]) std::swap(lo[a], hi[a]);
+      lo[2] = -back, hi[2] = -front;
+      std::copy(lo, lo + 3, c + kBox), std::copy(hi, hi + 3, c + kBox + 3);
+    };
+    const double depth = std::ldexp(1.0 + rng.uniform(0, 1), static_cast<int>(rng.uniform_int(0, 6)));
+    if (family == 0) {
+      // Two occluders with a gap narrower than a pixel between them, near a sample column
+      // (containing it or not); a box behind, seen (or not) through the gap.
+      const double centre = sample(static_cast<int>(rng.uniform_int(2, 13))) + pixel * rng.uniform(-0.6, 0.6);
+      const double half = pixel * rng.uniform(0.05, 0.95) / 2;
+      quad(-3, centre - half, -3, 3, depth);
+      quad(centre + half, 3, -3, 3, depth);
+      const double behind = depth * rng.uniform(1.5, 4);
+      box(centre - 0.3, centre + 0.3, -0.3, 0.3, behind, behind * 1.5);
+    } else if (family == 1) {
+      // An occluder whose right edge runs within 2^-k pixel of a sample column; a box behind
+      // whose right silhouette is within 2^-k pixel of it: a sliver that holds a centre or not.
+      auto near_zero = [&] {
+        const int pick = static_cast<int>(rng.uniform_int(0, 2));
+        return pick == 0 ? 0.0 : (pick == 1 ? 1 : -1) * pixel * std::ldexp(1.0, -static_cast<int>(rng.uniform_int(1, 40)));
+      };
+      const double edge = sample(static_cast<int>(rng.uniform_int(8, 13))) + near_zero();
+      quad(-3, edge, -3, 3, depth);
+      const double behind = depth * rng.uniform(1.5, 4);
+      box(edge - 0.5, edge + near_zero(), -0.3, 0.3, behind, behind * 1.5);
+    } else if (family == 2) {
+      // An occluder over the frame, tilted by ~2^-k, and an object whose front face is 2^-k
+      // nearer or farther (a box, or the face alone as two triangles).
+      const double tilt = rng.uniform(-1, 1) * std::ldexp(1.0, -static_cast<int>(rng.uniform_int(8, 40)));
+      triangle({{{-3, -3, depth * (1 - 3 * tilt)}, {3, -3, depth * (1 + 3 * tilt)}, {3, 3, depth * (1 + 3 * tilt)}}});
+      triangle({{{-3, -3, depth * (1 - 3 * tilt)}, {3, 3, depth * (1 + 3 * tilt)}, {-3, 3, depth * (1 - 3 * tilt)}}});
+      const double front = depth * (1 + (rng.uniform_int(0, 1) ? 1 : -1) * std::ldexp(1.0, -static_cast<int>(rng.uniform_int(8, 40))));
+      const double bx = rng.uniform(-0.6, 0.6), by = rng.uniform(-0.6, 0.6), r = rng.uniform(0.1, 0.3);
+      if (rng.uniform_int(0, 1) == 0) {
+        box(bx - r, bx + r, by - r, by + r, front, front * 1.5);
+      } else {
+        double* t = c + kObject;
+        const double s[4][2] = {{bx - r, by - r}, {bx + r, by - r}, {bx + r, by + r}, {bx - r, by + r}};
+        for (int v = 0; v < 3; ++v) put(t + 3 * v, s[v][0], s[v][1], front);
+        for (int v = 0; v < 3; ++v) put(t + 9 + 3 * v, s[v == 0 ? 0 : v + 1][0], s[v == 0 ? 0 : v + 1][1], front);
+        c[15] = 2;
+      }
+    } else {
+      // A 2 x 2 grid of quads (8 triangles sharing edges along a sample column and row) over
+      // the frame on a slightly tilted plane; a box behind it: hidden everywhere.
+      const double tx = rng.uniform(-0.04, 0.04), ty = rng.uniform(-0.04, 0.04);
+      const double xs[3] = {-2, sample(static_cast<int>(rng.uniform_int(3, 12))), 2};
+      const double ys[3] = {-2, sample(static_cast<int>(rng.uniform_int(3, 12))), 2};
+      auto corner = [&](int gi, int gj) { return std::array<double, 3>{xs[gi], ys[gj], depth * (1 + tx * xs[gi] + ty * ys[gj])}; };
+      for (int gi = 0; gi < 2; ++gi)
+        for (int gj = 0; gj < 2; ++gj) {
+          triangle({corner(gi, gj), corner(gi + 1, gj), corner(gi + 1, gj + 1)});
+          triangle({corner(gi, gj), corner(gi + 1, gj + 1), corner(gi, gj + 1)});
+        }
+      const double behind = depth * rng.uniform(1.3, 3);
+      const double bx = rng.uniform(-0.8, 0.8), by = rng.uniform(-0.8, 0.8), r = rng.uniform(0.05, 0.4);
+      box(bx - r, bx + r, by - r, by + r, behind, behind * 1.5);
+    }
+    c[14] = occluders;
+  }
+
+  // A case that no generator made (libFuzzer's bytes, a shrunk case) is checked first:
+  // Error(bad_argument), which blames no kernel, for a count, index or box out of range.
+  static int index_in(double x, int count, const char* what) {
+    if (!(x >= 0 && x < count) || x != std::floor(x)) throw Error(ErrorCode::bad_argument, std::string(what) + ": not an index");
+    return static_cast<int>(x);
+  }
+
+  static OcclusionInput case_input(const double* c) {
+    OcclusionInput in;
+    in.method = static_cast<OcclusionMethod>(index_in(c[12], 2, "method"));
+    in.resolution = 1 + index_in(c[13] - 1, 8, "resolution");
+    if (in.method == OcclusionMethod::hzb && in.resolution != 1) throw Error(ErrorCode::bad_argument, "resolution: hzb takes 1");
+    const int occluders = index_in(c[14], int(kMaxOccluders) + 1, "occluder count");
+    const int object = index_in(c[15], int(kMaxObjectTriangles) + 1, "object triangle count");
+    auto triangles = [](const double* t, int n) {
+      io::SceneInput s;
+      for (int i = 0; i < n; ++i) {
+        std::vector<std::vector<mpq_class>> poly;
+        for (int v = 0; v < 3; ++v) {
+          const double* p = t + 9 * i + 3 * v;
+          if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) throw Error(ErrorCode::bad_argument, "vertex: not finite");
+          poly.push_back({mpq_class(p[0]), mpq_class(p[1]), mpq_class(p[2])});
+        }
+        s.polygons.push_back(std::move(poly));
+      }
+      return s;
+    };
+    in.occluders = triangles(c + kOccluders, occluders);
+    if (object > 0) {
+      in.object = triangles(c + kObject, object);
+    } else {
+      std::vector<mpq_class> lo, hi;
+      for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(c[kBox + a]) || !std::isfinite(c[kBox + 3 + a]) || c[kBox + a] > c[kBox + 3 + a])
+          throw Error(ErrorCode::bad_argument, "object: not a box");
+        lo.push_back(mpq_class(c[kBox + a])), hi.push_back(mpq_class(c[kBox + 3 + a]));
+      }
+      in.object = box_scene(lo, hi);
+    }
+    for (int i = 0; i < 12; ++i)
+      if (!std::isfinite(c[i])) throw Error(ErrorCode::bad_argument, "camera: not finite");
+    in.frame = raster_camera::frame({c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}, c[9], kCaseSize, kCaseSize);
+    in.near_ = mpq_class(c[10]), in.far_ = mpq_class(c[11]);
+    if (!(c[10] > 0) || !(c[11] > c[10])) throw Error(ErrorCode::bad_argument, "near, far: not a depth range");
+    return in;
+  }
+
+  json request(const double* c) const {
+    const int occluders = std::isfinite(c[14]) ? static_cast<int>(std::clamp(c[14], 0.0, double(kMaxOccluders))) : 0;
+    const int object = std::isfinite(c[15]) ? static_cast<int>(std::clamp(c[15], 0.0, double(kMaxObjectTriangles))) : 0;
+    json occ = json::array(), obj = json::array();
+    for (int i = 0; i < occluders; ++i) occ.push_back(spec::hex_points(c + kOccluders + 9 * i, 3, 3));
+    for (int i = 0; i < object; ++i) obj.push_back(spec::hex_points(c + kObject + 9 * i, 3, 3));
+    const int method = std::isfinite(c[12]) ? static_cast<int>(std::clamp(c[12], 0.0, 1.0)) : 0;
+    const long long resolution = std::isfinite(c[13]) ? static_cast<long long>(std::clamp(c[13], 1.0, 8.0)) : 1;
+    json r = {{"occluders", {{"polygons", occ}}},
+              {"eye", spec::hex_point(c, 3)},
+              {"target", spec::hex_point(c + 3, 3)},
+              {"up", spec::hex_point(c + 6, 3)},
+              {"fov", hexfloat(c[9])},
+              {"near", hexfloat(c[10])},
+              {"far", hexfloat(c[11])},
+              {"size", {kCaseSize, kCaseSize}},
+              {"method", occlusion_method_names[static_cast<std::size_t>(method)]},
+              {"resolution", resolution}};
+    if (object > 0) r["object"] = {{"polygons", obj}};
+    else r["object"] = {{"min", spec::hex_point(c + kBox, 3)}, {"max", spec::hex_point(c + kBox + 3, 3)}};
+    return r;
+  }
+
+  template <class K>
+  Answer run(const K& k, const double* c) const {
+    const OcclusionInput in = case_input(c);
+    return with_compute(own_compute<K>(), [&](const auto& cc) { return run_occlusion(k, cc, in, nullptr); });
+  }
+
+  // The exact oracle; its `samples` is the number of pixel centres that see the object.
+  Answer reference(const double* c) const {
+    const OcclusionInput in = case_input(c);
+    const auto truth = occlusion_oracle::exact_occlusion(in.occluders, in.object, in.frame, in.near_, in.far_);
+    return {truth.visible, truth.visible_samples};
+  }
+
+  // The invariant libFuzzer asserts: hzb under the exact kernel never culls what the oracle sees.
+  std::optional<std::string> invariant_violation(const double* c) const {
+    const OcclusionInput in = case_input(c);
+    if (in.method != OcclusionMethod::hzb) return std::nullopt;
+    const ExactKernel e;
+    if (!run_occlusion(e, e, in, nullptr).visible && reference(c).visible) return std::string("hzb culled an object that a pixel centre sees");
+    return std::nullopt;
+  }
+
+  json answer_json(const Answer& a) const { return {{"visible", a.visible}, {"samples", a.samples}}; }
+  Answer parse_answer(const json& a) const {
+    const json& v = spec::answer_member(a, "visible");
+    if (!v.is_boolean()) throw Error(ErrorCode::bad_argument, "answer: \"visible\" must be a boolean");
+    Answer out{v.get<bool>(), 0};
+    if (a.contains("samples") && a["samples"].is_number_unsigned()) out.samples = a["samples"].get<std::size_t>();
+    return out;
+  }
+
+  std::uint32_t judge(const double*, const Answer& got, const Answer& exact) const {
+    if (!got.visible && exact.visible) return tags.bit(tags::false_cull);
+    if (got.visible && !exact.visible) return tags.bit(tags::missed_cull);
+    return 0;
+  }
+};
+
 }  // namespace
 
-void add_raster_ops(std::vector<OpPtr>& ops) { ops.push_back(make_spec_op(RasterSpec{})); }
+void add_raster_ops(std::vector<OpPtr>& ops) {
+  ops.push_back(make_spec_op(RasterSpec{}));
+  ops.push_back(make_spec_op(OcclusionQuerySpec{}));
+}
 
 }  // namespace sightline

@@ -229,12 +229,14 @@ struct TriangleDepth {
 // Rasterizes `scene` (convex planar polygons, each fanned from its first vertex; a polygon's
 // index is its id) as seen by `camera`, coverage in k and depth in c through `storage`.
 // Throws Error(limit_exceeded) when the sample tests would exceed options.max_work,
-// Error(bad_argument) for a picture size below 1 or a non-positive near distance.
+// Error(bad_argument) for a picture size below 1 or a non-positive near distance. When
+// `depths` is given it receives the stored depth of every pixel (row-major from the top
+// row; nothing where no fragment was stored): the buffer a hierarchical Z is built from.
 template <Kernel K, Kernel C, class Storage>
 RasterResult raster(const K& k, const C& c, const Scene<typename K::FT>& scene, const Scene<typename C::FT>& scene_c,
                     const RasterCamera<typename K::FT>& camera, const RasterCamera<typename C::FT>& camera_c,
                     const RasterDepth<typename C::FT>& range, const typename K::FT& near_k, const Storage& storage,
-                    const RasterOptions& options = {}) {
+                    const RasterOptions& options = {}, std::vector<std::optional<typename Storage::Stored>>* depths = nullptr) {
   using FT = typename K::FT;
   using CT = typename C::FT;
   using Stored = typename Storage::Stored;
@@ -307,6 +309,7 @@ RasterResult raster(const K& k, const C& c, const Scene<typename K::FT>& scene, 
       }
     }
   }
+  if (depths) *depths = std::move(buffer);
   return out;
 }
 

@@ -1,0 +1,251 @@
+// Hierarchical Z occlusion culling (Greene, Kass & Miller 1993; docs/depth.md, "Occlusion
+// queries"): a min/max pyramid over the occluders' full-resolution depth buffer, queried
+// hierarchically with an object's screen footprint, answering `hidden` only when no pixel
+// centre sees the object.
+//
+// Build: the occluders are rasterized by geom/depth/raster.hpp (coverage in K with the
+// top-left rule, near-plane clipping) with the `w` encoding, so each pixel stores the
+// camera-space distance D of the nearest occluder at its centre, in C's arithmetic, or
+// nothing (no occluder: infinitely far). Level l + 1 holds, per 2 x 2 block of level l, the
+// nearest and the farthest stored distance (the farthest is "nothing" when some pixel
+// below is empty). The pyramid only selects stored values: it adds no rounding.
+//
+// Query, for an object given as convex polygons:
+//   - its polygons in camera space are clipped at the near plane and projected (as the
+//     rasterizer does); the screen rectangle of the pieces bounds the samples it can cover;
+//   - zmin = max(near, the smallest vertex distance) and zmax = the largest vertex distance
+//     bound the distance of every point of the object in front of the near plane (D is
+//     affine in camera space, and a point of a polygon is a convex combination of vertices);
+//   - from the 1 x 1 level down, a texel whose pixels in the rectangle are all nearer than
+//     zmin (its farthest < zmin) hides the object there; a texel whose nearest is beyond zmax
+//     (or that holds no occluder) shows it wherever it covers a sample; otherwise its four
+//     children are visited, and at a pixel the object is visible when one of its pieces
+//     covers the centre (closed edge test: a centre on the object's boundary counts) at a
+//     distance strictly smaller than the stored one, or where nothing is stored.
+//
+// Conservative, under exact kernels (C exact and K's orient2d exact on exact points): a
+// stored distance is the exact distance of the occluder at that centre (a pixel whose centre
+// no occluder covers by the top-left rule stores nothing, so a centre on an occluder's right
+// or bottom edge is never taken as occluded); every texel test compares bounds that hold
+// exactly; the pixel test is the exact comparison at the centre. So `hidden` implies that no
+// pixel centre sees the object strictly in front of every occluder, and an unbroken occluder
+// (a mesh whose shared edges the top-left rule covers once) nearer than zmin culls it.
+// Under rounded kernels the stored distances and the object's are rounded: measured by the
+// occlusion_query op (false-cull).
+// Precision: decisions are kernel comparisons and orient2d signs on constructed points (the
+// projected vertices and the samples, as raster.hpp constructs them); distances are C's
+// constructions. Exact under exact kernels; rounded otherwise (measured, not bounded).
+// Preconditions: as raster.hpp; far > near (a finite depth range).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include <sightline/geom/depth/raster.hpp>
+
+namespace sightline {
+
+template <class FT>
+struct DepthPyramid {
+  struct Level {
+    int width = 0, height = 0;
+    // Per texel. farthest: nothing when a pixel below stores nothing (infinitely far);
+    // nearest: nothing when every pixel below stores nothing.
+    std::vector<std::optional<FT>> nearest, farthest;
+  };
+  std::vector<Level> levels;  // levels[0] is the full-resolution buffer, the last one is 1 x 1
+};
+
+// What an occlusion query answers: whether the object may be visible, and how many depth
+// samples (texels and pixels) it read to decide.
+struct OcclusionAnswer {
+  bool visible = true;
+  std::size_t samples = 0;
+};
+
+// The pyramid over a full-resolution buffer of distances (row-major from the top row).
+template <Kernel C>
+DepthPyramid<typename C::FT> build_depth_pyramid(const C& c, int width, int height, std::vector<std::optional<typename C::FT>> depths) {
+  using CT = typename C::FT;
+  if (width < 1 || height < 1 || depths.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw Error(ErrorCode::bad_argument, "hzb: the depth buffer does not match the picture size");
+  DepthPyramid<CT> p;
+  p.levels.push_back({width, height, depths, std::move(depths)});
+  while (p.levels.back().width > 1 || p.levels.back().height > 1) {
+    const auto& below = p.levels.back();
+    typename DepthPyramid<CT>::Level up;
+    up.width = (below.width + 1) / 2, up.height = (below.height + 1) / 2;
+    const std::size_t n = static_cast<std::size_t>(up.width) * static_cast<std::size_t>(up.height);
+    up.nearest.resize(n), up.farthest.resize(n);
+    for (int y = 0; y < up.height; ++y)
+      for (int x = 0; x < up.width; ++x) {
+        std::optional<CT> nearest, farthest;
+        bool any_empty = false;
+        for (int dy = 0; dy < 2; ++dy)
+          for (int dx = 0; dx < 2; ++dx) {
+            const int bx = 2 * x + dx, by = 2 * y + dy;
+            if (bx >= below.width || by >= below.height) continue;  // beyond the picture: no pixel
+            const std::size_t i = static_cast<std::size_t>(by) * static_cast<std::size_t>(below.width) + static_cast<std::size_t>(bx);
+            if (const auto& v = below.nearest[i]; v && (!nearest || c.compare(*v, *nearest) == Sign::negative)) nearest = v;
+            if (const auto& v = below.farthest[i]; !v) any_empty = true;
+            else if (!farthest || c.compare(*v, *farthest) == Sign::positive) farthest = v;
+          }
+        const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(up.width) + static_cast<std::size_t>(x);
+        up.nearest[i] = std::move(nearest);
+        up.farthest[i] = any_empty ? std::nullopt : std::move(farthest);
+      }
+    p.levels.push_back(std::move(up));
+  }
+  return p;
+}
+
+// The pyramid of the occluders as `camera` sees them (coverage in k, distances in c).
+template <Kernel K, Kernel C>
+DepthPyramid<typename C::FT> build_hzb(const K& k, const C& c, const Scene<typename K::FT>& occluders, const Scene<typename C::FT>& occluders_c,
+                                       const RasterCamera<typename K::FT>& camera, const RasterCamera<typename C::FT>& camera_c,
+                                       const typename K::FT& near_k, const typename C::FT& near_c, const typename C::FT& far_c,
+                                       const RasterOptions& options = {}) {
+  using CT = typename C::FT;
+  if (c.compare(far_c, near_c) != Sign::positive) throw Error(ErrorCode::bad_argument, "far: the far distance must exceed the near distance");
+  const RasterDepth<CT> range{DepthEncoding::w, near_c, far_c};
+  std::vector<std::optional<CT>> depths;
+  raster(k, c, occluders, occluders_c, camera, camera_c, range, near_k, UnroundedDepthStorage<C>{c}, options, &depths);
+  return build_depth_pyramid(c, camera.width, camera.height, std::move(depths));
+}
+
+namespace detail {
+
+// A sample on the closed triangle p0 p1 p2 (positively oriented): the object's side of the
+// test, where a centre on its boundary must count as covered to stay conservative.
+template <Kernel K>
+bool closed_covers(const K& k, const Point2<typename K::FT>& p0, const Point2<typename K::FT>& p1, const Point2<typename K::FT>& p2,
+                   const Point2<typename K::FT>& s) {
+  return k.orient2d(p0, p1, s) != Sign::negative && k.orient2d(p1, p2, s) != Sign::negative && k.orient2d(p2, p0, s) != Sign::negative;
+}
+
+}  // namespace detail
+
+// Whether `object` (convex polygons) may be visible past the occluders of `pyramid`, built
+// by build_hzb with the same cameras and range. Throws Error(non_finite_result) when C's
+// arithmetic has no finite distance at a sample the object covers.
+template <Kernel K, Kernel C>
+OcclusionAnswer hzb_query(const K& k, const C& c, const DepthPyramid<typename C::FT>& pyramid, const Scene<typename K::FT>& object,
+                          const Scene<typename C::FT>& object_c, const RasterCamera<typename K::FT>& camera,
+                          const RasterCamera<typename C::FT>& camera_c, const typename K::FT& near_k, const typename C::FT& near_c,
+                          const typename C::FT& far_c) {
+  using FT = typename K::FT;
+  using CT = typename C::FT;
+  const int w = camera.width, h = camera.height;
+  if (pyramid.levels.empty() || pyramid.levels[0].width != w || pyramid.levels[0].height != h)
+    throw Error(ErrorCode::bad_argument, "hzb: the pyramid was built for another picture size");
+  if (object.polygons.size() != object_c.polygons.size()) throw Error(ErrorCode::internal, "hzb: the two objects differ");
+  OcclusionAnswer answer{false, 0};
+
+  const RasterDepth<CT> range{DepthEncoding::w, near_c, far_c};
+  const DepthRow<CT> row = depth_row(c, DepthEncoding::w, near_c, far_c);
+  struct Piece {
+    Point2<FT> p0, p1, p2;
+    std::size_t plane;
+  };
+  std::vector<Piece> pieces;
+  std::vector<detail::TriangleDepth<C>> planes;
+  std::optional<CT> zmin, zmax;
+  const FT zn = -near_k;
+  for (std::size_t id = 0; id < object.polygons.size(); ++id) {
+    const auto& poly = object.polygons[id];
+    const auto& poly_c = object_c.polygons[id];
+    if (poly.size() < 3) continue;
+    for (const auto& p : poly_c) {
+      const CT d = -detail::camera_point(camera_c, p).z;
+      if (!zmin || c.compare(d, *zmin) == Sign::negative) zmin = d;
+      if (!zmax || c.compare(d, *zmax) == Sign::positive) zmax = d;
+    }
+    std::vector<Point3<FT>> cam;
+    for (const auto& p : poly) cam.push_back(detail::camera_point(camera, p));
+    const auto clipped = clip_near(k, make_clip_polygon(k, cam), zn);
+    if (clipped.size() < 3) continue;
+    std::vector<Point2<FT>> screen;
+    for (const auto& v : clipped) {
+      const FT depth = -v.point.z;
+      screen.push_back({FT(v.point.x / depth), FT(v.point.y / depth)});
+    }
+    planes.emplace_back(c, row, range, detail::camera_point(camera_c, poly_c[0]), detail::camera_point(camera_c, poly_c[1]),
+                        detail::camera_point(camera_c, poly_c[2]));
+    for (std::size_t f = 1; f + 1 < screen.size(); ++f) {
+      Piece piece{screen[0], screen[f], screen[f + 1], planes.size() - 1};
+      const Sign o = k.orient2d(piece.p0, piece.p1, piece.p2);
+      if (o == Sign::zero) continue;  // edge-on: the ray through a centre lies in its plane
+      if (o == Sign::negative) std::swap(piece.p1, piece.p2);
+      pieces.push_back(piece);
+    }
+  }
+  if (pieces.empty()) return answer;  // nothing in front of the near plane
+  if (c.compare(*zmin, near_c) == Sign::negative) zmin = near_c;
+  if (c.compare(*zmin, far_c) == Sign::positive) return answer;  // wholly beyond the far plane
+
+  // The samples inside the pieces' screen rectangle: columns [i0, i1), rows [j0, j1).
+  const auto xs = detail::sample_positions(k, w, camera.tan_x, false), ys = detail::sample_positions(k, h, camera.tan_y, true);
+  const auto xs_c = detail::sample_positions(c, w, camera_c.tan_x, false), ys_c = detail::sample_positions(c, h, camera_c.tan_y, true);
+  const FT *lo_x = &pieces[0].p0.x, *hi_x = lo_x, *lo_y = &pieces[0].p0.y, *hi_y = lo_y;
+  for (const auto& piece : pieces)
+    for (const Point2<FT>* q : {&piece.p0, &piece.p1, &piece.p2}) {
+      if (k.compare(q->x, *lo_x) == Sign::negative) lo_x = &q->x;
+      if (k.compare(q->x, *hi_x) == Sign::positive) hi_x = &q->x;
+      if (k.compare(q->y, *lo_y) == Sign::negative) lo_y = &q->y;
+      if (k.compare(q->y, *hi_y) == Sign::positive) hi_y = &q->y;
+    }
+  const std::size_t i0 = detail::first_not(xs, [&](const FT& x) { return k.compare(x, *lo_x) == Sign::negative; });
+  const std::size_t i1 = detail::first_not(xs, [&](const FT& x) { return k.compare(x, *hi_x) != Sign::positive; });
+  const std::size_t j0 = detail::first_not(ys, [&](const FT& y) { return k.compare(y, *hi_y) == Sign::positive; });
+  const std::size_t j1 = detail::first_not(ys, [&](const FT& y) { return k.compare(y, *lo_y) != Sign::negative; });
+  if (i0 >= i1 || j0 >= j1) return answer;  // no centre inside the footprint
+
+  const auto& full = pyramid.levels[0];
+  // At pixel (i, j): a piece covers the centre at a distance within the far plane and, when
+  // `against_stored`, strictly nearer than the stored occluder (or nothing is stored).
+  auto pixel_visible = [&](std::size_t i, std::size_t j, bool against_stored) {
+    ++answer.samples;
+    const Point2<FT> s{xs[i], ys[j]};
+    const auto& stored = full.farthest[j * static_cast<std::size_t>(w) + i];
+    for (const auto& piece : pieces) {
+      if (!detail::closed_covers(k, piece.p0, piece.p1, piece.p2, s)) continue;
+      const auto v = planes[piece.plane].at(xs_c[i], ys_c[j]);
+      if (!v) continue;  // beyond the far plane
+      if (!against_stored || !stored || c.compare(*v, *stored) == Sign::negative) return true;
+    }
+    return false;
+  };
+  // Texel (tx, ty) of level l covers pixels [tx 2^l, (tx + 1) 2^l) x [ty 2^l, (ty + 1) 2^l).
+  auto visit = [&](auto&& self, std::size_t level, std::size_t tx, std::size_t ty) -> bool {
+    const std::size_t x0 = std::max(tx << level, i0), x1 = std::min((tx + 1) << level, i1);
+    const std::size_t y0 = std::max(ty << level, j0), y1 = std::min((ty + 1) << level, j1);
+    if (x0 >= x1 || y0 >= y1) return false;
+    if (level == 0) return pixel_visible(tx, ty, true);
+    ++answer.samples;
+    const auto& l = pyramid.levels[level];
+    const std::size_t t = ty * static_cast<std::size_t>(l.width) + tx;
+    if (l.farthest[t] && c.compare(*l.farthest[t], *zmin) == Sign::negative) return false;  // every occluder here is nearer
+    if (!l.nearest[t] || c.compare(*zmax, *l.nearest[t]) == Sign::negative) {
+      // The object is nearer than every occluder here: visible wherever it covers a centre.
+      for (std::size_t j = y0; j < y1; ++j)
+        for (std::size_t i = x0; i < x1; ++i)
+          if (pixel_visible(i, j, false)) return true;
+      return false;
+    }
+    const auto& below = pyramid.levels[level - 1];
+    for (std::size_t dy = 0; dy < 2; ++dy)
+      for (std::size_t dx = 0; dx < 2; ++dx) {
+        const std::size_t cx = 2 * tx + dx, cy = 2 * ty + dy;
+        if (cx < static_cast<std::size_t>(below.width) && cy < static_cast<std::size_t>(below.height) && self(self, level - 1, cx, cy))
+          return true;
+      }
+    return false;
+  };
+  answer.visible = visit(visit, pyramid.levels.size() - 1, 0, 0);
+  return answer;
+}
+
+}  // namespace sightline
