@@ -60,3 +60,8 @@ target_link_libraries(indirect_bench PRIVATE sightline::sightline benchmark::ben
 # terrain: --visible-only's SVG against painter's (size and time).
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE sightline::sightline sightline_cli_support benchmark::benchmark)
+# The depth buffer (issue 12): filtered against naive float edge functions rasterizing 10^5
+# small triangles at 1024^2, and a BVH queried hierarchically against the HZB against every
+# node's box tested at full resolution; the ratio table at the end (docs/depth.md, "Speed").
+add_executable(depth_bench depth_bench.cpp)
+target_link_libraries(depth_bench PRIVATE sightline::sightline benchmark::benchmark)

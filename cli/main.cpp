@@ -94,6 +94,11 @@ int main(int argc, char** argv) {
                          "visible or visible+hidden: a line drawing of the feature edges (boundaries, creases, silhouettes) of all faces, exactly clipped; "
                          "visible+hidden adds the hidden parts dashed");
   auto* render_crease = render_cmd->add_option("--crease", render.crease, "with --lines: an edge whose faces' normals differ by more degrees is a crease")->capture_default_str();
+  render_cmd->add_option("--zbuffer", render.zbuffer,
+                         "ENCODING:FORMAT: rasterize through the depth buffer model (float32 depth arithmetic, coverage in --kernel) and write a PNG (docs/depth.md)");
+  render_cmd->add_flag("--zfight-map", render.zfight_map, "with --zbuffer: mark in magenta the pixels whose winner differs from the exact first hit through the pixel centre");
+  auto* render_near = render_cmd->add_option("--near", render.near_value, "with --zbuffer: the near distance (default: half the nearest vertex's distance)");
+  auto* render_far = render_cmd->add_option("--far", render.far_value, "with --zbuffer: the far distance (default: twice the farthest vertex's distance)");
 
   DepthCommandOptions depth;
   auto* depth_cmd = app.add_subcommand("depth", "print and plot the resolvable step of depth encodings and formats (docs/depth.md)");
@@ -136,6 +141,7 @@ int main(int argc, char** argv) {
       render.key_given = render_key->count() > 0;
       render.method_given = render_method->count() > 0, render.kernel_given = render_kernel->count() > 0;
       render.color_by_given = render_color->count() > 0, render.crease_given = render_crease->count() > 0;
+      render.near_given = render_near->count() > 0, render.far_given = render_far->count() > 0;
       if (render.out.empty()) {
         const auto dot = render.mesh.find_last_of('.');
         render.out = (dot == std::string::npos ? render.mesh : render.mesh.substr(0, dot)) + ".svg";

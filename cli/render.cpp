@@ -32,6 +32,13 @@
 #include <sightline/geom/depth_sort/paint_order.hpp>
 #include <sightline/predicates/error.hpp>
 
+#include <sightline/fuzz/ops/depth_ops.hpp>
+#include <sightline/fuzz/ops/raster_ops.hpp>
+#include <sightline/geom/depth/raster.hpp>
+#include <sightline/geom/kernel/exact_kernel.hpp>
+#include <sightline/geom/kernel/float_kernel.hpp>
+
+#include "png.hpp"
 #include "progress.hpp"
 #include "hidden_lines.hpp"
 #include "visible_regions.hpp"
@@ -241,6 +248,29 @@ void check_render_options(const RenderOptions& o) {
     reject(o.outline, "--outline");
     reject(!o.cull, "--no-cull");
     reject(o.visible_only, "--visible-only");
+  }
+  if (!o.zbuffer.empty()) {
+    // The depth buffer draws every face (no paint order, culling, regions or lines) through
+    // a perspective camera into pixels.
+    const char* why = "; --zbuffer rasterizes every face through the depth buffer model (perspective, no paint order or culling) into a PNG";
+    auto reject = [&](bool given, const std::string& option) {
+      if (given) throw Error(ErrorCode::bad_argument, option + " does not apply to --zbuffer" + why);
+    };
+    reject(o.method_given, "--method");
+    reject(o.key_given, "--key");
+    reject(o.outline, "--outline");
+    reject(!o.cull, "--no-cull");
+    reject(o.visible_only, "--visible-only");
+    reject(!o.lines.empty(), "--lines");
+    reject(o.ortho, "--ortho");
+    const std::string ext = std::filesystem::path(o.out).extension().string();
+    if (ext != ".png" && ext != ".PNG") throw Error(ErrorCode::bad_argument, "-o \"" + o.out + "\": --zbuffer writes a PNG (.png)");
+    if (o.near_given && !(o.near_value > 0 && std::isfinite(o.near_value))) throw Error(ErrorCode::bad_argument, "--near must be a positive number");
+    if (o.far_given && !(std::isfinite(o.far_value) && o.far_value > (o.near_given ? o.near_value : 0)))
+      throw Error(ErrorCode::bad_argument, "--far must be a finite number beyond --near");
+  } else {
+    if (o.zfight_map) throw Error(ErrorCode::bad_argument, "--zfight-map applies to --zbuffer only (it compares the depth buffer's winners with the exact ones)");
+    if (o.near_given || o.far_given) throw Error(ErrorCode::bad_argument, "--near and --far apply to --zbuffer only (the depth range of the depth buffer)");
   }
   if (o.ortho && o.fov_given)
     throw Error(ErrorCode::bad_argument, "--fov applies to the perspective projection only; --ortho has no field of view (the mesh is fitted to the picture)");
@@ -623,6 +653,101 @@ void write_cairo_lines(const std::string& path, bool pdf, const std::vector<Line
   });
 }
 
+// --zbuffer ENCODING:FORMAT: the faces rasterized through the depth buffer model
+// (geom/depth/raster.hpp): coverage in the kernel, depth by the float32 compute path (what
+// a GPU computes), stored in the format and compared by the encoding's test; each pixel
+// painted with its face's flat shade. --zfight-map paints magenta the pixels whose winner
+// differs from the exact rasterization (exact coverage, depth and storage: the face the
+// exact ray through the pixel centre meets first, docs/depth.md "Rasterization").
+struct ZbufferResult {
+  std::size_t drawn = 0, differing = 0;
+  double near_ = 0, far_ = 0;
+};
+
+ZbufferResult render_zbuffer(const std::vector<Face>& faces, const Camera& cam, const RenderOptions& o, const KernelSpec& spec, int e) {
+  const auto colon = o.zbuffer.find(':');
+  if (colon == std::string::npos)
+    throw Error(ErrorCode::bad_argument, "--zbuffer \"" + o.zbuffer + "\": expected ENCODING:FORMAT, e.g. reversed:float32");
+  depth::Setup setup;
+  setup.encoding = parse_depth_encoding(o.zbuffer.substr(0, colon));
+  setup.format = parse_depth_format(o.zbuffer.substr(colon + 1));
+  setup.compute = depth::Compute::float32;
+  // The depth range, in the mesh's scaled coordinates (the options are in its own units).
+  double nearest = INFINITY, farthest = 0;
+  for (const auto& f : faces)
+    for (const auto& p : f.points) {
+      const double d = dotd(sub(p, cam.eye), cam.forward);
+      nearest = std::min(nearest, d), farthest = std::max(farthest, d);
+    }
+  ZbufferResult r;
+  const double near_scaled = o.near_given ? std::ldexp(o.near_value, e) : nearest / 2;
+  const double far_scaled = o.far_given ? std::ldexp(o.far_value, e) : 2 * farthest;
+  r.near_ = std::ldexp(near_scaled, -e), r.far_ = std::ldexp(far_scaled, -e);
+  setup.near_ = mpq_class(near_scaled);
+  setup.far_ = mpq_class(far_scaled);
+  if (is_infinite(setup.encoding)) setup.far_ = 0;
+  depth::validate(setup);
+  const raster_camera::Frame frame = raster_camera::frame(cam.eye, add(cam.eye, cam.forward), cam.up, o.fov, o.width, o.height);
+  auto kernel_scene = [&](const auto& k) {
+    Scene<typename std::decay_t<decltype(k)>::FT> s;
+    for (const auto& f : faces) {
+      Polygon3<typename std::decay_t<decltype(k)>::FT> p;
+      for (const auto& q : f.points) p.push_back({k.number(q[0]), k.number(q[1]), k.number(q[2])});
+      s.polygons.push_back(std::move(p));
+    }
+    return s;
+  };
+  auto kernel_camera = [&](const auto& k) {
+    auto v = [&](const std::array<double, 3>& a) { return Vector3<typename std::decay_t<decltype(k)>::FT>{k.number(a[0]), k.number(a[1]), k.number(a[2])}; };
+    return RasterCamera<typename std::decay_t<decltype(k)>::FT>{{k.number(frame.eye[0]), k.number(frame.eye[1]), k.number(frame.eye[2])},
+                                                               v(frame.right), v(frame.up), v(frame.forward), k.number(frame.tan_x), k.number(frame.tan_y),
+                                                               frame.width, frame.height};
+  };
+  RasterOptions options;
+  options.max_work = std::size_t(1) << 32;
+  const FloatKernel c;
+  const auto scene_c = kernel_scene(c);
+  const auto cam_c = kernel_camera(c);
+  const RasterDepth<float> range{setup.encoding, c.number(near_scaled), is_infinite(setup.encoding) ? c.number(2 * near_scaled) : c.number(far_scaled)};
+  const RasterResult got = with_kernel(spec, [&](const auto& k) {
+    const auto scene = kernel_scene(k);
+    if (setup.format == DepthFormat::exact)
+      return raster(k, c, scene, scene_c, kernel_camera(k), cam_c, range, k.number(near_scaled), UnroundedDepthStorage<FloatKernel>{c}, options);
+    return raster(k, c, scene, scene_c, kernel_camera(k), cam_c, range, k.number(near_scaled), FormatDepthStorage<FloatKernel>{c, setup.format}, options);
+  });
+  std::optional<RasterResult> exact;
+  if (o.zfight_map) {
+    const ExactKernel x;
+    const auto scene = kernel_scene(x);
+    const auto camx = kernel_camera(x);
+    const RasterDepth<mpq_class> rx{setup.encoding, setup.near_, is_infinite(setup.encoding) ? mpq_class(2 * setup.near_) : setup.far_};
+    exact = raster(x, x, scene, scene, camx, camx, rx, setup.near_, UnroundedDepthStorage<ExactKernel>{x}, options);
+  }
+  std::vector<std::optional<DrawItem>> style(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) style[f] = face_style(faces[f], cam, o);
+  RgbImage image(o.width, o.height);
+  auto pack = [](const std::array<double, 3>& rgb) {
+    auto ch = [](double v) { return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
+    return ch(rgb[0]) << 16 | ch(rgb[1]) << 8 | ch(rgb[2]);
+  };
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(x);
+      const long id = got.ids[i];
+      if (id >= 0) {
+        ++r.drawn;
+        const auto& st = style[static_cast<std::size_t>(id)];
+        image.set(x, y, st ? pack(st->fill) : 0x404040u);  // a face seen edge-on that still covers a centre: dark grey
+      }
+      if (exact && exact->ids[i] != id) {
+        ++r.differing;
+        image.set(x, y, 0xff00ffu);
+      }
+    }
+  write_png(image, o.out);
+  return r;
+}
+
 void write_file(const std::string& path, const std::string& text) {
   if (path == "-") {
     std::cout << text << std::flush;
@@ -647,6 +772,18 @@ int run_render(const RenderOptions& o, std::string* log) {
   const Camera cam = frame_camera(mesh.faces, o, e);
   std::string ext = o.out == "-" ? ".svg" : std::filesystem::path(o.out).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!o.zbuffer.empty()) {
+    progress.stage("rasterizing " + std::to_string(mesh.faces.size()) + " polygons through the depth buffer", 1, 3);
+    const ZbufferResult z = render_zbuffer(mesh.faces, cam, o, spec, e);
+    if (log) {
+      char range[96];
+      std::snprintf(range, sizeof range, "near %.6g, far %.6g", z.near_, z.far_);
+      *log = "sightline render: " + std::to_string(mesh.faces.size()) + " polygons rasterized through the depth buffer " + o.zbuffer +
+             " (float32 depth arithmetic, coverage in " + spec.name() + ", " + range + "): " + std::to_string(z.drawn) + " pixels drawn" +
+             (o.zfight_map ? ", " + std::to_string(z.differing) + " differing from the exact first hit (magenta)" : std::string()) + " -> " + o.out;
+    }
+    return 0;
+  }
   if (!o.lines.empty()) {
     progress.stage("finding the visible parts of the feature edges of " + std::to_string(mesh.faces.size()) + " polygons", 1, 3);
     HiddenLinesResult r;

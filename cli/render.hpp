@@ -25,6 +25,10 @@ struct RenderOptions {
   bool visible_only = false;
   std::string lines;    // "" (faces), "visible" or "visible+hidden": a line drawing of the feature edges (cli/hidden_lines.hpp)
   double crease = 30;   // degrees: an edge between faces whose normals differ by more is a crease (--lines)  // each face's exactly visible region instead of fragments painted over each other (cli/visible_regions.hpp)
+  std::string zbuffer;       // "ENCODING:FORMAT": rasterize through the depth buffer model into a PNG
+  bool zfight_map = false;   // with --zbuffer: mark the pixels whose winner differs from the exact first hit
+  double near_value = 0, far_value = 0;  // with --zbuffer (near_given, far_given); defaults from the mesh
+  bool near_given = false, far_given = false;
   // Whether --fov and --key were given (an option that does not apply is an error).
   bool fov_given = false, key_given = false;
   // Whether options that --lines has no use for were given.

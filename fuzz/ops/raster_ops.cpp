@@ -79,18 +79,6 @@ RasterCamera<typename K::FT> kernel_camera(const K& k, const raster_camera::Fram
   return {p(f.eye), v(f.right), v(f.up), v(f.forward), k.number(f.tan_x), k.number(f.tan_y), f.width, f.height};
 }
 
-// The depth buffer of a rounding format: each window depth stored as the format stores it
-// (predicates/depth_format.hpp), compared exactly.
-template <Kernel C>
-struct FormatDepthStorage {
-  using Stored = mpq_class;
-  const C& c;
-  DepthFormat format;
-  Stored store(const typename C::FT& v) const { return store_depth(c.to_rational(v), format).value; }
-  Sign compare(const Stored& a, const Stored& b) const { return sign_of(cmp(a, b)); }
-  static Sign sign_of(int x) { return x < 0 ? Sign::negative : (x > 0 ? Sign::positive : Sign::zero); }
-};
-
 // A scene, camera and depth range as exact inputs: what every kernel converts.
 struct RasterInput {
   io::SceneInput scene;

@@ -5,7 +5,11 @@
 #include <array>
 #include <vector>
 
+#include <gmpxx.h>
+
 #include <sightline/fuzz/engine/op.hpp>
+#include <sightline/geom/kernel/concept.hpp>
+#include <sightline/predicates/depth_format.hpp>
 
 namespace sightline {
 
@@ -29,5 +33,18 @@ Frame frame(const std::array<double, 3>& eye, const std::array<double, 3>& targe
             int width, int height);
 
 }  // namespace raster_camera
+
+// The depth buffer of a rounding format, for geom/depth/raster.hpp: each window depth stored
+// as the format stores it (predicates/depth_format.hpp), compared exactly.
+template <Kernel C>
+struct FormatDepthStorage {
+  using Stored = mpq_class;
+  const C& c;
+  DepthFormat format;
+  Stored store(const typename C::FT& v) const { return store_depth(c.to_rational(v), format).value; }
+  Sign compare(const Stored& a, const Stored& b) const { return sign_of(cmp(a, b)); }
+  static Sign sign_of(int x) { return x < 0 ? Sign::negative : (x > 0 ? Sign::positive : Sign::zero); }
+};
+
 
 }  // namespace sightline

@@ -128,6 +128,12 @@ bool closed_covers(const K& k, const Point2<typename K::FT>& p0, const Point2<ty
 
 }  // namespace detail
 
+struct HzbQueryOptions {
+  // False: test every pixel of the footprint against the full-resolution buffer (the same
+  // answer, without the pyramid: the baseline of bench/depth_bench.cpp).
+  bool hierarchical = true;
+};
+
 // Whether `object` (convex polygons) may be visible past the occluders of `pyramid`, built
 // by build_hzb with the same cameras and range. Throws Error(non_finite_result) when C's
 // arithmetic has no finite distance at a sample the object covers.
@@ -135,7 +141,7 @@ template <Kernel K, Kernel C>
 OcclusionAnswer hzb_query(const K& k, const C& c, const DepthPyramid<typename C::FT>& pyramid, const Scene<typename K::FT>& object,
                           const Scene<typename C::FT>& object_c, const RasterCamera<typename K::FT>& camera,
                           const RasterCamera<typename C::FT>& camera_c, const typename K::FT& near_k, const typename C::FT& near_c,
-                          const typename C::FT& far_c) {
+                          const typename C::FT& far_c, const HzbQueryOptions& options = {}) {
   using FT = typename K::FT;
   using CT = typename C::FT;
   const int w = camera.width, h = camera.height;
@@ -244,6 +250,11 @@ OcclusionAnswer hzb_query(const K& k, const C& c, const DepthPyramid<typename C:
       }
     return false;
   };
+  if (!options.hierarchical) {
+    for (std::size_t j = j0; j < j1 && !answer.visible; ++j)
+      for (std::size_t i = i0; i < i1 && !answer.visible; ++i) answer.visible = pixel_visible(i, j, true);
+    return answer;
+  }
   answer.visible = visit(visit, pyramid.levels.size() - 1, 0, 0);
   return answer;
 }
