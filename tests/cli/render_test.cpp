@@ -590,3 +590,76 @@ TEST(Render, MeshErrorsSayWhatAndWhere) {
 
 }  // namespace
 }  // namespace sightline
+
+// --zbuffer: two coincident squares 10^-4 apart at distance 10, the farther first in the
+// file. unorm16 with near 1 and far 1000 resolves about 1.5e-3 there (every covered pixel
+// ties and keeps the farther square: a z-fight at every pixel, which --zfight-map paints);
+// reversed float32 resolves about 6e-7 (no pixel differs from the exact first hit).
+TEST(Render, ZbufferShowsZFightingWhereTheFormatCannotResolve) {
+  const std::string cli = SIGHTLINE_CLI;
+  const auto dir = test::temp_dir("render-zbuffer");
+  const std::string mesh = (dir / "pair.off").string();
+  {
+    std::ofstream off(mesh);
+    off << "OFF\n8 2 0\n-1 -1 -0.0001\n1 -1 -0.0001\n1 1 -0.0001\n-1 1 -0.0001\n-1 -1 0\n1 -1 0\n1 1 0\n-1 1 0\n4 0 1 2 3\n4 4 5 6 7\n";
+  }
+  const std::string png = (dir / "z.png").string();
+  auto run = [&](const std::string& zbuffer) {
+    return test::run(cli + " render " + mesh + " --eye 0,0,10 --target 0,0,0 --size 64x64 --color-by id --near 1 --far 1000 --zbuffer " + zbuffer +
+                     " --zfight-map -o " + png);
+  };
+  auto count = [](const std::string& log, const std::string& what) {
+    const auto at = log.find(what);
+    if (at == std::string::npos) return -1L;
+    const auto start = log.rfind(' ', at - 2);
+    return std::stol(log.substr(start + 1, at - start - 1));
+  };
+  auto magenta = [&] {
+    const Image img = read_png(png);
+    long n = 0;
+    for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4) n += img.rgba[i] == 255 && img.rgba[i + 1] == 0 && img.rgba[i + 2] == 255;
+    return n;
+  };
+  auto r = run("hyperbolic:unorm16");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const long drawn = count(r.out, "pixels drawn"), fights = count(r.out, "differing from the exact first hit");
+  EXPECT_GT(drawn, 500) << r.out;
+  EXPECT_EQ(fights, drawn) << "every covered pixel ties and keeps the farther square: " << r.out;
+  EXPECT_EQ(magenta(), fights);
+  r = run("reversed:float32");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(count(r.out, "pixels drawn"), drawn) << r.out;
+  EXPECT_EQ(count(r.out, "differing from the exact first hit"), 0) << r.out;
+  EXPECT_EQ(magenta(), 0);
+  // Without the map the picture has the faces' colours only.
+  r = test::run(cli + " render " + mesh + " --eye 0,0,10 --target 0,0,0 --size 64x64 --zbuffer hyperbolic:unorm16 -o " + png);
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(magenta(), 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Render, ZbufferOptionsThatDoNotApplyAreErrors) {
+  const std::string cli = SIGHTLINE_CLI;
+  const std::string mesh = std::string(SIGHTLINE_SCENES) + "/cyclic.off";
+  const std::string png = " -o /tmp/sightline-render-zb.png";
+  for (const std::string option : {"--method painter", "--key min", "--outline", "--no-cull", "--visible-only", "--lines visible", "--ortho"}) {
+    const auto r = test::run(cli + " render " + mesh + png + " --zbuffer reversed:float32 " + option);
+    EXPECT_EQ(r.status, 2) << option << ": " << r.out;
+    EXPECT_NE(r.out.find(option.substr(0, option.find(' ')) + " does not apply to --zbuffer"), std::string::npos) << r.out;
+  }
+  for (const std::string bad : {"--zbuffer reversed", "--zbuffer reversed:unorm99", "--zbuffer upside:float32", "--zbuffer w:unorm16",
+                                "--zbuffer reversed:float32 --near 0", "--zbuffer reversed:float32 --near 2 --far 1"}) {
+    const auto r = test::run(cli + " render " + mesh + png + " " + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.out;
+  }
+  auto r = test::run(cli + " render " + mesh + " -o /tmp/sightline-render-zb.svg --zbuffer reversed:float32");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("PNG"), std::string::npos) << r.out;
+  for (const std::string option : {"--zfight-map", "--near 1", "--far 9"}) {
+    r = test::run(cli + " render " + mesh + png + " " + option);
+    EXPECT_EQ(r.status, 2) << option << ": " << r.out;
+    EXPECT_NE(r.out.find("--zbuffer only"), std::string::npos) << r.out;
+  }
+  r = test::run(cli + " render " + mesh + png + " --zbuffer reversed:float32 --kernel exact --color-by id");
+  EXPECT_EQ(r.status, 0) << r.out;
+}
