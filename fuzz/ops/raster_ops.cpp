@@ -531,14 +531,23 @@ struct OcclusionQuerySpec {
     });
   }
 
-  std::vector<std::string> families() const { return {"sub-pixel-gap", "grazing-silhouette", "near-coplanar", "unbroken-occluder"}; }
+  // Each geometry under each method (method/geometry), so that a campaign's table gives
+  // every method's false-cull and missed-cull rates apart.
+  static constexpr std::array<const char*, 4> geometries = {"sub-pixel-gap", "grazing-silhouette", "near-coplanar", "unbroken-occluder"};
+  std::vector<std::string> families() const {
+    std::vector<std::string> f;
+    for (const char* m : occlusion_method_names)
+      for (const char* g : geometries) f.push_back(std::string(m) + "/" + g);
+    return f;
+  }
 
-  void generate(std::size_t family, Rng& rng, double* c) const {
+  void generate(std::size_t method_and_family, Rng& rng, double* c) const {
     std::fill(c, c + case_size, 0.0);
     // The camera looks down -z from the origin, 90 degrees: a sample's plane-at-1 coordinate
     // is (2i + 1 - 16) / 16 times tan(45 degrees) as double rounds it.
     c[5] = -1, c[7] = 1, c[9] = 90, c[10] = 0.5, c[11] = 1e4;
-    const bool raycast = rng.uniform_int(0, 1) == 1;
+    const bool raycast = method_and_family >= geometries.size();
+    const std::size_t family = method_and_family % geometries.size();
     c[12] = raycast ? 1 : 0;
     c[13] = raycast ? double(rng.uniform_int(2, 4)) : 1;
     const double tan45 = std::tan(std::numbers::pi / 4);

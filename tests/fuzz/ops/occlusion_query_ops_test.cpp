@@ -96,7 +96,7 @@ TEST(OcclusionQueryOp, TheOracleAnswersKnownCases) {
   std::vector<double> c(op.case_size());
   // A generated unbroken-occluder case is hidden by the oracle; the judge of a kept object
   // there is missed-cull, of a culled visible one false-cull.
-  op.generate(3, rng, c.data());
+  op.generate(3, rng, c.data());  // hzb/unbroken-occluder
   const json hidden = op.reference_answer(c.data());
   EXPECT_FALSE(hidden.at("visible").get<bool>()) << hidden.dump();
   EXPECT_EQ(hidden.at("samples"), 0);
@@ -119,7 +119,7 @@ TEST(OcclusionQueryOp, HzbNeverFalseCullsUnderExactKernelsAndCullsUnbrokenOcclud
   Rng rng(7);
   std::vector<double> c(op.case_size());
   std::size_t raycast_false_culls = 0, hzb_cases = 0, unbroken_hzb = 0, hzb_culls = 0;
-  for (int i = 0; i < 240; ++i) {
+  for (int i = 0; i < 320; ++i) {
     const std::size_t family = static_cast<std::size_t>(i) % op.families().size();
     op.generate(family, rng, c.data());
     std::uint32_t mask = 0;
@@ -131,11 +131,11 @@ TEST(OcclusionQueryOp, HzbNeverFalseCullsUnderExactKernelsAndCullsUnbrokenOcclud
       ++hzb_cases;
       EXPECT_EQ(mask & (1u << false_cull), 0u) << op.case_request(c.data()).dump();
       hzb_culls += !exact.at("visible").get<bool>() && (mask & (1u << missed)) == 0;
-      if (op.families()[family] == "unbroken-occluder") {
+      if (op.families()[family] == "hzb/unbroken-occluder") {
         ++unbroken_hzb;
         EXPECT_EQ(mask, 0u) << "hzb must cull what an unbroken occluder hides: " << op.case_request(c.data()).dump();
       }
-    } else if (op.families()[family] == "sub-pixel-gap") {
+    } else if (op.families()[family] == "raycast-buffer/sub-pixel-gap") {
       raycast_false_culls += (mask & (1u << false_cull)) != 0;
     }
   }
@@ -150,7 +150,7 @@ TEST(OcclusionQueryOp, JudgingEvalAnswersGivesTheCampaignsTags) {
   Rng rng(4);
   std::vector<double> c(op.case_size());
   std::size_t tagged = 0;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 48; ++i) {
     const std::size_t family = static_cast<std::size_t>(i) % op.families().size();
     op.generate(family, rng, c.data());
     for (const char* kernel : {"float", "exact"}) {
