@@ -153,6 +153,24 @@ raster_camera::Frame read_frame(io::Args& req) {
 constexpr std::size_t kMaxTriangles = 8;
 constexpr int kCaseSize = 16;  // pixels per side of a campaign picture
 
+// A case's index field: Error(bad_argument), which blames no kernel, unless it is one of
+// 0 ... count - 1 (a case that no generator made: libFuzzer's bytes, a shrunk case).
+int index_in(double x, int count, const char* what) {
+  if (!(x >= 0 && x < count) || x != std::floor(x)) throw Error(ErrorCode::bad_argument, std::string(what) + ": not an index");
+  return static_cast<int>(x);
+}
+
+// The documented examples' camera: the origin looking down -z, 90 degrees, near 1, far 100.
+json example_camera(int side) {
+  return {{"eye", {0, 0, 0}}, {"target", {0, 0, -1}}, {"up", {0, 1, 0}}, {"fov", 90}, {"near", 1}, {"far", 100}, {"size", {side, side}}};
+}
+
+// A case's camera (eye, target, up, fov, near: c[0 ... 10]) and picture size as a request's keys.
+json case_camera(const double* c) {
+  return {{"eye", spec::hex_point(c, 3)},   {"target", spec::hex_point(c + 3, 3)}, {"up", spec::hex_point(c + 6, 3)},
+          {"fov", hexfloat(c[9])},          {"near", hexfloat(c[10])},          {"size", {kCaseSize, kCaseSize}}};
+}
+
 struct RasterSpec {
   struct Answer {
     std::vector<long> ids;
@@ -172,17 +190,10 @@ struct RasterSpec {
     return m;
   }
   json example() const {
-    return {{"scene", {{"polygons", {{{-1, -1, -3}, {1, -1, -3}, {0, 1, -3}}, {{-1, 1, -4}, {1, 1, -4}, {0, -1, -4}}}}}},
-            {"eye", {0, 0, 0}},
-            {"target", {0, 0, -1}},
-            {"up", {0, 1, 0}},
-            {"fov", 90},
-            {"near", 1},
-            {"far", 100},
-            {"size", {4, 4}},
-            {"encoding", "hyperbolic"},
-            {"format", "unorm24"},
-            {"compute", "float32"}};
+    json r = example_camera(4);
+    r["scene"] = {{"polygons", {{{-1, -1, -3}, {1, -1, -3}, {0, 1, -3}}, {{-1, 1, -4}, {1, 1, -4}, {0, -1, -4}}}}};
+    r["encoding"] = "hyperbolic", r["format"] = "unorm24", r["compute"] = "float32";
+    return r;
   }
 
   static RasterInput read(io::Args& req, const KernelSpec& kernel) {
@@ -301,25 +312,15 @@ struct RasterSpec {
     const int n = std::clamp(std::isfinite(c[13]) ? static_cast<int>(std::clamp(c[13], 0.0, double(kMaxTriangles))) : 0, 0, int(kMaxTriangles));
     const int encoding = std::isfinite(c[12]) ? static_cast<int>(std::clamp(c[12], 0.0, 7.0)) : 0;
     for (int i = 0; i < n; ++i) polys.push_back(spec::hex_points(c + 14 + 9 * i, 3, 3));
-    json r = {{"scene", {{"polygons", polys}}},
-              {"eye", spec::hex_point(c, 3)},
-              {"target", spec::hex_point(c + 3, 3)},
-              {"up", spec::hex_point(c + 6, 3)},
-              {"fov", hexfloat(c[9])},
-              {"near", hexfloat(c[10])},
-              {"size", {kCaseSize, kCaseSize}},
-              {"encoding", std::string(depth_encoding_names[static_cast<std::size_t>(encoding)])},
-              {"format", "exact"}};
+    json r = case_camera(c);
+    r["scene"] = {{"polygons", polys}};
+    r["encoding"] = std::string(depth_encoding_names[static_cast<std::size_t>(encoding)]), r["format"] = "exact";
     if (!is_infinite(static_cast<DepthEncoding>(encoding))) r["far"] = hexfloat(c[11]);
     return r;
   }
 
   // A case that no generator made (libFuzzer's bytes, a shrunk case) is checked first:
   // Error(bad_argument), which blames no kernel, for an index or count out of range.
-  static int index_in(double x, int count, const char* what) {
-    if (!(x >= 0 && x < count) || x != std::floor(x)) throw Error(ErrorCode::bad_argument, std::string(what) + ": not an index");
-    return static_cast<int>(x);
-  }
   static int triangle_count(const double* c) { return 1 + index_in(c[13] - 1, static_cast<int>(kMaxTriangles), "triangle count"); }
 
   static RasterInput case_input(const double* c) {
@@ -480,17 +481,11 @@ struct OcclusionQuerySpec {
     // A gap 0.02 wide (on the plane at distance 1) around x = 1/8, the centres of column 4.
     json polys = quad(-2, 0.115, 4);
     for (auto& t : quad(0.135, 2, 4)) polys.push_back(t);
-    return {{"occluders", {{"polygons", polys}}},
-            {"object", {{"min", {-2, -2, -12}}, {"max", {2, 2, -10}}}},
-            {"eye", {0, 0, 0}},
-            {"target", {0, 0, -1}},
-            {"up", {0, 1, 0}},
-            {"fov", 90},
-            {"near", 1},
-            {"far", 100},
-            {"size", {8, 8}},
-            {"method", "raycast-buffer"},
-            {"resolution", 2}};
+    json r = example_camera(8);
+    r["occluders"] = {{"polygons", polys}};
+    r["object"] = {{"min", {-2, -2, -12}}, {"max", {2, 2, -10}}};
+    r["method"] = "raycast-buffer", r["resolution"] = 2;
+    return r;
   }
 
   static OcclusionInput read(io::Args& req) {
@@ -636,10 +631,6 @@ struct OcclusionQuerySpec {
 
   // A case that no generator made (libFuzzer's bytes, a shrunk case) is checked first:
   // Error(bad_argument), which blames no kernel, for a count, index or box out of range.
-  static int index_in(double x, int count, const char* what) {
-    if (!(x >= 0 && x < count) || x != std::floor(x)) throw Error(ErrorCode::bad_argument, std::string(what) + ": not an index");
-    return static_cast<int>(x);
-  }
 
   static OcclusionInput case_input(const double* c) {
     OcclusionInput in;
@@ -689,16 +680,10 @@ struct OcclusionQuerySpec {
     for (int i = 0; i < object; ++i) obj.push_back(spec::hex_points(c + kObject + 9 * i, 3, 3));
     const int method = std::isfinite(c[12]) ? static_cast<int>(std::clamp(c[12], 0.0, 1.0)) : 0;
     const long long resolution = std::isfinite(c[13]) ? static_cast<long long>(std::clamp(c[13], 1.0, 8.0)) : 1;
-    json r = {{"occluders", {{"polygons", occ}}},
-              {"eye", spec::hex_point(c, 3)},
-              {"target", spec::hex_point(c + 3, 3)},
-              {"up", spec::hex_point(c + 6, 3)},
-              {"fov", hexfloat(c[9])},
-              {"near", hexfloat(c[10])},
-              {"far", hexfloat(c[11])},
-              {"size", {kCaseSize, kCaseSize}},
-              {"method", occlusion_method_names[static_cast<std::size_t>(method)]},
-              {"resolution", resolution}};
+    json r = case_camera(c);
+    r["occluders"] = {{"polygons", occ}};
+    r["far"] = hexfloat(c[11]);
+    r["method"] = occlusion_method_names[static_cast<std::size_t>(method)], r["resolution"] = resolution;
     if (object > 0) r["object"] = {{"polygons", obj}};
     else r["object"] = {{"min", spec::hex_point(c + kBox, 3)}, {"max", spec::hex_point(c + kBox + 3, 3)}};
     return r;

@@ -588,9 +588,6 @@ TEST(Render, MeshErrorsSayWhatAndWhere) {
   }
 }
 
-}  // namespace
-}  // namespace sightline
-
 // --zbuffer: two coincident squares 10^-4 apart at distance 10, the farther first in the
 // file. unorm16 with near 1 and far 1000 resolves about 1.5e-3 there (every covered pixel
 // ties and keeps the farther square: a z-fight at every pixel, which --zfight-map paints);
@@ -623,7 +620,7 @@ TEST(Render, ZbufferShowsZFightingWhereTheFormatCannotResolve) {
   auto r = run("hyperbolic:unorm16");
   ASSERT_EQ(r.status, 0) << r.out;
   const long drawn = count(r.out, "pixels drawn"), fights = count(r.out, "differing from the exact first hit");
-  EXPECT_GT(drawn, 500) << r.out;
+  EXPECT_EQ(drawn, 18 * 18) << "the squares span 18 x 18 pixel centres (tan 20 degrees, 64 pixels): " << r.out;
   EXPECT_EQ(fights, drawn) << "every covered pixel ties and keeps the farther square: " << r.out;
   EXPECT_EQ(magenta(), fights);
   r = run("reversed:float32");
@@ -663,3 +660,6 @@ TEST(Render, ZbufferOptionsThatDoNotApplyAreErrors) {
   r = test::run(cli + " render " + mesh + png + " --zbuffer reversed:float32 --kernel exact --color-by id");
   EXPECT_EQ(r.status, 0) << r.out;
 }
+
+}  // namespace
+}  // namespace sightline
