@@ -11,6 +11,7 @@ sightline_add_test(visibility_oracle_test SOURCES visibility_oracle_test.cpp)
 sightline_add_test(depth_ops_test SOURCES ops/depth_ops_test.cpp LIBS sightline_engine)
 sightline_add_test(raster_ops_test SOURCES ops/raster_ops_test.cpp LIBS sightline_engine)
 sightline_add_test(occlusion_query_ops_test SOURCES ops/occlusion_query_ops_test.cpp LIBS sightline_engine)
+target_compile_definitions(occlusion_query_ops_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The raster model against a real depth buffer: Mesa's software rasterizer through OSMesa
 # (Debian libosmesa6-dev, which .ci/install-deps.sh installs, so CI always runs it).

@@ -6,6 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -143,6 +147,36 @@ TEST(OcclusionQueryOp, HzbNeverFalseCullsUnderExactKernelsAndCullsUnbrokenOcclud
   EXPECT_GT(unbroken_hzb, 10u);
   EXPECT_GT(hzb_culls, 30u) << "hzb culls hidden objects, it does not answer visible always";
   EXPECT_GT(raycast_false_culls, 0u) << "the coarse buffer false-culls through sub-pixel gaps";
+}
+
+// The seed corpus (fuzz/corpus/occlusion_query, the libFuzzer target's floats) holds valid
+// cases: the oracle answers each, and the invariant (hzb under the exact kernel never
+// false-culls) holds; the file names say which answer each seed was written for.
+TEST(OcclusionQueryOp, TheSeedCorpusHoldsValidCases) {
+  const Op& op = find_op("occlusion_query");
+  std::size_t seeds = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(SIGHTLINE_SOURCE_DIR "/fuzz/corpus/occlusion_query")) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(bytes.size(), 4 * op.case_size()) << entry.path();
+    std::vector<double> c(op.case_size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      float f;
+      std::memcpy(&f, bytes.data() + 4 * i, 4);
+      c[i] = f;
+    }
+    const json exact = op.reference_answer(c.data());
+    ASSERT_TRUE(exact.contains("visible")) << entry.path() << ": " << exact.dump();
+    EXPECT_GE(op.check_invariants(c.data()), 0);
+    const std::string name = entry.path().filename().string();
+    std::uint32_t mask = 0;
+    op.differential(parse_kernel("exact"), c.data(), 1, &mask);
+    const auto tags = op.tags();
+    for (std::size_t t = 0; t < tags.size(); ++t)
+      EXPECT_EQ((mask >> t) & 1u, name.find(tags[t]) != std::string::npos ? 1u : 0u) << name << " " << tags[t];
+    ++seeds;
+  }
+  EXPECT_GE(seeds, 8u);
 }
 
 TEST(OcclusionQueryOp, JudgingEvalAnswersGivesTheCampaignsTags) {
