@@ -1,13 +1,15 @@
 // Embree 3 as a subject of the ray ops (docs/peers.md): ray_triangle, first_hit,
 // depth_complexity and the watertightness ops leak_moller_trumbore, leak_watertight and
 // leak_exact (a count of the triangles a ray crosses in a closed mesh; embree issue 188:
-// a ray through an edge two triangles share can hit both).
+// a ray through an edge two triangles share can hit both), and occlusion_query's
+// raycast-buffer method (Godot 4's RaycastOcclusionCull, which casts its rays with Embree).
 //
 // Embree works in single precision: the request's coordinates are rounded to float, as a
 // renderer that hands Embree its vertex buffers does. Scene polygons (convex) are fanned
 // into triangles; `primitive` is the polygon's index. first_hit is rtcIntersect1 with
 // tnear 0; a count is rtcIntersect1 with an intersection filter that counts every
 // triangle it is called with (once per triangle) and rejects the hit, so traversal goes on.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -33,10 +35,10 @@ struct Mesh {
   std::size_t polygon_count = 0;
 };
 
-// A scene {"triangles": [[a, b, c]...]} or {"polygons": [[p...]...]}.
-Mesh scene_mesh(const json& request) {
-  const auto s = request.find("scene");
-  if (s == request.end() || !s->is_object()) throw Refusal("bad_argument", "scene: expected an object");
+// A scene {"triangles": [[a, b, c]...]} or {"polygons": [[p...]...]}, the request's `key`.
+Mesh scene_mesh(const json& request, const char* key = "scene") {
+  const auto s = request.find(key);
+  if (s == request.end() || !s->is_object()) throw Refusal("bad_argument", std::string(key) + ": expected an object");
   Mesh m;
   for (const auto& [key, polys] : s->items()) {
     if (key != "triangles" && key != "polygons") throw Refusal("bad_argument", "scene: unknown key \"" + key + "\"");
@@ -176,6 +178,84 @@ json count(const json& r) {
   return {{"ok", true}, {"count", c.triangles.size()}};
 }
 
+// occlusion_query with method raycast-buffer: Godot 4's RaycastOcclusionCull as it ships,
+// one Embree ray per pixel of a buffer `resolution` times smaller (through each coarse
+// pixel's centre, from the eye, hits kept between the near and far planes), then the
+// object's axis-aligned box culled when every coarse pixel its projected corners' rectangle
+// overlaps holds an occluder nearer than the box's nearest corner (a box reaching the near
+// plane is kept). The camera frame is computed in double as sightline's requests define it
+// (docs/eval.md, raster); distances are camera-space depths (along the view direction).
+// hzb is sightline's own method: refused.
+json occlusion_query(const json& r) {
+  only_keys(r, {"occluders", "object", "eye", "target", "up", "fov", "near", "far", "size", "method", "resolution"});
+  if (r.value("method", std::string("hzb")) != "raycast-buffer") throw Refusal("unsupported", "method: this peer is Godot's raycast-buffer only");
+  const auto num = [&](const char* key, double fallback) { return r.contains(key) ? peers::number(r.at(key), key) : fallback; };
+  const Point3 eye = peers::point<3>(r.at("eye"), "eye"), target = peers::point<3>(r.at("target"), "target");
+  const Point3 up0 = r.contains("up") ? peers::point<3>(r.at("up"), "up") : Point3{0, 1, 0};
+  const double fov = num("fov", 60), near_ = num("near", 0), far_ = num("far", 0);
+  const int resolution = r.value("resolution", 1);
+  const json& size = r.at("size");
+  const int w = size.at(0).get<int>(), h = size.at(1).get<int>();
+  if (w < 1 || h < 1 || resolution < 1 || !(near_ > 0) || !(far_ > near_) || !(fov > 0 && fov < 180))
+    throw Refusal("bad_argument", "size, resolution, near, far or fov out of range");
+  auto sub = [](Point3 a, Point3 b) { return Point3{a[0] - b[0], a[1] - b[1], a[2] - b[2]}; };
+  auto dot = [](Point3 a, Point3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  auto cross = [](Point3 a, Point3 b) { return Point3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; };
+  auto unit = [&](Point3 a) {
+    const double l = std::hypot(a[0], a[1], a[2]);
+    if (!(l > 0)) throw Refusal("degenerate", "camera: degenerate frame");
+    return Point3{a[0] / l, a[1] / l, a[2] / l};
+  };
+  const Point3 forward = unit(sub(target, eye)), right = unit(cross(forward, up0)), up = cross(right, forward);
+  const double tan_y = std::tan(fov * 3.14159265358979323846 / 360), tan_x = tan_y * w / h;
+  // The object's box.
+  Point3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  const json& object = r.at("object");
+  if (object.is_object() && object.contains("min")) {
+    lo = peers::point<3>(object.at("min"), "object.min"), hi = peers::point<3>(object.at("max"), "object.max");
+  } else {
+    json wrapped = {{"object", object}};
+    for (const auto& p : scene_mesh(wrapped, "object").vertices)
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  }
+  double zmin = INFINITY, lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+  for (int m = 0; m < 8; ++m) {
+    const Point3 c = sub(Point3{(m & 1 ? hi : lo)[0], (m & 2 ? hi : lo)[1], (m & 4 ? hi : lo)[2]}, eye);
+    const double d = dot(c, forward);
+    if (d <= near_) return {{"ok", true}, {"visible", true}, {"samples", 0}};
+    zmin = std::min(zmin, d);
+    lo_x = std::min(lo_x, dot(c, right) / d), hi_x = std::max(hi_x, dot(c, right) / d);
+    lo_y = std::min(lo_y, dot(c, up) / d), hi_y = std::max(hi_y, dot(c, up) / d);
+  }
+  if (zmin > far_) return {{"ok", true}, {"visible", false}, {"samples", 0}};
+  const Mesh m = scene_mesh(r, "occluders");
+  const Scene scene(m, false);
+  const int cw = (w + resolution - 1) / resolution, ch = (h + resolution - 1) / resolution;
+  std::size_t samples = 0;
+  for (int j = 0; j < ch; ++j) {
+    if ((ch - 2.0 * (j + 1)) / ch * tan_y > hi_y || (ch - 2.0 * j) / ch * tan_y < lo_y) continue;
+    for (int i = 0; i < cw; ++i) {
+      if ((2.0 * i - cw) / cw * tan_x > hi_x || (2.0 * i + 2 - cw) / cw * tan_x < lo_x) continue;
+      ++samples;
+      const double x = (2.0 * i + 1 - cw) / cw * tan_x, y = (ch - 2.0 * j - 1) / ch * tan_y;
+      const Point3 d{forward[0] + x * right[0] + y * up[0], forward[1] + x * right[1] + y * up[1], forward[2] + x * right[2] + y * up[2]};
+      const double along = dot(d, forward);  // camera depth per unit of t
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      RTCRayHit rh{};
+      rh.ray.org_x = static_cast<float>(eye[0]), rh.ray.org_y = static_cast<float>(eye[1]), rh.ray.org_z = static_cast<float>(eye[2]);
+      rh.ray.dir_x = static_cast<float>(d[0]), rh.ray.dir_y = static_cast<float>(d[1]), rh.ray.dir_z = static_cast<float>(d[2]);
+      rh.ray.tnear = static_cast<float>(near_ / along);
+      rh.ray.tfar = static_cast<float>(far_ / along);
+      rh.ray.mask = ~0u;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene.scene, &context, &rh);
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || !(rh.ray.tfar * along < zmin)) return {{"ok", true}, {"visible", true}, {"samples", samples}};
+    }
+  }
+  return {{"ok", true}, {"visible", false}, {"samples", samples}};
+}
+
 json answer(const json& r) {
   const auto op = r.find("op");
   if (op == r.end() || !op->is_string()) throw Refusal("bad_argument", "op: expected a string");
@@ -183,7 +263,8 @@ json answer(const json& r) {
   if (name == "ray_triangle") return ray_triangle(r);
   if (name == "first_hit") return first_hit(r);
   if (name == "depth_complexity" || name == "leak_moller_trumbore" || name == "leak_watertight" || name == "leak_exact") return count(r);
-  throw Refusal("unknown_op", "this peer answers ray_triangle, first_hit, depth_complexity and leak_* only");
+  if (name == "occlusion_query") return occlusion_query(r);
+  throw Refusal("unknown_op", "this peer answers ray_triangle, first_hit, depth_complexity, leak_* and occlusion_query (raycast-buffer) only");
 }
 
 }  // namespace
