@@ -63,6 +63,22 @@ TEST(RayPeers, EmbreeCountsARayThroughABoxCornerMoreThanTwice) {
   ASSERT_TRUE(a.at(0).at("ok").get<bool>()) << a.at(0).dump();
   EXPECT_GT(a.at(0).at("count").get<int>(), 2) << a.at(0).dump();
 }
+
+// Godot's raycast-buffer through Embree on docs/eval.md's occlusion_query example: the box
+// behind a gap 0.02 wide around the centres of column 4 (x = 1/8 of an 8-pixel row) is seen
+// by the full-resolution buffer, culled by the 2-times coarser one (no coarse centre in the
+// gap; the false cull Godot's users report); hzb is sightline's method, refused.
+TEST(RayPeers, EmbreeAnswersOcclusionQueriesAsGodotDoes) {
+  const std::string q =
+      R"({"op":"occlusion_query","occluders":{"polygons":[[[-8,-8,-4],[0.46,-8,-4],[0.46,8,-4]],[[-8,-8,-4],[0.46,8,-4],[-8,8,-4]],[[0.54,-8,-4],[8,-8,-4],[8,8,-4]],[[0.54,-8,-4],[8,8,-4],[0.54,8,-4]]]},"object":{"min":[-2,-2,-12],"max":[2,2,-10]},"eye":[0,0,0],"target":[0,0,-1],"up":[0,1,0],"fov":90,"near":1,"far":100,"size":[8,8],)";
+  const auto a = ask(SIGHTLINE_PEER_EMBREE, {q + R"("method":"raycast-buffer","resolution":2})", q + R"("method":"raycast-buffer","resolution":1})",
+                                             q + R"("method":"hzb","resolution":1})"});
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_EQ(a[0].at("visible"), false) << a[0].dump();
+  EXPECT_EQ(a[0].at("samples"), 4) << "the rectangle |x|, |y| <= 0.2 overlaps the 2 x 2 central coarse pixels";
+  EXPECT_EQ(a[1].at("visible"), true) << a[1].dump();
+  EXPECT_EQ(a[2].at("error").at("code"), "unsupported") << a[2].dump();
+}
 #endif
 
 #ifdef SIGHTLINE_PEER_CGAL_VISIBLE
