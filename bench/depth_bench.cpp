@@ -15,6 +15,8 @@
 // The table at the end gives the ratios of CPU times (docs/depth.md, "Speed").
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -219,6 +221,13 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 int main(int argc, char** argv) {
   using namespace sightline;
+  // Each raster call allocates its 1024^2 buffers (20 MB). With glibc's defaults they are
+  // mapped fresh (or the heap is trimmed back) depending on what ran before, and the page
+  // faults then dominate and depend on the benchmarks' order (measured: float alone 76 ms,
+  // after filtered 36 ms). Keeping freed memory in the heap makes every row pay the same
+  // clearing cost, so the ratio compares the rasterizers.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   benchmark::RegisterBenchmark("raster/filtered", bm_raster<FilteredKernel>)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("raster/float", bm_raster<FloatKernel>)->Unit(benchmark::kMillisecond);
   // The argument: one wall tile in that many is missing.
