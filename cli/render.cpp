@@ -34,14 +34,12 @@
 
 #include <sightline/fuzz/ops/depth_ops.hpp>
 #include <sightline/fuzz/ops/raster_ops.hpp>
-#include <sightline/geom/depth/raster.hpp>
-#include <sightline/geom/kernel/exact_kernel.hpp>
-#include <sightline/geom/kernel/float_kernel.hpp>
 
 #include "png.hpp"
 #include "progress.hpp"
 #include "hidden_lines.hpp"
 #include "visible_regions.hpp"
+#include "zbuffer_image.hpp"
 
 namespace sightline {
 namespace {
@@ -688,41 +686,9 @@ ZbufferResult render_zbuffer(const std::vector<Face>& faces, const Camera& cam, 
   if (is_infinite(setup.encoding)) setup.far_ = 0;
   depth::validate(setup);
   const raster_camera::Frame frame = raster_camera::frame(cam.eye, add(cam.eye, cam.forward), cam.up, o.fov, o.width, o.height);
-  auto kernel_scene = [&](const auto& k) {
-    Scene<typename std::decay_t<decltype(k)>::FT> s;
-    for (const auto& f : faces) {
-      Polygon3<typename std::decay_t<decltype(k)>::FT> p;
-      for (const auto& q : f.points) p.push_back({k.number(q[0]), k.number(q[1]), k.number(q[2])});
-      s.polygons.push_back(std::move(p));
-    }
-    return s;
-  };
-  auto kernel_camera = [&](const auto& k) {
-    auto v = [&](const std::array<double, 3>& a) { return Vector3<typename std::decay_t<decltype(k)>::FT>{k.number(a[0]), k.number(a[1]), k.number(a[2])}; };
-    return RasterCamera<typename std::decay_t<decltype(k)>::FT>{{k.number(frame.eye[0]), k.number(frame.eye[1]), k.number(frame.eye[2])},
-                                                               v(frame.right), v(frame.up), v(frame.forward), k.number(frame.tan_x), k.number(frame.tan_y),
-                                                               frame.width, frame.height};
-  };
-  RasterOptions options;
-  options.max_work = std::size_t(1) << 32;
-  const FloatKernel c;
-  const auto scene_c = kernel_scene(c);
-  const auto cam_c = kernel_camera(c);
-  const RasterDepth<float> range{setup.encoding, c.number(near_scaled), is_infinite(setup.encoding) ? c.number(2 * near_scaled) : c.number(far_scaled)};
-  const RasterResult got = with_kernel(spec, [&](const auto& k) {
-    const auto scene = kernel_scene(k);
-    if (setup.format == DepthFormat::exact)
-      return raster(k, c, scene, scene_c, kernel_camera(k), cam_c, range, k.number(near_scaled), UnroundedDepthStorage<FloatKernel>{c}, options);
-    return raster(k, c, scene, scene_c, kernel_camera(k), cam_c, range, k.number(near_scaled), FormatDepthStorage<FloatKernel>{c, setup.format}, options);
-  });
-  std::optional<RasterResult> exact;
-  if (o.zfight_map) {
-    const ExactKernel x;
-    const auto scene = kernel_scene(x);
-    const auto camx = kernel_camera(x);
-    const RasterDepth<mpq_class> rx{setup.encoding, setup.near_, is_infinite(setup.encoding) ? mpq_class(2 * setup.near_) : setup.far_};
-    exact = raster(x, x, scene, scene, camx, camx, rx, setup.near_, UnroundedDepthStorage<ExactKernel>{x}, options);
-  }
+  std::vector<std::vector<std::array<double, 3>>> polygons;
+  for (const auto& f : faces) polygons.push_back(f.points);
+  const ZbufferPicture picture = zbuffer_picture(polygons, frame, setup.encoding, setup.format, setup.near_, setup.far_, spec, false, o.zfight_map);
   std::vector<std::optional<DrawItem>> style(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) style[f] = face_style(faces[f], cam, o);
   RgbImage image(o.width, o.height);
@@ -733,13 +699,13 @@ ZbufferResult render_zbuffer(const std::vector<Face>& faces, const Camera& cam, 
   for (int y = 0; y < o.height; ++y)
     for (int x = 0; x < o.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(o.width) + static_cast<std::size_t>(x);
-      const long id = got.ids[i];
+      const long id = picture.ids[i];
       if (id >= 0) {
         ++r.drawn;
         const auto& st = style[static_cast<std::size_t>(id)];
         image.set(x, y, st ? pack(st->fill) : 0x404040u);  // a face seen edge-on that still covers a centre: dark grey
       }
-      if (exact && exact->ids[i] != id) {
+      if (picture.exact && (*picture.exact)[i] != id) {
         ++r.differing;
         image.set(x, y, 0xff00ffu);
       }

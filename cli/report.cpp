@@ -14,8 +14,10 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include <sightline/fuzz/engine/campaign.hpp>
+#include <sightline/fuzz/engine/kernel_spec.hpp>
 #include <sightline/fuzz/engine/stats.hpp>
 #include <sightline/fuzz/engine/subject.hpp>
 #include <sightline/fuzz/engine/svg.hpp>
@@ -29,6 +31,7 @@
 #include "heat_map.hpp"
 #include "png.hpp"
 #include "table.hpp"
+#include "zbuffer_image.hpp"
 
 namespace sightline {
 
@@ -694,6 +697,48 @@ std::string coverage_section(const ReportOptions& o) {
   return "<h2 id=\"coverage-schemes\">Coverage schemes</h2>" + markdown_tables_html(coverage_tables(c));
 }
 
+// Z-fighting per encoding (docs/depth.md): two planes about 100 units away, tilted against
+// each other by 10^-4 per unit so that they cross along the picture's vertical midline, drawn
+// through each encoding (in unorm24, w in float32: unorm cannot hold distances) with near 0.1
+// and far 1000, coverage by filtered, the depth exact before the format rounds it (the
+// storage error that the encoding and format decide); magenta where the winner differs
+// from the exact first hit through the pixel centre.
+std::string zfighting_section() {
+  const int w = 96, h = 64;
+  const raster_camera::Frame frame = raster_camera::frame({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 30, w, h);
+  auto plane = [](double slope) {
+    std::vector<std::array<double, 3>> t;
+    for (const auto& [x, y] : {std::pair{-60.0, -60.0}, std::pair{60.0, -60.0}, std::pair{0.0, 80.0}}) t.push_back({x, y, -100 - slope * x});
+    return t;
+  };
+  const std::vector<std::vector<std::array<double, 3>>> polygons = {plane(1e-4), plane(-1e-4)};
+  std::ostringstream hs;
+  hs << "<h2 id=\"z-fighting\">Z-fighting per encoding</h2><p>Two planes 100 units away crossing along the vertical midline at a "
+        "relative angle of 2&middot;10<sup>-4</sup>, drawn through each encoding's depth test (format unorm24; <code>w</code> in float32) "
+        "with near 0.1 and far 1000, the depth computed exactly and rounded into the format (storage error only) and filtered coverage: blue and orange are the two planes, magenta the "
+        "pixels whose winner differs from the exact first hit through the pixel centre (<code>sightline render --zbuffer E:F "
+        "--zfight-map</code> draws the same for a mesh; docs/depth.md).</p><div>";
+  for (std::size_t e = 0; e < depth_encoding_names.size(); ++e) {
+    const auto encoding = static_cast<DepthEncoding>(e);
+    const DepthFormat format = encoding == DepthEncoding::w ? DepthFormat::float32 : DepthFormat::unorm24;
+    const ZbufferPicture p = zbuffer_picture(polygons, frame, encoding, format, mpq_class(1, 10), mpq_class(1000), parse_kernel("filtered"), true, true);
+    RgbImage image(w, h);
+    std::size_t differing = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x);
+        const bool wrong = (*p.exact)[i] != p.ids[i];
+        differing += wrong;
+        image.set(x, y, wrong ? 0xff00ffu : p.ids[i] == 0 ? 0x4a7fd0u : p.ids[i] == 1 ? 0xe0903au : 0xffffffu);
+      }
+    hs << "<figure style=\"display:inline-block;margin:4px\"><img alt=\"" << depth_encoding_names[e] << "\" width=\"192\" src=\"data:image/png;base64,"
+       << base64(encode_png(image)) << "\"><figcaption><code>" << depth_encoding_names[e] << ":" << (format == DepthFormat::float32 ? "float32" : "unorm24")
+       << "</code>: " << differing << " of " << w * h << " pixels differ</figcaption></figure>";
+  }
+  hs << "</div>";
+  return hs.str();
+}
+
 // Widely used libraries as subjects (docs/peers.md): each op's peers on the kernels' cases.
 std::string libraries_section(const ReportData& d, const ReportOptions& o) {
   std::ostringstream h;
@@ -728,7 +773,7 @@ std::string libraries_section(const ReportData& d, const ReportOptions& o) {
 
 std::string page_html(const ReportData& d, const ReportOptions& o) {
   return page_header(d, o) + heat_map_section(d) + introduction() + summary_section(d) + op_sections(d) + libraries_section(d, o) +
-         orientation_maps_section(d) + filter_section(d) + coverage_section(o) + failure_modes_section() + kRenderCheck + "</body></html>\n";
+         orientation_maps_section(d) + filter_section(d) + coverage_section(o) + zfighting_section() + failure_modes_section() + kRenderCheck + "</body></html>\n";
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

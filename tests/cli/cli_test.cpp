@@ -283,6 +283,17 @@ TEST(Cli, ReportWritesThePageAndTheCatalogue) {
                              "sign-flip", "| sightline eval"})
     EXPECT_NE(html.find(needle), std::string::npos) << needle;
   EXPECT_NE(r.out.find("orientation map double"), std::string::npos);
+  // The z-fighting picture per encoding: two planes whose depths differ by up to 8e-3 at
+  // distance 100, where unorm24 resolves about 3e-3 under the hyperbolic encodings (so they
+  // tie near the crossing) and 6e-5 under linear (no tie); one picture per encoding.
+  EXPECT_NE(html.find("Z-fighting per encoding"), std::string::npos);
+  std::size_t pictures = 0;
+  for (std::size_t at = html.find("pixels differ</figcaption>"); at != std::string::npos; at = html.find("pixels differ</figcaption>", at + 1)) ++pictures;
+  EXPECT_EQ(pictures, 8u);
+  EXPECT_NE(html.find("<code>linear:unorm24</code>: 0 of 6144 pixels differ"), std::string::npos);
+  EXPECT_NE(html.find("<code>w:float32</code>: 0 of 6144 pixels differ"), std::string::npos);
+  EXPECT_EQ(html.find("<code>hyperbolic:unorm24</code>: 0 of"), std::string::npos) << "hyperbolic unorm24 ties near the crossing";
+  EXPECT_NE(html.find("<code>hyperbolic:unorm24</code>: "), std::string::npos);
   const std::string md = read_file(dir / "failure-modes.md");
   for (const char* tag : {"sign-flip", "false-zero", "false-nonzero", "non-finite"}) EXPECT_NE(md.find(tag), std::string::npos);
   EXPECT_NE(md.find("sightline eval"), std::string::npos);
