@@ -240,11 +240,11 @@ TEST(Cli, ReportOnATinyBudgetHasEverySection) {
     EXPECT_NE(r.out.find("\n" + op + "\n"), std::string::npos) << op;  // in the summary on standard output
   }
   for (const char* needle : {"<h2>Summary</h2>", "<h2>Libraries</h2>", "<h2>Orientation maps</h2>", "<h2>The filter at work</h2>", "<h2>Failure modes</h2>",
-                             "<h2 id=\"coverage-schemes\">Coverage schemes</h2>"})
+                             "<h2 id=\"coverage-schemes\">Coverage schemes</h2>", "<h2 id=\"z-fighting\">Z-fighting per encoding</h2>"})
     EXPECT_NE(html.find(needle), std::string::npos) << needle;
   std::size_t maps = 0;
   for (auto at = html.find("data:image/png;base64,"); at != std::string::npos; at = html.find("data:image/png;base64,", at + 1)) ++maps;
-  EXPECT_EQ(maps, 3u);
+  EXPECT_EQ(maps, 3u + 8u) << "three orientation maps and a z-fighting picture per encoding";
   EXPECT_NE(html.find("</body></html>"), std::string::npos);
 }
 
