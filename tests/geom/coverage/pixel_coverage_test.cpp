@@ -23,34 +23,7 @@ using namespace sightline;
 using Q = mpq_class;
 using P2 = Point2<Q>;
 using covtest::frac;
-
-Q clamp(const Q& v, const Q& lo, const Q& hi) { return v < lo ? lo : (v > hi ? hi : v); }
-
-// The independent reference: the signed integral of the winding number over the pixel.
-Q reference_signed(const std::vector<P2>& poly, const Q& x0, const Q& y0) {
-  const Q x1 = x0 + 1, y1 = y0 + 1;
-  Q total = 0;
-  for (std::size_t i = 0, n = poly.size(); i < n; ++i) {
-    const P2& a = poly[i];
-    const P2& b = poly[(i + 1) % n];
-    if (a.x == b.x) continue;  // dx = 0
-    const Q lo = std::max(std::min(a.x, b.x), x0), hi = std::min(std::max(a.x, b.x), x1);
-    if (lo >= hi) continue;
-    auto y_at = [&](const Q& x) { return Q(a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x)); };
-    std::vector<Q> xs{lo, hi};
-    if (a.y != b.y)
-      for (const Q& yl : {y0, y1}) {
-        const Q x = a.x + (b.x - a.x) * (yl - a.y) / (b.y - a.y);
-        if (x > lo && x < hi) xs.push_back(x);
-      }
-    std::sort(xs.begin(), xs.end());
-    Q integral = 0;
-    for (std::size_t j = 0; j + 1 < xs.size(); ++j)
-      integral += (xs[j + 1] - xs[j]) * (clamp(y_at(xs[j]), y0, y1) - y0 + clamp(y_at(xs[j + 1]), y0, y1) - y0) / 2;
-    total -= b.x > a.x ? integral : Q(-integral);
-  }
-  return total;
-}
+using covtest::reference_signed;
 
 Q shoelace_area(const std::vector<P2>& p) { return abs(Q(twice_signed_area(ExactKernel{}, p) / 2)); }
 
