@@ -95,6 +95,34 @@ std::array<int, 2> coverage_span(const K& k, const std::vector<typename K::FT>& 
   return {lo, hi};
 }
 
+// The pixel columns [c0, c1) and rows [r0, r1) of the picture that the rings' bounding box
+// meets (empty when it misses the picture); checks that every ring has 3 vertices.
+template <Kernel K>
+std::array<int, 4> region_box(const K& k, const std::vector<std::vector<Point2<typename K::FT>>>& rings, int width, int height,
+                              const std::vector<typename K::FT>& integers) {
+  using P = Point2<typename K::FT>;
+  if (width < 1 || height < 1) throw Error(ErrorCode::bad_argument, "coverage raster: the picture needs at least one pixel");
+  if (static_cast<int>(integers.size()) <= std::max(width, height))
+    throw Error(ErrorCode::bad_argument, "coverage raster: the integer table must reach max(width, height)");
+  bool any = false;
+  P lo{k.zero(), k.zero()}, hi{k.zero(), k.zero()};
+  for (const auto& ring : rings) {
+    if (ring.size() < 3)
+      throw Error(ErrorCode::wrong_arity, "coverage raster: a ring needs at least 3 vertices, got " + std::to_string(ring.size()));
+    for (const P& p : ring) {
+      if (!any) lo = hi = p, any = true;
+      if (k.compare(p.x, lo.x) == Sign::negative) lo.x = p.x;
+      if (k.compare(p.y, lo.y) == Sign::negative) lo.y = p.y;
+      if (k.compare(p.x, hi.x) == Sign::positive) hi.x = p.x;
+      if (k.compare(p.y, hi.y) == Sign::positive) hi.y = p.y;
+    }
+  }
+  if (!any) return {0, 0, 0, 0};
+  const auto [c0, c1] = coverage_span(k, integers, width, lo.x, hi.x);
+  const auto [r0, r1] = coverage_span(k, integers, height, lo.y, hi.y);
+  return {c0, c1, r0, r1};
+}
+
 // One Sutherland–Hodgman pass keeping coordinate `axis` >= bound (high = false) or <= bound
 // (high = true), the cut coordinate set exactly to the bound.
 template <Kernel K>
@@ -119,25 +147,7 @@ std::size_t for_each_region_pixel(const K& k, const std::vector<CoverageRing<typ
                                   const std::vector<typename K::FT>& integers, Visit&& visit) {
   using FT = typename K::FT;
   using P = Point2<FT>;
-  if (width < 1 || height < 1) throw Error(ErrorCode::bad_argument, "coverage raster: the picture needs at least one pixel");
-  if (static_cast<int>(integers.size()) <= std::max(width, height))
-    throw Error(ErrorCode::bad_argument, "coverage raster: the integer table must reach max(width, height)");
-  bool any = false;
-  P lo{k.zero(), k.zero()}, hi{k.zero(), k.zero()};
-  for (const auto& ring : rings) {
-    if (ring.size() < 3)
-      throw Error(ErrorCode::wrong_arity, "coverage raster: a ring needs at least 3 vertices, got " + std::to_string(ring.size()));
-    for (const P& p : ring) {
-      if (!any) lo = hi = p, any = true;
-      if (k.compare(p.x, lo.x) == Sign::negative) lo.x = p.x;
-      if (k.compare(p.y, lo.y) == Sign::negative) lo.y = p.y;
-      if (k.compare(p.x, hi.x) == Sign::positive) hi.x = p.x;
-      if (k.compare(p.y, hi.y) == Sign::positive) hi.y = p.y;
-    }
-  }
-  if (!any) return 0;
-  const auto [c0, c1] = detail::coverage_span(k, integers, width, lo.x, hi.x);
-  const auto [r0, r1] = detail::coverage_span(k, integers, height, lo.y, hi.y);
+  const auto [c0, c1, r0, r1] = detail::region_box(k, rings, width, height, integers);
   if (c0 >= c1 || r0 >= r1) return 0;
   std::vector<ClipPolygon<P, FT>> input;
   for (const auto& ring : rings) input.push_back(make_clip_polygon(k, ring));

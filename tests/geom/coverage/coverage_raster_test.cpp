@@ -24,32 +24,8 @@ using namespace sightline;
 using Q = mpq_class;
 using P2 = Point2<Q>;
 using covtest::frac;
+using covtest::jittered_mesh;
 using covtest::reference_signed;
-
-// A mesh of (n × n cells, two triangles each) over the rectangle [x0, x0 + n s] ×
-// [y0, y0 + n s] (integer corners), interior vertices jittered by up to s/3 on a 1/den grid
-// (so it stays a triangulation of exactly that rectangle), diagonals alternating.
-std::vector<std::vector<P2>> jittered_mesh(Rng& rng, int n, long s, long x0, long y0, long den) {
-  std::vector<std::vector<P2>> v(n + 1, std::vector<P2>(n + 1));
-  for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j) {
-      Q x(x0 + i * s), y(y0 + j * s);
-      if (i > 0 && i < n) x += frac(rng.uniform_int(-s * den / 3, s * den / 3), den);
-      if (j > 0 && j < n) y += frac(rng.uniform_int(-s * den / 3, s * den / 3), den);
-      v[i][j] = {x, y};
-    }
-  std::vector<std::vector<P2>> tris;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const P2 &a = v[i][j], &b = v[i + 1][j], &c = v[i + 1][j + 1], &d = v[i][j + 1];
-      if ((i + j) % 2) {
-        tris.push_back({a, b, c}), tris.push_back({a, c, d});
-      } else {
-        tris.push_back({a, b, d}), tris.push_back({b, c, d});
-      }
-    }
-  return tris;
-}
 
 TEST(CoverageRaster, EveryPixelOfEveryRegionMatchesTheIndependentIntegral) {
   Rng rng(1818);
