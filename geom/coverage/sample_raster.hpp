@@ -24,6 +24,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <bitset>
 #include <cstddef>
 #include <cstdint>
@@ -57,11 +58,12 @@ std::size_t for_each_region_sample_mask(const K& k, const std::vector<CoverageRi
   for (const auto& s : pattern.positions)
     if (s[0] < 0 || s[0] >= pattern.denominator || s[1] < 0 || s[1] >= pattern.denominator)
       throw Error(ErrorCode::bad_argument, "sample raster: pattern " + pattern.name + " has a sample outside [0, 1)²");
-  auto [c0, c1, r0, r1] = detail::region_box(k, rings, width, height, integers);
-  if (c0 >= c1 || r0 >= r1) return 0;
+  const std::array<int, 4> box = detail::region_box(k, rings, width, height, integers);
+  const int c0 = box[0], r0 = box[2], r1 = box[3];  // plain names: a lambda below captures c0
+  if (c0 >= box[1] || r0 >= r1) return 0;
   // A sample on the box's right side (x offset 0 in column c1) is covered when it lies on a
   // right-hand edge of the region (the fill rule counts the crossing at the sample).
-  c1 = std::min(c1 + 1, width);
+  const int c1 = std::min(box[1] + 1, width);
   // The pattern's rows: for each y offset, the samples in increasing x.
   const FT d = detail::small_integer(k, pattern.denominator);
   struct Line {
