@@ -1,5 +1,5 @@
 # The sightline command: eval, fuzz, fuzz merge, report.
-add_library(sightline_cli_support STATIC png.cpp report.cpp heat_map.cpp fuzz_command.cpp table.cpp render.cpp visible_regions.cpp hidden_lines.cpp progress.cpp usage.cpp depth_command.cpp coverage_tables.cpp)
+add_library(sightline_cli_support STATIC png.cpp report.cpp heat_map.cpp fuzz_command.cpp table.cpp render.cpp antialias.cpp visible_regions.cpp hidden_lines.cpp progress.cpp usage.cpp depth_command.cpp coverage_tables.cpp)
 target_include_directories(sightline_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The peer subjects' manifest (peers/CMakeLists.txt): the report's Libraries section.
 if(SIGHTLINE_BUILD_PEERS)

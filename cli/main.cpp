@@ -89,6 +89,9 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("!--no-cull", render.cull, "keep the back faces of closed, consistently oriented meshes (culled by default)");
   render_cmd->add_flag("--visible-only", render.visible_only,
                        "draw each face's exactly visible region once (no overdraw; neighbours share their vertices exactly) instead of painting fragments over each other");
+  render_cmd->add_option("--aa", render.aa,
+                         "exact, ssaa:N, msaa:N, abuffer or csaa: rasterize the exactly visible regions to a PNG with this coverage scheme "
+                         "(exact: each pixel is the sum of colour x exact area, so shared edges leave no seam; docs/coverage.md)");
   auto* render_color = render_cmd->add_option("--color-by", render.color_by, "normal (flat shading) or id (a colour per face)")->capture_default_str();
   render_cmd->add_option("--lines", render.lines,
                          "visible or visible+hidden: a line drawing of the feature edges (boundaries, creases, silhouettes) of all faces, exactly clipped; "

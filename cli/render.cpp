@@ -32,6 +32,8 @@
 #include <sightline/geom/depth_sort/paint_order.hpp>
 #include <sightline/predicates/error.hpp>
 
+#include "antialias.hpp"
+#include "png.hpp"
 #include "progress.hpp"
 #include "hidden_lines.hpp"
 #include "visible_regions.hpp"
@@ -241,6 +243,16 @@ void check_render_options(const RenderOptions& o) {
     reject(o.outline, "--outline");
     reject(!o.cull, "--no-cull");
     reject(o.visible_only, "--visible-only");
+    reject(!o.aa.empty(), "--aa");
+  }
+  if (!o.aa.empty()) {
+    parse_aa(o.aa);
+    if (o.outline)
+      throw Error(ErrorCode::bad_argument, "--outline does not apply to --aa: --aa rasterizes the regions' exact coverage, and a stroke would paint over the neighbours");
+    std::string lower = o.out == "-" ? std::string("-") : std::filesystem::path(o.out).extension().string();
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower != ".png")
+      throw Error(ErrorCode::bad_argument, "--aa rasterizes to a PNG: -o must name a .png file (got \"" + o.out + "\"); .svg and .pdf stay vector pictures");
   }
   if (o.ortho && o.fov_given)
     throw Error(ErrorCode::bad_argument, "--fov applies to the perspective projection only; --ortho has no field of view (the mesh is fitted to the picture)");
@@ -637,8 +649,10 @@ void write_file(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-int run_render(const RenderOptions& o, std::string* log) {
-  check_render_options(o);
+int run_render(const RenderOptions& options, std::string* log) {
+  check_render_options(options);
+  RenderOptions o = options;
+  if (!o.aa.empty()) o.visible_only = true;  // --aa rasterizes the exactly visible regions
   const KernelSpec spec = parse_kernel(o.kernel);
   ProgressBar progress(isatty(2) == 1);
   progress.stage("reading " + o.mesh, 0, 3);
@@ -676,10 +690,24 @@ int run_render(const RenderOptions& o, std::string* log) {
   if (o.visible_only) progress.stage("computing the visible regions of " + std::to_string(painted.size()) + " fragments", 2, 3);
   const std::vector<DrawItem> items =
       o.visible_only ? visible_items(mesh.faces, painted, cam, o, rounded_cuts, regions) : draw_items(mesh.faces, painted, cam, o);
-  if (ext == ".svg")
+  AaStats aa;
+  if (!o.aa.empty()) {
+    std::vector<AaRegion> aa_regions;
+    // Each fill is taken at the 8-bit value the SVG writes (hex_color): a pixel that one
+    // colour covers then resolves to exactly that value, also where a rounded kernel's
+    // areas sum to 1 within rounding (an unquantized 0.9 is 229.5 levels, a tie).
+    for (const auto& r : regions.regions) {
+      std::array<double, 3> fill = face_style(mesh.faces[r.face], cam, o)->fill;
+      for (double& c : fill) c = static_cast<double>(std::lround(std::clamp(c, 0.0, 1.0) * 255)) / 255;
+      aa_regions.push_back({r.rings, fill});
+    }
+    progress.stage("rasterizing " + std::to_string(aa_regions.size()) + " visible regions with --aa " + o.aa, 2, 3);
+    write_png(rasterize_regions(aa_regions, o.width, o.height, parse_aa(o.aa), spec, aa), o.out);
+  } else if (ext == ".svg") {
     write_file(o.out, svg_document(mesh.faces.size(), items, painted.size(), cam, o, spec, e));
-  else
+  } else {
     write_cairo(o.out, ext == ".pdf", items, o);
+  }
   if (log) {
     const FaceCounts& c = mesh.counts;
     std::string faces = std::to_string(c.triangles) + " triangles, " + std::to_string(c.convex) + " convex faces, " +
@@ -697,6 +725,10 @@ int run_render(const RenderOptions& o, std::string* log) {
                                  " shared vertices inserted" +
                                  (rounded_cuts ? ", rounded cuts: fragments clipped to their faces, " + std::to_string(regions.filled_pieces) + " pieces filled" : std::string()) + ")"
                            : std::string()) +
+           (o.aa.empty() ? std::string()
+                         : "; --aa " + o.aa + ": " + std::to_string(aa.fragments) + " region-pixel fragments over " + std::to_string(aa.pixel_visits) +
+                               " pixel visits" + (aa.inexact_vertices ? ", " + std::to_string(aa.inexact_vertices) + " vertices rounded to the kernel's numbers" : std::string()) +
+                               (o.aa == "csaa" ? ", " + std::to_string(aa.csaa_evictions) + " colour slots evicted, " + std::to_string(aa.csaa_dropped) + " fragments dropped" : std::string())) +
            " -> " + (o.out == "-" ? std::string("standard output") : o.out);
   }
   return 0;

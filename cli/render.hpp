@@ -23,6 +23,7 @@ struct RenderOptions {
   bool cull = true;  // cull the back faces of closed, consistently oriented meshes (--no-cull)
   std::string color_by = "normal";  // normal | id
   bool visible_only = false;
+  std::string aa;  // "" or a coverage scheme (cli/antialias.hpp): rasterize the exactly visible regions to a PNG with it
   std::string lines;    // "" (faces), "visible" or "visible+hidden": a line drawing of the feature edges (cli/hidden_lines.hpp)
   double crease = 30;   // degrees: an edge between faces whose normals differ by more is a crease (--lines)  // each face's exactly visible region instead of fragments painted over each other (cli/visible_regions.hpp)
   // Whether --fov and --key were given (an option that does not apply is an error).

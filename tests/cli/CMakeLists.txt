@@ -22,6 +22,10 @@ if(SL_TINYXML2_FOUND)
   target_compile_definitions(render_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>"
     SIGHTLINE_SCENES="${PROJECT_SOURCE_DIR}/docs/bsp" RSVG_CONVERT="${RSVG_CONVERT}")
   add_dependencies(render_test sightline_cli)
+  # render --aa: seams counted, blends judged by the test's own clipping, schemes measured.
+  sightline_add_test(antialias_test SOURCES antialias_test.cpp LIBS PkgConfig::SL_TINYXML2 PNG::PNG)
+  target_compile_definitions(antialias_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")
+  add_dependencies(antialias_test sightline_cli)
   # render --lines: every segment's midpoint judged by an exact ray cast.
   sightline_add_test(hidden_lines_test SOURCES hidden_lines_test.cpp LIBS PkgConfig::SL_TINYXML2)
   target_compile_definitions(hidden_lines_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")

@@ -3,7 +3,6 @@
 // of the face that the exact ray through it meets first. The painter's sort fails that on
 // the cyclic sticks (so the check can fail); bsp and newell pass it.
 #include <gtest/gtest.h>
-#include <png.h>
 #include <tinyxml2.h>
 
 #include <array>
@@ -20,6 +19,7 @@
 #include <sightline/geom/split.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
 
+#include "png_read.hpp"
 #include "run.hpp"
 
 namespace sightline {
@@ -27,23 +27,6 @@ namespace {
 
 using V3 = std::array<double, 3>;
 using Q = mpq_class;
-
-struct Image {
-  int w = 0, h = 0;
-  std::vector<unsigned char> rgba;
-};
-
-Image read_png(const std::string& path) {
-  Image img;
-  png_image p{};
-  p.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&p, path.c_str())) return img;
-  p.format = PNG_FORMAT_RGBA;
-  img.w = int(p.width), img.h = int(p.height);
-  img.rgba.resize(PNG_IMAGE_SIZE(p));
-  if (!png_image_finish_read(&p, nullptr, img.rgba.data(), 0, nullptr)) img.w = img.h = 0;
-  return img;
-}
 
 V3 triple(const char* s) {
   V3 v{};
