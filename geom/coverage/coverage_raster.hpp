@@ -200,7 +200,7 @@ CoveragePicture<typename K::FT, Channels> rasterize_coverage(const K& k, const s
   CoveragePicture<FT, Channels> pic;
   pic.width = width, pic.height = height;
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  std::array<FT, Channels> zero;
+  std::array<FT, Channels> zero = background;  // FT need not be default-constructible (mpfr:N)
   zero.fill(k.zero());
   pic.colour.assign(n, zero);
   pic.covered.assign(n, k.zero());
