@@ -60,3 +60,8 @@ target_link_libraries(indirect_bench PRIVATE sightline::sightline benchmark::ben
 # terrain: --visible-only's SVG against painter's (size and time).
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE sightline::sightline sightline_cli_support benchmark::benchmark)
+
+# Whole-picture coverage (issue 18): exact coverage of a 1024² picture of 10⁴ regions against
+# 16× SSAA of the same picture, same kernel, same run; prints the ratio (target <= 10).
+add_executable(coverage_bench coverage_bench.cpp)
+target_link_libraries(coverage_bench PRIVATE sightline::sightline benchmark::benchmark)
