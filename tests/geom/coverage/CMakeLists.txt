@@ -4,3 +4,4 @@ sightline_add_test(geom_coverage_sample_coverage_test SOURCES sample_coverage_te
 sightline_add_test(geom_coverage_resolve_test SOURCES composite_test.cpp resolve_test.cpp)
 sightline_add_test(geom_coverage_coverage_raster_test SOURCES coverage_raster_test.cpp)
 sightline_add_test(geom_coverage_sample_raster_test SOURCES sample_raster_test.cpp)
+sightline_add_test(geom_coverage_blur_coverage_test SOURCES blur_coverage_test.cpp)
