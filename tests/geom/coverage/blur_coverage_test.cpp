@@ -180,7 +180,9 @@ TEST(BlurCoverage, StochasticSamplingMeasuredAgainstTheReference) {
       hits += ray_hits(l, f, at_time(tri, 0, t), at_time(tri, 1, t), at_time(tri, 2, t)) > 0;
     }
     std::printf("  stochastic, %5d rays: %.5f (error %+.5f)\n", n, hits / n, hits / n - reference);
-    if (n == 4096) EXPECT_LT(std::fabs(hits / n - reference), 0.05);
+    if (n == 4096) {
+      EXPECT_LT(std::fabs(hits / n - reference), 0.05);
+    }
   }
   EXPECT_GT(reference, 0.02);
   EXPECT_LT(reference, 0.98);
