@@ -191,18 +191,10 @@ TEST(BlurCoverage, StochasticSamplingMeasuredAgainstTheReference) {
 TEST(BlurCoverage, Errors) {
   const ExactKernel k;
   MovingTriangle<Q> behind{{P3{0, 0, 1}, P3{1, 0, 1}, P3{0, 1, 1}}, {P3{0, 0, -1}, P3{1, 0, 1}, P3{0, 1, 1}}};
-  auto code = [](auto&& f) {
-    try {
-      f();
-    } catch (const Error& e) {
-      return e.code();
-    }
-    return ErrorCode::internal;
-  };
-  EXPECT_EQ(code([&] { blur_coverage(k, behind, P2{0, 0}, Q(2), {P2{0, 0}}, {Q(1)}); }), ErrorCode::degenerate);
-  EXPECT_EQ(code([&] { blur_coverage(k, behind, P2{0, 0}, Q(2), {}, {Q(0)}); }), ErrorCode::wrong_arity);
-  EXPECT_EQ(code([&] { blur_coverage(k, behind, P2{0, 0}, Q(0), {P2{0, 0}}, {Q(0)}); }), ErrorCode::bad_argument);
-  EXPECT_EQ(code([&] { lens_grid(k, Q(1), 0); }), ErrorCode::bad_argument);
+  EXPECT_EQ(covtest::error_code([&] { blur_coverage(k, behind, P2{0, 0}, Q(2), {P2{0, 0}}, {Q(1)}); }), ErrorCode::degenerate);
+  EXPECT_EQ(covtest::error_code([&] { blur_coverage(k, behind, P2{0, 0}, Q(2), {}, {Q(0)}); }), ErrorCode::wrong_arity);
+  EXPECT_EQ(covtest::error_code([&] { blur_coverage(k, behind, P2{0, 0}, Q(0), {P2{0, 0}}, {Q(0)}); }), ErrorCode::bad_argument);
+  EXPECT_EQ(covtest::error_code([&] { lens_grid(k, Q(1), 0); }), ErrorCode::bad_argument);
 }
 
 }  // namespace

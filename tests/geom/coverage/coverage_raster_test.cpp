@@ -193,19 +193,11 @@ TEST(CoverageRaster, RoundedKernelsMeasuredAgainstExact) {
 TEST(CoverageRaster, Errors) {
   const ExactKernel k;
   const auto integers = coverage_integers(k, 4);
-  auto code = [](auto&& f) {
-    try {
-      f();
-    } catch (const Error& e) {
-      return e.code();
-    }
-    return ErrorCode::internal;
-  };
-  EXPECT_EQ(code([&] { for_each_region_pixel(k, {{{0, 0}, {1, 0}}}, 4, 4, integers, [](int, int, const Q&) {}); }), ErrorCode::wrong_arity);
-  EXPECT_EQ(code([&] { for_each_region_pixel(k, {{{0, 0}, {1, 0}, {0, 1}}}, 8, 4, integers, [](int, int, const Q&) {}); }), ErrorCode::bad_argument);
+  EXPECT_EQ(covtest::error_code([&] { for_each_region_pixel(k, {{{0, 0}, {1, 0}}}, 4, 4, integers, [](int, int, const Q&) {}); }), ErrorCode::wrong_arity);
+  EXPECT_EQ(covtest::error_code([&] { for_each_region_pixel(k, {{{0, 0}, {1, 0}, {0, 1}}}, 8, 4, integers, [](int, int, const Q&) {}); }), ErrorCode::bad_argument);
   const std::vector<CoverageRegion<Q, 1>> big{{{{{0, 0}, {4, 0}, {0, 4}}}, {Q(0)}}};
-  EXPECT_EQ(code([&] { rasterize_coverage(k, big, 0, 4, {Q(1)}); }), ErrorCode::bad_argument);
-  EXPECT_EQ(code([&] { rasterize_coverage(k, big, 4, 4, {Q(1)}, {3}); }), ErrorCode::limit_exceeded);
+  EXPECT_EQ(covtest::error_code([&] { rasterize_coverage(k, big, 0, 4, {Q(1)}); }), ErrorCode::bad_argument);
+  EXPECT_EQ(covtest::error_code([&] { rasterize_coverage(k, big, 4, 4, {Q(1)}, {3}); }), ErrorCode::limit_exceeded);
 }
 
 }  // namespace

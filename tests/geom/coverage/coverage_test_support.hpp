@@ -9,6 +9,7 @@
 
 #include <sightline/fuzz/rng.hpp>
 #include <sightline/geom/point.hpp>
+#include <sightline/predicates/error.hpp>
 
 namespace covtest {
 
@@ -19,6 +20,17 @@ inline mpq_class frac(long num, long den) {
   mpq_class q(num, den);
   q.canonicalize();
   return q;
+}
+
+// The code of the sightline::Error that f() throws (internal when it throws none).
+template <class F>
+sightline::ErrorCode error_code(F&& f) {
+  try {
+    f();
+  } catch (const sightline::Error& e) {
+    return e.code();
+  }
+  return sightline::ErrorCode::internal;
 }
 
 inline mpq_class clamp_to(const Q& v, const Q& lo, const Q& hi) { return v < lo ? lo : (v > hi ? hi : v); }
