@@ -65,3 +65,8 @@ target_link_libraries(render_bench PRIVATE sightline::sightline sightline_cli_su
 # node's box tested at full resolution; the ratio table at the end (docs/depth.md, "Speed").
 add_executable(depth_bench depth_bench.cpp)
 target_link_libraries(depth_bench PRIVATE sightline::sightline benchmark::benchmark)
+
+# Whole-picture coverage (issue 18): exact coverage of a 1024² picture of 10⁴ regions against
+# 16× SSAA of the same picture, same kernel, same run; prints the ratio (target <= 10).
+add_executable(coverage_bench coverage_bench.cpp)
+target_link_libraries(coverage_bench PRIVATE sightline::sightline benchmark::benchmark)
