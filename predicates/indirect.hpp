@@ -184,7 +184,8 @@ template <class X>
   const double bound = semi_static_bound<X>(f.m);
   const double a = std::fabs(f.v);
   s = sign_of(f.v);
-  return (a > bound) & (a <= DBL_MAX);
+  // int operands: branch-free without clang's -Wbitwise-instead-of-logical on bools.
+  return (static_cast<int>(a > bound) & static_cast<int>(a <= DBL_MAX)) != 0;
 }
 
 // ---- stages (b) and (c) ------------------------------------------------------------------
@@ -215,12 +216,12 @@ bool expansion_range_ok(const double* v, std::size_t n) noexcept {
   };
   const double hi = pow2(960 / D - 1);
   const double lo = pow2(52 - 1074 / D);
-  bool ok = true;
+  int ok = 1;  // int, not bool: the & and | stay branch-free and clang does not warn
   for (std::size_t i = 0; i < n; ++i) {
     const double a = std::fabs(v[i]);
-    ok &= (a < hi) & ((a == 0.0) | (a >= lo));
+    ok &= static_cast<int>(a < hi) & (static_cast<int>(a == 0.0) | static_cast<int>(a >= lo));
   }
-  return ok;
+  return ok != 0;
 }
 
 struct LiftRaw {
@@ -388,7 +389,7 @@ template <class Inputs, class NPoly, class... Pts>
   bool all_ok = true;
   [&]<std::size_t... I>(std::index_sequence<I...>) [[gnu::always_inline]] {
     Sign s[sizeof...(I)];
-    all_ok = (certify(std::get<I>(f.w), s[I]) & ...);
+    all_ok = (static_cast<int>(certify(std::get<I>(f.w), s[I])) & ...) != 0;
     ((w = mul(w, s[I])), ...);
   }(std::index_sequence_for<Pts...>{});
   if (!all_ok) [[unlikely]] w = w_signs_exact(pts...);
