@@ -1,6 +1,7 @@
 // 2D clipping speed and agreement: 10^5 small polygons (4 to 6 vertices, star-shaped,
 // float coordinates) against one convex octagon, with sightline's Sutherland–Hodgman under
-// every kernel and three peers on the same inputs:
+// every kernel (implicit included: exact line-line cut points, never rounded) and three
+// peers on the same inputs:
 //   Clipper 1 (libpolyclipping, 64-bit integer coordinates: inputs scaled by 2^30, exact),
 //   Boost.Geometry `intersection` (double),
 //   CGAL Boolean_set_operations_2 `intersection` with Epeck (exact; on every 10th polygon,
@@ -95,14 +96,21 @@ void make_inputs(std::size_t n) {
 std::map<std::string, std::vector<double>> g_areas;
 
 template <class K>
-std::vector<ClipPolygon<Point2<typename K::FT>, typename K::FT>> convert(const K& k, const std::vector<Poly>& polys) {
-  std::vector<ClipPolygon<Point2<typename K::FT>, typename K::FT>> r;
+std::vector<ClipPolygon2Of<K>> convert(const K& k, const std::vector<Poly>& polys) {
+  std::vector<ClipPolygon2Of<K>> r;
   for (const auto& p : polys) {
-    ClipPolygon<Point2<typename K::FT>, typename K::FT> q;
-    for (const auto& v : p) q.push_back({{k.number(v[0]), k.number(v[1])}, {}});
-    r.push_back(std::move(q));
+    std::vector<Point2<typename K::FT>> q;
+    for (const auto& v : p) q.push_back({k.number(v[0]), k.number(v[1])});
+    r.push_back(make_clip_polygon(k, q));
   }
   return r;
+}
+
+// A result vertex's exact coordinates (its stored coordinates, or an implicit point's value).
+template <class K, class P>
+Point2<mpq_class> rational_point(const K& k, const P& p) {
+  if constexpr (ImplicitPoints2<K>) return k.to_rational(p);
+  else return {k.to_rational(p.x), k.to_rational(p.y)};
 }
 
 template <class K>
@@ -120,9 +128,8 @@ void sightline_bench(benchmark::State& state, const K k, const InputSet* set) {
     const auto out = clip2d(k, s, boundary);
     mpq_class a = 0;
     for (std::size_t i = 0; i < out.size(); ++i) {
-      const auto& p = out[i].point;
-      const auto& q = out[(i + 1) % out.size()].point;
-      a += k.to_rational(p.x) * k.to_rational(q.y) - k.to_rational(q.x) * k.to_rational(p.y);
+      const Point2<mpq_class> p = rational_point(k, out[i].point), q = rational_point(k, out[(i + 1) % out.size()].point);
+      a += p.x * q.y - q.x * p.y;
     }
     areas.push_back(mpq_class(a / 2).get_d());
   }
@@ -228,7 +235,7 @@ void cgal_bench(benchmark::State& state, const InputSet* set) {
   g_areas[set->kind + "/cgal-epeck"] = areas;
 }
 
-const std::vector<std::string> kRows = {"double", "float", "filtered", "exact", "clipper", "boost", "cgal-epeck"};
+const std::vector<std::string> kRows = {"double", "float", "filtered", "implicit", "exact", "clipper", "boost", "cgal-epeck"};
 std::map<std::string, std::size_t> g_calls;  // polygons per iteration, by benchmark name
 
 void register_all() {
@@ -243,6 +250,7 @@ void register_all() {
     reg("double", [set](benchmark::State& st) { sightline_bench(st, DoubleKernel{}, set); }, n);
     reg("float", [set](benchmark::State& st) { sightline_bench(st, FloatKernel{}, set); }, n);
     reg("filtered", [set](benchmark::State& st) { sightline_bench(st, FilteredKernel{}, set); }, n);
+    reg("implicit", [set](benchmark::State& st) { sightline_bench(st, ImplicitKernel{}, set); }, n);
     reg("exact", [set](benchmark::State& st) { sightline_bench(st, ExactKernel{}, set); }, n);
     reg("clipper", [set](benchmark::State& st) { clipper_bench(st, set); }, n);
     reg("boost", [set](benchmark::State& st) { boost_bench(st, set); }, n);

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <sightline/geom/kernel/concept.hpp>
@@ -81,16 +82,31 @@ Sign convex_orientation(const K& k, const std::vector<Point2<typename K::FT>>& b
   return positive == n ? Sign::positive : Sign::negative;
 }
 
+namespace detail {
+// Whether V carries a (non-empty) label of its outgoing edge (ClipVertex::edge).
+template <class V>
+constexpr bool has_edge_label() {
+  if constexpr (requires(V v) { v.edge; }) return !std::is_empty_v<decltype(V::edge)>;
+  else return false;
+}
+}  // namespace detail
+
 // Removes, until none is left, vertices equal to their successor and vertices collinear
 // with their two neighbours (a straight 180° pass-through or a 180° spike): neither changes
 // the area. Decided by exact comparisons of the stored coordinates and by orient2d on the
 // stored points. Fewer than 3 remaining vertices means the polygon had no area: returns
-// empty. V has a member `point` (a Point2) and is otherwise carried along.
+// empty. V has a member `point` (a Point2, or a kernel's implicit 2D point, compared by
+// its k.same_point) and is otherwise carried along. A vertex whose `edge` labels the line
+// its outgoing edge lies on (clip2d under implicit points) keeps that true: removing a
+// vertex equal to its predecessor hands its label to the predecessor (the merged edge is
+// the removed vertex's outgoing one); otherwise the predecessor's line already holds it.
 template <Kernel K, class V>
 std::vector<V> remove_degenerate_vertices(const K& k, std::vector<V> poly) {
   auto same = [&](const V& a, const V& b) {
-    return k.compare(a.point.x, b.point.x) == Sign::zero && k.compare(a.point.y, b.point.y) == Sign::zero;
+    if constexpr (requires { k.same_point(a.point, b.point); }) return k.same_point(a.point, b.point);
+    else return k.compare(a.point.x, b.point.x) == Sign::zero && k.compare(a.point.y, b.point.y) == Sign::zero;
   };
+  constexpr bool labelled = detail::has_edge_label<V>();
   bool changed = true;
   while (changed && poly.size() >= 3) {
     changed = false;
@@ -100,6 +116,8 @@ std::vector<V> remove_degenerate_vertices(const K& k, std::vector<V> poly) {
       const V& cur = poly[i];
       const V& next = poly[(i + 1) % n];
       if (same(cur, next) || k.orient2d(prev.point, cur.point, next.point) == Sign::zero) {
+        if constexpr (labelled)
+          if (same(prev, cur)) poly[(i + n - 1) % n].edge = cur.edge;
         poly.erase(poly.begin() + static_cast<std::ptrdiff_t>(i));
         changed = true;
         --i;  // re-examine place i (wraps to SIZE_MAX and back to 0 at i = 0: unsigned)

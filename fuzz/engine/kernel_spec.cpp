@@ -67,7 +67,7 @@ std::vector<KernelSpec> parse_kernel_list(std::string_view list) {
 void throw_unsupported_kernel(std::string_view op, const KernelSpec& spec) {
   throw Error(ErrorCode::bad_argument, "op " + (op.empty() ? std::string("(this one)") : std::string(op)) +
                                            " does not support kernel \"" + spec.name() +
-                                           "\" yet (the implicit kernel runs bsp_build and bsp_order; docs/kernels.md)");
+                                           "\" yet (the implicit kernel runs bsp_build, bsp_order, clip2d and clip_crack; docs/kernels.md)");
 }
 
 std::vector<KernelInfo> kernel_catalogue() {

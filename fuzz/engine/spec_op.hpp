@@ -154,6 +154,18 @@ nlohmann::json evaluate(const KernelSpec& kernel, F&& f) {
   });
 }
 
+// evaluate, and the implicit kernel too (for ops whose bodies support implicit points).
+template <class F>
+nlohmann::json evaluate_or_implicit(const KernelSpec& kernel, F&& f) {
+  return with_kernel_or_implicit(kernel, [&](const auto& k) {
+    using K = std::decay_t<decltype(k)>;
+    io::Converter<K> conv{k};
+    nlohmann::json answer = f(k, conv);
+    if (conv.inexact) answer["inexact_input"] = true;
+    return answer;
+  });
+}
+
 // The error code an answer names ({"error": "non_finite_result"}); internal when unknown.
 inline ErrorCode error_code_named(std::string_view name) {
   for (int c = 0; c <= static_cast<int>(ErrorCode::internal); ++c)

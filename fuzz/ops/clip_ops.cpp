@@ -96,16 +96,50 @@ struct RatVertex {
 };
 using RatPolygon = std::vector<RatVertex>;
 
+// A point's exact coordinates: its stored coordinates, or an implicit 2D point's exact value.
 template <class K, class P>
-RatPolygon to_rational(const K& k, const ClipPolygon<P, typename K::FT>& poly) {
+std::vector<Rat> rational_coordinates(const K& k, const P& p) {
+  std::vector<Rat> x;
+  if constexpr (ImplicitPoints2<K> && std::is_same_v<P, PointOf2<K>>) {
+    const Point2<Rat> q = k.to_rational(p);
+    x = {q.x, q.y};
+  } else {
+    for (const auto* c : detail::coords(p)) x.push_back(k.to_rational(*c));
+  }
+  return x;
+}
+
+template <class K, class V>
+RatPolygon to_rational(const K& k, const std::vector<V>& poly) {
   RatPolygon r;
   for (const auto& v : poly) {
     RatVertex rv;
-    for (const auto* c : detail::coords(v.point)) rv.x.push_back(k.to_rational(*c));
+    rv.x = rational_coordinates(k, v.point);
     for (const auto& a : v.attributes) rv.attributes.push_back(k.to_rational(a));
     r.push_back(std::move(rv));
   }
   return r;
+}
+
+// A case's attribute value (a rational) in kernel K's attribute type: rounded to FT by the
+// coordinate kernels (k.number), exact where attributes are exact (the implicit kernel).
+template <class K>
+AttributeOf<K> attribute_value(const K& k, const Rat& q) {
+  if constexpr (ImplicitPoints2<K>) return AttributeOf<K>(q);
+  else return k.number(q);
+}
+
+// Attribute lists for eval: the kernel's rounding (conv, which notes inexact input) for the
+// coordinate kernels; exact rationals where the kernel's attributes are exact.
+template <class K>
+std::vector<std::vector<AttributeOf<K>>> convert_attributes(io::Converter<K>& conv, const RatPoints& rows) {
+  if constexpr (ImplicitPoints2<K>) {
+    std::vector<std::vector<AttributeOf<K>>> r;
+    for (const auto& row : rows) r.emplace_back(row.begin(), row.end());
+    return r;
+  } else {
+    return convert_all(conv, rows);
+  }
 }
 
 json polygon_points(const RatPolygon& poly) {
@@ -311,6 +345,17 @@ void caption(ClipPicture& p, const Table& table, std::uint32_t mask, const std::
 
 // --- The ops ---------------------------------------------------------------------------------
 
+// Whether the implicit kernel's answer differs from the exact kernel's (both failing with
+// an Error counts as agreement: the exact kernel is the reference for which cases exist).
+template <class Spec>
+std::optional<std::string> implicit_differs(const Spec& spec, const double* c) {
+  const auto ex = spec::attempt([&] { return spec.run(ExactKernel{}, c); });
+  const auto im = spec::attempt([&] { return spec.run(ImplicitKernel{}, c); });
+  if (ex.has_value() != im.has_value() || (ex && spec.answer_json(*ex) != spec.answer_json(*im)))
+    return std::string("differs from the implicit kernel's answer");
+  return std::nullopt;
+}
+
 // What every clip and cull op shares: its section, and answers that are constructions
 // (clipped polygons), judged against the exact kernel's.
 struct ClipSpec {
@@ -396,6 +441,10 @@ struct Clip2dSpec : ClipSpec {
   static constexpr auto tags = spec::tag_table(tags::outside_boundary, tags::spurious_empty, tags::lost_area, tags::degenerate_edge,
                                                tags::duplicate_vertex, tags::wrong_attribute, tags::non_finite);
   std::string name() const { return "clip2d"; }
+  // run() and eval compile under the implicit kernel (clip2d's cut_at_line), which answers
+  // exactly what exact answers (invariant_violation).
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
   std::string summary() const {
     return "Sutherland-Hodgman: a polygon clipped by a convex boundary, closed or open inside policy, optional cleanup, attributes interpolated";
   }
@@ -409,14 +458,14 @@ struct Clip2dSpec : ClipSpec {
     const auto attrs = parse_attributes(req, subject.size());
     Clip2dOptions opt{parse_policy(req), req.flag("cleanup", false)};
     opt.max_work = limits::clip2d_work;
-    return with_kernel(kernel, [&](const auto& k) {
+    return with_kernel_or_implicit(kernel, [&](const auto& k) {
       using K = std::decay_t<decltype(k)>;
       using FT = typename K::FT;
       io::Converter<K> conv{k};
       std::vector<Point2<FT>> s, b;
       for (const auto& p : subject) s.push_back(conv.point2(p));
       for (const auto& p : boundary) b.push_back(conv.point2(p));
-      const auto out = clip2d(k, make_clip_polygon(k, s, convert_all(conv, attrs)), b, opt);
+      const auto out = clip2d(k, make_clip_polygon(k, s, convert_attributes(conv, attrs)), b, opt);
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -451,11 +500,11 @@ struct Clip2dSpec : ClipSpec {
   RatPolygon run(const K& k, const double* c) const {
     using FT = typename K::FT;
     std::vector<Point2<FT>> s, b;
-    std::vector<std::vector<FT>> a;
+    std::vector<std::vector<AttributeOf<K>>> a;
     for (int i = 0; i < 4; ++i) {
       s.push_back({k.number(c[2 * i]), k.number(c[2 * i + 1])});
       b.push_back({k.number(c[8 + 2 * i]), k.number(c[9 + 2 * i])});
-      a.push_back({k.number(attribute(c, i))});
+      a.push_back({attribute_value(k, attribute(c, i))});
     }
     return to_rational(k, clip2d(k, make_clip_polygon(k, s, a), b, {InsidePolicy::closed, true}));
   }
@@ -490,6 +539,9 @@ struct Clip2dSpec : ClipSpec {
     return {m, mark};
   }
   std::uint32_t judge(const double* c, const RatPolygon& got, const RatPolygon& exact) const { return judge_marked(c, got, exact).first; }
+  // libFuzzer: the implicit kernel answers exactly what the exact kernel answers (equal
+  // rational vertices and attributes, or the same error).
+  std::optional<std::string> invariant_violation(const double* c) const { return implicit_differs(*this, c); }
   // A library's Boolean operation is defined on simple polygons only (its fill rule decides
   // what a self-intersecting ring covers, where Sutherland-Hodgman sums the winding), so an
   // external subject may refuse a subject polygon that is not simple with bad_argument
@@ -535,6 +587,9 @@ struct ClipCrackSpec : ClipSpec {
   static constexpr std::size_t case_size = 16;
   static constexpr auto tags = spec::tag_table(tags::crack, tags::non_finite);
   std::string name() const { return "clip_crack"; }
+  static constexpr bool implicit_points = true;  // as clip2d
+  bool supports_kernel(const KernelSpec&) const { return true; }
+  std::optional<std::string> invariant_violation(const double* c) const { return implicit_differs(*this, c); }
   std::string summary() const {
     return "two triangles sharing an edge clipped by one boundary: when both keep area, their vertices on the shared edge must be bitwise identical";
   }
@@ -543,17 +598,18 @@ struct ClipCrackSpec : ClipSpec {
   }
   template <class K>
   struct SharedCuts {
-    std::array<std::vector<Point2<typename K::FT>>, 2> cuts;
+    std::array<std::vector<PointOf2<K>>, 2> cuts;
     bool both_faces = true;  // both clipped triangles have area (a zero-area piece cannot open a crack)
   };
   template <class K>
   static SharedCuts<K> shared_cuts(const K& k, const std::array<Point2<typename K::FT>, 4>& v, const std::vector<Point2<typename K::FT>>& boundary,
                                    std::array<RatPolygon, 2>& results) {
     using FT = typename K::FT;
-    using P = Point2<FT>;
-    const FT zero = k.zero(), one = k.one();
-    const auto t1 = make_clip_polygon(k, std::vector<P>{v[0], v[1], v[2]}, {{zero}, {zero}, {one}});
-    const auto t2 = make_clip_polygon(k, std::vector<P>{v[1], v[0], v[3]}, {{zero}, {zero}, {one}});
+    using A = AttributeOf<K>;
+    using P = PointOf2<K>;
+    const A zero = attribute_value(k, Rat(0)), one = attribute_value(k, Rat(1));
+    const auto t1 = make_clip_polygon(k, std::vector<Point2<FT>>{v[0], v[1], v[2]}, std::vector<std::vector<A>>{{zero}, {zero}, {one}});
+    const auto t2 = make_clip_polygon(k, std::vector<Point2<FT>>{v[1], v[0], v[3]}, std::vector<std::vector<A>>{{zero}, {zero}, {one}});
     SharedCuts<K> out;
     int i = 0;
     for (const auto& t : {t1, t2}) {
@@ -585,7 +641,7 @@ struct ClipCrackSpec : ClipSpec {
     std::array<RatPolygon, 2> results;
     const auto cuts = shared_cuts(k, v, boundary, results);
     a.first = std::move(results[0]), a.second = std::move(results[1]);
-    for (const auto& q : cuts.cuts[0]) a.shared.push_back({k.to_rational(q.x), k.to_rational(q.y)});
+    for (const auto& q : cuts.cuts[0]) a.shared.push_back(rational_coordinates(k, q));
     a.identical = identical(k, cuts);
     return a;
   }
@@ -595,7 +651,7 @@ struct ClipCrackSpec : ClipSpec {
     for (int i = 0; i < 4; ++i) v[i] = io::parse_coordinates(req.input(names[i]), 2, names[i]);
     const auto boundary = parse_polygon(req.input("boundary"), 2, "boundary", 3);
     limits::check(boundary.size(), limits::clip_crack_boundary, "boundary", "vertices");
-    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+    return spec::evaluate_or_implicit(kernel, [&](const auto& k, auto& conv) {
       using K = std::decay_t<decltype(k)>;
       std::array<Point2<typename K::FT>, 4> p{conv.point2(v[0]), conv.point2(v[1]), conv.point2(v[2]), conv.point2(v[3])};
       std::vector<Point2<typename K::FT>> b;

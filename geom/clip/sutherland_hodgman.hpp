@@ -27,6 +27,7 @@
 #pragma once
 
 #include <cstddef>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -42,26 +43,47 @@ namespace sightline {
 enum class InsidePolicy { closed, open };
 
 // A polygon vertex with its per-vertex attributes (colours, texture coordinates, depth),
-// which clipping interpolates linearly along the cut edge.
-template <class P, class FT>
+// which clipping interpolates linearly along the cut edge, and (kernels with implicit 2D
+// points only; an empty member otherwise) the label of the edge leaving it: the line
+// through two input points that edge lies on.
+template <class P, class FT, class L = NoEdgeLabel>
 struct ClipVertex {
   P point;
   std::vector<FT> attributes;
+  [[no_unique_address]] L edge{};
 };
 
-template <class P, class FT>
-using ClipPolygon = std::vector<ClipVertex<P, FT>>;
+template <class P, class FT, class L = NoEdgeLabel>
+using ClipPolygon = std::vector<ClipVertex<P, FT, L>>;
+
+// The 2D polygon clip2d takes and returns under kernel K: ClipPolygon<Point2<FT>, FT> for
+// every coordinate kernel; implicit points, exact attributes and edge labels under a
+// kernel with implicit 2D points (ImplicitPoints2).
+template <class K>
+using ClipPolygon2Of = ClipPolygon<PointOf2<K>, AttributeOf<K>, LineLabelOf<K>>;
 
 // Builds a ClipPolygon of kernel K from points and (optionally, one list per point)
-// attributes; the kernel fixes the number type, the points the point type.
+// attributes; the kernel fixes the number type, the points the point type. Under a kernel
+// with implicit 2D points, 2D input points become its input vertices, each edge is
+// labelled with its own line, and attributes are converted exactly to its Attribute type.
 template <Kernel K, class P, class FT = typename K::FT>
-ClipPolygon<P, FT> make_clip_polygon(const K&, const std::vector<P>& points, const std::vector<std::vector<FT>>& attributes = {}) {
+auto make_clip_polygon(const K& k, const std::vector<P>& points, const std::vector<std::vector<FT>>& attributes = {}) {
   if (!attributes.empty() && attributes.size() != points.size())
     throw Error(ErrorCode::wrong_arity, "attributes: expected one list per vertex");
-  ClipPolygon<P, FT> poly;
+  constexpr bool implicit = ImplicitPoints2<K> && std::is_same_v<P, Point2<typename K::FT>>;
+  using Out = std::conditional_t<implicit, ClipPolygon2Of<K>, ClipPolygon<P, FT>>;
+  using A = typename Out::value_type;
+  Out poly;
   poly.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    poly.push_back({points[i], attributes.empty() ? std::vector<FT>{} : attributes[i]});
+    if constexpr (implicit) {
+      poly.push_back({k.input_point(points[i]), {}, k.input_edge(points[i], points[(i + 1) % points.size()])});
+      if (!attributes.empty())
+        for (const auto& a : attributes[i]) poly.back().attributes.push_back(AttributeOf<K>(a));
+    } else {
+      (void)k;
+      poly.push_back(A{points[i], attributes.empty() ? std::vector<FT>{} : attributes[i]});
+    }
     if (poly.back().attributes.size() != poly.front().attributes.size())
       throw Error(ErrorCode::wrong_arity, "attributes: every vertex needs the same number of attributes");
   }
@@ -92,16 +114,20 @@ inline bool strictly_opposite(Sign a, Sign b) {
   return (a == Sign::positive && b == Sign::negative) || (a == Sign::negative && b == Sign::positive);
 }
 
-// One Sutherland–Hodgman pass against the half-space { side(p) > 0 } (closed: ≥ 0).
-//   side(p)  -> Sign, the exact-as-the-kernel-allows predicate (positive inside);
-//   value(p) -> FT, a function affine along edges with side's sign in exact arithmetic,
-//               evaluated the same way for equal points (the canonical cut needs it);
-//   snap(v)  -> void, puts a cut vertex exactly on the boundary where the boundary is a
-//               coordinate equation (z = zn, x = w), else does nothing.
-template <Kernel K, class P, class Side, class Value, class Snap>
-ClipPolygon<P, typename K::FT> clip_pass(const K& k, const ClipPolygon<P, typename K::FT>& in, Side&& side, Value&& value, Snap&& snap,
-                                         InsidePolicy policy) {
-  using FT = typename K::FT;
+// One Sutherland–Hodgman pass against the half-space { side(p) > 0 } (closed: ≥ 0), with
+// the cut construction given:
+//   side(p)   -> Sign, the exact-as-the-kernel-allows predicate (positive inside);
+//   cut(a, b) -> V, the vertex where edge (a, b) crosses the boundary (called only when
+//                side(a) and side(b) are strictly opposite);
+//   boundary  the label of an edge the pass adds along the boundary (edge labels are
+//             empty, and every assignment to them a no-op, for coordinate kernels).
+// Each output vertex's edge label names the line its outgoing edge lies on: its input
+// edge's label while the output follows that edge (to the next input vertex or to the
+// cut on it), the boundary's where the output leaves the input along the boundary (after
+// an exiting cut, or after an on-line vertex whose successor is outside).
+template <Kernel K, class V, class Side, class Cut, class L>
+std::vector<V> clip_pass_with(const K& k, const std::vector<V>& in, Side&& side, Cut&& cut, const L& boundary, InsidePolicy policy) {
+  (void)k;
   const std::size_t n = in.size();
   if (n == 0) return {};
   std::vector<Sign> s(n);
@@ -114,20 +140,63 @@ ClipPolygon<P, typename K::FT> clip_pass(const K& k, const ClipPolygon<P, typena
   }
   if (all_inside) return in;
   if (policy == InsidePolicy::open ? !any_inside : !any_kept) return {};
-  ClipPolygon<P, FT> out;
+  std::vector<V> out;
   out.reserve(n + 2);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t prev = (i + n - 1) % n, next = (i + 1) % n;
     bool keep = s[i] == Sign::positive;
     if (s[i] == Sign::zero)
       keep = policy == InsidePolicy::closed || s[prev] != Sign::negative || s[next] != Sign::negative;
-    if (keep) out.push_back(in[i]);
+    if (keep) {
+      out.push_back(in[i]);
+      if (s[i] == Sign::zero && s[next] == Sign::negative) out.back().edge = boundary;
+    }
     if (strictly_opposite(s[i], s[next])) {
-      out.push_back(cut_vertex(k, in[i], in[next], value(in[i].point), value(in[next].point)));
-      snap(out.back());
+      out.push_back(cut(in[i], in[next]));
+      out.back().edge = s[i] == Sign::positive ? boundary : in[i].edge;
     }
   }
   return out;
+}
+
+// One pass with the canonical cut of the coordinate kernels:
+//   value(p) -> FT, a function affine along edges with side's sign in exact arithmetic,
+//               evaluated the same way for equal points (the canonical cut needs it);
+//   snap(v)  -> void, puts a cut vertex exactly on the boundary where the boundary is a
+//               coordinate equation (z = zn, x = w), else does nothing.
+template <Kernel K, class P, class Side, class Value, class Snap>
+ClipPolygon<P, typename K::FT> clip_pass(const K& k, const ClipPolygon<P, typename K::FT>& in, Side&& side, Value&& value, Snap&& snap,
+                                         InsidePolicy policy) {
+  auto cut = [&](const ClipVertex<P, typename K::FT>& a, const ClipVertex<P, typename K::FT>& b) {
+    auto v = cut_vertex(k, a, b, value(a.point), value(b.point));
+    snap(v);
+    return v;
+  };
+  return clip_pass_with(k, in, side, cut, NoEdgeLabel{}, policy);
+}
+
+// clip2d's cut of edge (a, b) by the boundary line through c and d, where f is the line's
+// edge function (affine in p): a customization point with a default, as split_fragment's
+// cut is. Coordinate kernels: the canonical cut from the values f(a), f(b) (cut_vertex),
+// bit for bit as before. A kernel with implicit 2D points builds the cut with k.cut_edge
+// from the edge's label and the boundary's two input points, so every cut is the
+// intersection of two input lines (never a point of a constructed point), and interpolates
+// the attributes exactly at the cut's parameter along the edge.
+template <Kernel K, class V, class P, class Value>
+V cut_at_line(const K& k, const V& a, const V& b, const P& c, const P& d, Value&& value) {
+  if constexpr (!ImplicitPoints2<K>) {
+    (void)c, (void)d;
+    return cut_vertex(k, a, b, value(a.point), value(b.point));
+  } else {
+    (void)value;
+    V v{k.cut_edge(a.edge, c, d), {}, a.edge};
+    if (!a.attributes.empty()) {
+      const auto t = k.cut_parameter(a.point, b.point, c, d);
+      v.attributes.reserve(a.attributes.size());
+      for (std::size_t j = 0; j < a.attributes.size(); ++j) v.attributes.push_back(a.attributes[j] + t * (b.attributes[j] - a.attributes[j]));
+    }
+    return v;
+  }
 }
 
 struct Clip2dOptions {
@@ -144,11 +213,14 @@ struct Clip2dOptions {
 // convex_orientation). The result keeps the subject's orientation; with a non-convex
 // subject it may have zero-width bridges along the boundary (Sutherland–Hodgman's
 // single-polygon output).
+// Under a kernel with implicit 2D points (ImplicitPoints2) the boundary's points and the
+// subject's input vertices are its inputs, every cut is a line-line intersection of input
+// points (cut_at_line) and every decision an exact predicate on such points.
 template <Kernel K>
-ClipPolygon<Point2<typename K::FT>, typename K::FT> clip2d(const K& k, ClipPolygon<Point2<typename K::FT>, typename K::FT> subject,
-                                                          const std::vector<Point2<typename K::FT>>& boundary, Clip2dOptions options = {}) {
+ClipPolygon2Of<K> clip2d(const K& k, ClipPolygon2Of<K> subject, const std::vector<Point2<typename K::FT>>& boundary, Clip2dOptions options = {}) {
   using FT = typename K::FT;
   using P = Point2<FT>;
+  using V = typename ClipPolygon2Of<K>::value_type;
   const Sign orientation = convex_orientation(k, boundary);
   const std::size_t m = boundary.size();
   std::size_t work = 0;
@@ -161,13 +233,16 @@ ClipPolygon<Point2<typename K::FT>, typename K::FT> clip2d(const K& k, ClipPolyg
     const P& d = boundary[(e + 1) % m];
     const FT dx = FT(d.x - c.x), dy = FT(d.y - c.y);
     // Inside is the side the boundary turns to: left of each edge when counter-clockwise.
-    auto side = [&](const P& p) {
+    auto side = [&](const PointOf2<K>& p) {
       const Sign s = k.orient2d(c, d, p);
       return orientation == Sign::positive ? s : Sign(-static_cast<int>(s));
     };
     // f(p) = (d − c) × (p − c), the edge function of the line, affine in p.
     auto value = [&](const P& p) { return FT(dx * FT(p.y - c.y) - dy * FT(p.x - c.x)); };
-    subject = clip_pass(k, subject, side, value, [](auto&) {}, options.inside);
+    auto cut = [&](const V& a, const V& b) { return cut_at_line(k, a, b, c, d, value); };
+    LineLabelOf<K> on_boundary{};
+    if constexpr (ImplicitPoints2<K>) on_boundary = k.input_edge(c, d);
+    subject = clip_pass_with(k, subject, side, cut, on_boundary, options.inside);
   }
   if (options.cleanup) subject = remove_degenerate_vertices(k, std::move(subject));
   return subject;

@@ -88,7 +88,7 @@ concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<type
 //   using EdgeLabel = ...;    // what a fragment edge lies on (an input edge, a cut plane)
 // and provides the constructions and predicates on them (see that header). The algorithms
 // that support such kernels build their vertices through split_fragment (today BspTree's
-// build and orders). The others still compile with such a kernel, since it is a Kernel with
+// build and orders) or, in 2D, through clip2d's cut_at_line (geom/clip/sutherland_hodgman.hpp). The others still compile with such a kernel, since it is a Kernel with
 // FT = double, but they would construct rounded coordinates: the ops refuse it for them
 // (fuzz/engine/with_kernel.hpp), and docs/kernels.md says which bodies support it.
 
@@ -120,6 +120,38 @@ struct KernelPoints<K> {
   using Labels = std::vector<typename K::EdgeLabel>;
 };
 }  // namespace detail
+
+// Whether kernel K represents 2D constructed points implicitly (clip2d's cuts: the
+// intersection of two lines through input points). Such a kernel declares
+//   using Point2Type = ...;   // its 2D vertex: an input point or a line-line intersection
+//   using LineLabel = ...;    // the line a clipped polygon's edge lies on
+//   using Attribute = ...;    // the number type of interpolated vertex attributes
+template <class K>
+concept ImplicitPoints2 = Kernel<K> && requires { typename K::Point2Type; typename K::LineLabel; typename K::Attribute; };
+
+namespace detail {
+template <class K>
+struct KernelPoints2 {
+  using P2 = Point2<typename K::FT>;
+  using Label = NoEdgeLabel;
+  using Attribute = typename K::FT;
+};
+template <ImplicitPoints2 K>
+struct KernelPoints2<K> {
+  using P2 = typename K::Point2Type;
+  using Label = typename K::LineLabel;
+  using Attribute = typename K::Attribute;
+};
+}  // namespace detail
+
+// The kernel's 2D vertex type, the label of a clipped polygon's edge and the attribute
+// number type (Point2<FT>, no label and FT for every coordinate kernel).
+template <class K>
+using PointOf2 = typename detail::KernelPoints2<K>::P2;
+template <class K>
+using LineLabelOf = typename detail::KernelPoints2<K>::Label;
+template <class K>
+using AttributeOf = typename detail::KernelPoints2<K>::Attribute;
 
 // The kernel's 3D vertex type (Point3<FT> for every coordinate kernel).
 template <class K>

@@ -19,9 +19,18 @@
 // so the addresses stay valid while any copy of the tree lives); a line by its two input
 // points' doubles. A vertex takes 64 bytes (Point3<double>: 24), an edge label 56.
 //
+// In 2D (clip2d): a vertex is an input point or an ssi, the intersection of two lines each
+// through two input points (the subject edge's line, itself an input edge or a boundary
+// edge from an earlier pass, and the boundary edge's line). Each clipped polygon's edge
+// carries the line it lies on (ImplicitLine2), so a cut of a cut is again an ssi of two
+// input lines. Attributes interpolated along cut edges are exact rationals (Attribute =
+// mpq_class): their values nest (a cut of a cut interpolates interpolated values), which
+// no fixed-degree polynomial of the inputs represents; they cost GMP only when present.
+//
 // Supported algorithm bodies: those that build their constructed points through
 // split_fragment (geom/split.hpp): the BSP tree's build and its back-to-front and
-// front-to-back orders (geom/bsp/bsp_tree.hpp). The others compute coordinates from FT
+// front-to-back orders (geom/bsp/bsp_tree.hpp); and clip2d (geom/clip/sutherland_hodgman.hpp,
+// through cut_at_line). The others compute coordinates from FT
 // arithmetic; FT here is double (the inputs), so their results would be rounded: the ops
 // refuse this kernel for them (fuzz/engine/with_kernel.hpp), see docs/kernels.md.
 #pragma once
@@ -60,6 +69,22 @@ struct ImplicitPoint3 {
   Kind kind;
 };
 
+// A 2D vertex of the implicit kernel: an input point, or the intersection of two lines
+// through input points (implicit::Ssi2: lines (a, b) and (c, d), 64 bytes by value).
+struct ImplicitPoint2 {
+  enum class Kind : std::uint8_t { input, ssi };
+  union {
+    Point2<double> input;
+    implicit::Ssi2 ssi;
+  };
+  Kind kind;
+};
+
+// The line a clipped polygon's edge lies on: through input points a and b.
+struct ImplicitLine2 {
+  Point2<double> a, b;
+};
+
 // What a fragment edge lies on besides its fragment's plane: the line through two input
 // points (plane == nullptr), or a splitting plane.
 struct ImplicitEdgeLabel {
@@ -70,6 +95,9 @@ struct ImplicitEdgeLabel {
 struct ImplicitKernel : FilteredKernel {
   using Point3Type = ImplicitPoint3;
   using EdgeLabel = ImplicitEdgeLabel;
+  using Point2Type = ImplicitPoint2;
+  using LineLabel = ImplicitLine2;
+  using Attribute = mpq_class;
   static constexpr PrecisionTag predicate_tag = PrecisionTag::filtered;
   static constexpr bool exact_constructions = true;  // of its points (FT arithmetic is not used)
   std::string name() const { return "implicit"; }
@@ -101,6 +129,80 @@ struct ImplicitKernel : FilteredKernel {
     }
     return v;
   }
+
+  // --- 2D constructions (clip2d) --------------------------------------------------------
+  ImplicitPoint2 input_point(const Point2<double>& p) const {
+    ImplicitPoint2 v;
+    v.kind = ImplicitPoint2::Kind::input;
+    v.input = p;
+    return v;
+  }
+  ImplicitLine2 input_edge(const Point2<double>& a, const Point2<double>& b) const { return {a, b}; }
+
+  // cut_edge(edge, c, d) — the point where an edge lying on line `edge` crosses the line
+  //   through c and d (the caller has decided, exactly, that the edge's endpoints lie
+  //   strictly on opposite sides of it, so the lines are not parallel and the point is
+  //   unique). Exact: no rounding; the ssi of the two input lines.
+  ImplicitPoint2 cut_edge(const ImplicitLine2& edge, const Point2<double>& c, const Point2<double>& d) const {
+    ImplicitPoint2 v;
+    v.kind = ImplicitPoint2::Kind::ssi;
+    v.ssi = {arr(edge.a), arr(edge.b), arr(c), arr(d)};
+    return v;
+  }
+
+  // cut_parameter(a, b, c, d) — Exact: t with cut = a + t (b − a), the crossing of segment
+  //   (a, b) with the line through c and d, as a rational: f(a) / (f(a) − f(b)) for the
+  //   line's edge function f(p) = (d − c) × (p − c), on the exact points. What attribute
+  //   interpolation needs (only then is it called). Precondition: f(a) ≠ f(b) (the caller's
+  //   exact decision that a and b are on strictly opposite sides).
+  mpq_class cut_parameter(const ImplicitPoint2& a, const ImplicitPoint2& b, const Point2<double>& c, const Point2<double>& d) const {
+    const Point2<mpq_class> ra = to_rational(a), rb = to_rational(b);
+    const mpq_class cx(c.x), cy(c.y), dx = mpq_class(d.x) - cx, dy = mpq_class(d.y) - cy;
+    const mpq_class fa = dx * (ra.y - cy) - dy * (ra.x - cx), fb = dx * (rb.y - cy) - dy * (rb.x - cx);
+    return mpq_class(fa / (fa - fb));
+  }
+
+  // --- 2D predicates on vertices -----------------------------------------------------------
+  using FilteredKernel::orient2d;
+  // orient2d(c, d, p) — Exact: the sign of orient2d of input points c, d and vertex p (the
+  //   side of line (c, d) p lies on): filtered::orient2d for an input vertex,
+  //   indirect::orient2d(Ssi2, P2, P2) for an ssi (semi-static filter, expansions, GMP;
+  //   precision block there). Range: every finite double.
+  Sign orient2d(const Point2<double>& c, const Point2<double>& d, const ImplicitPoint2& p) const {
+    if (p.kind == ImplicitPoint2::Kind::input) [[likely]]
+      return orient2d(c, d, p.input);
+    return orient2d_constructed(c, d, p);
+  }
+  // orient2d(p, q, r) — Exact, on three vertices (clip2d's cleanup): dispatches to the
+  //   filtered or indirect orient2d for the number of ssi among them, using that orient2d
+  //   is invariant under cyclic rotation. Range: every finite double.
+  Sign orient2d(const ImplicitPoint2& p, const ImplicitPoint2& q, const ImplicitPoint2& r) const {
+    using K = ImplicitPoint2::Kind;
+    const int mask = (p.kind == K::ssi ? 1 : 0) | (q.kind == K::ssi ? 2 : 0) | (r.kind == K::ssi ? 4 : 0);
+    switch (mask) {
+      case 0: return orient2d(p.input, q.input, r.input);
+      case 1: return indirect::orient2d(p.ssi, arr(q.input), arr(r.input));
+      case 2: return indirect::orient2d(arr(p.input), q.ssi, arr(r.input));
+      case 4: return indirect::orient2d(arr(p.input), arr(q.input), r.ssi);
+      case 3: return indirect::orient2d(p.ssi, q.ssi, arr(r.input));
+      case 5: return indirect::orient2d(p.ssi, arr(q.input), r.ssi);
+      case 6: return indirect::orient2d(arr(p.input), q.ssi, r.ssi);
+      default: return indirect::orient2d(p.ssi, q.ssi, r.ssi);
+    }
+  }
+  // compare_xy(p, q) — Exact: the lexicographic order of the exact points (x, then y);
+  //   indirect::compare_coordinate where an ssi is involved. Range: every finite double.
+  Sign compare_xy(const ImplicitPoint2& p, const ImplicitPoint2& q) const {
+    for (int axis = 0; axis < 2; ++axis)
+      if (const Sign s = compare_axis(p, q, axis); s != Sign::zero) return s;
+    return Sign::zero;
+  }
+  // same_point(p, q) — Exact: whether the exact points are equal (remove_degenerate_vertices).
+  bool same_point(const ImplicitPoint2& p, const ImplicitPoint2& q) const { return compare_xy(p, q) == Sign::zero; }
+
+  // Attributes are exact rationals: their sign is exact.
+  using FilteredKernel::sign;
+  Sign sign(const mpq_class& a) const { return sgn(a) > 0 ? Sign::positive : (sgn(a) < 0 ? Sign::negative : Sign::zero); }
 
   // --- predicates on vertices ------------------------------------------------------------
   using FilteredKernel::side_of_plane;
@@ -138,6 +240,19 @@ struct ImplicitKernel : FilteredKernel {
   // --- output -------------------------------------------------------------------------------
   using FilteredKernel::to_double;
   using FilteredKernel::to_rational;
+  // The exact 2D point as rationals, and attributes (already exact).
+  Point2<mpq_class> to_rational(const ImplicitPoint2& v) const {
+    if (v.kind == ImplicitPoint2::Kind::input) return {mpq_class(v.input.x), mpq_class(v.input.y)};
+    const auto q = implicit::to_rational(v.ssi);
+    return {q[0], q[1]};
+  }
+  mpq_class to_rational(const mpq_class& a) const { return a; }
+  // Each coordinate of the exact 2D point rounded once to the nearest double.
+  Point2<double> to_double(const ImplicitPoint2& v) const {
+    if (v.kind == ImplicitPoint2::Kind::input) return v.input;
+    const Point2<mpq_class> q = to_rational(v);
+    return {round_to_double(q.x), round_to_double(q.y)};
+  }
   // The exact point as rationals.
   Point3<mpq_class> to_rational(const ImplicitPoint3& v) const {
     switch (v.kind) {
@@ -161,6 +276,20 @@ struct ImplicitKernel : FilteredKernel {
     return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), tpi_of(v));
   }
   static implicit::P3 arr(const Point3<double>& p) { return {p.x, p.y, p.z}; }
+  static implicit::P2 arr(const Point2<double>& p) { return {p.x, p.y}; }
+  [[gnu::noinline]] static Sign orient2d_constructed(const Point2<double>& c, const Point2<double>& d, const ImplicitPoint2& p) {
+    return indirect::orient2d(arr(c), arr(d), p.ssi);
+  }
+  static Sign compare_axis(const ImplicitPoint2& p, const ImplicitPoint2& q, int axis) {
+    using K = ImplicitPoint2::Kind;
+    if (p.kind == K::input && q.kind == K::input) {
+      const double a = axis == 0 ? p.input.x : p.input.y, b = axis == 0 ? q.input.x : q.input.y;
+      return a < b ? Sign::negative : (a > b ? Sign::positive : Sign::zero);
+    }
+    if (p.kind == K::ssi && q.kind == K::ssi) return indirect::compare_coordinate(p.ssi, q.ssi, axis);
+    if (p.kind == K::ssi) return indirect::compare_coordinate(p.ssi, arr(q.input), axis);
+    return indirect::compare_coordinate(arr(p.input), q.ssi, axis);
+  }
   static implicit::Plane3Points plane_of(const PlaneThroughPoints<double>* h) { return {arr(h->p), arr(h->q), arr(h->r)}; }
   static implicit::Lpi3 lpi_of(const ImplicitPoint3& v) {
     const auto* h = v.lpi.cut;
@@ -171,5 +300,9 @@ struct ImplicitKernel : FilteredKernel {
   }
   static Point3<mpq_class> point(const std::array<mpq_class, 3>& q) { return {q[0], q[1], q[2]}; }
 };
+
+// The lexicographic order of two implicit 2D points (geom/cut.hpp's compare_lexicographic
+// for the coordinate kernels' points), exact.
+inline Sign compare_lexicographic(const ImplicitKernel& k, const ImplicitPoint2& a, const ImplicitPoint2& b) { return k.compare_xy(a, b); }
 
 }  // namespace sightline

@@ -206,3 +206,56 @@ TEST(ClipOps, Clip2dAcceptsARefusalExactlyWhenTheSubjectIsNotSimple) {
 }
 
 }  // namespace
+
+// The implicit kernel gives the exact kernel's answer on every family of clip2d and
+// clip_crack: no tag in the differential (judged against the exact kernel's answer by
+// exact tests), eval-shaped outcomes equal to exact's (vertices and attributes as equal
+// rationals, the same shared cuts), and the libFuzzer invariant (implicit == exact) holds.
+TEST(ClipOps, ImplicitEqualsExactOnEveryFamily) {
+  const KernelSpec implicit{KernelFamily::implicit, 0}, exact{KernelFamily::exact, 0};
+  for (const char* name : {"clip2d", "clip_crack"}) {
+    const Op& op = find_op(name);
+    ASSERT_TRUE(op.supports_kernel(implicit));
+    std::size_t compared = 0, nonempty = 0;
+    for (std::size_t family = 0; family < op.families().size(); ++family)
+      for (std::size_t i = 0; i < 300; ++i) {
+        Rng rng = Rng::for_case(31, family, i);
+        std::vector<double> c(op.case_size());
+        op.generate(family, rng, c.data());
+        std::uint32_t mask = ~0u;
+        op.differential(implicit, c.data(), 1, &mask);
+        EXPECT_EQ(mask, 0u) << op.case_request(c.data()).dump();
+        const json a = op.outcome(implicit, c.data()), b = op.outcome(exact, c.data());
+        EXPECT_EQ(a, b) << op.case_request(c.data()).dump();
+        compared += !b.contains("error");
+        nonempty += b.dump().find("[[") != std::string::npos;  // a polygon with vertices
+        if (i < 20) op.check_invariants(c.data());  // aborts on implicit != exact
+      }
+    EXPECT_GT(compared, 800u) << name;
+    EXPECT_GT(nonempty, 400u) << name;
+  }
+}
+
+// eval under implicit prints exact rationals, the exact kernel's answer, including for
+// rational attributes (exact under implicit) and for cuts of cuts.
+TEST(ClipOps, ImplicitEvalPrintsTheExactAnswer) {
+  const std::vector<std::string> requests = {
+      R"({"op":"clip2d","subject":[[-1,-1],[2,-1],[2,2],[-1,2]],"boundary":[[0,0],[4,0],[0,4]],"cleanup":true,"attributes":[[0],[3],[6],[3]]})",
+      R"({"op":"clip2d","subject":[[-3,-1],[3,-1.5],[2.5,2],[-2,2.5]],"boundary":[[0,-1.75],[1.75,0],[0,1.75],[-1.75,0]],"attributes":[["1/3"],[0.1],[2],[-5]]})",
+      R"({"op":"clip2d","subject":[[0.1,0.2],[0.7,0.1],[0.3,0.9]],"boundary":[[0,0],[0.3,0.05],[0.6,0.4],[0.2,0.7]],"inside":"open","cleanup":true})",
+      R"({"op":"clip_crack","a":[-2,0.25],"b":[3,0.5],"c":[0,3],"d":[0.5,-3],"boundary":[[-1,-1],[1,-1],[1,1],[-1,1]]})",
+  };
+  for (const auto& r : requests) {
+    json ie = json::parse(r), ee = json::parse(r);
+    ie["kernel"] = "implicit", ee["kernel"] = "exact";
+    const json a = eval_line(ie.dump()), b = eval_line(ee.dump());
+    ASSERT_TRUE(a.value("ok", false)) << a.dump();
+    json a2 = a, b2 = b;
+    a2.erase("kernel"), b2.erase("kernel");
+    EXPECT_EQ(a2, b2) << r;
+    EXPECT_FALSE(a.contains("inexact_input")) << a.dump();
+  }
+  // 0.1 is not a double: the subject is rounded, as in filtered, and says so.
+  const json a = eval_line(R"({"op":"clip2d","kernel":"implicit","subject":[["0.1",0],[1,0],[0,1]],"boundary":[[0,0],[4,0],[0,4]]})");
+  EXPECT_EQ(a.value("inexact_input", false), true) << a.dump();
+}
