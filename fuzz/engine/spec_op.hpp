@@ -141,29 +141,26 @@ auto attempt(F&& f) -> std::optional<decltype(f())> {
   }
 }
 
-// Eval under the kernel a KernelSpec names: f(k, conv) builds the answer from the
-// arguments converted by `conv`; an inexact conversion is recorded as "inexact_input".
+// Eval under kernel k: f(k, conv) builds the answer from the arguments converted by
+// `conv`; an inexact conversion is recorded as "inexact_input".
+template <class K, class F>
+nlohmann::json evaluate_in(const K& k, F& f) {
+  io::Converter<K> conv{k};
+  nlohmann::json answer = f(k, conv);
+  if (conv.inexact) answer["inexact_input"] = true;
+  return answer;
+}
+
+// Eval under the kernel a KernelSpec names (evaluate_in).
 template <class F>
 nlohmann::json evaluate(const KernelSpec& kernel, F&& f) {
-  return with_kernel(kernel, [&](const auto& k) {
-    using K = std::decay_t<decltype(k)>;
-    io::Converter<K> conv{k};
-    nlohmann::json answer = f(k, conv);
-    if (conv.inexact) answer["inexact_input"] = true;
-    return answer;
-  });
+  return with_kernel(kernel, [&](const auto& k) { return evaluate_in(k, f); });
 }
 
 // evaluate, and the implicit kernel too (for ops whose bodies support implicit points).
 template <class F>
 nlohmann::json evaluate_or_implicit(const KernelSpec& kernel, F&& f) {
-  return with_kernel_or_implicit(kernel, [&](const auto& k) {
-    using K = std::decay_t<decltype(k)>;
-    io::Converter<K> conv{k};
-    nlohmann::json answer = f(k, conv);
-    if (conv.inexact) answer["inexact_input"] = true;
-    return answer;
-  });
+  return with_kernel_or_implicit(kernel, [&](const auto& k) { return evaluate_in(k, f); });
 }
 
 // The error code an answer names ({"error": "non_finite_result"}); internal when unknown.

@@ -18,6 +18,8 @@
 #include <sightline/fuzz/ops/bsp_ops.hpp>
 #include <sightline/fuzz/tags.hpp>
 
+#include "implicit_equals_exact.hpp"
+
 namespace {
 
 using namespace sightline;
@@ -78,25 +80,9 @@ TEST(BspOps, FuzzerReproducersPassUnderExact) {
 // outcome and the exact oracle), and eval answers equal to exact's (fragments as exact
 // rationals, in the same order).
 TEST(BspOps, ImplicitEqualsExactOnEveryFamily) {
-  const KernelSpec implicit{KernelFamily::implicit, 0}, exact{KernelFamily::exact, 0};
   for (const char* name : {"bsp_build", "bsp_order"}) {
-    const Op& op = find_op(name);
-    ASSERT_TRUE(op.supports_kernel(implicit));
     Rng rng(2026);
-    std::size_t compared = 0;
-    for (std::size_t family = 0; family < op.families().size(); ++family)
-      for (int i = 0; i < 40; ++i) {
-        std::vector<double> c(op.case_size());
-        op.generate(family, rng, c.data());
-        std::uint32_t mask = ~0u;
-        op.differential(implicit, c.data(), 1, &mask);
-        EXPECT_EQ(mask, 0u) << op.case_request(c.data()).dump();
-        const json a = op.outcome(implicit, c.data()), b = op.outcome(exact, c.data());
-        EXPECT_EQ(a, b) << op.case_request(c.data()).dump();
-        compared += !b.contains("error");
-        if (i < 3) op.check_invariants(c.data());  // the libFuzzer targets' assertion (aborts on implicit != exact)
-      }
-    EXPECT_GT(compared, 60u) << name;
+    EXPECT_GT(test::expect_implicit_equals_exact(find_op(name), rng, 40, 3).compared, 60u) << name;
   }
 }
 

@@ -13,6 +13,8 @@
 #include <sightline/fuzz/ops/clip_ops.hpp>
 #include <sightline/fuzz/rng.hpp>
 
+#include "implicit_equals_exact.hpp"
+
 namespace {
 
 using namespace sightline;
@@ -212,27 +214,11 @@ TEST(ClipOps, Clip2dAcceptsARefusalExactlyWhenTheSubjectIsNotSimple) {
 // exact tests), eval-shaped outcomes equal to exact's (vertices and attributes as equal
 // rationals, the same shared cuts), and the libFuzzer invariant (implicit == exact) holds.
 TEST(ClipOps, ImplicitEqualsExactOnEveryFamily) {
-  const KernelSpec implicit{KernelFamily::implicit, 0}, exact{KernelFamily::exact, 0};
   for (const char* name : {"clip2d", "clip_crack"}) {
-    const Op& op = find_op(name);
-    ASSERT_TRUE(op.supports_kernel(implicit));
-    std::size_t compared = 0, nonempty = 0;
-    for (std::size_t family = 0; family < op.families().size(); ++family)
-      for (std::size_t i = 0; i < 300; ++i) {
-        Rng rng = Rng::for_case(31, family, i);
-        std::vector<double> c(op.case_size());
-        op.generate(family, rng, c.data());
-        std::uint32_t mask = ~0u;
-        op.differential(implicit, c.data(), 1, &mask);
-        EXPECT_EQ(mask, 0u) << op.case_request(c.data()).dump();
-        const json a = op.outcome(implicit, c.data()), b = op.outcome(exact, c.data());
-        EXPECT_EQ(a, b) << op.case_request(c.data()).dump();
-        compared += !b.contains("error");
-        nonempty += b.dump().find("[[") != std::string::npos;  // a polygon with vertices
-        if (i < 20) op.check_invariants(c.data());  // aborts on implicit != exact
-      }
-    EXPECT_GT(compared, 800u) << name;
-    EXPECT_GT(nonempty, 400u) << name;
+    Rng rng(31);
+    const auto r = test::expect_implicit_equals_exact(find_op(name), rng, 300, 20);
+    EXPECT_GT(r.compared, 800u) << name;
+    EXPECT_GT(r.nonempty, 400u) << name;
   }
 }
 
