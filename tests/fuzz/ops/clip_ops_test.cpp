@@ -13,6 +13,8 @@
 #include <sightline/fuzz/ops/clip_ops.hpp>
 #include <sightline/fuzz/rng.hpp>
 
+#include "implicit_equals_exact.hpp"
+
 namespace {
 
 using namespace sightline;
@@ -206,3 +208,40 @@ TEST(ClipOps, Clip2dAcceptsARefusalExactlyWhenTheSubjectIsNotSimple) {
 }
 
 }  // namespace
+
+// The implicit kernel gives the exact kernel's answer on every family of clip2d and
+// clip_crack: no tag in the differential (judged against the exact kernel's answer by
+// exact tests), eval-shaped outcomes equal to exact's (vertices and attributes as equal
+// rationals, the same shared cuts), and the libFuzzer invariant (implicit == exact) holds.
+TEST(ClipOps, ImplicitEqualsExactOnEveryFamily) {
+  for (const char* name : {"clip2d", "clip_crack"}) {
+    Rng rng(31);
+    const auto r = test::expect_implicit_equals_exact(find_op(name), rng, 300, 20);
+    EXPECT_GT(r.compared, 800u) << name;
+    EXPECT_GT(r.nonempty, 400u) << name;
+  }
+}
+
+// eval under implicit prints exact rationals, the exact kernel's answer, including for
+// rational attributes (exact under implicit) and for cuts of cuts.
+TEST(ClipOps, ImplicitEvalPrintsTheExactAnswer) {
+  const std::vector<std::string> requests = {
+      R"({"op":"clip2d","subject":[[-1,-1],[2,-1],[2,2],[-1,2]],"boundary":[[0,0],[4,0],[0,4]],"cleanup":true,"attributes":[[0],[3],[6],[3]]})",
+      R"({"op":"clip2d","subject":[[-3,-1],[3,-1.5],[2.5,2],[-2,2.5]],"boundary":[[0,-1.75],[1.75,0],[0,1.75],[-1.75,0]],"attributes":[["1/3"],[0.1],[2],[-5]]})",
+      R"({"op":"clip2d","subject":[[0.1,0.2],[0.7,0.1],[0.3,0.9]],"boundary":[[0,0],[0.3,0.05],[0.6,0.4],[0.2,0.7]],"inside":"open","cleanup":true})",
+      R"({"op":"clip_crack","a":[-2,0.25],"b":[3,0.5],"c":[0,3],"d":[0.5,-3],"boundary":[[-1,-1],[1,-1],[1,1],[-1,1]]})",
+  };
+  for (const auto& r : requests) {
+    json ie = json::parse(r), ee = json::parse(r);
+    ie["kernel"] = "implicit", ee["kernel"] = "exact";
+    const json a = eval_line(ie.dump()), b = eval_line(ee.dump());
+    ASSERT_TRUE(a.value("ok", false)) << a.dump();
+    json a2 = a, b2 = b;
+    a2.erase("kernel"), b2.erase("kernel");
+    EXPECT_EQ(a2, b2) << r;
+    EXPECT_FALSE(a.contains("inexact_input")) << a.dump();
+  }
+  // 0.1 is not a double: the subject is rounded, as in filtered, and says so.
+  const json a = eval_line(R"({"op":"clip2d","kernel":"implicit","subject":[["0.1",0],[1,0],[0,1]],"boundary":[[0,0],[4,0],[0,4]]})");
+  EXPECT_EQ(a.value("inexact_input", false), true) << a.dump();
+}
