@@ -58,6 +58,11 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// AVX2 is compiled in per function (target attribute) and chosen at run time.
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__))
+#define SIGHTLINE_BOXFILTER_AVX2 1
+#include <immintrin.h>
+#endif
 
 #include <sightline/predicates/sign.hpp>
 
@@ -173,53 +178,161 @@ struct alignas(32) Node4 {
 };
 inline constexpr std::uint32_t none = 0xffffffffu;
 
-// The slab test on the four boxes of a node: bit i of the result when child i may be
-// crossed (tn[i] is then its entry bound N).
-[[gnu::always_inline]] inline unsigned test4(const Node4& n, const Ray& r, double* tn) noexcept {
+// Which instructions the slab test runs on: a scalar loop (always available, and the
+// reference of the others), SSE2 (two doubles per register, every x86-64) or AVX2 (four,
+// chosen at run time when the processor has it). All three compute the same roundings in
+// the same order (no fused multiply-add: the build has -ffp-contract=off and no FMA
+// target), so they give bit-identical entries and masks, and the bound above holds for each.
+enum class SimdPath { scalar, sse2, avx2 };
+
+// Whether this build and this processor can run the path.
+inline bool simd_path_available(SimdPath p) noexcept {
+  switch (p) {
+    case SimdPath::scalar: return true;
+    case SimdPath::sse2:
 #if defined(__SSE2__)
-  __m128d n0 = _mm_setzero_pd(), n1 = _mm_setzero_pd();
-  __m128d f0 = _mm_set1_pd(inf), f1 = f0;
-  for (int a = 0; a < 3; ++a) {
-    const double* bn = n.b[2 * a + r.near_hi[a]];
-    const double* bf = n.b[2 * a + 1 - r.near_hi[a]];
-    const __m128d on = _mm_set1_pd(r.o_near[a]), of = _mm_set1_pd(r.o_far[a]), iv = _mm_set1_pd(r.inv[a]);
-    // max/min return their second operand when either is NaN: a NaN term is skipped.
-    n0 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(_mm_load_pd(bn), on), iv), n0);
-    n1 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(_mm_load_pd(bn + 2), on), iv), n1);
-    f0 = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(_mm_load_pd(bf), of), iv), f0);
-    f1 = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(_mm_load_pd(bf + 2), of), iv), f1);
-  }
-  const __m128d k = _mm_set1_pd(r.widen), l = _mm_set1_pd(r.limit);
-  f0 = _mm_min_pd(_mm_mul_pd(f0, k), l);
-  f1 = _mm_min_pd(_mm_mul_pd(f1, k), l);
-  _mm_storeu_pd(tn, n0);
-  _mm_storeu_pd(tn + 2, n1);
-  return static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(n0, f0)) | (_mm_movemask_pd(_mm_cmple_pd(n1, f1)) << 2));
+      return true;
 #else
-  unsigned mask = 0;
-  for (int i = 0; i < 4; ++i) {
-    double near = 0.0, far = inf;
-    for (int a = 0; a < 3; ++a) {
-      const double t0 = (n.b[2 * a + r.near_hi[a]][i] - r.o_near[a]) * r.inv[a];
-      const double t1 = (n.b[2 * a + 1 - r.near_hi[a]][i] - r.o_far[a]) * r.inv[a];
-      near = t0 > near ? t0 : near;  // a NaN term is skipped
-      far = t1 < far ? t1 : far;
-    }
-    far = std::min(far * r.widen, r.limit);
-    tn[i] = near;
-    mask |= static_cast<unsigned>(near <= far) << i;
-  }
-  return mask;
+      return false;
 #endif
+    case SimdPath::avx2:
+#if defined(SIGHTLINE_BOXFILTER_AVX2)
+      // libgcc's and compiler-rt's check include the OS's saving of the ymm registers (XCR0).
+      return __builtin_cpu_supports("avx2");
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+// The fastest available path, decided once.
+inline SimdPath best_simd_path() noexcept {
+  static const SimdPath best = simd_path_available(SimdPath::avx2)   ? SimdPath::avx2
+                               : simd_path_available(SimdPath::sse2) ? SimdPath::sse2
+                                                                     : SimdPath::scalar;
+  return best;
+}
+
+// The slab test on the four boxes of a node, one class per path: made once per ray (the
+// ray's numbers broadcast into registers for the whole traversal), then called on each node
+// with the current limit. Bit i of the result is set when child i may be crossed (tn[i] is
+// then its entry bound N). Each keeps a NaN term out of the maximum and the minimum (the
+// header comment) in its own way.
+class ScalarTest4 {
+ public:
+  explicit ScalarTest4(const Ray& r) noexcept : r_(r) {}
+  unsigned operator()(const Node4& n, double limit, double* tn) const noexcept {
+    unsigned mask = 0;
+    for (int i = 0; i < 4; ++i) {
+      double near = 0.0, far = inf;
+      for (int a = 0; a < 3; ++a) {
+        const double t0 = (n.b[2 * a + r_.near_hi[a]][i] - r_.o_near[a]) * r_.inv[a];
+        const double t1 = (n.b[2 * a + 1 - r_.near_hi[a]][i] - r_.o_far[a]) * r_.inv[a];
+        near = t0 > near ? t0 : near;  // a NaN term is skipped
+        far = t1 < far ? t1 : far;
+      }
+      far = far * r_.widen;
+      far = far < limit ? far : limit;  // as _mm_min_pd(far, limit)
+      tn[i] = near;
+      mask |= static_cast<unsigned>(near <= far) << i;
+    }
+    return mask;
+  }
+
+ private:
+  const Ray& r_;
+};
+
+#if defined(__SSE2__)
+class Sse2Test4 {
+ public:
+  explicit Sse2Test4(const Ray& r) noexcept : k_(_mm_set1_pd(r.widen)) {
+    for (int a = 0; a < 3; ++a) {
+      near_[a] = 2 * a + r.near_hi[a], far_[a] = 2 * a + 1 - r.near_hi[a];
+      on_[a] = _mm_set1_pd(r.o_near[a]), of_[a] = _mm_set1_pd(r.o_far[a]), iv_[a] = _mm_set1_pd(r.inv[a]);
+    }
+  }
+  [[gnu::always_inline]] unsigned operator()(const Node4& n, double limit, double* tn) const noexcept {
+    __m128d n0 = _mm_setzero_pd(), n1 = _mm_setzero_pd();
+    __m128d f0 = _mm_set1_pd(inf), f1 = f0;
+    for (int a = 0; a < 3; ++a) {
+      const double* bn = n.b[near_[a]];
+      const double* bf = n.b[far_[a]];
+      // max/min return their second operand when either is NaN: a NaN term is skipped.
+      n0 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(_mm_load_pd(bn), on_[a]), iv_[a]), n0);
+      n1 = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(_mm_load_pd(bn + 2), on_[a]), iv_[a]), n1);
+      f0 = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(_mm_load_pd(bf), of_[a]), iv_[a]), f0);
+      f1 = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(_mm_load_pd(bf + 2), of_[a]), iv_[a]), f1);
+    }
+    const __m128d l = _mm_set1_pd(limit);
+    f0 = _mm_min_pd(_mm_mul_pd(f0, k_), l);
+    f1 = _mm_min_pd(_mm_mul_pd(f1, k_), l);
+    _mm_storeu_pd(tn, n0);
+    _mm_storeu_pd(tn + 2, n1);
+    return static_cast<unsigned>(_mm_movemask_pd(_mm_cmple_pd(n0, f0)) | (_mm_movemask_pd(_mm_cmple_pd(n1, f1)) << 2));
+  }
+
+ private:
+  int near_[3], far_[3];
+  __m128d on_[3], of_[3], iv_[3], k_;
+};
+#endif
+
+#if defined(SIGHTLINE_BOXFILTER_AVX2)
+// The SSE2 test with the four boxes in one register. Not always_inline: GCC and clang refuse
+// to force an AVX2 function into one compiled without it, and inline these anyway once the
+// traversal that calls them has been inlined into its AVX2 entry (Hierarchy::traverse_avx2).
+class Avx2Test4 {
+ public:
+  [[gnu::target("avx2")]] explicit Avx2Test4(const Ray& r) noexcept : k_(_mm256_set1_pd(r.widen)) {
+    for (int a = 0; a < 3; ++a) {
+      near_[a] = 2 * a + r.near_hi[a], far_[a] = 2 * a + 1 - r.near_hi[a];
+      on_[a] = _mm256_set1_pd(r.o_near[a]), of_[a] = _mm256_set1_pd(r.o_far[a]), iv_[a] = _mm256_set1_pd(r.inv[a]);
+    }
+  }
+  [[gnu::target("avx2")]] unsigned operator()(const Node4& n, double limit, double* tn) const noexcept {
+    __m256d nr = _mm256_setzero_pd(), fr = _mm256_set1_pd(inf);
+    for (int a = 0; a < 3; ++a) {
+      // As in SSE2: max/min return their second operand when either is NaN.
+      nr = _mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(_mm256_load_pd(n.b[near_[a]]), on_[a]), iv_[a]), nr);
+      fr = _mm256_min_pd(_mm256_mul_pd(_mm256_sub_pd(_mm256_load_pd(n.b[far_[a]]), of_[a]), iv_[a]), fr);
+    }
+    fr = _mm256_min_pd(_mm256_mul_pd(fr, k_), _mm256_set1_pd(limit));
+    _mm256_storeu_pd(tn, nr);
+    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(nr, fr, _CMP_LE_OS)));  // _mm_cmple_pd's predicate
+  }
+
+ private:
+  int near_[3], far_[3];
+  __m256d on_[3], of_[3], iv_[3], k_;
+};
+
+[[gnu::target("avx2")]] inline unsigned test4_avx2(const Node4& n, const Ray& r, double* tn) noexcept {
+  return Avx2Test4(r)(n, r.limit, tn);
+}
+#endif
+
+// The slab test on one node by the given path (which must be available).
+inline unsigned test4(const Node4& n, const Ray& r, double* tn, SimdPath path = best_simd_path()) noexcept {
+  switch (path) {
+#if defined(SIGHTLINE_BOXFILTER_AVX2)
+    case SimdPath::avx2: return test4_avx2(n, r, tn);
+#endif
+#if defined(__SSE2__)
+    case SimdPath::sse2: return Sse2Test4(r)(n, r.limit, tn);
+#endif
+    default: return ScalarTest4(r)(n, r.limit, tn);
+  }
 }
 
 // The slab test on one box (the same arithmetic as test4).
-inline bool test(const Box& b, const Ray& r) noexcept {
+inline bool test(const Box& b, const Ray& r, SimdPath path = best_simd_path()) noexcept {
   Node4 n{};
   for (int a = 0; a < 3; ++a)
     for (int i = 0; i < 4; ++i) n.b[2 * a][i] = b.lo[a], n.b[2 * a + 1][i] = b.hi[a];
   double tn[4];
-  return (test4(n, r, tn) & 1u) != 0;
+  return (test4(n, r, tn, path) & 1u) != 0;
 }
 
 // The hierarchy. Any split is correct (the filter only prunes boxes the ray misses); the
@@ -243,6 +356,33 @@ class Hierarchy {
   // to stop. A leaf's primitives are consecutive positions.
   template <class Visit>
   void traverse(const Ray& r, Visit&& visit) const {
+    traverse(r, visit, best_simd_path());
+  }
+  // The same by the given slab-test path (which must be available; tests compare them).
+  template <class Visit>
+  void traverse(const Ray& r, Visit&& visit, SimdPath path) const {
+    switch (path) {
+#if defined(SIGHTLINE_BOXFILTER_AVX2)
+      case SimdPath::avx2: return traverse_avx2(r, visit);
+#endif
+#if defined(__SSE2__)
+      case SimdPath::sse2: return traverse_with(r, visit, Sse2Test4(r));
+#endif
+      default: return traverse_with(r, visit, ScalarTest4(r));
+    }
+  }
+
+ private:
+#if defined(SIGHTLINE_BOXFILTER_AVX2)
+  // The traversal compiled for AVX2 (traverse_with and the slab test inlined into it).
+  template <class Visit>
+  [[gnu::target("avx2")]] void traverse_avx2(const Ray& r, Visit& visit) const {
+    traverse_with(r, visit, Avx2Test4(r));
+  }
+#endif
+
+  template <class Visit, class Test4>
+  [[gnu::always_inline]] void traverse_with(const Ray& r, Visit& visit, const Test4& test_node) const {
     if (nodes_.empty()) return;
     struct Entry {
       std::uint32_t ref, count;
@@ -260,8 +400,8 @@ class Hierarchy {
         continue;
       }
       const Node4& n = nodes_[e.ref];
-      double tn[4];
-      unsigned mask = test4(n, r, tn);
+      alignas(32) double tn[4];
+      unsigned mask = test_node(n, r.limit, tn);
       // The crossed children, pushed farthest first so that the nearest is popped next.
       Entry hit[4];
       int h = 0;
@@ -269,6 +409,7 @@ class Hierarchy {
         const int i = __builtin_ctz(mask);
         mask &= mask - 1;
         Entry c{n.ref[i], n.count[i], tn[i]};
+        if (c.count == 0) __builtin_prefetch(&nodes_[c.ref]);  // its boxes are tested soon
         int j = h++;
         for (; j > 0 && hit[j - 1].t < c.t; --j) hit[j] = hit[j - 1];
         hit[j] = c;
@@ -277,7 +418,6 @@ class Hierarchy {
     }
   }
 
- private:
   // Binary depth <= max_depth + log2(n) <= 80 gives a 4-wide depth <= 40 and at most three
   // siblings waiting per level.
   static constexpr int max_depth = 48;

@@ -431,7 +431,7 @@ inline Sign det2(double ax, double ay, double bx, double by) {
 //   an overflow) are left to det2. This only holds for exact operands: orient2d's operands
 //   are rounded differences of its inputs, which is why it needs its bound.
 // Range: every finite double; a NaN or infinity leaves its bit set.
-inline unsigned det2_cyclic(double ax, double ay, double bx, double by, double cx, double cy, double* v, Sign* s) noexcept {
+[[gnu::always_inline]] inline unsigned det2_cyclic(double ax, double ay, double bx, double by, double cx, double cy, double* v, Sign* s) noexcept {
   v[0] = bx * cy - by * cx, v[1] = cx * ay - cy * ax, v[2] = ax * by - ay * bx;
   constexpr double inf = std::numeric_limits<double>::infinity();
   unsigned undecided = 0;

@@ -43,13 +43,18 @@ struct DoubleKernel : NaiveKernelBase<DoubleKernel, double> {
   //   Tag: Exact signs (filtered::det2_cyclic's filter, precision block there; det2_sign
   //   for any it cannot decide). Values: fl(fl(px qy) - fl(py qx)), bit for bit.
   //   Range: every finite double (a NaN or an infinity throws non_finite_result).
-  void edge_functions(double ax, double ay, double bx, double by, double cx, double cy, std::array<double, 3>& value,
-                      std::array<Sign, 3>& sign) const {
-    if (filtered::det2_cyclic(ax, ay, bx, by, cx, cy, value.data(), sign.data()) != 0) [[unlikely]] {
-      sign[0] = det2_sign(bx, by, cx, cy);
-      sign[1] = det2_sign(cx, cy, ax, ay);
-      sign[2] = det2_sign(ax, ay, bx, by);
-    }
+  //   Inlined into the watertight test (the filter is a few instructions), the rare
+  //   fallback kept out of line.
+  [[gnu::always_inline]] void edge_functions(double ax, double ay, double bx, double by, double cx, double cy,
+                                             std::array<double, 3>& value, std::array<Sign, 3>& sign) const {
+    if (filtered::det2_cyclic(ax, ay, bx, by, cx, cy, value.data(), sign.data()) != 0) [[unlikely]]
+      edge_signs_exactly(ax, ay, bx, by, cx, cy, sign);
+  }
+  [[gnu::noinline]] void edge_signs_exactly(double ax, double ay, double bx, double by, double cx, double cy,
+                                            std::array<Sign, 3>& sign) const {
+    sign[0] = det2_sign(bx, by, cx, cy);
+    sign[1] = det2_sign(cx, cy, ax, ay);
+    sign[2] = det2_sign(ax, ay, bx, by);
   }
   // orient3d_exact — Exact in every kernel (filtered::orient3d, precision block there), for
   //   the exact ray/triangle method in this otherwise naive kernel. Range: finite doubles.

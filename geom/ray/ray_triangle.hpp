@@ -62,8 +62,9 @@ PreparedRay<FT> prepare_ray(const K& k, const Ray3<FT>& ray, const RayTriangleOp
 
 // The one ray/triangle entry point: the ray (or open segment) against a closed triangle,
 // by options.method, on a ray prepared by prepare_ray or on a plain ray.
+// Inlined, with the watertight miss path, into the callers' loops over triangles.
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> ray_triangle(const K& k, const PreparedRay<FT>& r, const Triangle3<FT>& tri) {
+[[gnu::always_inline]] inline TriangleHit<FT> ray_triangle(const K& k, const PreparedRay<FT>& r, const Triangle3<FT>& tri) {
   switch (r.method) {
     case RayMethod::moller_trumbore: return moller_trumbore(k, r.ray, tri);
     case RayMethod::watertight: return watertight(k, r.ray, *r.shear, tri);

@@ -33,6 +33,7 @@
 // when the origin is not bumped past the hit point's error; not `edge-leak` or `double-hit`.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <utility>
@@ -48,6 +49,11 @@ namespace sightline {
 template <class FT>
 struct WatertightShear {
   int kx, ky, kz;
+  // The same axes as members of a point: selected once per ray, so that each triangle test
+  // loads its coordinates directly instead of branching on kx, ky, kz nine times.
+  FT Point3<FT>::*px;
+  FT Point3<FT>::*py;
+  FT Point3<FT>::*pz;
   FT sx, sy, sz;
   FT c_e, c_xy, c_z;  // |Sz| 6 gamma(4), |Sz| 6 (gamma(3) + 2 gamma(6)), |Sz| 6 gamma(6); 0 when exact
 };
@@ -60,9 +66,13 @@ WatertightShear<FT> watertight_shear(const K& k, const Vector3<FT>& d) {
   if (k.sign(dz) == Sign::negative) std::swap(kx, ky);
   const FT u = k.unit_roundoff(), sz = FT(k.one() / dz);
   const FT six_sz = FT(k.number(6.0) * k.abs(sz)), g6 = gamma_bound(k, u, 6);
+  FT Point3<FT>::*const axes[3] = {&Point3<FT>::x, &Point3<FT>::y, &Point3<FT>::z};
   return {kx,
           ky,
           kz,
+          axes[kx],
+          axes[ky],
+          axes[kz],
           FT(detail::component(d, kx) / dz),
           FT(detail::component(d, ky) / dz),
           sz,
@@ -110,16 +120,74 @@ FT watertight_depth_error(const WatertightShear<FT>& sh, const FT& mx, const FT&
 
 }  // namespace detail
 
+namespace detail {
+
+// A triangle in the sheared frame: the vertices relative to the origin (x', y' sheared, z
+// unscaled), the rounded edge functions U (B -> C), V (C -> A), W (A -> B), their common
+// exact sign s (the edges with a zero sign already passed the tie-break).
+template <class FT>
+struct ShearedTriangle {
+  FT ax, ay, az, bx, by, bz, cx, cy, cz;
+  FT U, V, W;
+  Sign s;
+};
+
+// The depth part of the test, for a triangle whose edge signs say the line crosses it:
+// t > 0 (conservatively, under rounding), t < 1 for a segment, t and the weights. Kept out
+// of line so that the miss path, which most tests take in a BVH leaf, stays small enough to
+// be inlined into the traversal.
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> watertight(const K& k, const Ray3<FT>& ray, const WatertightShear<FT>& sh, const Triangle3<FT>& tri) {
+[[gnu::noinline]] TriangleHit<FT> watertight_depth(const K& k, const Ray3<FT>& ray, const WatertightShear<FT>& sh,
+                                                   const Triangle3<FT>& tri, const ShearedTriangle<FT>& st) {
   const TriangleHit<FT> miss = no_hit(k);
-  const Vector3<FT> A = tri.a - ray.origin, B = tri.b - ray.origin, C = tri.c - ray.origin;
-  const FT& az = detail::component(A, sh.kz);
-  const FT& bz = detail::component(B, sh.kz);
-  const FT& cz = detail::component(C, sh.kz);
-  const FT ax = FT(detail::component(A, sh.kx) - sh.sx * az), ay = FT(detail::component(A, sh.ky) - sh.sy * az);
-  const FT bx = FT(detail::component(B, sh.kx) - sh.sx * bz), by = FT(detail::component(B, sh.ky) - sh.sy * bz);
-  const FT cx = FT(detail::component(C, sh.kx) - sh.sx * cz), cy = FT(detail::component(C, sh.ky) - sh.sy * cz);
+  const Sign s = st.s;
+  const FT &ax = st.ax, &ay = st.ay, &az = st.az, &bx = st.bx, &by = st.by, &bz = st.bz, &cx = st.cx, &cy = st.cy, &cz = st.cz;
+  const FT &U = st.U, &V = st.V, &W = st.W;
+  const FT det = FT(U + V + W);
+  const FT zero = k.zero(), one = k.one();
+  TriangleHit<FT> hit{true, zero, zero, zero, zero, s};
+  if (k.sign(det) == Sign::zero) {
+    // Every edge function rounded to 0 or to the wrong sign (the ray is nearly in the plane):
+    // the hit stands (its signs were exact); take t from the plane, the weights equal.
+    const Vector3<FT> n = cross(tri.b - tri.a, tri.c - tri.a);
+    const FT dn = dot(ray.direction, n);
+    if (k.sign(dn) == Sign::zero) return miss;
+    hit.t = FT(dot(tri.a - ray.origin, n) / dn);
+    const FT third = FT(one / k.number(3.0));
+    hit.b0 = hit.b1 = hit.b2 = third;
+  } else {
+    const FT z0 = FT(sh.sz * az), z1 = FT(sh.sz * bz), z2 = FT(sh.sz * cz);
+    const FT T = FT(FT(FT(U * z0) + FT(V * z1)) + FT(W * z2));
+    // t > 0 and t < 1 decided on T and det (same sign s), before any division.
+    const FT sT = s == Sign::positive ? T : FT(-T), sdet = s == Sign::positive ? det : FT(-det);
+    if constexpr (K::exact_constructions) {
+      if (k.sign(sT) != Sign::positive) return miss;
+    } else {
+      // pbrt's conservative t > 0: T must exceed the bound on its own rounding error.
+      const FT bound = watertight_depth_error(sh, max_abs3(k, ax, bx, cx), max_abs3(k, ay, by, cy), max_abs3(k, az, bz, cz), sdet);
+      if (k.compare(sT, bound) != Sign::positive) return miss;
+    }
+    if (ray.end && k.compare(sT, sdet) != Sign::negative) return miss;
+    const FT inv = FT(one / det);
+    hit.t = FT(T * inv);
+    hit.b0 = FT(U * inv), hit.b1 = FT(V * inv), hit.b2 = FT(W * inv);
+  }
+  if (k.sign(hit.t) != Sign::positive) return miss;
+  if (ray.end && k.compare(hit.t, one) != Sign::negative) return miss;
+  return hit;
+}
+
+}  // namespace detail
+
+template <Kernel K, class FT = typename K::FT>
+[[gnu::always_inline]] inline TriangleHit<FT> watertight(const K& k, const Ray3<FT>& ray, const WatertightShear<FT>& sh,
+                                                         const Triangle3<FT>& tri) {
+  const Point3<FT>& o = ray.origin;
+  // The vertices relative to the origin (a - o, component by component) and sheared.
+  const FT az = FT(tri.a.*sh.pz - o.*sh.pz), bz = FT(tri.b.*sh.pz - o.*sh.pz), cz = FT(tri.c.*sh.pz - o.*sh.pz);
+  const FT ax = FT(FT(tri.a.*sh.px - o.*sh.px) - sh.sx * az), ay = FT(FT(tri.a.*sh.py - o.*sh.py) - sh.sy * az);
+  const FT bx = FT(FT(tri.b.*sh.px - o.*sh.px) - sh.sx * bz), by = FT(FT(tri.b.*sh.py - o.*sh.py) - sh.sy * bz);
+  const FT cx = FT(FT(tri.c.*sh.px - o.*sh.px) - sh.sx * cz), cy = FT(FT(tri.c.*sh.py - o.*sh.py) - sh.sy * cz);
 
   // Exact signs of the edge functions on the stored sheared coordinates, and their rounded
   // values: U for edge B -> C (the weight of a), V for C -> A (of b), W for A -> B (of c).
@@ -135,57 +203,27 @@ TriangleHit<FT> watertight(const K& k, const Ray3<FT>& ray, const WatertightShea
   } else {
     su = k.det2_sign(bx, by, cx, cy);
     sv = k.det2_sign(cx, cy, ax, ay);
-    if (to_int(su) * to_int(sv) < 0) return miss;  // early out, as Moller-Trumbore's on u
+    if (to_int(su) * to_int(sv) < 0) return no_hit(k);  // early out, as Moller-Trumbore's on u
     sw = k.det2_sign(ax, ay, bx, by);
   }
-  const bool any_neg = su == Sign::negative || sv == Sign::negative || sw == Sign::negative;
-  const bool any_pos = su == Sign::positive || sv == Sign::positive || sw == Sign::positive;
-  if (any_neg == any_pos) return miss;  // outside (mixed signs), or coplanar (all zero)
-  const Sign s = any_pos ? Sign::positive : Sign::negative;
-  if (su == Sign::zero && !detail::owns_edge(k, bx, by, cx, cy, s)) return miss;
-  if (sv == Sign::zero && !detail::owns_edge(k, cx, cy, ax, ay, s)) return miss;
-  if (sw == Sign::zero && !detail::owns_edge(k, ax, ay, bx, by, s)) return miss;
+  // Outside (mixed signs), or coplanar (all zero): Sign is -1, 0, 1, so the signs are mixed
+  // exactly when the smallest is negative and the largest positive.
+  const int iu = to_int(su), iv = to_int(sv), iw = to_int(sw);
+  const int lo = std::min({iu, iv, iw}), hi = std::max({iu, iv, iw});
+  if (lo == -hi) return no_hit(k);
+  const Sign s = hi > 0 ? Sign::positive : Sign::negative;
+  if (su == Sign::zero && !detail::owns_edge(k, bx, by, cx, cy, s)) return no_hit(k);
+  if (sv == Sign::zero && !detail::owns_edge(k, cx, cy, ax, ay, s)) return no_hit(k);
+  if (sw == Sign::zero && !detail::owns_edge(k, ax, ay, bx, by, s)) return no_hit(k);
 
   // Rounded values; one whose sign disagrees with the exact sign is replaced by 0, so that
   // det has sign s whenever any value survives.
-  const FT zero = k.zero();
-  auto value = [&](const FT& e, Sign exact) { return k.sign(e) == exact ? e : zero; };
-  const FT U = value(values ? (*values)[0] : FT(bx * cy - by * cx), su);
-  const FT V = value(values ? (*values)[1] : FT(cx * ay - cy * ax), sv);
-  const FT W = value(values ? (*values)[2] : FT(ax * by - ay * bx), sw);
-  const FT det = FT(U + V + W);
-  const FT one = k.one();
-  TriangleHit<FT> hit{true, zero, zero, zero, zero, s};
-  if (k.sign(det) == Sign::zero) {
-    // Every edge function rounded to 0 or to the wrong sign (the ray is nearly in the plane):
-    // the hit stands (its signs were exact); take t from the plane, the weights equal.
-    const Vector3<FT> n = cross(tri.b - tri.a, tri.c - tri.a);
-    const FT dn = dot(ray.direction, n);
-    if (k.sign(dn) == Sign::zero) return miss;
-    hit.t = FT(dot(A, n) / dn);
-    const FT third = FT(one / k.number(3.0));
-    hit.b0 = hit.b1 = hit.b2 = third;
-  } else {
-    const FT z0 = FT(sh.sz * az), z1 = FT(sh.sz * bz), z2 = FT(sh.sz * cz);
-    const FT T = FT(FT(FT(U * z0) + FT(V * z1)) + FT(W * z2));
-    // t > 0 and t < 1 decided on T and det (same sign s), before any division.
-    const FT sT = s == Sign::positive ? T : FT(-T), sdet = s == Sign::positive ? det : FT(-det);
-    if constexpr (K::exact_constructions) {
-      if (k.sign(sT) != Sign::positive) return miss;
-    } else {
-      // pbrt's conservative t > 0: T must exceed the bound on its own rounding error.
-      const FT bound = detail::watertight_depth_error(sh, detail::max_abs3(k, ax, bx, cx), detail::max_abs3(k, ay, by, cy),
-                                                      detail::max_abs3(k, az, bz, cz), sdet);
-      if (k.compare(sT, bound) != Sign::positive) return miss;
-    }
-    if (ray.end && k.compare(sT, sdet) != Sign::negative) return miss;
-    const FT inv = FT(one / det);
-    hit.t = FT(T * inv);
-    hit.b0 = FT(U * inv), hit.b1 = FT(V * inv), hit.b2 = FT(W * inv);
-  }
-  if (k.sign(hit.t) != Sign::positive) return miss;
-  if (ray.end && k.compare(hit.t, one) != Sign::negative) return miss;
-  return hit;
+  auto value = [&](const FT& e, Sign exact) { return k.sign(e) == exact ? e : k.zero(); };
+  return detail::watertight_depth(k, ray, sh, tri,
+                                  detail::ShearedTriangle<FT>{ax, ay, az, bx, by, bz, cx, cy, cz,
+                                                              value(values ? (*values)[0] : FT(bx * cy - by * cx), su),
+                                                              value(values ? (*values)[1] : FT(cx * ay - cy * ax), sv),
+                                                              value(values ? (*values)[2] : FT(ax * by - ay * bx), sw), s});
 }
 
 template <Kernel K, class FT = typename K::FT>

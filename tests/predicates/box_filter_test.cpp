@@ -7,11 +7,16 @@
 // way, and only the error bound keeps the box. Shrinking the bound's factor K (widen) to 1
 // makes RaysThroughCornersAndEdgesAreKept fail (checked by mutation). Origins that are not
 // doubles (enclosures of rationals) and directions with zero components are covered too.
+// Every slab-test path this machine can run (scalar, SSE2, AVX2) is checked the same way,
+// and the paths must agree bit for bit with the scalar one (dropping K from the AVX2 test,
+// or swapping its max operands so that a NaN term is no longer skipped, makes
+// SimdPathsAgreeBitForBit fail: checked by mutation).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <set>
 #include <vector>
@@ -76,6 +81,28 @@ bf::Ray filter_ray(const ExactRay& r) {
   return fr;
 }
 
+// The slab-test paths this build and processor can run.
+std::vector<bf::SimdPath> paths() {
+  std::vector<bf::SimdPath> p;
+  for (const auto x : {bf::SimdPath::scalar, bf::SimdPath::sse2, bf::SimdPath::avx2})
+    if (bf::simd_path_available(x)) p.push_back(x);
+  return p;
+}
+
+// The slab test of box b in each of a node's four lanes (the other lanes empty), by path:
+// whether every lane keeps it.
+bool kept_in_every_lane(const bf::Box& b, const bf::Ray& r, bf::SimdPath path) {
+  bool kept = true;
+  for (int lane = 0; lane < 4; ++lane) {
+    bf::Node4 n{};
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < 4; ++c) n.b[2 * a][c] = c == lane ? b.lo[a] : bf::inf, n.b[2 * a + 1][c] = c == lane ? b.hi[a] : -bf::inf;
+    alignas(32) double tn[4];
+    kept = kept && ((bf::test4(n, r, tn, path) >> lane) & 1u) != 0;
+  }
+  return kept;
+}
+
 // A box on the grid of multiples of 2^e, coordinates in [-64, 64] 2^e.
 bf::Box random_box(Rng& rng, int e) {
   bf::Box b;
@@ -116,9 +143,14 @@ TEST(BoxFilter, RaysThroughCornersAndEdgesAreKept) {
     if (i % 2) r.bounded = true, r.tmax = mpq_class(1) / scale + mpq_class(1, 1 << 20);
     if (!exact_crosses(r, b)) continue;
     ++cases;
-    const bool k = bf::test(b, filter_ray(r));
+    const bf::Ray fr = filter_ray(r);
+    bool k = true;
+    for (const auto path : paths()) {
+      const bool kp = kept_in_every_lane(b, fr, path);
+      ASSERT_TRUE(kp) << "case " << i << " path " << static_cast<int>(path);
+      k = k && kp;
+    }
     kept += k;
-    ASSERT_TRUE(k) << "case " << i;
   }
   EXPECT_GT(cases, 100000);
   EXPECT_EQ(kept, cases);
@@ -186,19 +218,66 @@ TEST(BoxFilter, HierarchyVisitsEveryCrossedBox) {
       if (j % 9 == 0) r.d[1] = 0;
       if (j % 2) r.bounded = true, r.tmax = rng.uniform(0, 100);
       const bf::Ray fr = filter_ray(r);
-      std::multiset<std::size_t> seen;
-      h.traverse(fr, [&](std::size_t j) {
-        seen.insert(h.order()[j]);
-        return true;
-      });
-      for (std::size_t i = 0; i < boxes.size(); ++i) {
-        EXPECT_LE(seen.count(i), 1u);
-        if (exact_crosses(r, boxes[i])) {
-          ASSERT_EQ(seen.count(i), 1u) << "n " << n << " ray " << j << " box " << i;
+      for (const auto path : paths()) {
+        std::multiset<std::size_t> seen;
+        h.traverse(
+            fr,
+            [&](std::size_t j) {
+              seen.insert(h.order()[j]);
+              return true;
+            },
+            path);
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+          EXPECT_LE(seen.count(i), 1u);
+          if (exact_crosses(r, boxes[i])) {
+            ASSERT_EQ(seen.count(i), 1u) << "n " << n << " ray " << j << " box " << i << " path " << static_cast<int>(path);
+          }
         }
       }
     }
   }
+}
+
+// Every path computes the scalar path's roundings: the same mask and the same entry bounds,
+// bit for bit, on random nodes (empty children included) and rays with zero, tiny and
+// out-of-range direction components (NaN and infinite terms), bounded and not.
+TEST(BoxFilter, SimdPathsAgreeBitForBit) {
+  Rng rng(19);
+  const double specials[] = {0.0, -0.0, 0x1p-450, -0x1p-450, 0x1p450, 1e-300, -3.5, 7.25};
+  long long compared = 0, crossed = 0;
+  for (int i = 0; i < 40000; ++i) {
+    bf::Node4 n{};
+    for (int c = 0; c < 4; ++c) {
+      const bf::Box b = rng.uniform_int(0, 9) == 0 ? bf::Box{{bf::inf, bf::inf, bf::inf}, {-bf::inf, -bf::inf, -bf::inf}}
+                                                   : random_box(rng, static_cast<int>(rng.uniform_int(-3, 0)));
+      for (int a = 0; a < 3; ++a) n.b[2 * a][c] = b.lo[a], n.b[2 * a + 1][c] = b.hi[a];
+    }
+    std::array<bf::Enclosure, 3> o, d;
+    std::array<Sign, 3> s;
+    for (int a = 0; a < 3; ++a) {
+      const double x = rng.uniform(-80, 80);
+      o[a] = {x, rng.uniform_int(0, 1) ? x : std::nextafter(x, bf::inf)};
+      double v = rng.uniform(-1, 1);
+      if (rng.uniform_int(0, 3) == 0) v = specials[rng.uniform_int(0, 7)];
+      d[a] = {v, v};
+      s[a] = v > 0 ? Sign::positive : (v < 0 ? Sign::negative : Sign::zero);
+    }
+    bf::Ray r = bf::make_ray(o, d, s, rng.uniform_int(0, 1) ? 0.0 : 0x1p-40);
+    if (i % 3 == 0) bf::limit(r, {0, rng.uniform(0, 200)});
+    alignas(32) double ref[4];
+    const unsigned mref = bf::test4(n, r, ref, bf::SimdPath::scalar);
+    crossed += __builtin_popcount(mref);
+    for (const auto path : paths()) {
+      alignas(32) double tn[4];
+      const unsigned m = bf::test4(n, r, tn, path);
+      ASSERT_EQ(m, mref) << "case " << i << " path " << static_cast<int>(path);
+      for (int c = 0; c < 4; ++c)
+        ASSERT_EQ(std::memcmp(&tn[c], &ref[c], sizeof(double)), 0) << "case " << i << " child " << c << " path " << static_cast<int>(path);
+      ++compared;
+    }
+  }
+  EXPECT_GT(crossed, 2000);
+  EXPECT_GE(compared, 80000);  // scalar and at least SSE2 on x86-64
 }
 
 // visit returning false stops the traversal (any-hit queries).
