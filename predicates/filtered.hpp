@@ -430,16 +430,18 @@ inline Sign det2(double ax, double ay, double bx, double by) {
 //   rounding may have hidden l != r) and a non-finite one (an infinite or NaN operand, or
 //   an overflow) are left to det2. This only holds for exact operands: orient2d's operands
 //   are rounded differences of its inputs, which is why it needs its bound.
-// Range: every finite double; a NaN or infinity leaves its bit set.
+// Range: every finite double; a NaN or infinite value sets every bit (one test for the
+//   three: x - x is 0 for a finite x and NaN otherwise), a zero value its own.
 [[gnu::always_inline]] inline unsigned det2_cyclic(double ax, double ay, double bx, double by, double cx, double cy, double* v, Sign* s) noexcept {
   v[0] = bx * cy - by * cx, v[1] = cx * ay - cy * ax, v[2] = ax * by - ay * bx;
-  constexpr double inf = std::numeric_limits<double>::infinity();
   unsigned undecided = 0;
   for (int i = 0; i < 3; ++i) {
-    const double a = std::fabs(v[i]);
-    undecided |= static_cast<unsigned>(!((a > 0.0) & (a < inf))) << i;
-    s[i] = sign_of(v[i]);
+    s[i] = sign_of(v[i]);  // zero for 0 and for NaN
+    undecided |= static_cast<unsigned>(s[i] == Sign::zero) << i;
   }
+  const double probe = (v[0] - v[0]) + (v[1] - v[1]) + (v[2] - v[2]);
+  if (!(probe == 0.0)) [[unlikely]]
+    undecided = 7;
   return undecided;
 }
 

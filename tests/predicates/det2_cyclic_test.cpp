@@ -73,6 +73,22 @@ TEST(Det2Cyclic, CertifiedSignsAreExactAndValuesAreTheRoundedOnes) {
   EXPECT_GT(undecided, 50000);  // the near-parallel pairs reach the exact path
 }
 
+// Finite operands whose products overflow: the values are infinite or NaN, which certify
+// nothing (an infinite value minus an infinite one is NaN, and inf - x hides x), so every
+// sign is left to det2, and the kernel still gives det2_sign's signs.
+TEST(Det2Cyclic, OverflowedValuesAreUndecided) {
+  double v[3];
+  Sign sg[3];
+  EXPECT_EQ(sightline::filtered::det2_cyclic(1e200, 1e200, 1e200, 2e200, 1, 1, v, sg), 7u);
+  EXPECT_EQ(sightline::filtered::det2_cyclic(1e200, 3, 2, 1e200, 1, 1, v, sg), 7u);
+  const sightline::DoubleKernel k;
+  std::array<double, 3> kv;
+  std::array<Sign, 3> ks;
+  k.edge_functions(1e200, 1e200, 1e200, 2e200, 1, 1, kv, ks);
+  EXPECT_EQ(ks[2], k.det2_sign(1e200, 1e200, 1e200, 2e200));
+  EXPECT_EQ(ks[2], Sign::positive);
+}
+
 TEST(Det2Cyclic, NonFiniteOperandsThrowFromTheKernel) {
   const sightline::DoubleKernel k;
   std::array<double, 3> v;
