@@ -304,9 +304,17 @@ void BM_RayTriangle(benchmark::State& state) {
   const K k;
   const auto in = prepared_cases<K, M>(k);
   std::size_t hits = 0;
+  double depth = 0;
+  // The answer is the hit and its t: both are used, so that an inlined test cannot drop
+  // the computation of t (and the weights with it) that an out-of-line one performs.
   for (auto _ : state)
-    for (const auto& p : in) hits += ray_triangle(k, p.ray, p.tri).hit;
+    for (const auto& p : in) {
+      const auto h = ray_triangle(k, p.ray, p.tri);
+      hits += h.hit;
+      if (h.hit) depth += k.to_double(h.t);
+    }
   benchmark::DoNotOptimize(hits);
+  benchmark::DoNotOptimize(depth);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * in.size()));
 }
 
@@ -315,8 +323,14 @@ template <class K>
 double time_pass(const K& k, const std::vector<PreparedCase<typename K::FT>>& in) {
   const auto start = std::chrono::steady_clock::now();
   std::size_t hits = 0;
-  for (const auto& p : in) hits += ray_triangle(k, p.ray, p.tri).hit;
+  double depth = 0;
+  for (const auto& p : in) {
+    const auto h = ray_triangle(k, p.ray, p.tri);
+    hits += h.hit;
+    if (h.hit) depth += k.to_double(h.t);
+  }
   benchmark::DoNotOptimize(hits);
+  benchmark::DoNotOptimize(depth);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

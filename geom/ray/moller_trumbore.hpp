@@ -15,8 +15,10 @@
 
 namespace sightline {
 
+// Inlined into the callers' loops, as the watertight miss path is (so that the benchmark's
+// ratio of the two compares the tests, not a call against inlined code).
 template <Kernel K, class FT = typename K::FT>
-TriangleHit<FT> moller_trumbore(const K& k, const Ray3<FT>& ray, const Triangle3<FT>& tri) {
+[[gnu::always_inline]] inline TriangleHit<FT> moller_trumbore(const K& k, const Ray3<FT>& ray, const Triangle3<FT>& tri) {
   const TriangleHit<FT> miss = no_hit(k);
   const Vector3<FT> e1 = tri.b - tri.a, e2 = tri.c - tri.a;
   const Vector3<FT> p = cross(ray.direction, e2);
