@@ -1,10 +1,11 @@
 // A conservative ray/box filter in binary64: a 4-wide bounding volume hierarchy over
-// double boxes, built by binned SAH, traversed in order with an SSE2 slab test on four
-// boxes at a time (a scalar loop where SSE2 is absent), and a box test that never rejects a
-// box the exact ray crosses. It decides nothing about the geometry inside a box: it only
-// says which boxes cannot be crossed, so every kernel's BVH (geom/ray/bvh.hpp) runs it on
-// boxes and rays rounded outward to doubles (geom/kernel/enclosure.hpp), and its leaves
-// hand the primitives to the kernel's own exact or rounded tests.
+// double boxes, built by binned SAH, traversed in order with a slab test on four boxes at a
+// time (AVX2 when the processor has it, else SSE2, else scalar: SimdPath), and a box test
+// that never rejects a box the exact ray crosses. It decides nothing about the geometry
+// inside a box: it only says which boxes cannot be crossed, so every kernel's BVH
+// (geom/ray/bvh.hpp) runs it on boxes and rays rounded outward to doubles
+// (geom/kernel/enclosure.hpp), and its leaves hand the primitives to the kernel's own exact
+// or rounded tests.
 //
 // Inputs are enclosures [lo, hi] of exact values (lo <= x <= hi, both doubles). The filter
 // first brings every number into a range where its arithmetic has only relative errors:

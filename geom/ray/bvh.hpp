@@ -1,6 +1,6 @@
 // A bounding volume hierarchy over triangles, generic over the kernel. The boxes and the
 // box test are the binary64 box filter of predicates/box_filter.hpp (binned SAH build,
-// 4-wide nodes, an SSE2 slab test on four boxes at once, ordered traversal): every
+// 4-wide nodes, an AVX2 or SSE2 slab test on four boxes at once, ordered traversal): every
 // triangle's box is the enclosure of its exact vertex coordinates rounded outward to
 // doubles (geom/kernel/enclosure.hpp), every ray the enclosure of its exact origin and
 // direction, and the slab test carries its own rounding-error bound (derived in
