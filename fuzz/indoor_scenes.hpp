@@ -1,0 +1,116 @@
+// Indoor scenes for the sector and portal ops and tests: a grid of nx × ny rooms of
+// w × d × h (the box [0, nx w] × [0, ny d] × [0, h] bounds them, so no outer walls), each
+// inner wall a vertical rectangle with at most one opening (a window, or a door when it
+// starts at the floor), cut into the up to four convex rectangles around the opening.
+// Coordinates are floats (the cases' rule), so every kernel reads the same scene.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include <sightline/fuzz/bsp_scenes.hpp>
+#include <sightline/fuzz/rng.hpp>
+
+namespace sightline::gen {
+
+// An opening [u0, u1] × [z0, z1] in wall coordinates (u along the wall from its low end);
+// u0 >= u1 or z0 >= z1 is a solid wall.
+struct Opening {
+  double u0 = 0, u1 = 0, z0 = 0, z1 = 0;
+  bool present() const { return u0 < u1 && z0 < z1; }
+};
+
+struct RoomGrid {
+  int nx = 1, ny = 1;
+  double w = 4, d = 4, h = 3;
+  std::vector<Opening> openings;  // one per inner wall, in wall order (inner_walls)
+};
+
+// An inner wall: on the plane x = c (normal_axis 0) or y = c (normal_axis 1), spanning
+// [u_low, u_low + length] along the other horizontal axis; between rooms `a` (below c) and
+// `b` (above), rooms numbered i + nx j.
+struct InnerWall {
+  int normal_axis;
+  double c, u_low, length;
+  int a, b;
+};
+
+// Vertical walls x = i w (i = 1..nx-1, row j) first, then y = j d (j = 1..ny-1, column i).
+inline std::vector<InnerWall> inner_walls(const RoomGrid& g) {
+  std::vector<InnerWall> out;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 1; i < g.nx; ++i) out.push_back({0, i * g.w, j * g.d, g.d, (i - 1) + g.nx * j, i + g.nx * j});
+  for (int j = 1; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) out.push_back({1, j * g.d, i * g.w, g.w, i + g.nx * (j - 1), i + g.nx * j});
+  return out;
+}
+
+// A point of wall `iw` at wall coordinates (u, z).
+inline std::array<double, 3> wall_point(const InnerWall& iw, double u, double z) {
+  return iw.normal_axis == 0 ? std::array<double, 3>{iw.c, iw.u_low + u, z} : std::array<double, 3>{iw.u_low + u, iw.c, z};
+}
+
+// The convex pieces of every inner wall around its opening (rectangles of positive area).
+inline ScenePoints room_grid_walls(const RoomGrid& g) {
+  ScenePoints s;
+  const auto walls = inner_walls(g);
+  auto rect = [&](const InnerWall& iw, double u0, double u1, double z0, double z1) {
+    if (!(u0 < u1 && z0 < z1)) return;
+    s.push_back({wall_point(iw, u0, z0), wall_point(iw, u1, z0), wall_point(iw, u1, z1), wall_point(iw, u0, z1)});
+  };
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    const InnerWall& iw = walls[i];
+    const Opening o = i < g.openings.size() ? g.openings[i] : Opening{};
+    if (!o.present()) {
+      rect(iw, 0, iw.length, 0, g.h);
+      continue;
+    }
+    rect(iw, 0, o.u0, 0, g.h);
+    rect(iw, o.u1, iw.length, 0, g.h);
+    rect(iw, o.u0, o.u1, 0, o.z0);
+    rect(iw, o.u0, o.u1, o.z1, g.h);
+  }
+  return s;
+}
+
+// Indoor scene families: 0 a grid of rooms with windows and doors at random positions,
+// 1 a long corridor (a row of rooms) with openings at awkward positions (touching a side
+// wall, the floor or the ceiling, a few float ulps wide), 2 solid walls here and there.
+inline RoomGrid random_room_grid(Rng& rng, int family, std::size_t max_walls) {
+  RoomGrid g;
+  if (family == 1) g.nx = int(rng.uniform_int(3, 12)), g.ny = 1;
+  else g.nx = int(rng.uniform_int(1, 4)), g.ny = int(rng.uniform_int(1, 4));
+  while (inner_walls(g).size() > max_walls) g.nx > 1 ? --g.nx : --g.ny;
+  g.w = float(rng.uniform(2, 8)), g.d = float(rng.uniform(2, 8)), g.h = float(rng.uniform(2, 4));
+  for (const InnerWall& iw : inner_walls(g)) {
+    Opening o;
+    if (family == 2 && rng.uniform_int(0, 2) == 0) {
+      g.openings.push_back(o);
+      continue;
+    }
+    const double len = iw.length;
+    double a = rng.uniform(0, len), b = rng.uniform(0, len);
+    if (a > b) std::swap(a, b);
+    if (family == 1) {
+      switch (rng.uniform_int(0, 3)) {
+        case 0: a = 0; break;                                          // touching the low side wall
+        case 1: b = len; break;                                        // touching the high side wall
+        case 2: b = std::nextafter(float(a), float(len)); break;       // one float ulp wide
+        default: break;
+      }
+    }
+    double z0 = rng.coin() ? 0 : rng.uniform(0, g.h), z1 = rng.uniform(z0, g.h);
+    if (family == 1 && rng.coin()) z1 = g.h;
+    o.u0 = float(a), o.u1 = float(b), o.z0 = float(z0), o.z1 = float(z1);
+    if (!(o.u0 < o.u1)) o.u1 = std::nextafter(float(o.u0), float(len) + 1);
+    if (!(o.z0 < o.z1)) o.z1 = std::nextafter(float(o.z0), float(g.h) + 1);
+    o.u1 = std::min(o.u1, len), o.z1 = std::min(o.z1, g.h);
+    g.openings.push_back(o);
+  }
+  return g;
+}
+
+}  // namespace sightline::gen

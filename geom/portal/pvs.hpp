@@ -1,0 +1,186 @@
+// A conservative potentially visible set per sector by portal-sequence frustum tests
+// (Teller and Séquin 1991; Quake's vis): from the source sector, recurse through the
+// portals not yet on the sequence; a candidate next portal is kept if it survives clipping
+// by the planes that separate the (clipped) source portal from the last portal passed,
+// through an edge of one and a vertex of the other. Every line through all portals of a
+// sequence lies on the kept side of each such plane, so a sector that some segment from the
+// source sector reaches through portals is in the set (the set is conservative; it may
+// hold sectors that no line reaches, which Teller's stabbing-line LP would remove).
+//
+// Precision: every decision is side_of_plane of three stored points (orient3d), exact in
+// every kernel with exact predicates on the points as stored; the clipped portals' cut
+// points are constructions (geom/cut.hpp), exact under exact kernels, rounded otherwise,
+// so under float or double a clipped portal may shrink and a visible sector go missing
+// (`missed-visible`, measured by the `pvs` op).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <sightline/geom/kernel/concept.hpp>
+#include <sightline/geom/portal/sectors.hpp>
+#include <sightline/predicates/error.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline {
+
+struct PvsOptions {
+  std::size_t max_sequences = 1'000'000;  // portal sequences tried per source sector
+};
+
+struct PvsResult {
+  std::vector<bool> visible;  // per sector: in the set
+  std::size_t sequences = 0;  // portal sequences tried
+  std::size_t depth = 0;      // the longest sequence kept
+};
+
+namespace detail {
+
+// A portal crossed from sector `from` into sector `to`; `forward` is the side of its
+// plane that `to` lies on.
+struct PortalStep {
+  std::size_t portal, to;
+  Sign forward;
+};
+
+template <Kernel K>
+class PortalFlow {
+ public:
+  using FT = typename K::FT;
+  PortalFlow(const K& k, const Sectors<K>& s, const PvsOptions& o) : k_(k), s_(s), o_(o) {}
+
+  PvsResult run(std::size_t source) {
+    if (source >= s_.sectors().size())
+      throw Error(ErrorCode::bad_argument, "sector " + std::to_string(source) + " does not exist (" + std::to_string(s_.sectors().size()) + " sectors)");
+    r_.visible.assign(s_.sectors().size(), false);
+    on_stack_.assign(s_.sectors().size(), false);
+    r_.visible[source] = true;
+    on_stack_[source] = true;
+    for (const PortalStep& p : steps(source)) {
+      if (on_stack_[p.to]) continue;
+      count();
+      mark(p.to, 1);
+      const Polygon3<FT>& poly = s_.portals()[p.portal].polygon;
+      on_stack_[p.to] = true;
+      flow(p.to, poly, plane(p), nullptr, 2);
+      on_stack_[p.to] = false;
+    }
+    return r_;
+  }
+
+ private:
+  struct Oriented {
+    const SectorPlane<FT>* plane;
+    Sign forward;
+  };
+
+  Oriented plane(const PortalStep& p) const { return {&s_.planes()[s_.portals()[p.portal].plane], p.forward}; }
+
+  std::vector<PortalStep> steps(std::size_t sector) const {
+    std::vector<PortalStep> out;
+    for (std::size_t i : s_.sector_portals()[sector]) {
+      const Portal<FT>& p = s_.portals()[i];
+      out.push_back(p.back == sector ? PortalStep{i, p.front, Sign::positive} : PortalStep{i, p.back, Sign::negative});
+    }
+    return out;
+  }
+
+  void count() {
+    if (++r_.sequences > o_.max_sequences)
+      throw Error(ErrorCode::limit_exceeded, "pvs: more than " + std::to_string(o_.max_sequences) + " portal sequences from one sector");
+  }
+  void mark(std::size_t sector, std::size_t depth) {
+    r_.visible[sector] = true;
+    r_.depth = std::max(r_.depth, depth);
+  }
+
+  static Sign flip(Sign s) { return s == Sign::positive ? Sign::negative : s == Sign::negative ? Sign::positive : Sign::zero; }
+
+  // Clips `target` by the planes through an edge of `source` and a vertex of `pass` that
+  // have all of `source` on one side and all of `pass` on the other: a line through both
+  // continues on pass's side, so the target keeps that closed side. Called with the roles
+  // swapped too (planes through an edge of the pass).
+  Polygon3<FT> clip_to_separators(const Polygon3<FT>& source, const Polygon3<FT>& pass, Polygon3<FT> target, bool pass_has_edge) const {
+    const Polygon3<FT>& edged = pass_has_edge ? pass : source;
+    const Polygon3<FT>& pointed = pass_has_edge ? source : pass;
+    std::vector<Sign> signs;
+    for (std::size_t i = 0; i < edged.size() && !target.empty(); ++i) {
+      const Point3<FT>& a = edged[i];
+      const Point3<FT>& b = edged[(i + 1) % edged.size()];
+      for (const Point3<FT>& c : pointed) {
+        if (collinear3(k_, a, b, c)) continue;
+        const SectorPlane<FT> h = plane_through<K>(a, b, c);
+        // Where the edged and pointed polygons lie (they touch the plane at a, b and c).
+        Sign edged_side = Sign::zero, pointed_side = Sign::zero;
+        bool separates = true;
+        for (const auto& p : edged) {
+          const Sign s = k_.side_of_plane(h.through, p);
+          if (s == Sign::zero) continue;
+          if (edged_side == Sign::zero) edged_side = s;
+          else if (s != edged_side) separates = false;
+        }
+        for (const auto& p : pointed) {
+          const Sign s = k_.side_of_plane(h.through, p);
+          if (s == Sign::zero) continue;
+          if (pointed_side == Sign::zero) pointed_side = s;
+          else if (s != pointed_side) separates = false;
+        }
+        if (!separates || edged_side == pointed_side) continue;
+        // The side of the pass (away from the source): the source's side flipped when
+        // known, else the pass's own side.
+        const Sign source_side = pass_has_edge ? pointed_side : edged_side;
+        const Sign pass_side = pass_has_edge ? edged_side : pointed_side;
+        const Sign keep = source_side != Sign::zero ? flip(source_side) : pass_side;
+        if (keep == Sign::zero) continue;  // both in the plane: no separation
+        signs.resize(target.size());
+        for (std::size_t v = 0; v < target.size(); ++v) signs[v] = k_.side_of_plane(h.through, target[v]);
+        target = keep_side(k_, h.equation, target, signs, keep);
+        if (target.empty()) break;
+      }
+    }
+    return target;
+  }
+
+  // In `sector`, reached through the sequence whose first portal (clipped) is `source`
+  // (plane `sp`) and whose last portal (clipped) is `pass` (null at the second step).
+  void flow(std::size_t sector, const Polygon3<FT>& source, Oriented sp, const Polygon3<FT>* pass, std::size_t depth) {
+    for (const PortalStep& p : steps(sector)) {
+      if (on_stack_[p.to]) continue;  // a line enters a convex sector once
+      count();
+      const Oriented tp = plane(p);
+      // The target beyond the source's plane, the source behind the target's plane.
+      Polygon3<FT> target = clip_to_plane(k_, *sp.plane, s_.portals()[p.portal].polygon, sp.forward);
+      if (target.empty()) continue;
+      const Polygon3<FT> src = clip_to_plane(k_, *tp.plane, source, flip(tp.forward));
+      if (src.empty()) continue;
+      if (pass) {
+        target = clip_to_separators(src, *pass, std::move(target), false);
+        if (target.empty()) continue;
+        target = clip_to_separators(src, *pass, std::move(target), true);
+        if (target.empty()) continue;
+      }
+      mark(p.to, depth);
+      on_stack_[p.to] = true;
+      flow(p.to, src, sp, &target, depth + 1);
+      on_stack_[p.to] = false;
+    }
+  }
+
+  const K& k_;
+  const Sectors<K>& s_;
+  PvsOptions o_;
+  PvsResult r_;
+  std::vector<bool> on_stack_;
+};
+
+}  // namespace detail
+
+// The conservative PVS of sector `source` (Error(bad_argument) for a sector that does not
+// exist, Error(limit_exceeded) beyond options.max_sequences portal sequences).
+template <Kernel K>
+PvsResult potentially_visible_sectors(const K& k, const Sectors<K>& sectors, std::size_t source, const PvsOptions& options = {}) {
+  return detail::PortalFlow<K>(k, sectors, options).run(source);
+}
+
+}  // namespace sightline

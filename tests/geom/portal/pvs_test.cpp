@@ -1,0 +1,3 @@
+#include <sightline/geom/portal/pvs.hpp>
+#include <gtest/gtest.h>
+TEST(Pvs, Placeholder) {}
