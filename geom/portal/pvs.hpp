@@ -148,18 +148,8 @@ class PortalFlow {
     for (const PortalStep& p : steps(sector)) {
       if (on_stack_[p.to]) continue;  // a line enters a convex sector once
       count();
-      const Oriented tp = plane(p);
-      // The target beyond the source's plane, the source behind the target's plane.
-      Polygon3<FT> target = clip_to_plane(k_, *sp.plane, s_.portals()[p.portal].polygon, sp.forward);
-      if (target.empty()) continue;
-      const Polygon3<FT> src = clip_to_plane(k_, *tp.plane, source, flip(tp.forward));
-      if (src.empty()) continue;
-      if (pass) {
-        target = clip_to_separators(src, *pass, std::move(target), false);
-        if (target.empty()) continue;
-        target = clip_to_separators(src, *pass, std::move(target), true);
-        if (target.empty()) continue;
-      }
+      Polygon3<FT> src, target;
+      if (!step(source, sp, pass, p, src, target)) continue;
       mark(p.to, depth);
       on_stack_[p.to] = true;
       flow(p.to, src, sp, &target, depth + 1);
@@ -167,6 +157,52 @@ class PortalFlow {
     }
   }
 
+ public:
+  // One step of a sequence: the candidate portal `p` clipped to the lines through the
+  // source and the last pass (`target`), and the source behind p (`src`); false when
+  // either is empty.
+  bool step(const Polygon3<FT>& source, Oriented sp, const Polygon3<FT>* pass, const PortalStep& p, Polygon3<FT>& src,
+            Polygon3<FT>& target) const {
+    const Oriented tp = plane(p);
+    // The target beyond the source's plane, the source behind the target's plane.
+    target = clip_to_plane(k_, *sp.plane, s_.portals()[p.portal].polygon, sp.forward);
+    if (target.empty()) return false;
+    src = clip_to_plane(k_, *tp.plane, source, flip(tp.forward));
+    if (src.empty()) return false;
+    if (pass) {
+      target = clip_to_separators(src, *pass, std::move(target), false);
+      if (target.empty()) return false;
+      target = clip_to_separators(src, *pass, std::move(target), true);
+      if (target.empty()) return false;
+    }
+    return true;
+  }
+
+  // Whether the sequence of portals (indices into portals(), each leaving the sector the
+  // previous one entered, the first leaving `source`) passes the test.
+  bool sequence_passes(std::size_t source, const std::vector<std::size_t>& portals) const {
+    std::size_t at = source;
+    std::vector<PortalStep> chain;
+    for (std::size_t i : portals) {
+      if (i >= s_.portals().size()) throw Error(ErrorCode::bad_argument, "portal " + std::to_string(i) + " does not exist");
+      const Portal<FT>& p = s_.portals()[i];
+      if (p.back != at && p.front != at)
+        throw Error(ErrorCode::bad_argument, "portal " + std::to_string(i) + " does not leave sector " + std::to_string(at));
+      chain.push_back(p.back == at ? PortalStep{i, p.front, Sign::positive} : PortalStep{i, p.back, Sign::negative});
+      at = chain.back().to;
+    }
+    if (chain.size() < 2) return !chain.empty();
+    Polygon3<FT> source_poly = s_.portals()[chain[0].portal].polygon, pass_poly;
+    const Oriented sp = plane(chain[0]);
+    for (std::size_t i = 1; i < chain.size(); ++i) {
+      Polygon3<FT> src, target;
+      if (!step(source_poly, sp, i == 1 ? nullptr : &pass_poly, chain[i], src, target)) return false;
+      source_poly = std::move(src), pass_poly = std::move(target);
+    }
+    return true;
+  }
+
+ private:
   const K& k_;
   const Sectors<K>& s_;
   PvsOptions o_;
@@ -181,6 +217,14 @@ class PortalFlow {
 template <Kernel K>
 PvsResult potentially_visible_sectors(const K& k, const Sectors<K>& sectors, std::size_t source, const PvsOptions& options = {}) {
   return detail::PortalFlow<K>(k, sectors, options).run(source);
+}
+
+// Whether the portal sequence `portals` from sector `source` passes the same test (some
+// line may pass through all of them); Error(bad_argument) for a sequence that is not a
+// path of portals from `source`.
+template <Kernel K>
+bool portal_sequence_passes(const K& k, const Sectors<K>& sectors, std::size_t source, const std::vector<std::size_t>& portals) {
+  return detail::PortalFlow<K>(k, sectors, {}).sequence_passes(source, portals);
 }
 
 }  // namespace sightline

@@ -30,6 +30,7 @@
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
+#include <sightline/geom/ray/ray.hpp>
 #include <sightline/geom/scene.hpp>
 #include <sightline/geom/split.hpp>
 #include <sightline/predicates/error.hpp>
@@ -82,23 +83,10 @@ bool has_area(const K& k, const Polygon3<typename K::FT>& poly, int axis) {
   return false;
 }
 
-// The coordinate axis of the largest |normal component| (projecting along it keeps area).
-// Precision: comparisons of constructed numbers as stored; any axis with a nonzero
-// component projects a polygon of the plane without losing area, so a rounded normal can
-// only choose a worse but still valid axis unless a component rounds to zero.
-template <Kernel K>
-int dominant_axis(const K& k, const Vector3<typename K::FT>& n) {
-  const typename K::FT ax = k.abs(n.x), ay = k.abs(n.y), az = k.abs(n.z);
-  if (k.compare(ax, ay) != Sign::negative && k.compare(ax, az) != Sign::negative) return 0;
-  return k.compare(ay, az) != Sign::negative ? 1 : 2;
-}
-
 template <class FT>
 FT& coordinate(Point3<FT>& p, int axis) { return axis == 0 ? p.x : axis == 1 ? p.y : p.z; }
 template <class FT>
 const FT& coordinate(const Point3<FT>& p, int axis) { return axis == 0 ? p.x : axis == 1 ? p.y : p.z; }
-template <class FT>
-const FT& component(const Vector3<FT>& v, int axis) { return axis == 0 ? v.x : axis == 1 ? v.y : v.z; }
 
 template <Kernel K>
 SectorPlane<typename K::FT> plane_through(const Point3<typename K::FT>& p, const Point3<typename K::FT>& q, const Point3<typename K::FT>& r) {
@@ -269,7 +257,7 @@ class Sectors {
   // The plane ∩ box footprint: the box's rectangle in the two other coordinates lifted onto
   // the plane along its dominant axis (a construction: one division per corner).
   Polygon3<FT> footprint(const SectorPlane<FT>& h) const {
-    const int a = detail::dominant_axis(k_, h.equation.normal), u = (a + 1) % 3, v = (a + 2) % 3;
+    const int a = dominant_axis(k_, h.equation.normal), u = (a + 1) % 3, v = (a + 2) % 3;
     const auto& n = h.equation.normal;
     Polygon3<FT> quad;
     const FT us[2] = {detail::coordinate(box_.min, u), detail::coordinate(box_.max, u)};
@@ -312,7 +300,7 @@ class Sectors {
       for (std::size_t j = 0; j < bounds.size() && poly.size() >= 3; ++j)
         if (j != i) poly = detail::clip_to_plane(k_, planes_[bounds[j].first], poly, bounds[j].second);
       poly = detail::without_repeats(k_, std::move(poly));
-      if (poly.size() >= 3 && detail::has_area(k_, poly, detail::dominant_axis(k_, h.equation.normal)))
+      if (poly.size() >= 3 && detail::has_area(k_, poly, dominant_axis(k_, h.equation.normal)))
         cell.faces.push_back({bounds[i].first, bounds[i].second, std::move(poly)});
     }
     if (cell.faces.size() >= 4) sectors_.push_back(std::move(cell));
@@ -389,7 +377,7 @@ class Sectors {
   }
 
   void add_shared_face(std::size_t back, std::size_t front, const SectorFace<FT>& f, std::size_t other) {
-    const int axis = detail::dominant_axis(k_, planes_[f.plane].equation.normal);
+    const int axis = dominant_axis(k_, planes_[f.plane].equation.normal);
     Polygon3<FT> shared = f.polygon;
     for (const auto& g : sectors_[other].faces)
       if (g.plane != f.plane && shared.size() >= 3) shared = detail::clip_to_plane(k_, planes_[g.plane], shared, g.inside);

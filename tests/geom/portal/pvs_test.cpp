@@ -1,3 +1,185 @@
+// Potentially visible sets: conservative against an independent brute-force sampling of
+// exact segments (fuzz/portal_oracle.hpp), tight where separating planes prove a room
+// invisible, the chapter's check (north, then east, but not south out of that room), and
+// typed errors.
 #include <sightline/geom/portal/pvs.hpp>
+
 #include <gtest/gtest.h>
-TEST(Pvs, Placeholder) {}
+
+#include <cstdio>
+
+#include <sightline/fuzz/indoor_scenes.hpp>
+#include <sightline/fuzz/portal_oracle.hpp>
+#include <sightline/geom/kernel/kernels.hpp>
+
+namespace sightline {
+namespace {
+
+using Q = mpq_class;
+
+template <class K>
+Sectors<K> sectors_of(const K& k, const gen::RoomGrid& g) {
+  using FT = typename K::FT;
+  const Box3<FT> box{{k.number(0.0), k.number(0.0), k.number(0.0)}, {k.number(g.nx * g.w), k.number(g.ny * g.d), k.number(g.h)}};
+  return Sectors<K>(k, gen::to_scene(k, gen::room_grid_walls(g)), box);
+}
+
+Point3<Q> room_centre(const gen::RoomGrid& g, int room) {
+  const int i = room % g.nx, j = room / g.nx;
+  return {(Q(i) + Q(1, 2)) * Q(g.w), (Q(j) + Q(1, 2)) * Q(g.d), Q(g.h) / 2};
+}
+
+// The sector of each room (its centre lies in exactly one).
+std::vector<std::size_t> room_sectors(const Sectors<ExactKernel>& s, const gen::RoomGrid& g) {
+  std::vector<std::size_t> out;
+  for (int r = 0; r < g.nx * g.ny; ++r) {
+    const auto in = s.sectors_containing(room_centre(g, r));
+    EXPECT_EQ(in.size(), 1u);
+    out.push_back(in.empty() ? 0 : in[0]);
+  }
+  return out;
+}
+
+gen::RoomGrid windows_everywhere(int nx, int ny) {
+  gen::RoomGrid g;
+  g.nx = nx, g.ny = ny, g.w = 4, g.d = 4, g.h = 3;
+  for (std::size_t i = 0; i < gen::inner_walls(g).size(); ++i) g.openings.push_back({1.5, 2.5, 1, 2});
+  return g;
+}
+
+// The portal between two sectors (the grid has one per wall).
+std::size_t portal_between(const Sectors<ExactKernel>& s, std::size_t a, std::size_t b) {
+  for (std::size_t i = 0; i < s.portals().size(); ++i)
+    if ((s.portals()[i].back == a && s.portals()[i].front == b) || (s.portals()[i].back == b && s.portals()[i].front == a)) return i;
+  ADD_FAILURE() << "no portal between sectors " << a << " and " << b;
+  return 0;
+}
+
+// The chapter's check: from room A (0, 0) a viewer sees north into B (0, 1) and then east
+// into C (1, 1), but not south out of C into D (1, 0) (a ray would have to bend): the
+// sequence A→B→C passes the portal test and A→B→C→D does not, an exact segment from A
+// through both windows reaches C, and no exact sample segment goes A, B, C, then D.
+TEST(Pvs, ChapterNorthThenEastButNotSouth) {
+  const ExactKernel k;
+  const gen::RoomGrid g = windows_everywhere(3, 3);
+  const auto s = sectors_of(k, g);
+  const auto sec = room_sectors(s, g);
+  const int A = 0, B = 3, C = 4, D = 1;
+  const std::size_t ab = portal_between(s, sec[A], sec[B]), bc = portal_between(s, sec[B], sec[C]), cd = portal_between(s, sec[C], sec[D]);
+  EXPECT_TRUE(portal_sequence_passes(k, s, sec[A], {ab, bc}));
+  EXPECT_FALSE(portal_sequence_passes(k, s, sec[A], {ab, bc, cd}));
+  const PvsResult pvs = potentially_visible_sectors(k, s, sec[A]);
+  EXPECT_TRUE(pvs.visible[sec[B]]);
+  EXPECT_TRUE(pvs.visible[sec[C]]);
+  // A witness: through the window A|B (y = 4, x in [1.5, 2.5], z in [1, 2]) at (2.4, 4, 1.5)
+  // and the window B|C (x = 4, y in [5.5, 6.5]) at (4, 5.6, 1.5), extended both ways.
+  const RayScene<ExactKernel> rays(k, gen::to_scene(k, gen::room_grid_walls(g)), {RayMethod::exact});
+  const Point3<Q> a{Q(12, 5), 4, Q(3, 2)}, b{4, Q(28, 5), Q(3, 2)};
+  const Vector3<Q> v = b - a;
+  const Point3<Q> p = a + Q(-1, 2) * v, q = a + Q(3, 2) * v;
+  EXPECT_EQ(oracle::room_of(g, p), A);
+  EXPECT_EQ(oracle::room_of(g, q), C);
+  EXPECT_TRUE(rays.visible(p, q, BumpPolicy::none, Q(0)));
+  const auto seen = oracle::sampled_room_visibility(g, 40, 7, true);
+  std::size_t via_b_c = 0;
+  for (const auto& path : seen.paths)
+    for (std::size_t i = 0; i + 2 < path.size(); ++i)
+      if (path[i] == A && path[i + 1] == B && path[i + 2] == C) {
+        ++via_b_c;
+        EXPECT_TRUE(i + 3 == path.size() || path[i + 3] != D) << "an exact segment went A, B, C, D";
+      }
+  EXPECT_GT(via_b_c, 0u) << "the sampling found no segment A, B, C";
+}
+
+// Conservative: every room that a sampled exact segment from the source room reaches is in
+// the source sector's PVS, on random grids, corridors and grids with solid walls. The
+// over-inclusion (PVS rooms that no sample reached) is printed: an upper bound.
+TEST(Pvs, ConservativeAgainstSampledSegments) {
+  const ExactKernel k;
+  std::size_t pairs = 0, in_pvs = 0, sampled = 0, missed = 0;
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {
+    Rng rng(seed);
+    const gen::RoomGrid g = gen::random_room_grid(rng, int(seed % 3), 24);
+    const auto s = sectors_of(k, g);
+    const auto sec = room_sectors(s, g);
+    const auto seen = oracle::sampled_room_visibility(g, 6, seed);
+    for (int r = 0; r < g.nx * g.ny; ++r) {
+      const PvsResult pvs = potentially_visible_sectors(k, s, sec[r]);
+      for (int t = 0; t < g.nx * g.ny; ++t) {
+        ++pairs;
+        in_pvs += pvs.visible[sec[t]];
+        sampled += seen.seen[r][t];
+        if (seen.seen[r][t] && !pvs.visible[sec[t]]) {
+          ++missed;
+          ADD_FAILURE() << "seed " << seed << ": room " << t << " is seen from room " << r << " but not in its PVS";
+        }
+      }
+    }
+  }
+  std::printf("room pairs %zu: in the PVS %zu, seen by samples %zu, missed %zu; over-inclusion <= %.3f\n", pairs, in_pvs, sampled,
+              missed, in_pvs ? double(in_pvs - sampled) / double(in_pvs) : 0.0);
+  EXPECT_GT(sampled, pairs / 4);  // the sampling does see through the openings
+}
+
+// Tight where it must be: a corridor of four rooms whose windows zigzag (low end, high end,
+// low end of each wall) admits no line from room 0 into room 3, and the separating planes
+// prove it; rooms 1 and 2 are visible.
+TEST(Pvs, SeparatingPlanesExcludeAZigzag) {
+  const ExactKernel k;
+  gen::RoomGrid g;
+  g.nx = 4, g.ny = 1, g.w = 4, g.d = 4, g.h = 3;
+  g.openings = {{0, 0.5, 1, 2}, {3.5, 4, 1, 2}, {0, 0.5, 1, 2}};
+  const auto s = sectors_of(k, g);
+  const auto sec = room_sectors(s, g);
+  const PvsResult pvs = potentially_visible_sectors(k, s, sec[0]);
+  EXPECT_TRUE(pvs.visible[sec[1]]);
+  EXPECT_TRUE(pvs.visible[sec[2]]);
+  EXPECT_FALSE(pvs.visible[sec[3]]);
+  const auto seen = oracle::sampled_room_visibility(g, 200, 3);
+  EXPECT_TRUE(seen.seen[0][2]);
+  EXPECT_FALSE(seen.seen[0][3]);
+  // Aligned windows: the far room is visible, by the PVS and by a sample.
+  g.openings = {{1, 3, 1, 2}, {1, 3, 1, 2}, {1, 3, 1, 2}};
+  const auto straight = sectors_of(k, g);
+  const auto sec2 = room_sectors(straight, g);
+  EXPECT_TRUE(potentially_visible_sectors(k, straight, sec2[0]).visible[sec2[3]]);
+  EXPECT_TRUE(oracle::sampled_room_visibility(g, 40, 3).seen[0][3]);
+}
+
+// The filtered kernel's PVS equals the exact one on the float room grids (axis-aligned
+// cuts are snapped; every decision is an exact predicate on the stored points).
+TEST(Pvs, FilteredMatchesExactOnRoomGrids) {
+  const ExactKernel ek;
+  const FilteredKernel fk;
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    Rng rng(seed + 100);
+    const gen::RoomGrid g = gen::random_room_grid(rng, int(seed % 3), 24);
+    const auto e = sectors_of(ek, g);
+    const auto f = sectors_of(fk, g);
+    ASSERT_EQ(e.sectors().size(), f.sectors().size());
+    for (std::size_t src = 0; src < e.sectors().size(); ++src)
+      EXPECT_EQ(potentially_visible_sectors(ek, e, src).visible, potentially_visible_sectors(fk, f, src).visible) << "seed " << seed;
+  }
+}
+
+TEST(Pvs, BadInputIsATypedError) {
+  const ExactKernel k;
+  const gen::RoomGrid g = windows_everywhere(3, 3);
+  const auto s = sectors_of(k, g);
+  auto code = [](auto&& f) {
+    try {
+      f();
+    } catch (const Error& e) {
+      return e.code();
+    }
+    return ErrorCode::internal;  // no error
+  };
+  EXPECT_EQ(code([&] { potentially_visible_sectors(k, s, 9); }), ErrorCode::bad_argument);
+  PvsOptions tiny;
+  tiny.max_sequences = 3;
+  EXPECT_EQ(code([&] { potentially_visible_sectors(k, s, 0, tiny); }), ErrorCode::limit_exceeded);
+  EXPECT_EQ(code([&] { portal_sequence_passes(k, s, 0, {99}); }), ErrorCode::bad_argument);
+}
+
+}  // namespace
+}  // namespace sightline
