@@ -21,6 +21,7 @@ add_library(sightline_engine STATIC
   ops/depth_ops.cpp
   ops/coverage_ops.cpp
   ops/raster_ops.cpp
+  ops/portal_ops.cpp
   ops/registry.cpp)
 target_link_libraries(sightline_engine PUBLIC sightline::sightline nlohmann_json::nlohmann_json CGAL::CGAL Threads::Threads)
 

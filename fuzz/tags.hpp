@@ -84,6 +84,14 @@ inline constexpr TagInfo rejected_input{"rejected-input",
                                         "the kernel rejected valid input (a polygon judged non-planar, non-convex or degenerate by rounded predicates)",
                                         "validate input with exact predicates (the filtered kernel)"};
 
+// Sectors, portals and PVS (docs/portals.md).
+inline constexpr TagInfo wrong_adjacency{"wrong-adjacency",
+                                         "the sectors or the portal graph differ from the exact ones: a portal lost or invented (a sliver) by rounded cuts of the shared faces",
+                                         "decide with exact predicates on the stored points (filtered) and snap cuts on axis-aligned planes to the plane; construct cuts exactly for general walls"};
+inline constexpr TagInfo missed_visible{"missed-visible",
+                                        "a sampled exact segment from the viewer's sector reaches a target's sector that the PVS left out: a leak, seen as flicker or holes",
+                                        "clip portal sequences with exact predicates on the stored points, keep closed half-spaces (on-plane points stay), and construct the clipped portals exactly"};
+
 // The depth buffer (docs/depth.md).
 inline constexpr TagInfo z_fight{"z-fight",
                                  "the depth test did not pick the nearer of two surfaces (it tied their stored depths or chose the farther one)",
@@ -124,6 +132,6 @@ inline constexpr TagInfo all[] = {
     self_hit,          occluder_skipped,  wrong_first_hit,    outside_boundary, behind_near_plane, spurious_empty,
     lost_area,         degenerate_edge,   duplicate_vertex,   crack,           wrong_attribute,  false_cull,
     backface_vertex_dependent, misordered_sample, wrong_side_fragment, fragment_blowup, nontermination, wrong_visibility,
-    rejected_input,    z_fight,           depth_arithmetic, coverage_error, conflation, pixel_gap, double_cover, wrong_visible_pixel, subject_crash, subject_timeout, subject_bad_answer};
+    rejected_input,    wrong_adjacency,   missed_visible,    z_fight,           depth_arithmetic, coverage_error, conflation, pixel_gap, double_cover, wrong_visible_pixel, subject_crash, subject_timeout, subject_bad_answer};
 
 }  // namespace sightline::tags

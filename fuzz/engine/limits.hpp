@@ -20,6 +20,7 @@ inline constexpr std::size_t attributes = 64;                          // attrib
 inline constexpr std::size_t scene_polygons = std::size_t(1) << 16;    // ray ops and painter: polygons of a scene
 inline constexpr std::size_t scene_vertices = std::size_t(1) << 20;    // every scene: vertices over all polygons
 inline constexpr std::size_t bsp_polygons = 256;                       // bsp_build, bsp_order, bsp_visible
+inline constexpr std::size_t portal_walls = 1024;                       // sectors, pvs: walls of a scene
 inline constexpr std::size_t depth_sort_polygons = 256;                  // depth_sort (Newell: quadratic)
 inline constexpr std::size_t bsp_candidates = 16;                        // bsp "candidates"
 inline constexpr std::size_t bsp_fragments = 4096;                     // bsp "max_fragments" (and its default's ceiling)

@@ -9,6 +9,7 @@
 #include <sightline/fuzz/ops/depth_ops.hpp>
 #include <sightline/fuzz/ops/coverage_ops.hpp>
 #include <sightline/fuzz/ops/raster_ops.hpp>
+#include <sightline/fuzz/ops/portal_ops.hpp>
 #include <sightline/predicates/error.hpp>
 
 namespace sightline {
@@ -23,6 +24,7 @@ const std::vector<OpPtr>& ops() {
     add_depth_ops(v);
     add_coverage_ops(v);
     add_raster_ops(v);
+    add_portal_ops(v);
     return v;
   }();
   return all;

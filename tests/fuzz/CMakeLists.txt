@@ -7,6 +7,8 @@ target_compile_definitions(counterexamples_test PRIVATE SIGHTLINE_COUNTEREXAMPLE
 sightline_add_test(clip_ops_test SOURCES ops/clip_ops_test.cpp LIBS sightline_engine)
 sightline_add_test(ray_ops_test SOURCES ops/ray_ops_test.cpp LIBS sightline_engine)
 sightline_add_test(bsp_ops_test SOURCES ops/bsp_ops_test.cpp LIBS sightline_engine)
+sightline_add_test(portal_ops_test SOURCES ops/portal_ops_test.cpp LIBS sightline_engine)
+target_compile_definitions(portal_ops_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sightline_add_test(visibility_oracle_test SOURCES visibility_oracle_test.cpp)
 sightline_add_test(depth_ops_test SOURCES ops/depth_ops_test.cpp LIBS sightline_engine)
 sightline_add_test(raster_ops_test SOURCES ops/raster_ops_test.cpp LIBS sightline_engine)

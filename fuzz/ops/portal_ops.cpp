@@ -1,0 +1,399 @@
+// Sectors, portals and potentially visible sets as differential-oracle ops (docs/portals.md):
+// `sectors` (counts and the adjacency graph, judged against the exact kernel's) and `pvs`
+// (the conservative PVS of the source sector, judged against an independent brute-force
+// sampling of exact segments, fuzz/portal_oracle.hpp). Cases are room grids
+// (fuzz/indoor_scenes.hpp) stored by their parameters.
+#include <sightline/fuzz/ops/portal_ops.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+
+#include <sightline/fuzz/engine/json_io.hpp>
+#include <sightline/fuzz/engine/limits.hpp>
+#include <sightline/fuzz/engine/scene_io.hpp>
+#include <sightline/fuzz/engine/spec_op.hpp>
+#include <sightline/fuzz/engine/with_kernel.hpp>
+#include <sightline/fuzz/indoor_scenes.hpp>
+#include <sightline/fuzz/portal_oracle.hpp>
+#include <sightline/fuzz/tags.hpp>
+#include <sightline/geom/portal/pvs.hpp>
+#include <sightline/geom/portal/sectors.hpp>
+
+using nlohmann::json;
+
+namespace sightline {
+namespace {
+
+// --- Case layout -------------------------------------------------------------------------
+// [0] nx, [1] ny, [2..4] room w, d, h, [5..100] openings (u0, u1, z0, z1) of up to 24 inner
+// walls in gen::inner_walls order, [101..103] the viewer, [104..127] 8 target points.
+constexpr std::size_t kMaxWalls = 24, kOpenings = 5, kViewer = 101, kTargets = 104, kTargetCount = 8, kSize = 128;
+constexpr std::size_t kSamples = 3;  // oracle samples per pair of openings
+
+struct CaseView {
+  gen::RoomGrid grid;
+  std::array<double, 3> viewer;
+  std::array<std::array<double, 3>, kTargetCount> targets;
+};
+
+std::optional<CaseView> decode(const double* c) {
+  CaseView v;
+  for (std::size_t i = 0; i < kSize; ++i)
+    if (!std::isfinite(c[i])) return std::nullopt;
+  if (c[0] < 1 || c[0] > 24 || c[1] < 1 || c[1] > 24 || c[0] != std::floor(c[0]) || c[1] != std::floor(c[1])) return std::nullopt;
+  v.grid.nx = int(c[0]), v.grid.ny = int(c[1]);
+  v.grid.w = c[2], v.grid.d = c[3], v.grid.h = c[4];
+  if (!(v.grid.w > 0 && v.grid.d > 0 && v.grid.h > 0) || gen::inner_walls(v.grid).size() > kMaxWalls) return std::nullopt;
+  const auto walls = gen::inner_walls(v.grid);
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    const double* o = c + kOpenings + 4 * i;
+    gen::Opening op{o[0], o[1], o[2], o[3]};
+    if (op.present() && (op.u0 < 0 || op.u1 > walls[i].length || op.z0 < 0 || op.z1 > v.grid.h)) return std::nullopt;
+    v.grid.openings.push_back(op);
+  }
+  for (int a = 0; a < 3; ++a) v.viewer[a] = c[kViewer + a];
+  for (std::size_t t = 0; t < kTargetCount; ++t)
+    for (int a = 0; a < 3; ++a) v.targets[t][a] = c[kTargets + 3 * t + a];
+  return v;
+}
+
+// A float point strictly inside a random room (away from its walls by 1/8 of the room).
+void room_point(Rng& rng, const gen::RoomGrid& g, double* out) {
+  const int i = int(rng.uniform_int(0, g.nx - 1)), j = int(rng.uniform_int(0, g.ny - 1));
+  out[0] = float((i + rng.uniform(0.125, 0.875)) * g.w);
+  out[1] = float((j + rng.uniform(0.125, 0.875)) * g.d);
+  out[2] = float(rng.uniform(0.125, 0.875) * g.h);
+}
+
+void encode(Rng& rng, const gen::RoomGrid& g, double* c) {
+  std::fill(c, c + kSize, 0.0);
+  c[0] = g.nx, c[1] = g.ny, c[2] = g.w, c[3] = g.d, c[4] = g.h;
+  for (std::size_t i = 0; i < g.openings.size() && i < kMaxWalls; ++i) {
+    const auto& o = g.openings[i];
+    c[kOpenings + 4 * i] = o.u0, c[kOpenings + 4 * i + 1] = o.u1, c[kOpenings + 4 * i + 2] = o.z0, c[kOpenings + 4 * i + 3] = o.z1;
+  }
+  room_point(rng, g, c + kViewer);
+  for (std::size_t t = 0; t < kTargetCount; ++t) room_point(rng, g, c + kTargets + 3 * t);
+}
+
+// The scene and box of a request, exact (the kernels convert them).
+struct Input {
+  io::SceneInput scene;
+  std::array<std::vector<mpq_class>, 2> bounds;
+};
+
+Input input_of(const gen::RoomGrid& g) {
+  Input in;
+  for (const auto& poly : gen::room_grid_walls(g)) {
+    std::vector<std::vector<mpq_class>> p;
+    for (const auto& v : poly) p.push_back({mpq_class(v[0]), mpq_class(v[1]), mpq_class(v[2])});
+    in.scene.polygons.push_back(std::move(p));
+  }
+  in.bounds = {std::vector<mpq_class>{0, 0, 0}, std::vector<mpq_class>{mpq_class(g.nx * g.w), mpq_class(g.ny * g.d), mpq_class(g.h)}};
+  return in;
+}
+
+// "scene" (walls) and "bounds" ([min, max], default: the scene's box).
+Input parse_input(io::Args& req) {
+  Input in;
+  in.scene = io::parse_scene(req, "scene", limits::portal_walls);
+  if (const json* b = req.optional_input("bounds")) {
+    const auto pts = io::parse_points(*b, 2, 3, "bounds");
+    in.bounds = {pts[0], pts[1]};
+  } else {
+    if (in.scene.polygons.empty()) throw Error(ErrorCode::bad_argument, "bounds: an empty scene has no box; give \"bounds\"");
+    in.bounds = {in.scene.polygons[0][0], in.scene.polygons[0][0]};
+    for (const auto& poly : in.scene.polygons)
+      for (const auto& p : poly)
+        for (int a = 0; a < 3; ++a) in.bounds[0][a] = std::min(in.bounds[0][a], p[a]), in.bounds[1][a] = std::max(in.bounds[1][a], p[a]);
+  }
+  return in;
+}
+
+template <class K>
+Sectors<K> build(const K& k, const Input& in) {
+  io::Converter<K> conv{k};
+  const Box3<typename K::FT> box{conv.point3(in.bounds[0]), conv.point3(in.bounds[1])};
+  return Sectors<K>(k, io::to_kernel(conv, in.scene), box);
+}
+
+// --- sectors -------------------------------------------------------------------------------
+
+struct SectorsAnswer {
+  std::size_t sectors = 0, portals = 0;
+  std::set<std::pair<std::size_t, std::size_t>> adjacency;
+  std::vector<std::size_t> faces;      // per sector
+  std::vector<double> portal_areas;    // per portal, in double (a size, not a decision)
+};
+
+template <class K>
+SectorsAnswer run_sectors(const K& k, const Input& in) {
+  const Sectors<K> s = build(k, in);
+  SectorsAnswer a;
+  a.sectors = s.sectors().size(), a.portals = s.portals().size();
+  for (const auto& sec : s.sectors()) a.faces.push_back(sec.faces.size());
+  for (const auto& p : s.portals()) {
+    a.adjacency.insert({std::min(p.back, p.front), std::max(p.back, p.front)});
+    double n[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < p.polygon.size(); ++i) {
+      const auto& u = p.polygon[i];
+      const auto& v = p.polygon[(i + 1) % p.polygon.size()];
+      const double ux = k.to_double(u.x), uy = k.to_double(u.y), uz = k.to_double(u.z);
+      const double vx = k.to_double(v.x), vy = k.to_double(v.y), vz = k.to_double(v.z);
+      n[0] += uy * vz - uz * vy, n[1] += uz * vx - ux * vz, n[2] += ux * vy - uy * vx;
+    }
+    a.portal_areas.push_back(0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
+  }
+  return a;
+}
+
+json request_of(const gen::RoomGrid& g) {
+  json polys = json::array();
+  for (const auto& poly : gen::room_grid_walls(g)) {
+    json p = json::array();
+    for (const auto& v : poly) p.push_back(spec::hex_point(v.data(), 3));
+    polys.push_back(std::move(p));
+  }
+  const double lo[3] = {0, 0, 0}, hi[3] = {g.nx * g.w, g.ny * g.d, g.h};
+  return {{"scene", {{"polygons", polys}}}, {"bounds", {spec::hex_point(lo, 3), spec::hex_point(hi, 3)}}};
+}
+
+std::size_t answer_count(const json& answer, const char* key) {
+  const json& v = spec::answer_member(answer, key);
+  if (!v.is_number_unsigned()) throw Error(ErrorCode::bad_argument, std::string("answer: \"") + key + "\" must be a count");
+  return v.get<std::size_t>();
+}
+
+json grid_example() {
+  // Two rooms of 4 × 4 × 3 joined by a 1 × 1 window in the wall x = 4.
+  const json wall_pieces = json::array({
+      json::array({{4, 0, 0}, {4, 1.5, 0}, {4, 1.5, 3}, {4, 0, 3}}),
+      json::array({{4, 2.5, 0}, {4, 4, 0}, {4, 4, 3}, {4, 2.5, 3}}),
+      json::array({{4, 1.5, 0}, {4, 2.5, 0}, {4, 2.5, 1}, {4, 1.5, 1}}),
+      json::array({{4, 1.5, 2}, {4, 2.5, 2}, {4, 2.5, 3}, {4, 1.5, 3}}),
+  });
+  return {{"scene", {{"polygons", wall_pieces}}}, {"bounds", {{0, 0, 0}, {8, 4, 3}}}};
+}
+
+std::vector<std::string> grid_families() { return {"rooms", "corridor", "solid-walls"}; }
+
+struct SectorsSpec {
+  using Answer = SectorsAnswer;
+  static constexpr std::size_t case_size = kSize;
+  static constexpr auto tags = spec::tag_table(tags::wrong_adjacency, tags::rejected_input);
+
+  std::string name() const { return "sectors"; }
+  std::string summary() const { return "the sectors (BSP cells of the walls' planes in the bounds) and portals of an indoor scene: counts and the adjacency graph"; }
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = "Sectors and portals";
+    m.cost = Op::Cost::scene;
+    m.float_fails_on_its_families = false;  // axis-aligned room grids: cuts snapped to their planes
+    return m;
+  }
+  std::vector<std::string> families() const { return grid_families(); }
+  void generate(std::size_t family, Rng& rng, double* c) const { encode(rng, gen::random_room_grid(rng, int(family), kMaxWalls), c); }
+  json request(const double* c) const {
+    const auto v = decode(c);
+    return v ? request_of(v->grid) : json::object();
+  }
+  json example() const { return grid_example(); }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    const Input in = parse_input(req);
+    return with_kernel(kernel, [&](const auto& k) { return answer_json(run_sectors(k, in)); });
+  }
+  template <class K>
+  Answer run(const K& k, const double* c) const {
+    const auto v = decode(c);
+    if (!v) throw Error(ErrorCode::bad_argument, "not a case of the portal ops' layout");
+    return run_sectors(k, input_of(v->grid));
+  }
+  json answer_json(const Answer& a) const {
+    json adj = json::array();
+    for (const auto& [x, y] : a.adjacency) adj.push_back({x, y});
+    return {{"sectors", a.sectors}, {"portals", a.portals}, {"adjacency", adj}, {"sector_faces", a.faces}, {"portal_areas", a.portal_areas}};
+  }
+  Answer parse_answer(const json& j) const {
+    Answer a;
+    a.sectors = answer_count(j, "sectors"), a.portals = answer_count(j, "portals");
+    const json& adj = spec::answer_member(j, "adjacency");
+    if (!adj.is_array()) throw Error(ErrorCode::bad_argument, "answer: \"adjacency\" must be an array of sector pairs");
+    for (const auto& e : adj) {
+      if (!e.is_array() || e.size() != 2 || !e[0].is_number_unsigned() || !e[1].is_number_unsigned())
+        throw Error(ErrorCode::bad_argument, "answer: an \"adjacency\" entry must be a pair of sector indices");
+      const std::size_t x = e[0].get<std::size_t>(), y = e[1].get<std::size_t>();
+      a.adjacency.insert({std::min(x, y), std::max(x, y)});
+    }
+    return a;
+  }
+  // Sector indices depend only on the BSP's order of planes, the same decisions in every
+  // kernel with exact predicates; a different count or graph is a lost or invented portal.
+  std::uint32_t judge(const double*, const Answer& got, const Answer& exact) const {
+    return got.sectors != exact.sectors || got.portals != exact.portals || got.adjacency != exact.adjacency ? tags.bit(tags::wrong_adjacency) : 0u;
+  }
+  std::uint32_t error_mask(const Error&) const { return tags.bit(tags::rejected_input); }
+};
+
+// --- pvs -----------------------------------------------------------------------------------
+
+struct PvsAnswer {
+  std::vector<std::size_t> sectors;  // in the set, ascending
+  std::vector<bool> potentially_visible;
+  // The reference only: per target, whether a sampled exact segment from the viewer's room
+  // reaches its room (nullopt: the target's room is not judged, it lies on a wall plane).
+  std::vector<std::optional<bool>> seen;
+};
+
+template <class K>
+PvsAnswer run_pvs(const K& k, const Input& in, std::optional<std::size_t> sector, const std::optional<std::vector<mpq_class>>& point,
+                  const std::vector<std::vector<mpq_class>>& targets) {
+  const Sectors<K> s = build(k, in);
+  io::Converter<K> conv{k};
+  std::vector<std::size_t> sources;
+  if (sector) {
+    if (*sector >= s.sectors().size())
+      throw Error(ErrorCode::bad_argument, "sector: " + std::to_string(*sector) + " does not exist (" + std::to_string(s.sectors().size()) + " sectors)");
+    sources = {*sector};
+  } else {
+    sources = s.sectors_containing(conv.point3(*point));
+    if (sources.empty()) throw Error(ErrorCode::bad_argument, "point: outside the bounds");
+  }
+  std::vector<bool> in_set(s.sectors().size(), false);
+  for (std::size_t src : sources) {  // a point on a shared face: every sector it touches
+    const PvsResult r = potentially_visible_sectors(k, s, src);
+    for (std::size_t i = 0; i < in_set.size(); ++i) in_set[i] = in_set[i] || r.visible[i];
+  }
+  PvsAnswer a;
+  for (std::size_t i = 0; i < in_set.size(); ++i)
+    if (in_set[i]) a.sectors.push_back(i);
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const auto at = s.sectors_containing(conv.point3(targets[t]));
+    if (at.empty()) throw Error(ErrorCode::bad_argument, "targets[" + std::to_string(t) + "]: outside the bounds");
+    bool any = false;
+    for (std::size_t x : at) any = any || in_set[x];
+    a.potentially_visible.push_back(any);
+  }
+  return a;
+}
+
+std::vector<mpq_class> exact3(const std::array<double, 3>& p) { return {mpq_class(p[0]), mpq_class(p[1]), mpq_class(p[2])}; }
+
+std::vector<std::optional<bool>> sampled_truth(const CaseView& v) {
+  const auto vis = oracle::sampled_room_visibility(v.grid, kSamples, 1);
+  const auto from = oracle::room_of(v.grid, {v.viewer[0], v.viewer[1], v.viewer[2]});
+  std::vector<std::optional<bool>> out;
+  for (const auto& t : v.targets) {
+    const auto to = oracle::room_of(v.grid, {t[0], t[1], t[2]});
+    out.push_back(from && to ? std::optional<bool>(vis.seen[*from][*to]) : std::nullopt);
+  }
+  return out;
+}
+
+struct PvsSpec {
+  using Answer = PvsAnswer;
+  static constexpr std::size_t case_size = kSize;
+  static constexpr auto tags = spec::tag_table(tags::missed_visible, tags::rejected_input);
+
+  std::string name() const { return "pvs"; }
+  std::string summary() const {
+    return "the conservative potentially visible set of a sector (portal-sequence separating planes), and whether each target's sector is in it";
+  }
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = "Sectors and portals";
+    m.cost = Op::Cost::scene;
+    m.float_fails_on_its_families = false;
+    return m;
+  }
+  std::vector<std::string> families() const { return grid_families(); }
+  void generate(std::size_t family, Rng& rng, double* c) const { encode(rng, gen::random_room_grid(rng, int(family), kMaxWalls), c); }
+  json request(const double* c) const {
+    const auto v = decode(c);
+    if (!v) return json::object();
+    json r = request_of(v->grid);
+    r["point"] = spec::hex_point(v->viewer.data(), 3);
+    json t = json::array();
+    for (const auto& p : v->targets) t.push_back(spec::hex_point(p.data(), 3));
+    r["targets"] = t;
+    return r;
+  }
+  json example() const {
+    json r = grid_example();
+    r["point"] = {1, 2, 1.5};
+    r["targets"] = {{6, 2, 1.5}};
+    return r;
+  }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    const Input in = parse_input(req);
+    const bool has_sector = req.has("sector"), has_point = req.has("point");
+    if (has_sector == has_point) throw Error(ErrorCode::bad_argument, "give exactly one of \"sector\" (an index) or \"point\" (a viewer)");
+    std::optional<std::size_t> sector;
+    std::optional<std::vector<mpq_class>> point;
+    if (has_sector) sector = std::size_t(req.integer("sector", 0, 0, 1ll << 40));
+    else point = io::parse_coordinates(req.input("point"), 3, "point");
+    const json& t = req.input("targets");
+    if (!t.is_array()) throw Error(ErrorCode::bad_argument, "targets: expected an array of points");
+    if (t.size() > limits::scene_vertices) throw Error(ErrorCode::limit_exceeded, "targets: too many points");
+    std::vector<std::vector<mpq_class>> targets;
+    for (std::size_t i = 0; i < t.size(); ++i) targets.push_back(io::parse_coordinates(t[i], 3, "targets[" + std::to_string(i) + "]"));
+    return with_kernel(kernel, [&](const auto& k) { return answer_json(run_pvs(k, in, sector, point, targets)); });
+  }
+  template <class K>
+  Answer run(const K& k, const double* c) const {
+    const auto v = decode(c);
+    if (!v) throw Error(ErrorCode::bad_argument, "not a case of the portal ops' layout");
+    std::vector<std::vector<mpq_class>> targets;
+    for (const auto& t : v->targets) targets.push_back(exact3(t));
+    return run_pvs(k, input_of(v->grid), std::nullopt, exact3(v->viewer), targets);
+  }
+  // The exact kernel's answer with the sampled truth it is judged by (never by itself).
+  Answer reference(const double* c) const {
+    Answer a = run(ExactKernel{}, c);
+    a.seen = sampled_truth(*decode(c));
+    return a;
+  }
+  json answer_json(const Answer& a) const { return {{"sectors", a.sectors}, {"potentially_visible", a.potentially_visible}}; }
+  Answer parse_answer(const json& j) const {
+    Answer a;
+    const json& s = spec::answer_member(j, "sectors");
+    const json& pv = spec::answer_member(j, "potentially_visible");
+    if (!s.is_array() || !pv.is_array()) throw Error(ErrorCode::bad_argument, "answer: \"sectors\" and \"potentially_visible\" must be arrays");
+    for (const auto& x : s) {
+      if (!x.is_number_unsigned()) throw Error(ErrorCode::bad_argument, "answer: \"sectors\" holds sector indices");
+      a.sectors.push_back(x.get<std::size_t>());
+    }
+    for (const auto& x : pv) {
+      if (!x.is_boolean()) throw Error(ErrorCode::bad_argument, "answer: \"potentially_visible\" holds true or false per target");
+      a.potentially_visible.push_back(x.get<bool>());
+    }
+    return a;
+  }
+  // missed-visible: a target whose room a sampled exact segment from the viewer's room
+  // reaches, answered not potentially visible.
+  std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const {
+    std::vector<std::optional<bool>> seen = exact.seen;
+    if (seen.empty()) {
+      const auto v = decode(c);
+      if (!v) return 0;
+      seen = sampled_truth(*v);
+    }
+    for (std::size_t t = 0; t < seen.size(); ++t)
+      if (seen[t].value_or(false) && (t >= got.potentially_visible.size() || !got.potentially_visible[t])) return tags.bit(tags::missed_visible);
+    return 0;
+  }
+  std::uint32_t error_mask(const Error&) const { return tags.bit(tags::rejected_input); }
+};
+
+}  // namespace
+
+void add_portal_ops(std::vector<OpPtr>& ops) {
+  ops.push_back(make_spec_op<SectorsSpec>());
+  ops.push_back(make_spec_op<PvsSpec>());
+}
+
+}  // namespace sightline
