@@ -58,7 +58,10 @@ TEST(PortalOps, PvsOfTwoRoomsAndAWindow) {
 
 TEST(PortalOps, BadRequestsAreTypedErrors) {
   const json base = with_op("pvs", find_op("pvs").example_request());
-  auto error_of = [](const json& req) { return eval(req).value("error", std::string("none")); };
+  auto error_of = [](const json& req) {
+    const json a = eval(req);
+    return a.contains("error") ? a["error"]["code"].get<std::string>() : std::string("none");
+  };
   json both = base;
   both["sector"] = 0;
   EXPECT_EQ(error_of(both), "bad_argument");
