@@ -60,3 +60,7 @@ target_link_libraries(indirect_bench PRIVATE sightline::sightline benchmark::ben
 # terrain: --visible-only's SVG against painter's (size and time).
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE sightline::sightline sightline_cli_support benchmark::benchmark)
+# Sectors and the PVS of every sector of a 10 × 10 grid of rooms per kernel, against the
+# brute-force exact sampling that judges the pvs op (docs/portals.md).
+add_executable(portal_bench portal_bench.cpp)
+target_link_libraries(portal_bench PRIVATE sightline::sightline benchmark::benchmark)
