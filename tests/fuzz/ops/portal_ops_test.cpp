@@ -101,6 +101,34 @@ TEST(PortalOps, SeedCorpusReplaysWithoutTags) {
   }
 }
 
+// The judges tag wrong answers: a PVS that leaves out every target misses the rooms the
+// sampled segments see (the chapter's grid: the viewer's own room and its neighbours at
+// least), and a sector graph with a portal less is wrong-adjacency.
+TEST(PortalOps, JudgesTagWrongAnswers) {
+  const Op& pvs = find_op("pvs");
+  const auto c = read_case(std::string(SIGHTLINE_SOURCE_DIR) + "/fuzz/corpus/pvs/rooms", pvs.case_size());
+  const json exact = pvs.reference_answer(c.data());
+  json wrong = exact;
+  wrong["ok"] = true;
+  for (auto& v : wrong["potentially_visible"]) v = false;
+  const auto missed = std::uint32_t(1) << 0;  // missed-visible is the first tag
+  ASSERT_EQ(pvs.tags()[0], tags::missed_visible.id);
+  EXPECT_EQ(pvs.judge_answer(c.data(), wrong, exact) & missed, missed);
+  json right = exact;
+  right["ok"] = true;
+  EXPECT_EQ(pvs.judge_answer(c.data(), right, exact), 0u);
+  const Op& sectors = find_op("sectors");
+  const json sx = sectors.reference_answer(c.data());
+  json fewer = sx;
+  fewer["ok"] = true;
+  fewer["portals"] = sx["portals"].get<std::size_t>() - 1;
+  ASSERT_EQ(sectors.tags()[0], tags::wrong_adjacency.id);
+  EXPECT_EQ(sectors.judge_answer(c.data(), fewer, sx) & 1u, 1u);
+  json same = sx;
+  same["ok"] = true;
+  EXPECT_EQ(sectors.judge_answer(c.data(), same, sx), 0u);
+}
+
 // Seeded campaigns: exact and filtered never tagged; float and double counted (printed).
 TEST(PortalOps, CampaignsPerKernel) {
   for (const char* name : {"sectors", "pvs"}) {
