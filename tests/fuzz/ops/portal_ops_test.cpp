@@ -56,6 +56,28 @@ TEST(PortalOps, PvsOfTwoRoomsAndAWindow) {
   EXPECT_EQ(b["sectors"].size(), 1u);
 }
 
+// A viewer on the window's plane inside the window belongs to both rooms: the union of
+// their sets. "sector" names a source sector directly.
+TEST(PortalOps, PointOnAPortalAndSectorByIndex) {
+  json req = with_op("pvs", find_op("pvs").example_request());
+  req["point"] = json::parse("[4, 2, 1.5]");
+  req["targets"] = json::parse("[[1, 1, 1], [7, 3, 2]]");
+  const json a = eval(req);
+  ASSERT_TRUE(a.value("ok", false)) << a.dump();
+  EXPECT_EQ(a["sectors"], json::parse("[0, 1]"));
+  json solid = req;
+  solid["scene"]["polygons"] = json::parse("[[[4, 0, 0], [4, 4, 0], [4, 4, 3], [4, 0, 3]]]");
+  const json b = eval(solid);  // on the wall itself: both sides touch the point
+  ASSERT_TRUE(b.value("ok", false)) << b.dump();
+  EXPECT_EQ(b["potentially_visible"], json::parse("[true, true]"));
+  solid.erase("point");
+  solid["sector"] = 0;
+  const json c = eval(solid);
+  ASSERT_TRUE(c.value("ok", false)) << c.dump();
+  EXPECT_EQ(c["sectors"], json::parse("[0]"));
+  EXPECT_NE(c["potentially_visible"][0], c["potentially_visible"][1]);
+}
+
 TEST(PortalOps, BadRequestsAreTypedErrors) {
   const json base = with_op("pvs", find_op("pvs").example_request());
   auto error_of = [](const json& req) {
