@@ -146,6 +146,24 @@ TEST(Pvs, SeparatingPlanesExcludeAZigzag) {
   EXPECT_TRUE(oracle::sampled_room_visibility(g, 40, 3).seen[0][3]);
 }
 
+// A degenerate line of sight: four windows that meet at the grid's centre line let the
+// segment from room 0 to room 3 pass exactly through the corner where the four walls meet
+// (on no closed wall piece, so the exact ray oracle says visible); the closed half-spaces
+// keep it, so room 3 is in room 0's PVS.
+TEST(Pvs, ASightLineThroughTheCornerOfFourRooms) {
+  const ExactKernel k;
+  gen::RoomGrid g;
+  g.nx = 2, g.ny = 2, g.w = 4, g.d = 4, g.h = 3;
+  // Walls: x = 4 for row 0 (u = y in [0, 4]) and row 1 (u = y - 4), then y = 4 for column 0
+  // (u = x) and column 1 (u = x - 4): each window touches the centre (4, 4).
+  g.openings = {{3, 4, 1, 2}, {0, 1, 1, 2}, {3, 4, 1, 2}, {0, 1, 1, 2}};
+  const auto s = sectors_of(k, g);
+  const auto sec = room_sectors(s, g);
+  const RayScene<ExactKernel> rays(k, gen::to_scene(k, gen::room_grid_walls(g)), {RayMethod::exact});
+  ASSERT_TRUE(rays.visible({2, 2, Q(3, 2)}, {6, 6, Q(3, 2)}, BumpPolicy::none, Q(0)));
+  EXPECT_TRUE(potentially_visible_sectors(k, s, sec[0]).visible[sec[3]]);
+}
+
 // The filtered kernel's PVS equals the exact one on the float room grids (axis-aligned
 // cuts are snapped; every decision is an exact predicate on the stored points).
 TEST(Pvs, FilteredMatchesExactOnRoomGrids) {
