@@ -70,3 +70,8 @@ target_link_libraries(depth_bench PRIVATE sightline::sightline benchmark::benchm
 # 16× SSAA of the same picture, same kernel, same run; prints the ratio (target <= 10).
 add_executable(coverage_bench coverage_bench.cpp)
 target_link_libraries(coverage_bench PRIVATE sightline::sightline benchmark::benchmark)
+
+# Sectors and the PVS of every sector of a 10 × 10 grid of rooms per kernel, against the
+# brute-force exact sampling that judges the pvs op (docs/portals.md).
+add_executable(portal_bench portal_bench.cpp)
+target_link_libraries(portal_bench PRIVATE sightline::sightline benchmark::benchmark)

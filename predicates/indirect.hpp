@@ -387,7 +387,7 @@ template <class Inputs, class NPoly, class... Pts>
   const bool n_ok = certify(f.n, n);
   Sign w = Sign::positive;
   bool all_ok = true;
-  [&]<std::size_t... I>(std::index_sequence<I...>) [[gnu::always_inline]] {
+  [&]<std::size_t... I>(std::index_sequence<I...>) __attribute__((always_inline)) {
     Sign s[sizeof...(I)];
     all_ok = (static_cast<int>(certify(std::get<I>(f.w), s[I])) & ...) != 0;
     ((w = mul(w, s[I])), ...);

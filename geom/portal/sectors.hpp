@@ -19,6 +19,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -340,20 +341,18 @@ class Sectors {
   // face (one face clipped by the other sector's planes) minus the walls in that plane.
   void find_portals() {
     sector_portals_.assign(sectors_.size(), {});
-    // Bounding boxes in double, only to skip pairs whose faces cannot meet (widened, so a
-    // rounded conversion never skips a pair that meets).
-    struct Bounds { double lo[3], hi[3]; };
+    // Bounding boxes of the faces' own vertices (at least three each), compared exactly in the
+    // kernel: they only skip pairs of faces that cannot meet.
+    struct Bounds { std::array<FT, 3> lo, hi; };
     auto bounds_of = [&](const Polygon3<FT>& poly) {
-      Bounds b{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
+      Bounds b{{detail::coordinate(poly[0], 0), detail::coordinate(poly[0], 1), detail::coordinate(poly[0], 2)},
+               {detail::coordinate(poly[0], 0), detail::coordinate(poly[0], 1), detail::coordinate(poly[0], 2)}};
       for (const auto& p : poly)
         for (int a = 0; a < 3; ++a) {
-          const double x = k_.to_double(detail::coordinate(p, a));
-          b.lo[a] = std::min(b.lo[a], x), b.hi[a] = std::max(b.hi[a], x);
+          const FT& x = detail::coordinate(p, a);
+          if (k_.compare(x, b.lo[a]) == Sign::negative) b.lo[a] = x;
+          if (k_.compare(x, b.hi[a]) == Sign::positive) b.hi[a] = x;
         }
-      for (int a = 0; a < 3; ++a) {
-        const double pad = 1e-9 * (1 + std::max(b.hi[a] - b.lo[a], std::max(-b.lo[a], b.hi[a])));
-        b.lo[a] -= pad, b.hi[a] += pad;
-      }
       return b;
     };
     std::vector<std::vector<Bounds>> face_bounds(sectors_.size());
@@ -369,7 +368,8 @@ class Sectors {
             if (t == s || g.plane != f.plane || g.inside != Sign::positive) continue;
             const Bounds &bf = face_bounds[s][fi], &bg = face_bounds[t][gi];
             bool apart = false;
-            for (int a = 0; a < 3; ++a) apart = apart || bf.hi[a] < bg.lo[a] || bg.hi[a] < bf.lo[a];
+            for (int a = 0; a < 3; ++a)
+              apart = apart || k_.compare(bf.hi[a], bg.lo[a]) == Sign::negative || k_.compare(bg.hi[a], bf.lo[a]) == Sign::negative;
             if (apart) continue;
             add_shared_face(s, t, f, t);
           }

@@ -56,6 +56,28 @@ TEST(PortalOps, PvsOfTwoRoomsAndAWindow) {
   EXPECT_EQ(b["sectors"].size(), 1u);
 }
 
+// A viewer on the window's plane inside the window belongs to both rooms: the union of
+// their sets. "sector" names a source sector directly.
+TEST(PortalOps, PointOnAPortalAndSectorByIndex) {
+  json req = with_op("pvs", find_op("pvs").example_request());
+  req["point"] = json::parse("[4, 2, 1.5]");
+  req["targets"] = json::parse("[[1, 1, 1], [7, 3, 2]]");
+  const json a = eval(req);
+  ASSERT_TRUE(a.value("ok", false)) << a.dump();
+  EXPECT_EQ(a["sectors"], json::parse("[0, 1]"));
+  json solid = req;
+  solid["scene"]["polygons"] = json::parse("[[[4, 0, 0], [4, 4, 0], [4, 4, 3], [4, 0, 3]]]");
+  const json b = eval(solid);  // on the wall itself: both sides touch the point
+  ASSERT_TRUE(b.value("ok", false)) << b.dump();
+  EXPECT_EQ(b["potentially_visible"], json::parse("[true, true]"));
+  solid.erase("point");
+  solid["sector"] = 0;
+  const json c = eval(solid);
+  ASSERT_TRUE(c.value("ok", false)) << c.dump();
+  EXPECT_EQ(c["sectors"], json::parse("[0]"));
+  EXPECT_NE(c["potentially_visible"][0], c["potentially_visible"][1]);
+}
+
 TEST(PortalOps, BadRequestsAreTypedErrors) {
   const json base = with_op("pvs", find_op("pvs").example_request());
   auto error_of = [](const json& req) {
@@ -99,6 +121,34 @@ TEST(PortalOps, SeedCorpusReplaysWithoutTags) {
       EXPECT_TRUE(a.value("ok", false)) << name << " " << seed << ": " << a.dump().substr(0, 300);
     }
   }
+}
+
+// The judges tag wrong answers: a PVS that leaves out every target misses the rooms the
+// sampled segments see (the chapter's grid: the viewer's own room and its neighbours at
+// least), and a sector graph with a portal less is wrong-adjacency.
+TEST(PortalOps, JudgesTagWrongAnswers) {
+  const Op& pvs = find_op("pvs");
+  const auto c = read_case(std::string(SIGHTLINE_SOURCE_DIR) + "/fuzz/corpus/pvs/rooms", pvs.case_size());
+  const json exact = pvs.reference_answer(c.data());
+  json wrong = exact;
+  wrong["ok"] = true;
+  for (auto& v : wrong["potentially_visible"]) v = false;
+  const auto missed = std::uint32_t(1) << 0;  // missed-visible is the first tag
+  ASSERT_EQ(pvs.tags()[0], tags::missed_visible.id);
+  EXPECT_EQ(pvs.judge_answer(c.data(), wrong, exact) & missed, missed);
+  json right = exact;
+  right["ok"] = true;
+  EXPECT_EQ(pvs.judge_answer(c.data(), right, exact), 0u);
+  const Op& sectors = find_op("sectors");
+  const json sx = sectors.reference_answer(c.data());
+  json fewer = sx;
+  fewer["ok"] = true;
+  fewer["portals"] = sx["portals"].get<std::size_t>() - 1;
+  ASSERT_EQ(sectors.tags()[0], tags::wrong_adjacency.id);
+  EXPECT_EQ(sectors.judge_answer(c.data(), fewer, sx) & 1u, 1u);
+  json same = sx;
+  same["ok"] = true;
+  EXPECT_EQ(sectors.judge_answer(c.data(), same, sx), 0u);
 }
 
 // Seeded campaigns: exact and filtered never tagged; float and double counted (printed).
