@@ -81,8 +81,10 @@ install(TARGETS sightline EXPORT sightlineTargets)
 foreach(layer IN LISTS SIGHTLINE_LAYERS)
   install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sightline/${layer}
           FILES_MATCHING PATTERN "*.hpp"
-          # The differential engine is internal to the build (it needs nlohmann-json and CGAL).
-          PATTERN "engine" EXCLUDE PATTERN "ops" EXCLUDE PATTERN "targets" EXCLUDE PATTERN "corpus" EXCLUDE)
+          # The differential engine is internal to the build (it needs nlohmann-json and CGAL),
+          # and so is the occlusion oracle, which reads the engine's scenes.
+          PATTERN "engine" EXCLUDE PATTERN "ops" EXCLUDE PATTERN "targets" EXCLUDE PATTERN "corpus" EXCLUDE
+          PATTERN "occlusion_oracle.hpp" EXCLUDE)
 endforeach()
 install(EXPORT sightlineTargets NAMESPACE sightline:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sightline)
 include(CMakePackageConfigHelpers)
