@@ -32,7 +32,7 @@ namespace depth {
 Compute parse_compute(std::string_view name) {
   for (std::size_t i = 0; i < std::size(compute_names); ++i)
     if (compute_names[i] == name) return static_cast<Compute>(i);
-  throw Error(ErrorCode::bad_argument, "compute: unknown compute path \"" + std::string(name) + "\"; paths are exact, float32, double");
+  throw Error(ErrorCode::bad_argument, "compute: unknown compute path \"" + std::string(name) + "\"; paths are exact, float32, double (and llvmpipe for raster)");
 }
 
 std::string_view to_string(Compute c) { return compute_names[static_cast<std::size_t>(c)]; }
@@ -182,6 +182,7 @@ mpq_class window(const Setup& s, const mpq_class& d) {
       return p.window(p.distance(d));
     }
     case Compute::exact: break;
+    case Compute::llvmpipe: throw Error(ErrorCode::internal, "depth: the llvmpipe path is the raster op's");
   }
   return exact_window(s, d);
 }
@@ -199,6 +200,7 @@ std::optional<mpq_class> step(const Setup& s, const mpq_class& d) {
     case Compute::float32: return rounded_step<FloatKernel>(s, d);
     case Compute::double_: return rounded_step<DoubleKernel>(s, d);
     case Compute::exact: break;
+    case Compute::llvmpipe: throw Error(ErrorCode::internal, "depth: the llvmpipe path is the raster op's");
   }
   return exact_step(s, d);
 }
@@ -219,12 +221,13 @@ std::string string_param(io::Args& req, std::string_view key, std::string_view v
 
 }  // namespace
 
-Setup depth::read_setup(io::Args& req, const KernelSpec& kernel) {
+Setup depth::read_setup(io::Args& req, const KernelSpec& kernel, bool rasterizer) {
   Setup s;
   s.encoding = parse_depth_encoding(string_param(req, "encoding", depth_encoding_list()));
   s.format = parse_depth_format(string_param(req, "format", depth_format_list()));
-  s.compute = depth::parse_compute(
-      req.choice("compute", depth::to_string(depth::default_compute(kernel)), {"exact", "float32", "double"}));
+  const auto default_path = depth::to_string(depth::default_compute(kernel));
+  s.compute = depth::parse_compute(rasterizer ? req.choice("compute", default_path, {"exact", "float32", "double", "llvmpipe"})
+                                              : req.choice("compute", default_path, {"exact", "float32", "double"}));
   s.near_ = io::parse_number(req.input("near"), "near");
   if (is_infinite(s.encoding)) {
     if (req.has("far"))

@@ -23,9 +23,12 @@ namespace depth {
 
 // How the window depth is computed before it is stored: exactly (then one correct rounding
 // into the format), or as a GPU does in binary32 (the projection row rounded to binary32,
-// the product, sum and divide in binary32, then the conversion), or the same in binary64.
-enum class Compute { exact, float32, double_ };
-inline constexpr std::string_view compute_names[] = {"exact", "float32", "double"};
+// the product, sum and divide in binary32, then the conversion), or the same in binary64;
+// for rasterization only, `llvmpipe`: binary32 in the operation order of Mesa's llvmpipe
+// (geom/depth/llvmpipe_depth.hpp), which differs from float32 in the clipping, the divide
+// and where the plane is evaluated from.
+enum class Compute { exact, float32, double_, llvmpipe };
+inline constexpr std::string_view compute_names[] = {"exact", "float32", "double", "llvmpipe"};
 Compute parse_compute(std::string_view name);  // Error(bad_argument) naming the valid ones
 std::string_view to_string(Compute c);
 // The path a kernel stands for when a request names none: float -> float32, double ->
@@ -41,8 +44,8 @@ struct Setup {
 
 // The setup an eval request names: "encoding", "format" (both required), "compute"
 // (default: the kernel's path), "near", and "far" (refused by the infinite encodings);
-// validated.
-Setup read_setup(io::Args& request, const KernelSpec& kernel);
+// validated. `llvmpipe` is a compute path only when `rasterizer` (the raster op).
+Setup read_setup(io::Args& request, const KernelSpec& kernel, bool rasterizer = false);
 
 // Throws Error(bad_argument) unless near > 0, far > near (finite encodings), and the
 // format can hold the encoding (`w` stores D itself: not in a unorm format).

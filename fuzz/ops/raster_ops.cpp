@@ -32,6 +32,7 @@
 #include <sightline/fuzz/ops/depth_ops.hpp>
 #include <sightline/fuzz/tags.hpp>
 #include <sightline/geom/depth/hzb.hpp>
+#include <sightline/geom/depth/llvmpipe_depth.hpp>
 #include <sightline/geom/depth/raster.hpp>
 #include <sightline/geom/depth/raycast_buffer.hpp>
 #include <sightline/geom/kernel/double_kernel.hpp>
@@ -98,16 +99,21 @@ RasterResult run_raster(const K& k, const C& c, const RasterInput& in, bool* ine
   options.max_work = limits::raster_work;
   const auto cam = kernel_camera(k, in.frame);
   const auto cam_c = kernel_camera(c, in.frame);
-  if (in.setup.format == DepthFormat::exact)
-    return raster(k, c, scene, scene_c, cam, cam_c, range, ck(in.setup.near_), UnroundedDepthStorage<C>{c}, options);
-  return raster(k, c, scene, scene_c, cam, cam_c, range, ck(in.setup.near_), FormatDepthStorage<C>{c, in.setup.format}, options);
+  const auto storage_and_model = [&](const auto& storage) {
+    if (in.setup.compute == depth::Compute::llvmpipe)
+      return raster<LlvmpipeTriangleDepth>(k, c, scene, scene_c, cam, cam_c, range, ck(in.setup.near_), storage, options);
+    return raster(k, c, scene, scene_c, cam, cam_c, range, ck(in.setup.near_), storage, options);
+  };
+  if (in.setup.format == DepthFormat::exact) return storage_and_model(UnroundedDepthStorage<C>{c});
+  return storage_and_model(FormatDepthStorage<C>{c, in.setup.format});
 }
 
 // The compute path's arithmetic, as a kernel.
 template <class F>
 decltype(auto) with_compute(depth::Compute compute, F&& f) {
   switch (compute) {
-    case depth::Compute::float32: return f(FloatKernel{});
+    case depth::Compute::float32:
+    case depth::Compute::llvmpipe: return f(FloatKernel{});
     case depth::Compute::double_: return f(DoubleKernel{});
     case depth::Compute::exact: break;
   }
@@ -204,7 +210,7 @@ struct RasterSpec {
         throw Error(ErrorCode::bad_argument, "scene: polygon " + std::to_string(i) + " has " + std::to_string(in.scene.polygons[i].size()) +
                                                  " vertices; raster takes triangles (its answer names triangles)");
     in.frame = read_frame(req);
-    in.setup = depth::read_setup(req, kernel);
+    in.setup = depth::read_setup(req, kernel, true);
     return in;
   }
 

@@ -14,7 +14,8 @@
 //   5. the window depth v of the encoding (geom/depth/encoding.hpp) at each vertex and its
 //      plane in screen space evaluated at the sample, as a GPU interpolates (1 / D instead
 //      for the encodings that are not affine in screen space; the camera-space plane for a
-//      triangle with a vertex behind the eye; see TriangleDepth);
+//      triangle with a vertex behind the eye; see TriangleDepth), or as the DepthModel the
+//      caller names computes it (geom/depth/llvmpipe_depth.hpp: Mesa llvmpipe's order);
 //   6. fragments beyond the far plane are discarded;
 //   7. the storage (the Storage policy: the value itself, or a depth format) and the depth
 //      test: `less` for increasing encodings, `greater` for decreasing ones; a fragment
@@ -226,13 +227,26 @@ struct TriangleDepth {
 
 }  // namespace detail
 
+// How raster() asks for a triangle's depth in C: constructed from the triangle's
+// camera-space vertices, then asked at pixel (i, j) whose sample is (sx, sy). This one is
+// TriangleDepth (a GPU in general); geom/depth/llvmpipe_depth.hpp has Mesa llvmpipe's.
+template <Kernel C>
+struct ScreenPlaneDepth : detail::TriangleDepth<C> {
+  using FT = typename C::FT;
+  ScreenPlaneDepth(const C& c, const DepthRow<FT>& row, const RasterDepth<FT>& range, const RasterCamera<FT>&, const Point3<FT>& a,
+                   const Point3<FT>& b, const Point3<FT>& t)
+      : detail::TriangleDepth<C>(c, row, range, a, b, t) {}
+  std::optional<FT> at(std::size_t, std::size_t, const FT& sx, const FT& sy) const { return detail::TriangleDepth<C>::at(sx, sy); }
+};
+
 // Rasterizes `scene` (convex planar polygons, each fanned from its first vertex; a polygon's
 // index is its id) as seen by `camera`, coverage in k and depth in c through `storage`.
 // Throws Error(limit_exceeded) when the sample tests would exceed options.max_work,
 // Error(bad_argument) for a picture size below 1 or a non-positive near distance. When
 // `depths` is given it receives the stored depth of every pixel (row-major from the top
 // row; nothing where no fragment was stored): the buffer a hierarchical Z is built from.
-template <Kernel K, Kernel C, class Storage>
+// DepthModel is how the depth is computed in C (ScreenPlaneDepth unless named).
+template <template <Kernel> class DepthModel = ScreenPlaneDepth, Kernel K, Kernel C, class Storage>
 RasterResult raster(const K& k, const C& c, const Scene<typename K::FT>& scene, const Scene<typename C::FT>& scene_c,
                     const RasterCamera<typename K::FT>& camera, const RasterCamera<typename C::FT>& camera_c,
                     const RasterDepth<typename C::FT>& range, const typename K::FT& near_k, const Storage& storage,
@@ -267,8 +281,8 @@ RasterResult raster(const K& k, const C& c, const Scene<typename K::FT>& scene, 
       const FT depth = -v.point.z;
       screen.push_back({FT(v.point.x / depth), FT(v.point.y / depth)});
     }
-    const detail::TriangleDepth<C> depth_of(c, row, range, detail::camera_point(camera_c, poly_c[0]), detail::camera_point(camera_c, poly_c[1]),
-                                            detail::camera_point(camera_c, poly_c[2]));
+    const DepthModel<C> depth_of(c, row, range, camera_c, detail::camera_point(camera_c, poly_c[0]), detail::camera_point(camera_c, poly_c[1]),
+                                 detail::camera_point(camera_c, poly_c[2]));
     for (std::size_t f = 1; f + 1 < screen.size(); ++f) {
       Point2<FT> p0 = screen[0], p1 = screen[f], p2 = screen[f + 1];
       const Sign o = k.orient2d(p0, p1, p2);
@@ -296,7 +310,7 @@ RasterResult raster(const K& k, const C& c, const Scene<typename K::FT>& scene, 
           if (!detail::edge_covers(k, p0, p1, s) || !detail::edge_covers(k, p1, p2, s) || !detail::edge_covers(k, p2, p0, s)) continue;
           const std::size_t pixel = j * static_cast<std::size_t>(w) + i;
           ++out.coverage[pixel];
-          const auto v = depth_of.at(xs_c[i], ys_c[j]);
+          const auto v = depth_of.at(i, j, xs_c[i], ys_c[j]);
           if (!v) continue;
           Stored stored = storage.store(*v);
           auto& held = buffer[pixel];

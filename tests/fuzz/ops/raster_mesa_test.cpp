@@ -2,13 +2,14 @@
 // OSMesa (headless), 24-bit fixed-point depth, GL's default depth range. The z-fighting
 // scenes of the raster campaign (family near-coplanar-pair: two triangles covering the
 // frame, 2^-10 ... 2^-40 apart in relative depth and crossing) are drawn by Mesa and
-// predicted by sightline's `float` rasterizer with the float32 compute path, the
-// `hyperbolic-signed` encoding (GL's normalized z in [-1, 1], then 0.5 z + 0.5) and the
-// unorm24 format. Each pixel is classed by the exact separation of the two surfaces in
-// unorm24 steps: where it is 4 steps or more, both buffers must pick the exact winner and
-// agree; below that the arithmetic of the two pipelines decides (Mesa's operation order is
-// not modelled operation for operation), and the agreement there is printed, not asserted:
-// docs/depth.md, "A real depth buffer", has the figures.
+// predicted by sightline's `float` rasterizer with the `hyperbolic-signed` encoding (GL's
+// normalized z in [-1, 1], then 0.5 z + 0.5) and the unorm24 format, through two compute
+// paths: `llvmpipe` (Mesa's own operation order, geom/depth/llvmpipe_depth.hpp), which must
+// pick Mesa's surface on at least 99 % of the pixels, and `float32` (a GPU in general),
+// whose agreement is printed. Each pixel is classed by the exact separation of the two
+// surfaces in unorm24 steps: where it is 4 steps or more, every buffer must pick the exact
+// winner; below that the arithmetic decides. docs/depth.md, "A real depth buffer", has the
+// figures.
 #include <gtest/gtest.h>
 
 #include <GL/gl.h>
@@ -54,7 +55,10 @@ std::vector<long> mesa_ids(const json& req, int w, int h, double tan_x, double t
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
-  glFrustum(-n * tan_x, n * tan_x, -n * tan_y, n * tan_y, n, f);
+  // The frustum's extents as binary32 products, as the llvmpipe path forms them (n tan in the
+  // compute arithmetic): glFrustum converts its arguments to binary32 anyway.
+  const float r = float(n) * float(tan_x), t = float(n) * float(tan_y);
+  glFrustum(-r, r, -t, t, n, f);
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   glBegin(GL_TRIANGLES);
@@ -87,7 +91,7 @@ mpq_class exact_distance(const json& tri, const mpq_class& sx, const mpq_class& 
   return mpq_class((n[0] * a[0] + n[1] * a[1] + n[2] * a[2]) / (n[0] * sx + n[1] * sy - n[2]));
 }
 
-TEST(RasterMesa, Float32Unorm24PredictionAndMesaAgreeWhereStorageSeparatesTheSurfaces) {
+TEST(RasterMesa, LlvmpipePathPredictsMesasWinnerOnNearlyEveryPixel) {
   const Op& op = find_op("raster");
   const auto families = op.families();
   const std::size_t pair = static_cast<std::size_t>(std::find(families.begin(), families.end(), "near-coplanar-pair") - families.begin());
@@ -96,8 +100,10 @@ TEST(RasterMesa, Float32Unorm24PredictionAndMesaAgreeWhereStorageSeparatesTheSur
   std::vector<double> c(op.case_size());
   const int w = 64, h = 64;
   struct Bucket {
-    std::size_t pixels = 0, agree = 0, mesa_exact = 0, sightline_exact = 0;
+    std::size_t pixels = 0, mesa_exact = 0;
+    std::size_t agree[2] = {0, 0}, exact[2] = {0, 0};  // per compute path: llvmpipe, float32
   } ties, close, apart;  // exact separations below 1, from 1 to 4, and 4 or more unorm24 steps
+  const char* paths[2] = {"llvmpipe", "float32"};
   for (int scene = 0; scene < 40; ++scene) {
     op.generate(pair, rng, c.data());
     json req = op.case_request(c.data());
@@ -105,10 +111,14 @@ TEST(RasterMesa, Float32Unorm24PredictionAndMesaAgreeWhereStorageSeparatesTheSur
     req["size"] = {w, h};
     req["encoding"] = "hyperbolic-signed";
     req["format"] = "unorm24";
-    req["compute"] = "float32";
     req["kernel"] = "float";
-    const json predicted = eval_line(req.dump());
-    ASSERT_TRUE(predicted.at("ok").get<bool>()) << predicted.dump();
+    std::vector<long> ids[2];
+    for (int path = 0; path < 2; ++path) {
+      req["compute"] = paths[path];
+      const json predicted = eval_line(req.dump());
+      ASSERT_TRUE(predicted.at("ok").get<bool>()) << predicted.dump();
+      ids[path] = predicted.at("ids").get<std::vector<long>>();
+    }
     req["format"] = "exact";
     req["compute"] = "exact";
     req["kernel"] = "exact";
@@ -118,7 +128,6 @@ TEST(RasterMesa, Float32Unorm24PredictionAndMesaAgreeWhereStorageSeparatesTheSur
     const double t = std::tan(number(req.at("fov")) * 3.14159265358979323846 / 360);
     const std::vector<long> mesa = mesa_ids(req, w, h, t * w / h, t);
     ASSERT_EQ(mesa.size(), static_cast<std::size_t>(w * h)) << "OSMesa could not make a context";
-    const auto ids = predicted.at("ids").get<std::vector<long>>();
     const auto truth = exact.at("ids").get<std::vector<long>>();
     // Per pixel, the exact separation of the two surfaces in unorm24 steps: the window
     // depth f (D - n) / (D (f - n)) of each, their difference times 2^24 - 1.
@@ -137,27 +146,36 @@ TEST(RasterMesa, Float32Unorm24PredictionAndMesaAgreeWhereStorageSeparatesTheSur
         const double separation = mpq_class(abs(mpq_class((v[0] - v[1]) * steps_per_unit))).get_d();
         Bucket& b = separation < 1 ? ties : (separation < 4 ? close : apart);
         ++b.pixels;
-        b.agree += mesa[p] == ids[p];
         b.mesa_exact += mesa[p] == truth[p];
-        b.sightline_exact += ids[p] == truth[p];
+        for (int path = 0; path < 2; ++path) {
+          b.agree[path] += mesa[p] == ids[path][p];
+          b.exact[path] += ids[path][p] == truth[p];
+        }
       }
   }
-  const std::size_t pixels = ties.pixels + close.pixels + apart.pixels;
-  const std::size_t agree = ties.agree + close.agree + apart.agree;
-  ASSERT_GT(pixels, 20u * 4096u);
-  std::printf("sightline's float32/unorm24 prediction and Mesa (OSMesa, %s) pick the same surface on %zu of %zu pixels (%.2f %%)\n",
-              g_renderer.c_str(), agree, pixels, 100.0 * double(agree) / double(pixels));
   const Bucket* buckets[3] = {&ties, &close, &apart};
   const char* names[3] = {"below 1 step", "1 to 4 steps", "4 steps or more"};
-  for (int b = 0; b < 3; ++b)
-    std::printf("  surfaces %s apart: %zu pixels, agree %zu, Mesa exact %zu, sightline exact %zu\n", names[b], buckets[b]->pixels,
-                buckets[b]->agree, buckets[b]->mesa_exact, buckets[b]->sightline_exact);
-  // Where storage separates the surfaces by 4 steps or more, both depth buffers decide as
-  // the exact answer does and agree on every pixel but a few; the near-ties are where the
-  // arithmetic of the two pipelines (not modelled operation for operation) decides.
+  const std::size_t pixels = ties.pixels + close.pixels + apart.pixels;
+  ASSERT_GT(pixels, 20u * 4096u);
+  std::size_t agree[2] = {0, 0};
+  for (int path = 0; path < 2; ++path) {
+    for (const Bucket* b : buckets) agree[path] += b->agree[path];
+    std::printf("sightline's %s/unorm24 prediction and Mesa (OSMesa, %s) pick the same surface on %zu of %zu pixels (%.2f %%)\n",
+                paths[path], g_renderer.c_str(), agree[path], pixels, 100.0 * double(agree[path]) / double(pixels));
+    for (int b = 0; b < 3; ++b)
+      std::printf("  surfaces %s apart: %zu pixels, agree %zu, Mesa exact %zu, sightline exact %zu\n", names[b], buckets[b]->pixels,
+                  buckets[b]->agree[path], buckets[b]->mesa_exact, buckets[b]->exact[path]);
+  }
+  // The llvmpipe path is Mesa's arithmetic: it picks Mesa's surface on at least 99 % of the
+  // pixels (the rest: coverage of the clipped pieces' shared edges, which llvmpipe decides
+  // in 1/256-pixel fixed point, and half-way float-to-unorm24 conversions).
+  EXPECT_GE(double(agree[0]), 0.99 * double(pixels));
+  // Where storage separates the surfaces by 4 steps or more, both depth buffers and both
+  // paths pick the exact surface on every pixel but a few (a wrong format in the model,
+  // unorm16 say, fails it).
   ASSERT_GT(apart.pixels, 10000u);
-  EXPECT_GE(double(apart.agree), 0.999 * double(apart.pixels));
   EXPECT_GE(double(apart.mesa_exact), 0.999 * double(apart.pixels));
+  for (int path = 0; path < 2; ++path) EXPECT_GE(double(apart.agree[path]), 0.999 * double(apart.pixels)) << paths[path];
   EXPECT_GT(ties.pixels, 1000u) << "the scenes z-fight in a real depth buffer: otherwise the comparison shows nothing";
   EXPECT_LT(ties.mesa_exact, ties.pixels) << "Mesa fights on the near-ties";
 }

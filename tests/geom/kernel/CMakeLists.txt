@@ -1,4 +1,4 @@
-# Tests for geom/kernel/: the exact laws of every exact kernel (kernel_laws.hpp, shared by
+# Tests for geom/kernel/ (fused.hpp too): the exact laws of every exact kernel (kernel_laws.hpp, shared by
 # the sightline and the CGAL instantiations), the implicit kernel against exact, inexact kernels measured on the Kettner et al.
 # orientation map, mpfr:N cross-checks, and typed input errors.
 sightline_add_test(geom_kernel_laws_test SOURCES kernel_laws_test.cpp)
@@ -9,3 +9,4 @@ sightline_add_test(geom_kernel_mpfr_test SOURCES mpfr_kernel_test.cpp)
 sightline_add_test(geom_kernel_cgal_test SOURCES cgal_kernel_test.cpp CGAL)
 # The implicit kernel against the exact kernel on BSP trees (every family, a degenerate pencil).
 sightline_add_test(geom_kernel_implicit_test SOURCES implicit_kernel_test.cpp)
+sightline_add_test(geom_kernel_fused_test SOURCES fused_test.cpp)
