@@ -1180,6 +1180,12 @@ struct BackfaceSpec : ClipSpec {
   static constexpr auto tags =
       spec::tag_table(tags::backface_vertex_dependent, tags::sign_flip, tags::false_zero, tags::false_nonzero, tags::non_finite);
   std::string name() const { return "backface"; }
+  // run() and eval compile under the implicit kernel: every decision is orient3d on input
+  // points (filtered) or, for a mixed fan, the sign of the Newell sum in rationals
+  // (DecisionOf), so it answers what exact answers (invariant_violation).
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
+  std::optional<std::string> invariant_violation(const double* c) const { return implicit_differs(*this, c); }
   // One answer (for one vertex) cannot show vertex dependence.
   spec::Metadata metadata() const {
     spec::Metadata m = ClipSpec::metadata();
@@ -1201,7 +1207,7 @@ struct BackfaceSpec : ClipSpec {
       for (const auto& p : poly) pts.push_back(conv.point3(p));
       check_planar_polygon(ExactKernel{}, pts);
     }
-    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+    return spec::evaluate_or_implicit(kernel, [&](const auto& k, auto& conv) {
       using K = std::decay_t<decltype(k)>;
       std::vector<Point3<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(conv.point3(p));
@@ -1230,10 +1236,11 @@ struct BackfaceSpec : ClipSpec {
   }
   json request(const double* c) const { return {{"polygon", hex_points(c, 4, 3)}, {"eye", hex_point(c + 12, 3)}, {"vertex", 0}}; }
   // Under the exact kernel (the reference) an input that is not planar is rejected, as
-  // eval rejects it whatever kernel answers: no kernel is blamed for it.
+  // eval rejects it whatever kernel answers: no kernel is blamed for it. The implicit
+  // kernel, which answers as exact does, rejects it too.
   template <class K>
   Facings run(const K& k, const double* c) const {
-    if constexpr (std::is_same_v<K, ExactKernel>)
+    if constexpr (std::is_same_v<K, ExactKernel> || std::is_same_v<K, ImplicitKernel>)
       if (!valid(c)) throw Error(ErrorCode::degenerate, "backface: the polygon is not planar");
     using P = Point3<typename K::FT>;
     std::vector<P> pts;

@@ -8,8 +8,9 @@
 // normal taken about v_i), a sum of orient3d(v_i, v_j, v_{j+1}, e). When those terms
 // never have opposite signs (always, for a convex polygon) the sign of the sum is the sign
 // of any non-zero term: decided by orient3d alone, so exactly under filtered. Otherwise
-// (a non-convex polygon seen from some eyes) the sum is constructed: exact in exact
-// kernels, rounded in the others.
+// (a non-convex polygon seen from some eyes) the sum is constructed, in the kernel's
+// DecisionOf<K> (geom/kernel/concept.hpp): exact in exact kernels and in `implicit`
+// (rationals from its double inputs), rounded in the others.
 //
 // In float and double the answer does depend on i, since each i evaluates different
 // rounded determinants (backface-vertex-dependent, measured by the backface op).
@@ -46,7 +47,6 @@ void check_planar_polygon(const K& k, const std::vector<Point3<typename K::FT>>&
 // from `eye`, tested against the plane through vertex `vertex`.
 template <Kernel K>
 Facing backface(const K& k, const std::vector<Point3<typename K::FT>>& p, const Point3<typename K::FT>& eye, std::size_t vertex = 0) {
-  using FT = typename K::FT;
   const std::size_t n = p.size();
   if (vertex >= n) throw Error(ErrorCode::bad_argument, "vertex: index " + std::to_string(vertex) + " is not a vertex of the polygon");
   const auto& o = p[vertex];
@@ -60,9 +60,11 @@ Facing backface(const K& k, const std::vector<Point3<typename K::FT>>& p, const 
   }
   Sign s = pos ? Sign::positive : (neg ? Sign::negative : Sign::zero);
   if (pos && neg) {  // mixed fan: the sign of the constructed sum decides
-    Vector3<FT> normal = cross(p[(vertex + 1) % n] - o, p[(vertex + 2) % n] - o);
-    for (std::size_t j = (vertex + 2) % n; (j + 1) % n != vertex; j = (j + 1) % n) normal = normal + cross(p[j] - o, p[(j + 1) % n] - o);
-    s = k.sign(dot(normal, eye - o));
+    const auto& od = decision_value(k, o);
+    auto at = [&](std::size_t i) -> decltype(auto) { return decision_value(k, p[i]); };
+    Vector3<DecisionOf<K>> normal = cross(at((vertex + 1) % n) - od, at((vertex + 2) % n) - od);
+    for (std::size_t j = (vertex + 2) % n; (j + 1) % n != vertex; j = (j + 1) % n) normal = normal + cross(at(j) - od, at((j + 1) % n) - od);
+    s = k.sign(dot(normal, decision_value(k, eye) - od));
   }
   return s == Sign::positive ? Facing::front : (s == Sign::negative ? Facing::back : Facing::contour);
 }

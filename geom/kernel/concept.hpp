@@ -153,6 +153,57 @@ using LineLabelOf = typename detail::KernelPoints2<K>::Label;
 template <class K>
 using AttributeOf = typename detail::KernelPoints2<K>::Attribute;
 
+// ---------------------------------------------------------------------------------------
+// Decisions on constructed values. A few algorithms construct a number only to take its
+// sign (backface's Newell sum over a mixed fan, the sphere-plane test of frustum culling).
+// They evaluate it in DecisionOf<K>: FT for every kernel that does not declare
+//   using DecisionFT = ...;   // exact on the kernel's inputs
+// (so the sign is as good as FT's construction, bit for bit as before), and K::DecisionFT
+// where the kernel declares one (implicit: mpq_class, exact from its double inputs).
+// decision_value(k, x) converts an FT number, point, vector or plane to it: a reference to
+// x itself when the types agree, so the coordinate kernels pay nothing.
+template <class K>
+concept ExactDecisions = Kernel<K> && requires { typename K::DecisionFT; };
+
+namespace detail {
+template <class K>
+struct KernelDecision {
+  using D = typename K::FT;
+};
+template <ExactDecisions K>
+struct KernelDecision<K> {
+  using D = typename K::DecisionFT;
+};
+}  // namespace detail
+
+template <class K>
+using DecisionOf = typename detail::KernelDecision<K>::D;
+
+template <Kernel K>
+const typename K::FT& decision_value(const K&, const typename K::FT& x) requires(!ExactDecisions<K>) {
+  return x;
+}
+template <Kernel K>
+const Point3<typename K::FT>& decision_value(const K&, const Point3<typename K::FT>& p) requires(!ExactDecisions<K>) {
+  return p;
+}
+template <Kernel K>
+const Plane3<typename K::FT>& decision_value(const K&, const Plane3<typename K::FT>& h) requires(!ExactDecisions<K>) {
+  return h;
+}
+template <ExactDecisions K>
+DecisionOf<K> decision_value(const K&, const typename K::FT& x) {
+  return DecisionOf<K>(x);
+}
+template <ExactDecisions K>
+Point3<DecisionOf<K>> decision_value(const K& k, const Point3<typename K::FT>& p) {
+  return {decision_value(k, p.x), decision_value(k, p.y), decision_value(k, p.z)};
+}
+template <ExactDecisions K>
+Plane3<DecisionOf<K>> decision_value(const K& k, const Plane3<typename K::FT>& h) {
+  return {{decision_value(k, h.normal.x), decision_value(k, h.normal.y), decision_value(k, h.normal.z)}, decision_value(k, h.offset)};
+}
+
 // The kernel's 3D vertex type (Point3<FT> for every coordinate kernel).
 template <class K>
 using PointOf3 = typename detail::KernelPoints<K>::P3;

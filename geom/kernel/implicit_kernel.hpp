@@ -98,6 +98,9 @@ struct ImplicitKernel : FilteredKernel {
   using Point2Type = ImplicitPoint2;
   using LineLabel = ImplicitLine2;
   using Attribute = mpq_class;
+  // Values constructed only to be decided by sign (backface's Newell sum, the sphere test of
+  // frustum culling; concept.hpp's DecisionOf) are rationals: exact on the double inputs.
+  using DecisionFT = mpq_class;
   static constexpr PrecisionTag predicate_tag = PrecisionTag::filtered;
   static constexpr bool exact_constructions = true;  // of its points (FT arithmetic is not used)
   std::string name() const { return "implicit"; }
