@@ -984,6 +984,12 @@ struct CullFrustumSpec : ClipSpec {
   static constexpr std::size_t case_size = 34;
   static constexpr auto tags = spec::tag_table(tags::false_cull, tags::non_finite);
   std::string name() const { return "cull_frustum"; }
+  // run() and eval compile under the implicit kernel. The planes are inputs (a camera's
+  // are computed in double before any kernel sees them), every decision is side_of_plane or
+  // a sign on input numbers (filtered), and the sphere test's (n·c + d)² − r² n·n is
+  // evaluated in rationals (DecisionOf): it answers what exact answers.
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
   std::string summary() const {
     return "conservative frustum culling of a polygon, box or sphere: culled only when entirely outside one plane";
   }
@@ -1023,7 +1029,7 @@ struct CullFrustumSpec : ClipSpec {
       object.push_back({io::parse_number(s.input("radius"), "sphere.radius")});
     }
     if (kind == 1 && object.size() != 2) throw Error(ErrorCode::wrong_arity, "box: expected [min, max]");
-    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+    return spec::evaluate_or_implicit(kernel, [&](const auto& k, auto& conv) {
       using K = std::decay_t<decltype(k)>;
       auto plane = [&](int i) {
         return Plane3<typename K::FT>{{conv(planes[i][0]), conv(planes[i][1]), conv(planes[i][2])}, conv(planes[i][3])};
@@ -1143,8 +1149,11 @@ struct CullFrustumSpec : ClipSpec {
   }
   std::uint32_t judge(const double*, bool got, bool exact) const { return got && !exact ? tags.bit(tags::false_cull) : 0; }
   // libFuzzer: the exact kernel against the independent reference (differential() under
-  // exact compares the exact kernel with itself).
-  std::optional<std::string> invariant_violation(const double* c) const { return cull_frustum_reference_violation(c); }
+  // exact compares the exact kernel with itself), and the implicit kernel against exact.
+  std::optional<std::string> invariant_violation(const double* c) const {
+    if (auto v = cull_frustum_reference_violation(c)) return v;
+    return implicit_differs(*this, c);
+  }
   std::string picture(const double* c, const std::optional<bool>& got, const std::optional<bool>& exact, const std::string& kernel, int w, int h) const {
     const char* kinds[] = {"triangle", "box", "sphere"};
     auto word = [](const std::optional<bool>& b) { return !b ? std::string("no answer") : (*b ? std::string("culled") : std::string("kept")); };

@@ -5,9 +5,10 @@
 //
 // Polygon and box decide through side_of_plane on input points (exact under filtered). The
 // sphere test, n·c + d < −r |n|, is decided without a square root as
-// side(c) < 0 and (n·c + d)² − r² (n·n) > 0, the second a construction: exact in exact
-// kernels, rounded in the others, where a sphere tangent to a plane can be culled wrongly
-// (false-cull, measured by the cull_frustum op).
+// side(c) < 0 and (n·c + d)² − r² (n·n) > 0, the second a construction in the kernel's
+// DecisionOf<K> (geom/kernel/concept.hpp): exact in exact kernels and in `implicit`
+// (rationals from its double inputs), rounded in the others, where a sphere tangent to a
+// plane can be culled wrongly (false-cull, measured by the cull_frustum op).
 #pragma once
 
 #include <array>
@@ -68,12 +69,14 @@ bool cull_box(const K& k, const Frustum<typename K::FT>& f, const Box3<typename 
 
 template <Kernel K>
 bool cull_sphere(const K& k, const Frustum<typename K::FT>& f, const Sphere3<typename K::FT>& s) {
-  using FT = typename K::FT;
+  using D = DecisionOf<K>;
   if (k.sign(s.radius) == Sign::negative) throw Error(ErrorCode::bad_argument, "sphere: negative radius");
   for (const auto& h : f.planes) {
     if (k.side_of_plane(h, s.center) != Sign::negative) continue;
-    const FT v = detail::plane_value(h, s.center);
-    const FT q = FT(v * v - s.radius * s.radius * dot(h.normal, h.normal));
+    const auto& hd = decision_value(k, h);
+    const auto& r = decision_value(k, s.radius);
+    const D v = detail::plane_value(hd, decision_value(k, s.center));
+    const D q = D(v * v - r * r * dot(hd.normal, hd.normal));
     if (k.sign(q) == Sign::positive) return true;
   }
   return false;
