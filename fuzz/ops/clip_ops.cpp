@@ -96,13 +96,16 @@ struct RatVertex {
 };
 using RatPolygon = std::vector<RatVertex>;
 
-// A point's exact coordinates: its stored coordinates, or an implicit 2D point's exact value.
+// A point's exact coordinates: its stored coordinates, or an implicit point's exact value.
 template <class K, class P>
 std::vector<Rat> rational_coordinates(const K& k, const P& p) {
   std::vector<Rat> x;
   if constexpr (ImplicitPoints2<K> && std::is_same_v<P, PointOf2<K>>) {
     const Point2<Rat> q = k.to_rational(p);
     x = {q.x, q.y};
+  } else if constexpr (ImplicitPoints<K> && std::is_same_v<P, PointOf3<K>>) {
+    const Point3<Rat> q = k.to_rational(p);
+    x = {q.x, q.y, q.z};
   } else {
     for (const auto* c : detail::coords(p)) x.push_back(k.to_rational(*c));
   }
@@ -725,6 +728,11 @@ struct ClipNearSpec : ClipSpec {
   static constexpr auto tags =
       spec::tag_table(tags::behind_near_plane, tags::spurious_empty, tags::duplicate_vertex, tags::wrong_attribute, tags::non_finite);
   std::string name() const { return "clip_near"; }
+  // run() and eval compile under the implicit kernel (clip_near's cut_at_z), which answers
+  // exactly what exact answers (invariant_violation).
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
+  std::optional<std::string> invariant_violation(const double* c) const { return implicit_differs(*this, c); }
   std::string summary() const { return "a camera-space polygon clipped by the near plane z = zn < 0 (visible side z <= zn), attributes interpolated"; }
   json example() const {
     return {{"polygon", {{0, 0, 0}, {8, 4, -4}, {0, 4, -4}}}, {"zn", -1}, {"attributes", {{10}, {30}, {30}}}};
@@ -734,12 +742,12 @@ struct ClipNearSpec : ClipSpec {
     const auto attrs = parse_attributes(req, poly.size());
     const Rat zn = io::parse_number(req.input("zn"), "zn");
     const InsidePolicy inside = parse_policy(req);
-    return with_kernel(kernel, [&](const auto& k) {
+    return with_kernel_or_implicit(kernel, [&](const auto& k) {
       using K = std::decay_t<decltype(k)>;
       io::Converter<K> conv{k};
       std::vector<Point3<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(conv.point3(p));
-      const auto out = clip_near(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), conv(zn), {inside});
+      const auto out = clip_near(k, make_clip_polygon(k, pts, convert_attributes(conv, attrs)), conv(zn), {inside});
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -781,8 +789,9 @@ struct ClipNearSpec : ClipSpec {
   RatPolygon run(const K& k, const double* c) const {
     using FT = typename K::FT;
     std::vector<Point3<FT>> s;
-    std::vector<std::vector<FT>> a;
-    for (int i = 0; i < 4; ++i) s.push_back({k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}), a.push_back({k.number(attribute(c, i))});
+    std::vector<std::vector<AttributeOf<K>>> a;
+    for (int i = 0; i < 4; ++i)
+      s.push_back({k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}), a.push_back({attribute_value(k, attribute(c, i))});
     return to_rational(k, clip_near(k, make_clip_polygon(k, s, a), k.number(c[12])));
   }
   json answer_json(const RatPolygon& p) const { return polygon_answer(p, true); }

@@ -65,8 +65,10 @@ using ClipPolygon2Of = ClipPolygon<PointOf2<K>, AttributeOf<K>, LineLabelOf<K>>;
 // Builds a ClipPolygon of kernel K from points and (optionally, one list per point)
 // attributes; the kernel fixes the number type, the points the point type. Under a kernel
 // with implicit 2D points, 2D input points become its input vertices, each edge is
-// labelled with its own line, and attributes are converted exactly to its Attribute type.
-template <Kernel K, class P, class FT = typename K::FT>
+// labelled with its own line, and attributes are converted exactly to its Attribute type
+// (also the attributes' default type, so that clip_near's 3D input polygon under such a
+// kernel has exact attributes).
+template <Kernel K, class P, class FT = AttributeOf<K>>
 auto make_clip_polygon(const K& k, const std::vector<P>& points, const std::vector<std::vector<FT>>& attributes = {}) {
   if (!attributes.empty() && attributes.size() != points.size())
     throw Error(ErrorCode::wrong_arity, "attributes: expected one list per vertex");

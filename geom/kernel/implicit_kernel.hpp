@@ -6,7 +6,9 @@
 //   lpi    the line through two input points cut by the plane through three (the cut of a
 //          source polygon's edge, or of a piece of it, by a splitting plane);
 //   tpi    three planes, each through three input points (the cut of an edge that an
-//          earlier split made: the fragment's plane, that split's plane, the new one).
+//          earlier split made: the fragment's plane, that split's plane, the new one);
+//   zcut   the line through two input points cut by the plane z = c, c an input number
+//          (clip_near's cut of an input edge by the near plane).
 // A cut of a cut is again an lpi or a tpi of input points, never a point of a point: the
 // fragment edge being cut carries a label (EdgeLabel) saying what it lies on, an edge of
 // its source polygon (two input points) or the plane of an earlier split. Decisions on
@@ -44,6 +46,7 @@
 #include <sightline/geom/kernel/filtered_kernel.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
+#include <sightline/predicates/error.hpp>
 #include <sightline/predicates/implicit_point.hpp>
 #include <sightline/predicates/indirect.hpp>
 #include <sightline/predicates/rounding.hpp>
@@ -53,7 +56,7 @@ namespace sightline {
 
 // A vertex of the implicit kernel: an input point or a construction on input points.
 struct ImplicitPoint3 {
-  enum class Kind : std::uint8_t { input, lpi, tpi };
+  enum class Kind : std::uint8_t { input, lpi, tpi, zcut };
   struct Line {
     Point3<double> a, b;                    // the line through a and b
     const PlaneThroughPoints<double>* cut;  // cut by this plane
@@ -61,10 +64,15 @@ struct ImplicitPoint3 {
   struct Planes {
     const PlaneThroughPoints<double>* h[3];
   };
+  struct ZCut {
+    Point3<double> a, b;  // the line through a and b (a before b lexicographically)
+    double z;             // cut by the plane z = z
+  };
   union {
     Point3<double> input;
     Line lpi;
     Planes tpi;
+    ZCut zcut;
   };
   Kind kind;
 };
@@ -131,6 +139,29 @@ struct ImplicitKernel : FilteredKernel {
       v.tpi = {{&own, edge.plane, &h}};
     }
     return v;
+  }
+
+  // cut_at_z(a, b, z) — the point where the edge between input vertices a and b crosses the
+  //   plane z = z (the caller has decided, exactly, that a.z and b.z lie strictly on
+  //   opposite sides of z, so the point exists and is unique; clip_near). Exact: no
+  //   rounding; the endpoints are stored in lexicographic order, so both polygons sharing
+  //   the edge store the same vertex. Error(internal) when an endpoint is not an input
+  //   vertex (a cut of a constructed edge is not of this form).
+  ImplicitPoint3 cut_at_z(const ImplicitPoint3& a, const ImplicitPoint3& b, double z) const {
+    if (a.kind != ImplicitPoint3::Kind::input || b.kind != ImplicitPoint3::Kind::input)
+      throw Error(ErrorCode::internal, "implicit: cut_at_z of an edge with a constructed endpoint");
+    const bool ab = lexicographic_less_equal(a.input, b.input);
+    ImplicitPoint3 v;
+    v.kind = ImplicitPoint3::Kind::zcut;
+    v.zcut = {ab ? a.input : b.input, ab ? b.input : a.input, z};
+    return v;
+  }
+  // z_cut_parameter(a, b, z) — Exact: t with cut = a + t (b − a) for cut_at_z(a, b, z), as a
+  //   rational: (z − a.z) / (b.z − a.z) (attribute interpolation; a.z ≠ b.z by the
+  //   caller's decision). Input vertices only, as cut_at_z.
+  mpq_class z_cut_parameter(const ImplicitPoint3& a, const ImplicitPoint3& b, double z) const {
+    const mpq_class az(a.input.z);
+    return mpq_class((mpq_class(z) - az) / (mpq_class(b.input.z) - az));
   }
 
   // --- 2D constructions (clip2d) --------------------------------------------------------
@@ -224,6 +255,18 @@ struct ImplicitKernel : FilteredKernel {
     return side_of_constructed(h, v);
   }
 
+  // compare_z(z, v) — Exact: the sign of z − v.z for the exact point v (clip_near's side of
+  //   z = zn). Input and zcut vertices compare doubles (a zcut's z is its plane's);
+  //   lpi and tpi ones take −orient3d of the plane through (0, 0, z), (1, 0, z), (0, 1, z)
+  //   (whose normal is +z, and whose points are exact doubles). Range: every finite double.
+  Sign compare_z(double z, const ImplicitPoint3& v) const {
+    switch (v.kind) {
+      case ImplicitPoint3::Kind::input: return compare(z, v.input.z);
+      case ImplicitPoint3::Kind::zcut: return compare(z, v.zcut.z);
+      default: return Sign(-static_cast<int>(side_of_constructed(z_plane(z), v)));
+    }
+  }
+
   // normal_dot_sign(h, d) — Exact: the sign of ((h.q − h.p) × (h.r − h.p)) · d, the side
   //   of plane h's normal a direction d points to (the BSP orders for a view direction;
   //   the coordinate kernels take dot_sign of the constructed normal instead). Degree 3 in
@@ -262,6 +305,11 @@ struct ImplicitKernel : FilteredKernel {
       case ImplicitPoint3::Kind::input: return {mpq_class(v.input.x), mpq_class(v.input.y), mpq_class(v.input.z)};
       case ImplicitPoint3::Kind::lpi: return point(implicit::to_rational(lpi_of(v)));
       case ImplicitPoint3::Kind::tpi: return point(implicit::to_rational(tpi_of(v)));
+      case ImplicitPoint3::Kind::zcut: {
+        const auto& c = v.zcut;
+        const mpq_class ax(c.a.x), ay(c.a.y), az(c.a.z), t = (mpq_class(c.z) - az) / (mpq_class(c.b.z) - az);
+        return {mpq_class(ax + t * (mpq_class(c.b.x) - ax)), mpq_class(ay + t * (mpq_class(c.b.y) - ay)), mpq_class(c.z)};
+      }
     }
     return {};
   }
@@ -275,8 +323,8 @@ struct ImplicitKernel : FilteredKernel {
 
  private:
   [[gnu::noinline]] static Sign side_of_constructed(const PlaneThroughPoints<double>& h, const ImplicitPoint3& v) {
-    if (v.kind == ImplicitPoint3::Kind::lpi) return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), lpi_of(v));
-    return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), tpi_of(v));
+    if (v.kind == ImplicitPoint3::Kind::tpi) return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), tpi_of(v));
+    return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), lpi_of(v));
   }
   static implicit::P3 arr(const Point3<double>& p) { return {p.x, p.y, p.z}; }
   static implicit::P2 arr(const Point2<double>& p) { return {p.x, p.y}; }
@@ -294,7 +342,19 @@ struct ImplicitKernel : FilteredKernel {
     return indirect::compare_coordinate(arr(p.input), q.ssi, axis);
   }
   static implicit::Plane3Points plane_of(const PlaneThroughPoints<double>* h) { return {arr(h->p), arr(h->q), arr(h->r)}; }
+  // The plane z = z through three exact double points, with normal +z.
+  static PlaneThroughPoints<double> z_plane(double z) { return {{0.0, 0.0, z}, {1.0, 0.0, z}, {0.0, 1.0, z}}; }
+  static bool lexicographic_less_equal(const Point3<double>& a, const Point3<double>& b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    return a.z <= b.z;
+  }
+  // An lpi or zcut vertex as an Lpi3 (a zcut's plane through z_plane's points).
   static implicit::Lpi3 lpi_of(const ImplicitPoint3& v) {
+    if (v.kind == ImplicitPoint3::Kind::zcut) {
+      const auto h = z_plane(v.zcut.z);
+      return {arr(v.zcut.a), arr(v.zcut.b), arr(h.p), arr(h.q), arr(h.r)};
+    }
     const auto* h = v.lpi.cut;
     return {arr(v.lpi.a), arr(v.lpi.b), arr(h->p), arr(h->q), arr(h->r)};
   }

@@ -245,3 +245,48 @@ TEST(ClipOps, ImplicitEvalPrintsTheExactAnswer) {
   const json a = eval_line(R"({"op":"clip2d","kernel":"implicit","subject":[["0.1",0],[1,0],[0,1]],"boundary":[[0,0],[4,0],[0,4]]})");
   EXPECT_EQ(a.value("inexact_input", false), true) << a.dump();
 }
+
+// clip_near, backface and cull_frustum under implicit give the exact kernel's answer on
+// every family: no tag, eval-shaped outcomes equal to exact's (clip_near's vertices and
+// attributes as equal rationals; backface's side; cull_frustum's verdict), and the
+// libFuzzer invariant (implicit == exact) holds.
+TEST(ClipOps, ImplicitEqualsExactOnNearClipAndCulling) {
+  for (const char* name : {"clip_near", "backface", "cull_frustum"}) {
+    Rng rng(37);
+    const auto r = test::expect_implicit_equals_exact(find_op(name), rng, 400, 20);
+    EXPECT_GT(r.compared, 1000u) << name;
+    if (std::string(name) == "clip_near") {
+      EXPECT_GT(r.nonempty, 600u);
+    }
+  }
+}
+
+// eval under implicit answers what exact answers where rounding would not: backface on a
+// mixed fan that `filtered` gets wrong, a sphere 2^-60 beyond a plane that `filtered`
+// keeps, clip_near with rational attributes (exact under implicit) and cuts whose
+// coordinates are not doubles.
+TEST(ClipOps, ImplicitEvalOnNearClipAndCulling) {
+  const std::string box = R"({"normal":[-1,0,0],"offset":100},{"normal":[0,1,0],"offset":100},{"normal":[0,-1,0],"offset":100},)"
+                          R"({"normal":[0,0,1],"offset":100},{"normal":[0,0,-1],"offset":100})";
+  const std::vector<std::string> requests = {
+      R"({"op":"backface","eye":["0x0p+0","0x0p+0","-0x1p+0"],"polygon":[["-0x1.dp+50","-0x1.ep+50","0x1.d5p+50"],["0x1.dp+5","-0x1.ep+5","-0x1.52p+4"],["0x1.1p-9","0x1.4p-9","-0x1.1fp-9"],["-0x1.2p-2","-0x1.5p-2","0x1.2fp-2"]],"vertex":0})",
+      R"({"op":"cull_frustum","sphere":{"center":[-1,0,0],"radius":1},"frustum":{"planes":[{"normal":[1,0,0],"offset":"-0x1p-60"},)" + box + "]}}",
+      R"({"op":"cull_frustum","sphere":{"center":[0,0,-5],"radius":1},"frustum":{"eye":[0,0,0],"target":[0,0,-1],"up":[0,1,0],"fov_y_degrees":90,"aspect":1,"near":1,"far":100}})",
+      R"({"op":"clip_near","polygon":[[0,0,0],[0.3,0.7,-4],[0.1,4,-3]],"zn":-1,"attributes":[["1/3"],[0.1],[7]]})",
+      R"({"op":"clip_near","polygon":[[0,0,0],[8,4,-4],[0,4,-4],[1,0,-1]],"zn":-1,"inside":"open","attributes":[[10],[30],[30],[5]]})",
+  };
+  for (const auto& r : requests) {
+    json ie = json::parse(r), ee = json::parse(r), fe = json::parse(r);
+    ie["kernel"] = "implicit", ee["kernel"] = "exact", fe["kernel"] = "filtered";
+    const json a = eval_line(ie.dump()), b = eval_line(ee.dump());
+    ASSERT_TRUE(a.value("ok", false)) << a.dump();
+    json a2 = a, b2 = b;
+    a2.erase("kernel"), b2.erase("kernel");
+    EXPECT_EQ(a2, b2) << r;
+    if (r.find("backface") != std::string::npos || r.find("0x1p-60") != std::string::npos) {
+      json f2 = eval_line(fe.dump());
+      f2.erase("kernel");
+      EXPECT_NE(f2, b2) << "the case does not need exact decisions: " << r;
+    }
+  }
+}

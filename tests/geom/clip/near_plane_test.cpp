@@ -1,10 +1,16 @@
 // geom/clip/near_plane.hpp: exact cuts on z = zn with the corrected weights (docs/design.md, errata), attributes
-// along, no vertex behind the near plane in any kernel.
+// along, no vertex behind the near plane in any kernel; under implicit, the exact kernel's result.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <sightline/fuzz/generators.hpp>
 #include <sightline/fuzz/rng.hpp>
 #include <sightline/geom/clip/near_plane.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
+#include <sightline/predicates/rounding.hpp>
 
 namespace {
 
@@ -72,5 +78,104 @@ TEST(NearPlane, StraddleExact) { straddle(ExactKernel{}, true); }
 TEST(NearPlane, StraddleFloat) { straddle(FloatKernel{}, false); }
 TEST(NearPlane, StraddleDouble) { straddle(DoubleKernel{}, false); }
 TEST(NearPlane, StraddleMpfr20) { straddle(MpfrKernel{20}, false); }
+
+// The exact kernel's result on the same input, as rationals (points, then attributes).
+using RatVertex = std::pair<P3, std::vector<Q>>;
+std::vector<RatVertex> exact_near(const std::vector<Point3<double>>& pts, const std::vector<std::vector<double>>& attrs, double zn, InsidePolicy inside) {
+  const ExactKernel e;
+  std::vector<P3> q;
+  std::vector<std::vector<Q>> a;
+  for (std::size_t i = 0; i < pts.size(); ++i) q.push_back({Q(pts[i].x), Q(pts[i].y), Q(pts[i].z)}), a.push_back({Q(attrs[i][0])});
+  std::vector<RatVertex> r;
+  for (const auto& v : clip_near(e, make_clip_polygon(e, q, a), Q(zn), {inside})) r.push_back({v.point, v.attributes});
+  return r;
+}
+std::vector<RatVertex> implicit_near(const std::vector<Point3<double>>& pts, const std::vector<std::vector<double>>& attrs, double zn, InsidePolicy inside) {
+  const ImplicitKernel k;
+  std::vector<std::vector<Q>> a;
+  for (const auto& x : attrs) a.push_back({Q(x[0])});
+  std::vector<RatVertex> r;
+  for (const auto& v : clip_near(k, make_clip_polygon(k, pts, a), zn, {inside})) r.push_back({k.to_rational(v.point), v.attributes});
+  return r;
+}
+bool same(const std::vector<RatVertex>& a, const std::vector<RatVertex>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].first.x != b[i].first.x || a[i].first.y != b[i].first.y || a[i].first.z != b[i].first.z || a[i].second != b[i].second) return false;
+  return true;
+}
+
+// Under implicit, clip_near gives the exact kernel's polygon vertex for vertex (points and
+// attributes as equal rationals), both policies, on polygons with vertices exactly on the
+// plane and a few ulps off it, at scales 2^-40..2^40; every cut is a zcut of an input edge.
+TEST(NearPlane, ImplicitEqualsExact) {
+  Rng rng(17);
+  int cuts = 0, rounded_differs = 0;
+  for (int iter = 0; iter < 2000; ++iter) {
+    const double s = std::ldexp(1.0, static_cast<int>(rng.uniform_int(-40, 40)));
+    const double zn = -double(rng.uniform_int(1, 64)) * s;
+    std::vector<Point3<double>> pts;
+    std::vector<std::vector<double>> attrs;
+    const std::size_t n = static_cast<std::size_t>(rng.uniform_int(3, 6));
+    for (std::size_t i = 0; i < n; ++i) {
+      Point3<double> p{double(rng.uniform_int(-64, 64)) * s, double(rng.uniform_int(-64, 64)) * s, rng.coin() ? zn : zn + double(rng.uniform_int(-64, 64)) * s};
+      if (iter % 2) p.z = gen::float_ulps(p.z, static_cast<int>(rng.uniform_int(-3, 3)));
+      pts.push_back(p);
+      attrs.push_back({double(rng.uniform_int(-7, 7)) * p.x + 3 * p.z + 0.1});
+    }
+    for (const InsidePolicy inside : {InsidePolicy::closed, InsidePolicy::open}) {
+      const auto want = exact_near(pts, attrs, zn, inside);
+      EXPECT_TRUE(same(implicit_near(pts, attrs, zn, inside), want)) << iter;
+      // What rounded cuts would give: filtered's result as rationals.
+      const FilteredKernel f;
+      std::vector<RatVertex> got;
+      for (const auto& v : clip_near(f, make_clip_polygon(f, pts, attrs), zn, {inside}))
+        got.push_back({{Q(v.point.x), Q(v.point.y), Q(v.point.z)}, {Q(v.attributes[0])}});
+      rounded_differs += !same(got, want);
+    }
+    const ImplicitKernel k;
+    for (const auto& v : clip_near(k, make_clip_polygon(k, pts, std::vector<std::vector<Q>>(n, {Q(0)})), zn))
+      if (v.point.kind != ImplicitPoint3::Kind::input) {
+        ++cuts;
+        EXPECT_EQ(v.point.kind, ImplicitPoint3::Kind::zcut);
+        EXPECT_EQ(k.compare_z(zn, v.point), Sign::zero);
+      }
+  }
+  EXPECT_GT(cuts, 1000);
+  EXPECT_GT(rounded_differs, 100);  // the cases do hold cuts that rounding changes
+}
+
+// Two triangles sharing an edge that crosses the plane: each stores the cut on that edge
+// as the same vertex (endpoints in one order), and to_double rounds it identically, to the
+// exact point rounded once to nearest.
+TEST(NearPlane, ImplicitSharedCutRoundsIdentically) {
+  const ImplicitKernel k;
+  Rng rng(23);
+  for (int iter = 0; iter < 500; ++iter) {
+    auto pt = [&](double zlo, double zhi) {
+      return Point3<double>{static_cast<float>(rng.uniform(-3, 3)), static_cast<float>(rng.uniform(-3, 3)), static_cast<float>(rng.uniform(zlo, zhi))};
+    };
+    const double zn = -0.75;
+    const Point3<double> a = pt(-3, -1), b = pt(0, 1), c = pt(-3, 1), d = pt(-3, 1);
+    const auto r1 = clip_near(k, make_clip_polygon(k, std::vector<Point3<double>>{a, b, c}), zn);
+    const auto r2 = clip_near(k, make_clip_polygon(k, std::vector<Point3<double>>{b, a, d}), zn);
+    auto eq = [](const Point3<double>& u, const Point3<double>& w) { return u.x == w.x && u.y == w.y && u.z == w.z; };
+    auto on_ab = [&](const auto& r) {
+      for (const auto& v : r)
+        if (v.point.kind == ImplicitPoint3::Kind::zcut && ((eq(v.point.zcut.a, a) && eq(v.point.zcut.b, b)) || (eq(v.point.zcut.a, b) && eq(v.point.zcut.b, a))))
+          return v.point;
+      ADD_FAILURE() << "no cut on the shared edge";
+      return k.input_point({0, 0, 0});
+    };
+    const ImplicitPoint3 p = on_ab(r1), q = on_ab(r2);
+    EXPECT_TRUE(eq(p.zcut.a, q.zcut.a) && eq(p.zcut.b, q.zcut.b));
+    const Point3<double> dp = k.to_double(p), dq = k.to_double(q);
+    EXPECT_TRUE(dp.x == dq.x && dp.y == dq.y && dp.z == dq.z);
+    const P3 exact = k.to_rational(p);
+    EXPECT_EQ(dp.x, round_to_double(exact.x));
+    EXPECT_EQ(dp.y, round_to_double(exact.y));
+    EXPECT_EQ(dp.z, zn);
+  }
+}
 
 }  // namespace
