@@ -507,6 +507,12 @@ struct VisibleSpec : LeakCaseSpec {
   static constexpr auto tags = spec::tag_table(tags::edge_leak);
 
   std::string name() const { return "visible"; }
+  // run() and eval compile under the implicit kernel: without bumps every decision of V is
+  // orient3d_exact or a coordinate comparison on input points (the scene's vertices, p and
+  // q), so it answers what exact answers (invariant_violation). A bumped end is a
+  // constructed point: eval refuses bump policies other than none under implicit.
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
   std::string summary() const { return "V(p, q): no scene point on the open segment between the bumped ends; tested on segments through closed meshes"; }
   spec::Metadata metadata() const { return ray_metadata(true); }  // watertight in every kernel
   json request(const double* c) const {
@@ -539,7 +545,9 @@ struct VisibleSpec : LeakCaseSpec {
       req.consume("bump");
       req.echo("bump", {{"policy", "none"}});
     }
-    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+    if (kernel.family == KernelFamily::implicit && policy != BumpPolicy::none)
+      throw Error(ErrorCode::bad_argument, "visible: the implicit kernel takes bump policy none only (a bumped end is a constructed point, which it does not represent yet)");
+    return spec::evaluate_or_implicit(kernel, [&](const auto& k, auto& conv) {
       using FT = typename std::decay_t<decltype(k)>::FT;
       const auto scene = scene_of(in, RayMethod::exact, conv);
       SegmentEnd<FT> pe, qe;
@@ -588,9 +596,13 @@ struct VisibleSpec : LeakCaseSpec {
   std::uint32_t exact_guarantee(const double* c) const {
     return raycases::leak_case_stable(c) && leak_far_end_close(c) ? tags.bit(tags::edge_leak) : 0u;
   }
-  // libFuzzer: visible and bsp_visible agree under exact.
+  // libFuzzer: visible and bsp_visible agree under exact, and the implicit kernel answers
+  // what the exact kernel answers.
   std::optional<std::string> invariant_violation(const double* c) const {
     if (raycases::leak_case_valid(c) && reference(c) != bsp_reference(c)) return std::string("disagrees with bsp_visible (V through a BSP tree)");
+    const auto ex = spec::attempt([&] { return run(ExactKernel{}, c); });
+    const auto im = spec::attempt([&] { return run(ImplicitKernel{}, c); });
+    if (ex != im) return std::string("differs from the implicit kernel's answer");
     return std::nullopt;
   }
 };

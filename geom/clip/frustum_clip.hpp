@@ -39,7 +39,10 @@ struct FrustumClipOptions {
   InsidePolicy inside = InsidePolicy::closed;  // whether vertices on a plane count as inside
 };
 
+// Not for kernels with implicit points: its cuts of cuts are rounded coordinates there
+// (docs/kernels.md, "Supported, and not yet").
 template <Kernel K>
+  requires(!ImplicitPoints<K>)
 ClipPolygon<Point4<typename K::FT>, typename K::FT> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, typename K::FT> polygon,
                                                                 const FrustumClipOptions& options = {}) {
   using FT = typename K::FT;

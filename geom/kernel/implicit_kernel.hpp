@@ -31,8 +31,10 @@
 //
 // Supported algorithm bodies: those that build their constructed points through
 // split_fragment (geom/split.hpp): the BSP tree's build and its back-to-front and
-// front-to-back orders (geom/bsp/bsp_tree.hpp); and clip2d (geom/clip/sutherland_hodgman.hpp,
-// through cut_at_line). The others compute coordinates from FT
+// front-to-back orders (geom/bsp/bsp_tree.hpp); clip2d (geom/clip/sutherland_hodgman.hpp,
+// through cut_at_line); clip_near (geom/clip/near_plane.hpp, through cut_at_z); and the
+// bodies that decide on input points only or in DecisionFT: backface, frustum culling,
+// V(P, Q) without bumps (geom/ray/scene_queries.hpp). The others compute coordinates from FT
 // arithmetic; FT here is double (the inputs), so their results would be rounded: the ops
 // refuse this kernel for them (fuzz/engine/with_kernel.hpp), see docs/kernels.md.
 #pragma once

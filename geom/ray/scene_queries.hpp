@@ -83,7 +83,10 @@ class RayScene {
   RayMethod method() const { return method_; }
   const std::vector<Triangle3<FT>>& triangles() const { return plain_; }
 
-  FirstHit<FT> first_hit(const Ray3<FT>& ray) const {
+  // Not for kernels with implicit points: t and the point are constructions, rounded there.
+  FirstHit<FT> first_hit(const Ray3<FT>& ray) const
+    requires(!ImplicitPoints<K>)
+  {
     const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
     const FT zero = k_.zero();
     FirstHit<FT> best{false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};

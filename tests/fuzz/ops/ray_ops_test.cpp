@@ -7,6 +7,8 @@
 #include <sightline/fuzz/ops/ray_ops.hpp>
 #include <sightline/fuzz/ray_cases.hpp>
 
+#include "implicit_equals_exact.hpp"
+
 namespace sightline {
 namespace {
 
@@ -155,6 +157,29 @@ TEST(RayOps, LineAlongAnEdgeIsNotAStableLeakCase) {
   const std::array<double, raycases::leak_case_size> inside{3, 2, 4.5, 1.5, 0, 0x1.fep-142, 0x1p-143, 0x1.007fp+0};
   EXPECT_TRUE(raycases::leak_case_stable(inside.data()));
   EXPECT_EQ(raycases::leak_reference(inside.data()), 1u);
+}
+
+// visible under implicit gives the exact kernel's answer on every family (rays through
+// vertices and edges of closed meshes, where the decisions are degenerate): no tag, the
+// same outcome, and the libFuzzer invariant (which now includes implicit == exact) holds.
+// A bump other than none is refused under implicit: a bumped end is a constructed point.
+TEST(RayOps, VisibleImplicitEqualsExact) {
+  Rng rng(41);
+  const auto r = test::expect_implicit_equals_exact(find_op("visible"), rng, 150, 3);
+  EXPECT_GT(r.compared, 400u);
+  const json v = eval_line(R"({"op":"visible","kernel":"implicit","scene":{"triangles":[[[-1,-1,1],[1,-1,1],[0,1,1]]]},"p":[0,0,0],"q":[0,0,2],"bump":{"policy":"absolute","epsilon":0.001}})");
+  EXPECT_EQ(code(v), "bad_argument");
+  EXPECT_NE(v.at("error").at("message").get<std::string>().find("implicit"), std::string::npos);
+  const json ok = eval_line(R"({"op":"visible","kernel":"implicit","scene":{"triangles":[[[-1,-1,1],[1,-1,1],[0,1,1]]]},"p":[0,0,0],"q":[0,0,2]})");
+  EXPECT_EQ(ok.at("visible"), false) << ok.dump();
+  // One open triangle (no neighbour to block instead): segments through its edge, its
+  // vertex and beside it, in both directions, decided by zero orientations.
+  for (const char* pq : {R"("p":[0,-1,0],"q":[0,-1,2])", R"("p":[0,-1,2],"q":[0,-1,0])", R"("p":[1,-1,0],"q":[1,-1,2])",
+                         R"("p":[0.5,-1.5,0],"q":[-0.5,-0.5,2])", R"("p":[0.25,-1,0],"q":[0.25,"-0x1.000002p+0",2])"}) {
+    const std::string r = std::string(R"({"op":"visible","scene":{"triangles":[[[-1,-1,1],[1,-1,1],[0,1,1]]]},)") + pq + "}";
+    const json a = eval_line(r.substr(0, r.size() - 1) + R"(,"kernel":"implicit"})"), b = eval_line(r.substr(0, r.size() - 1) + R"(,"kernel":"exact"})");
+    EXPECT_EQ(a.at("visible"), b.at("visible")) << r;
+  }
 }
 
 }  // namespace
