@@ -34,7 +34,7 @@ class Op {
   // the op's documented limits (limit_exceeded).
   virtual nlohmann::json eval(io::Args& args, const KernelSpec& kernel) const = 0;
   // Whether the op's algorithm bodies run under `kernel`. Every kernel but `implicit`
-  // (whose points only the bodies built on split_fragment support); eval and campaigns
+  // (whose points only some bodies support: docs/kernels.md); eval and campaigns
   // refuse the others with throw_unsupported_kernel before running anything.
   virtual bool supports_kernel(const KernelSpec& kernel) const { return kernel.family != KernelFamily::implicit; }
   // A documented example request, without "op" and "kernel".

@@ -88,7 +88,8 @@ concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<type
 //   using EdgeLabel = ...;    // what a fragment edge lies on (an input edge, a cut plane)
 // and provides the constructions and predicates on them (see that header). The algorithms
 // that support such kernels build their vertices through split_fragment (today BspTree's
-// build and orders) or, in 2D, through clip2d's cut_at_line (geom/clip/sutherland_hodgman.hpp). The others still compile with such a kernel, since it is a Kernel with
+// build and orders), through clip_near's cut_at_z (geom/clip/near_plane.hpp) or, in 2D,
+// through clip2d's cut_at_line (geom/clip/sutherland_hodgman.hpp). The others still compile with such a kernel, since it is a Kernel with
 // FT = double, but they would construct rounded coordinates: the ops refuse it for them
 // (fuzz/engine/with_kernel.hpp), and docs/kernels.md says which bodies support it.
 

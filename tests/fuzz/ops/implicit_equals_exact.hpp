@@ -1,5 +1,5 @@
 // Shared by the op tests of the ops that run under the implicit kernel (bsp_ops_test,
-// clip_ops_test): on `per_family` generated cases of every family, the implicit kernel
+// clip_ops_test, ray_ops_test): on `per_family` generated cases of every family, the implicit kernel
 // shows no tag in the differential (judged against the exact kernel's answer), its
 // outcome (the eval-shaped answer: exact rationals) equals the exact kernel's, and on the
 // first `invariant_cases` of each family the libFuzzer invariants hold (check_invariants
