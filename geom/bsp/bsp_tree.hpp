@@ -125,7 +125,10 @@ class BspTree {
   // or q lies on a splitting plane: a child is skipped only when the open segment lies in
   // the open half-space opposite to it, so a segment in a node's plane searches both
   // children (the textbook listing assumes p strictly on one side: docs/design.md, errata).
-  bool visible(const Point3<FT>& p, const Point3<FT>& q) const {
+  // Not for kernels with implicit points (it needs orient3d with two constructed points).
+  bool visible(const Point3<FT>& p, const Point3<FT>& q) const
+    requires(!ImplicitPoints<K>)
+  {
     if (nodes_.empty()) return true;
     std::vector<std::size_t> stack{0};
     while (!stack.empty()) {
@@ -149,7 +152,10 @@ class BspTree {
   // at a parameter t > 0: the first fragment of the front-to-back order that it meets
   // (a nearer one would come earlier in that order). Decided on constructed plane values
   // (exact under exact kernels).
-  std::optional<std::size_t> first_hit(const Point3<FT>& origin, const Point3<FT>& through) const {
+  // Not for kernels with implicit points (as visible).
+  std::optional<std::size_t> first_hit(const Point3<FT>& origin, const Point3<FT>& through) const
+    requires(!ImplicitPoints<K>)
+  {
     for (std::size_t f : front_to_back(origin))
       if (ray_meets_fragment(f, origin, through)) return f;
     return std::nullopt;

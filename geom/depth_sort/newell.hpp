@@ -47,7 +47,9 @@ struct DepthSortOptions {
   std::size_t max_steps = 0;      // 0: 64 n² + 65536 pair tests
 };
 
+// Not for kernels with implicit points: its splits construct rounded coordinates there.
 template <Kernel K>
+  requires(!ImplicitPoints<K>)
 class NewellSort {
  public:
   using FT = typename K::FT;
@@ -234,6 +236,7 @@ class NewellSort {
 
 // Convenience: Newell's sort of `scene` for `view`.
 template <Kernel K>
+  requires(!ImplicitPoints<K>)
 DepthSortResult<typename K::FT> newell_sort(const K& k, const Scene<typename K::FT>& scene, const View<typename K::FT>& view,
                                             const DepthSortOptions& opt = {}) {
   return NewellSort<K>(k, view).run(scene, opt);

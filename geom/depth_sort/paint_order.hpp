@@ -50,7 +50,9 @@ struct PaintOrder {
   std::size_t splits = 0;
 };
 
+// Not for kernels with implicit points (Newell's splits and the painter's keys are rounded there).
 template <Kernel K>
+  requires(!ImplicitPoints<K>)
 PaintOrder<typename K::FT> paint_order(const K& k, const Scene<typename K::FT>& scene, const Viewpoint<typename K::FT>& viewpoint,
                                        const PaintOrderOptions& options = {}) {
   using FT = typename K::FT;

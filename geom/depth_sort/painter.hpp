@@ -23,7 +23,9 @@ struct PainterOptions {
 };
 
 // Polygon indices of `scene` painted back to front (decreasing key; ties keep scene order).
+// Not for kernels with implicit points: its depth keys are constructed (rounded there).
 template <Kernel K>
+  requires(!ImplicitPoints<K>)
 std::vector<std::size_t> painter_order(const K& k, const Scene<typename K::FT>& scene, const View<typename K::FT>& view,
                                        const PainterOptions& options = {}) {
   const PainterKey key = options.key;
