@@ -96,13 +96,16 @@ struct RatVertex {
 };
 using RatPolygon = std::vector<RatVertex>;
 
-// A point's exact coordinates: its stored coordinates, or an implicit 2D point's exact value.
+// A point's exact coordinates: its stored coordinates, or an implicit point's exact value.
 template <class K, class P>
 std::vector<Rat> rational_coordinates(const K& k, const P& p) {
   std::vector<Rat> x;
   if constexpr (ImplicitPoints2<K> && std::is_same_v<P, PointOf2<K>>) {
     const Point2<Rat> q = k.to_rational(p);
     x = {q.x, q.y};
+  } else if constexpr (ImplicitPoints<K> && std::is_same_v<P, PointOf3<K>>) {
+    const Point3<Rat> q = k.to_rational(p);
+    x = {q.x, q.y, q.z};
   } else {
     for (const auto* c : detail::coords(p)) x.push_back(k.to_rational(*c));
   }
@@ -725,6 +728,11 @@ struct ClipNearSpec : ClipSpec {
   static constexpr auto tags =
       spec::tag_table(tags::behind_near_plane, tags::spurious_empty, tags::duplicate_vertex, tags::wrong_attribute, tags::non_finite);
   std::string name() const { return "clip_near"; }
+  // run() and eval compile under the implicit kernel (clip_near's cut_at_z), which answers
+  // exactly what exact answers (invariant_violation).
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
+  std::optional<std::string> invariant_violation(const double* c) const { return implicit_differs(*this, c); }
   std::string summary() const { return "a camera-space polygon clipped by the near plane z = zn < 0 (visible side z <= zn), attributes interpolated"; }
   json example() const {
     return {{"polygon", {{0, 0, 0}, {8, 4, -4}, {0, 4, -4}}}, {"zn", -1}, {"attributes", {{10}, {30}, {30}}}};
@@ -734,12 +742,12 @@ struct ClipNearSpec : ClipSpec {
     const auto attrs = parse_attributes(req, poly.size());
     const Rat zn = io::parse_number(req.input("zn"), "zn");
     const InsidePolicy inside = parse_policy(req);
-    return with_kernel(kernel, [&](const auto& k) {
+    return with_kernel_or_implicit(kernel, [&](const auto& k) {
       using K = std::decay_t<decltype(k)>;
       io::Converter<K> conv{k};
       std::vector<Point3<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(conv.point3(p));
-      const auto out = clip_near(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), conv(zn), {inside});
+      const auto out = clip_near(k, make_clip_polygon(k, pts, convert_attributes(conv, attrs)), conv(zn), {inside});
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -781,8 +789,9 @@ struct ClipNearSpec : ClipSpec {
   RatPolygon run(const K& k, const double* c) const {
     using FT = typename K::FT;
     std::vector<Point3<FT>> s;
-    std::vector<std::vector<FT>> a;
-    for (int i = 0; i < 4; ++i) s.push_back({k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}), a.push_back({k.number(attribute(c, i))});
+    std::vector<std::vector<AttributeOf<K>>> a;
+    for (int i = 0; i < 4; ++i)
+      s.push_back({k.number(c[3 * i]), k.number(c[3 * i + 1]), k.number(c[3 * i + 2])}), a.push_back({attribute_value(k, attribute(c, i))});
     return to_rational(k, clip_near(k, make_clip_polygon(k, s, a), k.number(c[12])));
   }
   json answer_json(const RatPolygon& p) const { return polygon_answer(p, true); }
@@ -984,6 +993,12 @@ struct CullFrustumSpec : ClipSpec {
   static constexpr std::size_t case_size = 34;
   static constexpr auto tags = spec::tag_table(tags::false_cull, tags::non_finite);
   std::string name() const { return "cull_frustum"; }
+  // run() and eval compile under the implicit kernel. The planes are inputs (a camera's
+  // are computed in double before any kernel sees them), every decision is side_of_plane or
+  // a sign on input numbers (filtered), and the sphere test's (n·c + d)² − r² n·n is
+  // evaluated in rationals (DecisionOf): it answers what exact answers.
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
   std::string summary() const {
     return "conservative frustum culling of a polygon, box or sphere: culled only when entirely outside one plane";
   }
@@ -1023,7 +1038,7 @@ struct CullFrustumSpec : ClipSpec {
       object.push_back({io::parse_number(s.input("radius"), "sphere.radius")});
     }
     if (kind == 1 && object.size() != 2) throw Error(ErrorCode::wrong_arity, "box: expected [min, max]");
-    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+    return spec::evaluate_or_implicit(kernel, [&](const auto& k, auto& conv) {
       using K = std::decay_t<decltype(k)>;
       auto plane = [&](int i) {
         return Plane3<typename K::FT>{{conv(planes[i][0]), conv(planes[i][1]), conv(planes[i][2])}, conv(planes[i][3])};
@@ -1143,8 +1158,11 @@ struct CullFrustumSpec : ClipSpec {
   }
   std::uint32_t judge(const double*, bool got, bool exact) const { return got && !exact ? tags.bit(tags::false_cull) : 0; }
   // libFuzzer: the exact kernel against the independent reference (differential() under
-  // exact compares the exact kernel with itself).
-  std::optional<std::string> invariant_violation(const double* c) const { return cull_frustum_reference_violation(c); }
+  // exact compares the exact kernel with itself), and the implicit kernel against exact.
+  std::optional<std::string> invariant_violation(const double* c) const {
+    if (auto v = cull_frustum_reference_violation(c)) return v;
+    return implicit_differs(*this, c);
+  }
   std::string picture(const double* c, const std::optional<bool>& got, const std::optional<bool>& exact, const std::string& kernel, int w, int h) const {
     const char* kinds[] = {"triangle", "box", "sphere"};
     auto word = [](const std::optional<bool>& b) { return !b ? std::string("no answer") : (*b ? std::string("culled") : std::string("kept")); };
@@ -1180,6 +1198,12 @@ struct BackfaceSpec : ClipSpec {
   static constexpr auto tags =
       spec::tag_table(tags::backface_vertex_dependent, tags::sign_flip, tags::false_zero, tags::false_nonzero, tags::non_finite);
   std::string name() const { return "backface"; }
+  // run() and eval compile under the implicit kernel: every decision is orient3d on input
+  // points (filtered) or, for a mixed fan, the sign of the Newell sum in rationals
+  // (DecisionOf), so it answers what exact answers (invariant_violation).
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
+  std::optional<std::string> invariant_violation(const double* c) const { return implicit_differs(*this, c); }
   // One answer (for one vertex) cannot show vertex dependence.
   spec::Metadata metadata() const {
     spec::Metadata m = ClipSpec::metadata();
@@ -1201,7 +1225,7 @@ struct BackfaceSpec : ClipSpec {
       for (const auto& p : poly) pts.push_back(conv.point3(p));
       check_planar_polygon(ExactKernel{}, pts);
     }
-    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+    return spec::evaluate_or_implicit(kernel, [&](const auto& k, auto& conv) {
       using K = std::decay_t<decltype(k)>;
       std::vector<Point3<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(conv.point3(p));
@@ -1230,10 +1254,11 @@ struct BackfaceSpec : ClipSpec {
   }
   json request(const double* c) const { return {{"polygon", hex_points(c, 4, 3)}, {"eye", hex_point(c + 12, 3)}, {"vertex", 0}}; }
   // Under the exact kernel (the reference) an input that is not planar is rejected, as
-  // eval rejects it whatever kernel answers: no kernel is blamed for it.
+  // eval rejects it whatever kernel answers: no kernel is blamed for it. The implicit
+  // kernel, which answers as exact does, rejects it too.
   template <class K>
   Facings run(const K& k, const double* c) const {
-    if constexpr (std::is_same_v<K, ExactKernel>)
+    if constexpr (std::is_same_v<K, ExactKernel> || std::is_same_v<K, ImplicitKernel>)
       if (!valid(c)) throw Error(ErrorCode::degenerate, "backface: the polygon is not planar");
     using P = Point3<typename K::FT>;
     std::vector<P> pts;

@@ -88,7 +88,8 @@ concept Kernel = requires(const K& k, const typename K::FT& a, const Point2<type
 //   using EdgeLabel = ...;    // what a fragment edge lies on (an input edge, a cut plane)
 // and provides the constructions and predicates on them (see that header). The algorithms
 // that support such kernels build their vertices through split_fragment (today BspTree's
-// build and orders) or, in 2D, through clip2d's cut_at_line (geom/clip/sutherland_hodgman.hpp). The others still compile with such a kernel, since it is a Kernel with
+// build and orders), through clip_near's cut_at_z (geom/clip/near_plane.hpp) or, in 2D,
+// through clip2d's cut_at_line (geom/clip/sutherland_hodgman.hpp). The others still compile with such a kernel, since it is a Kernel with
 // FT = double, but they would construct rounded coordinates: the ops refuse it for them
 // (fuzz/engine/with_kernel.hpp), and docs/kernels.md says which bodies support it.
 
@@ -152,6 +153,57 @@ template <class K>
 using LineLabelOf = typename detail::KernelPoints2<K>::Label;
 template <class K>
 using AttributeOf = typename detail::KernelPoints2<K>::Attribute;
+
+// ---------------------------------------------------------------------------------------
+// Decisions on constructed values. A few algorithms construct a number only to take its
+// sign (backface's Newell sum over a mixed fan, the sphere-plane test of frustum culling).
+// They evaluate it in DecisionOf<K>: FT for every kernel that does not declare
+//   using DecisionFT = ...;   // exact on the kernel's inputs
+// (so the sign is as good as FT's construction, bit for bit as before), and K::DecisionFT
+// where the kernel declares one (implicit: mpq_class, exact from its double inputs).
+// decision_value(k, x) converts an FT number, point, vector or plane to it: a reference to
+// x itself when the types agree, so the coordinate kernels pay nothing.
+template <class K>
+concept ExactDecisions = Kernel<K> && requires { typename K::DecisionFT; };
+
+namespace detail {
+template <class K>
+struct KernelDecision {
+  using D = typename K::FT;
+};
+template <ExactDecisions K>
+struct KernelDecision<K> {
+  using D = typename K::DecisionFT;
+};
+}  // namespace detail
+
+template <class K>
+using DecisionOf = typename detail::KernelDecision<K>::D;
+
+template <Kernel K>
+const typename K::FT& decision_value(const K&, const typename K::FT& x) requires(!ExactDecisions<K>) {
+  return x;
+}
+template <Kernel K>
+const Point3<typename K::FT>& decision_value(const K&, const Point3<typename K::FT>& p) requires(!ExactDecisions<K>) {
+  return p;
+}
+template <Kernel K>
+const Plane3<typename K::FT>& decision_value(const K&, const Plane3<typename K::FT>& h) requires(!ExactDecisions<K>) {
+  return h;
+}
+template <ExactDecisions K>
+DecisionOf<K> decision_value(const K&, const typename K::FT& x) {
+  return DecisionOf<K>(x);
+}
+template <ExactDecisions K>
+Point3<DecisionOf<K>> decision_value(const K& k, const Point3<typename K::FT>& p) {
+  return {decision_value(k, p.x), decision_value(k, p.y), decision_value(k, p.z)};
+}
+template <ExactDecisions K>
+Plane3<DecisionOf<K>> decision_value(const K& k, const Plane3<typename K::FT>& h) {
+  return {{decision_value(k, h.normal.x), decision_value(k, h.normal.y), decision_value(k, h.normal.z)}, decision_value(k, h.offset)};
+}
 
 // The kernel's 3D vertex type (Point3<FT> for every coordinate kernel).
 template <class K>
