@@ -66,6 +66,7 @@ std::string legend(double x, double y, double height) {
   const double sy = y + height + 18;
   s += svg::rect(x, sy, w, 12, kZeroFill, "#888") + svg::text(x + w + 7, sy + 10, "0: no case failed", 10, "#444");
   s += svg::rect(x, sy + 20, w, 12, "url(#sl-not-run)", "#888") + svg::text(x + w + 7, sy + 30, "not run", 10, "#444");
+  s += svg::rect(x, sy + 40, w, 12, "#fff", "#ccc") + svg::text(x + w + 7, sy + 50, "n/a: the op does not take the kernel", 10, "#444");
   return s;
 }
 
@@ -82,8 +83,8 @@ std::string failure_heat_map(const std::vector<const CampaignResult*>& results) 
   const double cell_w = 66, cell_h = 17, top = 34, left = 14 + 6.6 * static_cast<double>(longest);
   const double grid_w = cell_w * static_cast<double>(kernels.size()), grid_h = cell_h * static_cast<double>(results.size());
   const double legend_x = left + grid_w + 24;
-  const int w = static_cast<int>(legend_x + 150);
-  const int h = static_cast<int>(top + std::max(grid_h, 190.0) + 16);
+  const int w = static_cast<int>(legend_x + 230);
+  const int h = static_cast<int>(top + std::max(grid_h, 215.0) + 16);
 
   std::string s = svg::open(w, h);
   s += "<defs><pattern id=\"sl-not-run\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" patternTransform=\"rotate(45)\">"
@@ -97,8 +98,17 @@ std::string failure_heat_map(const std::vector<const CampaignResult*>& results) 
     const double y = top + cell_h * static_cast<double>(i);
     s += svg::text(left - 6, y + cell_h - 5, r.op, 11, "#222", "end");
     for (std::size_t k = 0; k < kernels.size(); ++k) {
-      const Cell c = cell_of(r, kernels[k]);
       const double x = left + cell_w * static_cast<double>(k);
+      if (std::find(r.kernel_names.begin(), r.kernel_names.end(), kernels[k]) == r.kernel_names.end()) {
+        // Not in the op's campaign: the op does not take the kernel (implicit, on the ops
+        // that refuse it), which is not a cell left unrun.
+        s += "<g data-op=\"" + svg::escape(r.op) + "\" data-kernel=\"" + svg::escape(kernels[k]) + "\" data-unsupported=\"true\"><title>" +
+             svg::escape(r.op) + " does not take " + svg::escape(kernels[k]) + "</title>";
+        s += svg::rect(x, y, cell_w, cell_h, "#fff", "#eee");
+        s += svg::text(x + cell_w / 2, y + cell_h - 5, "n/a", 10, "#999", "middle") + "</g>";
+        continue;
+      }
+      const Cell c = cell_of(r, kernels[k]);
       std::string fill, label, ink = "#222", title;
       if (c.cases == 0) {
         fill = "url(#sl-not-run)", label = "not run", ink = "#777", title = "not run";

@@ -399,8 +399,12 @@ CampaignResult report_campaign(const Op& op, const std::string& kernels, double 
 
 // An op's share of the budget: 45 % to the fast kernels, 25 % to the slow ones, 30 % to
 // the precision sweep (on the op's non-random families, where precision matters).
+// The implicit kernel joins the fast ones on the ops that answer it (Op::supports_kernel):
+// its row is the catalogue's evidence that it equals exact.
 OpResult measure_op(const Op& op, double per_op, const ReportOptions& o, unsigned jobs, Clock::time_point start) {
-  OpResult res{&op, report_campaign(op, kFastKernels, per_op * 0.45, {}, "report " + op.name(), o, jobs, start), {}};
+  std::string fast = kFastKernels;
+  if (op.supports_kernel(parse_kernel("implicit"))) fast += ",implicit";
+  OpResult res{&op, report_campaign(op, fast, per_op * 0.45, {}, "report " + op.name(), o, jobs, start), {}};
   res.main.add_kernel_rows(report_campaign(op, kSlowKernels, per_op * 0.25, {}, "report " + op.name(), o, jobs, start));
   std::string sweep_kernels;
   for (int b : kSweepBits) {

@@ -234,6 +234,9 @@ TEST(Cli, ReportOnATinyBudgetHasEverySection) {
   EXPECT_LT(heat, html.find("<table"));
   EXPECT_LT(heat, html.find("<svg"));
   EXPECT_EQ(html.find("data-cases=\"0\""), std::string::npos) << "a cell of the heat map was not run";
+  // The implicit kernel has a column: run where the op takes it, "n/a" where it refuses it.
+  EXPECT_NE(html.find("<g data-op=\"clip2d\" data-kernel=\"implicit\" data-cases=\""), std::string::npos);
+  EXPECT_NE(html.find("<g data-op=\"raster\" data-kernel=\"implicit\" data-unsupported=\"true\">"), std::string::npos);
   for (const auto& op : ops) {
     EXPECT_NE(html.find("<h3 id=\"op-" + op + "\">"), std::string::npos) << op;
     EXPECT_NE(html.find("<g data-op=\"" + op + "\""), std::string::npos) << op;
