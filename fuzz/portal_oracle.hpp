@@ -96,4 +96,83 @@ inline RoomVisibility sampled_room_visibility(const gen::RoomGrid& g, std::size_
   return out;
 }
 
+// What the rays of a camera meet first (the reference of portal rendering). Everything is
+// in exact camera space, sharing no code with geom/portal: a wall vertex p becomes
+// ((p − eye)·right, (p − eye)·up, −(p − eye)·forward), and the screen point (sx, sy) is the
+// ray t (sx, sy, −1), t > 0. A wall (a convex planar polygon) is met at t = n·a / n·d when
+// t ≥ near (what is nearer is clipped away) and the point lies in the closed polygon; a ray
+// in the wall's plane meets nothing. first_hits lists every wall met at the least t
+// (several on a shared edge), empty when the ray meets none.
+struct ExactCamera {
+  Point3<mpq_class> eye;
+  Vector3<mpq_class> right, up, forward;
+  mpq_class tan_x, tan_y, near_;
+};
+
+class CameraWalls {
+ public:
+  using Q = mpq_class;
+  CameraWalls(const std::vector<Polygon3<Q>>& walls, const ExactCamera& cam) : near_(cam.near_) {
+    for (const auto& w : walls) {
+      std::vector<V> c;
+      for (const auto& p : w) {
+        const Vector3<Q> d = p - cam.eye;
+        c.push_back({dot(d, cam.right), dot(d, cam.up), Q(-dot(d, cam.forward))});
+      }
+      V n{0, 0, 0};
+      for (std::size_t i = 1; i + 1 < c.size(); ++i) {  // convex and planar: every fan triangle turns the same way
+        const V t = cross3(sub(c[i], c[0]), sub(c[i + 1], c[0]));
+        n = {n.x + t.x, n.y + t.y, n.z + t.z};
+      }
+      walls_.push_back(std::move(c));
+      normals_.push_back(n);
+    }
+  }
+
+  std::vector<std::size_t> first_hits(const Q& sx, const Q& sy) const {
+    const V d{sx, sy, Q(-1)};
+    std::optional<Q> best;
+    std::vector<std::size_t> at;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const V& n = normals_[w];
+      const Q nd = dot3(n, d);
+      if (sgn(nd) == 0) continue;
+      const Q t = dot3(n, walls_[w][0]) / nd;
+      if (t < near_ || (best && t > *best)) continue;
+      const V q{t * d.x, t * d.y, t * d.z};
+      bool in = true;
+      const auto& c = walls_[w];
+      for (std::size_t e = 0; e < c.size() && in; ++e) in = sgn(dot3(cross3(sub(c[(e + 1) % c.size()], c[e]), sub(q, c[e])), n)) >= 0;
+      if (!in) continue;
+      if (!best || t < *best) best = t, at.clear();
+      at.push_back(w);
+    }
+    return at;
+  }
+
+ private:
+  struct V {
+    Q x, y, z;
+  };
+  static V sub(const V& a, const V& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+  static Q dot3(const V& a, const V& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+  static V cross3(const V& a, const V& b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+  Q near_;
+  std::vector<std::vector<V>> walls_;
+  std::vector<V> normals_;
+};
+
+// The first hits of every pixel centre of a width × height picture, row-major from the top
+// row: pixel (i, j) is the screen point ((2i + 1 − w) / w · tan_x, (h − 2j − 1) / h · tan_y).
+inline std::vector<std::vector<std::size_t>> pixel_first_hits(const std::vector<Polygon3<mpq_class>>& walls, const ExactCamera& cam, int width,
+                                                             int height) {
+  const CameraWalls cw(walls, cam);
+  std::vector<std::vector<std::size_t>> out;
+  out.reserve(std::size_t(width) * std::size_t(height));
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i)
+      out.push_back(cw.first_hits((mpq_class(2 * i + 1 - width) / width) * cam.tan_x, (mpq_class(height - 2 * j - 1) / height) * cam.tan_y));
+  return out;
+}
+
 }  // namespace sightline::oracle

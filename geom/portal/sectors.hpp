@@ -197,6 +197,9 @@ class Sectors {
   const std::vector<Sector<FT>>& sectors() const { return sectors_; }
   const std::vector<Portal<FT>>& portals() const { return portals_; }
   const Box3<FT>& box() const { return box_; }
+  // The walls as given, and the index in planes() of each wall's plane.
+  const Scene<FT>& walls() const { return walls_; }
+  const std::vector<std::size_t>& wall_planes() const { return wall_plane_; }
   // The portals of each sector (indices into portals()).
   const std::vector<std::vector<std::size_t>>& sector_portals() const { return sector_portals_; }
 

@@ -1,0 +1,303 @@
+// Portal rendering (Luebke and Georges 1995; the chapter's Listing 36.5): from the viewer's
+// sector, recurse through every front-facing portal; each portal is clipped to the near
+// plane, projected, and intersected with the current clip region, which becomes the region
+// of the sector behind it; every reached sector's walls are drawn clipped to its region. No
+// depth buffer is involved: for convex sectors without detail objects the walls drawn are
+// the walls some line of sight through the screen meets first (docs/portals.md).
+//
+// Two clip regions, as in the chapter:
+//   polygon   — the exact convex intersection of the projected portals on the path and the
+//               screen, kept as the lines that bound it (a line that all of the region's
+//               vertices lie strictly inside of is dropped: it bounds nothing);
+//   rectangle — the screen rectangle shrunk to each projected portal's bounding box, a
+//               conservative superset (cheaper, and never smaller than the polygon).
+// Regions, portals and walls are closed sets, and a portal or wall that meets the region
+// only in a segment or a point still counts: a sight line through the corner of two windows
+// is a sight line.
+//
+// Precision: decisions are side_of_plane of stored points (facing), orient2d on projected
+// points (the polygon region's lines) and compare (the rectangle, the near plane); the
+// camera-space points, their projections (x / −z, y / −z) and the cuts are constructions,
+// exact under exact kernels, rounded otherwise. Under float or double a rounded cut can lose
+// a sliver of region behind a long sequence of portals (a wall missing: the `portal_render`
+// op's `missed-visible`) or invent one (a wall drawn that nothing sees).
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <sightline/geom/clip/near_plane.hpp>
+#include <sightline/geom/clip/sutherland_hodgman.hpp>
+#include <sightline/geom/cut.hpp>
+#include <sightline/geom/kernel/concept.hpp>
+#include <sightline/geom/point.hpp>
+#include <sightline/geom/portal/sectors.hpp>
+#include <sightline/predicates/error.hpp>
+#include <sightline/predicates/sign.hpp>
+
+namespace sightline {
+
+// A pinhole camera: camera coordinates of p are ((p − eye)·right, (p − eye)·up,
+// −(p − eye)·forward), so the camera looks down −z; the screen is the rectangle
+// [−tan_x, tan_x] × [−tan_y, tan_y] of the plane at distance 1, and the near plane is
+// z = −near (near > 0).
+template <class FT>
+struct PortalCamera {
+  Point3<FT> eye;
+  Vector3<FT> right, up, forward;
+  FT tan_x, tan_y, near_;
+};
+
+enum class ClipRegion { polygon, rectangle };
+
+struct PortalRenderOptions {
+  ClipRegion region = ClipRegion::polygon;
+  std::size_t max_visits = 1'000'000;  // sector visits (Error(limit_exceeded) beyond)
+};
+
+template <class FT>
+using ScreenPolygon = ClipPolygon<Point2<FT>, FT>;
+
+// One sector visit: reached from visit `parent` (none for a sector holding the eye) through
+// portal `portal`, `depth` portals from the viewer's sector.
+struct PortalVisit {
+  static constexpr std::size_t none = static_cast<std::size_t>(-1);
+  std::size_t sector, depth, parent = none, portal = none;
+};
+
+// One wall drawn: wall `face` (its index in the scene) seen in sector `sector` during visit
+// `visit`, its part in the region on the screen.
+template <class FT>
+struct DrawnWall {
+  std::size_t sector, face, visit;
+  ScreenPolygon<FT> polygon;
+};
+
+template <class FT>
+struct PortalRenderResult {
+  std::vector<PortalVisit> visits;
+  std::vector<DrawnWall<FT>> drawn;  // in drawing order; a wall may be drawn once per visit
+  std::size_t depth = 0;             // the most portals passed on one path
+  // The distinct (sector, face) pairs drawn, ascending.
+  std::vector<std::pair<std::size_t, std::size_t>> drawn_pairs() const {
+    std::vector<std::pair<std::size_t, std::size_t>> out;
+    for (const auto& d : drawn) out.push_back({d.sector, d.face});
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+};
+
+namespace detail {
+
+template <Kernel K>
+class PortalRenderer {
+ public:
+  using FT = typename K::FT;
+  using P2 = Point2<FT>;
+  using Screen = ScreenPolygon<FT>;
+
+  PortalRenderer(const K& k, const Sectors<K>& s, const PortalCamera<FT>& cam, const PortalRenderOptions& o)
+      : k_(k), s_(s), cam_(cam), o_(o), zn_(FT(-cam.near_)) {
+    if (k.sign(cam.near_) != Sign::positive) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive");
+    if (k.sign(cam.tan_x) != Sign::positive || k.sign(cam.tan_y) != Sign::positive)
+      throw Error(ErrorCode::bad_argument, "camera: the screen needs a positive width and height");
+    portal_screen_.resize(s.portals().size());
+    wall_pieces_.resize(s.sectors().size());
+  }
+
+  PortalRenderResult<FT> run() {
+    const auto start = s_.sectors_containing(cam_.eye);
+    if (start.empty()) throw Error(ErrorCode::bad_argument, "eye: outside every sector (outside the bounds)");
+    on_path_.assign(s_.sectors().size(), false);
+    const FT tx = cam_.tan_x, ty = cam_.tan_y, mx = FT(-tx), my = FT(-ty);
+    Region screen;
+    screen.lo = {mx, my}, screen.hi = {tx, ty};
+    if (o_.region == ClipRegion::polygon) screen.lines = {{{mx, my}, {tx, my}}, {{tx, my}, {tx, ty}}, {{tx, ty}, {mx, ty}}, {{mx, ty}, {mx, my}}};
+    for (std::size_t s : start) visit(s, screen, PortalVisit::none, PortalVisit::none, 0);
+    return std::move(r_);
+  }
+
+ private:
+  struct Line {
+    P2 c, d;  // the region lies on the closed left side of c → d
+  };
+  struct Region {
+    std::vector<Line> lines;  // polygon regions
+    P2 lo, hi;                // rectangle regions (and nothing else)
+  };
+
+  static Sign flip(Sign s) { return s == Sign::positive ? Sign::negative : s == Sign::negative ? Sign::positive : Sign::zero; }
+
+  // The closed part of `poly` left of c → d (one Sutherland–Hodgman pass, canonical cuts).
+  Screen clip_line(const Screen& poly, const Line& l) const {
+    const FT dx = FT(l.d.x - l.c.x), dy = FT(l.d.y - l.c.y);
+    auto side = [&](const P2& p) { return k_.orient2d(l.c, l.d, p); };
+    auto value = [&](const P2& p) { return FT(FT(dx * FT(p.y - l.c.y)) - FT(dy * FT(p.x - l.c.x))); };
+    return clip_pass(k_, poly, side, value, [](auto&) {}, InsidePolicy::closed);
+  }
+
+  // The closed part of `poly` in the rectangle [lo, hi]; cuts get the boundary's coordinate
+  // exactly, as the near-plane clipper's get z = zn.
+  Screen clip_rectangle(Screen poly, const P2& lo, const P2& hi) const {
+    for (int pass = 0; pass < 4 && !poly.empty(); ++pass) {
+      const bool x = pass % 2 == 0, low = pass < 2;
+      const FT& bound = x ? (low ? lo.x : hi.x) : (low ? lo.y : hi.y);
+      auto coord = [x](const P2& p) -> const FT& { return x ? p.x : p.y; };
+      auto side = [&](const P2& p) { return low ? k_.compare(coord(p), bound) : k_.compare(bound, coord(p)); };
+      auto value = [&](const P2& p) { return low ? FT(coord(p) - bound) : FT(bound - coord(p)); };
+      auto snap = [&](ClipVertex<P2, FT>& v) { (x ? v.point.x : v.point.y) = bound; };
+      poly = clip_pass(k_, poly, side, value, snap, InsidePolicy::closed);
+    }
+    return poly;
+  }
+
+  Screen clip_to(const Screen& poly, const Region& r) const {
+    if (o_.region == ClipRegion::rectangle) return clip_rectangle(poly, r.lo, r.hi);
+    Screen out = poly;
+    for (std::size_t i = 0; i < r.lines.size() && !out.empty(); ++i) out = clip_line(out, r.lines[i]);
+    return out;
+  }
+
+  // A world polygon on the screen: camera coordinates, clipped to the closed far side of the
+  // near plane, projected to (x / −z, y / −z). Empty when nothing is beyond the near plane.
+  Screen project(const Polygon3<FT>& poly) const {
+    ClipPolygon<Point3<FT>, FT> cam;
+    for (const auto& p : poly) {
+      const Vector3<FT> w = p - cam_.eye;
+      cam.push_back({{dot(w, cam_.right), dot(w, cam_.up), FT(-dot(w, cam_.forward))}, {}});
+    }
+    cam = clip_near(k_, cam, zn_);
+    Screen out;
+    for (const auto& v : cam) {
+      const FT depth = FT(-v.point.z);
+      out.push_back({{FT(v.point.x / depth), FT(v.point.y / depth)}, {}});
+    }
+    return out;
+  }
+
+  // The projected portal, counter-clockwise, and whether it has area (a portal that meets
+  // the near plane's far side in a segment or a point only has none, and is not passed).
+  const std::pair<Screen, bool>& portal_on_screen(std::size_t i) {
+    auto& slot = portal_screen_[i];
+    if (slot.first) return slot.second;
+    slot.first = true;
+    Screen p = project(s_.portals()[i].polygon);
+    Sign orientation = Sign::zero;
+    for (std::size_t j = 1; j + 1 < p.size() && orientation == Sign::zero; ++j)
+      orientation = k_.orient2d(p[0].point, p[j].point, p[j + 1].point);
+    if (orientation == Sign::negative) std::reverse(p.begin(), p.end());
+    slot.second = {std::move(p), orientation != Sign::zero};
+    return slot.second;
+  }
+
+  // The walls of sector s: each wall on a face's plane clipped to the sector's other
+  // bounding planes (closed), kept when it covers part of the face with positive area.
+  const std::vector<std::pair<std::size_t, Screen>>& walls_on_screen(std::size_t s) {
+    auto& slot = wall_pieces_[s];
+    if (slot.first) return slot.second;
+    slot.first = true;
+    const auto& faces = s_.sectors()[s].faces;
+    for (std::size_t fi = 0; fi < faces.size(); ++fi) {
+      const auto& f = faces[fi];
+      if (f.plane < Sectors<K>::box_planes) continue;  // the bounds are not walls
+      const int axis = dominant_axis(k_, s_.planes()[f.plane].equation.normal);
+      for (std::size_t w = 0; w < s_.walls().polygons.size(); ++w) {
+        if (s_.wall_planes()[w] != f.plane) continue;
+        Polygon3<FT> piece = s_.walls().polygons[w];
+        for (std::size_t gi = 0; gi < faces.size() && piece.size() >= 3; ++gi)
+          if (gi != fi) piece = clip_to_plane(k_, s_.planes()[faces[gi].plane], piece, faces[gi].inside);
+        piece = without_repeats(k_, std::move(piece));
+        if (piece.size() < 3 || !has_area(k_, piece, axis)) continue;
+        if (Screen p = project(piece); !p.empty()) slot.second.push_back({w, std::move(p)});
+      }
+    }
+    return slot.second;
+  }
+
+  // The region behind a portal: its projection intersected with `r`; false when empty.
+  bool next_region(const Screen& portal, const Region& r, Region& out) const {
+    if (o_.region == ClipRegion::rectangle) {
+      P2 lo = portal[0].point, hi = portal[0].point;
+      for (const auto& v : portal) {
+        if (k_.compare(v.point.x, lo.x) == Sign::negative) lo.x = v.point.x;
+        if (k_.compare(v.point.y, lo.y) == Sign::negative) lo.y = v.point.y;
+        if (k_.compare(v.point.x, hi.x) == Sign::positive) hi.x = v.point.x;
+        if (k_.compare(v.point.y, hi.y) == Sign::positive) hi.y = v.point.y;
+      }
+      out.lo = {k_.compare(lo.x, r.lo.x) == Sign::positive ? lo.x : r.lo.x, k_.compare(lo.y, r.lo.y) == Sign::positive ? lo.y : r.lo.y};
+      out.hi = {k_.compare(hi.x, r.hi.x) == Sign::negative ? hi.x : r.hi.x, k_.compare(hi.y, r.hi.y) == Sign::negative ? hi.y : r.hi.y};
+      return k_.compare(out.lo.x, out.hi.x) != Sign::positive && k_.compare(out.lo.y, out.hi.y) != Sign::positive;
+    }
+    const Screen inter = clip_to(portal, r);
+    if (inter.empty()) return false;
+    // The new region's lines: the old ones and the portal's edges, without those that every
+    // vertex of the (nonempty, convex) intersection lies strictly inside of: such a line
+    // does not touch the region, so dropping it leaves the region as it is.
+    std::vector<Line> lines = r.lines;
+    for (std::size_t i = 0; i < portal.size(); ++i) {
+      const P2& c = portal[i].point;
+      const P2& d = portal[(i + 1) % portal.size()].point;
+      if (compare_lexicographic(k_, c, d) != Sign::zero) lines.push_back({c, d});
+    }
+    for (const Line& l : lines) {
+      bool touches = false;
+      for (const auto& v : inter) touches = touches || k_.orient2d(l.c, l.d, v.point) != Sign::positive;
+      if (touches) out.lines.push_back(l);
+    }
+    return true;
+  }
+
+  void visit(std::size_t sector, const Region& region, std::size_t parent, std::size_t portal, std::size_t depth) {
+    if (r_.visits.size() >= o_.max_visits)
+      throw Error(ErrorCode::limit_exceeded, "portal_render: more than " + std::to_string(o_.max_visits) + " sector visits");
+    const std::size_t id = r_.visits.size();
+    r_.visits.push_back({sector, depth, parent, portal});
+    r_.depth = std::max(r_.depth, depth);
+    for (const auto& [wall, poly] : walls_on_screen(sector))
+      if (Screen part = clip_to(poly, region); !part.empty()) r_.drawn.push_back({sector, wall, id, std::move(part)});
+    on_path_[sector] = true;
+    for (std::size_t i : s_.sector_portals()[sector]) {
+      const Portal<FT>& p = s_.portals()[i];
+      const std::size_t to = p.back == sector ? p.front : p.back;
+      // Front-facing: the eye strictly on this sector's side of the portal's plane (the
+      // back sector lies on the plane's negative side). A path never re-enters a sector
+      // (a line of sight crosses a convex cell once; the guard only matters when rounded
+      // decisions disagree).
+      const Sign here = p.back == sector ? Sign::negative : Sign::positive;
+      if (on_path_[to] || k_.side_of_plane(s_.planes()[p.plane].through, cam_.eye) != here) continue;
+      const auto& [screen, has_area] = portal_on_screen(i);
+      if (!has_area) continue;
+      Region next;
+      if (next_region(screen, region, next)) visit(to, next, id, i, depth + 1);
+    }
+    on_path_[sector] = false;
+  }
+
+  const K& k_;
+  const Sectors<K>& s_;
+  PortalCamera<FT> cam_;
+  PortalRenderOptions o_;
+  FT zn_;
+  std::vector<std::pair<bool, std::pair<Screen, bool>>> portal_screen_;                         // computed, value
+  std::vector<std::pair<bool, std::vector<std::pair<std::size_t, Screen>>>> wall_pieces_;      // computed, value
+  std::vector<bool> on_path_;
+  PortalRenderResult<FT> r_;
+};
+
+}  // namespace detail
+
+// Portal rendering of `sectors` from `camera`: Error(bad_argument) when the eye is outside
+// every sector or the camera has no screen or a near distance that is not positive,
+// Error(limit_exceeded) beyond options.max_visits sector visits. An eye on a face shared by
+// sectors starts in each of them.
+template <Kernel K>
+PortalRenderResult<typename K::FT> portal_render(const K& k, const Sectors<K>& sectors, const PortalCamera<typename K::FT>& camera,
+                                                 const PortalRenderOptions& options = {}) {
+  return detail::PortalRenderer<K>(k, sectors, camera, options).run();
+}
+
+}  // namespace sightline

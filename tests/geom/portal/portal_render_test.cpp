@@ -1,0 +1,323 @@
+// Portal rendering, judged by the exact ray oracle at pixel centres (fuzz/portal_oracle.hpp,
+// which shares no code with geom/portal): the chapter's check (north, then east, but not
+// south out of that room), exact visibility on random room grids under the exact kernel
+// (every pixel shows a drawn wall; every wall drawn with area under the polygon region is
+// met first by the ray through its drawn part), the rectangle region drawing a superset of
+// the polygon region, an eye on a window's plane, and typed errors.
+#include <sightline/geom/portal/portal_render.hpp>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include <sightline/fuzz/indoor_scenes.hpp>
+#include <sightline/fuzz/portal_oracle.hpp>
+#include <sightline/fuzz/rng.hpp>
+#include <sightline/geom/kernel/kernels.hpp>
+
+namespace sightline {
+namespace {
+
+using Q = mpq_class;
+
+template <class K>
+Sectors<K> sectors_of(const K& k, const gen::RoomGrid& g) {
+  using FT = typename K::FT;
+  const Box3<FT> box{{k.number(0.0), k.number(0.0), k.number(0.0)}, {k.number(g.nx * g.w), k.number(g.ny * g.d), k.number(g.h)}};
+  return Sectors<K>(k, gen::to_scene(k, gen::room_grid_walls(g)), box);
+}
+
+// A camera frame in doubles: every kernel and the oracle receive the same numbers.
+struct Frame {
+  std::array<double, 3> eye, right, up, forward;
+  double tan_x, tan_y, near_;
+};
+
+// forward = unit(target − eye), right = unit(forward × up), up = right × forward (as
+// `sightline render` builds it), fov the full vertical angle.
+Frame look(std::array<double, 3> eye, std::array<double, 3> target, double fov_degrees, int w, int h, double near_ = 0.01) {
+  auto unit = [](std::array<double, 3> a) {
+    const double l = std::hypot(a[0], a[1], a[2]);
+    return std::array<double, 3>{a[0] / l, a[1] / l, a[2] / l};
+  };
+  auto crs = [](auto a, auto b) { return std::array<double, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; };
+  Frame f;
+  f.eye = eye;
+  f.forward = unit({target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]});
+  f.right = unit(crs(f.forward, std::array<double, 3>{0, 0, 1}));
+  f.up = crs(f.right, f.forward);
+  f.tan_y = std::tan(fov_degrees * 3.14159265358979323846 / 360);
+  f.tan_x = f.tan_y * w / h;
+  f.near_ = near_;
+  return f;
+}
+
+template <class K>
+PortalCamera<typename K::FT> camera(const K& k, const Frame& f) {
+  auto p = [&](const std::array<double, 3>& a) { return Point3<typename K::FT>{k.number(a[0]), k.number(a[1]), k.number(a[2])}; };
+  auto v = [&](const std::array<double, 3>& a) { return Vector3<typename K::FT>{k.number(a[0]), k.number(a[1]), k.number(a[2])}; };
+  return {p(f.eye), v(f.right), v(f.up), v(f.forward), k.number(f.tan_x), k.number(f.tan_y), k.number(f.near_)};
+}
+
+oracle::ExactCamera exact_camera(const Frame& f) {
+  auto p = [](const std::array<double, 3>& a) { return Point3<Q>{a[0], a[1], a[2]}; };
+  auto v = [](const std::array<double, 3>& a) { return Vector3<Q>{a[0], a[1], a[2]}; };
+  return {p(f.eye), v(f.right), v(f.up), v(f.forward), f.tan_x, f.tan_y, f.near_};
+}
+
+std::vector<Polygon3<Q>> exact_walls(const gen::RoomGrid& g) { return gen::to_scene(ExactKernel{}, gen::room_grid_walls(g)).polygons; }
+
+gen::RoomGrid windows_everywhere(int nx, int ny) {
+  gen::RoomGrid g;
+  g.nx = nx, g.ny = ny, g.w = 4, g.d = 4, g.h = 3;
+  for (std::size_t i = 0; i < gen::inner_walls(g).size(); ++i) g.openings.push_back({1.5, 2.5, 1, 2});
+  return g;
+}
+
+std::size_t room_sector(const Sectors<ExactKernel>& s, const gen::RoomGrid& g, int room) {
+  const int i = room % g.nx, j = room / g.nx;
+  const auto in = s.sectors_containing({(Q(i) + Q(1, 2)) * Q(g.w), (Q(j) + Q(1, 2)) * Q(g.d), Q(g.h) / 2});
+  EXPECT_EQ(in.size(), 1u);
+  return in.empty() ? 0 : in[0];
+}
+
+std::set<std::size_t> drawn_faces(const PortalRenderResult<Q>& r) {
+  std::set<std::size_t> out;
+  for (const auto& d : r.drawn) out.insert(d.face);
+  return out;
+}
+
+// The chapter's check. Rooms of 4 × 4 × 3, a 1 × 1 window in the middle of every wall; the
+// viewer in A = (0, 0) looks north-east along the line through the window A|B (y = 4) at
+// (2.4, 4, 1.5) and the window B|C (x = 4) at (4, 5.6, 1.5). The camera frame is exact
+// (forward (1, 1, 0), right (1, −1, 0), up (0, 0, 1): orthogonal, so camera space maps back
+// to the world exactly), which lets the oracle name the room each pixel ray is in just
+// before its first hit.
+TEST(PortalRender, ChapterNorthThenEastButNotSouth) {
+  const ExactKernel k;
+  const gen::RoomGrid g = windows_everywhere(3, 3);
+  const auto s = sectors_of(k, g);
+  const int A = 0, B = 3, C = 4, D = 1;
+  const std::size_t sa = room_sector(s, g, A), sb = room_sector(s, g, B), sc = room_sector(s, g, C), sd = room_sector(s, g, D);
+  const Point3<Q> eye{Q(4, 5), Q(12, 5), Q(3, 2)};
+  const Vector3<Q> F{1, 1, 0}, R{1, -1, 0}, U{0, 0, 1};
+  const int w = 48, h = 32;
+  const PortalCamera<Q> cam{eye, R, U, F, Q(3, 5), Q(2, 5), Q(1, 100)};
+  for (const ClipRegion region : {ClipRegion::polygon, ClipRegion::rectangle}) {
+    const auto r = portal_render(k, s, cam, {region});
+    bool abc = false, into_d = false;
+    for (const auto& v : r.visits) {
+      into_d = into_d || v.sector == sd;
+      if (v.sector == sc && v.parent != PortalVisit::none && r.visits[v.parent].sector == sb && r.visits[v.parent].parent != PortalVisit::none &&
+          r.visits[r.visits[v.parent].parent].sector == sa)
+        abc = true;
+    }
+    EXPECT_TRUE(abc) << "north into B, then east into C";
+    EXPECT_FALSE(into_d) << "D is not reached: south out of C is back-facing, and A's window into D is outside the picture";
+    bool drew_c = false;
+    for (const auto& d : r.drawn) drew_c = drew_c || d.sector == sc;
+    EXPECT_TRUE(drew_c);
+    EXPECT_GE(r.depth, 2u);
+  }
+  // The oracle: the room just before each pixel ray's first hit (t back off by t/1000; every
+  // feature of this scene is far wider). Pixel ray (sx, sy, −1) in camera space is the world
+  // direction sx R / |R|² + sy U / |U|² + F / |F|².
+  const oracle::ExactCamera ec{eye, R, U, F, Q(3, 5), Q(2, 5), Q(1, 100)};
+  const oracle::CameraWalls cw(exact_walls(g), ec);
+  std::set<int> seen_rooms;
+  const auto walls = exact_walls(g);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const Q sx = Q(2 * i + 1 - w) / w * Q(3, 5), sy = Q(h - 2 * j - 1) / h * Q(2, 5);
+      const auto hits = cw.first_hits(sx, sy);
+      if (hits.empty()) continue;
+      const Vector3<Q> dir = Q(sx / 2) * R + sy * U + Q(1, 2) * F;
+      // The hit distance along dir: the first wall's plane (camera depth t is the parameter).
+      const auto& wall = walls[hits[0]];
+      const Vector3<Q> n = cross(wall[1] - wall[0], wall[2] - wall[0]);
+      const Q t = dot(n, wall[0] - eye) / dot(n, dir);
+      if (const auto room = oracle::room_of(g, eye + Q(t * Q(999, 1000)) * dir)) seen_rooms.insert(*room);
+    }
+  EXPECT_TRUE(seen_rooms.count(C)) << "a pixel ray reaches C";
+  EXPECT_FALSE(seen_rooms.count(D)) << "no pixel ray reaches D";
+}
+
+struct RandomCase {
+  gen::RoomGrid grid;
+  Frame frame;
+};
+
+// A room grid of a family, an eye inside a room at least an eighth of the room from its
+// walls (so no wall or portal in view is nearer than the near plane), a random horizontal
+// view direction tilted up or down a little, a field of view of 40 to 100 degrees.
+RandomCase random_case(std::uint64_t seed, int w, int h) {
+  Rng rng(seed);
+  RandomCase c;
+  c.grid = gen::random_room_grid(rng, int(seed % 3), 24);
+  const auto& g = c.grid;
+  const int i = int(rng.uniform_int(0, g.nx - 1)), j = int(rng.uniform_int(0, g.ny - 1));
+  const double ex = float((i + rng.uniform(0.125, 0.875)) * g.w), ey = float((j + rng.uniform(0.125, 0.875)) * g.d);
+  const double ez = float(rng.uniform(0.125, 0.875) * g.h);
+  const double a = rng.uniform(0, 6.283185307179586), tilt = rng.uniform(-0.3, 0.3), fov = rng.uniform(40, 100);
+  c.frame = look({ex, ey, ez}, {ex + std::cos(a), ey + std::sin(a), ez + tilt}, fov, w, h);
+  return c;
+}
+
+int area_sign(const ScreenPolygon<Q>& p) {
+  Q a = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto& u = p[i].point;
+    const auto& v = p[(i + 1) % p.size()].point;
+    a += u.x * v.y - u.y * v.x;
+  }
+  return sgn(a);
+}
+
+// Exact visibility without a depth buffer, as the chapter says, for convex sectors without
+// detail objects, judged at pixel centres by the exact oracle:
+//  - every pixel whose ray meets a wall shows a drawn wall: one of the walls it meets first
+//    is drawn (several tie on a shared edge), in both regions;
+//  - under the polygon region every wall drawn with area is met first by the ray through
+//    its drawn part (the vertex average, an interior point): nothing is drawn that no ray
+//    through the region sees. A wall that touches the region in a segment or a point only
+//    is drawn too (a sight line through a corner of windows is one); those are counted;
+//  - the rectangle region draws a superset of the polygon region's pairs.
+// The over-inclusion against pixel centres (drawn walls that no pixel ray meets first) is
+// printed for both regions.
+TEST(PortalRender, ExactVisibilityOnRandomRoomGrids) {
+  const ExactKernel k;
+  const int w = 24, h = 18;
+  std::size_t pixels = 0, shown = 0, witnesses = 0, touches = 0;
+  std::size_t drawn[2] = {0, 0}, unseen[2] = {0, 0}, max_depth = 0;
+  for (std::uint64_t seed = 0; seed < 36; ++seed) {
+    const RandomCase c = random_case(seed, w, h);
+    const auto s = sectors_of(k, c.grid);
+    const auto cam = camera(k, c.frame);
+    const auto first = oracle::pixel_first_hits(exact_walls(c.grid), exact_camera(c.frame), w, h);
+    std::set<std::size_t> seen;
+    for (const auto& f : first) seen.insert(f.begin(), f.end());
+    std::vector<std::pair<std::size_t, std::size_t>> pairs[2];
+    for (int m = 0; m < 2; ++m) {
+      const auto r = portal_render(k, s, cam, {m == 0 ? ClipRegion::polygon : ClipRegion::rectangle});
+      max_depth = std::max(max_depth, r.depth);
+      pairs[m] = r.drawn_pairs();
+      const auto faces = drawn_faces(r);
+      for (std::size_t p = 0; p < first.size(); ++p) {
+        if (first[p].empty()) continue;
+        bool any = false;
+        for (std::size_t x : first[p]) any = any || faces.count(x);
+        EXPECT_TRUE(any) << "seed " << seed << " region " << m << " pixel " << p << ": the wall met first is not drawn";
+        if (m == 0) ++pixels, shown += any;
+      }
+      drawn[m] += faces.size();
+      for (std::size_t f : faces) unseen[m] += !seen.count(f);
+      if (m != 0) continue;
+      const oracle::CameraWalls cw(exact_walls(c.grid), exact_camera(c.frame));
+      for (const auto& d : r.drawn) {
+        if (area_sign(d.polygon) == 0) {
+          ++touches;
+          continue;
+        }
+        Q sx = 0, sy = 0;
+        for (const auto& v : d.polygon) sx += v.point.x, sy += v.point.y;
+        sx /= Q(d.polygon.size()), sy /= Q(d.polygon.size());
+        const auto hit = cw.first_hits(sx, sy);
+        EXPECT_EQ(hit, std::vector<std::size_t>{d.face}) << "seed " << seed << ": wall " << d.face << " drawn in sector " << d.sector
+                                                         << " is not what the ray through its drawn part meets first";
+        ++witnesses;
+      }
+    }
+    for (const auto& pr : pairs[0])
+      EXPECT_TRUE(std::binary_search(pairs[1].begin(), pairs[1].end(), pr)) << "seed " << seed << ": the rectangle region lost a pair";
+  }
+  EXPECT_GT(witnesses, 60u);
+  EXPECT_GE(max_depth, 2u);
+  std::printf("pixels with a wall %zu, showing a drawn wall %zu; polygon draws with area %zu (each met first by its ray), touches %zu;\n"
+              "distinct walls drawn: polygon %zu (not met first by any pixel ray %zu), rectangle %zu (%zu); deepest path %zu portals\n",
+              pixels, shown, witnesses, touches, drawn[0], unseen[0], drawn[1], unseen[1], max_depth);
+}
+
+// Rounded kernels on the same cases: how many pixels show no drawn wall (printed, not
+// asserted: float and double may lose slivers; filtered decides exactly on rounded cuts).
+TEST(PortalRender, RoundedKernelsOnRandomRoomGrids) {
+  const int w = 24, h = 18;
+  auto run = [&](const auto& k, const char* name) {
+    std::size_t missed = 0, cases_missed = 0, failed = 0;
+    for (std::uint64_t seed = 0; seed < 18; ++seed) {
+      const RandomCase c = random_case(seed, w, h);
+      const auto first = oracle::pixel_first_hits(exact_walls(c.grid), exact_camera(c.frame), w, h);
+      std::set<std::size_t> faces;
+      try {
+        const auto s = sectors_of(k, c.grid);
+        for (const auto& d : portal_render(k, s, camera(k, c.frame)).drawn) faces.insert(d.face);
+      } catch (const Error&) {
+        ++failed;
+        continue;
+      }
+      std::size_t here = 0;
+      for (const auto& f : first) {
+        bool any = f.empty();
+        for (std::size_t x : f) any = any || faces.count(x);
+        here += !any;
+      }
+      missed += here, cases_missed += here != 0;
+    }
+    std::printf("%s: %zu pixels without a drawn wall in %zu of 18 cases; %zu cases refused\n", name, missed, cases_missed, failed);
+    return missed;
+  };
+  EXPECT_EQ(run(FilteredKernel{}, "filtered"), 0u);
+  run(DoubleKernel{}, "double");
+  run(FloatKernel{}, "float");
+}
+
+// An eye on the window's plane, inside the window, is in both rooms' closed cells: the
+// render starts in both, and the window (edge-on) leads nowhere.
+TEST(PortalRender, EyeInAWindowStartsInBothRooms) {
+  const ExactKernel k;
+  const gen::RoomGrid g = windows_everywhere(2, 1);
+  const auto s = sectors_of(k, g);
+  const PortalCamera<Q> cam{{4, 2, Q(3, 2)}, {1, 0, 0}, {0, 0, 1}, {0, 1, 0}, 1, 1, Q(1, 100)};
+  const auto r = portal_render(k, s, cam);
+  std::set<std::size_t> start;
+  for (const auto& v : r.visits)
+    if (v.parent == PortalVisit::none) start.insert(v.sector);
+  EXPECT_EQ(start.size(), 2u);
+  EXPECT_EQ(r.visits.size(), 2u);
+  EXPECT_EQ(r.depth, 0u);
+}
+
+TEST(PortalRender, TypedErrors) {
+  const ExactKernel k;
+  const auto s = sectors_of(k, windows_everywhere(2, 1));
+  auto code = [&](const PortalCamera<Q>& cam) {
+    try {
+      portal_render(k, s, cam);
+    } catch (const Error& e) {
+      return e.code();
+    }
+    return ErrorCode::internal;
+  };
+  const PortalCamera<Q> ok{{2, 2, 1}, {0, -1, 0}, {0, 0, 1}, {1, 0, 0}, 1, 1, Q(1, 100)};
+  PortalCamera<Q> outside = ok, flat = ok, no_near = ok;
+  outside.eye = {20, 2, 1};
+  flat.tan_y = 0;
+  no_near.near_ = 0;
+  EXPECT_EQ(code(outside), ErrorCode::bad_argument);
+  EXPECT_EQ(code(flat), ErrorCode::bad_argument);
+  EXPECT_EQ(code(no_near), ErrorCode::bad_argument);
+  PortalRenderOptions few;
+  few.max_visits = 1;
+  const PortalCamera<Q> through{{1, 2, Q(3, 2)}, {0, -1, 0}, {0, 0, 1}, {1, 0, 0}, 1, 1, Q(1, 100)};
+  try {
+    portal_render(k, s, through, few);
+    ADD_FAILURE() << "one visit is not enough to pass the window";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::limit_exceeded);
+  }
+}
+
+}  // namespace
+}  // namespace sightline
