@@ -1,14 +1,16 @@
 // Sectors, portals and potentially visible sets as differential-oracle ops (docs/portals.md):
-// `sectors` (counts and the adjacency graph, judged against the exact kernel's) and `pvs`
+// `sectors` (counts and the adjacency graph, judged against the exact kernel's), `pvs`
 // (the conservative PVS of the source sector, judged against an independent brute-force
-// sampling of exact segments, fuzz/portal_oracle.hpp). Cases are room grids
-// (fuzz/indoor_scenes.hpp) stored by their parameters.
+// sampling of exact segments, fuzz/portal_oracle.hpp) and `portal_render` (the walls portal
+// rendering draws, judged against the exact first hits of the pixel-centre rays). Cases are
+// room grids (fuzz/indoor_scenes.hpp) stored by their parameters.
 #include <sightline/fuzz/ops/portal_ops.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <string>
@@ -19,8 +21,10 @@
 #include <sightline/fuzz/engine/spec_op.hpp>
 #include <sightline/fuzz/engine/with_kernel.hpp>
 #include <sightline/fuzz/indoor_scenes.hpp>
+#include <sightline/fuzz/ops/raster_ops.hpp>
 #include <sightline/fuzz/portal_oracle.hpp>
 #include <sightline/fuzz/tags.hpp>
+#include <sightline/geom/portal/portal_render.hpp>
 #include <sightline/geom/portal/pvs.hpp>
 #include <sightline/geom/portal/sectors.hpp>
 
@@ -389,11 +393,227 @@ struct PvsSpec {
   std::uint32_t error_mask(const Error&) const { return tags.bit(tags::rejected_input); }
 };
 
+
+// --- portal_render -------------------------------------------------------------------------
+// The case: the grid and the viewer as above; the target at [kTargets .. +2] (the first
+// target's slot), the vertical field of view at [kTargets + 3], the clip region at
+// [kTargets + 4] (0 polygon, 1 rectangle). Up is +z, the picture kPictureW × kPictureH, near
+// kNear.
+constexpr int kPictureW = 16, kPictureH = 12;
+constexpr double kNear = 1.0 / 128;
+
+ClipRegion clip_region_named(const std::string& name) {
+  if (name == "polygon") return ClipRegion::polygon;
+  if (name == "rectangle") return ClipRegion::rectangle;
+  throw Error(ErrorCode::bad_argument, "clip: \"" + name + "\" is not a clip region (\"polygon\" or \"rectangle\")");
+}
+
+struct RenderInput {
+  Input in;
+  raster_camera::Frame frame;
+  mpq_class near_;
+  ClipRegion clip = ClipRegion::polygon;
+};
+
+struct RenderAnswer {
+  std::vector<std::pair<std::size_t, std::size_t>> drawn;  // (sector, face), ascending, unique
+  std::size_t depth = 0, visits = 0;
+  // The reference only: the walls each pixel-centre ray meets first (exact oracle).
+  std::vector<std::vector<std::size_t>> pixels;
+};
+
+template <class K>
+PortalCamera<typename K::FT> portal_camera(const K& k, const raster_camera::Frame& f, const mpq_class& near_) {
+  io::Converter<K> conv{k};
+  auto p = [&](const std::array<double, 3>& a) { return Point3<typename K::FT>{k.number(a[0]), k.number(a[1]), k.number(a[2])}; };
+  auto v = [&](const std::array<double, 3>& a) { return Vector3<typename K::FT>{k.number(a[0]), k.number(a[1]), k.number(a[2])}; };
+  return {p(f.eye), v(f.right), v(f.up), v(f.forward), k.number(f.tan_x), k.number(f.tan_y), conv(near_)};
+}
+
+template <class K>
+RenderAnswer run_render(const K& k, const RenderInput& r) {
+  const Sectors<K> s = build(k, r.in);
+  PortalRenderOptions o;
+  o.region = r.clip, o.max_visits = limits::portal_visits;
+  const auto result = portal_render(k, s, portal_camera(k, r.frame, r.near_), o);
+  return {result.drawn_pairs(), result.depth, result.visits.size(), {}};
+}
+
+oracle::ExactCamera exact_camera(const raster_camera::Frame& f, const mpq_class& near_) {
+  auto p = [](const std::array<double, 3>& a) { return Point3<mpq_class>{a[0], a[1], a[2]}; };
+  auto v = [](const std::array<double, 3>& a) { return Vector3<mpq_class>{a[0], a[1], a[2]}; };
+  return {p(f.eye), v(f.right), v(f.up), v(f.forward), f.tan_x, f.tan_y, near_};
+}
+
+std::optional<RenderInput> render_input(const double* c) {
+  const auto v = decode(c);
+  if (!v) return std::nullopt;
+  const double* t = c + kTargets;
+  if (t[4] != 0 && t[4] != 1) return std::nullopt;
+  RenderInput r;
+  r.in = input_of(v->grid);
+  try {
+    r.frame = raster_camera::frame(v->viewer, {t[0], t[1], t[2]}, {0, 0, 1}, t[3], kPictureW, kPictureH);
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+  r.near_ = kNear;
+  r.clip = t[4] == 0 ? ClipRegion::polygon : ClipRegion::rectangle;
+  return r;
+}
+
+// Whether the exact kernel must draw everything the oracle sees on case c: the eye strictly
+// inside the box, and farther from every wall plane than anything in view can be while
+// nearer than the near plane (near · |(tan_x, tan_y, 1)|, doubled for rounding): then no
+// portal in view is cut by the near plane. A fuzzer's case may put the eye against a
+// window, where portal rendering loses what is seen through the part nearer than `near`
+// (docs/portals.md).
+bool eye_clear_of_walls(const double* c) {
+  const auto v = decode(c);
+  const auto r = render_input(c);
+  if (!v || !r) return false;
+  const double reach = 2 * kNear * std::sqrt(1 + r->frame.tan_x * r->frame.tan_x + r->frame.tan_y * r->frame.tan_y);
+  const double hi[3] = {v->grid.nx * v->grid.w, v->grid.ny * v->grid.d, v->grid.h};
+  for (int a = 0; a < 3; ++a)
+    if (!(v->viewer[a] > reach && v->viewer[a] < hi[a] - reach)) return false;
+  for (const auto& iw : gen::inner_walls(v->grid))
+    if (std::fabs(v->viewer[iw.normal_axis] - iw.c) <= reach) return false;
+  return true;
+}
+
+std::vector<std::vector<std::size_t>> pixel_truth(const RenderInput& r) {
+  std::vector<Polygon3<mpq_class>> walls;
+  for (const auto& poly : r.in.scene.polygons) {
+    Polygon3<mpq_class> w;
+    for (const auto& p : poly) w.push_back({p[0], p[1], p[2]});
+    walls.push_back(std::move(w));
+  }
+  return oracle::pixel_first_hits(walls, exact_camera(r.frame, r.near_), r.frame.width, r.frame.height);
+}
+
+struct PortalRenderSpec {
+  using Answer = RenderAnswer;
+  static constexpr std::size_t case_size = kSize;
+  static constexpr auto tags = spec::tag_table(tags::missed_visible, tags::rejected_input);
+
+  std::string name() const { return "portal_render"; }
+  std::string summary() const {
+    return "portal rendering (Luebke-Georges): the walls drawn from the viewer's sector through front-facing portals, each clipped to the region of the portals on its path (exact polygons or screen rectangles)";
+  }
+  spec::Metadata metadata() const {
+    spec::Metadata m;
+    m.section = "Sectors and portals";
+    m.cost = Op::Cost::scene;
+    m.float_fails_on_its_families = false;
+    return m;
+  }
+  std::vector<std::string> families() const { return grid_families(); }
+  void generate(std::size_t family, Rng& rng, double* c) const {
+    encode(rng, gen::random_room_grid(rng, int(family), kMaxWalls), c);
+    // A horizontal view direction tilted a little, a field of view of 40 to 100 degrees.
+    const double a = rng.uniform(0, 2 * std::numbers::pi);
+    const double tilt = rng.uniform(-0.3, 0.3);
+    const double fov = rng.uniform(40, 100);
+    double* t = c + kTargets;
+    t[0] = float(c[kViewer] + std::cos(a)), t[1] = float(c[kViewer + 1] + std::sin(a)), t[2] = float(c[kViewer + 2] + tilt);
+    t[3] = float(fov);
+    t[4] = double(rng.uniform_int(0, 1));
+    std::fill(t + 5, c + kSize, 0.0);
+  }
+  json request(const double* c) const {
+    const auto v = decode(c);
+    if (!v) return json::object();
+    const double* t = c + kTargets;
+    const double up[3] = {0, 0, 1};
+    json r = request_of(v->grid);
+    r["eye"] = spec::hex_point(v->viewer.data(), 3);
+    r["target"] = spec::hex_point(t, 3);
+    r["up"] = spec::hex_point(up, 3);
+    r["fov"] = hexfloat(t[3]);
+    r["size"] = {kPictureW, kPictureH};
+    r["near"] = hexfloat(kNear);
+    r["clip"] = t[4] == 1 ? "rectangle" : "polygon";
+    return r;
+  }
+  json example() const {
+    json r = grid_example();
+    r["eye"] = {1, 2, 1.5};
+    r["target"] = {8, 2, 1.5};
+    r["up"] = {0, 0, 1};
+    r["fov"] = 60;
+    r["size"] = {64, 48};
+    r["clip"] = "polygon";
+    return r;
+  }
+  json eval(io::Args& req, const KernelSpec& kernel) const {
+    RenderInput r;
+    r.in = parse_input(req);
+    r.frame = raster_camera::read_frame(req);
+    r.near_ = io::parse_number(req.param("near", "1/100"), "near");
+    if (sgn(r.near_) <= 0) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive");
+    const json& clip = req.param("clip", "polygon");
+    if (!clip.is_string()) throw Error(ErrorCode::bad_argument, "clip: expected \"polygon\" or \"rectangle\"");
+    r.clip = clip_region_named(clip.get<std::string>());
+    return with_kernel(kernel, [&](const auto& k) { return answer_json(run_render(k, r)); });
+  }
+  template <class K>
+  Answer run(const K& k, const double* c) const {
+    const auto r = render_input(c);
+    if (!r) throw Error(ErrorCode::bad_argument, "not a case of the portal_render layout");
+    return run_render(k, *r);
+  }
+  // The exact kernel's answer with the pixel rays' first hits it is judged by.
+  Answer reference(const double* c) const {
+    Answer a = run(ExactKernel{}, c);
+    a.pixels = pixel_truth(*render_input(c));
+    return a;
+  }
+  json answer_json(const Answer& a) const {
+    json d = json::array();
+    for (const auto& [s, f] : a.drawn) d.push_back({{"sector", s}, {"face", f}});
+    return {{"drawn", d}, {"depth", a.depth}, {"visits", a.visits}};
+  }
+  Answer parse_answer(const json& j) const {
+    Answer a;
+    const json& d = spec::answer_member(j, "drawn");
+    if (!d.is_array()) throw Error(ErrorCode::bad_argument, "answer: \"drawn\" must be an array of {\"sector\", \"face\"}");
+    for (const auto& e : d) {
+      if (!e.is_object() || !e.contains("sector") || !e.contains("face") || !e["sector"].is_number_unsigned() || !e["face"].is_number_unsigned())
+        throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry must be {\"sector\": index, \"face\": wall index}");
+      a.drawn.push_back({e["sector"].get<std::size_t>(), e["face"].get<std::size_t>()});
+    }
+    a.depth = answer_count(j, "depth");
+    return a;
+  }
+  // missed-visible: a pixel-centre ray meets a wall first (or several, tied on a shared
+  // edge) and none of them is drawn. Drawn walls that no pixel ray meets are over-inclusion,
+  // measured as a rate by the tests (docs/portals.md), not tagged.
+  std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const {
+    std::vector<std::vector<std::size_t>> pixels = exact.pixels;
+    if (pixels.empty()) {
+      const auto r = render_input(c);
+      if (!r) return 0;
+      pixels = pixel_truth(*r);
+    }
+    std::set<std::size_t> faces;
+    for (const auto& [s, f] : got.drawn) faces.insert(f);
+    for (const auto& p : pixels) {
+      bool shown = p.empty();
+      for (std::size_t w : p) shown = shown || faces.count(w);
+      if (!shown) return tags.bit(tags::missed_visible);
+    }
+    return 0;
+  }
+  std::uint32_t exact_guarantee(const double* c) const { return eye_clear_of_walls(c) ? ~0u : 0u; }
+  std::uint32_t error_mask(const Error&) const { return tags.bit(tags::rejected_input); }
+};
+
 }  // namespace
 
 void add_portal_ops(std::vector<OpPtr>& ops) {
   ops.push_back(make_spec_op<SectorsSpec>());
   ops.push_back(make_spec_op<PvsSpec>());
+  ops.push_back(make_spec_op<PortalRenderSpec>());
 }
 
 }  // namespace sightline

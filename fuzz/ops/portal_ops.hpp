@@ -1,5 +1,5 @@
 // Sectors, portals and potentially visible sets as ops of the differential oracle:
-// sectors and pvs (docs/portals.md).
+// sectors, pvs and portal_render (docs/portals.md).
 #pragma once
 
 #include <vector>

@@ -66,6 +66,32 @@ Frame frame(const std::array<double, 3>& eye, const std::array<double, 3>& targe
   return f;
 }
 
+static std::array<double, 3> double_point(const json& v, std::string_view what) {
+  const auto q = io::parse_coordinates(v, 3, what);
+  std::array<double, 3> d{};
+  for (int i = 0; i < 3; ++i) {
+    d[i] = q[i].get_d();
+    if (mpq_class(d[i]) != q[i])
+      throw Error(ErrorCode::bad_argument, std::string(what) + ": camera coordinates must be doubles (the camera frame is computed in double)");
+  }
+  return d;
+}
+
+// The camera and picture of a request: eye, target, up, fov and size, as `sightline render`.
+Frame read_frame(io::Args& req) {
+  const auto eye = double_point(req.input("eye"), "eye"), target = double_point(req.input("target"), "target");
+  const auto up = double_point(req.param("up", json::array({0, 1, 0})), "up");
+  const double fov = io::parse_number(req.param("fov", 60), "fov").get_d();
+  const json& size = req.input("size");
+  if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer())
+    throw Error(ErrorCode::bad_argument, "size: expected [width, height], two positive integers");
+  const long long w = size[0].get<long long>(), h = size[1].get<long long>();
+  if (w < 1 || h < 1) throw Error(ErrorCode::bad_argument, "size: width and height must be at least 1");
+  if (w > limits::raster_side || h > limits::raster_side)
+    throw Error(ErrorCode::limit_exceeded, "size: at most " + std::to_string(limits::raster_side) + " pixels per side");
+  return frame(eye, target, up, fov, static_cast<int>(w), static_cast<int>(h));
+}
+
 }  // namespace raster_camera
 
 namespace {
@@ -120,32 +146,6 @@ depth::Compute own_compute() {
   if constexpr (std::is_same_v<K, FloatKernel>) return depth::Compute::float32;
   else if constexpr (std::is_same_v<K, DoubleKernel>) return depth::Compute::double_;
   else return depth::Compute::exact;
-}
-
-std::array<double, 3> double_point(const json& v, std::string_view what) {
-  const auto q = io::parse_coordinates(v, 3, what);
-  std::array<double, 3> d{};
-  for (int i = 0; i < 3; ++i) {
-    d[i] = q[i].get_d();
-    if (mpq_class(d[i]) != q[i])
-      throw Error(ErrorCode::bad_argument, std::string(what) + ": camera coordinates must be doubles (the camera frame is computed in double)");
-  }
-  return d;
-}
-
-// The camera and picture of a request: eye, target, up, fov and size, as `sightline render`.
-raster_camera::Frame read_frame(io::Args& req) {
-  const auto eye = double_point(req.input("eye"), "eye"), target = double_point(req.input("target"), "target");
-  const auto up = double_point(req.param("up", json::array({0, 1, 0})), "up");
-  const double fov = io::parse_number(req.param("fov", 60), "fov").get_d();
-  const json& size = req.input("size");
-  if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer())
-    throw Error(ErrorCode::bad_argument, "size: expected [width, height], two positive integers");
-  const long long w = size[0].get<long long>(), h = size[1].get<long long>();
-  if (w < 1 || h < 1) throw Error(ErrorCode::bad_argument, "size: width and height must be at least 1");
-  if (w > limits::raster_side || h > limits::raster_side)
-    throw Error(ErrorCode::limit_exceeded, "size: at most " + std::to_string(limits::raster_side) + " pixels per side");
-  return raster_camera::frame(eye, target, up, fov, static_cast<int>(w), static_cast<int>(h));
 }
 
 // ---- Cases ------------------------------------------------------------------------------------
@@ -203,7 +203,7 @@ struct RasterSpec {
       if (in.scene.polygons[i].size() != 3)
         throw Error(ErrorCode::bad_argument, "scene: polygon " + std::to_string(i) + " has " + std::to_string(in.scene.polygons[i].size()) +
                                                  " vertices; raster takes triangles (its answer names triangles)");
-    in.frame = read_frame(req);
+    in.frame = raster_camera::read_frame(req);
     in.setup = depth::read_setup(req, kernel);
     return in;
   }
@@ -505,7 +505,7 @@ struct OcclusionQuerySpec {
     } else {
       in.object = io::parse_scene(req, "object", limits::raster_polygons);
     }
-    in.frame = read_frame(req);
+    in.frame = raster_camera::read_frame(req);
     in.near_ = io::parse_number(req.input("near"), "near");
     in.far_ = io::parse_number(req.input("far"), "far");
     if (sgn(in.near_) <= 0) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive");

@@ -8,6 +8,7 @@
 #include <gmpxx.h>
 
 #include <sightline/fuzz/engine/op.hpp>
+#include <sightline/fuzz/engine/request.hpp>
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/predicates/depth_format.hpp>
 
@@ -31,6 +32,11 @@ struct Frame {
 // or parallel to the view direction.
 Frame frame(const std::array<double, 3>& eye, const std::array<double, 3>& target, const std::array<double, 3>& up, double fov_degrees,
             int width, int height);
+
+// A request's camera and picture, as `sightline render` takes them: "eye", "target" and
+// "up" (default [0, 1, 0]; doubles, since the frame is computed in double), "fov" (full
+// vertical degrees, default 60) and "size" ([width, height], 1 to limits::raster_side).
+Frame read_frame(io::Args& req);
 
 }  // namespace raster_camera
 

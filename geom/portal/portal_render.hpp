@@ -1,9 +1,10 @@
 // Portal rendering (Luebke and Georges 1995; the chapter's Listing 36.5): from the viewer's
 // sector, recurse through every front-facing portal; each portal is clipped to the near
 // plane, projected, and intersected with the current clip region, which becomes the region
-// of the sector behind it; every reached sector's walls are drawn clipped to its region. No
-// depth buffer is involved: for convex sectors without detail objects the walls drawn are
-// the walls some line of sight through the screen meets first (docs/portals.md).
+// of the sector behind it; every reached sector's walls that face the eye are drawn clipped
+// to its region. No depth buffer is involved: for convex sectors without detail objects the
+// walls drawn are the walls some line of sight through the screen meets first
+// (docs/portals.md).
 //
 // Two clip regions, as in the chapter:
 //   polygon   — the exact convex intersection of the projected portals on the path and the
@@ -115,7 +116,7 @@ class PortalRenderer {
     on_path_.assign(s_.sectors().size(), false);
     const FT tx = cam_.tan_x, ty = cam_.tan_y, mx = FT(-tx), my = FT(-ty);
     Region screen;
-    screen.lo = {mx, my}, screen.hi = {tx, ty};
+    screen.rect = {P2{mx, my}, P2{tx, ty}};
     if (o_.region == ClipRegion::polygon) screen.lines = {{{mx, my}, {tx, my}}, {{tx, my}, {tx, ty}}, {{tx, ty}, {mx, ty}}, {{mx, ty}, {mx, my}}};
     for (std::size_t s : start) visit(s, screen, PortalVisit::none, PortalVisit::none, 0);
     return std::move(r_);
@@ -127,7 +128,7 @@ class PortalRenderer {
   };
   struct Region {
     std::vector<Line> lines;  // polygon regions
-    P2 lo, hi;                // rectangle regions (and nothing else)
+    std::vector<P2> rect;     // rectangle regions: the low and the high corner
   };
 
   static Sign flip(Sign s) { return s == Sign::positive ? Sign::negative : s == Sign::negative ? Sign::positive : Sign::zero; }
@@ -156,7 +157,7 @@ class PortalRenderer {
   }
 
   Screen clip_to(const Screen& poly, const Region& r) const {
-    if (o_.region == ClipRegion::rectangle) return clip_rectangle(poly, r.lo, r.hi);
+    if (o_.region == ClipRegion::rectangle) return clip_rectangle(poly, r.rect[0], r.rect[1]);
     Screen out = poly;
     for (std::size_t i = 0; i < r.lines.size() && !out.empty(); ++i) out = clip_line(out, r.lines[i]);
     return out;
@@ -195,7 +196,10 @@ class PortalRenderer {
   }
 
   // The walls of sector s: each wall on a face's plane clipped to the sector's other
-  // bounding planes (closed), kept when it covers part of the face with positive area.
+  // bounding planes (closed), kept when it covers part of the face with positive area and
+  // faces the eye. A line of sight inside the sector meets a face only from the sector's
+  // side, and it is on that side all the way back to the eye (it crosses the plane once),
+  // so a face whose plane has the eye on the other side, or on it, is never seen from here.
   const std::vector<std::pair<std::size_t, Screen>>& walls_on_screen(std::size_t s) {
     auto& slot = wall_pieces_[s];
     if (slot.first) return slot.second;
@@ -204,6 +208,7 @@ class PortalRenderer {
     for (std::size_t fi = 0; fi < faces.size(); ++fi) {
       const auto& f = faces[fi];
       if (f.plane < Sectors<K>::box_planes) continue;  // the bounds are not walls
+      if (k_.side_of_plane(s_.planes()[f.plane].through, cam_.eye) != f.inside) continue;
       const int axis = dominant_axis(k_, s_.planes()[f.plane].equation.normal);
       for (std::size_t w = 0; w < s_.walls().polygons.size(); ++w) {
         if (s_.wall_planes()[w] != f.plane) continue;
@@ -228,9 +233,10 @@ class PortalRenderer {
         if (k_.compare(v.point.x, hi.x) == Sign::positive) hi.x = v.point.x;
         if (k_.compare(v.point.y, hi.y) == Sign::positive) hi.y = v.point.y;
       }
-      out.lo = {k_.compare(lo.x, r.lo.x) == Sign::positive ? lo.x : r.lo.x, k_.compare(lo.y, r.lo.y) == Sign::positive ? lo.y : r.lo.y};
-      out.hi = {k_.compare(hi.x, r.hi.x) == Sign::negative ? hi.x : r.hi.x, k_.compare(hi.y, r.hi.y) == Sign::negative ? hi.y : r.hi.y};
-      return k_.compare(out.lo.x, out.hi.x) != Sign::positive && k_.compare(out.lo.y, out.hi.y) != Sign::positive;
+      const P2 &rlo = r.rect[0], &rhi = r.rect[1];
+      out.rect = {P2{k_.compare(lo.x, rlo.x) == Sign::positive ? lo.x : rlo.x, k_.compare(lo.y, rlo.y) == Sign::positive ? lo.y : rlo.y},
+                  P2{k_.compare(hi.x, rhi.x) == Sign::negative ? hi.x : rhi.x, k_.compare(hi.y, rhi.y) == Sign::negative ? hi.y : rhi.y}};
+      return k_.compare(out.rect[0].x, out.rect[1].x) != Sign::positive && k_.compare(out.rect[0].y, out.rect[1].y) != Sign::positive;
     }
     const Screen inter = clip_to(portal, r);
     if (inter.empty()) return false;

@@ -1,8 +1,9 @@
-// fuzz/ops/portal_ops.cpp: eval's `sectors` and `pvs` on the documented example (two rooms
-// and a window, counts worked out by hand), typed errors for bad requests, the seed corpus
-// replays with no tag under the exact kernel, and seeded campaigns of every kernel on every
-// family: the exact and filtered kernels never miss a visible room (judged by the sampled
-// oracle, not by the exact kernel), float and double measured.
+// fuzz/ops/portal_ops.cpp: eval's `sectors`, `pvs` and `portal_render` on the documented
+// example (two rooms and a window, answers worked out by hand), typed errors for bad
+// requests, the seed corpus replays with no tag under the exact kernel, and seeded campaigns
+// of every kernel on every family: the exact and filtered kernels never miss a visible room
+// or wall (judged by the sampled or pixel-ray oracle, not by the exact kernel), float and
+// double measured.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -101,6 +102,64 @@ TEST(PortalOps, BadRequestsAreTypedErrors) {
   EXPECT_EQ(error_of(empty), "bad_argument");
 }
 
+// Two rooms and a window, the eye in the first looking at the window wall: the four pieces
+// of the wall around the window are drawn from the eye's sector, nothing from the room
+// behind (it has no wall facing the eye; the bounds are not walls), one portal passed.
+// Looking away, nothing is drawn.
+TEST(PortalOps, PortalRenderOfTwoRoomsAndAWindow) {
+  for (const char* clip : {"polygon", "rectangle"}) {
+    json req = with_op("portal_render", find_op("portal_render").example_request());
+    req["clip"] = clip;
+    const json a = eval(req);
+    ASSERT_TRUE(a.value("ok", false)) << a.dump();
+    ASSERT_EQ(a["drawn"].size(), 4u) << a.dump();
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_EQ(a["drawn"][i]["face"], i);
+      EXPECT_EQ(a["drawn"][i]["sector"], a["drawn"][0]["sector"]);
+    }
+    EXPECT_EQ(a["depth"], 1);
+    EXPECT_EQ(a["visits"], 2);
+    req["target"] = json::parse("[0, 2, 1.5]");
+    const json b = eval(req);
+    ASSERT_TRUE(b.value("ok", false)) << b.dump();
+    EXPECT_EQ(b["drawn"], json::array());
+    EXPECT_EQ(b["depth"], 0);
+  }
+  // A narrow view through the window: the wall pieces above and below it (faces 2 and 3)
+  // only, since the side pieces start 0.5 to the side at 3 units (atan 1/6 < 10 degrees).
+  json req = with_op("portal_render", find_op("portal_render").example_request());
+  req["fov"] = 40, req["size"] = json::parse("[10, 40]");
+  const json c = eval(req);
+  ASSERT_TRUE(c.value("ok", false)) << c.dump();
+  ASSERT_EQ(c["drawn"].size(), 2u) << c.dump();
+  EXPECT_EQ(c["drawn"][0]["face"], 2);
+  EXPECT_EQ(c["drawn"][1]["face"], 3);
+}
+
+TEST(PortalOps, PortalRenderBadRequestsAreTypedErrors) {
+  const json base = with_op("portal_render", find_op("portal_render").example_request());
+  auto error_of = [](const json& req) {
+    const json a = eval(req);
+    return a.contains("error") ? a["error"]["code"].get<std::string>() + ": " + a["error"]["message"].get<std::string>() : std::string("none");
+  };
+  auto expect = [&](const char* key, const json& value, const char* code, const char* word) {
+    json r = base;
+    r[key] = value;
+    const std::string e = error_of(r);
+    EXPECT_EQ(e.substr(0, e.find(':')), code) << key << ": " << e;
+    EXPECT_NE(e.find(word), std::string::npos) << key << ": " << e;
+  };
+  expect("eye", json::parse("[20, 2, 1.5]"), "bad_argument", "eye");
+  expect("size", json::parse("[0, 48]"), "bad_argument", "size");
+  expect("clip", "circle", "bad_argument", "clip");
+  expect("near", 0, "bad_argument", "near");
+  expect("target", json::parse("[1, 2, 1.5]"), "degenerate", "eye and the target");
+  expect("fov", 180, "bad_argument", "fov");
+  json missing = base;
+  missing.erase("size");
+  EXPECT_EQ(error_of(missing).substr(0, 12), "bad_argument");
+}
+
 std::vector<double> read_case(const std::string& path, std::size_t n) {
   std::ifstream in(path, std::ios::binary);
   std::vector<float> f(n);
@@ -110,7 +169,7 @@ std::vector<double> read_case(const std::string& path, std::size_t n) {
 }
 
 TEST(PortalOps, SeedCorpusReplaysWithoutTags) {
-  for (const char* name : {"sectors", "pvs"}) {
+  for (const char* name : {"sectors", "pvs", "portal_render"}) {
     const Op& op = find_op(name);
     for (const char* seed : {"rooms", "corridor", "zigzag", "solid-walls"}) {
       const auto c = read_case(std::string(SIGHTLINE_SOURCE_DIR) + "/fuzz/corpus/" + name + "/" + seed, op.case_size());
@@ -151,9 +210,33 @@ TEST(PortalOps, JudgesTagWrongAnswers) {
   EXPECT_EQ(sectors.judge_answer(c.data(), same, sx), 0u);
 }
 
+// portal_render's judge: an answer that draws nothing misses the walls the pixel rays of the
+// chapter's grid seed meet; one that draws only the walls of one other sector too; the exact
+// answer passes.
+TEST(PortalOps, PortalRenderJudgeTagsMissingWalls) {
+  const Op& op = find_op("portal_render");
+  const auto c = read_case(std::string(SIGHTLINE_SOURCE_DIR) + "/fuzz/corpus/portal_render/rooms", op.case_size());
+  const json exact = op.reference_answer(c.data());
+  ASSERT_FALSE(exact.contains("error")) << exact.dump();
+  ASSERT_GE(exact["depth"].get<int>(), 2) << "the seed looks north, then east";
+  ASSERT_EQ(op.tags()[0], tags::missed_visible.id);
+  json right = exact;
+  right["ok"] = true;
+  EXPECT_EQ(op.judge_answer(c.data(), right, exact), 0u);
+  json none = right;
+  none["drawn"] = json::array();
+  EXPECT_EQ(op.judge_answer(c.data(), none, exact) & 1u, 1u);
+  json shallow = right;  // the eye's sector only
+  shallow["drawn"] = json::array();
+  for (const auto& d : right["drawn"])
+    if (d["sector"] == right["drawn"][0]["sector"]) shallow["drawn"].push_back(d);
+  EXPECT_LT(shallow["drawn"].size(), right["drawn"].size());
+  EXPECT_EQ(op.judge_answer(c.data(), shallow, exact) & 1u, 1u);
+}
+
 // Seeded campaigns: exact and filtered never tagged; float and double counted (printed).
 TEST(PortalOps, CampaignsPerKernel) {
-  for (const char* name : {"sectors", "pvs"}) {
+  for (const char* name : {"sectors", "pvs", "portal_render"}) {
     const Op& op = find_op(name);
     for (const KernelSpec kernel : {KernelSpec{KernelFamily::exact, 0}, KernelSpec{KernelFamily::filtered, 0}, KernelSpec{KernelFamily::double_, 0},
                                     KernelSpec{KernelFamily::float_, 0}}) {
