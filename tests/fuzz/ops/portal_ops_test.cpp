@@ -234,6 +234,21 @@ TEST(PortalOps, PortalRenderJudgeTagsMissingWalls) {
   EXPECT_EQ(op.judge_answer(c.data(), shallow, exact) & 1u, 1u);
 }
 
+// What the libFuzzer target runs on each input (Op::check_invariants: the exact kernel and
+// cgal-epeck judged by the pixel-ray oracle, abort on a tag), on the seeds and on a seed with
+// the eye moved against a window, where the near plane cuts the portal and the case is not
+// held to the exact-kernel invariant.
+TEST(PortalOps, PortalRenderFuzzerInvariantsOnSeeds) {
+  const Op& op = find_op("portal_render");
+  for (const char* seed : {"rooms", "corridor", "zigzag", "solid-walls"}) {
+    const auto c = read_case(std::string(SIGHTLINE_SOURCE_DIR) + "/fuzz/corpus/portal_render/" + seed, op.case_size());
+    EXPECT_GE(op.check_invariants(c.data()), 0) << seed;
+  }
+  auto c = read_case(std::string(SIGHTLINE_SOURCE_DIR) + "/fuzz/corpus/portal_render/corridor", op.case_size());
+  c[101] = 4 - 1.0 / 1024;  // the eye 1/1024 from the wall x = 4, looking through its opening
+  EXPECT_GE(op.check_invariants(c.data()), 0);
+}
+
 // Seeded campaigns: exact and filtered never tagged; float and double counted (printed).
 TEST(PortalOps, CampaignsPerKernel) {
   for (const char* name : {"sectors", "pvs", "portal_render"}) {

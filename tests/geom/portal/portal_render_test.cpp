@@ -234,6 +234,10 @@ TEST(PortalRender, ExactVisibilityOnRandomRoomGrids) {
       EXPECT_TRUE(std::binary_search(pairs[1].begin(), pairs[1].end(), pr)) << "seed " << seed << ": the rectangle region lost a pair";
   }
   EXPECT_GT(witnesses, 60u);
+  // On these generic eyes no front-facing wall meets a region in a segment or a point only;
+  // a wall that does not face the eye would (the walls around a window, seen from the room
+  // behind it, touch the window's region along its edges).
+  EXPECT_EQ(touches, 0u);
   EXPECT_GE(max_depth, 2u);
   std::printf("pixels with a wall %zu, showing a drawn wall %zu; polygon draws with area %zu (each met first by its ray), touches %zu;\n"
               "distinct walls drawn: polygon %zu (not met first by any pixel ray %zu), rectangle %zu (%zu); deepest path %zu portals\n",
@@ -271,6 +275,25 @@ TEST(PortalRender, RoundedKernelsOnRandomRoomGrids) {
   EXPECT_EQ(run(FilteredKernel{}, "filtered"), 0u);
   run(DoubleKernel{}, "double");
   run(FloatKernel{}, "float");
+}
+
+// Two rooms and a window, the eye looking at the window wall: the four wall pieces around
+// the window are drawn from the eye's room. The room behind has the same pieces on its face
+// x = 4, but they face away from the eye; they touch the window's region along its edges
+// and are not drawn.
+TEST(PortalRender, WallsFacingAwayAreNotDrawn) {
+  const ExactKernel k;
+  const gen::RoomGrid g = windows_everywhere(2, 1);
+  const auto s = sectors_of(k, g);
+  const PortalCamera<Q> cam{{1, 2, Q(3, 2)}, {0, -1, 0}, {0, 0, 1}, {1, 0, 0}, 1, Q(3, 4), Q(1, 100)};
+  for (const ClipRegion region : {ClipRegion::polygon, ClipRegion::rectangle}) {
+    const auto r = portal_render(k, s, cam, {region});
+    const std::size_t here = s.sectors_containing(cam.eye).at(0);
+    EXPECT_EQ(r.depth, 1u);
+    const auto pairs = r.drawn_pairs();
+    ASSERT_EQ(pairs.size(), 4u);
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(pairs[i], std::make_pair(here, i));
+  }
 }
 
 // An eye on the window's plane, inside the window, is in both rooms' closed cells: the
