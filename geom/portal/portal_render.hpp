@@ -195,30 +195,19 @@ class PortalRenderer {
     return slot.second;
   }
 
-  // The walls of sector s: each wall on a face's plane clipped to the sector's other
-  // bounding planes (closed), kept when it covers part of the face with positive area and
-  // faces the eye. A line of sight inside the sector meets a face only from the sector's
-  // side, and it is on that side all the way back to the eye (it crosses the plane once),
-  // so a face whose plane has the eye on the other side, or on it, is never seen from here.
+  // The walls of sector s that face the eye, on the screen. A line of sight inside the
+  // sector meets a face only from the sector's side, and it is on that side all the way back
+  // to the eye (it crosses the plane once), so a face whose plane has the eye on the other
+  // side, or on it, is never seen from here.
   const std::vector<std::pair<std::size_t, Screen>>& walls_on_screen(std::size_t s) {
     auto& slot = wall_pieces_[s];
     if (slot.first) return slot.second;
     slot.first = true;
     const auto& faces = s_.sectors()[s].faces;
-    for (std::size_t fi = 0; fi < faces.size(); ++fi) {
-      const auto& f = faces[fi];
-      if (f.plane < Sectors<K>::box_planes) continue;  // the bounds are not walls
+    for (const SectorWall<FT>& w : s_.sector_walls()[s]) {
+      const auto& f = faces[w.face];
       if (k_.side_of_plane(s_.planes()[f.plane].through, cam_.eye) != f.inside) continue;
-      const int axis = dominant_axis(k_, s_.planes()[f.plane].equation.normal);
-      for (std::size_t w = 0; w < s_.walls().polygons.size(); ++w) {
-        if (s_.wall_planes()[w] != f.plane) continue;
-        Polygon3<FT> piece = s_.walls().polygons[w];
-        for (std::size_t gi = 0; gi < faces.size() && piece.size() >= 3; ++gi)
-          if (gi != fi) piece = clip_to_plane(k_, s_.planes()[faces[gi].plane], piece, faces[gi].inside);
-        piece = without_repeats(k_, std::move(piece));
-        if (piece.size() < 3 || !has_area(k_, piece, axis)) continue;
-        if (Screen p = project(piece); !p.empty()) slot.second.push_back({w, std::move(p)});
-      }
+      if (Screen p = project(w.polygon); !p.empty()) slot.second.push_back({w.wall, std::move(p)});
     }
     return slot.second;
   }

@@ -61,6 +61,14 @@ struct Sector {
   std::vector<SectorFace<FT>> faces;  // every bounding plane with a face of positive area
 };
 
+// The part of wall `wall` on face `face` (an index into the sector's faces) of a sector:
+// the wall clipped to the sector's other bounding planes, of positive area.
+template <class FT>
+struct SectorWall {
+  std::size_t wall, face;
+  Polygon3<FT> polygon;
+};
+
 // A convex part of a face shared by sectors `front` and `back` that no wall covers: `front`
 // lies on the positive side of plane `plane`, `back` on the negative side.
 template <class FT>
@@ -191,6 +199,7 @@ class Sectors {
     }
     walls_ = walls;
     find_portals();
+    find_sector_walls();
   }
 
   const std::vector<SectorPlane<FT>>& planes() const { return planes_; }
@@ -200,6 +209,8 @@ class Sectors {
   // The walls as given, and the index in planes() of each wall's plane.
   const Scene<FT>& walls() const { return walls_; }
   const std::vector<std::size_t>& wall_planes() const { return wall_plane_; }
+  // The walls on each sector's faces (the polygons portal rendering draws).
+  const std::vector<std::vector<SectorWall<FT>>>& sector_walls() const { return sector_walls_; }
   // The portals of each sector (indices into portals()).
   const std::vector<std::vector<std::size_t>>& sector_portals() const { return sector_portals_; }
 
@@ -209,8 +220,11 @@ class Sectors {
     std::vector<std::size_t> out;
     for (std::size_t s = 0; s < sectors_.size(); ++s) {
       bool in = true;
-      for (const auto& f : sectors_[s].faces)
-        if (const Sign side = k_.side_of_plane(planes_[f.plane].through, p); side != Sign::zero && side != f.inside) in = false;
+      for (std::size_t i = 0; i < sectors_[s].faces.size() && in; ++i) {
+        const auto& f = sectors_[s].faces[i];
+        const Sign side = k_.side_of_plane(planes_[f.plane].through, p);
+        in = side == Sign::zero || side == f.inside;
+      }
       if (in) out.push_back(s);
     }
     return out;
@@ -400,6 +414,27 @@ class Sectors {
     }
   }
 
+  // Each wall on a face's plane clipped (closed) to the sector's other bounding planes, kept
+  // when the part has positive area.
+  void find_sector_walls() {
+    sector_walls_.assign(sectors_.size(), {});
+    for (std::size_t s = 0; s < sectors_.size(); ++s) {
+      const auto& faces = sectors_[s].faces;
+      for (std::size_t fi = 0; fi < faces.size(); ++fi) {
+        if (faces[fi].plane < box_planes) continue;  // the bounds are not walls
+        const int axis = dominant_axis(k_, planes_[faces[fi].plane].equation.normal);
+        for (std::size_t w = 0; w < walls_.polygons.size(); ++w) {
+          if (wall_plane_[w] != faces[fi].plane) continue;
+          Polygon3<FT> piece = walls_.polygons[w];
+          for (std::size_t gi = 0; gi < faces.size() && piece.size() >= 3; ++gi)
+            if (gi != fi) piece = detail::clip_to_plane(k_, planes_[faces[gi].plane], piece, faces[gi].inside);
+          piece = detail::without_repeats(k_, std::move(piece));
+          if (piece.size() >= 3 && detail::has_area(k_, piece, axis)) sector_walls_[s].push_back({w, fi, std::move(piece)});
+        }
+      }
+    }
+  }
+
   K k_;
   Box3<FT> box_;
   Scene<FT> walls_;
@@ -408,6 +443,7 @@ class Sectors {
   std::vector<Sector<FT>> sectors_;
   std::vector<Portal<FT>> portals_;
   std::vector<std::vector<std::size_t>> sector_portals_;
+  std::vector<std::vector<SectorWall<FT>>> sector_walls_;
 };
 
 }  // namespace sightline
