@@ -80,9 +80,7 @@ template <class K>
 void BM_PortalRender(benchmark::State& state, ClipRegion region) {
   const K k;
   const gen::RoomGrid g = grid(10);
-  const auto walls = gen::to_scene(k, gen::room_grid_walls(g));
-  const Box3<typename K::FT> box{{k.number(0.0), k.number(0.0), k.number(0.0)}, {k.number(g.nx * g.w), k.number(g.ny * g.d), k.number(g.h)}};
-  const Sectors<K> s(k, walls, box);
+  const Sectors<K> s = gen::room_grid_sectors(k, g);
   const auto cams = diagonal_viewers(k);
   PortalRenderOptions o;
   o.region = region;

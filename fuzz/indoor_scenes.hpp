@@ -13,6 +13,7 @@
 
 #include <sightline/fuzz/bsp_scenes.hpp>
 #include <sightline/fuzz/rng.hpp>
+#include <sightline/geom/portal/sectors.hpp>
 
 namespace sightline::gen {
 
@@ -111,6 +112,14 @@ inline RoomGrid random_room_grid(Rng& rng, int family, std::size_t max_walls) {
     g.openings.push_back(o);
   }
   return g;
+}
+
+// The sectors of a grid's walls in its box [0, nx w] × [0, ny d] × [0, h], under kernel k.
+template <class K>
+Sectors<K> room_grid_sectors(const K& k, const RoomGrid& g) {
+  using FT = typename K::FT;
+  const Box3<FT> box{{k.number(0.0), k.number(0.0), k.number(0.0)}, {k.number(g.nx * g.w), k.number(g.ny * g.d), k.number(g.h)}};
+  return Sectors<K>(k, to_scene(k, room_grid_walls(g)), box);
 }
 
 }  // namespace sightline::gen

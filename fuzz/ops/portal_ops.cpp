@@ -186,6 +186,16 @@ json grid_example() {
 
 std::vector<std::string> grid_families() { return {"rooms", "corridor", "solid-walls"}; }
 
+// Every portal op: a scene's cost; float does not fail on these families by arithmetic
+// (axis-aligned room grids, cuts snapped to their planes; float refuses some of them).
+spec::Metadata grid_metadata() {
+  spec::Metadata m;
+  m.section = "Sectors and portals";
+  m.cost = Op::Cost::scene;
+  m.float_fails_on_its_families = false;
+  return m;
+}
+
 struct SectorsSpec {
   using Answer = SectorsAnswer;
   static constexpr std::size_t case_size = kSize;
@@ -193,13 +203,7 @@ struct SectorsSpec {
 
   std::string name() const { return "sectors"; }
   std::string summary() const { return "the sectors (BSP cells of the walls' planes in the bounds) and portals of an indoor scene: counts and the adjacency graph"; }
-  spec::Metadata metadata() const {
-    spec::Metadata m;
-    m.section = "Sectors and portals";
-    m.cost = Op::Cost::scene;
-    m.float_fails_on_its_families = false;  // axis-aligned room grids: cuts snapped to their planes
-    return m;
-  }
+  spec::Metadata metadata() const { return grid_metadata(); }
   std::vector<std::string> families() const { return grid_families(); }
   void generate(std::size_t family, Rng& rng, double* c) const { encode(rng, gen::random_room_grid(rng, int(family), kMaxWalls), c); }
   json request(const double* c) const {
@@ -307,13 +311,7 @@ struct PvsSpec {
   std::string summary() const {
     return "the conservative potentially visible set of a sector (portal-sequence separating planes), and whether each target's sector is in it";
   }
-  spec::Metadata metadata() const {
-    spec::Metadata m;
-    m.section = "Sectors and portals";
-    m.cost = Op::Cost::scene;
-    m.float_fails_on_its_families = false;
-    return m;
-  }
+  spec::Metadata metadata() const { return grid_metadata(); }
   std::vector<std::string> families() const { return grid_families(); }
   void generate(std::size_t family, Rng& rng, double* c) const { encode(rng, gen::random_room_grid(rng, int(family), kMaxWalls), c); }
   json request(const double* c) const {
@@ -500,13 +498,7 @@ struct PortalRenderSpec {
   std::string summary() const {
     return "portal rendering (Luebke-Georges): the walls drawn from the viewer's sector through front-facing portals, each clipped to the region of the portals on its path (exact polygons or screen rectangles)";
   }
-  spec::Metadata metadata() const {
-    spec::Metadata m;
-    m.section = "Sectors and portals";
-    m.cost = Op::Cost::scene;
-    m.float_fails_on_its_families = false;
-    return m;
-  }
+  spec::Metadata metadata() const { return grid_metadata(); }
   std::vector<std::string> families() const { return grid_families(); }
   void generate(std::size_t family, Rng& rng, double* c) const {
     encode(rng, gen::random_room_grid(rng, int(family), kMaxWalls), c);

@@ -19,9 +19,7 @@ using Q = mpq_class;
 
 template <class K>
 Sectors<K> sectors_of(const K& k, const gen::RoomGrid& g) {
-  using FT = typename K::FT;
-  const Box3<FT> box{{k.number(0.0), k.number(0.0), k.number(0.0)}, {k.number(g.nx * g.w), k.number(g.ny * g.d), k.number(g.h)}};
-  return Sectors<K>(k, gen::to_scene(k, gen::room_grid_walls(g)), box);
+  return gen::room_grid_sectors(k, g);
 }
 
 Point3<Q> room_centre(const gen::RoomGrid& g, int room) {
