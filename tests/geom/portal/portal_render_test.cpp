@@ -23,11 +23,6 @@ namespace {
 
 using Q = mpq_class;
 
-template <class K>
-Sectors<K> sectors_of(const K& k, const gen::RoomGrid& g) {
-  return gen::room_grid_sectors(k, g);
-}
-
 // A camera frame in doubles: every kernel and the oracle receive the same numbers.
 struct Frame {
   std::array<double, 3> eye, right, up, forward;
@@ -97,7 +92,7 @@ std::set<std::size_t> drawn_faces(const PortalRenderResult<Q>& r) {
 TEST(PortalRender, ChapterNorthThenEastButNotSouth) {
   const ExactKernel k;
   const gen::RoomGrid g = windows_everywhere(3, 3);
-  const auto s = sectors_of(k, g);
+  const auto s = gen::room_grid_sectors(k, g);
   const int A = 0, B = 3, C = 4, D = 1;
   const std::size_t sa = room_sector(s, g, A), sb = room_sector(s, g, B), sc = room_sector(s, g, C), sd = room_sector(s, g, D);
   const Point3<Q> eye{Q(4, 5), Q(12, 5), Q(3, 2)};
@@ -192,7 +187,7 @@ TEST(PortalRender, ExactVisibilityOnRandomRoomGrids) {
   std::size_t drawn[2] = {0, 0}, unseen[2] = {0, 0}, max_depth = 0;
   for (std::uint64_t seed = 0; seed < 36; ++seed) {
     const RandomCase c = random_case(seed, w, h);
-    const auto s = sectors_of(k, c.grid);
+    const auto s = gen::room_grid_sectors(k, c.grid);
     const auto cam = camera(k, c.frame);
     const auto first = oracle::pixel_first_hits(exact_walls(c.grid), exact_camera(c.frame), w, h);
     std::set<std::size_t> seen;
@@ -253,7 +248,7 @@ TEST(PortalRender, RoundedKernelsOnRandomRoomGrids) {
       const auto first = oracle::pixel_first_hits(exact_walls(c.grid), exact_camera(c.frame), w, h);
       std::set<std::size_t> faces;
       try {
-        const auto s = sectors_of(k, c.grid);
+        const auto s = gen::room_grid_sectors(k, c.grid);
         for (const auto& d : portal_render(k, s, camera(k, c.frame)).drawn) faces.insert(d.face);
       } catch (const Error&) {
         ++failed;
@@ -282,7 +277,7 @@ TEST(PortalRender, RoundedKernelsOnRandomRoomGrids) {
 TEST(PortalRender, WallsFacingAwayAreNotDrawn) {
   const ExactKernel k;
   const gen::RoomGrid g = windows_everywhere(2, 1);
-  const auto s = sectors_of(k, g);
+  const auto s = gen::room_grid_sectors(k, g);
   const PortalCamera<Q> cam{{1, 2, Q(3, 2)}, {0, -1, 0}, {0, 0, 1}, {1, 0, 0}, 1, Q(3, 4), Q(1, 100)};
   for (const ClipRegion region : {ClipRegion::polygon, ClipRegion::rectangle}) {
     const auto r = portal_render(k, s, cam, {region});
@@ -299,7 +294,7 @@ TEST(PortalRender, WallsFacingAwayAreNotDrawn) {
 TEST(PortalRender, EyeInAWindowStartsInBothRooms) {
   const ExactKernel k;
   const gen::RoomGrid g = windows_everywhere(2, 1);
-  const auto s = sectors_of(k, g);
+  const auto s = gen::room_grid_sectors(k, g);
   const PortalCamera<Q> cam{{4, 2, Q(3, 2)}, {1, 0, 0}, {0, 0, 1}, {0, 1, 0}, 1, 1, Q(1, 100)};
   const auto r = portal_render(k, s, cam);
   std::set<std::size_t> start;
@@ -312,7 +307,7 @@ TEST(PortalRender, EyeInAWindowStartsInBothRooms) {
 
 TEST(PortalRender, TypedErrors) {
   const ExactKernel k;
-  const auto s = sectors_of(k, windows_everywhere(2, 1));
+  const auto s = gen::room_grid_sectors(k, windows_everywhere(2, 1));
   auto code = [&](const PortalCamera<Q>& cam) {
     try {
       portal_render(k, s, cam);

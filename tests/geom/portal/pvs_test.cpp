@@ -17,11 +17,6 @@ namespace {
 
 using Q = mpq_class;
 
-template <class K>
-Sectors<K> sectors_of(const K& k, const gen::RoomGrid& g) {
-  return gen::room_grid_sectors(k, g);
-}
-
 Point3<Q> room_centre(const gen::RoomGrid& g, int room) {
   const int i = room % g.nx, j = room / g.nx;
   return {(Q(i) + Q(1, 2)) * Q(g.w), (Q(j) + Q(1, 2)) * Q(g.d), Q(g.h) / 2};
@@ -60,7 +55,7 @@ std::size_t portal_between(const Sectors<ExactKernel>& s, std::size_t a, std::si
 TEST(Pvs, ChapterNorthThenEastButNotSouth) {
   const ExactKernel k;
   const gen::RoomGrid g = windows_everywhere(3, 3);
-  const auto s = sectors_of(k, g);
+  const auto s = gen::room_grid_sectors(k, g);
   const auto sec = room_sectors(s, g);
   const int A = 0, B = 3, C = 4, D = 1;
   const std::size_t ab = portal_between(s, sec[A], sec[B]), bc = portal_between(s, sec[B], sec[C]), cd = portal_between(s, sec[C], sec[D]);
@@ -98,7 +93,7 @@ TEST(Pvs, ConservativeAgainstSampledSegments) {
   for (std::uint64_t seed = 0; seed < 24; ++seed) {
     Rng rng(seed);
     const gen::RoomGrid g = gen::random_room_grid(rng, int(seed % 3), 24);
-    const auto s = sectors_of(k, g);
+    const auto s = gen::room_grid_sectors(k, g);
     const auto sec = room_sectors(s, g);
     const auto seen = oracle::sampled_room_visibility(g, 6, seed);
     for (int r = 0; r < g.nx * g.ny; ++r) {
@@ -127,7 +122,7 @@ TEST(Pvs, SeparatingPlanesExcludeAZigzag) {
   gen::RoomGrid g;
   g.nx = 4, g.ny = 1, g.w = 4, g.d = 4, g.h = 3;
   g.openings = {{0, 0.5, 1, 2}, {3.5, 4, 1, 2}, {0, 0.5, 1, 2}};
-  const auto s = sectors_of(k, g);
+  const auto s = gen::room_grid_sectors(k, g);
   const auto sec = room_sectors(s, g);
   const PvsResult pvs = potentially_visible_sectors(k, s, sec[0]);
   EXPECT_TRUE(pvs.visible[sec[1]]);
@@ -138,7 +133,7 @@ TEST(Pvs, SeparatingPlanesExcludeAZigzag) {
   EXPECT_FALSE(seen.seen[0][3]);
   // Aligned windows: the far room is visible, by the PVS and by a sample.
   g.openings = {{1, 3, 1, 2}, {1, 3, 1, 2}, {1, 3, 1, 2}};
-  const auto straight = sectors_of(k, g);
+  const auto straight = gen::room_grid_sectors(k, g);
   const auto sec2 = room_sectors(straight, g);
   EXPECT_TRUE(potentially_visible_sectors(k, straight, sec2[0]).visible[sec2[3]]);
   EXPECT_TRUE(oracle::sampled_room_visibility(g, 40, 3).seen[0][3]);
@@ -155,7 +150,7 @@ TEST(Pvs, ASightLineThroughTheCornerOfFourRooms) {
   // Walls: x = 4 for row 0 (u = y in [0, 4]) and row 1 (u = y - 4), then y = 4 for column 0
   // (u = x) and column 1 (u = x - 4): each window touches the centre (4, 4).
   g.openings = {{3, 4, 1, 2}, {0, 1, 1, 2}, {3, 4, 1, 2}, {0, 1, 1, 2}};
-  const auto s = sectors_of(k, g);
+  const auto s = gen::room_grid_sectors(k, g);
   const auto sec = room_sectors(s, g);
   const RayScene<ExactKernel> rays(k, gen::to_scene(k, gen::room_grid_walls(g)), {RayMethod::exact});
   ASSERT_TRUE(rays.visible({2, 2, Q(3, 2)}, {6, 6, Q(3, 2)}, BumpPolicy::none, Q(0)));
@@ -170,8 +165,8 @@ TEST(Pvs, FilteredMatchesExactOnRoomGrids) {
   for (std::uint64_t seed = 0; seed < 12; ++seed) {
     Rng rng(seed + 100);
     const gen::RoomGrid g = gen::random_room_grid(rng, int(seed % 3), 24);
-    const auto e = sectors_of(ek, g);
-    const auto f = sectors_of(fk, g);
+    const auto e = gen::room_grid_sectors(ek, g);
+    const auto f = gen::room_grid_sectors(fk, g);
     ASSERT_EQ(e.sectors().size(), f.sectors().size());
     for (std::size_t src = 0; src < e.sectors().size(); ++src)
       EXPECT_EQ(potentially_visible_sectors(ek, e, src).visible, potentially_visible_sectors(fk, f, src).visible) << "seed " << seed;
@@ -181,7 +176,7 @@ TEST(Pvs, FilteredMatchesExactOnRoomGrids) {
 TEST(Pvs, BadInputIsATypedError) {
   const ExactKernel k;
   const gen::RoomGrid g = windows_everywhere(3, 3);
-  const auto s = sectors_of(k, g);
+  const auto s = gen::room_grid_sectors(k, g);
   auto code = [](auto&& f) {
     try {
       f();
