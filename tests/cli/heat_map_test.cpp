@@ -1,5 +1,5 @@
-// The report's heat map: a cell per (op, kernel), labelled with its rate; no failing case
-// and "not run" drawn differently; a legend.
+// The report's heat map: a cell per (op, kernel), labelled with its rate; no failing case,
+// "not run" and "n/a" (the op does not take the kernel) drawn differently; a legend.
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -31,11 +31,13 @@ CellText cell(const std::string& svg, const std::string& op, const std::string& 
   return {m[1], m[2], m[3], m[4]};
 }
 
-TEST(HeatMap, CellsCarryTheirRateAndTellZeroFromNotRun) {
-  // "b" measured only double; "a" measured both, with no failure in filtered.
+TEST(HeatMap, CellsCarryTheirRateAndTellZeroFromNotRunAndFromNotTaken) {
+  // "a" measured double and filtered, with no failure in filtered; "b" measured double, and
+  // filtered with no case (not run); "c" does not take filtered (not in its campaign).
   const CampaignResult a = result("a", {"double", "filtered"}, {{1000, 25}, {1000, 0}});
-  const CampaignResult b = result("b", {"double"}, {{400, 400}});
-  const std::string svg = failure_heat_map({&a, &b});
+  const CampaignResult b = result("b", {"double", "filtered"}, {{400, 400}, {0, 0}});
+  const CampaignResult c = result("c", {"double"}, {{10, 0}});
+  const std::string svg = failure_heat_map({&a, &b, &c});
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
 
   const CellText ad = cell(svg, "a", "double"), af = cell(svg, "a", "filtered"), bd = cell(svg, "b", "double"), bf = cell(svg, "b", "filtered");
@@ -51,8 +53,11 @@ TEST(HeatMap, CellsCarryTheirRateAndTellZeroFromNotRun) {
   EXPECT_NE(ad.fill, af.fill);
   EXPECT_NE(ad.fill, bf.fill);
   EXPECT_NE(ad.fill, bd.fill);
-  // The legend names the scale's ends and both special cells.
-  for (const char* needle : {"100%", "0.001% or less", "0: no case failed", "not run", "failing cases"})
+  // An op's kernel outside its campaign is "n/a", with no case count to mistake for a run.
+  EXPECT_EQ(cell(svg, "c", "filtered").label, "");
+  EXPECT_NE(svg.find("<g data-op=\"c\" data-kernel=\"filtered\" data-unsupported=\"true\">"), std::string::npos);
+  // The legend names the scale's ends and the three special cells.
+  for (const char* needle : {"100%", "0.001% or less", "0: no case failed", "not run", "n/a: the op does not take the kernel", "failing cases"})
     EXPECT_NE(svg.find(needle), std::string::npos) << needle;
 }
 
