@@ -712,12 +712,16 @@ struct OcclusionQuerySpec {
     return {truth.visible, truth.visible_samples};
   }
 
-  // The invariant libFuzzer asserts: hzb under the exact kernel never culls what the oracle sees.
+  // The invariant libFuzzer asserts: hzb under the exact kernel never culls what the oracle
+  // sees. A case that no generator made (libFuzzer's bytes: an index out of range, a box
+  // inside out) has no answer to check: its Error is the answer, as in a campaign.
   std::optional<std::string> invariant_violation(const double* c) const {
-    const OcclusionInput in = case_input(c);
-    if (in.method != OcclusionMethod::hzb) return std::nullopt;
+    const auto in = spec::attempt([&] { return case_input(c); });
+    if (!in || in->method != OcclusionMethod::hzb) return std::nullopt;
     const ExactKernel e;
-    if (!run_occlusion(e, e, in, nullptr).visible && reference(c).visible) return std::string("hzb culled an object that a pixel centre sees");
+    const auto got = spec::attempt([&] { return run_occlusion(e, e, *in, nullptr); });
+    const auto truth = spec::attempt([&] { return reference(c); });
+    if (got && truth && !got->visible && truth->visible) return std::string("hzb culled an object that a pixel centre sees");
     return std::nullopt;
   }
 

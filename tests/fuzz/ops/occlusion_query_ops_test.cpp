@@ -179,6 +179,23 @@ TEST(OcclusionQueryOp, TheSeedCorpusHoldsValidCases) {
   EXPECT_GE(seeds, 8u);
 }
 
+// libFuzzer's bytes make cases that no generator makes (the method field 0.5, a count out
+// of range): check_invariants takes them without throwing, as the target requires (the CI
+// fuzz stage found the invariant letting the case's Error escape).
+TEST(OcclusionQueryOp, InvariantsTakeCasesThatNoGeneratorMakes) {
+  const Op& op = find_op("occlusion_query");
+  std::vector<double> c(op.case_size());
+  Rng rng(5);
+  op.generate(0, rng, c.data());
+  for (const std::size_t field : {std::size_t(12), std::size_t(13), std::size_t(14), std::size_t(15)}) {
+    std::vector<double> bad = c;
+    bad[field] = 0.5;  // not an index
+    EXPECT_NO_THROW(op.check_invariants(bad.data())) << "field " << field;
+    bad[field] = 1e6;  // out of range
+    EXPECT_NO_THROW(op.check_invariants(bad.data())) << "field " << field;
+  }
+}
+
 TEST(OcclusionQueryOp, JudgingEvalAnswersGivesTheCampaignsTags) {
   const Op& op = find_op("occlusion_query");
   Rng rng(4);
