@@ -230,6 +230,8 @@ json leak_scene_json(const double* c) {
 Point3<double> leak_far_end(const double* c) {
   const int s = raycases::leak_mesh_id(c).second;
   const double d = std::max({std::fabs(c[5]), std::fabs(c[6]), std::fabs(c[7])});
+  // A zero or non-finite direction (libFuzzer's bytes) has no far end: ilogb(0) is INT_MIN.
+  if (!(d > 0) || !std::isfinite(d)) throw Error(ErrorCode::bad_argument, "not a leak case (a finite nonzero direction)");
   const double reach = std::ldexp(1.0, s + 5) + 2 * std::max({std::fabs(c[2]), std::fabs(c[3]), std::fabs(c[4])});
   // For a tiny d the quotient overflows, and ilogb(inf) + 1 would overflow an int.
   const double ratio = reach / d;
@@ -599,7 +601,8 @@ struct VisibleSpec : LeakCaseSpec {
   // libFuzzer: visible and bsp_visible agree under exact, and the implicit kernel answers
   // what the exact kernel answers.
   std::optional<std::string> invariant_violation(const double* c) const {
-    if (raycases::leak_case_valid(c) && reference(c) != bsp_reference(c)) return std::string("disagrees with bsp_visible (V through a BSP tree)");
+    if (!raycases::leak_case_valid(c)) return std::nullopt;  // a case no generator made: nothing to check
+    if (reference(c) != bsp_reference(c)) return std::string("disagrees with bsp_visible (V through a BSP tree)");
     const auto ex = spec::attempt([&] { return run(ExactKernel{}, c); });
     const auto im = spec::attempt([&] { return run(ImplicitKernel{}, c); });
     if (ex != im) return std::string("differs from the implicit kernel's answer");

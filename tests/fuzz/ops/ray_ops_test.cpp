@@ -163,6 +163,20 @@ TEST(RayOps, LineAlongAnEdgeIsNotAStableLeakCase) {
 // vertices and edges of closed meshes, where the decisions are degenerate): no tag, the
 // same outcome, and the libFuzzer invariant (which now includes implicit == exact) holds.
 // A bump other than none is refused under implicit: a bumped end is a constructed point.
+// libFuzzer's bytes make leak cases with a zero direction (non-finite floats become 0):
+// the invariants take them as no case, and the far end is refused with bad_argument (its
+// exponent was ilogb(0) = INT_MIN, an int overflow that UBSan caught in CI's fuzz stage).
+TEST(RayOps, VisibleInvariantsTakeAZeroDirection) {
+  const Op& op = find_op("visible");
+  std::vector<double> c(op.case_size(), 0.0);
+  Rng rng(3);
+  op.generate(0, rng, c.data());
+  c[5] = c[6] = c[7] = 0;
+  EXPECT_NO_THROW(op.check_invariants(c.data()));
+  std::uint32_t mask = 0;
+  EXPECT_NO_THROW(op.differential(parse_kernel("exact"), c.data(), 1, &mask));
+}
+
 TEST(RayOps, VisibleImplicitEqualsExact) {
   Rng rng(41);
   const auto r = test::expect_implicit_equals_exact(find_op("visible"), rng, 150, 3);
