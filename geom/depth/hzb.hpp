@@ -44,6 +44,7 @@
 #include <utility>
 #include <vector>
 
+#include <sightline/geom/depth/certified_coverage.hpp>
 #include <sightline/geom/depth/raster.hpp>
 
 namespace sightline {
@@ -102,31 +103,85 @@ DepthPyramid<typename C::FT> build_depth_pyramid(const C& c, int width, int heig
   return p;
 }
 
-// The pyramid of the occluders as `camera` sees them (coverage in k, distances in c).
+// The centres and polygons of an occlusion test, in both arithmetics (certified_coverage.hpp):
+// computed once per camera and reused by every query (bench/depth_bench.cpp descends a BVH).
+template <Kernel K, Kernel C>
+using HzbSamples = CertifiedSamples<K, C>;
+
+template <Kernel K, Kernel C>
+HzbSamples<K, C> hzb_samples(const K& k, const C& c, const RasterCamera<typename K::FT>& camera, const RasterCamera<typename C::FT>& camera_c) {
+  if (camera.width < 1 || camera.height < 1 || camera.width != camera_c.width || camera.height != camera_c.height)
+    throw Error(ErrorCode::bad_argument, "size: the picture needs at least one pixel");
+  return certified_samples(k, c, camera, camera_c);
+}
+
+namespace detail {
+
+// Whether the near distance is positive and the far one beyond it (both arithmetics).
+template <Kernel K, Kernel C>
+void check_hzb_range(const K& k, const C& c, const typename K::FT& near_k, const typename C::FT& near_c, const typename C::FT& far_c) {
+  if (k.sign(near_k) != Sign::positive || c.sign(near_c) != Sign::positive)
+    throw Error(ErrorCode::bad_argument, "near: the near distance must be positive");
+  if (c.compare(far_c, near_c) != Sign::positive) throw Error(ErrorCode::bad_argument, "far: the far distance must exceed the near distance");
+}
+
+}  // namespace detail
+
+// The pyramid of the occluders as `camera` sees them: each pixel stores the distance of the
+// nearest occluder whose triangle covers its centre by the top-left rule, decided by
+// certified_coverage.hpp (exact for the input when C is exact), the distance in C.
+// Throws Error(limit_exceeded) beyond options.max_work sample tests.
+template <Kernel K, Kernel C>
+DepthPyramid<typename C::FT> build_hzb(const K& k, const C& c, const HzbSamples<K, C>& samples, const Scene<typename K::FT>& occluders,
+                                       const Scene<typename C::FT>& occluders_c, const RasterCamera<typename K::FT>& camera,
+                                       const RasterCamera<typename C::FT>& camera_c, const typename K::FT& near_k, const typename C::FT& near_c,
+                                       const typename C::FT& far_c, const RasterOptions& options = {}) {
+  using CT = typename C::FT;
+  detail::check_hzb_range(k, c, near_k, near_c, far_c);
+  if (occluders.polygons.size() != occluders_c.polygons.size()) throw Error(ErrorCode::internal, "hzb: the two scenes differ");
+  const int w = camera.width, h = camera.height;
+  if (samples.xs.size() != static_cast<std::size_t>(w) || samples.ys.size() != static_cast<std::size_t>(h))
+    throw Error(ErrorCode::bad_argument, "hzb: the samples were made for another picture size");
+  const RasterDepth<CT> range{DepthEncoding::w, near_c, far_c};
+  const DepthRow<CT> row = depth_row(c, DepthEncoding::w, near_c, far_c);
+  std::vector<std::optional<CT>> depths(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  std::vector<CertifiedTriangle<K, C>> triangles;
+  std::size_t work = 0;
+  for (std::size_t id = 0; id < occluders.polygons.size(); ++id) {
+    const auto& poly_c = occluders_c.polygons[id];
+    if (poly_c.size() < 3) continue;
+    triangles.clear();
+    certified_fan(k, c, camera, camera_c, occluders.polygons[id], poly_c, near_c, id, triangles);
+    if (triangles.empty()) continue;
+    const detail::TriangleDepth<C> depth_of(c, row, range, detail::camera_point(camera_c, poly_c[0]), detail::camera_point(camera_c, poly_c[1]),
+                                            detail::camera_point(camera_c, poly_c[2]));
+    for (const auto& t : triangles) {
+      std::size_t i0, i1, j0, j1;
+      certified_sample_range(c, samples, t, i0, i1, j0, j1);
+      for (std::size_t j = j0; j < j1; ++j)
+        for (std::size_t i = i0; i < i1; ++i) {
+          if (++work > options.max_work)
+            throw Error(ErrorCode::limit_exceeded, "hzb: more than " + std::to_string(options.max_work) +
+                                                       " sample tests (occluder triangles times the pixels they span)");
+          if (!t.covers(k, c, {samples.xs[i], samples.ys[j]}, k.max(samples.rx[i], samples.ry[j]), {samples.xs_c[i], samples.ys_c[j]}, false))
+            continue;
+          const auto v = depth_of.at(samples.xs_c[i], samples.ys_c[j]);
+          if (!v) continue;  // beyond the far plane
+          auto& held = depths[j * static_cast<std::size_t>(w) + i];
+          if (!held || c.compare(*v, *held) == Sign::negative) held = *v;
+        }
+    }
+  }
+  return build_depth_pyramid(c, w, h, std::move(depths));
+}
+
 template <Kernel K, Kernel C>
 DepthPyramid<typename C::FT> build_hzb(const K& k, const C& c, const Scene<typename K::FT>& occluders, const Scene<typename C::FT>& occluders_c,
                                        const RasterCamera<typename K::FT>& camera, const RasterCamera<typename C::FT>& camera_c,
                                        const typename K::FT& near_k, const typename C::FT& near_c, const typename C::FT& far_c,
                                        const RasterOptions& options = {}) {
-  using CT = typename C::FT;
-  if (c.compare(far_c, near_c) != Sign::positive) throw Error(ErrorCode::bad_argument, "far: the far distance must exceed the near distance");
-  const RasterDepth<CT> range{DepthEncoding::w, near_c, far_c};
-  std::vector<std::optional<CT>> depths;
-  raster(k, c, occluders, occluders_c, camera, camera_c, range, near_k, UnroundedDepthStorage<C>{c}, options, &depths);
-  return build_depth_pyramid(c, camera.width, camera.height, std::move(depths));
+  return build_hzb(k, c, hzb_samples(k, c, camera, camera_c), occluders, occluders_c, camera, camera_c, near_k, near_c, far_c, options);
 }
-
-namespace detail {
-
-// A sample on the closed triangle p0 p1 p2 (positively oriented): the object's side of the
-// test, where a centre on its boundary must count as covered to stay conservative.
-template <Kernel K>
-bool closed_covers(const K& k, const Point2<typename K::FT>& p0, const Point2<typename K::FT>& p1, const Point2<typename K::FT>& p2,
-                   const Point2<typename K::FT>& s) {
-  return k.orient2d(p0, p1, s) != Sign::negative && k.orient2d(p1, p2, s) != Sign::negative && k.orient2d(p2, p0, s) != Sign::negative;
-}
-
-}  // namespace detail
 
 struct HzbQueryOptions {
   // False: test every pixel of the footprint against the full-resolution buffer (the same
@@ -135,90 +190,66 @@ struct HzbQueryOptions {
 };
 
 // Whether `object` (convex polygons) may be visible past the occluders of `pyramid`, built
-// by build_hzb with the same cameras and range. Throws Error(non_finite_result) when C's
-// arithmetic has no finite distance at a sample the object covers.
+// by build_hzb with the same cameras, samples and range. Throws Error(non_finite_result) when
+// C's arithmetic has no finite distance at a sample the object covers.
 template <Kernel K, Kernel C>
-OcclusionAnswer hzb_query(const K& k, const C& c, const DepthPyramid<typename C::FT>& pyramid, const Scene<typename K::FT>& object,
-                          const Scene<typename C::FT>& object_c, const RasterCamera<typename K::FT>& camera,
+OcclusionAnswer hzb_query(const K& k, const C& c, const DepthPyramid<typename C::FT>& pyramid, const HzbSamples<K, C>& samples,
+                          const Scene<typename K::FT>& object, const Scene<typename C::FT>& object_c, const RasterCamera<typename K::FT>& camera,
                           const RasterCamera<typename C::FT>& camera_c, const typename K::FT& near_k, const typename C::FT& near_c,
                           const typename C::FT& far_c, const HzbQueryOptions& options = {}) {
-  using FT = typename K::FT;
   using CT = typename C::FT;
+  detail::check_hzb_range(k, c, near_k, near_c, far_c);
   const int w = camera.width, h = camera.height;
   if (pyramid.levels.empty() || pyramid.levels[0].width != w || pyramid.levels[0].height != h)
     throw Error(ErrorCode::bad_argument, "hzb: the pyramid was built for another picture size");
+  if (samples.xs.size() != static_cast<std::size_t>(w) || samples.ys.size() != static_cast<std::size_t>(h))
+    throw Error(ErrorCode::bad_argument, "hzb: the samples were made for another picture size");
   if (object.polygons.size() != object_c.polygons.size()) throw Error(ErrorCode::internal, "hzb: the two objects differ");
   OcclusionAnswer answer{false, 0};
 
   const RasterDepth<CT> range{DepthEncoding::w, near_c, far_c};
   const DepthRow<CT> row = depth_row(c, DepthEncoding::w, near_c, far_c);
-  struct Piece {
-    Point2<FT> p0, p1, p2;
-    std::size_t plane;
-  };
-  std::vector<Piece> pieces;
+  std::vector<CertifiedTriangle<K, C>> pieces;
   std::vector<detail::TriangleDepth<C>> planes;
   std::optional<CT> zmin, zmax;
-  const FT zn = -near_k;
   for (std::size_t id = 0; id < object.polygons.size(); ++id) {
-    const auto& poly = object.polygons[id];
     const auto& poly_c = object_c.polygons[id];
-    if (poly.size() < 3) continue;
+    if (poly_c.size() < 3) continue;
     for (const auto& p : poly_c) {
       const CT d = -detail::camera_point(camera_c, p).z;
       if (!zmin || c.compare(d, *zmin) == Sign::negative) zmin = d;
       if (!zmax || c.compare(d, *zmax) == Sign::positive) zmax = d;
     }
-    std::vector<Point3<FT>> cam;
-    for (const auto& p : poly) cam.push_back(detail::camera_point(camera, p));
-    const auto clipped = clip_near(k, make_clip_polygon(k, cam), zn);
-    if (clipped.size() < 3) continue;
-    std::vector<Point2<FT>> screen;
-    for (const auto& v : clipped) {
-      const FT depth = -v.point.z;
-      screen.push_back({FT(v.point.x / depth), FT(v.point.y / depth)});
-    }
+    const std::size_t before = pieces.size();
+    certified_fan(k, c, camera, camera_c, object.polygons[id], poly_c, near_c, planes.size(), pieces);
+    if (pieces.size() == before) continue;
     planes.emplace_back(c, row, range, detail::camera_point(camera_c, poly_c[0]), detail::camera_point(camera_c, poly_c[1]),
                         detail::camera_point(camera_c, poly_c[2]));
-    for (std::size_t f = 1; f + 1 < screen.size(); ++f) {
-      Piece piece{screen[0], screen[f], screen[f + 1], planes.size() - 1};
-      const Sign o = k.orient2d(piece.p0, piece.p1, piece.p2);
-      if (o == Sign::zero) continue;  // edge-on: the ray through a centre lies in its plane
-      if (o == Sign::negative) std::swap(piece.p1, piece.p2);
-      pieces.push_back(piece);
-    }
   }
   if (pieces.empty()) return answer;  // nothing in front of the near plane
   if (c.compare(*zmin, near_c) == Sign::negative) zmin = near_c;
   if (c.compare(*zmin, far_c) == Sign::positive) return answer;  // wholly beyond the far plane
 
-  // The samples inside the pieces' screen rectangle: columns [i0, i1), rows [j0, j1).
-  const auto xs = detail::sample_positions(k, w, camera.tan_x, false), ys = detail::sample_positions(k, h, camera.tan_y, true);
-  const auto xs_c = detail::sample_positions(c, w, camera_c.tan_x, false), ys_c = detail::sample_positions(c, h, camera_c.tan_y, true);
-  const FT *lo_x = &pieces[0].p0.x, *hi_x = lo_x, *lo_y = &pieces[0].p0.y, *hi_y = lo_y;
-  for (const auto& piece : pieces)
-    for (const Point2<FT>* q : {&piece.p0, &piece.p1, &piece.p2}) {
-      if (k.compare(q->x, *lo_x) == Sign::negative) lo_x = &q->x;
-      if (k.compare(q->x, *hi_x) == Sign::positive) hi_x = &q->x;
-      if (k.compare(q->y, *lo_y) == Sign::negative) lo_y = &q->y;
-      if (k.compare(q->y, *hi_y) == Sign::positive) hi_y = &q->y;
-    }
-  const std::size_t i0 = detail::first_not(xs, [&](const FT& x) { return k.compare(x, *lo_x) == Sign::negative; });
-  const std::size_t i1 = detail::first_not(xs, [&](const FT& x) { return k.compare(x, *hi_x) != Sign::positive; });
-  const std::size_t j0 = detail::first_not(ys, [&](const FT& y) { return k.compare(y, *hi_y) == Sign::positive; });
-  const std::size_t j1 = detail::first_not(ys, [&](const FT& y) { return k.compare(y, *lo_y) != Sign::negative; });
+  // The centres inside the pieces' screen rectangle: columns [i0, i1), rows [j0, j1).
+  std::size_t i0 = samples.xs.size(), i1 = 0, j0 = samples.ys.size(), j1 = 0;
+  for (const auto& piece : pieces) {
+    std::size_t a0, a1, b0, b1;
+    certified_sample_range(c, samples, piece, a0, a1, b0, b1);
+    if (a0 >= a1 || b0 >= b1) continue;
+    i0 = std::min(i0, a0), i1 = std::max(i1, a1), j0 = std::min(j0, b0), j1 = std::max(j1, b1);
+  }
   if (i0 >= i1 || j0 >= j1) return answer;  // no centre inside the footprint
 
   const auto& full = pyramid.levels[0];
-  // At pixel (i, j): a piece covers the centre at a distance within the far plane and, when
-  // `against_stored`, strictly nearer than the stored occluder (or nothing is stored).
+  // At pixel (i, j): a piece covers the centre (closed) at a distance within the far plane
+  // and, when `against_stored`, strictly nearer than the stored occluder (or nothing is stored).
   auto pixel_visible = [&](std::size_t i, std::size_t j, bool against_stored) {
     ++answer.samples;
-    const Point2<FT> s{xs[i], ys[j]};
     const auto& stored = full.farthest[j * static_cast<std::size_t>(w) + i];
+    const auto rs = k.max(samples.rx[i], samples.ry[j]);
     for (const auto& piece : pieces) {
-      if (!detail::closed_covers(k, piece.p0, piece.p1, piece.p2, s)) continue;
-      const auto v = planes[piece.plane].at(xs_c[i], ys_c[j]);
+      if (!piece.covers(k, c, {samples.xs[i], samples.ys[j]}, rs, {samples.xs_c[i], samples.ys_c[j]}, true)) continue;
+      const auto v = planes[piece.polygon].at(samples.xs_c[i], samples.ys_c[j]);
       if (!v) continue;  // beyond the far plane
       if (!against_stored || !stored || c.compare(*v, *stored) == Sign::negative) return true;
     }
@@ -257,6 +288,15 @@ OcclusionAnswer hzb_query(const K& k, const C& c, const DepthPyramid<typename C:
   }
   answer.visible = visit(visit, pyramid.levels.size() - 1, 0, 0);
   return answer;
+}
+
+
+template <Kernel K, Kernel C>
+OcclusionAnswer hzb_query(const K& k, const C& c, const DepthPyramid<typename C::FT>& pyramid, const Scene<typename K::FT>& object,
+                          const Scene<typename C::FT>& object_c, const RasterCamera<typename K::FT>& camera,
+                          const RasterCamera<typename C::FT>& camera_c, const typename K::FT& near_k, const typename C::FT& near_c,
+                          const typename C::FT& far_c, const HzbQueryOptions& options = {}) {
+  return hzb_query(k, c, pyramid, hzb_samples(k, c, camera, camera_c), object, object_c, camera, camera_c, near_k, near_c, far_c, options);
 }
 
 }  // namespace sightline

@@ -13,6 +13,7 @@ sightline_add_test(geom_depth_sort_test SOURCES depth_sort/newell_test.cpp depth
 sightline_add_test(geom_depth_encoding_test SOURCES depth/encoding_test.cpp)
 sightline_add_test(geom_depth_raster_test SOURCES depth/raster_test.cpp)
 sightline_add_test(geom_depth_hzb_test SOURCES depth/hzb_test.cpp)
+sightline_add_test(geom_depth_certified_coverage_test SOURCES depth/certified_coverage_test.cpp)
 sightline_add_test(geom_depth_llvmpipe_depth_test SOURCES depth/llvmpipe_depth_test.cpp)
 sightline_add_test(geom_portal_sectors_test SOURCES portal/sectors_test.cpp)
 sightline_add_test(geom_portal_pvs_test SOURCES portal/pvs_test.cpp)

@@ -149,6 +149,30 @@ TEST(OcclusionQueryOp, HzbNeverFalseCullsUnderExactKernelsAndCullsUnbrokenOcclud
   EXPECT_GT(raycast_false_culls, 0u) << "the coarse buffer false-culls through sub-pixel gaps";
 }
 
+// Under `filtered`, hzb's coverage is certified (geom/depth/certified_coverage.hpp) and its
+// distances exact: no tag on any hzb family, where double's rounded coverage false-culls
+// grazing silhouettes.
+TEST(OcclusionQueryOp, HzbUnderFilteredIsTaggedNowhereAndDoubleIsMeasured) {
+  const Op& op = find_op("occlusion_query");
+  Rng rng(23);
+  std::vector<double> c(op.case_size());
+  std::size_t filtered_cases = 0, double_tagged = 0;
+  for (int i = 0; i < 800; ++i) {
+    const std::size_t family = static_cast<std::size_t>(i) % op.families().size();
+    if (op.families()[family].rfind("hzb/", 0) != 0) continue;
+    op.generate(family, rng, c.data());
+    std::uint32_t mask = 0;
+    op.differential(parse_kernel("filtered"), c.data(), 1, &mask);
+    EXPECT_EQ(mask, 0u) << op.case_request(c.data()).dump();
+    ++filtered_cases;
+    mask = 0;
+    op.differential(parse_kernel("double"), c.data(), 1, &mask);
+    double_tagged += mask != 0;
+  }
+  EXPECT_GE(filtered_cases, 400u);
+  EXPECT_GT(double_tagged, 0u) << "not vacuous: the same cases tag double";
+}
+
 // The seed corpus (fuzz/corpus/occlusion_query, the libFuzzer target's floats) holds valid
 // cases: the oracle answers each, and the invariant (hzb under the exact kernel never
 // false-culls) holds; the file names say which answer each seed was written for.
