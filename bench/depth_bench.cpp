@@ -134,6 +134,7 @@ Scene<typename K::FT> box_scene(const K& k, const Box& b) {
 struct HzbScene {
   FilteredKernel k;
   DepthPyramid<double> pyramid;
+  HzbSamples<FilteredKernel, FilteredKernel> samples;  // the camera's, computed once for every query
   BoxBvh bvh;
   explicit HzbScene(int hole_one_in) {
     // A wall at distance 5: 32 x 32 tiles over the frame, one in `hole_one_in` missing.
@@ -149,7 +150,8 @@ struct HzbScene {
       }
     const auto occ = to_scene(k, wall);
     const auto cam = axis_camera(k);
-    pyramid = build_hzb(k, k, occ, occ, cam, cam, 0.5, 0.5, 100.0);
+    samples = hzb_samples(k, k, cam, cam);
+    pyramid = build_hzb(k, k, samples, occ, occ, cam, cam, 0.5, 0.5, 100.0);
     // 5,000 boxes behind it, 4 ... 16 pixels across: a BVH of 9,999 nodes.
     std::uniform_real_distribution<double> u(-0.95, 0.95), dist(6, 20), size(4.0 / kSide, 16.0 / kSide);
     std::vector<Box> boxes;
@@ -162,7 +164,7 @@ struct HzbScene {
   OcclusionAnswer query(const Box& b, bool hierarchical) const {
     const auto s = box_scene(k, b);
     const auto cam = axis_camera(k);
-    return hzb_query(k, k, pyramid, s, s, cam, cam, 0.5, 0.5, 100.0, HzbQueryOptions{hierarchical});
+    return hzb_query(k, k, pyramid, samples, s, s, cam, cam, 0.5, 0.5, 100.0, HzbQueryOptions{hierarchical});
   }
 };
 

@@ -3,16 +3,21 @@
 // hierarchically with an object's screen footprint, answering `hidden` only when no pixel
 // centre sees the object.
 //
-// Build: the occluders are rasterized by geom/depth/raster.hpp (coverage in K with the
-// top-left rule, near-plane clipping) with the `w` encoding, so each pixel stores the
-// camera-space distance D of the nearest occluder at its centre, in C's arithmetic, or
-// nothing (no occluder: infinitely far). Level l + 1 holds, per 2 x 2 block of level l, the
-// nearest and the farthest stored distance (the farthest is "nothing" when some pixel
-// below is empty). The pyramid only selects stored values: it adds no rounding.
+// Coverage, for occluders and objects alike, is geom/depth/certified_coverage.hpp's: the
+// edge functions of the rasterizer (geom/depth/raster.hpp) with its top-left rule, filtered
+// on K's rounded projections and decided in the compute kernel C where the filter cannot,
+// so it is exact for the input whenever C is exact (every kernel's compute arithmetic but
+// float's and double's: `filtered` included). A polygon with a vertex nearer than `near` is
+// clipped at the near plane in C and decided in C alone.
+//
+// Build: each pixel stores the camera-space distance D, in C, of the nearest occluder whose
+// triangle covers its centre by the top-left rule (the `w` encoding's depth), or nothing
+// (infinitely far). Level l + 1 holds, per 2 x 2 block of level l, the nearest and the
+// farthest stored distance (the farthest is "nothing" when some pixel below is empty). The
+// pyramid only selects stored values: it adds no rounding.
 //
 // Query, for an object given as convex polygons:
-//   - its polygons in camera space are clipped at the near plane and projected (as the
-//     rasterizer does); the screen rectangle of the pieces bounds the samples it can cover;
+//   - its triangles' screen rectangles (in C) bound the centres it can cover;
 //   - zmin = max(near, the smallest vertex distance) and zmax = the largest vertex distance
 //     bound the distance of every point of the object in front of the near plane (D is
 //     affine in camera space, and a point of a polygon is a convex combination of vertices);
@@ -23,19 +28,20 @@
 //     covers the centre (closed edge test: a centre on the object's boundary counts) at a
 //     distance strictly smaller than the stored one, or where nothing is stored.
 //
-// Conservative, under exact kernels (C exact and K's orient2d exact on exact points): a
-// stored distance is the exact distance of the occluder at that centre (a pixel whose centre
-// no occluder covers by the top-left rule stores nothing, so a centre on an occluder's right
-// or bottom edge is never taken as occluded); every texel test compares bounds that hold
-// exactly; the pixel test is the exact comparison at the centre. So `hidden` implies that no
-// pixel centre sees the object strictly in front of every occluder, and an unbroken occluder
-// (a mesh whose shared edges the top-left rule covers once) nearer than zmin culls it.
-// Under rounded kernels the stored distances and the object's are rounded: measured by the
-// occlusion_query op (false-cull).
-// Precision: decisions are kernel comparisons and orient2d signs on constructed points (the
-// projected vertices and the samples, as raster.hpp constructs them); distances are C's
-// constructions. Exact under exact kernels; rounded otherwise (measured, not bounded).
-// Preconditions: as raster.hpp; far > near (a finite depth range).
+// Conservative whenever C is exact: a stored distance is the exact distance of the occluder
+// at that centre (a centre that no occluder covers by the top-left rule stores nothing, so a
+// centre on an occluder's right or bottom edge is never taken as occluded); every texel test
+// compares bounds that hold exactly; the pixel test is the exact comparison at the centre.
+// So `hidden` implies that no pixel centre sees the object strictly in front of every
+// occluder, and an unbroken occluder (a mesh whose shared edges the top-left rule covers
+// once) nearer than zmin culls it. With C = double or float32 (the double and float rows)
+// the distances and the fallback signs are rounded: measured by the occlusion_query op
+// (false-cull).
+// Precision: decisions are certified_coverage.hpp's signs and C's comparisons of C's
+// distances; exact when C is exact (inputs exact in K: the op's inexact-input flag says
+// when they are not), rounded otherwise (measured, not bounded).
+// Preconditions: 0 < near < far (a finite depth range); the samples, pyramid and cameras
+// of one picture.
 #pragma once
 
 #include <algorithm>
