@@ -712,8 +712,9 @@ struct OcclusionQuerySpec {
     return {truth.visible, truth.visible_samples};
   }
 
-  // The invariant libFuzzer asserts: hzb under the exact kernel never culls what the oracle
-  // sees. A case that no generator made (libFuzzer's bytes: an index out of range, a box
+  // The invariant libFuzzer asserts: hzb under the exact kernel, and under filtered (its
+  // coverage certified, its distances exact), never culls what the oracle sees. A case's
+  // numbers are doubles, so filtered receives them exactly. A case that no generator made (libFuzzer's bytes: an index out of range, a box
   // inside out) has no answer to check: its Error is the answer, as in a campaign.
   std::optional<std::string> invariant_violation(const double* c) const {
     const auto in = spec::attempt([&] { return case_input(c); });
@@ -722,6 +723,10 @@ struct OcclusionQuerySpec {
     const auto got = spec::attempt([&] { return run_occlusion(e, e, *in, nullptr); });
     const auto truth = spec::attempt([&] { return reference(c); });
     if (got && truth && !got->visible && truth->visible) return std::string("hzb culled an object that a pixel centre sees");
+    const FilteredKernel f;
+    const auto filtered = spec::attempt([&] { return run_occlusion(f, e, *in, nullptr); });
+    if (filtered && truth && !filtered->visible && truth->visible)
+      return std::string("hzb under filtered culled an object that a pixel centre sees");
     return std::nullopt;
   }
 
