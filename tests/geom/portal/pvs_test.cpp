@@ -114,6 +114,41 @@ TEST(Pvs, ConservativeAgainstSampledSegments) {
   EXPECT_GT(sampled, pairs / 4);  // the sampling does see through the openings
 }
 
+// Teller's stabbing-line LP on top of the clips: still conservative against the sampled
+// exact segments, a subset of the clips' set, and tighter on some grids (the counts are
+// printed: how much tighter it is).
+TEST(Pvs, StabbingLinesAreConservativeAndTighter) {
+  const ExactKernel k;
+  std::size_t pairs = 0, clips = 0, lp = 0, sampled = 0, rejected = 0;
+  PvsOptions with_lp;
+  with_lp.stabbing_lines = true;
+  for (std::uint64_t seed = 0; seed < 18; ++seed) {
+    Rng rng(seed);
+    const gen::RoomGrid g = gen::random_room_grid(rng, int(seed % 3), 24);
+    const auto s = gen::room_grid_sectors(k, g);
+    const auto sec = room_sectors(s, g);
+    const auto seen = oracle::sampled_room_visibility(g, 6, seed);
+    for (int r = 0; r < g.nx * g.ny; ++r) {
+      const PvsResult a = potentially_visible_sectors(k, s, sec[r]);
+      const PvsResult b = potentially_visible_sectors(k, s, sec[r], with_lp);
+      rejected += b.stabbing_rejected;
+      for (int t = 0; t < g.nx * g.ny; ++t) {
+        ++pairs;
+        clips += a.visible[sec[t]];
+        lp += b.visible[sec[t]];
+        sampled += seen.seen[r][t];
+        EXPECT_TRUE(!b.visible[sec[t]] || a.visible[sec[t]]) << "the LP added a sector";
+        EXPECT_TRUE(!seen.seen[r][t] || b.visible[sec[t]]) << "seed " << seed << ": room " << t << " is seen from room " << r
+                                                           << " but not in its stabbing-line PVS";
+      }
+    }
+  }
+  std::printf("room pairs %zu: clips %zu, clips + stabbing lines %zu, seen by samples %zu; sequences the LP refuted %zu\n", pairs,
+              clips, lp, sampled, rejected);
+  EXPECT_GT(rejected, 0u) << "the LP refutes some sequence that the clips keep";
+  EXPECT_GT(sampled, pairs / 4);
+}
+
 // Tight where it must be: a corridor of four rooms whose windows zigzag (low end, high end,
 // low end of each wall) admits no line from room 0 into room 3, and the separating planes
 // prove it; rooms 1 and 2 are visible.
@@ -162,7 +197,7 @@ TEST(Pvs, ASightLineThroughTheCornerOfFourRooms) {
 TEST(Pvs, FilteredMatchesExactOnRoomGrids) {
   const ExactKernel ek;
   const FilteredKernel fk;
-  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+  for (std::uint64_t seed = 0; seed < 18; ++seed) {
     Rng rng(seed + 100);
     const gen::RoomGrid g = gen::random_room_grid(rng, int(seed % 3), 24);
     const auto e = gen::room_grid_sectors(ek, g);
