@@ -5,7 +5,9 @@
 //   Clipper 1 (libpolyclipping, 64-bit integer coordinates: inputs scaled by 2^30, exact),
 //   Boost.Geometry `intersection` (double),
 //   CGAL Boolean_set_operations_2 `intersection` with Epeck (exact; on every 10th polygon,
-//   it is slow).
+//   it is slow),
+// and sightline's own body with CGAL Epeck as its kernel (cgal-epeck-body, every 10th polygon).
+// Then clip_frustum on 10^5 clip-space triangles, per kernel and with cgal-epeck-body.
 // Two input kinds: `random` (the filter always decides) and `on-boundary` (every polygon
 // has vertices exactly on the octagon's edge lines: orient2d is exactly 0 there, so the
 // filter falls back to exact arithmetic on those calls).
@@ -37,7 +39,9 @@
 #include <polyclipping/clipper.hpp>
 
 #include <sightline/fuzz/rng.hpp>
+#include <sightline/geom/clip/frustum_clip.hpp>
 #include <sightline/geom/clip/sutherland_hodgman.hpp>
+#include <sightline/geom/kernel/cgal.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
 
 namespace {
@@ -113,9 +117,12 @@ Point2<mpq_class> rational_point(const K& k, const P& p) {
   else return {k.to_rational(p.x), k.to_rational(p.y)};
 }
 
+// Every `stride`th polygon (1: all), the areas kept under `row` (default: the kernel's name).
 template <class K>
-void sightline_bench(benchmark::State& state, const K k, const InputSet* set) {
-  const auto subjects = convert(k, set->subjects);
+void sightline_bench(benchmark::State& state, const K k, const InputSet* set, std::size_t stride = 1, std::string row = "") {
+  std::vector<Poly> taken;
+  for (std::size_t i = 0; i < set->subjects.size(); i += stride) taken.push_back(set->subjects[i]);
+  const auto subjects = convert(k, taken);
   std::vector<Point2<typename K::FT>> boundary;
   for (const auto& v : g_boundary) boundary.push_back({k.number(v[0]), k.number(v[1])});
   std::size_t sink = 0;
@@ -133,7 +140,7 @@ void sightline_bench(benchmark::State& state, const K k, const InputSet* set) {
     }
     areas.push_back(mpq_class(a / 2).get_d());
   }
-  g_areas[set->kind + "/" + k.name()] = areas;
+  g_areas[set->kind + "/" + (row.empty() ? k.name() : row)] = areas;
 }
 
 void clipper_bench(benchmark::State& state, const InputSet* set) {
@@ -199,6 +206,40 @@ void boost_bench(benchmark::State& state, const InputSet* set) {
   g_areas[set->kind + "/boost"] = areas;
 }
 
+// clip_frustum's inputs: triangles in homogeneous clip space (float coordinates), w in
+// [0.25, 2] or, for a fifth of the vertices, behind the eye (w in [-1, -0.25]); x, y, z
+// within 1.5 w of the centre, so most triangles cross some plane.
+std::vector<std::vector<std::array<double, 4>>> g_frustum;
+
+void make_frustum_inputs(std::size_t n) {
+  Rng rng(2027);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::array<double, 4>> t;
+    for (int v = 0; v < 3; ++v) {
+      const double w = rng.uniform(0, 1) < 0.2 ? rng.uniform(-1, -0.25) : rng.uniform(0.25, 2);
+      const double a = std::fabs(w) * 1.5;
+      t.push_back({to_float(rng.uniform(-a, a)), to_float(rng.uniform(-a, a)), to_float(rng.uniform(-a, a)), to_float(w)});
+    }
+    g_frustum.push_back(std::move(t));
+  }
+}
+
+template <class K>
+void frustum_bench(benchmark::State& state, const K k, std::size_t stride) {
+  using P = Point4<typename K::FT>;
+  std::vector<ClipPolygon<P, typename K::FT>> subjects;
+  for (std::size_t i = 0; i < g_frustum.size(); i += stride) {
+    std::vector<P> q;
+    for (const auto& v : g_frustum[i]) q.push_back({k.number(v[0]), k.number(v[1]), k.number(v[2]), k.number(v[3])});
+    subjects.push_back(make_clip_polygon(k, q));
+  }
+  std::size_t sink = 0;
+  for (auto _ : state) {
+    for (const auto& s : subjects) sink += clip_frustum(k, s).size();
+    benchmark::DoNotOptimize(sink);
+  }
+}
+
 constexpr std::size_t kCgalStride = 10;  // CGAL runs on every 10th polygon
 
 void cgal_bench(benchmark::State& state, const InputSet* set) {
@@ -235,10 +276,27 @@ void cgal_bench(benchmark::State& state, const InputSet* set) {
   g_areas[set->kind + "/cgal-epeck"] = areas;
 }
 
-const std::vector<std::string> kRows = {"double", "float", "filtered", "implicit", "exact", "clipper", "boost", "cgal-epeck"};
+// cgal-epeck: CGAL's Boolean operations; cgal-epeck-body: sightline's clip2d body with CGAL
+// Epeck as its kernel (through the adapter, which builds lazy points in every predicate).
+const std::vector<std::string> kRows = {"double", "float", "filtered", "implicit", "exact", "clipper", "boost", "cgal-epeck", "cgal-epeck-body"};
 std::map<std::string, std::size_t> g_calls;  // polygons per iteration, by benchmark name
 
+// clip_frustum rows (implicit is not among them: its bodies do not take clip_frustum yet).
+const std::vector<std::string> kFrustumRows = {"double", "float", "filtered", "exact", "cgal-epeck-body"};
+
 void register_all() {
+  {
+    auto reg = [&](const std::string& row, auto fn, std::size_t calls) {
+      g_calls["clip_frustum/random/" + row] = calls;
+      benchmark::RegisterBenchmark(("clip_frustum/random/" + row).c_str(), fn)->Unit(benchmark::kMillisecond);
+    };
+    const std::size_t n = g_frustum.size(), m = (n + kCgalStride - 1) / kCgalStride;
+    reg("double", [](benchmark::State& st) { frustum_bench(st, DoubleKernel{}, 1); }, n);
+    reg("float", [](benchmark::State& st) { frustum_bench(st, FloatKernel{}, 1); }, n);
+    reg("filtered", [](benchmark::State& st) { frustum_bench(st, FilteredKernel{}, 1); }, n);
+    reg("exact", [](benchmark::State& st) { frustum_bench(st, ExactKernel{}, 1); }, n);
+    reg("cgal-epeck-body", [](benchmark::State& st) { frustum_bench(st, CgalEpeckKernel{}, kCgalStride); }, m);
+  }
   for (const auto& s : g_sets) {
     const std::string base = "clip2d/" + s.kind + "/";
     auto reg = [&](const std::string& row, auto fn, std::size_t calls) {
@@ -255,6 +313,8 @@ void register_all() {
     reg("clipper", [set](benchmark::State& st) { clipper_bench(st, set); }, n);
     reg("boost", [set](benchmark::State& st) { boost_bench(st, set); }, n);
     reg("cgal-epeck", [set](benchmark::State& st) { cgal_bench(st, set); }, (n + kCgalStride - 1) / kCgalStride);
+    reg("cgal-epeck-body", [set](benchmark::State& st) { sightline_bench(st, CgalEpeckKernel{}, set, kCgalStride, "cgal-epeck-body"); },
+        (n + kCgalStride - 1) / kCgalStride);
   }
 }
 
@@ -316,7 +376,7 @@ std::string make_tables(const TableReporter& rep, std::size_t n, int repetitions
         o << " – | – | – |";
         continue;
       }
-      const std::size_t stride = row == "cgal-epeck" ? kCgalStride : 1;
+      const std::size_t stride = row == "cgal-epeck" || row == "cgal-epeck-body" ? kCgalStride : 1;
       std::size_t tight = 0, loose = 0, count = 0;
       double worst = 0;
       for (std::size_t i = 0; i < it->second.size(); ++i) {
@@ -328,6 +388,13 @@ std::string make_tables(const TableReporter& rep, std::size_t n, int repetitions
       o << " " << fmt("%.2f%%", 100.0 * tight / count) << " | " << fmt("%.2f%%", 100.0 * loose / count) << " | " << fmt("%.2g", worst) << " |";
     }
     o << "\n";
+  }
+  o << "\nclip_frustum (" << g_frustum.size() << " triangles in clip space, a fifth of the vertices behind the eye; cgal-epeck-body on every "
+    << kCgalStride << "th): CPU time per triangle, best of " << repetitions << ", ratio to double.\n\n| kernel | µs/triangle | vs double |\n|---|---:|---:|\n";
+  for (const auto& row : kFrustumRows) {
+    const double t = best("clip_frustum/random/" + row), base = best("clip_frustum/random/double");
+    if (t < 0 || base <= 0) o << "| " << row << " | – | – |\n";
+    else o << "| " << row << " | " << fmt("%.3f", t / 1000) << " | " << fmt(t / base < 10 ? "%.2f×" : "%.1f×", t / base) << " |\n";
   }
   return o.str();
 }
@@ -355,6 +422,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   make_inputs(n);
+  make_frustum_inputs(n);
   register_all();
   int bargc = static_cast<int>(rest.size());
   benchmark::Initialize(&bargc, rest.data());
