@@ -12,6 +12,7 @@
 //
 // Stages, in order, each exact where it answers:
 //  (a) double evaluation with a certified *semi-static* bound (below);
+//  (a') when (a) fails: double evaluation with a running error bound (below, at LiftRunning);
 //  (b) stack expansions (expansion.hpp), when the expression's compile-time expansion
 //      capacity is at most kMaxExpansionDoubles (32 KiB) and the inputs lie in the
 //      expansions' certified range — in practice the W signs, orient2d of one Ssi2 and
@@ -99,6 +100,7 @@ using implicit::Tpi3;
 // them (W signs included). `calls` only with SIGHTLINE_FILTER_STATS.
 struct Stats {
   std::uint64_t calls = 0;
+  std::uint64_t running_decided = 0;      // decided by stage (a')
   std::uint64_t expansion_fallbacks = 0;  // decided by stage (b)
   std::uint64_t gmp_fallbacks = 0;        // decided by stage (c)
 };
@@ -227,6 +229,52 @@ bool expansion_range_ok(const double* v, std::size_t n) noexcept {
 struct LiftRaw {
   Raw operator()(double x) const noexcept { return Raw{x}; }
 };
+
+// ---- stage (a'): a running error bound ----------------------------------------------------
+// Tried when stage (a) fails, before the exact stages: the value with a bound e on its
+// rounding error carried through every operation (Higham 2002, section 3.3, "running error
+// analysis"): for computed a, b with errors e_a, e_b and c = fl(a op b),
+//   a - b of two inputs:  e = u |c|
+//   a + b, a - b:         e = e_a + e_b + u |c|
+//   a b:                  e = e_a |b| + e_b |a| + e_a e_b + u |c|
+// (|a|, |b| the computed values: the exact factors are within e of them, which the e_a e_b
+// term covers). Each e is itself evaluated in double with at most 7 roundings on nonnegative
+// terms, so it is multiplied by 1 + 2^-48 (> (1 - u)^-7) and, against underflow, increased
+// by 2^-1074 per operation (an operation's absolute error in the subnormal range is at most
+// 2^-1075). A value with |c| > e has the exact value's sign. Unlike stage (a)'s bound, which
+// takes every difference at the largest magnitude, this one follows the actual magnitudes:
+// it decides the small differences of nearby points (a BSP's cut vertices against the
+// planes of small triangles) that stage (a) leaves to GMP. Non-finite values never certify.
+struct Running {
+  double v, e;
+};
+struct RawR {
+  double v;
+};
+inline constexpr double kRunningGrow = 1.0 + 0x1p-48, kRunningTiny = 0x1p-1074, kU = 0x1p-53;
+[[gnu::always_inline]] inline Running operator-(RawR a, RawR b) noexcept {
+  const double c = a.v - b.v;
+  return {c, (kU * std::fabs(c)) * kRunningGrow + kRunningTiny};
+}
+[[gnu::always_inline]] inline Running operator+(const Running& a, const Running& b) noexcept {
+  const double c = a.v + b.v;
+  return {c, (a.e + b.e + kU * std::fabs(c)) * kRunningGrow + kRunningTiny};
+}
+[[gnu::always_inline]] inline Running operator-(const Running& a, const Running& b) noexcept {
+  const double c = a.v - b.v;
+  return {c, (a.e + b.e + kU * std::fabs(c)) * kRunningGrow + kRunningTiny};
+}
+[[gnu::always_inline]] inline Running operator*(const Running& a, const Running& b) noexcept {
+  const double c = a.v * b.v;
+  return {c, (a.e * std::fabs(b.v) + b.e * std::fabs(a.v) + a.e * b.e + kU * std::fabs(c)) * kRunningGrow + kRunningTiny};
+}
+struct LiftRunning {
+  RawR operator()(double x) const noexcept { return RawR{x}; }
+};
+inline bool certify_running(const Running& r, Sign& s) noexcept {
+  s = sign_of(r.v);
+  return std::fabs(r.v) > r.e && std::isfinite(r.v) && std::isfinite(r.e);
+}
 struct LiftExpansion {
   expansion::Expansion<1> operator()(double x) const noexcept { return expansion::Expansion<1>(x); }
 };
@@ -279,6 +327,10 @@ template <class Inputs, class Poly>
   const auto in = inputs();
   constexpr std::size_t N = std::tuple_size_v<std::remove_cvref_t<decltype(in)>>;
   require_finite(in.data(), N);
+  if (Sign s; certify_running(poly(LiftRunning{}), s)) {
+    ++stats.running_decided;
+    return s;
+  }
   using FT = FTraits<decltype(poly(LiftRaw{}))>;
   using E = decltype(poly(LiftExpansion{}));
   if constexpr (sizeof(E) <= kMaxExpansionDoubles * sizeof(double) + 64) {

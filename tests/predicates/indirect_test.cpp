@@ -322,6 +322,25 @@ TEST(IndirectOrient3d, RandomFilterDecidesAndMatchesReference) {
   EXPECT_EQ(c.fallbacks(), 0u) << "the filter must decide random configurations";
 }
 
+// Small triangles far apart (a BSP of small triangles: a cut vertex of one, the plane of
+// another): stage (a) takes every difference at the largest one and fails on some of these;
+// stage (a'), the running error bound, decides them all without GMP, and they match the
+// rational reference.
+TEST(IndirectOrient3d, TheRunningBoundDecidesSmallFeaturesFarApart) {
+  Gen g;
+  auto near = [&](const P3& c, double r) { return P3{c[0] + r * g.uni(), c[1] + r * g.uni(), c[2] + r * g.uni()}; };
+  const auto running = indirect::stats.running_decided, gmp = indirect::stats.gmp_fallbacks;
+  for (int i = 0; i < 3000; ++i) {
+    const P3 c1 = g.p3(), c2 = g.p3();
+    const double r = 1e-3;
+    const Lpi3 l{near(c1, r), near(c1, r), near(c1, r), near(c1, r), near(c1, r)};
+    const P3 a = near(c2, r), b = near(c2, r), c = near(c2, r);
+    check_orient3d(a, b, c, l);
+  }
+  EXPECT_GT(indirect::stats.running_decided - running, 10u) << "not vacuous: stage (a) fails on some";
+  EXPECT_EQ(indirect::stats.gmp_fallbacks - gmp, 0u);
+}
+
 TEST(IndirectOrient3d, OnTheCuttingPlanes) {
   Gen g;
   for (int i = 0; i < 300; ++i) {
