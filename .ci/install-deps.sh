@@ -11,6 +11,7 @@ packages=(
   clang libclang-rt-14-dev lld
   chromium
   libembree-dev libpolyclipping-dev libgeos-dev librsvg2-bin python3-matplotlib libtinyxml2-dev libcairo2-dev
+  libtinyobjloader-dev
   libosmesa6-dev
 )
 

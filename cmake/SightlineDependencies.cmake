@@ -10,6 +10,11 @@ if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS OR SIGHTLINE_BUILD_BENCH OR SIGH
   find_package(PNG REQUIRED)
   find_package(Threads REQUIRED)
 endif()
+# Indoor scene files (OBJ groups naming walls, mirrors and detail objects) are read with
+# tinyobjloader (Debian libtinyobjloader-dev), linked only into what reads them.
+if(SIGHTLINE_BUILD_CLI OR SIGHTLINE_BUILD_TESTS OR SIGHTLINE_BUILD_BENCH)
+  find_package(tinyobjloader CONFIG REQUIRED)
+endif()
 if(SIGHTLINE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(rapidcheck REQUIRED)

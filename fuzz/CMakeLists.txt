@@ -25,6 +25,14 @@ add_library(sightline_engine STATIC
   ops/registry.cpp)
 target_link_libraries(sightline_engine PUBLIC sightline::sightline nlohmann_json::nlohmann_json CGAL::CGAL Threads::Threads)
 
+# Indoor scene files (engine/indoor_scene.hpp): the engine and tinyobjloader, for the
+# sightline command and its tests only (tinyobjloader names the groups; the coordinates
+# are CGAL's, so its float build is enough).
+if(TARGET tinyobjloader::tinyobjloader)
+  add_library(sightline_indoor_io STATIC engine/indoor_scene.cpp)
+  target_link_libraries(sightline_indoor_io PUBLIC sightline_engine PRIVATE tinyobjloader::tinyobjloader)
+endif()
+
 if(SIGHTLINE_FUZZERS)
   add_subdirectory(targets)
 endif()

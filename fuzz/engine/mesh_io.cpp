@@ -117,8 +117,10 @@ void check_off(const std::string& path) {
   }
 }
 
+}  // namespace
+
 // OBJ: "v x y z" and "f i j k ..." lines (i, i/t, i//n, i/t/n; negative: relative).
-void check_obj(const std::string& path) {
+void check_obj_text(const std::string& path) {
   std::size_t total = 0;
   {
     std::ifstream in(path);
@@ -136,8 +138,12 @@ void check_obj(const std::string& path) {
     if (t[0] == "v") {
       ++seen;
       if (t.size() < 4) fail_at(path, no, "expected 3 coordinates, got " + std::to_string(t.size() - 1));
-      for (int c = 1; c <= 3; ++c)
+      for (int c = 1; c <= 3; ++c) {
         if (!is_number(t[c])) fail_at(path, no, "coordinate \"" + t[c] + "\" is not a number");
+        // CGAL's reader refuses nan and inf without saying why, and 1e999 overflows.
+        if (!std::isfinite(std::strtod(t[c].c_str(), nullptr)))
+          fail_at(path, no, "coordinate \"" + t[c] + "\" is not finite", ErrorCode::non_finite);
+      }
     } else if (t[0] == "f") {
       if (t.size() < 4) fail_at(path, no, "a face needs at least 3 vertices, got " + std::to_string(t.size() - 1), ErrorCode::wrong_arity);
       for (std::size_t i = 1; i < t.size(); ++i) {
@@ -154,8 +160,6 @@ void check_obj(const std::string& path) {
   }
 }
 
-}  // namespace
-
 PolygonSoup read_polygon_soup_file(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -170,7 +174,7 @@ PolygonSoup read_polygon_soup_file(const std::string& path) {
     throw Error(ErrorCode::io_error, "mesh \"" + path + "\": unknown format \"" + ext + "\" (OFF, OBJ, STL or PLY)");
 
   if (lower == ".off") check_off(path);
-  if (lower == ".obj") check_obj(path);
+  if (lower == ".obj") check_obj_text(path);
 
   using Point = CGAL::Simple_cartesian<double>::Point_3;
   std::vector<Point> points;

@@ -17,31 +17,34 @@ std::size_t SceneInput::vertex_count() const {
   return n;
 }
 
+FaceKind append_face(SceneInput& s, const PolygonSoup& soup, std::size_t face) {
+  const auto& f = soup.faces[face];
+  std::vector<std::array<double, 3>> pts;
+  pts.reserve(f.size());
+  for (std::size_t i : f) pts.push_back(soup.points[i]);
+  auto polygon = [&](const std::vector<std::size_t>& idx) {
+    std::vector<std::vector<mpq_class>> poly;
+    poly.reserve(idx.size());
+    for (std::size_t i : idx) poly.push_back({mpq_class(pts[i][0]), mpq_class(pts[i][1]), mpq_class(pts[i][2])});
+    return poly;
+  };
+  // A planar concave face becomes its triangles (faces.hpp), in place; every other face
+  // is kept as it is (a non-planar or degenerate one is then rejected by the op, naming it).
+  const FaceSplit split = split_face(ExactKernel{}, pts);
+  if (split.kind == FaceKind::concave) {
+    for (const auto& piece : split.pieces) s.polygons.push_back(polygon(piece));
+    return split.kind;
+  }
+  std::vector<std::size_t> all(pts.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  s.polygons.push_back(polygon(all));
+  return split.kind;
+}
+
 SceneInput scene_from_soup(const PolygonSoup& soup) {
   SceneInput s;
   s.polygons.reserve(soup.faces.size());
-  const ExactKernel k;
-  for (const auto& f : soup.faces) {
-    std::vector<std::array<double, 3>> pts;
-    pts.reserve(f.size());
-    for (std::size_t i : f) pts.push_back(soup.points[i]);
-    auto polygon = [&](const std::vector<std::size_t>& idx) {
-      std::vector<std::vector<mpq_class>> poly;
-      poly.reserve(idx.size());
-      for (std::size_t i : idx) poly.push_back({mpq_class(pts[i][0]), mpq_class(pts[i][1]), mpq_class(pts[i][2])});
-      return poly;
-    };
-    // A planar concave face becomes its triangles (faces.hpp), in place; every other face
-    // is kept as it is (a non-planar or degenerate one is then rejected by the op, naming it).
-    const FaceSplit split = split_face(k, pts);
-    if (split.kind == FaceKind::concave) {
-      for (const auto& piece : split.pieces) s.polygons.push_back(polygon(piece));
-      continue;
-    }
-    std::vector<std::size_t> all(pts.size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    s.polygons.push_back(polygon(all));
-  }
+  for (std::size_t f = 0; f < soup.faces.size(); ++f) append_face(s, soup, f);
   return s;
 }
 

@@ -14,6 +14,7 @@
 #include <gmpxx.h>
 #include <nlohmann/json.hpp>
 
+#include <sightline/fuzz/engine/faces.hpp>
 #include <sightline/fuzz/engine/json_io.hpp>
 #include <sightline/fuzz/engine/limits.hpp>
 #include <sightline/fuzz/engine/request.hpp>
@@ -33,6 +34,11 @@ struct PolygonSoup {
 // infinite coordinates, Error(bad_argument) for a face with fewer than three vertices or
 // an index out of range.
 PolygonSoup read_polygon_soup_file(const std::string& path);
+// The check read_polygon_soup_file makes of OBJ text before CGAL reads it: Error(io_error)
+// naming the line of a malformed vertex or face (a face index out of range, say),
+// Error(non_finite) for a coordinate that is not finite, Error(wrong_arity) for a face of
+// fewer than three vertices. A file that cannot be opened passes (the readers say so).
+void check_obj_text(const std::string& path);
 
 // Exact input polygons (each at least three vertices, each vertex three coordinates).
 struct SceneInput {
@@ -44,6 +50,9 @@ struct SceneInput {
 // replaced, in place, by the triangles of its constrained Delaunay triangulation
 // (fuzz/engine/faces.hpp, decided exactly): polygon indices then count those triangles.
 SceneInput scene_from_soup(const PolygonSoup& soup);
+// Appends face `face` of the soup to `s` as scene_from_soup does (a planar concave face as
+// its triangles, any other face as it is) and returns what kind of face it is.
+FaceKind append_face(SceneInput& s, const PolygonSoup& soup, std::size_t face);
 // Parses a scene object; throws Error(bad_argument | wrong_arity | non_finite | io_error |
 // degenerate) naming the offending polygon, Error(limit_exceeded) beyond `max_polygons`
 // polygons, limits::scene_vertices vertices or (a mesh file) limits::mesh_file_bytes. A

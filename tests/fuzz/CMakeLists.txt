@@ -2,6 +2,12 @@ sightline_add_test(generators_test SOURCES generators_test.cpp rapidcheck_test.c
 sightline_add_test(engine_test SOURCES engine/eval_test.cpp engine/spec_op_test.cpp engine/json_io_test.cpp engine/campaign_test.cpp engine/shrink_test.cpp engine/stats_test.cpp engine/scene_io_test.cpp engine/subject_test.cpp
   LIBS sightline_engine)
 target_compile_definitions(engine_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Indoor scene files, read with tinyobjloader: a test of its own, so that only what reads
+# the format links it.
+if(TARGET sightline_indoor_io)
+  sightline_add_test(indoor_scene_test SOURCES engine/indoor_scene_test.cpp LIBS sightline_indoor_io)
+  target_compile_definitions(indoor_scene_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 sightline_add_test(counterexamples_test SOURCES counterexamples_test.cpp LIBS sightline_engine)
 target_compile_definitions(counterexamples_test PRIVATE SIGHTLINE_COUNTEREXAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/data/counterexamples.jsonl")
 sightline_add_test(clip_ops_test SOURCES ops/clip_ops_test.cpp LIBS sightline_engine)
