@@ -15,7 +15,9 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <sightline/geom/kernel/concept.hpp>
@@ -28,6 +30,19 @@ namespace sightline {
 struct PvsOptions {
   std::size_t max_sequences = 1'000'000;  // portal sequences tried per source sector
 };
+
+// A portal sequence that passed the test, as the PVS keeps it: the portals crossed and the
+// sectors entered (first first), the first portal clipped to the near side of the last's
+// plane (`source`) and the last portal clipped by the separating planes (`target`): the
+// part of it that lines through every portal of the sequence may cross.
+template <class FT>
+struct KeptSequence {
+  std::vector<std::size_t> portals, sectors;
+  Polygon3<FT> source, target;
+};
+
+template <class FT>
+using SequenceVisitor = std::function<void(const KeptSequence<FT>&)>;
 
 struct PvsResult {
   std::vector<bool> visible;  // per sector: in the set
@@ -48,7 +63,7 @@ template <Kernel K>
 class PortalFlow {
  public:
   using FT = typename K::FT;
-  PortalFlow(const K& k, const Sectors<K>& s, const PvsOptions& o) : k_(k), s_(s), o_(o) {}
+  PortalFlow(const K& k, const Sectors<K>& s, const PvsOptions& o, SequenceVisitor<FT> visit = {}) : k_(k), s_(s), o_(o), visit_(std::move(visit)) {}
 
   PvsResult run(std::size_t source) {
     if (source >= s_.sectors().size())
@@ -62,9 +77,11 @@ class PortalFlow {
       count();
       mark(p.to, 1);
       const Polygon3<FT>& poly = s_.portals()[p.portal].polygon;
+      push(p, poly, poly);
       on_stack_[p.to] = true;
       flow(p.to, poly, plane(p), nullptr, 2);
       on_stack_[p.to] = false;
+      pop();
     }
     return r_;
   }
@@ -93,6 +110,17 @@ class PortalFlow {
   void mark(std::size_t sector, std::size_t depth) {
     r_.visible[sector] = true;
     r_.depth = std::max(r_.depth, depth);
+  }
+  // The sequence so far, for the visitor only.
+  void push(const PortalStep& p, const Polygon3<FT>& src, const Polygon3<FT>& target) {
+    if (!visit_) return;
+    kept_.portals.push_back(p.portal), kept_.sectors.push_back(p.to);
+    kept_.source = src, kept_.target = target;
+    visit_(kept_);
+  }
+  void pop() {
+    if (!visit_) return;
+    kept_.portals.pop_back(), kept_.sectors.pop_back();
   }
 
   static Sign flip(Sign s) { return s == Sign::positive ? Sign::negative : s == Sign::negative ? Sign::positive : Sign::zero; }
@@ -151,9 +179,11 @@ class PortalFlow {
       Polygon3<FT> src, target;
       if (!step(source, sp, pass, p, src, target)) continue;
       mark(p.to, depth);
+      push(p, src, target);
       on_stack_[p.to] = true;
       flow(p.to, src, sp, &target, depth + 1);
       on_stack_[p.to] = false;
+      pop();
     }
   }
 
@@ -206,6 +236,8 @@ class PortalFlow {
   const K& k_;
   const Sectors<K>& s_;
   PvsOptions o_;
+  SequenceVisitor<FT> visit_;
+  KeptSequence<FT> kept_;
   PvsResult r_;
   std::vector<bool> on_stack_;
 };
@@ -217,6 +249,14 @@ class PortalFlow {
 template <Kernel K>
 PvsResult potentially_visible_sectors(const K& k, const Sectors<K>& sectors, std::size_t source, const PvsOptions& options = {}) {
   return detail::PortalFlow<K>(k, sectors, options).run(source);
+}
+
+// The same, calling `visit` with every sequence kept, in the order the search keeps them
+// (depth first): what `sightline pvs` draws as each sequence's shrinking frustum.
+template <Kernel K>
+PvsResult potentially_visible_sectors(const K& k, const Sectors<K>& sectors, std::size_t source, const PvsOptions& options,
+                                      SequenceVisitor<typename K::FT> visit) {
+  return detail::PortalFlow<K>(k, sectors, options, std::move(visit)).run(source);
 }
 
 // Whether the portal sequence `portals` from sector `source` passes the same test (some

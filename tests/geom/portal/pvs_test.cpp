@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <set>
 
 #include <sightline/fuzz/indoor_scenes.hpp>
 #include <sightline/fuzz/portal_oracle.hpp>
@@ -82,6 +83,87 @@ TEST(Pvs, ChapterNorthThenEastButNotSouth) {
         EXPECT_TRUE(i + 3 == path.size() || path[i + 3] != D) << "an exact segment went A, B, C, D";
       }
   EXPECT_GT(via_b_c, 0u) << "the sampling found no segment A, B, C";
+}
+
+// Whether p lies in the closed convex polygon `poly` on the plane x = const (orient2d on y, z).
+bool in_polygon_yz_or_xz(const ExactKernel& k, const Polygon3<Q>& poly, const Point3<Q>& p, bool drop_x) {
+  auto flat = [&](const Point3<Q>& a) { return drop_x ? Point2<Q>{a.y, a.z} : Point2<Q>{a.x, a.z}; };
+  bool pos = false, neg = false;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Sign s = k.orient2d(flat(poly[i]), flat(poly[(i + 1) % poly.size()]), flat(p));
+    pos = pos || s == Sign::positive, neg = neg || s == Sign::negative;
+  }
+  return !(pos && neg);
+}
+
+// Twice the area of a polygon on a plane x = const or y = const (projected along its normal).
+Q area2(const Polygon3<Q>& poly) {
+  Q ax = 0, ay = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const auto &u = poly[i], &v = poly[(i + 1) % poly.size()];
+    ax += u.y * v.z - u.z * v.y, ay += u.x * v.z - u.z * v.x;
+  }
+  return Q(abs(ax) + abs(ay));
+}
+
+// The sequences the visitor sees from `source`, checked: their last sectors (and the
+// source) are the PVS, each passes portal_sequence_passes on its own, its prefix was kept
+// before it, and its target lies on its last portal's plane. `shrinks`: some target is
+// smaller than its portal.
+std::vector<KeptSequence<Q>> checked_sequences(const ExactKernel& k, const Sectors<ExactKernel>& s, std::size_t source, bool& shrinks) {
+  std::vector<KeptSequence<Q>> kept;
+  const PvsResult pvs = potentially_visible_sectors(k, s, source, {}, [&](const KeptSequence<Q>& q) { kept.push_back(q); });
+  EXPECT_EQ(pvs.visible, potentially_visible_sectors(k, s, source).visible);
+  std::vector<bool> reached(s.sectors().size(), false);
+  reached[source] = true;
+  std::set<std::vector<std::size_t>> seen;
+  for (const auto& q : kept) {
+    EXPECT_EQ(q.portals.size(), q.sectors.size());
+    reached[q.sectors.back()] = true;
+    EXPECT_TRUE(portal_sequence_passes(k, s, source, q.portals));
+    const std::vector<std::size_t> prefix(q.portals.begin(), q.portals.end() - 1);
+    EXPECT_TRUE(prefix.empty() || seen.count(prefix)) << "a sequence kept before its prefix";
+    seen.insert(q.portals);
+    const Portal<Q>& portal = s.portals()[q.portals.back()];
+    for (const auto& v : q.target) EXPECT_EQ(k.side_of_plane(s.planes()[portal.plane].through, v), Sign::zero);
+    shrinks = shrinks || area2(q.target) < area2(portal.polygon);
+  }
+  EXPECT_EQ(reached, pvs.visible);
+  return kept;
+}
+
+// The visitor sees every kept sequence (checked_sequences). On the chapter's grid, A → B →
+// C → D is not kept, and the targets of A → B → C and A → B → C → F hold the points where
+// the chapter's exact witness segment crosses them; on random grids some target is
+// smaller than its portal (the frustum shrinks).
+TEST(Pvs, VisitorSeesEveryKeptSequence) {
+  const ExactKernel k;
+  const gen::RoomGrid g = windows_everywhere(3, 3);
+  const auto s = gen::room_grid_sectors(k, g);
+  const auto sec = room_sectors(s, g);
+  const int A = 0, B = 3, C = 4, D = 1, F = 7;
+  bool shrinks = false;
+  const auto kept = checked_sequences(k, s, sec[A], shrinks);
+  const std::size_t ab = portal_between(s, sec[A], sec[B]), bc = portal_between(s, sec[B], sec[C]), cd = portal_between(s, sec[C], sec[D]),
+                    cf = portal_between(s, sec[C], sec[F]);
+  // The witness from A through (2.4, 4, 1.5) and (4, 5.6, 1.5) has slope 1 in x, y: it
+  // crosses the window C|F (y = 8) at (6.4, 8, 1.5).
+  bool abc = false, abcf = false;
+  for (const auto& q : kept) {
+    EXPECT_NE(q.portals, (std::vector<std::size_t>{ab, bc, cd}));
+    if (q.portals == std::vector<std::size_t>{ab, bc}) abc = in_polygon_yz_or_xz(k, q.target, {4, Q(28, 5), Q(3, 2)}, true);
+    if (q.portals == std::vector<std::size_t>{ab, bc, cf}) abcf = in_polygon_yz_or_xz(k, q.target, {Q(32, 5), 8, Q(3, 2)}, false);
+  }
+  EXPECT_TRUE(abc) << "A, B, C not kept, or its target misses the witness";
+  EXPECT_TRUE(abcf) << "A, B, C, F not kept, or its target misses the witness";
+  shrinks = false;  // the chapter's windows are all alike: every kept target is its whole window
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    Rng rng(seed);
+    const gen::RoomGrid r = gen::random_room_grid(rng, 0, 24);
+    const auto rs = gen::room_grid_sectors(k, r);
+    for (std::size_t src = 0; src < rs.sectors().size(); ++src) checked_sequences(k, rs, src, shrinks);
+  }
+  EXPECT_TRUE(shrinks) << "no target was clipped smaller than its portal";
 }
 
 // Conservative: every room that a sampled exact segment from the source room reaches is in
