@@ -1,5 +1,5 @@
 // The sightline command: eval (the JSON-lines protocol), fuzz (differential campaigns),
-// fuzz merge, report (the main job), render, depth and kernels.
+// fuzz merge, report (the main job), render, pvs, depth and kernels.
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -13,6 +13,7 @@
 #include "depth_command.hpp"
 #include "coverage_tables.hpp"
 #include "fuzz_command.hpp"
+#include "pvs_command.hpp"
 #include "render.hpp"
 #include "report.hpp"
 #include "usage.hpp"
@@ -103,6 +104,16 @@ int main(int argc, char** argv) {
   auto* render_near = render_cmd->add_option("--near", render.near_value, "with --zbuffer: the near distance (default: half the nearest vertex's distance)");
   auto* render_far = render_cmd->add_option("--far", render.far_value, "with --zbuffer: the far distance (default: twice the farthest vertex's distance)");
 
+  PvsCommandOptions pvs;
+  std::string pvs_from, pvs_size = "800x800";
+  auto* pvs_cmd = app.add_subcommand("pvs", "print the potentially visible sectors of an indoor scene and draw its top view with each portal sequence's frustum (docs/portals.md)");
+  pvs_cmd->add_option("scene", pvs.scene, "the indoor scene: an OBJ file whose groups name wall..., mirror... and detail..., or the portal ops' keys in JSON")->required();
+  pvs_cmd->add_option("-o,--out", pvs.out, "write the top view here (.svg; needs --from or --sector)");
+  pvs_cmd->add_option("--from", pvs_from, "the viewer x,y,z: the source is every sector holding it");
+  pvs_cmd->add_option("--sector", pvs.sector, "the source sector's index (sightline pvs SCENE without a source lists them)");
+  pvs_cmd->add_option("--kernel", pvs.kernel, "the kernel of the sectors and the portal clipping (exact: no visible sector is ever dropped)")->capture_default_str();
+  pvs_cmd->add_option("--size", pvs_size, "top view size WxH in pixels")->capture_default_str();
+
   DepthCommandOptions depth;
   auto* depth_cmd = app.add_subcommand("depth", "print and plot the resolvable step of depth encodings and formats (docs/depth.md)");
   depth_cmd->add_option("--near", depth.near_, "near distance (a number or a rational such as 1/10)")->required();
@@ -153,6 +164,11 @@ int main(int argc, char** argv) {
       const int rc = run_render(render, &log);
       std::cerr << log << "\n";
       return rc;
+    }
+    if (pvs_cmd->parsed()) {
+      if (!pvs_from.empty()) pvs.from = parse_triple(pvs_from, "--from");
+      parse_size(pvs_size, pvs.width, pvs.height);
+      return run_pvs_command(pvs, std::cout);
     }
     if (depth_cmd->parsed()) {
       std::string text;

@@ -26,6 +26,10 @@ if(SL_TINYXML2_FOUND)
   sightline_add_test(antialias_test SOURCES antialias_test.cpp LIBS PkgConfig::SL_TINYXML2 PNG::PNG)
   target_compile_definitions(antialias_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")
   add_dependencies(antialias_test sightline_cli)
+  # sightline pvs: the printed set against the exact pvs op, the top view parsed.
+  sightline_add_test(pvs_command_test SOURCES pvs_command_test.cpp LIBS PkgConfig::SL_TINYXML2 nlohmann_json::nlohmann_json)
+  target_compile_definitions(pvs_command_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>" SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(pvs_command_test sightline_cli)
   # render --lines: every segment's midpoint judged by an exact ray cast.
   sightline_add_test(hidden_lines_test SOURCES hidden_lines_test.cpp LIBS PkgConfig::SL_TINYXML2)
   target_compile_definitions(hidden_lines_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")
