@@ -1,5 +1,5 @@
 # The sightline command: eval, fuzz, fuzz merge, report, render, pvs.
-add_library(sightline_cli_support STATIC png.cpp report.cpp heat_map.cpp fuzz_command.cpp table.cpp render.cpp antialias.cpp visible_regions.cpp hidden_lines.cpp progress.cpp usage.cpp depth_command.cpp coverage_tables.cpp zbuffer_image.cpp pvs_command.cpp indoor_input.cpp)
+add_library(sightline_cli_support STATIC png.cpp report.cpp heat_map.cpp fuzz_command.cpp table.cpp render.cpp antialias.cpp visible_regions.cpp hidden_lines.cpp progress.cpp usage.cpp depth_command.cpp coverage_tables.cpp zbuffer_image.cpp pvs_command.cpp indoor_input.cpp portal_picture.cpp)
 target_include_directories(sightline_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The peer subjects' manifest (peers/CMakeLists.txt): the report's Libraries section.
 if(SIGHTLINE_BUILD_PEERS)

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   auto* render_method = render_cmd->add_option("--method", render.method, "bsp, newell or painter")->capture_default_str();
   auto* render_key =
       render_cmd->add_option("--key", render.painter_key, "painter's depth key: centroid, min or max (--method painter only)")->capture_default_str();
-  auto* render_kernel = render_cmd->add_option("--kernel", render.kernel, "the kernel that orders the polygons")->capture_default_str();
+  auto* render_kernel = render_cmd->add_option("--kernel", render.kernel, "the kernel that orders the polygons (with --portals: of the sectors and regions, exact unless given)")->capture_default_str();
   render_cmd->add_option("--size", render_size, "picture size WxH in pixels")->capture_default_str();
   render_cmd->add_flag("--outline", render.outline, "draw polygon outlines");
   render_cmd->add_flag("!--no-cull", render.cull, "keep the back faces of closed, consistently oriented meshes (culled by default)");
@@ -101,7 +101,11 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--zbuffer", render.zbuffer,
                          "ENCODING:FORMAT: rasterize through the depth buffer model (float32 depth arithmetic, coverage in --kernel) and write a PNG (docs/depth.md)");
   render_cmd->add_flag("--zfight-map", render.zfight_map, "with --zbuffer: mark in magenta the pixels whose winner differs from the exact first hit through the pixel centre");
-  auto* render_near = render_cmd->add_option("--near", render.near_value, "with --zbuffer: the near distance (default: half the nearest vertex's distance)");
+  auto* render_near = render_cmd->add_option("--near", render.near_value, "with --zbuffer: the near distance (default: half the nearest vertex's distance); with --portals: the near plane (default 0.01)");
+  render_cmd->add_flag("--portals", render.portals,
+                       "the mesh is an indoor scene (an OBJ file whose groups name wall..., mirror..., detail..., or the portal ops' keys in JSON): "
+                       "draw it by portal rendering from --eye towards --target, each wall clipped to its portals' region, no depth buffer (docs/portals.md)");
+  auto* render_clip = render_cmd->add_option("--clip", render.clip, "with --portals: the clip region, polygon (exact) or rectangle (the portals' screen boxes)")->capture_default_str();
   auto* render_far = render_cmd->add_option("--far", render.far_value, "with --zbuffer: the far distance (default: twice the farthest vertex's distance)");
 
   PvsCommandOptions pvs;
@@ -156,6 +160,7 @@ int main(int argc, char** argv) {
       render.method_given = render_method->count() > 0, render.kernel_given = render_kernel->count() > 0;
       render.color_by_given = render_color->count() > 0, render.crease_given = render_crease->count() > 0;
       render.near_given = render_near->count() > 0, render.far_given = render_far->count() > 0;
+      render.clip_given = render_clip->count() > 0;
       if (render.out.empty()) {
         const auto dot = render.mesh.find_last_of('.');
         render.out = (dot == std::string::npos ? render.mesh : render.mesh.substr(0, dot)) + ".svg";

@@ -36,6 +36,8 @@
 #include <sightline/fuzz/ops/raster_ops.hpp>
 
 #include "antialias.hpp"
+#include "indoor_input.hpp"
+#include "portal_picture.hpp"
 #include "png.hpp"
 #include "progress.hpp"
 #include "hidden_lines.hpp"
@@ -223,6 +225,28 @@ void parse_size(const std::string& text, int& width, int& height) {
 namespace {
 
 void check_render_options(const RenderOptions& o) {
+  if (o.portals) {
+    // Portal rendering draws what each reached sector's region shows: no paint order,
+    // culling, depth buffer, exact regions of a mesh, or line drawing.
+    const char* why = "; --portals draws the walls that portal rendering reaches, each clipped to the region of its portals";
+    auto reject = [&](bool given, const std::string& option) {
+      if (given) throw Error(ErrorCode::bad_argument, option + " does not apply to --portals" + why);
+    };
+    reject(o.method_given, "--method");
+    reject(o.key_given, "--key");
+    reject(!o.cull, "--no-cull");
+    reject(o.visible_only, "--visible-only");
+    reject(!o.lines.empty(), "--lines");
+    reject(!o.aa.empty(), "--aa");
+    reject(!o.zbuffer.empty(), "--zbuffer");
+    reject(o.ortho, "--ortho");
+    reject(o.far_given, "--far");
+    if (!o.eye || !o.target) throw Error(ErrorCode::bad_argument, "--portals needs --eye and --target: the viewer stands inside a sector");
+    if (o.clip != "polygon" && o.clip != "rectangle") throw Error(ErrorCode::bad_argument, "--clip \"" + o.clip + "\": expected polygon or rectangle");
+    if (o.near_given && !(o.near_value > 0 && std::isfinite(o.near_value))) throw Error(ErrorCode::bad_argument, "--near must be a positive number");
+  } else if (o.clip_given) {
+    throw Error(ErrorCode::bad_argument, "--clip applies to --portals only (the clip region of portal rendering)");
+  }
   if (o.method != "bsp" && o.method != "newell" && o.method != "painter")
     throw Error(ErrorCode::bad_argument, "--method \"" + o.method + "\": expected bsp, newell or painter");
   if (o.painter_key != "centroid" && o.painter_key != "min" && o.painter_key != "max")
@@ -280,7 +304,8 @@ void check_render_options(const RenderOptions& o) {
       throw Error(ErrorCode::bad_argument, "--far must be a finite number beyond --near");
   } else {
     if (o.zfight_map) throw Error(ErrorCode::bad_argument, "--zfight-map applies to --zbuffer only (it compares the depth buffer's winners with the exact ones)");
-    if (o.near_given || o.far_given) throw Error(ErrorCode::bad_argument, "--near and --far apply to --zbuffer only (the depth range of the depth buffer)");
+    if ((o.near_given && !o.portals) || o.far_given)
+      throw Error(ErrorCode::bad_argument, "--near and --far apply to --zbuffer only (the depth range of the depth buffer; --portals takes --near too)");
   }
   if (o.ortho && o.fov_given)
     throw Error(ErrorCode::bad_argument, "--fov applies to the perspective projection only; --ortho has no field of view (the mesh is fitted to the picture)");
@@ -738,10 +763,69 @@ void write_file(const std::string& path, const std::string& text) {
   if (!out) throw Error(ErrorCode::io_error, "cannot write \"" + path + "\"");
 }
 
+// --portals: the indoor scene drawn by portal rendering, each drawn piece flat-shaded by its
+// wall's normal (or coloured by wall index), with no depth buffer: the pieces are disjoint.
+int run_portals(const RenderOptions& o, std::string* log) {
+  // Exact by default: under rounded cut points the polygon region's line pruning can drop a
+  // line that bounds the region, and walls are drawn where nothing sees them (docs/portals.md).
+  const KernelSpec spec = parse_kernel(o.kernel_given ? o.kernel : std::string("exact"));
+  const IndoorInput in = read_indoor_input(o.mesh);
+  if (!in.scene.mirrors.empty() || !in.scene.details.polygons.empty())
+    throw Error(ErrorCode::bad_argument, "render --portals: the scene has " + std::to_string(in.scene.mirrors.size()) + " mirrors and " +
+                                             std::to_string(in.scene.details.polygons.size()) +
+                                             " detail faces; portal rendering draws walls only (docs/portals.md, \"Not built yet\")");
+  const raster_camera::Frame frame =
+      raster_camera::frame(*o.eye, *o.target, o.up ? *o.up : V3{0, 1, 0}, o.fov, o.width, o.height);
+  const mpq_class near_ = o.near_given ? mpq_class(o.near_value) : mpq_class(1, 100);
+  const PortalPicture pic = portal_picture(in, frame, near_, o.clip == "rectangle", spec);
+  RenderOptions style_options = o;
+  style_options.visible_only = true;  // no hairline strokes: the pieces do not overlap
+  Camera cam{};
+  cam.eye = frame.eye, cam.forward = frame.forward, cam.right = frame.right, cam.up = frame.up;
+  std::vector<DrawItem> items;
+  for (const PortalPiece& piece : pic.pieces) {
+    Face face;
+    for (const auto& p : in.scene.walls.polygons[piece.face]) face.points.push_back({p[0].get_d(), p[1].get_d(), p[2].get_d()});
+    face.id = piece.face;
+    std::optional<DrawItem> item = face_style(face, cam, style_options);
+    if (!item) continue;  // the wall seen edge-on
+    item->rings.push_back(piece.pixels);
+    items.push_back(std::move(*item));
+  }
+  std::string ext = o.out == "-" ? ".svg" : std::filesystem::path(o.out).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string summary = std::to_string(in.scene.walls.polygons.size()) + " walls, " + std::to_string(pic.sectors) + " sectors, " +
+                              std::to_string(pic.portals) + " portals; " + std::to_string(pic.visits) + " sector visits, paths up to " +
+                              std::to_string(pic.depth) + " portals; " + std::to_string(items.size()) + " wall pieces drawn (" + o.clip +
+                              " regions, kernel " + spec.name() + ")";
+  if (ext == ".svg") {
+    std::ostringstream svg;
+    svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\""
+        << o.height << "\" viewBox=\"0 0 " << o.width << " " << o.height << "\">\n";
+    svg << "<!-- sightline render --portals: " << summary << " -->\n";
+    char meta[320];
+    std::snprintf(meta, sizeof meta, "<metadata id=\"sightline-portal-camera\" tan_x=\"%.17g\" tan_y=\"%.17g\" near=\"%s\"/>\n", frame.tan_x, frame.tan_y,
+                  near_.get_str().c_str());
+    svg << meta << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      std::string e = polygon_element(items[i]);
+      e.insert(e.size() - 3, " data-sector=\"" + std::to_string(pic.pieces[i].sector) + "\"");
+      svg << e;
+    }
+    svg << "</svg>\n";
+    write_file(o.out, svg.str());
+  } else {
+    write_cairo(o.out, ext == ".pdf", items, o);
+  }
+  if (log) *log = "sightline render --portals: " + summary + " -> " + (o.out == "-" ? std::string("standard output") : o.out);
+  return 0;
+}
+
 }  // namespace
 
 int run_render(const RenderOptions& options, std::string* log) {
   check_render_options(options);
+  if (options.portals) return run_portals(options, log);
   RenderOptions o = options;
   if (!o.aa.empty()) o.visible_only = true;  // --aa rasterizes the exactly visible regions
   const KernelSpec spec = parse_kernel(o.kernel);

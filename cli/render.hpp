@@ -26,6 +26,9 @@ struct RenderOptions {
   std::string aa;  // "" or a coverage scheme (cli/antialias.hpp): rasterize the exactly visible regions to a PNG with it
   std::string lines;    // "" (faces), "visible" or "visible+hidden": a line drawing of the feature edges (cli/hidden_lines.hpp)
   double crease = 30;   // degrees: an edge between faces whose normals differ by more is a crease (--lines)  // each face's exactly visible region instead of fragments painted over each other (cli/visible_regions.hpp)
+  bool portals = false;      // the mesh is an indoor scene: portal rendering from the eye (cli/portal_picture.hpp)
+  std::string clip = "polygon";  // --portals: the clip region, polygon or rectangle
+  bool clip_given = false;
   std::string zbuffer;       // "ENCODING:FORMAT": rasterize through the depth buffer model into a PNG
   bool zfight_map = false;   // with --zbuffer: mark the pixels whose winner differs from the exact first hit
   double near_value = 0, far_value = 0;  // with --zbuffer (near_given, far_given); defaults from the mesh

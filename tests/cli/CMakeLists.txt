@@ -30,6 +30,10 @@ if(SL_TINYXML2_FOUND)
   sightline_add_test(pvs_command_test SOURCES pvs_command_test.cpp LIBS PkgConfig::SL_TINYXML2 nlohmann_json::nlohmann_json)
   target_compile_definitions(pvs_command_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>" SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(pvs_command_test sightline_cli)
+  # render --portals: every pixel centre judged by the exact ray oracle.
+  sightline_add_test(portal_picture_test SOURCES portal_picture_test.cpp LIBS PkgConfig::SL_TINYXML2 sightline_engine)
+  target_compile_definitions(portal_picture_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>" SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(portal_picture_test sightline_cli)
   # render --lines: every segment's midpoint judged by an exact ray cast.
   sightline_add_test(hidden_lines_test SOURCES hidden_lines_test.cpp LIBS PkgConfig::SL_TINYXML2)
   target_compile_definitions(hidden_lines_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")
