@@ -228,19 +228,14 @@ void check_render_options(const RenderOptions& o) {
   if (o.portals) {
     // Portal rendering draws what each reached sector's region shows: no paint order,
     // culling, depth buffer, exact regions of a mesh, or line drawing.
-    const char* why = "; --portals draws the walls that portal rendering reaches, each clipped to the region of its portals";
-    auto reject = [&](bool given, const std::string& option) {
-      if (given) throw Error(ErrorCode::bad_argument, option + " does not apply to --portals" + why);
-    };
-    reject(o.method_given, "--method");
-    reject(o.key_given, "--key");
-    reject(!o.cull, "--no-cull");
-    reject(o.visible_only, "--visible-only");
-    reject(!o.lines.empty(), "--lines");
-    reject(!o.aa.empty(), "--aa");
-    reject(!o.zbuffer.empty(), "--zbuffer");
-    reject(o.ortho, "--ortho");
-    reject(o.far_given, "--far");
+    const std::pair<bool, const char*> not_for_portals[] = {
+        {o.method_given, "--method"}, {o.key_given, "--key"},         {!o.cull, "--no-cull"},       {o.visible_only, "--visible-only"},
+        {!o.lines.empty(), "--lines"}, {!o.aa.empty(), "--aa"},       {!o.zbuffer.empty(), "--zbuffer"}, {o.ortho, "--ortho"},
+        {o.far_given, "--far"}};
+    for (const auto& [given, option] : not_for_portals)
+      if (given)
+        throw Error(ErrorCode::bad_argument,
+                    std::string(option) + " does not apply to --portals; --portals draws the walls that portal rendering reaches, each clipped to the region of its portals");
     if (!o.eye || !o.target) throw Error(ErrorCode::bad_argument, "--portals needs --eye and --target: the viewer stands inside a sector");
     if (o.clip != "polygon" && o.clip != "rectangle") throw Error(ErrorCode::bad_argument, "--clip \"" + o.clip + "\": expected polygon or rectangle");
     if (o.near_given && !(o.near_value > 0 && std::isfinite(o.near_value))) throw Error(ErrorCode::bad_argument, "--near must be a positive number");
