@@ -4,6 +4,9 @@ target_compile_definitions(cli_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightli
 add_dependencies(cli_test sightline_cli)
 # The report's pieces, in process.
 sightline_add_test(heat_map_test SOURCES heat_map_test.cpp LIBS sightline_cli_support)
+# The indoor scenes of sightline pvs and render --portals, in process.
+sightline_add_test(indoor_input_test SOURCES indoor_input_test.cpp LIBS sightline_cli_support)
+target_compile_definitions(indoor_input_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # render --visible-only's exact regions, judged by the test's own exact slab reference.
 sightline_add_test(visible_regions_test SOURCES visible_regions_test.cpp LIBS sightline_cli_support)
 find_program(CHROMIUM NAMES chromium chromium-browser)
