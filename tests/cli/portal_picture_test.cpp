@@ -164,6 +164,14 @@ TEST(PortalPicture, RectangleRegionLeavesNoHoles) {
   EXPECT_GT(t.shown + t.wrong, 0u);
 }
 
+// The same picture through cairo: a PNG file.
+TEST(PortalPicture, WritesPng) {
+  const std::string png = (temp_dir("portals-png") / "p.png").string();
+  const ProcessResult r = run(kCli + " render " + kExample + " --portals --eye 1.2,2.8,1.5 --target 4,5.6,1.5 --up 0,0,1 --size 64x48 -o " + png);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(read_file(png).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+}
+
 TEST(PortalPicture, BadOptionsAreTypedErrors) {
   const auto dir = temp_dir("portals-bad");
   const std::string out = " -o " + (dir / "p.svg").string();
