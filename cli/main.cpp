@@ -1,5 +1,5 @@
 // The sightline command: eval (the JSON-lines protocol), fuzz (differential campaigns),
-// fuzz merge, report (the main job), render, depth and kernels.
+// fuzz merge, report (the main job), render, pvs, depth and kernels.
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -13,6 +13,7 @@
 #include "depth_command.hpp"
 #include "coverage_tables.hpp"
 #include "fuzz_command.hpp"
+#include "pvs_command.hpp"
 #include "render.hpp"
 #include "report.hpp"
 #include "usage.hpp"
@@ -83,7 +84,7 @@ int main(int argc, char** argv) {
   auto* render_method = render_cmd->add_option("--method", render.method, "bsp, newell or painter")->capture_default_str();
   auto* render_key =
       render_cmd->add_option("--key", render.painter_key, "painter's depth key: centroid, min or max (--method painter only)")->capture_default_str();
-  auto* render_kernel = render_cmd->add_option("--kernel", render.kernel, "the kernel that orders the polygons")->capture_default_str();
+  auto* render_kernel = render_cmd->add_option("--kernel", render.kernel, "the kernel that orders the polygons (with --portals: of the sectors and regions, exact unless given)")->capture_default_str();
   render_cmd->add_option("--size", render_size, "picture size WxH in pixels")->capture_default_str();
   render_cmd->add_flag("--outline", render.outline, "draw polygon outlines");
   render_cmd->add_flag("!--no-cull", render.cull, "keep the back faces of closed, consistently oriented meshes (culled by default)");
@@ -100,8 +101,22 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--zbuffer", render.zbuffer,
                          "ENCODING:FORMAT: rasterize through the depth buffer model (float32 depth arithmetic, coverage in --kernel) and write a PNG (docs/depth.md)");
   render_cmd->add_flag("--zfight-map", render.zfight_map, "with --zbuffer: mark in magenta the pixels whose winner differs from the exact first hit through the pixel centre");
-  auto* render_near = render_cmd->add_option("--near", render.near_value, "with --zbuffer: the near distance (default: half the nearest vertex's distance)");
+  auto* render_near = render_cmd->add_option("--near", render.near_value, "with --zbuffer: the near distance (default: half the nearest vertex's distance); with --portals: the near plane (default 0.01)");
+  render_cmd->add_flag("--portals", render.portals,
+                       "the mesh is an indoor scene (an OBJ file whose groups name wall..., mirror..., detail..., or the portal ops' keys in JSON): "
+                       "draw it by portal rendering from --eye towards --target, each wall clipped to its portals' region, no depth buffer (docs/portals.md)");
+  auto* render_clip = render_cmd->add_option("--clip", render.clip, "with --portals: the clip region, polygon (exact) or rectangle (the portals' screen boxes)")->capture_default_str();
   auto* render_far = render_cmd->add_option("--far", render.far_value, "with --zbuffer: the far distance (default: twice the farthest vertex's distance)");
+
+  PvsCommandOptions pvs;
+  std::string pvs_from, pvs_size = "800x800";
+  auto* pvs_cmd = app.add_subcommand("pvs", "print the potentially visible sectors of an indoor scene and draw its top view with each portal sequence's frustum (docs/portals.md)");
+  pvs_cmd->add_option("scene", pvs.scene, "the indoor scene: an OBJ file whose groups name wall..., mirror... and detail..., or the portal ops' keys in JSON")->required();
+  pvs_cmd->add_option("-o,--out", pvs.out, "write the top view here (.svg; needs --from or --sector)");
+  pvs_cmd->add_option("--from", pvs_from, "the viewer x,y,z: the source is every sector holding it");
+  pvs_cmd->add_option("--sector", pvs.sector, "the source sector's index (sightline pvs SCENE without a source lists them)");
+  pvs_cmd->add_option("--kernel", pvs.kernel, "the kernel of the sectors and the portal clipping (exact: no visible sector is ever dropped)")->capture_default_str();
+  pvs_cmd->add_option("--size", pvs_size, "top view size WxH in pixels")->capture_default_str();
 
   DepthCommandOptions depth;
   auto* depth_cmd = app.add_subcommand("depth", "print and plot the resolvable step of depth encodings and formats (docs/depth.md)");
@@ -145,6 +160,7 @@ int main(int argc, char** argv) {
       render.method_given = render_method->count() > 0, render.kernel_given = render_kernel->count() > 0;
       render.color_by_given = render_color->count() > 0, render.crease_given = render_crease->count() > 0;
       render.near_given = render_near->count() > 0, render.far_given = render_far->count() > 0;
+      render.clip_given = render_clip->count() > 0;
       if (render.out.empty()) {
         const auto dot = render.mesh.find_last_of('.');
         render.out = (dot == std::string::npos ? render.mesh : render.mesh.substr(0, dot)) + ".svg";
@@ -153,6 +169,11 @@ int main(int argc, char** argv) {
       const int rc = run_render(render, &log);
       std::cerr << log << "\n";
       return rc;
+    }
+    if (pvs_cmd->parsed()) {
+      if (!pvs_from.empty()) pvs.from = parse_triple(pvs_from, "--from");
+      parse_size(pvs_size, pvs.width, pvs.height);
+      return run_pvs_command(pvs, std::cout);
     }
     if (depth_cmd->parsed()) {
       std::string text;

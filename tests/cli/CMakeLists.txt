@@ -4,6 +4,9 @@ target_compile_definitions(cli_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightli
 add_dependencies(cli_test sightline_cli)
 # The report's pieces, in process.
 sightline_add_test(heat_map_test SOURCES heat_map_test.cpp LIBS sightline_cli_support)
+# The indoor scenes of sightline pvs and render --portals, in process.
+sightline_add_test(indoor_input_test SOURCES indoor_input_test.cpp LIBS sightline_cli_support)
+target_compile_definitions(indoor_input_test PRIVATE SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # render --visible-only's exact regions, judged by the test's own exact slab reference.
 sightline_add_test(visible_regions_test SOURCES visible_regions_test.cpp LIBS sightline_cli_support)
 find_program(CHROMIUM NAMES chromium chromium-browser)
@@ -26,6 +29,14 @@ if(SL_TINYXML2_FOUND)
   sightline_add_test(antialias_test SOURCES antialias_test.cpp LIBS PkgConfig::SL_TINYXML2 PNG::PNG)
   target_compile_definitions(antialias_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")
   add_dependencies(antialias_test sightline_cli)
+  # sightline pvs: the printed set against the exact pvs op, the top view parsed.
+  sightline_add_test(pvs_command_test SOURCES pvs_command_test.cpp LIBS PkgConfig::SL_TINYXML2 nlohmann_json::nlohmann_json)
+  target_compile_definitions(pvs_command_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>" SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(pvs_command_test sightline_cli)
+  # render --portals: every pixel centre judged by the exact ray oracle.
+  sightline_add_test(portal_picture_test SOURCES portal_picture_test.cpp LIBS PkgConfig::SL_TINYXML2 sightline_engine)
+  target_compile_definitions(portal_picture_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>" SIGHTLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(portal_picture_test sightline_cli)
   # render --lines: every segment's midpoint judged by an exact ray cast.
   sightline_add_test(hidden_lines_test SOURCES hidden_lines_test.cpp LIBS PkgConfig::SL_TINYXML2)
   target_compile_definitions(hidden_lines_test PRIVATE SIGHTLINE_CLI="$<TARGET_FILE:sightline_cli>")
