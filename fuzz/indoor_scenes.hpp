@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <sightline/fuzz/bsp_scenes.hpp>
+#include <sightline/fuzz/float_grid.hpp>
 #include <sightline/fuzz/rng.hpp>
 #include <sightline/geom/portal/sectors.hpp>
 
@@ -54,15 +55,19 @@ inline std::array<double, 3> wall_point(const InnerWall& iw, double u, double z)
   return iw.normal_axis == 0 ? std::array<double, 3>{iw.c, iw.u_low + u, z} : std::array<double, 3>{iw.u_low + u, iw.c, z};
 }
 
-// The convex pieces of every inner wall around its opening (rectangles of positive area).
-inline ScenePoints room_grid_walls(const RoomGrid& g) {
+// The convex pieces of every inner wall around its opening (rectangles of positive area);
+// `owner`, when given, receives each piece's inner wall (its index in inner_walls).
+inline ScenePoints room_grid_walls(const RoomGrid& g, std::vector<std::size_t>* owner = nullptr) {
   ScenePoints s;
   const auto walls = inner_walls(g);
+  std::size_t current = 0;
   auto rect = [&](const InnerWall& iw, double u0, double u1, double z0, double z1) {
     if (!(u0 < u1 && z0 < z1)) return;
     s.push_back({wall_point(iw, u0, z0), wall_point(iw, u1, z0), wall_point(iw, u1, z1), wall_point(iw, u0, z1)});
+    if (owner) owner->push_back(current);
   };
   for (std::size_t i = 0; i < walls.size(); ++i) {
+    current = i;
     const InnerWall& iw = walls[i];
     const Opening o = i < g.openings.size() ? g.openings[i] : Opening{};
     if (!o.present()) {
@@ -112,6 +117,58 @@ inline RoomGrid random_room_grid(Rng& rng, int family, std::size_t max_walls) {
     g.openings.push_back(o);
   }
   return g;
+}
+
+// A room grid whose inner walls `mirror` (one mark per inner wall) are mirrors: every piece
+// of such a wall reflects, on both faces.
+struct MirrorGrid {
+  RoomGrid grid;
+  std::vector<bool> mirror;
+};
+
+// The marks of room_grid_walls(g)'s pieces: a piece of a mirror wall is a mirror.
+inline std::vector<bool> room_grid_mirror_marks(const RoomGrid& g, const std::vector<bool>& mirror_walls) {
+  std::vector<std::size_t> owner;
+  room_grid_walls(g, &owner);
+  std::vector<bool> out;
+  for (std::size_t o : owner) out.push_back(o < mirror_walls.size() && mirror_walls[o]);
+  return out;
+}
+
+// Mirrors facing mirrors, in two rows of rooms (so that rooms seen in a mirror have a wall
+// beside them, the row behind): half the grids are three rooms a row whose middle room in
+// row 0 has a mirror on both its walls (each solid, or with a window in it, so the rooms
+// beside are seen through the mirror's frame); half are a corridor of 3 to 8 rooms a row
+// whose row 0 ends in a solid mirror, with a mirror on its first wall at times. The other
+// walls have random openings (a third of the walls between the rows are solid).
+inline MirrorGrid random_mirror_grid(Rng& rng) {
+  MirrorGrid m;
+  RoomGrid& g = m.grid;
+  const bool parallel = rng.coin();
+  g.nx = parallel ? 3 : int(rng.uniform_int(3, 8)), g.ny = 2;
+  // Out of line: GCC 12's SLP vectorizer drops all but one of three inline float round trips
+  // (docs/kernels.md), and a room size off the float grid puts a wall's end an ulp past the
+  // bounds (nx w computed two ways).
+  g.w = to_float_grid(rng.uniform(2, 8)), g.d = to_float_grid(rng.uniform(2, 8)), g.h = to_float_grid(rng.uniform(2, 4));
+  const auto walls = inner_walls(g);
+  const std::size_t row0 = std::size_t(g.nx - 1);  // the walls x = i w of row 0 come first
+  m.mirror.assign(walls.size(), false);
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    const bool end = i + 1 == row0;
+    const bool mirror = i < row0 && (parallel || end || (i == 0 && rng.coin()));
+    m.mirror[i] = mirror;
+    Opening o;
+    const bool solid = (mirror && !parallel && end) || (mirror && rng.coin()) || (i >= 2 * row0 && rng.uniform_int(0, 2) == 0);
+    if (!solid) {
+      double a = rng.uniform(0, walls[i].length), b = rng.uniform(0, walls[i].length);
+      if (a > b) std::swap(a, b);
+      const double z0 = rng.coin() ? 0 : rng.uniform(0, g.h), z1 = rng.uniform(z0, g.h);
+      o = {float(a), float(b), float(z0), float(z1)};
+      if (!(o.u0 < o.u1) || !(o.z0 < o.z1)) o = {};
+    }
+    g.openings.push_back(o);
+  }
+  return m;
 }
 
 // The sectors of a grid's walls in its box [0, nx w] × [0, ny d] × [0, h], under kernel k.

@@ -7,6 +7,7 @@
 // measured against it is an upper bound.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -172,6 +173,102 @@ inline std::vector<std::vector<std::size_t>> pixel_first_hits(const std::vector<
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i)
       out.push_back(cw.first_hits((mpq_class(2 * i + 1 - width) / width) * cam.tan_x, (mpq_class(height - 2 * j - 1) / height) * cam.tan_y));
+  return out;
+}
+
+// What a pixel ray shows when some walls are mirrors (the reference of portal rendering with
+// mirrors), in exact world space, sharing no code with geom/portal. The pixel ray of screen
+// point (sx, sy) is eye + t D with D the world direction whose camera coordinates are
+// (sx, sy, −1) (D = A⁻¹ (sx, sy, −1), A the rows right, up, −forward: so t is the camera
+// depth, and the near plane is t ≥ near). At a mirror, met at t_m, the ray goes on
+// reflected: origin and direction are reflected through the mirror's plane (x − 2 ((x − a)·n
+// / n·n) n), which keeps the parameter, so the same t ≥ near holds and only t > t_m counts.
+// After max_reflections mirrors a mirror is what the ray shows. An outcome is a wall met
+// first and the mirrors passed to reach it; several outcomes when walls tie at the least t
+// (a shared edge), none when the ray leaves. Walls are convex planar polygons met in the
+// closed polygon; a ray in a wall's plane meets nothing.
+struct RayOutcome {
+  std::vector<std::size_t> mirrors;
+  std::size_t face;
+  auto operator<=>(const RayOutcome&) const = default;
+};
+
+class MirrorRays {
+ public:
+  using Q = mpq_class;
+  MirrorRays(std::vector<Polygon3<Q>> walls, std::vector<bool> mirror, const ExactCamera& cam, std::size_t max_reflections)
+      : walls_(std::move(walls)), mirror_(std::move(mirror)), cam_(cam), max_(max_reflections) {
+    mirror_.resize(walls_.size(), false);
+    for (const auto& w : walls_) {
+      Vector3<Q> n{0, 0, 0};
+      for (std::size_t i = 1; i + 1 < w.size(); ++i) n = n + cross(w[i] - w[0], w[i + 1] - w[0]);
+      normals_.push_back(n);
+    }
+    const Vector3<Q> r1 = cam.right, r2 = cam.up, r3 = -cam.forward;
+    c1_ = cross(r2, r3), c2_ = cross(r3, r1), c3_ = cross(r1, r2);
+    det_ = dot(r1, c1_);
+  }
+
+  // The outcomes of screen point (sx, sy), ascending.
+  std::vector<RayOutcome> outcomes(const Q& sx, const Q& sy) const {
+    const Vector3<Q> d = Q(Q(1) / det_) * (sx * c1_ + sy * c2_ + Q(-1) * c3_);
+    std::vector<RayOutcome> out;
+    std::vector<std::size_t> path;
+    trace(cam_.eye, d, std::nullopt, path, out);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+ private:
+  void trace(const Point3<Q>& o, const Vector3<Q>& d, const std::optional<Q>& after, std::vector<std::size_t>& path, std::vector<RayOutcome>& out) const {
+    std::optional<Q> best;
+    std::vector<std::size_t> at;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const Vector3<Q>& n = normals_[w];
+      const Q nd = dot(n, d);
+      if (sgn(nd) == 0) continue;
+      const Q t = dot(n, walls_[w][0] - o) / nd;
+      if (t < cam_.near_ || (after && t <= *after) || (best && t > *best)) continue;
+      const Point3<Q> q = o + t * d;
+      const auto& c = walls_[w];
+      bool in = true;
+      for (std::size_t e = 0; e < c.size() && in; ++e) in = sgn(dot(cross(c[(e + 1) % c.size()] - c[e], q - c[e]), n)) >= 0;
+      if (!in) continue;
+      if (!best || t < *best) best = t, at.clear();
+      at.push_back(w);
+    }
+    for (std::size_t w : at) {
+      if (!mirror_[w] || path.size() >= max_) {
+        out.push_back({path, w});
+        continue;
+      }
+      const Vector3<Q>& n = normals_[w];
+      const Q nn = dot(n, n);
+      const Point3<Q> o2 = o - Q(2 * dot(o - walls_[w][0], n) / nn) * n;
+      const Vector3<Q> d2 = d - Q(2 * dot(d, n) / nn) * n;
+      path.push_back(w);
+      trace(o2, d2, best, path, out);
+      path.pop_back();
+    }
+  }
+
+  std::vector<Polygon3<Q>> walls_;
+  std::vector<bool> mirror_;
+  ExactCamera cam_;
+  std::size_t max_;
+  std::vector<Vector3<Q>> normals_;
+  Vector3<Q> c1_, c2_, c3_;
+  Q det_;
+};
+
+// The outcomes of every pixel centre of a width × height picture, in pixel_first_hits' order.
+inline std::vector<std::vector<RayOutcome>> pixel_outcomes(const MirrorRays& rays, const ExactCamera& cam, int width, int height) {
+  std::vector<std::vector<RayOutcome>> out;
+  out.reserve(std::size_t(width) * std::size_t(height));
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i)
+      out.push_back(rays.outcomes((mpq_class(2 * i + 1 - width) / width) * cam.tan_x, (mpq_class(height - 2 * j - 1) / height) * cam.tan_y));
   return out;
 }
 

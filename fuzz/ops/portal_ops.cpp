@@ -395,8 +395,9 @@ struct PvsSpec {
 // --- portal_render -------------------------------------------------------------------------
 // The case: the grid and the viewer as above; the target at [kTargets .. +2] (the first
 // target's slot), the vertical field of view at [kTargets + 3], the clip region at
-// [kTargets + 4] (0 polygon, 1 rectangle). Up is +z, the picture kPictureW × kPictureH, near
-// kNear.
+// [kTargets + 4] (0 polygon, 1 rectangle), the mirrors at [kTargets + 5] (a mask over the
+// inner walls: every piece of a marked wall is a mirror) and the most reflections on one path
+// at [kTargets + 6]. Up is +z, the picture kPictureW × kPictureH, near kNear.
 constexpr int kPictureW = 16, kPictureH = 12;
 constexpr double kNear = 1.0 / 128;
 
@@ -406,18 +407,23 @@ ClipRegion clip_region_named(const std::string& name) {
   throw Error(ErrorCode::bad_argument, "clip: \"" + name + "\" is not a clip region (\"polygon\" or \"rectangle\")");
 }
 
+constexpr std::size_t kMirrorMask = kTargets + 5, kMaxReflections = kTargets + 6;
+constexpr double kMaskLimit = 16777216;  // 2^24: every mask is an exact float
+
 struct RenderInput {
   Input in;
   raster_camera::Frame frame;
   mpq_class near_;
   ClipRegion clip = ClipRegion::polygon;
+  std::vector<bool> mirrors;  // per wall
+  std::size_t max_reflections = 4;
 };
 
 struct RenderAnswer {
-  std::vector<std::pair<std::size_t, std::size_t>> drawn;  // (sector, face), ascending, unique
-  std::size_t depth = 0, visits = 0;
-  // The reference only: the walls each pixel-centre ray meets first (exact oracle).
-  std::vector<std::vector<std::size_t>> pixels;
+  std::vector<DrawnEntry> drawn;  // (sector, face, mirrors), ascending, unique
+  std::size_t depth = 0, visits = 0, reflections = 0;
+  // The reference only: what each pixel-centre ray shows (the exact reflecting oracle).
+  std::vector<std::vector<oracle::RayOutcome>> pixels;
 };
 
 template <class K>
@@ -433,8 +439,9 @@ RenderAnswer run_render(const K& k, const RenderInput& r) {
   const Sectors<K> s = build(k, r.in);
   PortalRenderOptions o;
   o.region = r.clip, o.max_visits = limits::portal_visits;
+  o.mirrors = r.mirrors, o.max_reflections = r.max_reflections;
   const auto result = portal_render(k, s, portal_camera(k, r.frame, r.near_), o);
-  return {result.drawn_pairs(), result.depth, result.visits.size(), {}};
+  return {result.drawn_entries(), result.depth, result.visits.size(), result.reflections, {}};
 }
 
 oracle::ExactCamera exact_camera(const raster_camera::Frame& f, const mpq_class& near_) {
@@ -448,8 +455,15 @@ std::optional<RenderInput> render_input(const double* c) {
   if (!v) return std::nullopt;
   const double* t = c + kTargets;
   if (t[4] != 0 && t[4] != 1) return std::nullopt;
+  const double mask = c[kMirrorMask], reflections = c[kMaxReflections];
+  if (!(mask >= 0 && mask < kMaskLimit && mask == std::floor(mask) && reflections >= 0 && reflections <= 16 && reflections == std::floor(reflections)))
+    return std::nullopt;
   RenderInput r;
   r.in = input_of(v->grid);
+  std::vector<bool> mirror_walls;
+  for (std::size_t i = 0; i < gen::inner_walls(v->grid).size(); ++i) mirror_walls.push_back((std::uint32_t(mask) >> i) & 1u);
+  r.mirrors = gen::room_grid_mirror_marks(v->grid, mirror_walls);
+  r.max_reflections = std::size_t(reflections);
   try {
     r.frame = raster_camera::frame(v->viewer, {t[0], t[1], t[2]}, {0, 0, 1}, t[3], kPictureW, kPictureH);
   } catch (const Error&) {
@@ -479,14 +493,39 @@ bool eye_clear_of_walls(const double* c) {
   return true;
 }
 
-std::vector<std::vector<std::size_t>> pixel_truth(const RenderInput& r) {
+std::vector<std::vector<oracle::RayOutcome>> pixel_truth(const RenderInput& r) {
   std::vector<Polygon3<mpq_class>> walls;
   for (const auto& poly : r.in.scene.polygons) {
     Polygon3<mpq_class> w;
     for (const auto& p : poly) w.push_back({p[0], p[1], p[2]});
     walls.push_back(std::move(w));
   }
-  return oracle::pixel_first_hits(walls, exact_camera(r.frame, r.near_), r.frame.width, r.frame.height);
+  const oracle::ExactCamera cam = exact_camera(r.frame, r.near_);
+  return oracle::pixel_outcomes(oracle::MirrorRays(walls, r.mirrors, cam, r.max_reflections), cam, r.frame.width, r.frame.height);
+}
+
+// "mirrors": wall indices (each at most once) → a mark per wall.
+std::vector<bool> parse_mirrors(io::Args& req, std::size_t walls) {
+  std::vector<bool> out(walls, false);
+  const json* m = req.optional_input("mirrors");
+  if (!m) return out;
+  if (!m->is_array()) throw Error(ErrorCode::bad_argument, "mirrors: expected an array of wall indices");
+  for (std::size_t i = 0; i < m->size(); ++i) {
+    const json& x = (*m)[i];
+    const std::string name = "mirrors[" + std::to_string(i) + "]";
+    if (!x.is_number_unsigned()) throw Error(ErrorCode::bad_argument, name + ": expected a wall index (an integer >= 0)");
+    const std::size_t w = x.get<std::size_t>();
+    if (w >= walls) throw Error(ErrorCode::bad_argument, name + ": wall " + std::to_string(w) + " does not exist (" + std::to_string(walls) + " walls)");
+    if (out[w]) throw Error(ErrorCode::bad_argument, name + ": wall " + std::to_string(w) + " is listed twice");
+    out[w] = true;
+  }
+  return out;
+}
+
+std::vector<std::string> render_families() {
+  auto f = grid_families();
+  f.push_back("mirrors");
+  return f;
 }
 
 struct PortalRenderSpec {
@@ -496,14 +535,24 @@ struct PortalRenderSpec {
 
   std::string name() const { return "portal_render"; }
   std::string summary() const {
-    return "portal rendering (Luebke-Georges): the walls drawn from the viewer's sector through front-facing portals, each clipped to the region of the portals on its path (exact polygons or screen rectangles)";
+    return "portal rendering (Luebke-Georges): the walls drawn from the viewer's sector through front-facing portals, each clipped to the region of the portals on its path (exact polygons or screen rectangles); mirrors reflect the eye into the mirror's sector";
   }
   spec::Metadata metadata() const { return grid_metadata(); }
-  std::vector<std::string> families() const { return grid_families(); }
+  std::vector<std::string> families() const { return render_families(); }
   void generate(std::size_t family, Rng& rng, double* c) const {
-    encode(rng, gen::random_room_grid(rng, int(family), kMaxWalls), c);
-    // A horizontal view direction tilted a little, a field of view of 40 to 100 degrees.
-    const double a = rng.uniform(0, 2 * std::numbers::pi);
+    const bool mirrors = family == 3;
+    gen::MirrorGrid m;
+    if (mirrors) m = gen::random_mirror_grid(rng);
+    else m.grid = gen::random_room_grid(rng, int(family), kMaxWalls);
+    encode(rng, m.grid, c);
+    // A horizontal view direction tilted a little, a field of view of 40 to 100 degrees;
+    // with mirrors, the eye in row 0 (the mirrors' row) looking along it, either way.
+    double a = rng.uniform(0, 2 * std::numbers::pi);
+    if (mirrors) {
+      const int room = m.grid.nx == 3 ? 1 : int(rng.uniform_int(0, m.grid.nx - 2));
+      c[kViewer] = float((room + rng.uniform(0.125, 0.875)) * m.grid.w), c[kViewer + 1] = float(rng.uniform(0.125, 0.875) * m.grid.d);
+      a = (rng.coin() ? 0 : std::numbers::pi) + rng.uniform(-0.6, 0.6);
+    }
     const double tilt = rng.uniform(-0.3, 0.3);
     const double fov = rng.uniform(40, 100);
     double* t = c + kTargets;
@@ -511,6 +560,12 @@ struct PortalRenderSpec {
     t[3] = float(fov);
     t[4] = double(rng.uniform_int(0, 1));
     std::fill(t + 5, c + kSize, 0.0);
+    if (mirrors) {
+      std::uint32_t mask = 0;
+      for (std::size_t i = 0; i < m.mirror.size(); ++i) mask |= std::uint32_t(m.mirror[i]) << i;
+      c[kMirrorMask] = double(mask);
+      c[kMaxReflections] = double(rng.uniform_int(1, 5));
+    }
   }
   json request(const double* c) const {
     const auto v = decode(c);
@@ -525,6 +580,13 @@ struct PortalRenderSpec {
     r["size"] = {kPictureW, kPictureH};
     r["near"] = hexfloat(kNear);
     r["clip"] = t[4] == 1 ? "rectangle" : "polygon";
+    if (const auto in = render_input(c); in && c[kMirrorMask] != 0) {
+      json mirrors = json::array();
+      for (std::size_t w = 0; w < in->mirrors.size(); ++w)
+        if (in->mirrors[w]) mirrors.push_back(w);
+      r["mirrors"] = mirrors;
+      r["max_reflections"] = in->max_reflections;
+    }
     return r;
   }
   json example() const {
@@ -546,6 +608,8 @@ struct PortalRenderSpec {
     const json& clip = req.param("clip", "polygon");
     if (!clip.is_string()) throw Error(ErrorCode::bad_argument, "clip: expected \"polygon\" or \"rectangle\"");
     r.clip = clip_region_named(clip.get<std::string>());
+    r.mirrors = parse_mirrors(req, r.in.scene.polygons.size());
+    r.max_reflections = std::size_t(req.integer("max_reflections", 4, 0, 16));
     return with_kernel(kernel, [&](const auto& k) { return answer_json(run_render(k, r)); });
   }
   template <class K>
@@ -562,8 +626,8 @@ struct PortalRenderSpec {
   }
   json answer_json(const Answer& a) const {
     json d = json::array();
-    for (const auto& [s, f] : a.drawn) d.push_back({{"sector", s}, {"face", f}});
-    return {{"drawn", d}, {"depth", a.depth}, {"visits", a.visits}};
+    for (const auto& e : a.drawn) d.push_back({{"sector", e.sector}, {"face", e.face}, {"mirrors", e.mirrors}});
+    return {{"drawn", d}, {"depth", a.depth}, {"visits", a.visits}, {"reflections", a.reflections}};
   }
   Answer parse_answer(const json& j) const {
     Answer a;
@@ -572,26 +636,35 @@ struct PortalRenderSpec {
     for (const auto& e : d) {
       if (!e.is_object() || !e.contains("sector") || !e.contains("face") || !e["sector"].is_number_unsigned() || !e["face"].is_number_unsigned())
         throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry must be {\"sector\": index, \"face\": wall index}");
-      a.drawn.push_back({e["sector"].get<std::size_t>(), e["face"].get<std::size_t>()});
+      DrawnEntry x{e["sector"].get<std::size_t>(), e["face"].get<std::size_t>(), {}};
+      if (e.contains("mirrors")) {
+        if (!e["mirrors"].is_array()) throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry's \"mirrors\" must be an array of wall indices");
+        for (const auto& w : e["mirrors"]) {
+          if (!w.is_number_unsigned()) throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry's \"mirrors\" holds wall indices");
+          x.mirrors.push_back(w.get<std::size_t>());
+        }
+      }
+      a.drawn.push_back(std::move(x));
     }
     a.depth = answer_count(j, "depth");
     return a;
   }
-  // missed-visible: a pixel-centre ray meets a wall first (or several, tied on a shared
-  // edge) and none of them is drawn. Drawn walls that no pixel ray meets are over-inclusion,
+  // missed-visible: a pixel-centre ray shows a wall (met first after the mirrors it passed;
+  // several when tied on a shared edge) and none of them is drawn with that mirror path.
+  // Drawn walls that no pixel ray meets are over-inclusion,
   // measured as a rate by the tests (docs/portals.md), not tagged.
   std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const {
-    std::vector<std::vector<std::size_t>> pixels = exact.pixels;
+    std::vector<std::vector<oracle::RayOutcome>> pixels = exact.pixels;
     if (pixels.empty()) {
       const auto r = render_input(c);
       if (!r) return 0;
       pixels = pixel_truth(*r);
     }
-    std::set<std::size_t> faces;
-    for (const auto& [s, f] : got.drawn) faces.insert(f);
+    std::set<std::pair<std::vector<std::size_t>, std::size_t>> faces;
+    for (const auto& e : got.drawn) faces.insert({e.mirrors, e.face});
     for (const auto& p : pixels) {
       bool shown = p.empty();
-      for (std::size_t w : p) shown = shown || faces.count(w);
+      for (const auto& o : p) shown = shown || faces.count({o.mirrors, o.face});
       if (!shown) return tags.bit(tags::missed_visible);
     }
     return 0;

@@ -16,9 +16,23 @@
 // only in a segment or a point still counts: a sight line through the corner of two windows
 // is a sight line.
 //
+// Mirrors (Luebke and Georges): a wall marked as a mirror is drawn, and when it faces the
+// eye and meets the region it is also a portal into the reflected world. The renderer then
+// takes a virtual camera, the eye and its frame reflected through the mirror's plane (a
+// rational map: exact under exact kernels), and visits the sector the mirror lies on again
+// from it, with the mirror's projection as the region. The virtual frame has the opposite
+// handedness (odd parity: windings on the screen flip, which is the chapter's "front faces
+// flip"); the facing tests here ask which side of a plane the virtual eye is on, so they
+// need no flip. Everything a mirror view draws or passes is first clipped to the closed
+// side of the mirror's plane that its sector lies on (the virtual world is clipped against
+// the mirror plane: what lies behind the mirror is between the virtual eye and the mirror,
+// and no reflected line of sight meets it). At most max_reflections mirrors on one path;
+// a mirror met beyond that is drawn as a wall and not passed.
+//
 // Precision: decisions are side_of_plane of stored points (facing), orient2d on projected
 // points (the polygon region's lines) and compare (the rectangle, the near plane); the
-// camera-space points, their projections (x / −z, y / −z) and the cuts are constructions,
+// camera-space points, their projections (x / −z, y / −z), the cuts and the virtual cameras
+// are constructions,
 // exact under exact kernels, rounded otherwise. Under float or double a rounded cut can lose
 // a sliver of region behind a long sequence of portals (a wall missing: the `portal_render`
 // op's `missed-visible`) or invent one (a wall drawn that nothing sees).
@@ -26,6 +40,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <deque>
 #include <string>
 #include <utility>
 #include <vector>
@@ -57,31 +72,53 @@ enum class ClipRegion { polygon, rectangle };
 struct PortalRenderOptions {
   ClipRegion region = ClipRegion::polygon;
   std::size_t max_visits = 1'000'000;  // sector visits (Error(limit_exceeded) beyond)
+  std::vector<bool> mirrors = {};      // per wall of the scene (missing: not a mirror); both faces reflect
+  std::size_t max_reflections = 4;     // mirrors passed on one path (mirrors facing mirrors)
 };
 
 template <class FT>
 using ScreenPolygon = ClipPolygon<Point2<FT>, FT>;
 
 // One sector visit: reached from visit `parent` (none for a sector holding the eye) through
-// portal `portal`, `depth` portals from the viewer's sector.
+// portal `portal`, or through mirror wall `mirror` drawn in visit `parent` (then the sector
+// is the mirror's own, seen from the reflected eye); `depth` portals and mirrors from the
+// viewer's sector, `reflections` of them mirrors (odd: the parity of the view is flipped).
 struct PortalVisit {
   static constexpr std::size_t none = static_cast<std::size_t>(-1);
-  std::size_t sector, depth, parent = none, portal = none;
+  std::size_t sector, depth, parent = none, portal = none, mirror = none, reflections = 0;
 };
 
 // One wall drawn: wall `face` (its index in the scene) seen in sector `sector` during visit
-// `visit`, its part in the region on the screen.
+// `visit`, its part in the region on the screen, seen through the mirror walls `mirrors`
+// (in the order the line of sight meets them; empty when seen directly).
 template <class FT>
 struct DrawnWall {
   std::size_t sector, face, visit;
   ScreenPolygon<FT> polygon;
+  std::vector<std::size_t> mirrors = {};
+};
+
+// A drawn wall without its polygon: what the `portal_render` op reports.
+struct DrawnEntry {
+  std::size_t sector, face;
+  std::vector<std::size_t> mirrors;
+  auto operator<=>(const DrawnEntry&) const = default;
 };
 
 template <class FT>
 struct PortalRenderResult {
   std::vector<PortalVisit> visits;
   std::vector<DrawnWall<FT>> drawn;  // in drawing order; a wall may be drawn once per visit
-  std::size_t depth = 0;             // the most portals passed on one path
+  std::size_t depth = 0;             // the most portals and mirrors passed on one path
+  std::size_t reflections = 0;       // the most mirrors passed on one path
+  // The distinct (sector, face, mirrors) drawn, ascending.
+  std::vector<DrawnEntry> drawn_entries() const {
+    std::vector<DrawnEntry> out;
+    for (const auto& d : drawn) out.push_back({d.sector, d.face, d.mirrors});
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
   // The distinct (sector, face) pairs drawn, ascending.
   std::vector<std::pair<std::size_t, std::size_t>> drawn_pairs() const {
     std::vector<std::pair<std::size_t, std::size_t>> out;
@@ -102,23 +139,24 @@ class PortalRenderer {
   using Screen = ScreenPolygon<FT>;
 
   PortalRenderer(const K& k, const Sectors<K>& s, const PortalCamera<FT>& cam, const PortalRenderOptions& o)
-      : k_(k), s_(s), cam_(cam), o_(o), zn_(FT(-cam.near_)) {
+      : k_(k), s_(s), o_(o), zn_(FT(-cam.near_)) {
     if (k.sign(cam.near_) != Sign::positive) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive");
     if (k.sign(cam.tan_x) != Sign::positive || k.sign(cam.tan_y) != Sign::positive)
       throw Error(ErrorCode::bad_argument, "camera: the screen needs a positive width and height");
-    portal_screen_.resize(s.portals().size());
-    wall_pieces_.resize(s.sectors().size());
+    if (o.mirrors.size() > s.walls().polygons.size())
+      throw Error(ErrorCode::bad_argument, "mirrors: " + std::to_string(o.mirrors.size()) + " marks for " + std::to_string(s.walls().polygons.size()) + " walls");
+    add_view(cam, View::none, Sign::zero, {});
   }
 
   PortalRenderResult<FT> run() {
-    const auto start = s_.sectors_containing(cam_.eye);
+    const auto start = s_.sectors_containing(views_[0].cam.eye);
     if (start.empty()) throw Error(ErrorCode::bad_argument, "eye: outside every sector (outside the bounds)");
     on_path_.assign(s_.sectors().size(), false);
-    const FT tx = cam_.tan_x, ty = cam_.tan_y, mx = FT(-tx), my = FT(-ty);
+    const FT tx = views_[0].cam.tan_x, ty = views_[0].cam.tan_y, mx = FT(-tx), my = FT(-ty);
     Region screen;
     screen.rect = {P2{mx, my}, P2{tx, ty}};
     if (o_.region == ClipRegion::polygon) screen.lines = {{{mx, my}, {tx, my}}, {{tx, my}, {tx, ty}}, {{tx, ty}, {mx, ty}}, {{mx, ty}, {mx, my}}};
-    for (std::size_t s : start) visit(s, screen, PortalVisit::none, PortalVisit::none, 0);
+    for (std::size_t s : start) visit(0, s, screen, {PortalVisit::none, PortalVisit::none, PortalVisit::none, 0, 0});
     return std::move(r_);
   }
 
@@ -130,8 +168,51 @@ class PortalRenderer {
     std::vector<Line> lines;  // polygon regions
     std::vector<P2> rect;     // rectangle regions: the low and the high corner
   };
+  // A wall of a sector facing a view's eye, on the screen: wall `wall` on the sector's face
+  // in plane `plane`, the sector on side `inside` of it.
+  struct OnScreen {
+    std::size_t wall, plane;
+    Sign inside;
+    Screen polygon;
+  };
+  // A camera, the real one (view 0) or one reflected through the mirrors `mirrors`; a
+  // reflected view keeps the closed side `keep` of plane `clip` (its last mirror's).
+  struct View {
+    static constexpr std::size_t none = static_cast<std::size_t>(-1);
+    PortalCamera<FT> cam;
+    std::size_t clip;
+    Sign keep;
+    std::vector<std::size_t> mirrors;
+    std::vector<std::pair<bool, std::pair<Screen, bool>>> portal_screen;  // computed, value
+    std::vector<std::pair<bool, std::vector<OnScreen>>> walls;            // computed, value
+  };
+  struct From {
+    std::size_t parent, portal, mirror, depth, reflections;
+  };
 
   static Sign flip(Sign s) { return s == Sign::positive ? Sign::negative : s == Sign::negative ? Sign::positive : Sign::zero; }
+
+  void add_view(const PortalCamera<FT>& cam, std::size_t clip, Sign keep, std::vector<std::size_t> mirrors) {
+    View v{cam, clip, keep, std::move(mirrors), {}, {}};
+    v.portal_screen.resize(s_.portals().size());
+    v.walls.resize(s_.sectors().size());
+    views_.push_back(std::move(v));
+  }
+
+  bool is_mirror(std::size_t wall) const { return wall < o_.mirrors.size() && o_.mirrors[wall]; }
+
+  // The reflection x − 2 ((n·x + d) / n·n) n through plane h, and of a vector v − 2 (n·v /
+  // n·n) n: field operations on the plane's equation (from three stored points), exact
+  // under exact kernels.
+  FT reflection_scale(const Plane3<FT>& h, const FT& along) const {
+    const FT nn = dot(h.normal, h.normal);
+    if (k_.sign(nn) != Sign::positive) throw Error(ErrorCode::degenerate, "mirrors: a mirror's plane has no normal in this kernel");
+    return FT(FT(along + along) / nn);
+  }
+  Point3<FT> reflect(const Plane3<FT>& h, const Point3<FT>& x) const {
+    return x - reflection_scale(h, FT(dot(h.normal, Vector3<FT>{x.x, x.y, x.z}) + h.offset)) * h.normal;
+  }
+  Vector3<FT> reflect(const Plane3<FT>& h, const Vector3<FT>& v) const { return v - reflection_scale(h, dot(h.normal, v)) * h.normal; }
 
   // The closed part of `poly` left of c → d (one Sutherland–Hodgman pass, canonical cuts).
   Screen clip_line(const Screen& poly, const Line& l) const {
@@ -163,51 +244,58 @@ class PortalRenderer {
     return out;
   }
 
-  // A world polygon on the screen: camera coordinates, clipped to the closed far side of the
-  // near plane, projected to (x / −z, y / −z). Empty when nothing is beyond the near plane.
-  Screen project(const Polygon3<FT>& poly) const {
+  // A world polygon on view v's screen: clipped to the view's mirror side (reflected views),
+  // to camera coordinates, clipped to the closed far side of the near plane, projected to
+  // (x / −z, y / −z). Empty when nothing is left.
+  Screen project(const View& v, const Polygon3<FT>& world) const {
+    Polygon3<FT> clipped;
+    if (v.clip != View::none) clipped = detail::clip_to_plane(k_, s_.planes()[v.clip], world, v.keep);
     ClipPolygon<Point3<FT>, FT> cam;
-    for (const auto& p : poly) {
-      const Vector3<FT> w = p - cam_.eye;
-      cam.push_back({{dot(w, cam_.right), dot(w, cam_.up), FT(-dot(w, cam_.forward))}, {}});
+    for (const auto& p : v.clip == View::none ? world : clipped) {
+      const Vector3<FT> w = p - v.cam.eye;
+      cam.push_back({{dot(w, v.cam.right), dot(w, v.cam.up), FT(-dot(w, v.cam.forward))}, {}});
     }
+    if (cam.size() < 3) return {};
     cam = clip_near(k_, cam, zn_);
     Screen out;
-    for (const auto& v : cam) {
-      const FT depth = FT(-v.point.z);
-      out.push_back({{FT(v.point.x / depth), FT(v.point.y / depth)}, {}});
+    for (const auto& c : cam) {
+      const FT depth = FT(-c.point.z);
+      out.push_back({{FT(c.point.x / depth), FT(c.point.y / depth)}, {}});
     }
     return out;
   }
 
-  // The projected portal, counter-clockwise, and whether it has area (a portal that meets
-  // the near plane's far side in a segment or a point only has none, and is not passed).
-  const std::pair<Screen, bool>& portal_on_screen(std::size_t i) {
-    auto& slot = portal_screen_[i];
-    if (slot.first) return slot.second;
-    slot.first = true;
-    Screen p = project(s_.portals()[i].polygon);
+  // `p` counter-clockwise, and whether it has area (a polygon that meets the near plane's
+  // far side in a segment or a point only has none, and is not passed).
+  std::pair<Screen, bool> oriented(Screen p) const {
     Sign orientation = Sign::zero;
     for (std::size_t j = 1; j + 1 < p.size() && orientation == Sign::zero; ++j)
       orientation = k_.orient2d(p[0].point, p[j].point, p[j + 1].point);
     if (orientation == Sign::negative) std::reverse(p.begin(), p.end());
-    slot.second = {std::move(p), orientation != Sign::zero};
+    return {std::move(p), orientation != Sign::zero};
+  }
+
+  const std::pair<Screen, bool>& portal_on_screen(View& v, std::size_t i) {
+    auto& slot = v.portal_screen[i];
+    if (slot.first) return slot.second;
+    slot.first = true;
+    slot.second = oriented(project(v, s_.portals()[i].polygon));
     return slot.second;
   }
 
-  // The walls of sector s that face the eye, on the screen. A line of sight inside the
+  // The walls of sector s that face view v's eye, on the screen. A line of sight inside the
   // sector meets a face only from the sector's side, and it is on that side all the way back
   // to the eye (it crosses the plane once), so a face whose plane has the eye on the other
   // side, or on it, is never seen from here.
-  const std::vector<std::pair<std::size_t, Screen>>& walls_on_screen(std::size_t s) {
-    auto& slot = wall_pieces_[s];
+  const std::vector<OnScreen>& walls_on_screen(View& v, std::size_t s) {
+    auto& slot = v.walls[s];
     if (slot.first) return slot.second;
     slot.first = true;
     const auto& faces = s_.sectors()[s].faces;
     for (const SectorWall<FT>& w : s_.sector_walls()[s]) {
       const auto& f = faces[w.face];
-      if (k_.side_of_plane(s_.planes()[f.plane].through, cam_.eye) != f.inside) continue;
-      if (Screen p = project(w.polygon); !p.empty()) slot.second.push_back({w.wall, std::move(p)});
+      if (k_.side_of_plane(s_.planes()[f.plane].through, v.cam.eye) != f.inside) continue;
+      if (Screen p = project(v, w.polygon); !p.empty()) slot.second.push_back({w.wall, f.plane, f.inside, std::move(p)});
     }
     return slot.second;
   }
@@ -246,14 +334,40 @@ class PortalRenderer {
     return true;
   }
 
-  void visit(std::size_t sector, const Region& region, std::size_t parent, std::size_t portal, std::size_t depth) {
+  // Through mirror `m` (drawn in visit `id` of view `vi`, in sector `sector`, on plane
+  // `plane` with the sector on side `inside`): the view reflected through the mirror's plane
+  // visits the sector again, from a fresh path, with the mirror's region.
+  void pass_mirror(std::size_t vi, std::size_t id, std::size_t sector, const OnScreen& m, const Region& region, const From& from) {
+    const auto& [screen, has_area] = oriented(m.polygon);
+    Region next;
+    if (!has_area || !next_region(screen, region, next)) return;
+    const Plane3<FT>& h = s_.planes()[m.plane].equation;
+    const PortalCamera<FT>& c = views_[vi].cam;
+    std::vector<std::size_t> mirrors = views_[vi].mirrors;
+    mirrors.push_back(m.wall);
+    add_view({reflect(h, c.eye), reflect(h, c.right), reflect(h, c.up), reflect(h, c.forward), c.tan_x, c.tan_y, c.near_}, m.plane, m.inside,
+             std::move(mirrors));
+    std::vector<bool> path(s_.sectors().size(), false);
+    std::swap(path, on_path_);
+    visit(views_.size() - 1, sector, next, {id, PortalVisit::none, m.wall, from.depth + 1, from.reflections + 1});
+    std::swap(path, on_path_);
+  }
+
+  void visit(std::size_t vi, std::size_t sector, const Region& region, const From& from) {
     if (r_.visits.size() >= o_.max_visits)
       throw Error(ErrorCode::limit_exceeded, "portal_render: more than " + std::to_string(o_.max_visits) + " sector visits");
     const std::size_t id = r_.visits.size();
-    r_.visits.push_back({sector, depth, parent, portal});
-    r_.depth = std::max(r_.depth, depth);
-    for (const auto& [wall, poly] : walls_on_screen(sector))
-      if (Screen part = clip_to(poly, region); !part.empty()) r_.drawn.push_back({sector, wall, id, std::move(part)});
+    r_.visits.push_back({sector, from.depth, from.parent, from.portal, from.mirror, from.reflections});
+    r_.depth = std::max(r_.depth, from.depth);
+    r_.reflections = std::max(r_.reflections, from.reflections);
+    // views_ is a deque: this view and its caches stay where they are while mirrors add views.
+    View& v = views_[vi];
+    for (const OnScreen& w : walls_on_screen(v, sector)) {
+      Screen part = clip_to(w.polygon, region);
+      if (part.empty()) continue;
+      r_.drawn.push_back({sector, w.wall, id, std::move(part), v.mirrors});
+      if (is_mirror(w.wall) && from.reflections < o_.max_reflections) pass_mirror(vi, id, sector, w, region, from);
+    }
     on_path_[sector] = true;
     for (std::size_t i : s_.sector_portals()[sector]) {
       const Portal<FT>& p = s_.portals()[i];
@@ -263,22 +377,20 @@ class PortalRenderer {
       // (a line of sight crosses a convex cell once; the guard only matters when rounded
       // decisions disagree).
       const Sign here = p.back == sector ? Sign::negative : Sign::positive;
-      if (on_path_[to] || k_.side_of_plane(s_.planes()[p.plane].through, cam_.eye) != here) continue;
-      const auto& [screen, has_area] = portal_on_screen(i);
+      if (on_path_[to] || k_.side_of_plane(s_.planes()[p.plane].through, v.cam.eye) != here) continue;
+      const auto& [screen, has_area] = portal_on_screen(v, i);
       if (!has_area) continue;
       Region next;
-      if (next_region(screen, region, next)) visit(to, next, id, i, depth + 1);
+      if (next_region(screen, region, next)) visit(vi, to, next, {id, i, PortalVisit::none, from.depth + 1, from.reflections});
     }
     on_path_[sector] = false;
   }
 
   const K& k_;
   const Sectors<K>& s_;
-  PortalCamera<FT> cam_;
   PortalRenderOptions o_;
   FT zn_;
-  std::vector<std::pair<bool, std::pair<Screen, bool>>> portal_screen_;                         // computed, value
-  std::vector<std::pair<bool, std::vector<std::pair<std::size_t, Screen>>>> wall_pieces_;      // computed, value
+  std::deque<View> views_;
   std::vector<bool> on_path_;
   PortalRenderResult<FT> r_;
 };
@@ -286,7 +398,8 @@ class PortalRenderer {
 }  // namespace detail
 
 // Portal rendering of `sectors` from `camera`: Error(bad_argument) when the eye is outside
-// every sector or the camera has no screen or a near distance that is not positive,
+// every sector, the camera has no screen or a near distance that is not positive, or there
+// are more mirror marks than walls,
 // Error(limit_exceeded) beyond options.max_visits sector visits. An eye on a face shared by
 // sectors starts in each of them.
 template <Kernel K>

@@ -6,6 +6,7 @@
 // double measured.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -158,6 +159,92 @@ TEST(PortalOps, PortalRenderBadRequestsAreTypedErrors) {
   json missing = base;
   missing.erase("size");
   EXPECT_EQ(error_of(missing).substr(0, 12), "bad_argument");
+}
+
+// A room of four walls in wider bounds, the wall x = 4 a mirror, the viewer facing it: the
+// wall behind the viewer (0) is drawn through mirror 1 and not directly; "max_reflections" 0
+// makes the mirror opaque. Bad "mirrors" are typed errors naming the entry.
+json mirror_room_request() {
+  return {{"op", "portal_render"},
+          {"scene", {{"polygons", json::parse("[[[0,0,0],[0,4,0],[0,4,3],[0,0,3]],[[4,0,0],[4,4,0],[4,4,3],[4,0,3]],"
+                                               "[[0,0,0],[4,0,0],[4,0,3],[0,0,3]],[[0,4,0],[4,4,0],[4,4,3],[0,4,3]]]")}}},
+          {"bounds", json::parse("[[-1,-1,0],[5,5,3]]")},
+          {"eye", json::parse("[1,2,1.5]")},
+          {"target", json::parse("[4,2,1.5]")},
+          {"up", json::parse("[0,0,1]")},
+          {"fov", 60},
+          {"size", json::parse("[32,24]")},
+          {"mirrors", json::parse("[1]")}};
+}
+
+TEST(PortalOps, PortalRenderWithAMirror) {
+  const json a = eval(mirror_room_request());
+  ASSERT_TRUE(a.value("ok", false)) << a.dump();
+  bool behind_reflected = false, behind_direct = false;
+  for (const auto& d : a["drawn"]) {
+    if (d["face"] != 0) continue;
+    (d["mirrors"] == json::parse("[1]") ? behind_reflected : behind_direct) = true;
+    if (d["mirrors"] != json::parse("[1]")) EXPECT_EQ(d["mirrors"], json::array()) << d.dump();
+  }
+  EXPECT_TRUE(behind_reflected) << a.dump();
+  EXPECT_FALSE(behind_direct) << a.dump();
+  EXPECT_EQ(a["reflections"], 1);
+  EXPECT_EQ(a["params"]["max_reflections"], 4);
+  json opaque = mirror_room_request();
+  opaque["max_reflections"] = 0;
+  const json b = eval(opaque);
+  ASSERT_TRUE(b.value("ok", false)) << b.dump();
+  EXPECT_EQ(b["reflections"], 0);
+  for (const auto& d : b["drawn"]) EXPECT_EQ(d["mirrors"], json::array());
+  auto error_of = [](const json& req) {
+    const json e = eval(req);
+    return e.contains("error") ? e["error"]["code"].get<std::string>() + ": " + e["error"]["message"].get<std::string>() : std::string("none");
+  };
+  for (const auto& [value, words] : std::vector<std::pair<json, std::string>>{{json::parse("[1, 9]"), "mirrors[1]: wall 9 does not exist"},
+                                                                              {json::parse("[1, 1]"), "mirrors[1]: wall 1 is listed twice"},
+                                                                              {json::parse("[-1]"), "mirrors[0]"},
+                                                                              {json::parse("[0.5]"), "mirrors[0]"},
+                                                                              {json(3), "mirrors"}}) {
+    json r = mirror_room_request();
+    r["mirrors"] = value;
+    const std::string e = error_of(r);
+    EXPECT_EQ(e.substr(0, 12), "bad_argument") << e;
+    EXPECT_NE(e.find(words), std::string::npos) << e;
+  }
+  json deep = mirror_room_request();
+  deep["max_reflections"] = 17;
+  EXPECT_EQ(error_of(deep).substr(0, 12), "bad_argument");
+}
+
+// The mirrors family under the exact kernel, judged by the reflecting pixel-ray oracle (not by
+// portal_render): no missed-visible on 40 cases; the judge tags an answer that leaves out
+// what is seen through the mirrors.
+TEST(PortalOps, MirrorsFamilyExactNeverMissesAndTheJudgeSeesReflections) {
+  const Op& op = find_op("portal_render");
+  const auto families = op.families();
+  const std::size_t family = std::size_t(std::find(families.begin(), families.end(), "mirrors") - families.begin());
+  ASSERT_LT(family, families.size());
+  std::size_t reflected_cases = 0;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    Rng rng(seed + 500);
+    std::vector<double> c(op.case_size());
+    op.generate(family, rng, c.data());
+    std::uint32_t mask = 0;
+    op.differential(KernelSpec{KernelFamily::exact, 0}, c.data(), 1, &mask);
+    EXPECT_EQ(mask, 0u) << "seed " << seed << ": " << op.case_request(c.data()).dump().substr(0, 300);
+    const json exact = op.reference_answer(c.data());
+    ASSERT_FALSE(exact.contains("error")) << exact.dump() ;
+    json direct = exact;
+    direct["ok"] = true;
+    direct["drawn"] = json::array();
+    for (const auto& d : exact["drawn"])
+      if (d["mirrors"].empty()) direct["drawn"].push_back(d);
+    if (direct["drawn"].size() == exact["drawn"].size()) continue;
+    // Drawn through a mirror: an answer without those entries misses them, unless no pixel
+    // centre shows them.
+    reflected_cases += (op.judge_answer(c.data(), direct, exact) & 1u) != 0;
+  }
+  EXPECT_GE(reflected_cases, 20u) << "the judge tags answers without the reflections";
 }
 
 std::vector<double> read_case(const std::string& path, std::size_t n) {

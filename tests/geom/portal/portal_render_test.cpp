@@ -305,6 +305,148 @@ TEST(PortalRender, EyeInAWindowStartsInBothRooms) {
   EXPECT_EQ(r.depth, 0u);
 }
 
+// A room [0, 4] × [0, 4] × [0, 3] of four walls inside bounds one unit wider (walls on the
+// bounds would be bounds, and the bounds are never drawn): wall 0 at x = 0, wall 1 at x = 4
+// (the mirror), walls 2 and 3 at y = 0 and y = 4.
+Scene<Q> mirror_room() {
+  Scene<Q> s;
+  s.polygons = {{{0, 0, 0}, {0, 4, 0}, {0, 4, 3}, {0, 0, 3}},
+                {{4, 0, 0}, {4, 4, 0}, {4, 4, 3}, {4, 0, 3}},
+                {{0, 0, 0}, {4, 0, 0}, {4, 0, 3}, {0, 0, 3}},
+                {{0, 4, 0}, {4, 4, 0}, {4, 4, 3}, {0, 4, 3}}};
+  return s;
+}
+
+std::set<std::pair<std::vector<std::size_t>, std::size_t>> drawn_through(const PortalRenderResult<Q>& r) {
+  std::set<std::pair<std::vector<std::size_t>, std::size_t>> out;
+  for (const auto& d : r.drawn) out.insert({d.mirrors, d.face});
+  return out;
+}
+
+// The chapter's mirror: a viewer facing a mirror sees its own room reflected, and the wall
+// behind the viewer appears through the mirror. The viewer at (1, 2, 3/2) looks at the mirror
+// x = 4 with an exact frame. Judged by the reflecting pixel rays of the oracle: the centre
+// pixel's ray comes back off the mirror onto wall 0, behind the viewer; the render draws
+// wall 0 through mirror 1 and never directly, and the side walls both directly and
+// reflected. With the mirror's reflections limited to 0 the mirror is an opaque wall.
+TEST(PortalRender, MirrorShowsTheViewersRoomAndTheWallBehind) {
+  const ExactKernel k;
+  const Sectors<ExactKernel> s(k, mirror_room(), Box3<Q>{{-1, -1, 0}, {5, 5, 3}});
+  const PortalCamera<Q> cam{{1, 2, Q(3, 2)}, {0, -1, 0}, {0, 0, 1}, {1, 0, 0}, Q(4, 5), Q(3, 5), Q(1, 100)};
+  const oracle::ExactCamera ec{cam.eye, cam.right, cam.up, cam.forward, cam.tan_x, cam.tan_y, cam.near_};
+  const oracle::MirrorRays rays(mirror_room().polygons, {false, true, false, false}, ec, 4);
+  using Path = std::vector<std::size_t>;
+  EXPECT_EQ(rays.outcomes(0, 0), (std::vector<oracle::RayOutcome>{{Path{1}, 0}})) << "the centre ray comes back onto the wall behind the eye";
+  const auto pixels = oracle::pixel_outcomes(rays, ec, 32, 24);
+  for (const ClipRegion region : {ClipRegion::polygon, ClipRegion::rectangle}) {
+    PortalRenderOptions o;
+    o.region = region, o.mirrors = {false, true, false, false};
+    const auto r = portal_render(k, s, cam, o);
+    const auto through = drawn_through(r);
+    EXPECT_TRUE(through.count({Path{1}, 0})) << "the wall behind the viewer, through the mirror";
+    EXPECT_FALSE(through.count({Path{}, 0})) << "the wall behind the viewer is not in view";
+    for (std::size_t side : {2u, 3u}) {
+      EXPECT_TRUE(through.count({Path{}, side}));
+      EXPECT_TRUE(through.count({Path{1}, side})) << "the room reflected";
+    }
+    EXPECT_TRUE(through.count({Path{}, 1})) << "the mirror is drawn (the glass)";
+    EXPECT_EQ(r.reflections, 1u);
+    for (const auto& px : pixels) {
+      bool shown = px.empty();
+      for (const auto& out : px) shown = shown || through.count({out.mirrors, out.face});
+      EXPECT_TRUE(shown);
+    }
+    o.max_reflections = 0;
+    const auto opaque = portal_render(k, s, cam, o);
+    EXPECT_EQ(opaque.reflections, 0u);
+    EXPECT_FALSE(drawn_through(opaque).count({Path{1}, 0}));
+  }
+}
+
+// The reflecting pixel-ray oracle without mirrors is the camera-space oracle: two
+// independent computations of the first hits (world space with A⁻¹, camera space), the
+// same on random room grids.
+TEST(PortalRender, MirrorOracleWithoutMirrorsIsTheCameraOracle) {
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    const RandomCase c = random_case(seed, 12, 9);
+    const auto first = oracle::pixel_first_hits(exact_walls(c.grid), exact_camera(c.frame), 12, 9);
+    const oracle::MirrorRays rays(exact_walls(c.grid), {}, exact_camera(c.frame), 4);
+    const auto out = oracle::pixel_outcomes(rays, exact_camera(c.frame), 12, 9);
+    ASSERT_EQ(out.size(), first.size());
+    for (std::size_t p = 0; p < out.size(); ++p) {
+      std::vector<std::size_t> faces;
+      for (const auto& o : out[p]) faces.push_back(o.face);
+      EXPECT_EQ(faces, first[p]) << "seed " << seed << " pixel " << p;
+    }
+  }
+}
+
+// Mirrors facing mirrors (gen::random_mirror_grid: two parallel mirrors around a room, a
+// corridor with a mirror at its end), exact kernel, both regions, judged by the reflecting
+// pixel rays: every pixel ray's outcome (the wall it shows and the mirrors it passed) is
+// drawn with that mirror path: zero missed-visible. Under the polygon region every draw with
+// area that is not a mirror passed on is what the ray through its drawn part shows, with
+// the same path.
+TEST(PortalRender, MirrorsFacingMirrorsExactAgainstTheOracle) {
+  const ExactKernel k;
+  const int w = 20, h = 15;
+  std::size_t pixels = 0, reflected = 0, witnesses = 0, missed = 0, deepest = 0, entries[2] = {0, 0}, unseen[2] = {0, 0};
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {
+    Rng rng(seed + 1000);
+    const gen::MirrorGrid m = gen::random_mirror_grid(rng);
+    const auto& g = m.grid;
+    const std::size_t max_reflections = std::size_t(rng.uniform_int(1, 5));
+    const int room = g.nx == 3 ? 1 : int(rng.uniform_int(0, g.nx - 2));
+    const double ex = float((room + rng.uniform(0.125, 0.875)) * g.w), ey = float(rng.uniform(0.125, 0.875) * g.d);
+    const double ez = float(rng.uniform(0.125, 0.875) * g.h);
+    const double a = (rng.coin() ? 0 : 3.141592653589793) + rng.uniform(-0.6, 0.6);
+    const Frame f = look({ex, ey, ez}, {ex + std::cos(a), ey + std::sin(a), ez + rng.uniform(-0.3, 0.3)}, rng.uniform(40, 100), w, h);
+    const auto marks = gen::room_grid_mirror_marks(g, m.mirror);
+    const auto s = gen::room_grid_sectors(k, g);
+    const oracle::MirrorRays rays(exact_walls(g), marks, exact_camera(f), max_reflections);
+    const auto truth = oracle::pixel_outcomes(rays, exact_camera(f), w, h);
+    for (int region = 0; region < 2; ++region) {
+      PortalRenderOptions o;
+      o.region = region == 0 ? ClipRegion::polygon : ClipRegion::rectangle;
+      o.mirrors = marks, o.max_reflections = max_reflections;
+      const auto r = portal_render(k, s, camera(k, f), o);
+      deepest = std::max(deepest, r.reflections);
+      const auto through = drawn_through(r);
+      std::set<std::pair<std::vector<std::size_t>, std::size_t>> shown_somewhere;
+      for (const auto& px : truth)
+        for (const auto& out : px) shown_somewhere.insert({out.mirrors, out.face});
+      for (const auto& e : through) {
+        if (marks[e.second] && e.first.size() < max_reflections) continue;  // glass passed on: its ray shows the reflection
+        ++entries[region], unseen[region] += !shown_somewhere.count(e);
+      }
+      for (std::size_t p = 0; p < truth.size(); ++p) {
+        if (truth[p].empty()) continue;
+        bool shown = false;
+        for (const auto& out : truth[p]) shown = shown || through.count({out.mirrors, out.face});
+        missed += !shown;
+        EXPECT_TRUE(shown) << "seed " << seed << " region " << region << " pixel " << p;
+        if (region == 0) ++pixels, reflected += !truth[p][0].mirrors.empty();
+      }
+      if (region != 0) continue;
+      for (const auto& d : r.drawn) {
+        if (area_sign(d.polygon) == 0 || (marks[d.face] && d.mirrors.size() < max_reflections)) continue;
+        Q sx = 0, sy = 0;
+        for (const auto& v : d.polygon) sx += v.point.x, sy += v.point.y;
+        sx /= Q(d.polygon.size()), sy /= Q(d.polygon.size());
+        EXPECT_EQ(rays.outcomes(sx, sy), (std::vector<oracle::RayOutcome>{{d.mirrors, d.face}}))
+            << "seed " << seed << ": wall " << d.face << " drawn through " << d.mirrors.size() << " mirrors is not what its ray shows";
+        ++witnesses;
+      }
+    }
+  }
+  EXPECT_EQ(missed, 0u);
+  EXPECT_GT(reflected, pixels / 5) << "the family shows reflections";
+  EXPECT_GE(deepest, 3u) << "mirrors facing mirrors";
+  std::printf("mirror grids: pixels with an outcome %zu (through a mirror %zu), missed %zu; polygon draws witnessed %zu; deepest %zu reflections;\n"
+              "(path, wall) drawn, mirrors passed on aside: polygon %zu (shown by no pixel centre %zu), rectangle %zu (%zu)\n",
+              pixels, reflected, missed, witnesses, deepest, entries[0], unseen[0], entries[1], unseen[1]);
+}
+
 TEST(PortalRender, TypedErrors) {
   const ExactKernel k;
   const auto s = gen::room_grid_sectors(k, windows_everywhere(2, 1));
