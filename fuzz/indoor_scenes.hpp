@@ -171,6 +171,18 @@ inline MirrorGrid random_mirror_grid(Rng& rng) {
   return m;
 }
 
+// The six faces of the box centre ± half (a detail object: a crate or a pillar), each a
+// quadrilateral.
+inline ScenePoints box_faces(const std::array<double, 3>& centre, const std::array<double, 3>& half) {
+  auto corner = [&](int i) {
+    return std::array<double, 3>{centre[0] + (i & 1 ? half[0] : -half[0]), centre[1] + (i & 2 ? half[1] : -half[1]), centre[2] + (i & 4 ? half[2] : -half[2])};
+  };
+  const int faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+  ScenePoints out;
+  for (const auto& f : faces) out.push_back({corner(f[0]), corner(f[1]), corner(f[2]), corner(f[3])});
+  return out;
+}
+
 // The sectors of a grid's walls in its box [0, nx w] × [0, ny d] × [0, h], under kernel k.
 template <class K>
 Sectors<K> room_grid_sectors(const K& k, const RoomGrid& g) {

@@ -397,7 +397,9 @@ struct PvsSpec {
 // target's slot), the vertical field of view at [kTargets + 3], the clip region at
 // [kTargets + 4] (0 polygon, 1 rectangle), the mirrors at [kTargets + 5] (a mask over the
 // inner walls: every piece of a marked wall is a mirror) and the most reflections on one path
-// at [kTargets + 6]. Up is +z, the picture kPictureW × kPictureH, near kNear.
+// at [kTargets + 6], detail objects at [kTargets + 7 ..]: a box (centre, half extents; none
+// when an extent is not positive) and a triangle (three points; none when all are zero).
+// Up is +z, the picture kPictureW × kPictureH, near kNear.
 constexpr int kPictureW = 16, kPictureH = 12;
 constexpr double kNear = 1.0 / 128;
 
@@ -407,7 +409,7 @@ ClipRegion clip_region_named(const std::string& name) {
   throw Error(ErrorCode::bad_argument, "clip: \"" + name + "\" is not a clip region (\"polygon\" or \"rectangle\")");
 }
 
-constexpr std::size_t kMirrorMask = kTargets + 5, kMaxReflections = kTargets + 6;
+constexpr std::size_t kMirrorMask = kTargets + 5, kMaxReflections = kTargets + 6, kBox = kTargets + 7, kTriangle = kTargets + 13;
 constexpr double kMaskLimit = 16777216;  // 2^24: every mask is an exact float
 
 struct RenderInput {
@@ -417,7 +419,21 @@ struct RenderInput {
   ClipRegion clip = ClipRegion::polygon;
   std::vector<bool> mirrors;  // per wall
   std::size_t max_reflections = 4;
+  io::SceneInput details;
 };
+
+// The case's detail objects: the box's six faces, then the triangle.
+std::vector<std::vector<std::array<double, 3>>> case_details(const double* c) {
+  std::vector<std::vector<std::array<double, 3>>> out;
+  const double* b = c + kBox;
+  if (b[3] > 0 && b[4] > 0 && b[5] > 0)
+    out = gen::box_faces({b[0], b[1], b[2]}, {b[3], b[4], b[5]});
+  const double* t = c + kTriangle;
+  bool any = false;
+  for (int i = 0; i < 9; ++i) any = any || t[i] != 0;
+  if (any) out.push_back({{t[0], t[1], t[2]}, {t[3], t[4], t[5]}, {t[6], t[7], t[8]}});
+  return out;
+}
 
 struct RenderAnswer {
   std::vector<DrawnEntry> drawn;  // (sector, face, mirrors), ascending, unique
@@ -440,7 +456,9 @@ RenderAnswer run_render(const K& k, const RenderInput& r) {
   PortalRenderOptions o;
   o.region = r.clip, o.max_visits = limits::portal_visits;
   o.mirrors = r.mirrors, o.max_reflections = r.max_reflections;
-  const auto result = portal_render(k, s, portal_camera(k, r.frame, r.near_), o);
+  io::Converter<K> conv{k};
+  const SectorDetails<K> details(k, s, io::to_kernel(conv, r.details));
+  const auto result = portal_render(k, s, portal_camera(k, r.frame, r.near_), o, &details);
   return {result.drawn_entries(), result.depth, result.visits.size(), result.reflections, {}};
 }
 
@@ -464,6 +482,11 @@ std::optional<RenderInput> render_input(const double* c) {
   for (std::size_t i = 0; i < gen::inner_walls(v->grid).size(); ++i) mirror_walls.push_back((std::uint32_t(mask) >> i) & 1u);
   r.mirrors = gen::room_grid_mirror_marks(v->grid, mirror_walls);
   r.max_reflections = std::size_t(reflections);
+  for (const auto& poly : case_details(c)) {
+    std::vector<std::vector<mpq_class>> p;
+    for (const auto& v : poly) p.push_back({mpq_class(v[0]), mpq_class(v[1]), mpq_class(v[2])});
+    r.details.polygons.push_back(std::move(p));
+  }
   try {
     r.frame = raster_camera::frame(v->viewer, {t[0], t[1], t[2]}, {0, 0, 1}, t[3], kPictureW, kPictureH);
   } catch (const Error&) {
@@ -494,12 +517,14 @@ bool eye_clear_of_walls(const double* c) {
 }
 
 std::vector<std::vector<oracle::RayOutcome>> pixel_truth(const RenderInput& r) {
+  // Walls, then details (faces from walls.size() on; they are never mirrors).
   std::vector<Polygon3<mpq_class>> walls;
-  for (const auto& poly : r.in.scene.polygons) {
-    Polygon3<mpq_class> w;
-    for (const auto& p : poly) w.push_back({p[0], p[1], p[2]});
-    walls.push_back(std::move(w));
-  }
+  for (const auto* scene : {&r.in.scene, &r.details})
+    for (const auto& poly : scene->polygons) {
+      Polygon3<mpq_class> w;
+      for (const auto& p : poly) w.push_back({p[0], p[1], p[2]});
+      walls.push_back(std::move(w));
+    }
   const oracle::ExactCamera cam = exact_camera(r.frame, r.near_);
   return oracle::pixel_outcomes(oracle::MirrorRays(walls, r.mirrors, cam, r.max_reflections), cam, r.frame.width, r.frame.height);
 }
@@ -525,6 +550,7 @@ std::vector<bool> parse_mirrors(io::Args& req, std::size_t walls) {
 std::vector<std::string> render_families() {
   auto f = grid_families();
   f.push_back("mirrors");
+  f.push_back("details");
   return f;
 }
 
@@ -540,10 +566,10 @@ struct PortalRenderSpec {
   spec::Metadata metadata() const { return grid_metadata(); }
   std::vector<std::string> families() const { return render_families(); }
   void generate(std::size_t family, Rng& rng, double* c) const {
-    const bool mirrors = family == 3;
+    const bool mirrors = family == 3, details = family == 4;
     gen::MirrorGrid m;
     if (mirrors) m = gen::random_mirror_grid(rng);
-    else m.grid = gen::random_room_grid(rng, int(family), kMaxWalls);
+    else m.grid = gen::random_room_grid(rng, details ? 0 : int(family), kMaxWalls);
     encode(rng, m.grid, c);
     // A horizontal view direction tilted a little, a field of view of 40 to 100 degrees;
     // with mirrors, the eye in row 0 (the mirrors' row) looking along it, either way.
@@ -566,6 +592,16 @@ struct PortalRenderSpec {
       c[kMirrorMask] = double(mask);
       c[kMaxReflections] = double(rng.uniform_int(1, 5));
     }
+    if (details) {
+      // A box inside a random room (a crate, its half extents 5 % to 12 % of the room's, so
+      // it stays clear of the walls), and a triangle through three random room points (it
+      // may cross walls and windows).
+      double p[3];
+      room_point(rng, m.grid, p);
+      const double half[3] = {m.grid.w, m.grid.d, m.grid.h};
+      for (int a = 0; a < 3; ++a) c[kBox + a] = p[a], c[kBox + 3 + a] = to_float_grid(rng.uniform(0.05, 0.12) * half[a]);
+      for (int v = 0; v < 3; ++v) room_point(rng, m.grid, c + kTriangle + 3 * v);
+    }
   }
   json request(const double* c) const {
     const auto v = decode(c);
@@ -580,6 +616,15 @@ struct PortalRenderSpec {
     r["size"] = {kPictureW, kPictureH};
     r["near"] = hexfloat(kNear);
     r["clip"] = t[4] == 1 ? "rectangle" : "polygon";
+    if (const auto in = render_input(c); in && !in->details.polygons.empty()) {
+      json polys = json::array();
+      for (const auto& poly : case_details(c)) {
+        json q = json::array();
+        for (const auto& v : poly) q.push_back(spec::hex_point(v.data(), 3));
+        polys.push_back(std::move(q));
+      }
+      r["details"] = {{"polygons", polys}};
+    }
     if (const auto in = render_input(c); in && c[kMirrorMask] != 0) {
       json mirrors = json::array();
       for (std::size_t w = 0; w < in->mirrors.size(); ++w)
@@ -610,6 +655,7 @@ struct PortalRenderSpec {
     r.clip = clip_region_named(clip.get<std::string>());
     r.mirrors = parse_mirrors(req, r.in.scene.polygons.size());
     r.max_reflections = std::size_t(req.integer("max_reflections", 4, 0, 16));
+    if (req.has("details")) r.details = io::parse_scene(req, "details", limits::portal_walls);
     return with_kernel(kernel, [&](const auto& k) { return answer_json(run_render(k, r)); });
   }
   template <class K>
@@ -626,7 +672,7 @@ struct PortalRenderSpec {
   }
   json answer_json(const Answer& a) const {
     json d = json::array();
-    for (const auto& e : a.drawn) d.push_back({{"sector", e.sector}, {"face", e.face}, {"mirrors", e.mirrors}});
+    for (const auto& e : a.drawn) d.push_back({{"sector", e.sector}, {e.detail ? "detail" : "face", e.face}, {"mirrors", e.mirrors}});
     return {{"drawn", d}, {"depth", a.depth}, {"visits", a.visits}, {"reflections", a.reflections}};
   }
   Answer parse_answer(const json& j) const {
@@ -634,9 +680,10 @@ struct PortalRenderSpec {
     const json& d = spec::answer_member(j, "drawn");
     if (!d.is_array()) throw Error(ErrorCode::bad_argument, "answer: \"drawn\" must be an array of {\"sector\", \"face\"}");
     for (const auto& e : d) {
-      if (!e.is_object() || !e.contains("sector") || !e.contains("face") || !e["sector"].is_number_unsigned() || !e["face"].is_number_unsigned())
-        throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry must be {\"sector\": index, \"face\": wall index}");
-      DrawnEntry x{e["sector"].get<std::size_t>(), e["face"].get<std::size_t>(), {}};
+      const char* key = e.is_object() && e.contains("detail") ? "detail" : "face";
+      if (!e.is_object() || !e.contains("sector") || !e.contains(key) || !e["sector"].is_number_unsigned() || !e[key].is_number_unsigned())
+        throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry must be {\"sector\": index, \"face\": wall index} or {\"sector\", \"detail\": index}");
+      DrawnEntry x{e["sector"].get<std::size_t>(), e[key].get<std::size_t>(), {}, key[0] == 'd'};
       if (e.contains("mirrors")) {
         if (!e["mirrors"].is_array()) throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry's \"mirrors\" must be an array of wall indices");
         for (const auto& w : e["mirrors"]) {
@@ -649,19 +696,18 @@ struct PortalRenderSpec {
     a.depth = answer_count(j, "depth");
     return a;
   }
-  // missed-visible: a pixel-centre ray shows a wall (met first after the mirrors it passed;
-  // several when tied on a shared edge) and none of them is drawn with that mirror path.
+  // missed-visible: a pixel-centre ray shows a wall or a detail (met first after the mirrors
+  // it passed; several when tied on a shared edge) and none of them is drawn with that
+  // mirror path.
   // Drawn walls that no pixel ray meets are over-inclusion,
   // measured as a rate by the tests (docs/portals.md), not tagged.
   std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const {
-    std::vector<std::vector<oracle::RayOutcome>> pixels = exact.pixels;
-    if (pixels.empty()) {
-      const auto r = render_input(c);
-      if (!r) return 0;
-      pixels = pixel_truth(*r);
-    }
+    const auto r = render_input(c);
+    if (!r) return 0;
+    const std::vector<std::vector<oracle::RayOutcome>> pixels = exact.pixels.empty() ? pixel_truth(*r) : exact.pixels;
+    const std::size_t walls = r->in.scene.polygons.size();  // the oracle numbers details after the walls
     std::set<std::pair<std::vector<std::size_t>, std::size_t>> faces;
-    for (const auto& e : got.drawn) faces.insert({e.mirrors, e.face});
+    for (const auto& e : got.drawn) faces.insert({e.mirrors, e.detail ? walls + e.face : e.face});
     for (const auto& p : pixels) {
       bool shown = p.empty();
       for (const auto& o : p) shown = shown || faces.count({o.mirrors, o.face});

@@ -29,6 +29,11 @@
 // and no reflected line of sight meets it). At most max_reflections mirrors on one path;
 // a mirror met beyond that is drawn as a wall and not passed.
 //
+// Detail objects (SectorDetails): polygons that take no part in the BSP, each clipped
+// (closed) to the cell of every sector it meets and drawn, two-sided, clipped to the region of
+// every visit of that sector, as the chapter's Listing 36.5 does. With them the result is
+// conservative, not exact: a wall hidden behind a detail is drawn anyway.
+//
 // Precision: decisions are side_of_plane of stored points (facing), orient2d on projected
 // points (the polygon region's lines) and compare (the rectangle, the near plane); the
 // camera-space points, their projections (x / −z, y / −z), the cuts and the virtual cameras
@@ -47,6 +52,7 @@
 
 #include <sightline/geom/clip/near_plane.hpp>
 #include <sightline/geom/clip/sutherland_hodgman.hpp>
+#include <sightline/geom/convex_polygon.hpp>
 #include <sightline/geom/cut.hpp>
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/point.hpp>
@@ -88,21 +94,70 @@ struct PortalVisit {
   std::size_t sector, depth, parent = none, portal = none, mirror = none, reflections = 0;
 };
 
-// One wall drawn: wall `face` (its index in the scene) seen in sector `sector` during visit
-// `visit`, its part in the region on the screen, seen through the mirror walls `mirrors`
-// (in the order the line of sight meets them; empty when seen directly).
+// One wall drawn: wall `face` (its index in the scene; with `detail`, the detail polygon's
+// index in the details) seen in sector `sector` during visit `visit`, its part in the
+// region on the screen, seen through the mirror walls `mirrors` (in the order the line of
+// sight meets them; empty when seen directly).
 template <class FT>
 struct DrawnWall {
   std::size_t sector, face, visit;
   ScreenPolygon<FT> polygon;
   std::vector<std::size_t> mirrors = {};
+  bool detail = false;
 };
 
-// A drawn wall without its polygon: what the `portal_render` op reports.
+// A drawn wall or detail without its polygon: what the `portal_render` op reports.
 struct DrawnEntry {
   std::size_t sector, face;
   std::vector<std::size_t> mirrors;
+  bool detail = false;
   auto operator<=>(const DrawnEntry&) const = default;
+};
+
+// A piece of detail polygon `detail` in a sector: the polygon clipped (closed) to the
+// sector's cell, of positive area; `plane` is three of the detail's input vertices.
+template <class FT>
+struct SectorDetail {
+  std::size_t detail;
+  PlaneThroughPoints<FT> plane;
+  Polygon3<FT> polygon;
+};
+
+// Detail objects assigned to sectors: each polygon (convex and planar, validated as walls
+// are) clipped to the cell of every sector, kept where it has area; a polygon on a face
+// shared by two sectors goes to both. Error(bad_argument) names a polygon that leaves the
+// box or is not convex and planar, Error(degenerate) one without area, Error(wrong_arity)
+// one with fewer than three vertices. Precision: side_of_plane on stored points and
+// canonical cuts (exact under exact kernels), as the sectors' own faces.
+template <Kernel K>
+class SectorDetails {
+ public:
+  using FT = typename K::FT;
+  SectorDetails(const K& k, const Sectors<K>& s, const Scene<FT>& details) : per_sector_(s.sectors().size()) {
+    for (std::size_t d = 0; d < details.polygons.size(); ++d) {
+      const auto& poly = details.polygons[d];
+      const std::string name = "details polygon " + std::to_string(d);
+      const PolygonFrame f = check_convex_planar(k, poly, name);
+      for (const auto& p : poly)
+        if (k.compare(p.x, s.box().min.x) == Sign::negative || k.compare(p.y, s.box().min.y) == Sign::negative ||
+            k.compare(p.z, s.box().min.z) == Sign::negative || k.compare(p.x, s.box().max.x) == Sign::positive ||
+            k.compare(p.y, s.box().max.y) == Sign::positive || k.compare(p.z, s.box().max.z) == Sign::positive)
+          throw Error(ErrorCode::bad_argument, name + " leaves the bounds");
+      const PlaneThroughPoints<FT> plane{poly[0], poly[f.i1], poly[f.j]};
+      for (std::size_t sec = 0; sec < s.sectors().size(); ++sec) {
+        Polygon3<FT> piece = poly;
+        for (const auto& face : s.sectors()[sec].faces)
+          if (piece.size() >= 3) piece = detail::clip_to_plane(k, s.planes()[face.plane], piece, face.inside);
+        piece = detail::without_repeats(k, std::move(piece));
+        if (piece.size() >= 3 && detail::has_area(k, piece, f.axis)) per_sector_[sec].push_back({d, plane, std::move(piece)});
+      }
+    }
+  }
+  // The detail pieces of each sector.
+  const std::vector<std::vector<SectorDetail<FT>>>& per_sector() const { return per_sector_; }
+
+ private:
+  std::vector<std::vector<SectorDetail<FT>>> per_sector_;
 };
 
 template <class FT>
@@ -114,15 +169,16 @@ struct PortalRenderResult {
   // The distinct (sector, face, mirrors) drawn, ascending.
   std::vector<DrawnEntry> drawn_entries() const {
     std::vector<DrawnEntry> out;
-    for (const auto& d : drawn) out.push_back({d.sector, d.face, d.mirrors});
+    for (const auto& d : drawn) out.push_back({d.sector, d.face, d.mirrors, d.detail});
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
   }
-  // The distinct (sector, face) pairs drawn, ascending.
+  // The distinct (sector, face) pairs of walls drawn, ascending.
   std::vector<std::pair<std::size_t, std::size_t>> drawn_pairs() const {
     std::vector<std::pair<std::size_t, std::size_t>> out;
-    for (const auto& d : drawn) out.push_back({d.sector, d.face});
+    for (const auto& d : drawn)
+      if (!d.detail) out.push_back({d.sector, d.face});
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
@@ -138,8 +194,8 @@ class PortalRenderer {
   using P2 = Point2<FT>;
   using Screen = ScreenPolygon<FT>;
 
-  PortalRenderer(const K& k, const Sectors<K>& s, const PortalCamera<FT>& cam, const PortalRenderOptions& o)
-      : k_(k), s_(s), o_(o), zn_(FT(-cam.near_)) {
+  PortalRenderer(const K& k, const Sectors<K>& s, const PortalCamera<FT>& cam, const PortalRenderOptions& o, const SectorDetails<K>* details)
+      : k_(k), s_(s), o_(o), details_(details), zn_(FT(-cam.near_)) {
     if (k.sign(cam.near_) != Sign::positive) throw Error(ErrorCode::bad_argument, "near: the near distance must be positive");
     if (k.sign(cam.tan_x) != Sign::positive || k.sign(cam.tan_y) != Sign::positive)
       throw Error(ErrorCode::bad_argument, "camera: the screen needs a positive width and height");
@@ -185,6 +241,7 @@ class PortalRenderer {
     std::vector<std::size_t> mirrors;
     std::vector<std::pair<bool, std::pair<Screen, bool>>> portal_screen;  // computed, value
     std::vector<std::pair<bool, std::vector<OnScreen>>> walls;            // computed, value
+    std::vector<std::pair<bool, std::vector<OnScreen>>> details;          // computed, value (wall: the detail)
   };
   struct From {
     std::size_t parent, portal, mirror, depth, reflections;
@@ -196,6 +253,7 @@ class PortalRenderer {
     View v{cam, clip, keep, std::move(mirrors), {}, {}};
     v.portal_screen.resize(s_.portals().size());
     v.walls.resize(s_.sectors().size());
+    v.details.resize(s_.sectors().size());
     views_.push_back(std::move(v));
   }
 
@@ -300,6 +358,20 @@ class PortalRenderer {
     return slot.second;
   }
 
+  // The detail pieces of sector s on view v's screen. Details are two-sided: one whose plane
+  // holds the eye is seen edge-on (no line of sight meets it) and is skipped.
+  const std::vector<OnScreen>& details_on_screen(View& v, std::size_t s) {
+    auto& slot = v.details[s];
+    if (slot.first) return slot.second;
+    slot.first = true;
+    if (!details_) return slot.second;
+    for (const SectorDetail<FT>& d : details_->per_sector()[s]) {
+      if (k_.side_of_plane(d.plane, v.cam.eye) == Sign::zero) continue;
+      if (Screen p = project(v, d.polygon); !p.empty()) slot.second.push_back({d.detail, View::none, Sign::zero, std::move(p)});
+    }
+    return slot.second;
+  }
+
   // The region behind a portal: its projection intersected with `r`; false when empty.
   bool next_region(const Screen& portal, const Region& r, Region& out) const {
     if (o_.region == ClipRegion::rectangle) {
@@ -368,6 +440,8 @@ class PortalRenderer {
       r_.drawn.push_back({sector, w.wall, id, std::move(part), v.mirrors});
       if (is_mirror(w.wall) && from.reflections < o_.max_reflections) pass_mirror(vi, id, sector, w, region, from);
     }
+    for (const OnScreen& d : details_on_screen(v, sector))
+      if (Screen part = clip_to(d.polygon, region); !part.empty()) r_.drawn.push_back({sector, d.wall, id, std::move(part), v.mirrors, true});
     on_path_[sector] = true;
     for (std::size_t i : s_.sector_portals()[sector]) {
       const Portal<FT>& p = s_.portals()[i];
@@ -389,6 +463,7 @@ class PortalRenderer {
   const K& k_;
   const Sectors<K>& s_;
   PortalRenderOptions o_;
+  const SectorDetails<K>* details_;
   FT zn_;
   std::deque<View> views_;
   std::vector<bool> on_path_;
@@ -399,13 +474,13 @@ class PortalRenderer {
 
 // Portal rendering of `sectors` from `camera`: Error(bad_argument) when the eye is outside
 // every sector, the camera has no screen or a near distance that is not positive, or there
-// are more mirror marks than walls,
-// Error(limit_exceeded) beyond options.max_visits sector visits. An eye on a face shared by
-// sectors starts in each of them.
+// are more mirror marks than walls, Error(limit_exceeded) beyond options.max_visits sector
+// visits. An eye on a face shared by sectors starts in each of them. `details`, when given
+// (built from the same sectors), are drawn in every visit of the sectors they meet.
 template <Kernel K>
 PortalRenderResult<typename K::FT> portal_render(const K& k, const Sectors<K>& sectors, const PortalCamera<typename K::FT>& camera,
-                                                 const PortalRenderOptions& options = {}) {
-  return detail::PortalRenderer<K>(k, sectors, camera, options).run();
+                                                 const PortalRenderOptions& options = {}, const SectorDetails<K>* details = nullptr) {
+  return detail::PortalRenderer<K>(k, sectors, camera, options, details).run();
 }
 
 }  // namespace sightline

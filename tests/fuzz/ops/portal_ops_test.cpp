@@ -247,6 +247,50 @@ TEST(PortalOps, MirrorsFamilyExactNeverMissesAndTheJudgeSeesReflections) {
   EXPECT_GE(reflected_cases, 20u) << "the judge tags answers without the reflections";
 }
 
+// "details": a crate in front of the mirror room's viewer is drawn as {"sector", "detail"},
+// directly and through the mirror; the walls are drawn all the same (no depth buffer). A
+// detail that leaves the bounds is a typed error naming it. The details family under the
+// exact kernel is never tagged, judged by the pixel rays that meet details too.
+TEST(PortalOps, PortalRenderWithDetails) {
+  json req = mirror_room_request();
+  req["details"] = {{"polygons", json::parse("[[[2.5,1.5,1],[2.5,2.5,1],[2.5,2.5,2],[2.5,1.5,2]]]")}};
+  const json a = eval(req);
+  ASSERT_TRUE(a.value("ok", false)) << a.dump();
+  bool direct = false, reflected = false, wall_behind = false;
+  for (const auto& d : a["drawn"]) {
+    if (d.contains("detail")) {
+      EXPECT_FALSE(d.contains("face")) << d.dump();
+      EXPECT_EQ(d["detail"], 0);
+      (d["mirrors"].empty() ? direct : reflected) = true;
+    }
+    wall_behind = wall_behind || (d.contains("face") && d["face"] == 0 && d["mirrors"] == json::parse("[1]"));
+  }
+  EXPECT_TRUE(direct) << a.dump();
+  EXPECT_TRUE(reflected) << a.dump();
+  EXPECT_TRUE(wall_behind) << "drawn although the crate hides part of it";
+  req["details"] = {{"polygons", json::parse("[[[1,1,1],[2,1,1],[2,1,9]]]")}};
+  const json b = eval(req);
+  ASSERT_TRUE(b.contains("error")) << b.dump();
+  EXPECT_EQ(b["error"]["code"], "bad_argument");
+  EXPECT_NE(b["error"]["message"].get<std::string>().find("details polygon 0"), std::string::npos) << b.dump();
+  const Op& op = find_op("portal_render");
+  const auto families = op.families();
+  const std::size_t family = std::size_t(std::find(families.begin(), families.end(), "details") - families.begin());
+  ASSERT_LT(family, families.size());
+  std::size_t with_details = 0;
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    Rng rng(seed + 900);
+    std::vector<double> c(op.case_size());
+    op.generate(family, rng, c.data());
+    std::uint32_t mask = 0;
+    op.differential(KernelSpec{KernelFamily::exact, 0}, c.data(), 1, &mask);
+    EXPECT_EQ(mask, 0u) << "seed " << seed;
+    const json answer = op.reference_answer(c.data());
+    for (const auto& d : answer["drawn"]) with_details += d.contains("detail");
+  }
+  EXPECT_GT(with_details, 10u) << "the family's details are drawn";
+}
+
 std::vector<double> read_case(const std::string& path, std::size_t n) {
   std::ifstream in(path, std::ios::binary);
   std::vector<float> f(n);

@@ -447,6 +447,110 @@ TEST(PortalRender, MirrorsFacingMirrorsExactAgainstTheOracle) {
               pixels, reflected, missed, witnesses, deepest, entries[0], unseen[0], entries[1], unseen[1]);
 }
 
+// Detail objects: a triangle through a window lies in both rooms and is assigned to both
+// sectors (clipped to each cell); one that leaves the bounds, or is not planar, is a typed
+// error naming it.
+TEST(PortalRender, DetailsAreAssignedToTheSectorsTheyMeet) {
+  const ExactKernel k;
+  const gen::RoomGrid g = windows_everywhere(2, 1);
+  const auto s = gen::room_grid_sectors(k, g);
+  Scene<Q> details;
+  details.polygons = {{{3, 2, Q(3, 2)}, {5, 2, Q(3, 2)}, {4, 2, Q(7, 4)}},  // through the window x = 4
+                      {{1, 1, 1}, {2, 1, 1}, {1, 2, 1}}};                    // inside room 0
+  const SectorDetails<ExactKernel> d(k, s, details);
+  std::size_t pieces[2] = {0, 0};
+  std::set<std::size_t> sectors_of_first;
+  for (std::size_t sec = 0; sec < d.per_sector().size(); ++sec)
+    for (const auto& piece : d.per_sector()[sec]) {
+      ++pieces[piece.detail];
+      if (piece.detail == 0) sectors_of_first.insert(sec);
+      for (const auto& p : piece.polygon) EXPECT_EQ(piece.detail == 0 ? p.y : p.z, piece.detail == 0 ? 2 : 1) << "a piece stays in its polygon's plane";
+    }
+  EXPECT_EQ(pieces[0], 2u) << "the triangle through the window is in both rooms";
+  EXPECT_EQ(sectors_of_first.size(), 2u);
+  EXPECT_EQ(pieces[1], 1u);
+  auto code = [&](Scene<Q> bad) {
+    try {
+      SectorDetails<ExactKernel>(k, s, bad);
+    } catch (const Error& e) {
+      return std::string(to_string(e.code())) + ": " + e.what();
+    }
+    return std::string("none");
+  };
+  Scene<Q> outside, skew;
+  outside.polygons = {{{1, 1, 1}, {2, 1, 1}, {1, 2, 9}}};
+  skew.polygons = {{{1, 1, 1}, {2, 1, 1}, {2, 2, 1}, {1, 2, 2}}};
+  EXPECT_NE(code(outside).find("details polygon 0 leaves the bounds"), std::string::npos) << code(outside);
+  EXPECT_EQ(code(skew).substr(0, 12), "bad_argument");
+}
+
+// With detail objects portal rendering is conservative, not exact (the chapter: exact only
+// for convex sectors without detail objects), judged by the exact pixel rays, which meet the
+// details as they meet the walls: 36 random grids, each with a crate in a room and a triangle
+// through three random room points, both regions: every pixel's first hit, wall or detail,
+// is drawn (zero missed). Over-inclusion, measured: polygon-region draws with area whose ray
+// shows something else (a wall behind a detail; 0 without details, as tested above), and
+// distinct walls and details drawn that no pixel centre shows.
+TEST(PortalRender, DetailsConservativeAgainstTheOracle) {
+  const ExactKernel k;
+  const int w = 24, h = 18;
+  std::size_t pixels = 0, on_details = 0, missed = 0, draws = 0, hidden = 0, distinct = 0, unseen = 0;
+  for (std::uint64_t seed = 0; seed < 36; ++seed) {
+    const RandomCase c = random_case(seed, w, h);
+    const auto& g = c.grid;
+    Rng rng(seed + 77);
+    auto room_point = [&] {
+      const int i = int(rng.uniform_int(0, g.nx - 1)), j = int(rng.uniform_int(0, g.ny - 1));
+      return std::array<double, 3>{float((i + rng.uniform(0.125, 0.875)) * g.w), float((j + rng.uniform(0.125, 0.875)) * g.d),
+                                   float(rng.uniform(0.125, 0.875) * g.h)};
+    };
+    gen::ScenePoints pts = gen::box_faces(room_point(), {float(0.1 * g.w), float(0.1 * g.d), float(0.1 * g.h)});
+    pts.push_back({room_point(), room_point(), room_point()});
+    const Scene<Q> details = gen::to_scene(k, pts);
+    const auto s = gen::room_grid_sectors(k, g);
+    const SectorDetails<ExactKernel> sd(k, s, details);
+    std::vector<Polygon3<Q>> all = exact_walls(g);
+    const std::size_t walls = all.size();
+    all.insert(all.end(), details.polygons.begin(), details.polygons.end());
+    const oracle::MirrorRays rays(all, {}, exact_camera(c.frame), 0);
+    const auto truth = oracle::pixel_outcomes(rays, exact_camera(c.frame), w, h);
+    std::set<std::size_t> shown_somewhere;
+    for (const auto& px : truth)
+      for (const auto& o : px) shown_somewhere.insert(o.face);
+    for (int region = 0; region < 2; ++region) {
+      const auto r = portal_render(k, s, camera(k, c.frame), {region == 0 ? ClipRegion::polygon : ClipRegion::rectangle}, &sd);
+      std::set<std::size_t> faces;  // walls, then details from `walls` on, as the oracle numbers them
+      for (const auto& d : r.drawn) faces.insert(d.detail ? walls + d.face : d.face);
+      for (std::size_t p = 0; p < truth.size(); ++p) {
+        if (truth[p].empty()) continue;
+        bool shown = false;
+        for (const auto& o : truth[p]) shown = shown || faces.count(o.face);
+        EXPECT_TRUE(shown) << "seed " << seed << " region " << region << " pixel " << p;
+        missed += !shown;
+        if (region == 0) ++pixels, on_details += truth[p][0].face >= walls;
+      }
+      if (region != 0) continue;
+      distinct += faces.size();
+      for (std::size_t f : faces) unseen += !shown_somewhere.count(f);
+      for (const auto& d : r.drawn) {
+        if (area_sign(d.polygon) == 0) continue;
+        Q sx = 0, sy = 0;
+        for (const auto& v : d.polygon) sx += v.point.x, sy += v.point.y;
+        sx /= Q(d.polygon.size()), sy /= Q(d.polygon.size());
+        const auto out = rays.outcomes(sx, sy);
+        ++draws;
+        hidden += out.size() != 1 || out[0].face != (d.detail ? walls + d.face : d.face);
+      }
+    }
+  }
+  EXPECT_EQ(missed, 0u);
+  EXPECT_GT(on_details, pixels / 20) << "the details are in view";
+  EXPECT_GT(hidden, 0u) << "with details, some wall drawn is hidden behind one (not exact)";
+  std::printf("details: pixels with a hit %zu (on a detail %zu), missed %zu; polygon draws with area %zu, whose ray shows something else %zu (%.1f %%);\n"
+              "distinct walls and details drawn %zu, shown by no pixel centre %zu (%.1f %%)\n",
+              pixels, on_details, missed, draws, hidden, 100.0 * double(hidden) / double(draws), distinct, unseen, 100.0 * double(unseen) / double(distinct));
+}
+
 TEST(PortalRender, TypedErrors) {
   const ExactKernel k;
   const auto s = gen::room_grid_sectors(k, windows_everywhere(2, 1));
