@@ -171,6 +171,41 @@ inline MirrorGrid random_mirror_grid(Rng& rng) {
   return m;
 }
 
+// A room grid turned about the z axis, for walls that are not axis-aligned: grid point
+// (a, b, z) goes to ((4a − 3b) / 8 + 3 ny d / 8, (3a + 4b) / 8, z), a turn by atan(3/4)
+// (about 36.87°) scaled by 5/8. With every grid coordinate a multiple of 1/64 below 2^10
+// (quantize_grid), each image is a float, so every kernel reads the same walls, and a
+// wall's pieces stay exactly in its plane.
+inline std::array<double, 3> turned_point(const RoomGrid& g, const std::array<double, 3>& p) {
+  return {(4 * p[0] - 3 * p[1]) / 8 + 3 * g.ny * g.d / 8, (3 * p[0] + 4 * p[1]) / 8, p[2]};
+}
+
+// The grid's sizes and openings rounded to multiples of 1/64 (an opening that closes up gets
+// one step).
+inline void quantize_grid(RoomGrid& g) {
+  auto q = [](double x) { return std::round(x * 64) / 64; };
+  g.w = std::max(q(g.w), 1.0), g.d = std::max(q(g.d), 1.0), g.h = std::max(q(g.h), 1.0);
+  const auto walls = inner_walls(g);
+  for (std::size_t i = 0; i < g.openings.size() && i < walls.size(); ++i) {
+    Opening& o = g.openings[i];
+    if (!o.present()) continue;
+    o.u0 = std::min(q(o.u0), walls[i].length - 1.0 / 64), o.u1 = std::min(std::max(q(o.u1), o.u0 + 1.0 / 64), walls[i].length);
+    o.z0 = std::min(q(o.z0), g.h - 1.0 / 64), o.z1 = std::min(std::max(q(o.z1), o.z0 + 1.0 / 64), g.h);
+  }
+}
+
+// room_grid_walls(g) turned, and the box of the turned grid.
+inline ScenePoints turned_grid_walls(const RoomGrid& g) {
+  ScenePoints s = room_grid_walls(g);
+  for (auto& poly : s)
+    for (auto& p : poly) p = turned_point(g, p);
+  return s;
+}
+inline std::array<std::array<double, 3>, 2> turned_grid_box(const RoomGrid& g) {
+  const double a = g.nx * g.w, b = g.ny * g.d;
+  return {std::array<double, 3>{0, 0, 0}, std::array<double, 3>{(4 * a + 3 * b) / 8, (3 * a + 4 * b) / 8, g.h}};
+}
+
 // The six faces of the box centre ± half (a detail object: a crate or a pillar), each a
 // quadrilateral.
 inline ScenePoints box_faces(const std::array<double, 3>& centre, const std::array<double, 3>& half) {

@@ -389,18 +389,22 @@ class PortalRenderer {
     }
     const Screen inter = clip_to(portal, r);
     if (inter.empty()) return false;
-    // The new region's lines: the old ones and the portal's edges, without those that every
-    // vertex of the (nonempty, convex) intersection lies strictly inside of: such a line
-    // does not touch the region, so dropping it leaves the region as it is.
+    // The new region's lines: the old ones and the portal's edges. Under exact constructions,
+    // without those that every vertex of the (nonempty, convex) intersection lies strictly
+    // inside of: such a line does not touch the region, so dropping it leaves the region as
+    // it is. Under rounded ones every line is kept: a cut vertex on a line can round to its
+    // strict inside, and dropping a line that bounds the region grows the region (on turned
+    // corridors that made the region after 4 windows several times too large, docs/portals.md).
     std::vector<Line> lines = r.lines;
     for (std::size_t i = 0; i < portal.size(); ++i) {
       const P2& c = portal[i].point;
       const P2& d = portal[(i + 1) % portal.size()].point;
       if (compare_lexicographic(k_, c, d) != Sign::zero) lines.push_back({c, d});
     }
+    const bool exact = k_.sign(k_.unit_roundoff()) == Sign::zero;
     for (const Line& l : lines) {
-      bool touches = false;
-      for (const auto& v : inter) touches = touches || k_.orient2d(l.c, l.d, v.point) != Sign::positive;
+      bool touches = !exact;
+      for (std::size_t i = 0; i < inter.size() && !touches; ++i) touches = k_.orient2d(l.c, l.d, inter[i].point) != Sign::positive;
       if (touches) out.lines.push_back(l);
     }
     return true;

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <type_traits>
 
 #include <sightline/fuzz/indoor_scenes.hpp>
 #include <sightline/fuzz/portal_oracle.hpp>
@@ -549,6 +550,143 @@ TEST(PortalRender, DetailsConservativeAgainstTheOracle) {
   std::printf("details: pixels with a hit %zu (on a detail %zu), missed %zu; polygon draws with area %zu, whose ray shows something else %zu (%.1f %%);\n"
               "distinct walls and details drawn %zu, shown by no pixel centre %zu (%.1f %%)\n",
               pixels, on_details, missed, draws, hidden, 100.0 * double(hidden) / double(draws), distinct, unseen, 100.0 * double(unseen) / double(distinct));
+}
+
+// A corridor of k + 2 rooms turned by atan(3/4) (gen::turned_point: walls not axis-aligned,
+// so no cut is snapped), a small window in each of its first k inner walls (centred on the
+// corridor's axis within a quarter of its size), a solid last wall; the eye in room 0 on the
+// axis looking down it through all k windows.
+struct TurnedCorridor {
+  gen::RoomGrid grid;
+  Frame frame;
+  std::size_t end_wall;  // the solid last wall's index in the scene
+};
+
+TurnedCorridor turned_corridor(std::size_t k, std::uint64_t seed) {
+  Rng rng(seed);
+  TurnedCorridor c;
+  gen::RoomGrid& g = c.grid;
+  g.nx = int(k) + 2, g.ny = 1, g.w = 4, g.d = 4, g.h = 3;
+  for (std::size_t i = 0; i + 1 < std::size_t(g.nx); ++i) {
+    const double half = rng.uniform(0.1, 0.4), du = rng.uniform(-0.25, 0.25) * half, dz = rng.uniform(-0.25, 0.25) * half;
+    if (i < k) g.openings.push_back({2 + du - half, 2 + du + half, 1.5 + dz - half, 1.5 + dz + half});
+    else g.openings.push_back({});
+  }
+  gen::quantize_grid(g);
+  c.end_wall = gen::room_grid_walls(g).size() - 1;
+  const auto eye = gen::turned_point(g, {rng.uniform(0.3, 1.0), 2, 1.5});
+  const auto ahead = gen::turned_point(g, {double(g.nx) * 4, 2, 1.5});
+  c.frame = look(eye, ahead, 20, 32, 32);
+  return c;
+}
+
+using Parts = std::vector<std::vector<Point2<Q>>>;
+
+// How far p lies outside the closed convex polygon `poly` (0 inside), decided exactly; the
+// distance in double.
+double outside(const Point2<Q>& p, std::vector<Point2<Q>> poly) {
+  Q area = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) area += poly[i].x * poly[(i + 1) % poly.size()].y - poly[i].y * poly[(i + 1) % poly.size()].x;
+  if (area < 0) std::reverse(poly.begin(), poly.end());
+  double worst = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const auto& a = poly[i];
+    const auto& b = poly[(i + 1) % poly.size()];
+    const Q cr = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+    const double len = std::hypot(Q(b.x - a.x).get_d(), Q(b.y - a.y).get_d());
+    if (cr < 0) worst = std::max(worst, len > 0 ? -cr.get_d() / len : 1e300);
+  }
+  return worst;
+}
+
+// The vertices of `inner`'s parts outside every part of `outer`: whether any, and the
+// greatest distance outside, relative to the size of `size_of`'s largest part (sqrt of area).
+std::pair<bool, double> escapes(const Parts& inner, const Parts& outer, const Parts& size_of) {
+  double size = 0;
+  for (const auto& part : size_of) {
+    Q a = 0;
+    for (std::size_t i = 0; i < part.size(); ++i) a += part[i].x * part[(i + 1) % part.size()].y - part[i].y * part[(i + 1) % part.size()].x;
+    size = std::max(size, std::sqrt(std::fabs(a.get_d()) / 2));
+  }
+  bool out = false;
+  double worst = 0;
+  for (const auto& part : inner)
+    for (const auto& p : part) {
+      double d = 1e300;
+      for (const auto& o : outer) d = std::min(d, outside(p, o));
+      out = out || d > 0, worst = std::max(worst, d / size);
+    }
+  return {out, worst};
+}
+
+// How float and double portal clipping fail as the sequence grows: on turned corridors of k
+// windows, the end wall's drawn part (the region after k portals) under a rounded kernel
+// against the exact one. Lost: an exact vertex outside the rounded region (a sliver of what
+// is seen is gone); invented: a rounded vertex outside the exact region; sizes relative to
+// the region's. Printed as a table (docs/portals.md); the exact render reaches the end wall
+// on every corridor, and the rounded regions stay within a bound of roundoff size.
+TEST(PortalRender, TurnedCorridorRoundingGrowsWithPortals) {
+  const ExactKernel ek;
+  const std::size_t corridors = 12;
+  std::printf("| k | kernel | lost | worst lost | invented | worst invented | end wall not drawn | refused |\n|---:|---|---:|---:|---:|---:|---:|---:|\n");
+  for (std::size_t k : {2u, 4u, 6u, 8u, 10u, 12u, 14u, 16u}) {
+    std::size_t lost[3] = {0, 0, 0}, invented[3] = {0, 0, 0}, none[3] = {0, 0, 0}, errors[3] = {0, 0, 0};
+    double worst_lost[3] = {0, 0, 0}, worst_invented[3] = {0, 0, 0};
+    for (std::uint64_t seed = 0; seed < corridors; ++seed) {
+      const TurnedCorridor c = turned_corridor(k, seed * 31 + k);
+      const Box3<Q> box{{0, 0, 0}, {Q(gen::turned_grid_box(c.grid)[1][0]), Q(gen::turned_grid_box(c.grid)[1][1]), Q(c.grid.h)}};
+      const Sectors<ExactKernel> es(ek, gen::to_scene(ek, gen::turned_grid_walls(c.grid)), box);
+      const auto er = portal_render(ek, es, camera(ek, c.frame));
+      Parts exact_parts;
+      for (const auto& d : er.drawn)
+        if (d.face == c.end_wall && area_sign(d.polygon) != 0) {
+          exact_parts.emplace_back();
+          for (const auto& v : d.polygon) exact_parts.back().push_back(v.point);
+        }
+      ASSERT_FALSE(exact_parts.empty()) << "k " << k << " seed " << seed << ": the exact render sees the end wall through every window";
+      auto run = [&](const auto& k2, int slot) {
+        using K2 = std::decay_t<decltype(k2)>;
+        try {
+          const auto bx = gen::turned_grid_box(c.grid);
+          const Box3<typename K2::FT> b2{{k2.number(0.0), k2.number(0.0), k2.number(0.0)}, {k2.number(bx[1][0]), k2.number(bx[1][1]), k2.number(c.grid.h)}};
+          const Sectors<K2> s2(k2, gen::to_scene(k2, gen::turned_grid_walls(c.grid)), b2);
+          const auto r2 = portal_render(k2, s2, camera(k2, c.frame));
+          Parts parts;
+          for (const auto& d : r2.drawn)
+            if (d.face == c.end_wall && d.polygon.size() >= 3) {
+              parts.emplace_back();
+              for (const auto& v : d.polygon) parts.back().push_back({k2.to_rational(v.point.x), k2.to_rational(v.point.y)});
+            }
+          if (parts.empty()) {
+            ++none[slot];
+            return;
+          }
+          // Either render may draw the end wall in several parts (paths, pieces); compare the
+          // unions by their vertices.
+          const auto [l, lw] = escapes(exact_parts, parts, exact_parts);
+          const auto [n, nw] = escapes(parts, exact_parts, exact_parts);
+          lost[slot] += l, invented[slot] += n;
+          worst_lost[slot] = std::max(worst_lost[slot], lw), worst_invented[slot] = std::max(worst_invented[slot], nw);
+        } catch (const Error&) {
+          ++errors[slot];
+        }
+      };
+      run(FloatKernel{}, 0);
+      run(DoubleKernel{}, 1);
+      run(FilteredKernel{}, 2);
+    }
+    const char* names[3] = {"float", "double", "filtered"};
+    for (int m = 0; m < 3; ++m) {
+      std::printf("| %zu | %s | %zu/%zu | %.1e | %zu/%zu | %.1e | %zu | %zu |\n", k, names[m], lost[m], corridors, worst_lost[m], invented[m], corridors,
+                  worst_invented[m], none[m], errors[m]);
+      // Rounding moves the region's edges by a few units of roundoff per portal, no more:
+      // dropping a region line under rounded constructions grew it several-fold.
+      const double bound = m == 0 ? 1e-3 : 1e-11;
+      EXPECT_LT(worst_lost[m], bound) << names[m] << " k " << k;
+      EXPECT_LT(worst_invented[m], bound) << names[m] << " k " << k;
+      EXPECT_EQ(none[m] + errors[m], 0u) << names[m] << " k " << k;
+    }
+  }
 }
 
 TEST(PortalRender, TypedErrors) {
