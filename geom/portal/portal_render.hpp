@@ -389,23 +389,22 @@ class PortalRenderer {
     }
     const Screen inter = clip_to(portal, r);
     if (inter.empty()) return false;
-    // The new region's lines: the old ones and the portal's edges. Under exact constructions,
-    // without those that every vertex of the (nonempty, convex) intersection lies strictly
-    // inside of: such a line does not touch the region, so dropping it leaves the region as
-    // it is. Under rounded ones every line is kept: a cut vertex on a line can round to its
-    // strict inside, and dropping a line that bounds the region grows the region (on turned
-    // corridors that made the region after 4 windows several times too large, docs/portals.md).
-    std::vector<Line> lines = r.lines;
+    // The new region's lines: the portal's edges, and the old lines that the portal does
+    // not lie strictly inside of. When every vertex of the (convex) portal is strictly
+    // inside a line, so is the new region, and the line bounds nothing. The test is on the
+    // projected portal's own vertices, never on cut points: a cut vertex on a line can round
+    // to its strict inside, and dropping a line that bounds the region grows the region (on
+    // turned corridors that made the region after four windows several times too large in
+    // float, double and filtered, docs/portals.md).
+    for (const Line& l : r.lines) {
+      bool inside = true;
+      for (std::size_t i = 0; i < portal.size() && inside; ++i) inside = k_.orient2d(l.c, l.d, portal[i].point) == Sign::positive;
+      if (!inside) out.lines.push_back(l);
+    }
     for (std::size_t i = 0; i < portal.size(); ++i) {
       const P2& c = portal[i].point;
       const P2& d = portal[(i + 1) % portal.size()].point;
-      if (compare_lexicographic(k_, c, d) != Sign::zero) lines.push_back({c, d});
-    }
-    const bool exact = k_.sign(k_.unit_roundoff()) == Sign::zero;
-    for (const Line& l : lines) {
-      bool touches = !exact;
-      for (std::size_t i = 0; i < inter.size() && !touches; ++i) touches = k_.orient2d(l.c, l.d, inter[i].point) != Sign::positive;
-      if (touches) out.lines.push_back(l);
+      if (compare_lexicographic(k_, c, d) != Sign::zero) out.lines.push_back({c, d});
     }
     return true;
   }
