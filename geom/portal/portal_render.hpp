@@ -8,8 +8,8 @@
 //
 // Two clip regions, as in the chapter:
 //   polygon   — the exact convex intersection of the projected portals on the path and the
-//               screen, kept as the lines that bound it (a line that all of the region's
-//               vertices lie strictly inside of is dropped: it bounds nothing);
+//               screen, kept as the lines that bound it (a line that a portal's projected
+//               vertices all lie strictly inside of is dropped there: it bounds nothing);
 //   rectangle — the screen rectangle shrunk to each projected portal's bounding box, a
 //               conservative superset (cheaper, and never smaller than the polygon).
 // Regions, portals and walls are closed sets, and a portal or wall that meets the region
