@@ -91,14 +91,21 @@ struct Input {
   std::array<std::vector<mpq_class>, 2> bounds;
 };
 
-Input input_of(const gen::RoomGrid& g) {
+// The grid's walls and box, or those of the grid turned (gen::turned_point).
+gen::ScenePoints grid_walls(const gen::RoomGrid& g, bool turned) { return turned ? gen::turned_grid_walls(g) : gen::room_grid_walls(g); }
+std::array<std::array<double, 3>, 2> grid_box(const gen::RoomGrid& g, bool turned) {
+  return turned ? gen::turned_grid_box(g) : std::array<std::array<double, 3>, 2>{std::array<double, 3>{0, 0, 0}, {g.nx * g.w, g.ny * g.d, g.h}};
+}
+
+Input input_of(const gen::RoomGrid& g, bool turned = false) {
   Input in;
-  for (const auto& poly : gen::room_grid_walls(g)) {
+  for (const auto& poly : grid_walls(g, turned)) {
     std::vector<std::vector<mpq_class>> p;
     for (const auto& v : poly) p.push_back({mpq_class(v[0]), mpq_class(v[1]), mpq_class(v[2])});
     in.scene.polygons.push_back(std::move(p));
   }
-  in.bounds = {std::vector<mpq_class>{0, 0, 0}, std::vector<mpq_class>{mpq_class(g.nx * g.w), mpq_class(g.ny * g.d), mpq_class(g.h)}};
+  const auto box = grid_box(g, turned);
+  in.bounds = {std::vector<mpq_class>{0, 0, 0}, std::vector<mpq_class>{mpq_class(box[1][0]), mpq_class(box[1][1]), mpq_class(box[1][2])}};
   return in;
 }
 
@@ -156,15 +163,15 @@ SectorsAnswer run_sectors(const K& k, const Input& in) {
   return a;
 }
 
-json request_of(const gen::RoomGrid& g) {
+json request_of(const gen::RoomGrid& g, bool turned = false) {
   json polys = json::array();
-  for (const auto& poly : gen::room_grid_walls(g)) {
+  for (const auto& poly : grid_walls(g, turned)) {
     json p = json::array();
     for (const auto& v : poly) p.push_back(spec::hex_point(v.data(), 3));
     polys.push_back(std::move(p));
   }
-  const double lo[3] = {0, 0, 0}, hi[3] = {g.nx * g.w, g.ny * g.d, g.h};
-  return {{"scene", {{"polygons", polys}}}, {"bounds", {spec::hex_point(lo, 3), spec::hex_point(hi, 3)}}};
+  const auto box = grid_box(g, turned);
+  return {{"scene", {{"polygons", polys}}}, {"bounds", {spec::hex_point(box[0].data(), 3), spec::hex_point(box[1].data(), 3)}}};
 }
 
 std::size_t answer_count(const json& answer, const char* key) {
@@ -398,7 +405,9 @@ struct PvsSpec {
 // [kTargets + 4] (0 polygon, 1 rectangle), the mirrors at [kTargets + 5] (a mask over the
 // inner walls: every piece of a marked wall is a mirror) and the most reflections on one path
 // at [kTargets + 6], detail objects at [kTargets + 7 ..]: a box (centre, half extents; none
-// when an extent is not positive) and a triangle (three points; none when all are zero).
+// when an extent is not positive) and a triangle (three points; none when all are zero),
+// and at [kTargets + 22] 1 for a turned grid (gen::turned_point; the viewer and the target
+// are then grid coordinates, turned with the walls).
 // Up is +z, the picture kPictureW × kPictureH, near kNear.
 constexpr int kPictureW = 16, kPictureH = 12;
 constexpr double kNear = 1.0 / 128;
@@ -409,7 +418,7 @@ ClipRegion clip_region_named(const std::string& name) {
   throw Error(ErrorCode::bad_argument, "clip: \"" + name + "\" is not a clip region (\"polygon\" or \"rectangle\")");
 }
 
-constexpr std::size_t kMirrorMask = kTargets + 5, kMaxReflections = kTargets + 6, kBox = kTargets + 7, kTriangle = kTargets + 13;
+constexpr std::size_t kMirrorMask = kTargets + 5, kMaxReflections = kTargets + 6, kBox = kTargets + 7, kTriangle = kTargets + 13, kTurned = kTargets + 22;
 constexpr double kMaskLimit = 16777216;  // 2^24: every mask is an exact float
 
 struct RenderInput {
@@ -476,8 +485,10 @@ std::optional<RenderInput> render_input(const double* c) {
   const double mask = c[kMirrorMask], reflections = c[kMaxReflections];
   if (!(mask >= 0 && mask < kMaskLimit && mask == std::floor(mask) && reflections >= 0 && reflections <= 16 && reflections == std::floor(reflections)))
     return std::nullopt;
+  if (c[kTurned] != 0 && c[kTurned] != 1) return std::nullopt;
+  const bool turned = c[kTurned] == 1;
   RenderInput r;
-  r.in = input_of(v->grid);
+  r.in = input_of(v->grid, turned);
   std::vector<bool> mirror_walls;
   for (std::size_t i = 0; i < gen::inner_walls(v->grid).size(); ++i) mirror_walls.push_back((std::uint32_t(mask) >> i) & 1u);
   r.mirrors = gen::room_grid_mirror_marks(v->grid, mirror_walls);
@@ -488,7 +499,9 @@ std::optional<RenderInput> render_input(const double* c) {
     r.details.polygons.push_back(std::move(p));
   }
   try {
-    r.frame = raster_camera::frame(v->viewer, {t[0], t[1], t[2]}, {0, 0, 1}, t[3], kPictureW, kPictureH);
+    const std::array<double, 3> eye = turned ? gen::turned_point(v->grid, v->viewer) : v->viewer;
+    const std::array<double, 3> target = turned ? gen::turned_point(v->grid, {t[0], t[1], t[2]}) : std::array<double, 3>{t[0], t[1], t[2]};
+    r.frame = raster_camera::frame(eye, target, {0, 0, 1}, t[3], kPictureW, kPictureH);
   } catch (const Error&) {
     return std::nullopt;
   }
@@ -507,7 +520,8 @@ bool eye_clear_of_walls(const double* c) {
   const auto v = decode(c);
   const auto r = render_input(c);
   if (!v || !r) return false;
-  const double reach = 2 * kNear * std::sqrt(1 + r->frame.tan_x * r->frame.tan_x + r->frame.tan_y * r->frame.tan_y);
+  // The checks are in grid coordinates; a turned grid's distances are 5/8 of them.
+  const double reach = 2 * kNear * std::sqrt(1 + r->frame.tan_x * r->frame.tan_x + r->frame.tan_y * r->frame.tan_y) * (c[kTurned] == 1 ? 8.0 / 5 : 1);
   const double hi[3] = {v->grid.nx * v->grid.w, v->grid.ny * v->grid.d, v->grid.h};
   for (int a = 0; a < 3; ++a)
     if (!(v->viewer[a] > reach && v->viewer[a] < hi[a] - reach)) return false;
@@ -551,6 +565,7 @@ std::vector<std::string> render_families() {
   auto f = grid_families();
   f.push_back("mirrors");
   f.push_back("details");
+  f.push_back("turned");
   return f;
 }
 
@@ -566,10 +581,11 @@ struct PortalRenderSpec {
   spec::Metadata metadata() const { return grid_metadata(); }
   std::vector<std::string> families() const { return render_families(); }
   void generate(std::size_t family, Rng& rng, double* c) const {
-    const bool mirrors = family == 3, details = family == 4;
+    const bool mirrors = family == 3, details = family == 4, turned = family == 5;
     gen::MirrorGrid m;
     if (mirrors) m = gen::random_mirror_grid(rng);
-    else m.grid = gen::random_room_grid(rng, details ? 0 : int(family), kMaxWalls);
+    else m.grid = gen::random_room_grid(rng, family >= 3 ? 0 : int(family), kMaxWalls);
+    if (turned) gen::quantize_grid(m.grid);
     encode(rng, m.grid, c);
     // A horizontal view direction tilted a little, a field of view of 40 to 100 degrees;
     // with mirrors, the eye in row 0 (the mirrors' row) looking along it, either way.
@@ -586,6 +602,11 @@ struct PortalRenderSpec {
     t[3] = float(fov);
     t[4] = double(rng.uniform_int(0, 1));
     std::fill(t + 5, c + kSize, 0.0);
+    if (turned) {
+      // Grid coordinates in 1/64 steps: their turned images are floats, as the walls'.
+      for (int i = 0; i < 3; ++i) c[kViewer + i] = std::round(c[kViewer + i] * 64) / 64, t[i] = std::round(t[i] * 64) / 64;
+      c[kTurned] = 1;
+    }
     if (mirrors) {
       std::uint32_t mask = 0;
       for (std::size_t i = 0; i < m.mirror.size(); ++i) mask |= std::uint32_t(m.mirror[i]) << i;
@@ -608,9 +629,12 @@ struct PortalRenderSpec {
     if (!v) return json::object();
     const double* t = c + kTargets;
     const double up[3] = {0, 0, 1};
-    json r = request_of(v->grid);
-    r["eye"] = spec::hex_point(v->viewer.data(), 3);
-    r["target"] = spec::hex_point(t, 3);
+    const bool turned = c[kTurned] == 1;
+    json r = request_of(v->grid, turned);
+    const std::array<double, 3> eye = turned ? gen::turned_point(v->grid, v->viewer) : v->viewer;
+    const std::array<double, 3> target = turned ? gen::turned_point(v->grid, {t[0], t[1], t[2]}) : std::array<double, 3>{t[0], t[1], t[2]};
+    r["eye"] = spec::hex_point(eye.data(), 3);
+    r["target"] = spec::hex_point(target.data(), 3);
     r["up"] = spec::hex_point(up, 3);
     r["fov"] = hexfloat(t[3]);
     r["size"] = {kPictureW, kPictureH};

@@ -216,34 +216,43 @@ TEST(PortalOps, PortalRenderWithAMirror) {
   EXPECT_EQ(error_of(deep).substr(0, 12), "bad_argument");
 }
 
-// The mirrors family under the exact kernel, judged by the reflecting pixel-ray oracle (not by
-// portal_render): no missed-visible on 40 cases; the judge tags an answer that leaves out
-// what is seen through the mirrors.
-TEST(PortalOps, MirrorsFamilyExactNeverMissesAndTheJudgeSeesReflections) {
+// `count` cases of portal_render's family `name` (seeds from `first`), each untagged under the
+// exact kernel (judged by the pixel-ray oracle, not by portal_render); `each` gets the case
+// and the exact answer.
+template <class F>
+void exact_family_cases(const char* name, std::uint64_t first, std::uint64_t count, F each) {
   const Op& op = find_op("portal_render");
   const auto families = op.families();
-  const std::size_t family = std::size_t(std::find(families.begin(), families.end(), "mirrors") - families.begin());
-  ASSERT_LT(family, families.size());
-  std::size_t reflected_cases = 0;
-  for (std::uint64_t seed = 0; seed < 40; ++seed) {
-    Rng rng(seed + 500);
+  const std::size_t family = std::size_t(std::find(families.begin(), families.end(), name) - families.begin());
+  ASSERT_LT(family, families.size()) << name;
+  for (std::uint64_t seed = first; seed < first + count; ++seed) {
+    Rng rng(seed);
     std::vector<double> c(op.case_size());
     op.generate(family, rng, c.data());
     std::uint32_t mask = 0;
     op.differential(KernelSpec{KernelFamily::exact, 0}, c.data(), 1, &mask);
-    EXPECT_EQ(mask, 0u) << "seed " << seed << ": " << op.case_request(c.data()).dump().substr(0, 300);
+    EXPECT_EQ(mask, 0u) << name << " seed " << seed << ": " << op.case_request(c.data()).dump().substr(0, 300);
     const json exact = op.reference_answer(c.data());
-    ASSERT_FALSE(exact.contains("error")) << exact.dump() ;
+    ASSERT_FALSE(exact.contains("error")) << exact.dump();
+    each(op, c.data(), exact);
+  }
+}
+
+// The mirrors family: no missed-visible on 40 cases; the judge tags an answer that leaves out
+// what is seen through the mirrors.
+TEST(PortalOps, MirrorsFamilyExactNeverMissesAndTheJudgeSeesReflections) {
+  std::size_t reflected_cases = 0;
+  exact_family_cases("mirrors", 500, 40, [&](const Op& op, const double* c, const json& exact) {
     json direct = exact;
     direct["ok"] = true;
     direct["drawn"] = json::array();
     for (const auto& d : exact["drawn"])
       if (d["mirrors"].empty()) direct["drawn"].push_back(d);
-    if (direct["drawn"].size() == exact["drawn"].size()) continue;
+    if (direct["drawn"].size() == exact["drawn"].size()) return;
     // Drawn through a mirror: an answer without those entries misses them, unless no pixel
     // centre shows them.
-    reflected_cases += (op.judge_answer(c.data(), direct, exact) & 1u) != 0;
-  }
+    reflected_cases += (op.judge_answer(c, direct, exact) & 1u) != 0;
+  });
   EXPECT_GE(reflected_cases, 20u) << "the judge tags answers without the reflections";
 }
 
@@ -273,22 +282,27 @@ TEST(PortalOps, PortalRenderWithDetails) {
   ASSERT_TRUE(b.contains("error")) << b.dump();
   EXPECT_EQ(b["error"]["code"], "bad_argument");
   EXPECT_NE(b["error"]["message"].get<std::string>().find("details polygon 0"), std::string::npos) << b.dump();
-  const Op& op = find_op("portal_render");
-  const auto families = op.families();
-  const std::size_t family = std::size_t(std::find(families.begin(), families.end(), "details") - families.begin());
-  ASSERT_LT(family, families.size());
   std::size_t with_details = 0;
-  for (std::uint64_t seed = 0; seed < 30; ++seed) {
-    Rng rng(seed + 900);
-    std::vector<double> c(op.case_size());
-    op.generate(family, rng, c.data());
-    std::uint32_t mask = 0;
-    op.differential(KernelSpec{KernelFamily::exact, 0}, c.data(), 1, &mask);
-    EXPECT_EQ(mask, 0u) << "seed " << seed;
-    const json answer = op.reference_answer(c.data());
-    for (const auto& d : answer["drawn"]) with_details += d.contains("detail");
-  }
+  exact_family_cases("details", 900, 30, [&](const Op&, const double*, const json& exact) {
+    for (const auto& d : exact["drawn"]) with_details += d.contains("detail");
+  });
   EXPECT_GT(with_details, 10u) << "the family's details are drawn";
+}
+
+// The turned family (walls at atan(3/4), no cut snapped): the exact kernel is never tagged,
+// and its requests' walls are not axis-aligned.
+TEST(PortalOps, TurnedFamilyExactNeverMisses) {
+  std::size_t with_walls = 0, slanted = 0;
+  exact_family_cases("turned", 1300, 30, [&](const Op& op, const double* c, const json&) {
+    const json polys = op.case_request(c)["scene"]["polygons"];
+    if (polys.empty()) return;  // a single room has no inner walls
+    ++with_walls;
+    std::size_t n = 0;
+    for (const auto& w : polys) n += w[0][0] != w[1][0] && w[0][1] != w[1][1];
+    slanted += n == polys.size();
+  });
+  EXPECT_GE(with_walls, 20u);
+  EXPECT_EQ(slanted, with_walls) << "every wall of a turned grid is slanted";
 }
 
 std::vector<double> read_case(const std::string& path, std::size_t n) {
