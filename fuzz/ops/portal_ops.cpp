@@ -91,14 +91,21 @@ struct Input {
   std::array<std::vector<mpq_class>, 2> bounds;
 };
 
-Input input_of(const gen::RoomGrid& g) {
+// The grid's walls and box, or those of the grid turned (gen::turned_point).
+gen::ScenePoints grid_walls(const gen::RoomGrid& g, bool turned) { return turned ? gen::turned_grid_walls(g) : gen::room_grid_walls(g); }
+std::array<std::array<double, 3>, 2> grid_box(const gen::RoomGrid& g, bool turned) {
+  return turned ? gen::turned_grid_box(g) : std::array<std::array<double, 3>, 2>{std::array<double, 3>{0, 0, 0}, {g.nx * g.w, g.ny * g.d, g.h}};
+}
+
+Input input_of(const gen::RoomGrid& g, bool turned = false) {
   Input in;
-  for (const auto& poly : gen::room_grid_walls(g)) {
+  for (const auto& poly : grid_walls(g, turned)) {
     std::vector<std::vector<mpq_class>> p;
     for (const auto& v : poly) p.push_back({mpq_class(v[0]), mpq_class(v[1]), mpq_class(v[2])});
     in.scene.polygons.push_back(std::move(p));
   }
-  in.bounds = {std::vector<mpq_class>{0, 0, 0}, std::vector<mpq_class>{mpq_class(g.nx * g.w), mpq_class(g.ny * g.d), mpq_class(g.h)}};
+  const auto box = grid_box(g, turned);
+  in.bounds = {std::vector<mpq_class>{0, 0, 0}, std::vector<mpq_class>{mpq_class(box[1][0]), mpq_class(box[1][1]), mpq_class(box[1][2])}};
   return in;
 }
 
@@ -156,15 +163,15 @@ SectorsAnswer run_sectors(const K& k, const Input& in) {
   return a;
 }
 
-json request_of(const gen::RoomGrid& g) {
+json request_of(const gen::RoomGrid& g, bool turned = false) {
   json polys = json::array();
-  for (const auto& poly : gen::room_grid_walls(g)) {
+  for (const auto& poly : grid_walls(g, turned)) {
     json p = json::array();
     for (const auto& v : poly) p.push_back(spec::hex_point(v.data(), 3));
     polys.push_back(std::move(p));
   }
-  const double lo[3] = {0, 0, 0}, hi[3] = {g.nx * g.w, g.ny * g.d, g.h};
-  return {{"scene", {{"polygons", polys}}}, {"bounds", {spec::hex_point(lo, 3), spec::hex_point(hi, 3)}}};
+  const auto box = grid_box(g, turned);
+  return {{"scene", {{"polygons", polys}}}, {"bounds", {spec::hex_point(box[0].data(), 3), spec::hex_point(box[1].data(), 3)}}};
 }
 
 std::size_t answer_count(const json& answer, const char* key) {
@@ -397,8 +404,13 @@ struct PvsSpec {
 // --- portal_render -------------------------------------------------------------------------
 // The case: the grid and the viewer as above; the target at [kTargets .. +2] (the first
 // target's slot), the vertical field of view at [kTargets + 3], the clip region at
-// [kTargets + 4] (0 polygon, 1 rectangle). Up is +z, the picture kPictureW × kPictureH, near
-// kNear.
+// [kTargets + 4] (0 polygon, 1 rectangle), the mirrors at [kTargets + 5] (a mask over the
+// inner walls: every piece of a marked wall is a mirror) and the most reflections on one path
+// at [kTargets + 6], detail objects at [kTargets + 7 ..]: a box (centre, half extents; none
+// when an extent is not positive) and a triangle (three points; none when all are zero),
+// and at [kTargets + 22] 1 for a turned grid (gen::turned_point; the viewer and the target
+// are then grid coordinates, turned with the walls).
+// Up is +z, the picture kPictureW × kPictureH, near kNear.
 constexpr int kPictureW = 16, kPictureH = 12;
 constexpr double kNear = 1.0 / 128;
 
@@ -408,18 +420,37 @@ ClipRegion clip_region_named(const std::string& name) {
   throw Error(ErrorCode::bad_argument, "clip: \"" + name + "\" is not a clip region (\"polygon\" or \"rectangle\")");
 }
 
+constexpr std::size_t kMirrorMask = kTargets + 5, kMaxReflections = kTargets + 6, kBox = kTargets + 7, kTriangle = kTargets + 13, kTurned = kTargets + 22;
+constexpr double kMaskLimit = 16777216;  // 2^24: every mask is an exact float
+
 struct RenderInput {
   Input in;
   raster_camera::Frame frame;
   mpq_class near_;
   ClipRegion clip = ClipRegion::polygon;
+  std::vector<bool> mirrors;  // per wall
+  std::size_t max_reflections = 4;
+  io::SceneInput details;
 };
 
+// The case's detail objects: the box's six faces, then the triangle.
+std::vector<std::vector<std::array<double, 3>>> case_details(const double* c) {
+  std::vector<std::vector<std::array<double, 3>>> out;
+  const double* b = c + kBox;
+  if (b[3] > 0 && b[4] > 0 && b[5] > 0)
+    out = gen::box_faces({b[0], b[1], b[2]}, {b[3], b[4], b[5]});
+  const double* t = c + kTriangle;
+  bool any = false;
+  for (int i = 0; i < 9; ++i) any = any || t[i] != 0;
+  if (any) out.push_back({{t[0], t[1], t[2]}, {t[3], t[4], t[5]}, {t[6], t[7], t[8]}});
+  return out;
+}
+
 struct RenderAnswer {
-  std::vector<std::pair<std::size_t, std::size_t>> drawn;  // (sector, face), ascending, unique
-  std::size_t depth = 0, visits = 0;
-  // The reference only: the walls each pixel-centre ray meets first (exact oracle).
-  std::vector<std::vector<std::size_t>> pixels;
+  std::vector<DrawnEntry> drawn;  // (sector, face, mirrors), ascending, unique
+  std::size_t depth = 0, visits = 0, reflections = 0;
+  // The reference only: what each pixel-centre ray shows (the exact reflecting oracle).
+  std::vector<std::vector<oracle::RayOutcome>> pixels;
 };
 
 template <class K>
@@ -435,8 +466,11 @@ RenderAnswer run_render(const K& k, const RenderInput& r) {
   const Sectors<K> s = build(k, r.in);
   PortalRenderOptions o;
   o.region = r.clip, o.max_visits = limits::portal_visits;
-  const auto result = portal_render(k, s, portal_camera(k, r.frame, r.near_), o);
-  return {result.drawn_pairs(), result.depth, result.visits.size(), {}};
+  o.mirrors = r.mirrors, o.max_reflections = r.max_reflections;
+  io::Converter<K> conv{k};
+  const SectorDetails<K> details(k, s, io::to_kernel(conv, r.details));
+  const auto result = portal_render(k, s, portal_camera(k, r.frame, r.near_), o, &details);
+  return {result.drawn_entries(), result.depth, result.visits.size(), result.reflections, {}};
 }
 
 oracle::ExactCamera exact_camera(const raster_camera::Frame& f, const mpq_class& near_) {
@@ -450,10 +484,26 @@ std::optional<RenderInput> render_input(const double* c) {
   if (!v) return std::nullopt;
   const double* t = c + kTargets;
   if (t[4] != 0 && t[4] != 1) return std::nullopt;
+  const double mask = c[kMirrorMask], reflections = c[kMaxReflections];
+  if (!(mask >= 0 && mask < kMaskLimit && mask == std::floor(mask) && reflections >= 0 && reflections <= 16 && reflections == std::floor(reflections)))
+    return std::nullopt;
+  if (c[kTurned] != 0 && c[kTurned] != 1) return std::nullopt;
+  const bool turned = c[kTurned] == 1;
   RenderInput r;
-  r.in = input_of(v->grid);
+  r.in = input_of(v->grid, turned);
+  std::vector<bool> mirror_walls;
+  for (std::size_t i = 0; i < gen::inner_walls(v->grid).size(); ++i) mirror_walls.push_back((std::uint32_t(mask) >> i) & 1u);
+  r.mirrors = gen::room_grid_mirror_marks(v->grid, mirror_walls);
+  r.max_reflections = std::size_t(reflections);
+  for (const auto& poly : case_details(c)) {
+    std::vector<std::vector<mpq_class>> p;
+    for (const auto& v : poly) p.push_back({mpq_class(v[0]), mpq_class(v[1]), mpq_class(v[2])});
+    r.details.polygons.push_back(std::move(p));
+  }
   try {
-    r.frame = raster_camera::frame(v->viewer, {t[0], t[1], t[2]}, {0, 0, 1}, t[3], kPictureW, kPictureH);
+    const std::array<double, 3> eye = turned ? gen::turned_point(v->grid, v->viewer) : v->viewer;
+    const std::array<double, 3> target = turned ? gen::turned_point(v->grid, {t[0], t[1], t[2]}) : std::array<double, 3>{t[0], t[1], t[2]};
+    r.frame = raster_camera::frame(eye, target, {0, 0, 1}, t[3], kPictureW, kPictureH);
   } catch (const Error&) {
     return std::nullopt;
   }
@@ -472,7 +522,8 @@ bool eye_clear_of_walls(const double* c) {
   const auto v = decode(c);
   const auto r = render_input(c);
   if (!v || !r) return false;
-  const double reach = 2 * kNear * std::sqrt(1 + r->frame.tan_x * r->frame.tan_x + r->frame.tan_y * r->frame.tan_y);
+  // The checks are in grid coordinates; a turned grid's distances are 5/8 of them.
+  const double reach = 2 * kNear * std::sqrt(1 + r->frame.tan_x * r->frame.tan_x + r->frame.tan_y * r->frame.tan_y) * (c[kTurned] == 1 ? 8.0 / 5 : 1);
   const double hi[3] = {v->grid.nx * v->grid.w, v->grid.ny * v->grid.d, v->grid.h};
   for (int a = 0; a < 3; ++a)
     if (!(v->viewer[a] > reach && v->viewer[a] < hi[a] - reach)) return false;
@@ -481,14 +532,43 @@ bool eye_clear_of_walls(const double* c) {
   return true;
 }
 
-std::vector<std::vector<std::size_t>> pixel_truth(const RenderInput& r) {
+std::vector<std::vector<oracle::RayOutcome>> pixel_truth(const RenderInput& r) {
+  // Walls, then details (faces from walls.size() on; they are never mirrors).
   std::vector<Polygon3<mpq_class>> walls;
-  for (const auto& poly : r.in.scene.polygons) {
-    Polygon3<mpq_class> w;
-    for (const auto& p : poly) w.push_back({p[0], p[1], p[2]});
-    walls.push_back(std::move(w));
+  for (const auto* scene : {&r.in.scene, &r.details})
+    for (const auto& poly : scene->polygons) {
+      Polygon3<mpq_class> w;
+      for (const auto& p : poly) w.push_back({p[0], p[1], p[2]});
+      walls.push_back(std::move(w));
+    }
+  const oracle::ExactCamera cam = exact_camera(r.frame, r.near_);
+  return oracle::pixel_outcomes(oracle::MirrorRays(walls, r.mirrors, cam, r.max_reflections), cam, r.frame.width, r.frame.height);
+}
+
+// "mirrors": wall indices (each at most once) → a mark per wall.
+std::vector<bool> parse_mirrors(io::Args& req, std::size_t walls) {
+  std::vector<bool> out(walls, false);
+  const json* m = req.optional_input("mirrors");
+  if (!m) return out;
+  if (!m->is_array()) throw Error(ErrorCode::bad_argument, "mirrors: expected an array of wall indices");
+  for (std::size_t i = 0; i < m->size(); ++i) {
+    const json& x = (*m)[i];
+    const std::string name = "mirrors[" + std::to_string(i) + "]";
+    if (!x.is_number_unsigned()) throw Error(ErrorCode::bad_argument, name + ": expected a wall index (an integer >= 0)");
+    const std::size_t w = x.get<std::size_t>();
+    if (w >= walls) throw Error(ErrorCode::bad_argument, name + ": wall " + std::to_string(w) + " does not exist (" + std::to_string(walls) + " walls)");
+    if (out[w]) throw Error(ErrorCode::bad_argument, name + ": wall " + std::to_string(w) + " is listed twice");
+    out[w] = true;
   }
-  return oracle::pixel_first_hits(walls, exact_camera(r.frame, r.near_), r.frame.width, r.frame.height);
+  return out;
+}
+
+std::vector<std::string> render_families() {
+  auto f = grid_families();
+  f.push_back("mirrors");
+  f.push_back("details");
+  f.push_back("turned");
+  return f;
 }
 
 struct PortalRenderSpec {
@@ -498,14 +578,25 @@ struct PortalRenderSpec {
 
   std::string name() const { return "portal_render"; }
   std::string summary() const {
-    return "portal rendering (Luebke-Georges): the walls drawn from the viewer's sector through front-facing portals, each clipped to the region of the portals on its path (exact polygons or screen rectangles)";
+    return "portal rendering (Luebke-Georges): the walls drawn from the viewer's sector through front-facing portals, each clipped to the region of the portals on its path (exact polygons or screen rectangles); mirrors reflect the eye into the mirror's sector";
   }
   spec::Metadata metadata() const { return grid_metadata(); }
-  std::vector<std::string> families() const { return grid_families(); }
+  std::vector<std::string> families() const { return render_families(); }
   void generate(std::size_t family, Rng& rng, double* c) const {
-    encode(rng, gen::random_room_grid(rng, int(family), kMaxWalls), c);
-    // A horizontal view direction tilted a little, a field of view of 40 to 100 degrees.
-    const double a = rng.uniform(0, 2 * std::numbers::pi);
+    const bool mirrors = family == 3, details = family == 4, turned = family == 5;
+    gen::MirrorGrid m;
+    if (mirrors) m = gen::random_mirror_grid(rng);
+    else m.grid = gen::random_room_grid(rng, family >= 3 ? 0 : int(family), kMaxWalls);
+    if (turned) gen::quantize_grid(m.grid);
+    encode(rng, m.grid, c);
+    // A horizontal view direction tilted a little, a field of view of 40 to 100 degrees;
+    // with mirrors, the eye in row 0 (the mirrors' row) looking along it, either way.
+    double a = rng.uniform(0, 2 * std::numbers::pi);
+    if (mirrors) {
+      const int room = m.grid.nx == 3 ? 1 : int(rng.uniform_int(0, m.grid.nx - 2));
+      c[kViewer] = float((room + rng.uniform(0.125, 0.875)) * m.grid.w), c[kViewer + 1] = float(rng.uniform(0.125, 0.875) * m.grid.d);
+      a = (rng.coin() ? 0 : std::numbers::pi) + rng.uniform(-0.6, 0.6);
+    }
     const double tilt = rng.uniform(-0.3, 0.3);
     const double fov = rng.uniform(40, 100);
     double* t = c + kTargets;
@@ -513,20 +604,60 @@ struct PortalRenderSpec {
     t[3] = float(fov);
     t[4] = double(rng.uniform_int(0, 1));
     std::fill(t + 5, c + kSize, 0.0);
+    if (turned) {
+      // Grid coordinates in 1/64 steps: their turned images are floats, as the walls'.
+      for (int i = 0; i < 3; ++i) c[kViewer + i] = std::round(c[kViewer + i] * 64) / 64, t[i] = std::round(t[i] * 64) / 64;
+      c[kTurned] = 1;
+    }
+    if (mirrors) {
+      std::uint32_t mask = 0;
+      for (std::size_t i = 0; i < m.mirror.size(); ++i) mask |= std::uint32_t(m.mirror[i]) << i;
+      c[kMirrorMask] = double(mask);
+      c[kMaxReflections] = double(rng.uniform_int(1, 5));
+    }
+    if (details) {
+      // A box inside a random room (a crate, its half extents 5 % to 12 % of the room's, so
+      // it stays clear of the walls), and a triangle through three random room points (it
+      // may cross walls and windows).
+      double p[3];
+      room_point(rng, m.grid, p);
+      const double half[3] = {m.grid.w, m.grid.d, m.grid.h};
+      for (int a = 0; a < 3; ++a) c[kBox + a] = p[a], c[kBox + 3 + a] = to_float_grid(rng.uniform(0.05, 0.12) * half[a]);
+      for (int v = 0; v < 3; ++v) room_point(rng, m.grid, c + kTriangle + 3 * v);
+    }
   }
   json request(const double* c) const {
     const auto v = decode(c);
     if (!v) return json::object();
     const double* t = c + kTargets;
     const double up[3] = {0, 0, 1};
-    json r = request_of(v->grid);
-    r["eye"] = spec::hex_point(v->viewer.data(), 3);
-    r["target"] = spec::hex_point(t, 3);
+    const bool turned = c[kTurned] == 1;
+    json r = request_of(v->grid, turned);
+    const std::array<double, 3> eye = turned ? gen::turned_point(v->grid, v->viewer) : v->viewer;
+    const std::array<double, 3> target = turned ? gen::turned_point(v->grid, {t[0], t[1], t[2]}) : std::array<double, 3>{t[0], t[1], t[2]};
+    r["eye"] = spec::hex_point(eye.data(), 3);
+    r["target"] = spec::hex_point(target.data(), 3);
     r["up"] = spec::hex_point(up, 3);
     r["fov"] = hexfloat(t[3]);
     r["size"] = {kPictureW, kPictureH};
     r["near"] = hexfloat(kNear);
     r["clip"] = t[4] == 1 ? "rectangle" : "polygon";
+    if (const auto in = render_input(c); in && !in->details.polygons.empty()) {
+      json polys = json::array();
+      for (const auto& poly : case_details(c)) {
+        json q = json::array();
+        for (const auto& v : poly) q.push_back(spec::hex_point(v.data(), 3));
+        polys.push_back(std::move(q));
+      }
+      r["details"] = {{"polygons", polys}};
+    }
+    if (const auto in = render_input(c); in && c[kMirrorMask] != 0) {
+      json mirrors = json::array();
+      for (std::size_t w = 0; w < in->mirrors.size(); ++w)
+        if (in->mirrors[w]) mirrors.push_back(w);
+      r["mirrors"] = mirrors;
+      r["max_reflections"] = in->max_reflections;
+    }
     return r;
   }
   json example() const {
@@ -548,6 +679,9 @@ struct PortalRenderSpec {
     const json& clip = req.param("clip", "polygon");
     if (!clip.is_string()) throw Error(ErrorCode::bad_argument, "clip: expected \"polygon\" or \"rectangle\"");
     r.clip = clip_region_named(clip.get<std::string>());
+    r.mirrors = parse_mirrors(req, r.in.scene.polygons.size());
+    r.max_reflections = std::size_t(req.integer("max_reflections", 4, 0, 16));
+    if (req.has("details")) r.details = io::parse_scene(req, "details", limits::portal_walls);
     return with_kernel(kernel, [&](const auto& k) { return answer_json(run_render(k, r)); });
   }
   template <class K>
@@ -564,36 +698,45 @@ struct PortalRenderSpec {
   }
   json answer_json(const Answer& a) const {
     json d = json::array();
-    for (const auto& [s, f] : a.drawn) d.push_back({{"sector", s}, {"face", f}});
-    return {{"drawn", d}, {"depth", a.depth}, {"visits", a.visits}};
+    for (const auto& e : a.drawn) d.push_back({{"sector", e.sector}, {e.detail ? "detail" : "face", e.face}, {"mirrors", e.mirrors}});
+    return {{"drawn", d}, {"depth", a.depth}, {"visits", a.visits}, {"reflections", a.reflections}};
   }
   Answer parse_answer(const json& j) const {
     Answer a;
     const json& d = spec::answer_member(j, "drawn");
     if (!d.is_array()) throw Error(ErrorCode::bad_argument, "answer: \"drawn\" must be an array of {\"sector\", \"face\"}");
     for (const auto& e : d) {
-      if (!e.is_object() || !e.contains("sector") || !e.contains("face") || !e["sector"].is_number_unsigned() || !e["face"].is_number_unsigned())
-        throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry must be {\"sector\": index, \"face\": wall index}");
-      a.drawn.push_back({e["sector"].get<std::size_t>(), e["face"].get<std::size_t>()});
+      const char* key = e.is_object() && e.contains("detail") ? "detail" : "face";
+      if (!e.is_object() || !e.contains("sector") || !e.contains(key) || !e["sector"].is_number_unsigned() || !e[key].is_number_unsigned())
+        throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry must be {\"sector\": index, \"face\": wall index} or {\"sector\", \"detail\": index}");
+      DrawnEntry x{e["sector"].get<std::size_t>(), e[key].get<std::size_t>(), {}, key[0] == 'd'};
+      if (e.contains("mirrors")) {
+        if (!e["mirrors"].is_array()) throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry's \"mirrors\" must be an array of wall indices");
+        for (const auto& w : e["mirrors"]) {
+          if (!w.is_number_unsigned()) throw Error(ErrorCode::bad_argument, "answer: a \"drawn\" entry's \"mirrors\" holds wall indices");
+          x.mirrors.push_back(w.get<std::size_t>());
+        }
+      }
+      a.drawn.push_back(std::move(x));
     }
     a.depth = answer_count(j, "depth");
     return a;
   }
-  // missed-visible: a pixel-centre ray meets a wall first (or several, tied on a shared
-  // edge) and none of them is drawn. Drawn walls that no pixel ray meets are over-inclusion,
+  // missed-visible: a pixel-centre ray shows a wall or a detail (met first after the mirrors
+  // it passed; several when tied on a shared edge) and none of them is drawn with that
+  // mirror path.
+  // Drawn walls that no pixel ray meets are over-inclusion,
   // measured as a rate by the tests (docs/portals.md), not tagged.
   std::uint32_t judge(const double* c, const Answer& got, const Answer& exact) const {
-    std::vector<std::vector<std::size_t>> pixels = exact.pixels;
-    if (pixels.empty()) {
-      const auto r = render_input(c);
-      if (!r) return 0;
-      pixels = pixel_truth(*r);
-    }
-    std::set<std::size_t> faces;
-    for (const auto& [s, f] : got.drawn) faces.insert(f);
+    const auto r = render_input(c);
+    if (!r) return 0;
+    const std::vector<std::vector<oracle::RayOutcome>> pixels = exact.pixels.empty() ? pixel_truth(*r) : exact.pixels;
+    const std::size_t walls = r->in.scene.polygons.size();  // the oracle numbers details after the walls
+    std::set<std::pair<std::vector<std::size_t>, std::size_t>> faces;
+    for (const auto& e : got.drawn) faces.insert({e.mirrors, e.detail ? walls + e.face : e.face});
     for (const auto& p : pixels) {
       bool shown = p.empty();
-      for (std::size_t w : p) shown = shown || faces.count(w);
+      for (const auto& o : p) shown = shown || faces.count({o.mirrors, o.face});
       if (!shown) return tags.bit(tags::missed_visible);
     }
     return 0;

@@ -6,6 +6,7 @@
 // double measured.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -174,6 +175,150 @@ TEST(PortalOps, PortalRenderBadRequestsAreTypedErrors) {
   json missing = base;
   missing.erase("size");
   EXPECT_EQ(error_of(missing).substr(0, 12), "bad_argument");
+}
+
+// A room of four walls in wider bounds, the wall x = 4 a mirror, the viewer facing it: the
+// wall behind the viewer (0) is drawn through mirror 1 and not directly; "max_reflections" 0
+// makes the mirror opaque. Bad "mirrors" are typed errors naming the entry.
+json mirror_room_request() {
+  return {{"op", "portal_render"},
+          {"scene", {{"polygons", json::parse("[[[0,0,0],[0,4,0],[0,4,3],[0,0,3]],[[4,0,0],[4,4,0],[4,4,3],[4,0,3]],"
+                                               "[[0,0,0],[4,0,0],[4,0,3],[0,0,3]],[[0,4,0],[4,4,0],[4,4,3],[0,4,3]]]")}}},
+          {"bounds", json::parse("[[-1,-1,0],[5,5,3]]")},
+          {"eye", json::parse("[1,2,1.5]")},
+          {"target", json::parse("[4,2,1.5]")},
+          {"up", json::parse("[0,0,1]")},
+          {"fov", 60},
+          {"size", json::parse("[32,24]")},
+          {"mirrors", json::parse("[1]")}};
+}
+
+TEST(PortalOps, PortalRenderWithAMirror) {
+  const json a = eval(mirror_room_request());
+  ASSERT_TRUE(a.value("ok", false)) << a.dump();
+  bool behind_reflected = false, behind_direct = false;
+  for (const auto& d : a["drawn"]) {
+    if (d["face"] != 0) continue;
+    (d["mirrors"] == json::parse("[1]") ? behind_reflected : behind_direct) = true;
+    if (d["mirrors"] != json::parse("[1]")) EXPECT_EQ(d["mirrors"], json::array()) << d.dump();
+  }
+  EXPECT_TRUE(behind_reflected) << a.dump();
+  EXPECT_FALSE(behind_direct) << a.dump();
+  EXPECT_EQ(a["reflections"], 1);
+  EXPECT_EQ(a["params"]["max_reflections"], 4);
+  json opaque = mirror_room_request();
+  opaque["max_reflections"] = 0;
+  const json b = eval(opaque);
+  ASSERT_TRUE(b.value("ok", false)) << b.dump();
+  EXPECT_EQ(b["reflections"], 0);
+  for (const auto& d : b["drawn"]) EXPECT_EQ(d["mirrors"], json::array());
+  auto error_of = [](const json& req) {
+    const json e = eval(req);
+    return e.contains("error") ? e["error"]["code"].get<std::string>() + ": " + e["error"]["message"].get<std::string>() : std::string("none");
+  };
+  for (const auto& [value, words] : std::vector<std::pair<json, std::string>>{{json::parse("[1, 9]"), "mirrors[1]: wall 9 does not exist"},
+                                                                              {json::parse("[1, 1]"), "mirrors[1]: wall 1 is listed twice"},
+                                                                              {json::parse("[-1]"), "mirrors[0]"},
+                                                                              {json::parse("[0.5]"), "mirrors[0]"},
+                                                                              {json(3), "mirrors"}}) {
+    json r = mirror_room_request();
+    r["mirrors"] = value;
+    const std::string e = error_of(r);
+    EXPECT_EQ(e.substr(0, 12), "bad_argument") << e;
+    EXPECT_NE(e.find(words), std::string::npos) << e;
+  }
+  json deep = mirror_room_request();
+  deep["max_reflections"] = 17;
+  EXPECT_EQ(error_of(deep).substr(0, 12), "bad_argument");
+}
+
+// `count` cases of portal_render's family `name` (seeds from `first`), each untagged under the
+// exact kernel (judged by the pixel-ray oracle, not by portal_render); `each` gets the case
+// and the exact answer.
+template <class F>
+void exact_family_cases(const char* name, std::uint64_t first, std::uint64_t count, F each) {
+  const Op& op = find_op("portal_render");
+  const auto families = op.families();
+  const std::size_t family = std::size_t(std::find(families.begin(), families.end(), name) - families.begin());
+  ASSERT_LT(family, families.size()) << name;
+  for (std::uint64_t seed = first; seed < first + count; ++seed) {
+    Rng rng(seed);
+    std::vector<double> c(op.case_size());
+    op.generate(family, rng, c.data());
+    std::uint32_t mask = 0;
+    op.differential(KernelSpec{KernelFamily::exact, 0}, c.data(), 1, &mask);
+    EXPECT_EQ(mask, 0u) << name << " seed " << seed << ": " << op.case_request(c.data()).dump().substr(0, 300);
+    const json exact = op.reference_answer(c.data());
+    ASSERT_FALSE(exact.contains("error")) << exact.dump();
+    each(op, c.data(), exact);
+  }
+}
+
+// The mirrors family: no missed-visible on 40 cases; the judge tags an answer that leaves out
+// what is seen through the mirrors.
+TEST(PortalOps, MirrorsFamilyExactNeverMissesAndTheJudgeSeesReflections) {
+  std::size_t reflected_cases = 0;
+  exact_family_cases("mirrors", 500, 40, [&](const Op& op, const double* c, const json& exact) {
+    json direct = exact;
+    direct["ok"] = true;
+    direct["drawn"] = json::array();
+    for (const auto& d : exact["drawn"])
+      if (d["mirrors"].empty()) direct["drawn"].push_back(d);
+    if (direct["drawn"].size() == exact["drawn"].size()) return;
+    // Drawn through a mirror: an answer without those entries misses them, unless no pixel
+    // centre shows them.
+    reflected_cases += (op.judge_answer(c, direct, exact) & 1u) != 0;
+  });
+  EXPECT_GE(reflected_cases, 20u) << "the judge tags answers without the reflections";
+}
+
+// "details": a crate in front of the mirror room's viewer is drawn as {"sector", "detail"},
+// directly and through the mirror; the walls are drawn all the same (no depth buffer). A
+// detail that leaves the bounds is a typed error naming it. The details family under the
+// exact kernel is never tagged, judged by the pixel rays that meet details too.
+TEST(PortalOps, PortalRenderWithDetails) {
+  json req = mirror_room_request();
+  req["details"] = {{"polygons", json::parse("[[[2.5,1.5,1],[2.5,2.5,1],[2.5,2.5,2],[2.5,1.5,2]]]")}};
+  const json a = eval(req);
+  ASSERT_TRUE(a.value("ok", false)) << a.dump();
+  bool direct = false, reflected = false, wall_behind = false;
+  for (const auto& d : a["drawn"]) {
+    if (d.contains("detail")) {
+      EXPECT_FALSE(d.contains("face")) << d.dump();
+      EXPECT_EQ(d["detail"], 0);
+      (d["mirrors"].empty() ? direct : reflected) = true;
+    }
+    wall_behind = wall_behind || (d.contains("face") && d["face"] == 0 && d["mirrors"] == json::parse("[1]"));
+  }
+  EXPECT_TRUE(direct) << a.dump();
+  EXPECT_TRUE(reflected) << a.dump();
+  EXPECT_TRUE(wall_behind) << "drawn although the crate hides part of it";
+  req["details"] = {{"polygons", json::parse("[[[1,1,1],[2,1,1],[2,1,9]]]")}};
+  const json b = eval(req);
+  ASSERT_TRUE(b.contains("error")) << b.dump();
+  EXPECT_EQ(b["error"]["code"], "bad_argument");
+  EXPECT_NE(b["error"]["message"].get<std::string>().find("details polygon 0"), std::string::npos) << b.dump();
+  std::size_t with_details = 0;
+  exact_family_cases("details", 900, 30, [&](const Op&, const double*, const json& exact) {
+    for (const auto& d : exact["drawn"]) with_details += d.contains("detail");
+  });
+  EXPECT_GT(with_details, 10u) << "the family's details are drawn";
+}
+
+// The turned family (walls at atan(3/4), no cut snapped): the exact kernel is never tagged,
+// and its requests' walls are not axis-aligned.
+TEST(PortalOps, TurnedFamilyExactNeverMisses) {
+  std::size_t with_walls = 0, slanted = 0;
+  exact_family_cases("turned", 1300, 30, [&](const Op& op, const double* c, const json&) {
+    const json polys = op.case_request(c)["scene"]["polygons"];
+    if (polys.empty()) return;  // a single room has no inner walls
+    ++with_walls;
+    std::size_t n = 0;
+    for (const auto& w : polys) n += w[0][0] != w[1][0] && w[0][1] != w[1][1];
+    slanted += n == polys.size();
+  });
+  EXPECT_GE(with_walls, 20u);
+  EXPECT_EQ(slanted, with_walls) << "every wall of a turned grid is slanted";
 }
 
 std::vector<double> read_case(const std::string& path, std::size_t n) {
