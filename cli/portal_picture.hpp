@@ -18,12 +18,15 @@
 namespace sightline {
 
 struct PortalPiece {
-  std::size_t sector, face;                   // face: the wall's index in the scene
+  std::size_t sector, face;                   // face: the wall's index in the scene (the detail's, for a detail)
   std::vector<std::array<double, 2>> pixels;  // the drawn part, in picture coordinates (y down)
+  bool detail = false;                        // a detail object's piece
+  std::size_t reflections = 0;                // mirrors the line of sight passed
+  std::size_t visit = 0;                      // the sector visit that drew it
 };
 
 struct PortalPicture {
-  std::vector<PortalPiece> pieces;  // in drawing order
+  std::vector<PortalPiece> pieces;  // in drawing order: walls by visit, then details, deepest visit first
   std::size_t sectors = 0, portals = 0, visits = 0, depth = 0;
 };
 

@@ -758,17 +758,15 @@ void write_file(const std::string& path, const std::string& text) {
   if (!out) throw Error(ErrorCode::io_error, "cannot write \"" + path + "\"");
 }
 
-// --portals: the indoor scene drawn by portal rendering, each drawn piece flat-shaded by its
-// wall's normal (or coloured by wall index), with no depth buffer: the pieces are disjoint.
+// --portals: the indoor scene drawn by portal rendering (mirrors reflect, detail objects are
+// drawn in the sectors they meet), each drawn piece flat-shaded by its wall's or detail's
+// normal (or coloured by index). No depth buffer: the wall pieces are disjoint, and details
+// are painted after every wall, deepest visit first (docs/portals.md).
 int run_portals(const RenderOptions& o, std::string* log) {
-  // Exact by default: under rounded cut points the polygon region's line pruning can drop a
-  // line that bounds the region, and walls are drawn where nothing sees them (docs/portals.md).
+  // Exact by default: the regions' cut points are constructions, and rounded ones lose and
+  // invent slivers that grow with the number of portals (docs/portals.md).
   const KernelSpec spec = parse_kernel(o.kernel_given ? o.kernel : std::string("exact"));
   const IndoorInput in = read_indoor_input(o.mesh);
-  if (!in.scene.mirrors.empty() || !in.scene.details.polygons.empty())
-    throw Error(ErrorCode::bad_argument, "render --portals: the scene has " + std::to_string(in.scene.mirrors.size()) + " mirrors and " +
-                                             std::to_string(in.scene.details.polygons.size()) +
-                                             " detail faces; portal rendering draws walls only (docs/portals.md, \"Not built yet\")");
   const raster_camera::Frame frame =
       raster_camera::frame(*o.eye, *o.target, o.up ? *o.up : V3{0, 1, 0}, o.fov, o.width, o.height);
   const mpq_class near_ = o.near_given ? mpq_class(o.near_value) : mpq_class(1, 100);
@@ -780,7 +778,8 @@ int run_portals(const RenderOptions& o, std::string* log) {
   std::vector<DrawItem> items;
   for (const PortalPiece& piece : pic.pieces) {
     Face face;
-    for (const auto& p : in.scene.walls.polygons[piece.face]) face.points.push_back({p[0].get_d(), p[1].get_d(), p[2].get_d()});
+    const auto& polygon = piece.detail ? in.scene.details.polygons[piece.face] : in.scene.walls.polygons[piece.face];
+    for (const auto& p : polygon) face.points.push_back({p[0].get_d(), p[1].get_d(), p[2].get_d()});
     face.id = piece.face;
     std::optional<DrawItem> item = face_style(face, cam, style_options);
     if (!item) continue;  // the wall seen edge-on
@@ -804,7 +803,10 @@ int run_portals(const RenderOptions& o, std::string* log) {
     svg << meta << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
     for (std::size_t i = 0; i < items.size(); ++i) {
       std::string e = polygon_element(items[i]);
-      e.insert(e.size() - 3, " data-sector=\"" + std::to_string(pic.pieces[i].sector) + "\"");
+      std::string data = " data-sector=\"" + std::to_string(pic.pieces[i].sector) + "\"";
+      if (pic.pieces[i].detail) data += " data-detail=\"true\"";
+      if (pic.pieces[i].reflections > 0) data += " data-reflections=\"" + std::to_string(pic.pieces[i].reflections) + "\"";
+      e.insert(e.size() - 3, data);
       svg << e;
     }
     svg << "</svg>\n";

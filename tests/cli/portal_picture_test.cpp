@@ -172,11 +172,30 @@ TEST(PortalPicture, WritesPng) {
   EXPECT_EQ(read_file(png).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 }
 
+// Mirrors and details reach portal rendering: the chapter's grid with a mirror at x = 3.5
+// in room (0, 0), facing the viewer, and a detail quad beside it. The picture holds pieces
+// seen through the mirror (data-reflections) and the detail's piece (data-detail).
+TEST(PortalPicture, MirrorsAndDetailsAreDrawn) {
+  const auto dir = temp_dir("portals-mirror");
+  const std::string scene = (dir / "mirror.obj").string(), svg = (dir / "m.svg").string();
+  std::string text = read_file(kExample);
+  std::size_t vertices = 0;
+  for (std::size_t at = 0; (at = text.find("\nv ", at)) != std::string::npos; ++at) ++vertices;
+  if (text.rfind("v ", 0) == 0) ++vertices;
+  const auto idx = [&](int k) { return std::to_string(vertices + static_cast<std::size_t>(k)); };
+  text += "\nv 3.5 1 0.5\nv 3.5 3 0.5\nv 3.5 3 2.5\nv 3.5 1 2.5\ng mirror_east\nf " + idx(1) + " " + idx(2) + " " + idx(3) + " " + idx(4) + "\n";
+  text += "v 2.5 3.2 0.2\nv 2.5 3.6 0.2\nv 2.5 3.6 0.6\nv 2.5 3.2 0.6\ng detail_crate\nf " + idx(5) + " " + idx(6) + " " + idx(7) + " " + idx(8) + "\n";
+  std::ofstream(scene) << text;
+  const ProcessResult r = run(kCli + " render " + scene + " --portals --eye 1.2,2,1.5 --target 4,2,1.2 --up 0,0,1 --fov 70 --size 96x72 -o " + svg);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string out = read_file(svg);
+  EXPECT_NE(out.find("data-reflections=\"1\""), std::string::npos) << "nothing drawn through the mirror";
+  EXPECT_NE(out.find("data-detail=\"true\""), std::string::npos) << "the detail is not drawn";
+}
+
 TEST(PortalPicture, BadOptionsAreTypedErrors) {
   const auto dir = temp_dir("portals-bad");
   const std::string out = " -o " + (dir / "p.svg").string();
-  const std::string mirror = (dir / "mirror.obj").string();
-  std::ofstream(mirror) << "v 1 0 0\nv 1 1 0\nv 1 1 1\nv 1 0 1\nv 0 0 0\nv 0 1 0\nv 0 1 1\ng wall\nf 5 6 7\ng mirror\nf 1 2 3 4\n";
   const std::string eye = " --eye 2,2,1.5 --target 2,8,1.5 --up 0,0,1";
   const std::pair<std::string, std::string> cases[] = {
       {" render " + kExample + " --portals" + out, "--portals needs --eye and --target"},
@@ -185,7 +204,6 @@ TEST(PortalPicture, BadOptionsAreTypedErrors) {
       {" render " + kExample + " --portals --lines visible" + eye + out, "--lines does not apply to --portals"},
       {" render " + kExample + " --portals --near 0" + eye + out, "--near must be a positive number"},
       {" render " + kExample + " --portals --eye 20,2,1.5 --target 2,8,1.5 --up 0,0,1" + out, "eye: outside every sector"},
-      {" render " + mirror + " --portals --eye 0.5,0.5,0.5 --target 0.9,0.5,0.5 --up 0,0,1" + out, "1 mirrors and 0 detail faces"},
   };
   for (const auto& [args, says] : cases) {
     const ProcessResult r = run(kCli + args);
