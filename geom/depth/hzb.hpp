@@ -123,9 +123,13 @@ HzbSamples<K, C> hzb_samples(const K& k, const C& c, const RasterCamera<typename
 
 namespace detail {
 
-// Whether the near distance is positive and the far one beyond it (both arithmetics).
+// Whether the near distance is positive and the far one beyond it (both arithmetics), and
+// the samples are those of a w x h picture.
 template <Kernel K, Kernel C>
-void check_hzb_range(const K& k, const C& c, const typename K::FT& near_k, const typename C::FT& near_c, const typename C::FT& far_c) {
+void check_hzb_input(const K& k, const C& c, const HzbSamples<K, C>& samples, int w, int h, const typename K::FT& near_k,
+                     const typename C::FT& near_c, const typename C::FT& far_c) {
+  if (samples.xs.size() != static_cast<std::size_t>(w) || samples.ys.size() != static_cast<std::size_t>(h))
+    throw Error(ErrorCode::bad_argument, "hzb: the samples were made for another picture size");
   if (k.sign(near_k) != Sign::positive || c.sign(near_c) != Sign::positive)
     throw Error(ErrorCode::bad_argument, "near: the near distance must be positive");
   if (c.compare(far_c, near_c) != Sign::positive) throw Error(ErrorCode::bad_argument, "far: the far distance must exceed the near distance");
@@ -143,11 +147,9 @@ DepthPyramid<typename C::FT> build_hzb(const K& k, const C& c, const HzbSamples<
                                        const RasterCamera<typename C::FT>& camera_c, const typename K::FT& near_k, const typename C::FT& near_c,
                                        const typename C::FT& far_c, const RasterOptions& options = {}) {
   using CT = typename C::FT;
-  detail::check_hzb_range(k, c, near_k, near_c, far_c);
-  if (occluders.polygons.size() != occluders_c.polygons.size()) throw Error(ErrorCode::internal, "hzb: the two scenes differ");
   const int w = camera.width, h = camera.height;
-  if (samples.xs.size() != static_cast<std::size_t>(w) || samples.ys.size() != static_cast<std::size_t>(h))
-    throw Error(ErrorCode::bad_argument, "hzb: the samples were made for another picture size");
+  detail::check_hzb_input(k, c, samples, w, h, near_k, near_c, far_c);
+  if (occluders.polygons.size() != occluders_c.polygons.size()) throw Error(ErrorCode::internal, "hzb: the two scenes differ");
   const RasterDepth<CT> range{DepthEncoding::w, near_c, far_c};
   const DepthRow<CT> row = depth_row(c, DepthEncoding::w, near_c, far_c);
   std::vector<std::optional<CT>> depths(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
@@ -204,12 +206,10 @@ OcclusionAnswer hzb_query(const K& k, const C& c, const DepthPyramid<typename C:
                           const RasterCamera<typename C::FT>& camera_c, const typename K::FT& near_k, const typename C::FT& near_c,
                           const typename C::FT& far_c, const HzbQueryOptions& options = {}) {
   using CT = typename C::FT;
-  detail::check_hzb_range(k, c, near_k, near_c, far_c);
   const int w = camera.width, h = camera.height;
+  detail::check_hzb_input(k, c, samples, w, h, near_k, near_c, far_c);
   if (pyramid.levels.empty() || pyramid.levels[0].width != w || pyramid.levels[0].height != h)
     throw Error(ErrorCode::bad_argument, "hzb: the pyramid was built for another picture size");
-  if (samples.xs.size() != static_cast<std::size_t>(w) || samples.ys.size() != static_cast<std::size_t>(h))
-    throw Error(ErrorCode::bad_argument, "hzb: the samples were made for another picture size");
   if (object.polygons.size() != object_c.polygons.size()) throw Error(ErrorCode::internal, "hzb: the two objects differ");
   OcclusionAnswer answer{false, 0};
 
