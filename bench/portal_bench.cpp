@@ -3,7 +3,8 @@
 // sampling of room-to-room visibility (fuzz/portal_oracle.hpp, 2 samples per pair of
 // windows) that judges the pvs op; and portal rendering of that grid (portal_render/grid10/
 // <kernel>: eight viewers along the diagonal, each looking across the grid, polygon clip
-// regions; /rectangle the screen-rectangle regions). Quote ratios from one run, not seconds
+// regions; /rectangle the screen-rectangle regions). BM_PvsEverySector<FilteredKernel, true>
+// adds Teller's stabbing-line LP to every sequence. Quote ratios from one run, not seconds
 // (docs/portals.md).
 #include <benchmark/benchmark.h>
 
@@ -28,25 +29,29 @@ gen::RoomGrid grid(int n) {
   return g;
 }
 
-template <class K>
+template <class K, bool StabbingLines = false>
 void BM_PvsEverySector(benchmark::State& state) {
   const K k;
+  PvsOptions options;
+  options.stabbing_lines = StabbingLines;
   const gen::RoomGrid g = grid(int(state.range(0)));
   const auto walls = gen::to_scene(k, gen::room_grid_walls(g));
   const Box3<typename K::FT> box{{k.number(0.0), k.number(0.0), k.number(0.0)}, {k.number(g.nx * g.w), k.number(g.ny * g.d), k.number(g.h)}};
-  std::size_t in_sets = 0, sequences = 0;
+  std::size_t in_sets = 0, sequences = 0, refuted = 0;
   for (auto _ : state) {
     const Sectors<K> s(k, walls, box);
-    in_sets = 0, sequences = 0;
+    in_sets = 0, sequences = 0, refuted = 0;
     for (std::size_t src = 0; src < s.sectors().size(); ++src) {
-      const PvsResult r = potentially_visible_sectors(k, s, src);
+      const PvsResult r = potentially_visible_sectors(k, s, src, options);
       sequences += r.sequences;
+      refuted += r.stabbing_rejected;
       for (bool v : r.visible) in_sets += v;
     }
     benchmark::DoNotOptimize(in_sets);
   }
   state.counters["pvs_entries"] = double(in_sets);
   state.counters["sequences"] = double(sequences);
+  if (StabbingLines) state.counters["lp_refuted"] = double(refuted);
 }
 
 void BM_SampledRoomVisibility(benchmark::State& state) {
@@ -109,6 +114,7 @@ void register_portal_render(const char* kernel) {
 BENCHMARK_TEMPLATE(BM_PvsEverySector, DoubleKernel)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_TEMPLATE(BM_PvsEverySector, FilteredKernel)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_TEMPLATE(BM_PvsEverySector, ExactKernel)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_TEMPLATE(BM_PvsEverySector, FilteredKernel, true)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SampledRoomVisibility)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
   pvs_cmd->add_option("--from", pvs_from, "the viewer x,y,z: the source is every sector holding it");
   pvs_cmd->add_option("--sector", pvs.sector, "the source sector's index (sightline pvs SCENE without a source lists them)");
   pvs_cmd->add_option("--kernel", pvs.kernel, "the kernel of the sectors and the portal clipping (exact: no visible sector is ever dropped)")->capture_default_str();
+  pvs_cmd->add_flag("--stabbing-lines", pvs.stabbing_lines, "also require a line through every portal of each sequence (Teller's exact stabbing-line test): a tighter set");
   pvs_cmd->add_option("--size", pvs_size, "top view size WxH in pixels")->capture_default_str();
 
   DepthCommandOptions depth;

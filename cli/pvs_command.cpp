@@ -77,7 +77,7 @@ struct PvsView {
   std::vector<std::size_t> sources;
   std::vector<bool> in_pvs;
   std::vector<Frustum> frusta;
-  std::size_t sequences = 0, kept = 0, depth = 0;
+  std::size_t sequences = 0, kept = 0, depth = 0, refuted = 0;  // refuted: by the stabbing-line test
   std::vector<std::vector<std::size_t>> every;  // per sector, its set (no source given)
 };
 
@@ -91,6 +91,8 @@ Ring flat(const K& k, const Polygon3<typename K::FT>& poly) {
 template <class K>
 PvsView compute(const K& k, const IndoorInput& in, const PvsCommandOptions& o) {
   const Sectors<K> s = indoor_sectors(k, in);
+  PvsOptions options;
+  options.stabbing_lines = o.stabbing_lines;
   PvsView v;
   v.walls = s.walls().polygons.size();
   for (const auto& sec : s.sectors()) {
@@ -119,8 +121,8 @@ PvsView compute(const K& k, const IndoorInput& in, const PvsCommandOptions& o) {
   }
   if (v.sources.empty()) {
     for (std::size_t src = 0; src < s.sectors().size(); ++src) {
-      const PvsResult r = potentially_visible_sectors(k, s, src);
-      v.sequences += r.sequences, v.depth = std::max(v.depth, r.depth);
+      const PvsResult r = potentially_visible_sectors(k, s, src, options);
+      v.sequences += r.sequences, v.depth = std::max(v.depth, r.depth), v.refuted += r.stabbing_rejected;
       v.every.emplace_back();
       for (std::size_t i = 0; i < r.visible.size(); ++i)
         if (r.visible[i]) v.every.back().push_back(i);
@@ -129,11 +131,11 @@ PvsView compute(const K& k, const IndoorInput& in, const PvsCommandOptions& o) {
   }
   v.in_pvs.assign(s.sectors().size(), false);
   for (std::size_t src : v.sources) {
-    const PvsResult r = potentially_visible_sectors(k, s, src, {}, [&](const KeptSequence<typename K::FT>& q) {
+    const PvsResult r = potentially_visible_sectors(k, s, src, options, [&](const KeptSequence<typename K::FT>& q) {
       ++v.kept;
       if (q.portals.size() >= 2) v.frusta.push_back({q.portals, q.sectors, flat(k, q.source), flat(k, q.target)});
     });
-    v.sequences += r.sequences, v.depth = std::max(v.depth, r.depth);
+    v.sequences += r.sequences, v.depth = std::max(v.depth, r.depth), v.refuted += r.stabbing_rejected;
     for (std::size_t i = 0; i < r.visible.size(); ++i) v.in_pvs[i] = v.in_pvs[i] || r.visible[i];
   }
   return v;
@@ -221,6 +223,10 @@ std::string svg(const PvsView& v, const IndoorInput& in, const PvsCommandOptions
 
 }  // namespace
 
+std::string refuted(const PvsView& v, const PvsCommandOptions& o) {
+  return o.stabbing_lines ? "; " + std::to_string(v.refuted) + " sequences kept by the clips refuted by the stabbing-line test" : std::string();
+}
+
 int run_pvs_command(const PvsCommandOptions& o, std::ostream& text) {
   if (o.from && o.sector) throw Error(ErrorCode::bad_argument, "give --from or --sector, not both");
   if (!o.out.empty()) {
@@ -246,7 +252,7 @@ int run_pvs_command(const PvsCommandOptions& o, std::ostream& text) {
       pairs += v.every[i].size();
     }
     text << "every sector: " << pairs << " of " << n * n << " (source, sector) pairs potentially visible; " << v.sequences
-         << " portal sequences tried, the longest kept " << v.depth << " portals\n";
+         << " portal sequences tried, the longest kept " << v.depth << " portals" << refuted(v, o) << "\n";
     return 0;
   }
   std::vector<std::size_t> set;
@@ -256,7 +262,7 @@ int run_pvs_command(const PvsCommandOptions& o, std::ostream& text) {
   text << "source sector" << (v.sources.size() > 1 ? "s " : " ") << list(v.sources) << "\n";
   text << "pvs: " << list(set) << "\n";
   text << set.size() << " of " << n << " sectors potentially visible; " << v.sequences << " portal sequences tried, " << v.kept
-       << " kept, the longest " << v.depth << " portals\n";
+       << " kept, the longest " << v.depth << " portals" << refuted(v, o) << "\n";
   if (!o.out.empty()) {
     std::ofstream f(o.out, std::ios::binary);
     f << svg(v, in, o);

@@ -1,4 +1,4 @@
-// `sightline pvs SCENE [--from X,Y,Z | --sector N] [-o top.svg]`: the conservative PVS of an
+// `sightline pvs SCENE [--from X,Y,Z | --sector N] [--stabbing-lines] [-o top.svg]`: the conservative PVS of an
 // indoor scene's sectors (geom/portal/pvs.hpp), printed, and a top view of the scene with
 // each kept portal sequence's shrinking frustum (the chapter's Figure 36.19), as SVG.
 #pragma once
@@ -16,6 +16,7 @@ struct PvsCommandOptions {
   std::optional<std::array<double, 3>> from;
   std::optional<long long> sector;
   std::string kernel = "exact";  // the clipped portals are constructions: exact never drops a visible sector
+  bool stabbing_lines = false;   // also Teller's stabbing-line test per kept sequence (a tighter set)
   int width = 800, height = 800;
 };
 

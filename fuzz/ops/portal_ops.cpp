@@ -266,7 +266,7 @@ struct PvsAnswer {
 
 template <class K>
 PvsAnswer run_pvs(const K& k, const Input& in, std::optional<std::size_t> sector, const std::optional<std::vector<mpq_class>>& point,
-                  const std::vector<std::vector<mpq_class>>& targets) {
+                  const std::vector<std::vector<mpq_class>>& targets, const PvsOptions& options = {}) {
   const Sectors<K> s = build(k, in);
   io::Converter<K> conv{k};
   std::vector<std::size_t> sources;
@@ -280,7 +280,7 @@ PvsAnswer run_pvs(const K& k, const Input& in, std::optional<std::size_t> sector
   }
   std::vector<bool> in_set(s.sectors().size(), false);
   for (std::size_t src : sources) {  // a point on a shared face: every sector it touches
-    const PvsResult r = potentially_visible_sectors(k, s, src);
+    const PvsResult r = potentially_visible_sectors(k, s, src, options);
     for (std::size_t i = 0; i < in_set.size(); ++i) in_set[i] = in_set[i] || r.visible[i];
   }
   PvsAnswer a;
@@ -350,7 +350,9 @@ struct PvsSpec {
     if (t.size() > limits::scene_vertices) throw Error(ErrorCode::limit_exceeded, "targets: too many points");
     std::vector<std::vector<mpq_class>> targets;
     for (std::size_t i = 0; i < t.size(); ++i) targets.push_back(io::parse_coordinates(t[i], 3, "targets[" + std::to_string(i) + "]"));
-    return with_kernel(kernel, [&](const auto& k) { return answer_json(run_pvs(k, in, sector, point, targets)); });
+    PvsOptions options;
+    options.stabbing_lines = req.choice("method", "clips", {"clips", "stabbing-lines"}) == "stabbing-lines";
+    return with_kernel(kernel, [&](const auto& k) { return answer_json(run_pvs(k, in, sector, point, targets, options)); });
   }
   template <class K>
   Answer run(const K& k, const double* c) const {

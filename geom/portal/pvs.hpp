@@ -5,13 +5,17 @@
 // through an edge of one and a vertex of the other. Every line through all portals of a
 // sequence lies on the kept side of each such plane, so a sector that some segment from the
 // source sector reaches through portals is in the set (the set is conservative; it may
-// hold sectors that no line reaches, which Teller's stabbing-line LP would remove).
+// hold sectors that no line reaches). With PvsOptions::stabbing_lines, each sequence that
+// survives the clips must also pass Teller's stabbing-line LP on its unclipped portals
+// (predicates/stabbing_lines.hpp): exact, and still conservative, since a line through
+// every portal is a point of the LP's cone; the set can only shrink.
 //
 // Precision: every decision is side_of_plane of three stored points (orient3d), exact in
 // every kernel with exact predicates on the points as stored; the clipped portals' cut
 // points are constructions (geom/cut.hpp), exact under exact kernels, rounded otherwise,
 // so under float or double a clipped portal may shrink and a visible sector go missing
-// (`missed-visible`, measured by the `pvs` op).
+// (`missed-visible`, measured by the `pvs` op). The stabbing-line LP decides exactly on the
+// unclipped portals' stored coordinates (k.to_rational), in every kernel.
 #pragma once
 
 #include <cstddef>
@@ -23,12 +27,16 @@
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/portal/sectors.hpp>
 #include <sightline/predicates/error.hpp>
+#include <sightline/predicates/stabbing_lines.hpp>
 #include <sightline/predicates/sign.hpp>
 
 namespace sightline {
 
 struct PvsOptions {
   std::size_t max_sequences = 1'000'000;  // portal sequences tried per source sector
+  // Also require a stabbing line through the sequence's portals (Teller's LP): a tighter,
+  // still conservative set, at the cost of an exact LP per sequence that survives the clips.
+  bool stabbing_lines = false;
 };
 
 // A portal sequence that passed the test, as the PVS keeps it: the portals crossed and the
@@ -48,6 +56,7 @@ struct PvsResult {
   std::vector<bool> visible;  // per sector: in the set
   std::size_t sequences = 0;  // portal sequences tried
   std::size_t depth = 0;      // the longest sequence kept
+  std::size_t stabbing_rejected = 0;  // sequences the clips kept and the stabbing-line LP refuted
 };
 
 namespace detail {
@@ -79,6 +88,7 @@ class PortalFlow {
       const Polygon3<FT>& poly = s_.portals()[p.portal].polygon;
       push(p, poly, poly);
       on_stack_[p.to] = true;
+      chain_.assign(1, p);
       flow(p.to, poly, plane(p), nullptr, 2);
       on_stack_[p.to] = false;
       pop();
@@ -178,16 +188,45 @@ class PortalFlow {
       count();
       Polygon3<FT> src, target;
       if (!step(source, sp, pass, p, src, target)) continue;
+      chain_.push_back(p);
+      if (o_.stabbing_lines && !stabbed(chain_)) {
+        ++r_.stabbing_rejected;
+        chain_.pop_back();
+        continue;
+      }
       mark(p.to, depth);
       push(p, src, target);
       on_stack_[p.to] = true;
       flow(p.to, src, sp, &target, depth + 1);
       on_stack_[p.to] = false;
       pop();
+      chain_.pop_back();
     }
   }
 
+  // A portal as the LP takes it: its stored polygon in rationals, and its plane's normal
+  // (q - p) x (r - p) turned to the side the sequence goes to.
+  stabbing::Portal lp_portal(const PortalStep& p) const {
+    auto q = [&](const Point3<FT>& v) { return stabbing::Point{k_.to_rational(v.x), k_.to_rational(v.y), k_.to_rational(v.z)}; };
+    stabbing::Portal out;
+    for (const auto& v : s_.portals()[p.portal].polygon) out.polygon.push_back(q(v));
+    const auto& t = s_.planes()[s_.portals()[p.portal].plane].through;
+    const auto a = q(t.p), b = q(t.q), c = q(t.r);
+    out.forward = stabbing::detail::cross(stabbing::detail::sub(b, a), stabbing::detail::sub(c, a));
+    if (p.forward == Sign::negative)
+      for (auto& x : out.forward) x = -x;
+    return out;
+  }
+
  public:
+  // Whether some line passes through every portal of `chain` in its direction (Teller's
+  // LP; false proves none does).
+  bool stabbed(const std::vector<PortalStep>& chain) const {
+    std::vector<stabbing::Portal> lp;
+    for (const PortalStep& p : chain) lp.push_back(lp_portal(p));
+    return stabbing::stabbing_cone_nonempty(lp);
+  }
+
   // One step of a sequence: the candidate portal `p` clipped to the lines through the
   // source and the last pass (`target`), and the source behind p (`src`); false when
   // either is empty.
@@ -229,7 +268,7 @@ class PortalFlow {
       if (!step(source_poly, sp, i == 1 ? nullptr : &pass_poly, chain[i], src, target)) return false;
       source_poly = std::move(src), pass_poly = std::move(target);
     }
-    return true;
+    return !o_.stabbing_lines || stabbed(chain);
   }
 
  private:
@@ -240,6 +279,7 @@ class PortalFlow {
   KeptSequence<FT> kept_;
   PvsResult r_;
   std::vector<bool> on_stack_;
+  std::vector<PortalStep> chain_;  // the portals of the sequence being followed
 };
 
 }  // namespace detail
@@ -263,8 +303,9 @@ PvsResult potentially_visible_sectors(const K& k, const Sectors<K>& sectors, std
 // line may pass through all of them); Error(bad_argument) for a sequence that is not a
 // path of portals from `source`.
 template <Kernel K>
-bool portal_sequence_passes(const K& k, const Sectors<K>& sectors, std::size_t source, const std::vector<std::size_t>& portals) {
-  return detail::PortalFlow<K>(k, sectors, {}).sequence_passes(source, portals);
+bool portal_sequence_passes(const K& k, const Sectors<K>& sectors, std::size_t source, const std::vector<std::size_t>& portals,
+                            const PvsOptions& options = {}) {
+  return detail::PortalFlow<K>(k, sectors, options).sequence_passes(source, portals);
 }
 
 }  // namespace sightline

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>
@@ -138,6 +139,37 @@ TEST(PvsCommand, EverySectorAgreesWithTheOp) {
     smaller += printed.size() < 9;
   }
   EXPECT_GT(smaller, 0u) << "every set is every sector: the test shows nothing";
+}
+
+// --stabbing-lines: every sector's set is the op's under "method": "stabbing-lines", within
+// the clips' set, and the refutations are counted.
+TEST(PvsCommand, StabbingLinesAgreeWithTheOp) {
+  const auto dir = temp_dir("pvs-stabbing");
+  gen::RoomGrid g;
+  for (std::uint64_t seed = 0; g.nx * g.ny < 6; ++seed) {  // the first random grid of six rooms or more
+    Rng rng(seed);
+    g = gen::random_room_grid(rng, 0, 24);
+  }
+  const auto scene = dir / "scene.json";
+  std::ofstream(scene) << json{{"scene", walls_json(g)}}.dump();
+  const ProcessResult clips = run(kCli + " pvs " + scene.string() + " --kernel filtered");
+  const ProcessResult lines = run(kCli + " pvs " + scene.string() + " --kernel filtered --stabbing-lines");
+  ASSERT_EQ(clips.status, 0) << clips.out;
+  ASSERT_EQ(lines.status, 0) << lines.out;
+  EXPECT_NE(lines.out.find("sequences kept by the clips refuted by the stabbing-line test"), std::string::npos) << lines.out;
+  EXPECT_EQ(clips.out.find("stabbing-line"), std::string::npos) << clips.out;
+  const std::string header = line_after(lines.out, "sightline pvs: " + scene.string() + ": ");
+  const std::size_t n = numbers(header.substr(header.find(", ") + 2)).at(0);  // "W walls, N sectors, ..."
+  EXPECT_GE(n, 4u);
+  for (std::size_t s = 0; s < n; ++s) {
+    auto set = [&](const std::string& out) {
+      const std::string rest = line_after(out, "sector " + std::to_string(s) + " [");
+      return numbers(rest.substr(rest.rfind(':') + 1));
+    };
+    const std::vector<std::size_t> with = set(lines.out), without = set(clips.out);
+    EXPECT_EQ(with, op_pvs(dir, {{"scene", walls_json(g)}, {"sector", s}, {"method", "stabbing-lines"}})) << "sector " << s;
+    EXPECT_TRUE(std::includes(without.begin(), without.end(), with.begin(), with.end())) << "sector " << s;
+  }
 }
 
 TEST(PvsCommand, BadInputIsATypedError) {

@@ -58,6 +58,22 @@ TEST(PortalOps, PvsOfTwoRoomsAndAWindow) {
   EXPECT_EQ(b["sectors"].size(), 1u);
 }
 
+// "method": "stabbing-lines" adds Teller's LP (its tightening is measured in
+// tests/geom/portal/pvs_test.cpp): the same sets here, where a line passes the window; an
+// unknown method is a bad argument.
+TEST(PortalOps, PvsMethodStabbingLines) {
+  json req = with_op("pvs", find_op("pvs").example_request());
+  req["targets"] = json::parse("[[6, 2, 1.5], [1, 1, 1]]");
+  req["method"] = "stabbing-lines";
+  const json a = eval(req);
+  ASSERT_TRUE(a.value("ok", false)) << a.dump();
+  EXPECT_EQ(a["sectors"], json::parse("[0, 1]"));
+  EXPECT_EQ(a["potentially_visible"], json::parse("[true, true]"));
+  req["method"] = "teller";
+  const json b = eval(req);
+  EXPECT_EQ(b["error"]["code"], "bad_argument") << b.dump();
+}
+
 // A viewer on the window's plane inside the window belongs to both rooms: the union of
 // their sets. "sector" names a source sector directly.
 TEST(PortalOps, PointOnAPortalAndSectorByIndex) {

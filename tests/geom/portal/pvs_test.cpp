@@ -168,10 +168,14 @@ TEST(Pvs, VisitorSeesEveryKeptSequence) {
 
 // Conservative: every room that a sampled exact segment from the source room reaches is in
 // the source sector's PVS, on random grids, corridors and grids with solid walls. The
-// over-inclusion (PVS rooms that no sample reached) is printed: an upper bound.
+// over-inclusion (PVS rooms that no sample reached) is printed: an upper bound. With
+// Teller's stabbing-line LP on top of the clips the set is still conservative, a subset of
+// the clips' set, and tighter on some grids (printed: how much tighter it is).
 TEST(Pvs, ConservativeAgainstSampledSegments) {
   const ExactKernel k;
-  std::size_t pairs = 0, in_pvs = 0, sampled = 0, missed = 0;
+  std::size_t pairs = 0, in_pvs = 0, in_lp = 0, sampled = 0, missed = 0, refuted = 0;
+  PvsOptions with_lp;
+  with_lp.stabbing_lines = true;
   for (std::uint64_t seed = 0; seed < 24; ++seed) {
     Rng rng(seed);
     const gen::RoomGrid g = gen::random_room_grid(rng, int(seed % 3), 24);
@@ -180,20 +184,28 @@ TEST(Pvs, ConservativeAgainstSampledSegments) {
     const auto seen = oracle::sampled_room_visibility(g, 6, seed);
     for (int r = 0; r < g.nx * g.ny; ++r) {
       const PvsResult pvs = potentially_visible_sectors(k, s, sec[r]);
+      const PvsResult lp = potentially_visible_sectors(k, s, sec[r], with_lp);
+      refuted += lp.stabbing_rejected;
       for (int t = 0; t < g.nx * g.ny; ++t) {
         ++pairs;
         in_pvs += pvs.visible[sec[t]];
+        in_lp += lp.visible[sec[t]];
         sampled += seen.seen[r][t];
         if (seen.seen[r][t] && !pvs.visible[sec[t]]) {
           ++missed;
           ADD_FAILURE() << "seed " << seed << ": room " << t << " is seen from room " << r << " but not in its PVS";
         }
+        EXPECT_TRUE(!lp.visible[sec[t]] || pvs.visible[sec[t]]) << "the LP added a sector";
+        EXPECT_TRUE(!seen.seen[r][t] || lp.visible[sec[t]]) << "seed " << seed << ": room " << t << " is seen from room " << r
+                                                            << " but not in its stabbing-line PVS";
       }
     }
   }
   std::printf("room pairs %zu: in the PVS %zu, seen by samples %zu, missed %zu; over-inclusion <= %.3f\n", pairs, in_pvs, sampled,
               missed, in_pvs ? double(in_pvs - sampled) / double(in_pvs) : 0.0);
+  std::printf("with stabbing lines: in the PVS %zu; sequences the LP refuted %zu\n", in_lp, refuted);
   EXPECT_GT(sampled, pairs / 4);  // the sampling does see through the openings
+  EXPECT_GT(refuted, 0u) << "the LP refutes some sequence that the clips keep";
 }
 
 // Tight where it must be: a corridor of four rooms whose windows zigzag (low end, high end,
@@ -244,7 +256,7 @@ TEST(Pvs, ASightLineThroughTheCornerOfFourRooms) {
 TEST(Pvs, FilteredMatchesExactOnRoomGrids) {
   const ExactKernel ek;
   const FilteredKernel fk;
-  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+  for (std::uint64_t seed = 0; seed < 18; ++seed) {
     Rng rng(seed + 100);
     const gen::RoomGrid g = gen::random_room_grid(rng, int(seed % 3), 24);
     const auto e = gen::room_grid_sectors(ek, g);
