@@ -227,7 +227,7 @@ void make_frustum_inputs(std::size_t n) {
 template <class K>
 void frustum_bench(benchmark::State& state, const K k, std::size_t stride) {
   using P = Point4<typename K::FT>;
-  std::vector<ClipPolygon<P, typename K::FT>> subjects;
+  std::vector<ClipPolygon<P, AttributeOf<K>>> subjects;
   for (std::size_t i = 0; i < g_frustum.size(); i += stride) {
     std::vector<P> q;
     for (const auto& v : g_frustum[i]) q.push_back({k.number(v[0]), k.number(v[1]), k.number(v[2]), k.number(v[3])});
@@ -281,8 +281,8 @@ void cgal_bench(benchmark::State& state, const InputSet* set) {
 const std::vector<std::string> kRows = {"double", "float", "filtered", "implicit", "exact", "clipper", "boost", "cgal-epeck", "cgal-epeck-body"};
 std::map<std::string, std::size_t> g_calls;  // polygons per iteration, by benchmark name
 
-// clip_frustum rows (implicit is not among them: its bodies do not take clip_frustum yet).
-const std::vector<std::string> kFrustumRows = {"double", "float", "filtered", "exact", "cgal-epeck-body"};
+// clip_frustum rows.
+const std::vector<std::string> kFrustumRows = {"double", "float", "filtered", "implicit", "exact", "cgal-epeck-body"};
 
 void register_all() {
   {
@@ -294,6 +294,7 @@ void register_all() {
     reg("double", [](benchmark::State& st) { frustum_bench(st, DoubleKernel{}, 1); }, n);
     reg("float", [](benchmark::State& st) { frustum_bench(st, FloatKernel{}, 1); }, n);
     reg("filtered", [](benchmark::State& st) { frustum_bench(st, FilteredKernel{}, 1); }, n);
+    reg("implicit", [](benchmark::State& st) { frustum_bench(st, ImplicitKernel{}, 1); }, n);
     reg("exact", [](benchmark::State& st) { frustum_bench(st, ExactKernel{}, 1); }, n);
     reg("cgal-epeck-body", [](benchmark::State& st) { frustum_bench(st, CgalEpeckKernel{}, kCgalStride); }, m);
   }

@@ -106,6 +106,9 @@ std::vector<Rat> rational_coordinates(const K& k, const P& p) {
   } else if constexpr (ImplicitPoints<K> && std::is_same_v<P, PointOf3<K>>) {
     const Point3<Rat> q = k.to_rational(p);
     x = {q.x, q.y, q.z};
+  } else if constexpr (ImplicitPoints4<K> && std::is_same_v<P, PointOf4<K>>) {
+    const Point4<Rat> q = k.to_rational(p);
+    x = {q.x, q.y, q.z, q.w};
   } else {
     for (const auto* c : detail::coords(p)) x.push_back(k.to_rational(*c));
   }
@@ -840,6 +843,11 @@ struct ClipFrustumSpec : ClipSpec {
   static constexpr auto tags =
       spec::tag_table(tags::outside_boundary, tags::spurious_empty, tags::duplicate_vertex, tags::wrong_attribute, tags::non_finite);
   std::string name() const { return "clip_frustum"; }
+  // run() and eval compile under the implicit kernel (clip_frustum's clip-space cuts), which
+  // answers exactly what exact answers (invariant_violation).
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
+  std::optional<std::string> invariant_violation(const double* c) const { return implicit_differs(*this, c); }
   std::string summary() const {
     return "a polygon clipped in homogeneous clip space by -w <= x, y, z <= w (or 0 <= z <= w), correct for w <= 0, attributes in clip space";
   }
@@ -854,12 +862,12 @@ struct ClipFrustumSpec : ClipSpec {
     const auto attrs = parse_attributes(req, poly.size());
     const DepthRange depth = parse_depth(req);
     const InsidePolicy inside = parse_policy(req);
-    return with_kernel(kernel, [&](const auto& k) {
+    return with_kernel_or_implicit(kernel, [&](const auto& k) {
       using K = std::decay_t<decltype(k)>;
       io::Converter<K> conv{k};
       std::vector<Point4<typename K::FT>> pts;
       for (const auto& p : poly) pts.push_back(point4(conv, p));
-      const auto out = clip_frustum(k, make_clip_polygon(k, pts, convert_all(conv, attrs)), {depth, inside});
+      const auto out = clip_frustum(k, make_clip_polygon(k, pts, convert_attributes(conv, attrs)), {depth, inside});
       json answer = polygon_answer(to_rational(k, out), !attrs.empty());
       if (conv.inexact) answer["inexact_input"] = true;
       return answer;
@@ -903,9 +911,10 @@ struct ClipFrustumSpec : ClipSpec {
   RatPolygon run(const K& k, const double* c) const {
     using FT = typename K::FT;
     std::vector<Point4<FT>> s;
-    std::vector<std::vector<FT>> a;
+    std::vector<std::vector<AttributeOf<K>>> a;
     for (int i = 0; i < 3; ++i)
-      s.push_back({k.number(c[4 * i]), k.number(c[4 * i + 1]), k.number(c[4 * i + 2]), k.number(c[4 * i + 3])}), a.push_back({k.number(attribute(c, i))});
+      s.push_back({k.number(c[4 * i]), k.number(c[4 * i + 1]), k.number(c[4 * i + 2]), k.number(c[4 * i + 3])}),
+          a.push_back({attribute_value(k, attribute(c, i))});
     return to_rational(k, clip_frustum(k, make_clip_polygon(k, s, a), {depth_of(c)}));
   }
   json answer_json(const RatPolygon& p) const { return polygon_answer(p, true); }

@@ -9,11 +9,18 @@
 // Each side is an exact comparison of two stored coordinates (w against ±x), so the
 // decisions are exact in every kernel; a cut is put exactly on its plane (x = w, ...),
 // though later passes may move it off again by rounding (measured by the clip_frustum op:
-// outside-boundary, spurious-empty, wrong-attribute, duplicate-vertex).
+// outside-boundary, spurious-empty, wrong-attribute, duplicate-vertex). Under `implicit`
+// the cuts are kept exactly as the input that defines them (ImplicitPoint4), and the sides
+// of cut points are indirect predicates (predicates/clip_space.hpp).
 #pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
 
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/clip/sutherland_hodgman.hpp>
+#include <sightline/predicates/error.hpp>
 
 namespace sightline {
 
@@ -39,41 +46,87 @@ struct FrustumClipOptions {
   InsidePolicy inside = InsidePolicy::closed;  // whether vertices on a plane count as inside
 };
 
-// Not for kernels with implicit points: its cuts of cuts are rounded coordinates there
-// (docs/kernels.md, "Supported, and not yet").
+// The clip-space polygon clip_frustum returns under kernel K: ClipPolygon<Point4<FT>, FT>
+// for every coordinate kernel; the kernel's vertices (input points and cuts of them), exact
+// attributes and edge labels under a kernel with implicit clip-space points.
+template <class K>
+using ClipPolygon4Of = ClipPolygon<PointOf4<K>, AttributeOf<K>, Line4LabelOf<K>>;
+
+
+// Clips a clip-space polygon against the view volume. Under a kernel with implicit
+// clip-space points (ImplicitPoints4) the polygon's points are its inputs, each cut is an
+// input edge cut by a clip plane or the polygon's plane cut by two (never a point of a
+// constructed point), every side an exact indirect predicate (predicates/clip_space.hpp),
+// and attributes exact; the polygon must be planar in clip space (the kernel's
+// plane_spanning_vertices says why, and refuses one that is not).
 template <Kernel K>
-  requires(!ImplicitPoints<K>)
-ClipPolygon<Point4<typename K::FT>, typename K::FT> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, typename K::FT> polygon,
-                                                                const FrustumClipOptions& options = {}) {
+ClipPolygon4Of<K> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, AttributeOf<K>> polygon, const FrustumClipOptions& options = {}) {
   using FT = typename K::FT;
   using P = Point4<FT>;
   const DepthRange depth = options.depth;
-  for (int plane = 0; plane < 6 && !polygon.empty(); ++plane) {
-    auto side = [&](const P& p) { return frustum_side(k, p, plane, depth); };
-    auto value = [&](const P& p) -> FT {
-      switch (plane) {
-        case 0: return FT(p.w + p.x);
-        case 1: return FT(p.w - p.x);
-        case 2: return FT(p.w + p.y);
-        case 3: return FT(p.w - p.y);
-        case 4: return depth == DepthRange::gl ? FT(p.w + p.z) : p.z;
-        default: return FT(p.w - p.z);
-      }
-    };
-    auto snap = [&](ClipVertex<P, FT>& v) {
-      P& q = v.point;
-      switch (plane) {
-        case 0: q.x = FT(-q.w); break;
-        case 1: q.x = q.w; break;
-        case 2: q.y = FT(-q.w); break;
-        case 3: q.y = q.w; break;
-        case 4: q.z = depth == DepthRange::gl ? FT(-q.w) : FT(q.w - q.w); break;
-        default: q.z = q.w;
-      }
-    };
-    polygon = clip_pass(k, polygon, side, value, snap, options.inside);
+  if constexpr (ImplicitPoints4<K>) {
+    using V = typename ClipPolygon4Of<K>::value_type;
+    const std::size_t n = polygon.size();
+    ClipPolygon4Of<K> poly;
+    poly.reserve(n);
+    for (std::size_t i = 0; i < n; ++i)
+      poly.push_back({k.input_point(polygon[i].point), polygon[i].attributes, k.input_edge(i)});
+    if (n < 3) return poly;
+    std::array<std::size_t, 3> span{0, 1, 2};
+    if (n > 3) {
+      std::vector<P> points;
+      for (const auto& v : polygon) points.push_back(v.point);
+      span = k.plane_spanning_vertices(points);
+    }
+    const P& a = polygon[span[0]].point;
+    const P& b = polygon[span[1]].point;
+    const P& c = polygon[span[2]].point;
+    auto vertex = [&](std::size_t i) -> const P& { return polygon[i % n].point; };
+    for (int plane = 0; plane < 6 && !poly.empty(); ++plane) {
+      const int h = plane == 4 && depth == DepthRange::zero_to_one ? 6 : plane;  // clip_space.hpp's numbering
+      auto side = [&](const PointOf4<K>& p) { return k.clip_side(p, h); };
+      auto cut = [&](const V& s, const V& e) {
+        V v;  // not V{...}: value-initializing the whole vertex first costs a rep stos per cut
+        v.point = k.cut_at_clip_plane(s.edge, h, vertex, a, b, c);
+        v.edge = s.edge;
+        if (!s.attributes.empty()) {
+          const auto t = k.clip_cut_parameter(s.point, e.point, h);
+          v.attributes.reserve(s.attributes.size());
+          for (std::size_t j = 0; j < s.attributes.size(); ++j) v.attributes.push_back(s.attributes[j] + t * (e.attributes[j] - s.attributes[j]));
+        }
+        return v;
+      };
+      poly = clip_pass_with(k, poly, side, cut, k.clip_plane_edge(h), options.inside);
+    }
+    return poly;
+  } else {
+    for (int plane = 0; plane < 6 && !polygon.empty(); ++plane) {
+      auto side = [&](const P& p) { return frustum_side(k, p, plane, depth); };
+      auto value = [&](const P& p) -> FT {
+        switch (plane) {
+          case 0: return FT(p.w + p.x);
+          case 1: return FT(p.w - p.x);
+          case 2: return FT(p.w + p.y);
+          case 3: return FT(p.w - p.y);
+          case 4: return depth == DepthRange::gl ? FT(p.w + p.z) : p.z;
+          default: return FT(p.w - p.z);
+        }
+      };
+      auto snap = [&](ClipVertex<P, FT>& v) {
+        P& q = v.point;
+        switch (plane) {
+          case 0: q.x = FT(-q.w); break;
+          case 1: q.x = q.w; break;
+          case 2: q.y = FT(-q.w); break;
+          case 3: q.y = q.w; break;
+          case 4: q.z = depth == DepthRange::gl ? FT(-q.w) : FT(q.w - q.w); break;
+          default: q.z = q.w;
+        }
+      };
+      polygon = clip_pass(k, polygon, side, value, snap, options.inside);
+    }
+    return polygon;
   }
-  return polygon;
 }
 
 }  // namespace sightline

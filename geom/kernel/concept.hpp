@@ -154,6 +154,34 @@ using LineLabelOf = typename detail::KernelPoints2<K>::Label;
 template <class K>
 using AttributeOf = typename detail::KernelPoints2<K>::Attribute;
 
+// Whether kernel K represents clip-space (4D homogeneous) constructed points implicitly
+// (clip_frustum's cuts). Such a kernel declares
+//   using Point4Type = ...;   // its clip-space vertex: an input point or a cut of input points
+//   using Line4Label = ...;   // the line a clipped polygon's edge lies on
+// besides the 2D declarations (its Attribute type is shared).
+template <class K>
+concept ImplicitPoints4 = ImplicitPoints2<K> && requires { typename K::Point4Type; typename K::Line4Label; };
+
+namespace detail {
+template <class K>
+struct KernelPoints4 {
+  using P4 = Point4<typename K::FT>;
+  using Label = NoEdgeLabel;
+};
+template <ImplicitPoints4 K>
+struct KernelPoints4<K> {
+  using P4 = typename K::Point4Type;
+  using Label = typename K::Line4Label;
+};
+}  // namespace detail
+
+// The kernel's clip-space vertex type and the label of a clipped polygon's edge (Point4<FT>
+// and no label for every coordinate kernel).
+template <class K>
+using PointOf4 = typename detail::KernelPoints4<K>::P4;
+template <class K>
+using Line4LabelOf = typename detail::KernelPoints4<K>::Label;
+
 // ---------------------------------------------------------------------------------------
 // Decisions on constructed values. A few algorithms construct a number only to take its
 // sign (backface's Newell sum over a mixed fan, the sphere-plane test of frustum culling).

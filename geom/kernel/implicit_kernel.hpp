@@ -42,12 +42,14 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <gmpxx.h>
 
 #include <sightline/geom/kernel/filtered_kernel.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
+#include <sightline/predicates/clip_space.hpp>
 #include <sightline/predicates/error.hpp>
 #include <sightline/predicates/implicit_point.hpp>
 #include <sightline/predicates/indirect.hpp>
@@ -95,6 +97,38 @@ struct ImplicitLine2 {
   Point2<double> a, b;
 };
 
+// A clip-space vertex of the implicit kernel (clip_frustum; predicates/clip_space.hpp): an
+// input point, the input edge (p, q) cut by clip plane `plane`, or the plane of the input
+// polygon's points a, b, c cut by clip planes i and j. The sign of the cut's denominator is
+// decided once, when it is built (every side test multiplies by it).
+struct ImplicitPoint4 {
+  enum class Kind : std::uint8_t { input, edge, corner };
+  struct Edge {
+    Point4<double> p, q;  // p before q lexicographically: both polygons sharing the edge store the same vertex
+    std::int8_t plane;
+    Sign denominator;
+  };
+  struct Corner {
+    Point4<double> a, b, c;
+    std::int8_t i, j;
+    Sign denominator;
+  };
+  union {
+    Point4<double> input;
+    Edge edge;
+    Corner corner;
+  };
+  Kind kind;
+};
+
+// The line a clipped clip-space polygon's edge lies on: the input polygon's edge from its
+// vertex `edge` to the next one (plane < 0), or the trace of clip plane `plane` on the
+// polygon's plane. Indices, not points: the label is copied with every vertex of every pass.
+struct ImplicitLine4 {
+  std::uint32_t edge = 0;
+  std::int8_t plane = -1;
+};
+
 // What a fragment edge lies on besides its fragment's plane: the line through two input
 // points (plane == nullptr), or a splitting plane.
 struct ImplicitEdgeLabel {
@@ -108,6 +142,8 @@ struct ImplicitKernel : FilteredKernel {
   using Point2Type = ImplicitPoint2;
   using LineLabel = ImplicitLine2;
   using Attribute = mpq_class;
+  using Point4Type = ImplicitPoint4;
+  using Line4Label = ImplicitLine4;
   // Values constructed only to be decided by sign (backface's Newell sum, the sphere test of
   // frustum culling; concept.hpp's DecisionOf) are rationals: exact on the double inputs.
   using DecisionFT = mpq_class;
@@ -196,6 +232,126 @@ struct ImplicitKernel : FilteredKernel {
     const mpq_class cx(c.x), cy(c.y), dx = mpq_class(d.x) - cx, dy = mpq_class(d.y) - cy;
     const mpq_class fa = dx * (ra.y - cy) - dy * (ra.x - cx), fb = dx * (rb.y - cy) - dy * (rb.x - cx);
     return mpq_class(fa / (fa - fb));
+  }
+
+  // --- clip-space constructions and predicates (clip_frustum) -----------------------------
+  // Clip planes are numbered as in predicates/clip_space.hpp: 0..5 the six of the gl
+  // volume, 6 the near plane z >= 0 of the zero-to-one depth range.
+  ImplicitPoint4 input_point(const Point4<double>& p) const {
+    ImplicitPoint4 v;
+    v.kind = ImplicitPoint4::Kind::input;
+    v.input = p;
+    return v;
+  }
+  // The label of the input polygon's edge from vertex i to the next.
+  ImplicitLine4 input_edge(std::size_t i) const { return {static_cast<std::uint32_t>(i), -1}; }
+  ImplicitLine4 clip_plane_edge(int plane) const { return {0, static_cast<std::int8_t>(plane)}; }
+
+  // cut_at_clip_plane(edge, plane, vertex, a, b, c) — the point where an edge lying on
+  //   `edge` crosses clip plane `plane` (the caller has decided, exactly, that its endpoints
+  //   lie strictly on opposite sides, so the point exists and is unique); vertex(i) is the
+  //   input polygon's vertex i (indices wrap), and a, b, c are three input points spanning
+  //   the polygon's plane (used for a cut of a trace). Exact: the edge kind for an input
+  //   edge, the corner kind for a trace; the denominator's sign is decided here
+  //   (clip_space's precision block). Error(degenerate) when the point does not exist (a
+  //   caller that broke the precondition, or a polygon that is not planar).
+  template <class Vertex>
+  ImplicitPoint4 cut_at_clip_plane(const ImplicitLine4& edge, int plane, const Vertex& vertex, const Point4<double>& a,
+                                   const Point4<double>& b, const Point4<double>& c) const {
+    ImplicitPoint4 v;
+    if (edge.plane < 0) {
+      const Point4<double>& p = vertex(edge.edge);
+      const Point4<double>& q = vertex(std::size_t(edge.edge) + 1);
+      const bool pq = lexicographic_less_equal(p, q);
+      v.kind = ImplicitPoint4::Kind::edge;
+      v.edge = {pq ? p : q, pq ? q : p, static_cast<std::int8_t>(plane), Sign::zero};
+      v.edge.denominator = clip_space::edge_denominator(arr(v.edge.p), arr(v.edge.q), plane);
+      if (v.edge.denominator == Sign::zero) throw Error(ErrorCode::degenerate, "implicit: the cut of an edge parallel to its clip plane");
+    } else {
+      v.kind = ImplicitPoint4::Kind::corner;
+      v.corner = {a, b, c, edge.plane, static_cast<std::int8_t>(plane), Sign::zero};
+      v.corner.denominator = clip_space::corner_denominator(arr(a), arr(b), arr(c), edge.plane, plane);
+      if (v.corner.denominator == Sign::zero)
+        throw Error(ErrorCode::degenerate, "implicit: a corner of two clip planes whose traces on the polygon's plane are parallel");
+    }
+    return v;
+  }
+  // plane_spanning_vertices(points) — three of the polygon's vertices spanning its affine
+  //   plane in clip space (every vertex of its clipped result is then an affine
+  //   combination of them), after checking that every vertex lies in that plane: only
+  //   then is a cut of a cut a point of the input (a triangle always is; a quadrilateral
+  //   projected to clip space is in general not, its w differing). Exact, by Gaussian
+  //   elimination of the differences from vertex 0 in rationals. Error(bad_argument) for a
+  //   vertex off the plane; a degenerate polygon (collinear vertices) repeats vertex 0,
+  //   since its cuts are never cut again.
+  std::array<std::size_t, 3> plane_spanning_vertices(const std::vector<Point4<double>>& points) const {
+    std::vector<std::array<mpq_class, 4>> basis;
+    std::vector<std::size_t> pivots, chosen{0};
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      const Point4<mpq_class> p = rational(points[i]), o = rational(points[0]);
+      std::array<mpq_class, 4> d{p.x - o.x, p.y - o.y, p.z - o.z, p.w - o.w};
+      for (std::size_t r = 0; r < basis.size(); ++r)
+        if (sgn(d[pivots[r]]) != 0) {
+          const mpq_class f = d[pivots[r]] / basis[r][pivots[r]];
+          for (std::size_t c = 0; c < 4; ++c) d[c] -= f * basis[r][c];
+        }
+      std::size_t pivot = 4;
+      for (std::size_t c = 0; c < 4 && pivot == 4; ++c)
+        if (sgn(d[c]) != 0) pivot = c;
+      if (pivot == 4) continue;
+      if (basis.size() == 2)
+        throw Error(ErrorCode::bad_argument, "clip_frustum under the implicit kernel: vertex " + std::to_string(i) +
+                                                 " is off the plane of the others in clip space (a cut of a cut is then no point of the "
+                                                 "input; a triangle always is planar)");
+      basis.push_back(d), pivots.push_back(pivot), chosen.push_back(i);
+    }
+    while (chosen.size() < 3) chosen.push_back(0);
+    return {chosen[0], chosen[1], chosen[2]};
+  }
+  // clip_side(v, plane) — Exact: the sign of f_plane at the exact point v (positive
+  //   inside; clip_space.hpp's planes). Input vertices compare two doubles; cuts take the
+  //   indirect numerator times the stored denominator sign (a cut's own planes give a
+  //   numerator with a repeated row: exactly 0). Range: every finite double.
+  Sign clip_side(const ImplicitPoint4& v, int plane) const {
+    switch (v.kind) {
+      case ImplicitPoint4::Kind::input: return clip_space::input_side(arr(v.input), plane);
+      case ImplicitPoint4::Kind::edge: {
+        const auto& e = v.edge;
+        return mul(clip_space::edge_numerator(arr(e.p), arr(e.q), e.plane, plane), e.denominator);
+      }
+      case ImplicitPoint4::Kind::corner: {
+        const auto& c = v.corner;
+        return mul(clip_space::corner_numerator(arr(c.a), arr(c.b), arr(c.c), c.i, c.j, plane), c.denominator);
+      }
+    }
+    return Sign::zero;
+  }
+  // clip_cut_parameter(s, e, plane) — Exact: t with cut = s + t (e − s) where segment
+  //   (s, e) crosses clip plane `plane`, as a rational f(s) / (f(s) − f(e)) on the exact
+  //   points (attribute interpolation only). Precondition: f(s) ≠ f(e).
+  mpq_class clip_cut_parameter(const ImplicitPoint4& s, const ImplicitPoint4& e, int plane) const {
+    const Point4<mpq_class> rs = to_rational(s), re = to_rational(e);
+    const mpq_class fs = plane_value(rs, plane), fe = plane_value(re, plane);
+    return mpq_class(fs / (fs - fe));
+  }
+  // The exact clip-space point as rationals.
+  Point4<mpq_class> to_rational(const ImplicitPoint4& v) const {
+    switch (v.kind) {
+      case ImplicitPoint4::Kind::input: return rational(v.input);
+      case ImplicitPoint4::Kind::edge: {
+        const Point4<mpq_class> p = rational(v.edge.p), q = rational(v.edge.q);
+        const mpq_class t = clip_space::edge_parameter(arr(v.edge.p), arr(v.edge.q), v.edge.plane);
+        return {mpq_class(p.x + t * (q.x - p.x)), mpq_class(p.y + t * (q.y - p.y)), mpq_class(p.z + t * (q.z - p.z)), mpq_class(p.w + t * (q.w - p.w))};
+      }
+      case ImplicitPoint4::Kind::corner: {
+        const auto& c = v.corner;
+        const auto wt = clip_space::corner_weights(arr(c.a), arr(c.b), arr(c.c), c.i, c.j);
+        const Point4<mpq_class> a = rational(c.a), b = rational(c.b), cc = rational(c.c);
+        auto mix = [&](const mpq_class& x, const mpq_class& y, const mpq_class& z) { return mpq_class(wt[0] * x + wt[1] * y + wt[2] * z); };
+        return {mix(a.x, b.x, cc.x), mix(a.y, b.y, cc.y), mix(a.z, b.z, cc.z), mix(a.w, b.w, cc.w)};
+      }
+    }
+    return {};
   }
 
   // --- 2D predicates on vertices -----------------------------------------------------------
@@ -330,6 +486,27 @@ struct ImplicitKernel : FilteredKernel {
   }
   static implicit::P3 arr(const Point3<double>& p) { return {p.x, p.y, p.z}; }
   static implicit::P2 arr(const Point2<double>& p) { return {p.x, p.y}; }
+  static clip_space::P4 arr(const Point4<double>& p) { return {p.x, p.y, p.z, p.w}; }
+  static Point4<mpq_class> rational(const Point4<double>& p) { return {mpq_class(p.x), mpq_class(p.y), mpq_class(p.z), mpq_class(p.w)}; }
+  static Sign mul(Sign a, Sign b) { return static_cast<Sign>(to_int(a) * to_int(b)); }
+  // f_h of an exact point (clip_space.hpp's numbering).
+  static mpq_class plane_value(const Point4<mpq_class>& p, int h) {
+    switch (h) {
+      case 0: return mpq_class(p.w + p.x);
+      case 1: return mpq_class(p.w - p.x);
+      case 2: return mpq_class(p.w + p.y);
+      case 3: return mpq_class(p.w - p.y);
+      case 4: return mpq_class(p.w + p.z);
+      case 5: return mpq_class(p.w - p.z);
+      default: return p.z;
+    }
+  }
+  static bool lexicographic_less_equal(const Point4<double>& a, const Point4<double>& b) {
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    if (a.z != b.z) return a.z < b.z;
+    return a.w <= b.w;
+  }
   [[gnu::noinline]] static Sign orient2d_constructed(const Point2<double>& c, const Point2<double>& d, const ImplicitPoint2& p) {
     return indirect::orient2d(arr(c), arr(d), p.ssi);
   }

@@ -246,19 +246,33 @@ TEST(ClipOps, ImplicitEvalPrintsTheExactAnswer) {
   EXPECT_EQ(a.value("inexact_input", false), true) << a.dump();
 }
 
-// clip_near, backface and cull_frustum under implicit give the exact kernel's answer on
-// every family: no tag, eval-shaped outcomes equal to exact's (clip_near's vertices and
-// attributes as equal rationals; backface's side; cull_frustum's verdict), and the
+// clip_near, clip_frustum, backface and cull_frustum under implicit give the exact kernel's
+// answer on every family: no tag, eval-shaped outcomes equal to exact's (the clips'
+// vertices and attributes as equal rationals; backface's side; cull_frustum's verdict), and the
 // libFuzzer invariant (implicit == exact) holds.
 TEST(ClipOps, ImplicitEqualsExactOnNearClipAndCulling) {
-  for (const char* name : {"clip_near", "backface", "cull_frustum"}) {
+  for (const char* name : {"clip_near", "clip_frustum", "backface", "cull_frustum"}) {
     Rng rng(37);
     const auto r = test::expect_implicit_equals_exact(find_op(name), rng, 400, 20);
     EXPECT_GT(r.compared, 1000u) << name;
-    if (std::string(name) == "clip_near") {
-      EXPECT_GT(r.nonempty, 600u);
+    if (std::string(name) == "clip_near" || std::string(name) == "clip_frustum") {
+      EXPECT_GT(r.nonempty, 600u) << name;
     }
   }
+}
+
+// A clip-space polygon that is not planar there (a quadrilateral whose w differ, as a
+// projected 3D quadrilateral's do) has cuts of cuts that are no point of the input: the
+// implicit kernel refuses it, naming the first vertex off the plane of the ones before it;
+// exact clips it.
+TEST(ClipOps, ImplicitFrustumClipRefusesANonPlanarPolygon) {
+  const std::string r = R"({"op":"clip_frustum","polygon":[[-1.5,-1.25,0.25,1],[1.75,-1.5,0.25,1],[1.5,1.5,0.25,2],[-1.25,1.75,0.25,1]]})";
+  json ie = json::parse(r), ee = json::parse(r);
+  ie["kernel"] = "implicit", ee["kernel"] = "exact";
+  const json a = eval_line(ie.dump()), b = eval_line(ee.dump());
+  EXPECT_EQ(a["error"]["code"], "bad_argument") << a.dump();
+  EXPECT_NE(a["error"]["message"].get<std::string>().find("vertex 3 is off the plane"), std::string::npos) << a.dump();
+  EXPECT_TRUE(b.value("ok", false)) << b.dump();
 }
 
 // eval under implicit answers what exact answers where rounding would not: backface on a
@@ -274,6 +288,11 @@ TEST(ClipOps, ImplicitEvalOnNearClipAndCulling) {
       R"({"op":"cull_frustum","sphere":{"center":[0,0,-5],"radius":1},"frustum":{"eye":[0,0,0],"target":[0,0,-1],"up":[0,1,0],"fov_y_degrees":90,"aspect":1,"near":1,"far":100}})",
       R"({"op":"clip_near","polygon":[[0,0,0],[0.3,0.7,-4],[0.1,4,-3]],"zn":-1,"attributes":[["1/3"],[0.1],[7]]})",
       R"({"op":"clip_near","polygon":[[0,0,0],[8,4,-4],[0,4,-4],[1,0,-1]],"zn":-1,"inside":"open","attributes":[[10],[30],[30],[5]]})",
+      // A triangle through a corner of the volume (cuts of cuts on two planes), with w <= 0.
+      R"({"op":"clip_frustum","polygon":[[-3,0.1,0.2,1],[0.3,-2.7,0.5,1.5],[0.7,0.9,-3,-0.5]],"attributes":[["1/3"],[0.1],[7]]})",
+      R"({"op":"clip_frustum","polygon":[[-3,0.1,0.2,1],[0.3,-2.7,0.5,1.5],[0.7,0.9,-3,-0.5]],"depth":"zero-to-one","inside":"open"})",
+      // A quadrilateral of one w (planar in clip space) crossing four planes.
+      R"({"op":"clip_frustum","polygon":[[-1.5,-1.25,0.25,1],[1.75,-1.5,0.25,1],[1.5,1.5,0.25,1],[-1.25,1.75,0.25,1]],"attributes":[[1],[2],[3],[4]]})",
   };
   for (const auto& r : requests) {
     json ie = json::parse(r), ee = json::parse(r), fe = json::parse(r);

@@ -2,6 +2,9 @@
 // for vertices with w <= 0, attributes perspective-correct (linear in clip space).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include <sightline/fuzz/rng.hpp>
 #include <sightline/geom/clip/frustum_clip.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
@@ -65,6 +68,58 @@ TEST(FrustumClip, ExactInsideAndLinearAttributes) {
     }
   }
   EXPECT_GT(nonempty, 50);
+}
+
+}  // namespace
+
+namespace {
+
+// Under the implicit kernel every clipped vertex is kept as the input that defines it: an
+// input edge cut by a clip plane, or the triangle's plane cut by two. Its answer must be
+// the exact kernel's (coordinate arithmetic in rationals, an independent path): equal
+// rational vertices in the same order and equal attributes, on random triangles with
+// vertices behind the eye, vertices exactly on clip planes and nudged off them, in both
+// depth ranges and both inside policies. Cuts of cuts (corner vertices) must occur.
+TEST(FrustumClip, ImplicitEqualsExact) {
+  const ExactKernel ek;
+  const ImplicitKernel ik;
+  Rng rng(23);
+  std::size_t corners = 0, nonempty = 0;
+  for (int n = 0; n < 3000; ++n) {
+    std::vector<Point4<double>> pts;
+    for (int i = 0; i < 3; ++i) {
+      const double w = double(rng.uniform_int(-4, 16)) / 4;
+      double c[3];
+      for (double& x : c) {
+        const int kind = static_cast<int>(rng.uniform_int(0, 3));
+        x = kind == 0 ? w : kind == 1 ? -w : double(rng.uniform_int(-40, 40)) / 8;
+        if (n % 3 == 2) x = std::nextafter(x, rng.coin() ? 1e9 : -1e9);  // a hair off the plane
+      }
+      pts.push_back({c[0], c[1], c[2], w});
+    }
+    std::vector<std::vector<mpq_class>> attrs;
+    for (int i = 0; i < 3; ++i) {
+      mpq_class a(static_cast<long>(rng.uniform_int(-9, 9)), 7);
+      a.canonicalize();
+      attrs.push_back({a});
+    }
+    std::vector<P4> qpts;
+    for (const auto& p : pts) qpts.push_back({Q(p.x), Q(p.y), Q(p.z), Q(p.w)});
+    const FrustumClipOptions o{n % 2 ? DepthRange::gl : DepthRange::zero_to_one, n % 5 == 0 ? InsidePolicy::open : InsidePolicy::closed};
+    const auto got = clip_frustum(ik, make_clip_polygon(ik, pts, attrs), o);
+    const auto want = clip_frustum(ek, make_clip_polygon(ek, qpts, attrs), o);
+    ASSERT_EQ(got.size(), want.size()) << "case " << n;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const Point4<mpq_class> g = ik.to_rational(got[i].point);
+      const P4& w = want[i].point;
+      EXPECT_TRUE(g.x == w.x && g.y == w.y && g.z == w.z && g.w == w.w) << "case " << n << " vertex " << i;
+      EXPECT_EQ(got[i].attributes, want[i].attributes) << "case " << n << " vertex " << i;
+      corners += got[i].point.kind == ImplicitPoint4::Kind::corner;
+    }
+    nonempty += !got.empty();
+  }
+  EXPECT_GT(nonempty, 1000u);
+  EXPECT_GT(corners, 300u) << "too few cuts of cuts to show anything";
 }
 
 }  // namespace
