@@ -121,7 +121,7 @@ inline Sign edge_numerator(const P4& p, const P4& q, int i, int k) {
 // i and j: zero when the two traces are parallel in the polygon's plane (no corner).
 inline Sign corner_denominator(const P4& a, const P4& b, const P4& c, int i, int j) {
   detail::check_plane(i), detail::check_plane(j);
-  return indirect::detail::sign_of_poly([&] { return detail::inputs<3>({&a, &b, &c}); }, [&](auto lift) {
+  return indirect::detail::sign_of_poly([&] { return detail::inputs<3>({&a, &b, &c}); }, [&](auto lift) __attribute__((always_inline)) {
     using poly::m;
     auto ai = plane_value(a, i, lift), bi = plane_value(b, i, lift), ci = plane_value(c, i, lift);
     auto aj = plane_value(a, j, lift), bj = plane_value(b, j, lift), cj = plane_value(c, j, lift);
@@ -134,7 +134,7 @@ inline Sign corner_denominator(const P4& a, const P4& b, const P4& c, int i, int
 // plane k of the corner.
 inline Sign corner_numerator(const P4& a, const P4& b, const P4& c, int i, int j, int k) {
   detail::check_plane(i), detail::check_plane(j), detail::check_plane(k);
-  return indirect::detail::sign_of_poly([&] { return detail::inputs<3>({&a, &b, &c}); }, [&](auto lift) {
+  return indirect::detail::sign_of_poly([&] { return detail::inputs<3>({&a, &b, &c}); }, [&](auto lift) __attribute__((always_inline)) {
     return indirect::detail::det3(plane_value(a, i, lift), plane_value(b, i, lift), plane_value(c, i, lift), plane_value(a, j, lift),
                                   plane_value(b, j, lift), plane_value(c, j, lift), plane_value(a, k, lift), plane_value(b, k, lift),
                                   plane_value(c, k, lift));

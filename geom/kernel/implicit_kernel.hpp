@@ -264,12 +264,12 @@ struct ImplicitKernel : FilteredKernel {
       const Point4<double>& q = vertex(std::size_t(edge.edge) + 1);
       const bool pq = lexicographic_less_equal(p, q);
       v.kind = ImplicitPoint4::Kind::edge;
-      v.edge = {pq ? p : q, pq ? q : p, static_cast<std::int8_t>(plane), Sign::zero};
+      v.edge.p = pq ? p : q, v.edge.q = pq ? q : p, v.edge.plane = static_cast<std::int8_t>(plane);
       v.edge.denominator = clip_space::edge_denominator(arr(v.edge.p), arr(v.edge.q), plane);
       if (v.edge.denominator == Sign::zero) throw Error(ErrorCode::degenerate, "implicit: the cut of an edge parallel to its clip plane");
     } else {
       v.kind = ImplicitPoint4::Kind::corner;
-      v.corner = {a, b, c, edge.plane, static_cast<std::int8_t>(plane), Sign::zero};
+      v.corner.a = a, v.corner.b = b, v.corner.c = c, v.corner.i = edge.plane, v.corner.j = static_cast<std::int8_t>(plane);
       v.corner.denominator = clip_space::corner_denominator(arr(a), arr(b), arr(c), edge.plane, plane);
       if (v.corner.denominator == Sign::zero)
         throw Error(ErrorCode::degenerate, "implicit: a corner of two clip planes whose traces on the polygon's plane are parallel");
