@@ -54,6 +54,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -171,7 +172,7 @@ inline Ray make_ray(const std::array<Enclosure, 3>& o, const std::array<Enclosur
 
 // Four boxes, structure of arrays: b[2a][i] the low bound on axis a of child i, b[2a + 1]
 // the high one; child i is an inner node (count 0, ref its index), a leaf (count > 0, ref
-// its first primitive in the order), or empty (count 0, ref `none`, an empty box).
+// its index in Hierarchy::leaves()), or empty (count 0, ref `none`, an empty box).
 struct alignas(32) Node4 {
   double b[6][4];
   std::uint32_t ref[4];
@@ -336,6 +337,243 @@ inline bool test(const Box& b, const Ray& r, SimdPath path = best_simd_path()) n
   return (test4(n, r, tn, path) & 1u) != 0;
 }
 
+// --- The leaf filter: the watertight test's edge signs, four triangles at a time ----------
+//
+// The watertight ray/triangle test (geom/ray/watertight.hpp) decides the signs of three edge
+// functions e(P, Q) = P'x Q'y - P'y Q'x exactly on the kernel's own sheared coordinates
+// x_K = fl_K(fl_K(p[kx] - o[kx]) - fl_K(s_K fl_K(p[kz] - o[kz]))) (y_K likewise with ky,
+// s_K = fl_K(d[kx] / d[kz])), and a triangle whose edge signs are mixed (one positive, one
+// negative) is a miss whatever its tie-break and depth. The leaf filter computes the same
+// three edge functions in binary64 from doubles p~, o~, d~ near the kernel's numbers, for the
+// four triangles of a leaf at once, and rejects a triangle only when two of them are proved
+// to have opposite signs: E~ > B for one and E~ < -B for another, with B a bound on
+// |E_K - E~|, E_K the exact edge function of the kernel's coordinates. So it never rejects
+// a triangle the kernel's test would accept, in any kernel whose constructions round to
+// nearest with unit roundoff u_K <= 2^-20 (or are exact: u_K = 0) and absolute underflow
+// error at most eta_K per operation.
+//
+// Precision. Inputs are enclosures; p~, o~, d~ are their low ends, so |p~ - p| <= w_p (the
+// enclosure's width hi - lo: 0 when the kernel's number is a double) for the kernel's exact
+// p, and likewise o. Every direction component's enclosure is a point or has two normal
+// ends of one sign (adjacent doubles), so d~ = d (1 + a), |a| <= 2u (u = 2^-53); else the
+// filter is off, as it is when a coordinate's magnitude exceeds 2^500. Let R >= |p|, |p~|,
+// |o|, |o~| for every coordinate (the scene's largest plus the origin's) and w the largest
+// width of a vertex's plus the origin's. With X = (p[kx] - o[kx]) - S (p[kz] - o[kz]) the
+// exact sheared coordinate, Z = p[kz] - o[kz] and S = d[kx] / d[kz] (|S| <= 1: kz is the
+// dominant axis):
+//   binary64:  fl(p~ - o~) and z~ are within w + uR of p - o and Z; s~ = fl(d~x / d~z) =
+//              S (1 + b), |b| <= 5.02u (plus 2^-1075 should it underflow, that is at most
+//              2^-1074 R on the product below); fl(s~ z~) is within 6.03uR + (w + uR)(1 + 6.1u)
+//              of S Z (plus 2^-1075 for an underflowing product); the last subtraction adds
+//              u 2R (1 + 7.1u): |x~ - X| <= 10.2uR + 2.01w + 2^-1074 (R + 2);
+//   kernel:    x_K = fl_K(fl_K(p - o) - fl_K(s_K z_K)) from its exact numbers, each
+//              operation within u_K of its value plus eta_K when it underflows:
+//              |x_K - X| <= gamma_K(5) (|p - o| + |S| |Z|) + 2 eta_K (|z_K| + 1)
+//              <= 2.01 gamma_K(5) R + 2 eta_K (1.01 R + 1).
+// So every sheared coordinate of the filter is within
+//   eps = (16u + 2.01 gamma_K(5) + 2.02 eta_K + 2^-1070) R + 2.02 w + 2 eta_K + 2^-1072
+// of the kernel's (the constants rounded up, and each rounding of eps's own evaluation,
+// relative error < 8u, covered by a factor 1 + 2^-40). With m the largest |x~|, |y~| of the
+// triangle's three vertices, x_Ka y_Kb - x~a y~b = (x_Ka - x~a) y_Kb + x~a (y_Kb - y~b) has
+// magnitude <= eps (m + eps) + m eps, so the two products are within 4 eps m + 2 eps^2 of
+// the filter's exact ones, and the filter's E~ = fl(fl(x~a y~b) - fl(y~a x~b)) is within
+// 2 gamma(2) m^2 (+ 2^-1073 for underflowing products) of those:
+//   |E_K - E~| <= B = (2 gamma(2) m + 4 eps) m + 2 eps^2 + 2^-1073.
+// The filter evaluates B~ = fl(fl(fl(g m) + e4) m) + c0 with g = 2^-50 >= 2 gamma(2) (1 + 2^-40),
+// e4 >= 4 eps (1 + 2^-40) and c0 >= (2 eps^2 + 2^-1072)(1 + 2^-40): three roundings of
+// nonnegative terms (relative error < 4u, each constant raised by 2^-40 > 4u, and 2^-1073
+// left for the absolute error of underflowing products), so B~ >= B. Magnitudes stay below
+// 2^1010 (no overflow). Every path (scalar, SSE2, AVX2) computes the same roundings in the
+// same order, so they give the same masks. tests/geom/ray/bvh_test.cpp shrinks the bound
+// and sees the BVH's first hits differ from the exact scan's.
+
+inline constexpr double edge_coordinate_max = 0x1p500;
+
+// The four triangles of a leaf, structure of arrays: v[3 V + a][i] is coordinate a of vertex
+// V (0: a, 1: b, 2: c) of triangle i (the low end of its enclosure). Lanes past the leaf's
+// count repeat lane 0.
+struct alignas(32) Leaf4 {
+  double v[9][4];
+};
+
+// The scene's part of the bound, computed once: the largest |coordinate| and enclosure width
+// of its vertices (scene_max, width), the kernel's unit roundoff u_K (ku, an upper bound; at
+// most 2^-20, or 0 under exact constructions) and its absolute error on underflow eta_K
+// (keta; 0 under exact constructions). on = false when any of them is out of range.
+struct EdgeScene {
+  bool on;
+  double scene_max, width, c, a;  // eps = (c R + 2.02 w + a)(1 + 2^-40)
+};
+
+inline EdgeScene make_edge_scene(double scene_max, double width, double ku, double keta) noexcept {
+  EdgeScene sc{};
+  sc.on = scene_max <= edge_coordinate_max && width <= edge_coordinate_max && ku >= 0 && ku <= 0x1p-20 && keta >= 0 &&
+          keta <= 0x1p-100;
+  if (!sc.on) return sc;
+  const double up = 1.0 + 0x1p-40;
+  const double gk = 5 * ku / (1 - 5 * ku) * up;  // gamma_K(5), rounded up
+  sc.scene_max = scene_max, sc.width = width;
+  sc.c = (16 * 0x1p-53 + 2.01 * gk + 2.02 * keta + 0x1p-1070) * up;
+  sc.a = (2 * keta + 0x1p-1072) * up;
+  return sc;
+}
+
+// A ray prepared for the leaf filter (on = false: every triangle passes).
+struct EdgeRay {
+  bool on;
+  int kx, ky, kz;
+  double ox, oy, oz, sx, sy;
+  double e4, c0;  // the bound's constants (header comment)
+};
+
+// o, d: enclosures of the kernel's exact origin and direction; kx, ky, kz: the kernel's
+// shear axes (watertight_shear).
+inline EdgeRay make_edge_ray(const std::array<Enclosure, 3>& o, const std::array<Enclosure, 3>& d, int kx, int ky, int kz,
+                             const EdgeScene& sc) noexcept {
+  EdgeRay r{};
+  if (!sc.on) return r;
+  double omax = 0, ow = 0;
+  bool ok = true;
+  for (int i = 0; i < 3; ++i) {
+    omax = std::max(omax, std::max(std::fabs(o[i].lo), std::fabs(o[i].hi)));
+    ow = std::max(ow, o[i].hi - o[i].lo);
+    ok &= d[i].lo == d[i].hi ||
+          (std::fabs(d[i].lo) >= 0x1p-1022 && std::fabs(d[i].hi) >= 0x1p-1022 && (d[i].lo > 0) == (d[i].hi > 0));
+  }
+  if (!ok || !(omax <= edge_coordinate_max) || !(ow <= edge_coordinate_max) || d[kz].lo == 0.0) return r;
+  r.kx = kx, r.ky = ky, r.kz = kz;
+  r.ox = o[kx].lo, r.oy = o[ky].lo, r.oz = o[kz].lo;
+  r.sx = d[kx].lo / d[kz].lo, r.sy = d[ky].lo / d[kz].lo;
+  const double up = 1.0 + 0x1p-40;
+  const double eps = (sc.c * (sc.scene_max + omax) + 2.02 * (sc.width + ow) + sc.a) * up;
+  r.e4 = 4 * eps * up;
+  r.c0 = (2 * eps * eps + 0x1p-1072) * up;
+  r.on = true;
+  return r;
+}
+
+inline constexpr double edge_bound_g = 0x1p-50;  // g in the header comment
+
+// The leaf filter on the four triangles of a leaf, one class per path as the slab test's:
+// bit i of the result is set unless triangle i is proved a miss.
+class ScalarEdge4 {
+ public:
+  explicit ScalarEdge4(const EdgeRay& r) noexcept : r_(r) {}
+  unsigned operator()(const Leaf4& l) const noexcept {
+    if (!r_.on) return 15u;
+    unsigned mask = 0;
+    for (int i = 0; i < 4; ++i) {
+      double x[3], y[3];
+      for (int v = 0; v < 3; ++v) {
+        const double z = l.v[3 * v + r_.kz][i] - r_.oz;
+        x[v] = (l.v[3 * v + r_.kx][i] - r_.ox) - r_.sx * z;
+        y[v] = (l.v[3 * v + r_.ky][i] - r_.oy) - r_.sy * z;
+      }
+      const double e[3] = {x[1] * y[2] - y[1] * x[2], x[2] * y[0] - y[2] * x[0], x[0] * y[1] - y[0] * x[1]};
+      double m = 0;
+      for (int v = 0; v < 3; ++v) m = std::max({m, std::fabs(x[v]), std::fabs(y[v])});
+      const double b = (edge_bound_g * m + r_.e4) * m + r_.c0;
+      bool pos = false, neg = false;
+      for (double w : e) pos = pos || w > b, neg = neg || w < -b;
+      mask |= static_cast<unsigned>(!(pos && neg)) << i;
+    }
+    return mask;
+  }
+
+ private:
+  const EdgeRay& r_;
+};
+
+#if defined(__SSE2__)
+class Sse2Edge4 {
+ public:
+  explicit Sse2Edge4(const EdgeRay& r) noexcept
+      : on_(r.on), kx_(r.kx), ky_(r.ky), kz_(r.kz), ox_(_mm_set1_pd(r.ox)), oy_(_mm_set1_pd(r.oy)), oz_(_mm_set1_pd(r.oz)),
+        sx_(_mm_set1_pd(r.sx)), sy_(_mm_set1_pd(r.sy)), e4_(_mm_set1_pd(r.e4)), c0_(_mm_set1_pd(r.c0)) {}
+  [[gnu::always_inline]] unsigned operator()(const Leaf4& l) const noexcept {
+    if (!on_) return 15u;
+    return half(l, 0) | (half(l, 2) << 2);
+  }
+
+ private:
+  [[gnu::always_inline]] unsigned half(const Leaf4& l, int i) const noexcept {
+    __m128d x[3], y[3];
+    for (int v = 0; v < 3; ++v) {
+      const __m128d z = _mm_sub_pd(_mm_load_pd(l.v[3 * v + kz_] + i), oz_);
+      x[v] = _mm_sub_pd(_mm_sub_pd(_mm_load_pd(l.v[3 * v + kx_] + i), ox_), _mm_mul_pd(sx_, z));
+      y[v] = _mm_sub_pd(_mm_sub_pd(_mm_load_pd(l.v[3 * v + ky_] + i), oy_), _mm_mul_pd(sy_, z));
+    }
+    const __m128d e0 = _mm_sub_pd(_mm_mul_pd(x[1], y[2]), _mm_mul_pd(y[1], x[2]));
+    const __m128d e1 = _mm_sub_pd(_mm_mul_pd(x[2], y[0]), _mm_mul_pd(y[2], x[0]));
+    const __m128d e2 = _mm_sub_pd(_mm_mul_pd(x[0], y[1]), _mm_mul_pd(y[0], x[1]));
+    const __m128d sign = _mm_set1_pd(-0.0);
+    __m128d m = _mm_setzero_pd();
+    for (int v = 0; v < 3; ++v) m = _mm_max_pd(_mm_max_pd(m, _mm_andnot_pd(sign, x[v])), _mm_andnot_pd(sign, y[v]));
+    const __m128d b = _mm_add_pd(_mm_mul_pd(_mm_add_pd(_mm_mul_pd(_mm_set1_pd(edge_bound_g), m), e4_), m), c0_);
+    const __m128d nb = _mm_xor_pd(b, sign);
+    const __m128d pos = _mm_or_pd(_mm_or_pd(_mm_cmpgt_pd(e0, b), _mm_cmpgt_pd(e1, b)), _mm_cmpgt_pd(e2, b));
+    const __m128d neg = _mm_or_pd(_mm_or_pd(_mm_cmplt_pd(e0, nb), _mm_cmplt_pd(e1, nb)), _mm_cmplt_pd(e2, nb));
+    return static_cast<unsigned>(_mm_movemask_pd(_mm_and_pd(pos, neg))) ^ 3u;
+  }
+
+  bool on_;
+  int kx_, ky_, kz_;
+  __m128d ox_, oy_, oz_, sx_, sy_, e4_, c0_;
+};
+#endif
+
+#if defined(SIGHTLINE_BOXFILTER_AVX2)
+class Avx2Edge4 {
+ public:
+  [[gnu::target("avx2")]] explicit Avx2Edge4(const EdgeRay& r) noexcept
+      : on_(r.on), kx_(r.kx), ky_(r.ky), kz_(r.kz), ox_(_mm256_set1_pd(r.ox)), oy_(_mm256_set1_pd(r.oy)),
+        oz_(_mm256_set1_pd(r.oz)), sx_(_mm256_set1_pd(r.sx)), sy_(_mm256_set1_pd(r.sy)), e4_(_mm256_set1_pd(r.e4)),
+        c0_(_mm256_set1_pd(r.c0)) {}
+  [[gnu::target("avx2")]] unsigned operator()(const Leaf4& l) const noexcept {
+    if (!on_) return 15u;
+    __m256d x[3], y[3];
+    for (int v = 0; v < 3; ++v) {
+      const __m256d z = _mm256_sub_pd(_mm256_load_pd(l.v[3 * v + kz_]), oz_);
+      x[v] = _mm256_sub_pd(_mm256_sub_pd(_mm256_load_pd(l.v[3 * v + kx_]), ox_), _mm256_mul_pd(sx_, z));
+      y[v] = _mm256_sub_pd(_mm256_sub_pd(_mm256_load_pd(l.v[3 * v + ky_]), oy_), _mm256_mul_pd(sy_, z));
+    }
+    const __m256d e0 = _mm256_sub_pd(_mm256_mul_pd(x[1], y[2]), _mm256_mul_pd(y[1], x[2]));
+    const __m256d e1 = _mm256_sub_pd(_mm256_mul_pd(x[2], y[0]), _mm256_mul_pd(y[2], x[0]));
+    const __m256d e2 = _mm256_sub_pd(_mm256_mul_pd(x[0], y[1]), _mm256_mul_pd(y[0], x[1]));
+    const __m256d sign = _mm256_set1_pd(-0.0);
+    __m256d m = _mm256_setzero_pd();
+    for (int v = 0; v < 3; ++v) m = _mm256_max_pd(_mm256_max_pd(m, _mm256_andnot_pd(sign, x[v])), _mm256_andnot_pd(sign, y[v]));
+    const __m256d b = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(edge_bound_g), m), e4_), m), c0_);
+    const __m256d nb = _mm256_xor_pd(b, sign);
+    const __m256d pos = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(e0, b, _CMP_GT_OS), _mm256_cmp_pd(e1, b, _CMP_GT_OS)),
+                                     _mm256_cmp_pd(e2, b, _CMP_GT_OS));
+    const __m256d neg = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(e0, nb, _CMP_LT_OS), _mm256_cmp_pd(e1, nb, _CMP_LT_OS)),
+                                     _mm256_cmp_pd(e2, nb, _CMP_LT_OS));
+    return static_cast<unsigned>(_mm256_movemask_pd(_mm256_and_pd(pos, neg))) ^ 15u;
+  }
+
+ private:
+  bool on_;
+  int kx_, ky_, kz_;
+  __m256d ox_, oy_, oz_, sx_, sy_, e4_, c0_;
+};
+
+[[gnu::target("avx2")]] inline unsigned edge_test4_avx2(const Leaf4& l, const EdgeRay& r) noexcept { return Avx2Edge4(r)(l); }
+#endif
+
+// The leaf filter on one leaf by the given path (which must be available).
+inline unsigned edge_test4(const Leaf4& l, const EdgeRay& r, SimdPath path = best_simd_path()) noexcept {
+  switch (path) {
+#if defined(SIGHTLINE_BOXFILTER_AVX2)
+    case SimdPath::avx2: return edge_test4_avx2(l, r);
+#endif
+#if defined(__SSE2__)
+    case SimdPath::sse2: return Sse2Edge4(r)(l);
+#endif
+    default: return ScalarEdge4(r)(l);
+  }
+}
+
 // The hierarchy. Any split is correct (the filter only prunes boxes the ray misses); the
 // binned SAH (16 bins on the centroids, all three axes, Wald 2007) makes it fast, two
 // binary splits per 4-wide node (as Embree's BVH4 builder does), leaves of at most
@@ -350,6 +588,13 @@ class Hierarchy {
 
   std::size_t node_count() const noexcept { return nodes_.size(); }
   const std::vector<std::uint32_t>& order() const noexcept { return order_; }
+
+  // The leaves: leaf l holds the primitives at positions first .. first + count - 1 of the
+  // order (the leaf filter's blocks are indexed by l).
+  struct Leaf {
+    std::uint32_t first, count;
+  };
+  const std::vector<Leaf>& leaves() const noexcept { return leaves_; }
 
   // Calls visit(j) for every position j in the order (order()[j] is the primitive) of every
   // leaf whose box the ray may cross, nearer boxes first (by their entry bound), re-reading
@@ -367,23 +612,52 @@ class Hierarchy {
       case SimdPath::avx2: return traverse_avx2(r, visit);
 #endif
 #if defined(__SSE2__)
-      case SimdPath::sse2: return traverse_with(r, visit, Sse2Test4(r));
+      case SimdPath::sse2: return traverse_with(r, visit, Sse2Test4(r), AllLanes{}, nullptr);
 #endif
-      default: return traverse_with(r, visit, ScalarTest4(r));
+      default: return traverse_with(r, visit, ScalarTest4(r), AllLanes{}, nullptr);
+    }
+  }
+
+  // The same with the leaf filter: blocks[l] holds leaf l's triangles (leaves()), and visit is
+  // called only for the primitives the filter does not reject.
+  template <class Visit>
+  void traverse(const Ray& r, const EdgeRay& edge, const std::vector<Leaf4>& blocks, Visit&& visit,
+                SimdPath path = best_simd_path()) const {
+    if (!edge.on) return traverse(r, visit, path);
+    switch (path) {
+#if defined(SIGHTLINE_BOXFILTER_AVX2)
+      case SimdPath::avx2: return traverse_avx2(r, edge, blocks.data(), visit);
+#endif
+#if defined(__SSE2__)
+      case SimdPath::sse2: return traverse_with(r, visit, Sse2Test4(r), Sse2Edge4(edge), blocks.data());
+#endif
+      default: return traverse_with(r, visit, ScalarTest4(r), ScalarEdge4(edge), blocks.data());
     }
   }
 
  private:
+  // The leaf "filter" that keeps every primitive.
+  struct AllLanes {
+    unsigned operator()(const Leaf4&) const noexcept { return 15u; }
+  };
+
 #if defined(SIGHTLINE_BOXFILTER_AVX2)
-  // The traversal compiled for AVX2 (traverse_with and the slab test inlined into it).
+  // The traversal compiled for AVX2 (traverse_with, the slab test and the leaf filter
+  // inlined into it).
   template <class Visit>
   [[gnu::target("avx2")]] void traverse_avx2(const Ray& r, Visit& visit) const {
-    traverse_with(r, visit, Avx2Test4(r));
+    traverse_with(r, visit, Avx2Test4(r), AllLanes{}, nullptr);
+  }
+  template <class Visit>
+  [[gnu::target("avx2"), gnu::flatten]] void traverse_avx2(const Ray& r, const EdgeRay& edge, const Leaf4* blocks, Visit& visit) const {
+    traverse_with(r, visit, Avx2Test4(r), Avx2Edge4(edge), blocks);
   }
 #endif
 
-  template <class Visit, class Test4>
-  [[gnu::always_inline]] void traverse_with(const Ray& r, Visit& visit, const Test4& test_node) const {
+  template <class Visit, class Test4, class Edge4>
+  [[gnu::always_inline]] void traverse_with(const Ray& r, Visit& visit, const Test4& test_node, const Edge4& test_leaf,
+                                            const Leaf4* blocks) const {
+    constexpr bool filtering = !std::is_same_v<Edge4, AllLanes>;
     if (nodes_.empty()) return;
     struct Entry {
       std::uint32_t ref, count;
@@ -396,8 +670,14 @@ class Hierarchy {
       const Entry e = stack[--top];
       if (!(e.t <= r.limit)) continue;
       if (e.count > 0) {
-        for (std::uint32_t i = 0; i < e.count; ++i)
-          if (!visit(static_cast<std::size_t>(e.ref + i))) return;
+        unsigned lanes = (1u << e.count) - 1;
+        if constexpr (filtering) lanes &= test_leaf(blocks[e.ref]);
+        const std::uint32_t first = leaves_[e.ref].first;
+        while (lanes) {
+          const int i = __builtin_ctz(lanes);
+          lanes &= lanes - 1;
+          if (!visit(static_cast<std::size_t>(first + static_cast<std::uint32_t>(i)))) return;
+        }
         continue;
       }
       const Node4& n = nodes_[e.ref];
@@ -411,6 +691,7 @@ class Hierarchy {
         mask &= mask - 1;
         Entry c{n.ref[i], n.count[i], tn[i]};
         if (c.count == 0) __builtin_prefetch(&nodes_[c.ref]);  // its boxes are tested soon
+        else if constexpr (filtering) __builtin_prefetch(&blocks[c.ref]);
         int j = h++;
         for (; j > 0 && hit[j - 1].t < c.t; --j) hit[j] = hit[j - 1];
         hit[j] = c;
@@ -533,8 +814,9 @@ class Hierarchy {
     for (int i = 0; i < n; ++i) {
       const std::size_t count = r[i].last - r[i].first;
       if (count <= leaf_size) {
-        node.ref[i] = static_cast<std::uint32_t>(r[i].first);
+        node.ref[i] = static_cast<std::uint32_t>(leaves_.size());
         node.count[i] = static_cast<std::uint32_t>(count);
+        leaves_.push_back({static_cast<std::uint32_t>(r[i].first), static_cast<std::uint32_t>(count)});
       } else {
         node.ref[i] = build_node(r[i].first, r[i].last, depth + 2);
       }
@@ -548,6 +830,7 @@ class Hierarchy {
     order_.resize(boxes.size());
     for (std::size_t i = 0; i < boxes.size(); ++i) order_[i] = static_cast<std::uint32_t>(i);
     nodes_.clear();
+    leaves_.clear();
     if (boxes.empty()) return;
     nodes_.reserve(boxes.size() / 2 + 1);
     build_node(0, boxes.size(), 0);
@@ -556,6 +839,7 @@ class Hierarchy {
   }
 
   std::vector<Node4> nodes_;
+  std::vector<Leaf> leaves_;
   std::vector<std::uint32_t> order_;
   std::vector<Box> boxes_;  // the primitive boxes, while building
 };

@@ -108,7 +108,7 @@ class RayScene {
       // rounding of t (a triangle test that rounds may report t a little below the exact
       // parameter at which the ray enters the triangle's box).
       const FT widen = FT(k_.number(4.0) * gamma_bound(k_, u_, 3));
-      typename Bvh<K>::Query q = bvh_->query(ray);
+      typename Bvh<K>::Query q = bvh_->query(ray, r.shear ? &*r.shear : nullptr);
       bvh_->traverse(q, [&](std::size_t i, const Triangle3<FT>& tri) {
         if (visit(i, tri)) bvh_->shrink(q, FT(best_hit->t + FT(widen * k_.abs(best_hit->t))));
         return true;
@@ -137,7 +137,7 @@ class RayScene {
       found = ray_triangle(k_, r, tri).hit;
       return !found;
     };
-    for_each_candidate(ray, visit);
+    for_each_candidate(ray, visit, r.shear ? &*r.shear : nullptr);
     return found;
   }
 
@@ -149,7 +149,7 @@ class RayScene {
       if (h.hit && (backfaces == Backfaces::count || h.facing != Sign::positive)) ++n;
       return true;
     };
-    for_each_candidate(ray, visit);
+    for_each_candidate(ray, visit, r.shear ? &*r.shear : nullptr);
     return n;
   }
 
@@ -259,10 +259,12 @@ class RayScene {
   }
 
  private:
+  // The triangles the ray may meet; with the watertight shear the BVH's leaf filter also
+  // drops those the watertight test misses on their edge signs.
   template <class Visit>
-  void for_each_candidate(const Ray3<FT>& ray, Visit visit) const {
+  void for_each_candidate(const Ray3<FT>& ray, Visit visit, const WatertightShear<FT>* shear = nullptr) const {
     if (bvh_) {
-      bvh_->traverse(bvh_->query(ray), visit);
+      bvh_->traverse(bvh_->query(ray, shear), visit);
     } else {
       for (std::size_t i = 0; i < plain_.size(); ++i)
         if (!visit(i, plain_[i])) return;

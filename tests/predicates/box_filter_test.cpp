@@ -281,6 +281,52 @@ TEST(BoxFilter, SimdPathsAgreeBitForBit) {
   EXPECT_GE(compared, 80000);  // scalar and at least SSE2 on x86-64
 }
 
+// The leaf filter: every path gives the scalar path's mask, bit for bit, on rays aimed at
+// points near an edge of one of the leaf's triangles (offsets from 2^-62 to 2^-20 of the
+// scene's size, so that some edge values fall near the bound and the rounding of the bound
+// itself decides), with origins off the double grid (enclosures of width one ulp), for a
+// double-like and a float-like kernel.
+TEST(BoxFilter, LeafFilterPathsAgreeBitForBit) {
+  Rng rng(23);
+  long long compared = 0, rejected = 0, kept = 0;
+  for (int i = 0; i < 40000; ++i) {
+    const double scale = std::ldexp(1.0, static_cast<int>(rng.uniform_int(-20, 20)));
+    bf::Leaf4 leaf{};
+    for (int t = 0; t < 4; ++t)
+      for (int r = 0; r < 9; ++r) leaf.v[r][t] = rng.uniform(-1, 1) * scale;
+    // A target near edge (0 -> 1) of triangle 0, moved off it by a small relative offset.
+    const double w = rng.uniform(0, 1), off = std::ldexp(rng.uniform(-1, 1), static_cast<int>(rng.uniform_int(-62, -20)));
+    std::array<double, 3> target;
+    for (int a = 0; a < 3; ++a) target[a] = (leaf.v[a][0] + w * (leaf.v[3 + a][0] - leaf.v[a][0])) + off * scale;
+    std::array<bf::Enclosure, 3> o, d;
+    for (int a = 0; a < 3; ++a) {
+      const double x = rng.uniform(-8, 8) * scale;
+      o[a] = {x, rng.uniform_int(0, 1) ? x : std::nextafter(x, bf::inf)};
+      const double v = target[a] - x;
+      d[a] = {v, v};
+    }
+    int kz = 0;
+    for (int a = 1; a < 3; ++a)
+      if (std::fabs(d[a].lo) > std::fabs(d[kz].lo)) kz = a;
+    int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+    if (d[kz].lo < 0) std::swap(kx, ky);
+    const bf::EdgeScene sc = bf::make_edge_scene(scale, 0.0, rng.uniform_int(0, 1) ? 0x1p-53 : 0x1p-24,
+                                                 rng.uniform_int(0, 1) ? 0x1p-1074 : 0x1p-149);
+    const bf::EdgeRay r = bf::make_edge_ray(o, d, kx, ky, kz, sc);
+    ASSERT_TRUE(r.on);
+    const unsigned ref = bf::edge_test4(leaf, r, bf::SimdPath::scalar);
+    rejected += __builtin_popcount(~ref & 15u);
+    kept += ref & 1u;
+    for (const auto path : paths()) {
+      ASSERT_EQ(bf::edge_test4(leaf, r, path), ref) << "case " << i << " path " << static_cast<int>(path);
+      ++compared;
+    }
+  }
+  EXPECT_GT(rejected, 40000);
+  EXPECT_GT(kept, 4000);
+  EXPECT_GE(compared, 80000);
+}
+
 // visit returning false stops the traversal (any-hit queries).
 TEST(BoxFilter, VisitStops) {
   std::vector<bf::Box> boxes(100, bf::make_box({0, 1}, {0, 1}, {0, 1}));

@@ -115,5 +115,46 @@ TEST(Bvh, GrazingRaysFindWhatTheScanFinds) {
   grazing_rays(ExactKernel{}, 300);
 }
 
+// Rays from far away (origins about 2^10 from a sphere of 1280 triangles about 2^-4 wide)
+// exactly through its vertices and edge midpoints, the origins off the double grid where
+// the kernel can hold them (exact: 1/3 added to each coordinate). The leaf filter's
+// sheared coordinates then differ from the kernel's by about u times the origin's distance,
+// far more than the rounding of its edge products (the g m^2 term): only the eps part of
+// its bound keeps the triangles whose edge the ray passes through. The BVH must give its
+// own kernel's scan's first hit (the filter may drop only what the kernel's test misses).
+template <class K>
+int far_ray_differences(const K& k, int rays) {
+  using FT = typename K::FT;
+  const auto m = meshes::icosphere(3);
+  const auto tris = mesh_triangles(k, m);
+  const RayScene<K> bvh(k, tris, {RayMethod::watertight, Traversal::bvh}), scan(k, tris, {RayMethod::watertight, Traversal::scan});
+  Rng rng(17);
+  const FT third = FT(k.one() / k.number(3.0));
+  int differ = 0, hits = 0;
+  for (int n = 0; n < rays; ++n) {
+    const auto& f = m.faces[static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(m.faces.size()) - 1))];
+    const std::size_t j = static_cast<std::size_t>(rng.uniform_int(0, static_cast<std::int64_t>(f.size()) - 1));
+    const auto& a = m.points[f[j]];
+    const auto& b = m.points[f[(j + 1) % f.size()]];
+    const Point3<FT> pa = P(k, a[0], a[1], a[2]), pb = P(k, b[0], b[1], b[2]);
+    const Point3<FT> x = n % 2 ? pa : Point3<FT>{FT((pa.x + pb.x) / k.number(2.0)), FT((pa.y + pb.y) / k.number(2.0)),
+                                                 FT((pa.z + pb.z) / k.number(2.0))};
+    auto far = [&] { return FT(k.number(static_cast<double>(rng.uniform_int(-1024, 1024))) + third); };
+    const Point3<FT> o{far(), far(), FT(far() + k.number(2048.0))};
+    const Ray3<FT> ray{o, x - o, {}};
+    const auto s = scan.first_hit(ray), h = bvh.first_hit(ray);
+    hits += s.hit;
+    if (h.hit != s.hit || (h.hit && (h.triangle != s.triangle || k.compare(h.t, s.t) != Sign::zero))) ++differ;
+  }
+  EXPECT_GT(hits, rays * 9 / 10);
+  return differ;
+}
+
+TEST(Bvh, LeafFilterKeepsTheHitsOfFarRays) {
+  EXPECT_EQ(far_ray_differences(FloatKernel{}, 3000), 0) << "float";
+  EXPECT_EQ(far_ray_differences(FilteredKernel{}, 3000), 0) << "filtered";
+  EXPECT_EQ(far_ray_differences(ExactKernel{}, 200), 0) << "exact";
+}
+
 }  // namespace
 }  // namespace sltest
