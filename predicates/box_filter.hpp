@@ -665,11 +665,37 @@ class Hierarchy {
     };
     Entry stack[stack_size];
     int top = 0;
-    stack[top++] = {0, 0, 0.0};
-    while (top > 0) {
-      const Entry e = stack[--top];
-      if (!(e.t <= r.limit)) continue;
-      if (e.count > 0) {
+    // The next entry still within the limit (which visit may have shrunk since it was pushed).
+    auto pop = [&](Entry& e) {
+      while (top > 0) {
+        e = stack[--top];
+        if (e.t <= r.limit) return true;
+      }
+      return false;
+    };
+    std::uint32_t node = 0;
+    for (;;) {
+      const Node4& n = nodes_[node];
+      alignas(32) double tn[4];
+      unsigned mask = test_node(n, r.limit, tn);
+      // The crossed children, farthest first; all but the nearest are pushed, and the
+      // nearest is taken next without a trip through the stack.
+      Entry hit[4];
+      int h = 0;
+      while (mask) {
+        const int i = __builtin_ctz(mask);
+        mask &= mask - 1;
+        Entry c{n.ref[i], n.count[i], tn[i]};
+        if (c.count == 0) __builtin_prefetch(&nodes_[c.ref]);  // its boxes are tested soon
+        int j = h++;
+        for (; j > 0 && hit[j - 1].t < c.t; --j) hit[j] = hit[j - 1];
+        hit[j] = c;
+      }
+      for (int j = 0; j + 1 < h; ++j) stack[top++] = hit[j];
+      Entry e;
+      if (h > 0) e = hit[h - 1];
+      else if (!pop(e)) return;
+      while (e.count > 0) {
         unsigned lanes = (1u << e.count) - 1;
         if constexpr (filtering) lanes &= test_leaf(blocks[e.ref]);
         const std::uint32_t first = leaves_[e.ref].first;
@@ -678,25 +704,9 @@ class Hierarchy {
           lanes &= lanes - 1;
           if (!visit(static_cast<std::size_t>(first + static_cast<std::uint32_t>(i)))) return;
         }
-        continue;
+        if (!pop(e)) return;
       }
-      const Node4& n = nodes_[e.ref];
-      alignas(32) double tn[4];
-      unsigned mask = test_node(n, r.limit, tn);
-      // The crossed children, pushed farthest first so that the nearest is popped next.
-      Entry hit[4];
-      int h = 0;
-      while (mask) {
-        const int i = __builtin_ctz(mask);
-        mask &= mask - 1;
-        Entry c{n.ref[i], n.count[i], tn[i]};
-        if (c.count == 0) __builtin_prefetch(&nodes_[c.ref]);  // its boxes are tested soon
-        else if constexpr (filtering) __builtin_prefetch(&blocks[c.ref]);
-        int j = h++;
-        for (; j > 0 && hit[j - 1].t < c.t; --j) hit[j] = hit[j - 1];
-        hit[j] = c;
-      }
-      for (int j = 0; j < h; ++j) stack[top++] = hit[j];
+      node = e.ref;
     }
   }
 
