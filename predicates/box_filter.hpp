@@ -391,9 +391,11 @@ inline constexpr double edge_coordinate_max = 0x1p500;
 
 // The four triangles of a leaf, structure of arrays: v[3 V + a][i] is coordinate a of vertex
 // V (0: a, 1: b, 2: c) of triangle i (the low end of its enclosure). Lanes past the leaf's
-// count repeat lane 0.
+// count repeat lane 0. first = Hierarchy::leaves()[l].first for the block of leaf l (kept
+// here, in the cache line the filter loads anyway, for the traversal).
 struct alignas(32) Leaf4 {
   double v[9][4];
+  std::uint32_t first;
 };
 
 // The scene's part of the bound, computed once: the largest |coordinate| and enclosure width
@@ -698,7 +700,9 @@ class Hierarchy {
       while (e.count > 0) {
         unsigned lanes = (1u << e.count) - 1;
         if constexpr (filtering) lanes &= test_leaf(blocks[e.ref]);
-        const std::uint32_t first = leaves_[e.ref].first;
+        std::uint32_t first;
+        if constexpr (filtering) first = blocks[e.ref].first;
+        else first = leaves_[e.ref].first;
         while (lanes) {
           const int i = __builtin_ctz(lanes);
           lanes &= lanes - 1;

@@ -69,6 +69,7 @@ class Bvh {
     blocks_.resize(tree_.leaves().size());
     for (std::size_t l = 0; l < blocks_.size(); ++l) {
       const auto [first, count] = tree_.leaves()[l];
+      blocks_[l].first = first;
       for (std::uint32_t i = 0; i < 4; ++i) {
         const std::size_t prim = tree_.order()[first + (i < count ? i : 0)];
         for (std::size_t r = 0; r < 9; ++r) blocks_[l].v[r][i] = lows[9 * prim + r];
