@@ -45,9 +45,6 @@ class Bvh {
       : k_(k), slack_(enclose(k, FT(k.number(2.0) * gamma_bound(k, k.unit_roundoff(), 3))).hi) {
     std::vector<boxfilter::Box> boxes;
     boxes.reserve(tris.size());
-    // The low ends of the vertex enclosures, 9 per triangle (the leaf filter's inputs).
-    std::vector<Real> lows;
-    lows.reserve(9 * tris.size());
     Real scene_max = 0, width = 0;
     for (const auto& t : tris) {
       std::array<boxfilter::Enclosure, 9> e;
@@ -55,7 +52,6 @@ class Bvh {
         for (int a = 0; a < 3; ++a) {
           const boxfilter::Enclosure x = enclose(k_, detail::component(v == 0 ? t.a : (v == 1 ? t.b : t.c), a));
           e[static_cast<std::size_t>(3 * v + a)] = x;
-          lows.push_back(x.lo);
           scene_max = std::max({scene_max, std::fabs(x.lo), std::fabs(x.hi)});
           width = std::max(width, x.hi - x.lo);
         }
@@ -66,14 +62,17 @@ class Bvh {
     // The triangles in leaf order, so that a leaf's triangles are adjacent in memory.
     leaf_tris_.reserve(tris.size());
     for (std::uint32_t i : tree_.order()) leaf_tris_.push_back(tris[i]);
-    blocks_.resize(tree_.leaves().size());
-    for (std::size_t l = 0; l < blocks_.size(); ++l) {
-      const auto [first, count] = tree_.leaves()[l];
-      blocks_[l].first = first;
+    // The leaf filter's blocks: the low ends of the vertex enclosures, lane by lane.
+    blocks_.reserve(tree_.leaves().size());
+    for (const auto& [first, count] : tree_.leaves()) {
+      boxfilter::Leaf4 b;
+      b.first = first;
       for (std::uint32_t i = 0; i < 4; ++i) {
-        const std::size_t prim = tree_.order()[first + (i < count ? i : 0)];
-        for (std::size_t r = 0; r < 9; ++r) blocks_[l].v[r][i] = lows[9 * prim + r];
+        const Triangle3<FT>& t = leaf_tris_[first + (i < count ? i : 0)];
+        for (int v = 0; v < 3; ++v)
+          for (int a = 0; a < 3; ++a) b.v[3 * v + a][i] = enclose(k_, detail::component(v == 0 ? t.a : (v == 1 ? t.b : t.c), a)).lo;
       }
+      blocks_.push_back(b);
     }
     // The kernel's rounding for the leaf filter: its unit roundoff and its absolute error on
     // underflow (subnormal spacing in IEEE arithmetic, none under exact constructions). The
