@@ -5,7 +5,9 @@
 // inside a box: it only says which boxes cannot be crossed, so every kernel's BVH
 // (geom/ray/bvh.hpp) runs it on boxes and rays rounded outward to doubles
 // (geom/kernel/enclosure.hpp), and its leaves hand the primitives to the kernel's own exact
-// or rounded tests.
+// or rounded tests. Its leaf filter (below the slab test) rejects a leaf's triangles that
+// the watertight ray/triangle test would miss on its edge signs, four at a time, again only
+// when a certified bound proves it.
 //
 // Inputs are enclosures [lo, hi] of exact values (lo <= x <= hi, both doubles). The filter
 // first brings every number into a range where its arithmetic has only relative errors:
@@ -384,8 +386,10 @@ inline bool test(const Box& b, const Ray& r, SimdPath path = best_simd_path()) n
 // nonnegative terms (relative error < 4u, each constant raised by 2^-40 > 4u, and 2^-1073
 // left for the absolute error of underflowing products), so B~ >= B. Magnitudes stay below
 // 2^1010 (no overflow). Every path (scalar, SSE2, AVX2) computes the same roundings in the
-// same order, so they give the same masks. tests/geom/ray/bvh_test.cpp shrinks the bound
-// and sees the BVH's first hits differ from the exact scan's.
+// same order, so they give the same masks. Checked by mutation in tests/geom/ray/bvh_test.cpp
+// (LeafFilterKeepsTheHitsOfFarRays): with e4 and c0 divided by 2^30, float's and exact's
+// BVH first hits differ from their scans'; with the kernel's term 2.01 gamma_K(5) dropped,
+// float's do.
 
 inline constexpr double edge_coordinate_max = 0x1p500;
 

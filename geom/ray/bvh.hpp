@@ -10,7 +10,9 @@
 // that truly misses the triangle's box by that rounding; for such kernels the box test is
 // widened by a slack of 2 gamma(3) of their unit roundoff (what the earlier box test in FT
 // did), and tests/geom/ray checks that the BVH still answers what the scan answers. The
-// leaves hand the triangles to the kernel's own tests, which keep their exact decisions.
+// leaves hand the triangles to the kernel's own tests, which keep their exact decisions;
+// for watertight rays the leaf filter of box_filter.hpp first drops the triangles whose
+// exact edge signs (on the kernel's own sheared coordinates) are proved mixed.
 #pragma once
 
 #include <algorithm>

@@ -10,7 +10,9 @@
 // Every slab-test path this machine can run (scalar, SSE2, AVX2) is checked the same way,
 // and the paths must agree bit for bit with the scalar one (dropping K from the AVX2 test,
 // or swapping its max operands so that a NaN term is no longer skipped, makes
-// SimdPathsAgreeBitForBit fail: checked by mutation).
+// SimdPathsAgreeBitForBit fail: checked by mutation). The leaf filter's paths must agree
+// with its scalar path bit for bit too (AVX2's m without the |y| terms makes
+// LeafFilterPathsAgreeBitForBit fail: checked by mutation).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -6,7 +6,10 @@
 // reference is the exact method over every triangle (Traversal::scan), independent of the
 // BVH. The BVH is also checked against its own kernel's scan (same triangle, same t), and
 // on scenes whose boxes the rays graze: rays exactly along box faces and edges of an
-// axis-aligned mesh, which a box test without its error bound skips.
+// axis-aligned mesh, which a box test without its error bound skips, and on rays from far
+// away exactly through vertices and edge midpoints, where the leaf filter's bound is what
+// keeps the hit triangles (its eps part divided by 2^30, or its kernel term dropped, makes
+// LeafFilterKeepsTheHitsOfFarRays fail: checked by mutation).
 #include <gtest/gtest.h>
 
 #include "ray_test_support.hpp"
