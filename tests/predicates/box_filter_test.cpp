@@ -12,7 +12,8 @@
 // or swapping its max operands so that a NaN term is no longer skipped, makes
 // SimdPathsAgreeBitForBit fail: checked by mutation). The leaf filter's paths must agree
 // with its scalar path bit for bit too (AVX2's m without the |y| terms makes
-// LeafFilterPathsAgreeBitForBit fail: checked by mutation).
+// LeafFilterPathsAgreeBitForBit fail, and the SSE2 traversal without the filter makes
+// FilteredTraversalKeepsWhatTheScalarFilterKeeps fail: checked by mutation).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -327,6 +328,70 @@ TEST(BoxFilter, LeafFilterPathsAgreeBitForBit) {
   EXPECT_GT(rejected, 40000);
   EXPECT_GT(kept, 4000);
   EXPECT_GE(compared, 80000);
+}
+
+// The traversal with the leaf filter, by every path, visits exactly the primitives of the
+// crossed leaves that the scalar filter keeps: random triangles (their boxes the hierarchy's),
+// rays aimed at their vertices and edges among random ones.
+TEST(BoxFilter, FilteredTraversalKeepsWhatTheScalarFilterKeeps) {
+  Rng rng(29);
+  std::vector<std::array<double, 9>> tris;
+  std::vector<bf::Box> boxes;
+  for (int i = 0; i < 500; ++i) {
+    std::array<double, 9> t;
+    const double c[3] = {rng.uniform(-20, 20), rng.uniform(-20, 20), rng.uniform(-20, 20)};
+    for (int k = 0; k < 9; ++k) t[static_cast<std::size_t>(k)] = c[k % 3] + rng.uniform(-2, 2);
+    tris.push_back(t);
+    auto ext = [&](int a) {
+      const double x = t[static_cast<std::size_t>(a)], y = t[static_cast<std::size_t>(3 + a)], z = t[static_cast<std::size_t>(6 + a)];
+      return bf::Enclosure{std::min({x, y, z}), std::max({x, y, z})};
+    };
+    boxes.push_back(bf::make_box(ext(0), ext(1), ext(2)));
+  }
+  const bf::Hierarchy h(boxes);
+  std::vector<bf::Leaf4> blocks;
+  for (const auto& [first, count] : h.leaves()) {
+    bf::Leaf4 b{};
+    b.first = first;
+    for (std::uint32_t i = 0; i < 4; ++i)
+      for (std::size_t r = 0; r < 9; ++r) b.v[r][i] = tris[h.order()[first + (i < count ? i : 0)]][r];
+    blocks.push_back(b);
+  }
+  const bf::EdgeScene sc = bf::make_edge_scene(30, 0, 0x1p-53, 0x1p-1074);
+  long long kept = 0, all = 0;
+  for (int j = 0; j < 600; ++j) {
+    std::array<bf::Enclosure, 3> o, d;
+    std::array<Sign, 3> s;
+    const auto& t = tris[static_cast<std::size_t>(rng.uniform_int(0, 499))];
+    const double w = j % 3 == 0 ? rng.uniform(-1, 2) : (j % 3 == 1 ? 0.0 : 0.5);
+    for (int a = 0; a < 3; ++a) {
+      const double x = rng.uniform(-60, 60), target = t[static_cast<std::size_t>(a)] + w * (t[static_cast<std::size_t>(3 + a)] - t[static_cast<std::size_t>(a)]);
+      o[a] = {x, x};
+      d[a] = {target - x, target - x};
+      s[a] = target > x ? Sign::positive : (target < x ? Sign::negative : Sign::zero);
+    }
+    int kz = 0;
+    for (int a = 1; a < 3; ++a)
+      if (std::fabs(d[a].lo) > std::fabs(d[kz].lo)) kz = a;
+    int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+    if (d[kz].lo < 0) std::swap(kx, ky);
+    const bf::Ray r = bf::make_ray(o, d, s);
+    const bf::EdgeRay er = bf::make_edge_ray(o, d, kx, ky, kz, sc);
+    ASSERT_TRUE(er.on);
+    std::multiset<std::size_t> ref;
+    h.traverse(r, er, blocks, [&](std::size_t p) { return ref.insert(p), true; }, bf::SimdPath::scalar);
+    std::multiset<std::size_t> unfiltered;
+    h.traverse(r, [&](std::size_t p) { return unfiltered.insert(p), true; }, bf::SimdPath::scalar);
+    kept += static_cast<long long>(ref.size()), all += static_cast<long long>(unfiltered.size());
+    for (const std::size_t p : ref) ASSERT_EQ(unfiltered.count(p), 1u);
+    for (const auto path : paths()) {
+      std::multiset<std::size_t> seen;
+      h.traverse(r, er, blocks, [&](std::size_t p) { return seen.insert(p), true; }, path);
+      ASSERT_EQ(seen, ref) << "ray " << j << " path " << static_cast<int>(path);
+    }
+  }
+  EXPECT_LT(kept * 2, all);  // the filter rejects most of the crossed leaves' triangles
+  EXPECT_GT(kept, 300);      // and keeps the ones aimed at
 }
 
 // visit returning false stops the traversal (any-hit queries).
