@@ -165,7 +165,7 @@ TEST(NearPlane, ImplicitSharedCutRoundsIdentically) {
         if (v.point.kind == ImplicitPoint3::Kind::zcut && ((eq(v.point.zcut.a, a) && eq(v.point.zcut.b, b)) || (eq(v.point.zcut.a, b) && eq(v.point.zcut.b, a))))
           return v.point;
       ADD_FAILURE() << "no cut on the shared edge";
-      return k.input_point({0, 0, 0});
+      return k.input_point(Point3<double>{0, 0, 0});
     };
     const ImplicitPoint3 p = on_ab(r1), q = on_ab(r2);
     EXPECT_TRUE(eq(p.zcut.a, q.zcut.a) && eq(p.zcut.b, q.zcut.b));
