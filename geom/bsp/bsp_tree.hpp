@@ -195,9 +195,6 @@ class BspTree {
   };
 
   void build(std::vector<Frag> input, const BspOptions& opt) {
-    if (!kCoordinateFragments && opt.heuristic == SplitHeuristic::sampled)
-      throw Error(ErrorCode::bad_argument, "the sampled split choice adds axis planes during the build, which the " + k_.name() +
-                                               " kernel's vertices (kept as references to planes) cannot follow; use least-splits or random");
     const std::size_t limit = opt.max_fragments ? opt.max_fragments : 64 * input.size() + 4096;
     Rng rng{opt.seed};
     std::size_t live = input.size();
@@ -210,12 +207,10 @@ class BspTree {
       stack.pop_back();
       std::size_t pick = 0, plane = 0;
       if (opt.heuristic == SplitHeuristic::sampled) {
-        if constexpr (kCoordinateFragments) {
-          SplitChoice<FT> c = choose_sampled_split(k_, *planes_, task.list, opt.sampled, [&](std::size_t m) { return rng.below(m); }, signs);
-          pick = c.axis_plane ? none : c.fragment;
-          plane = c.axis_plane ? planes_->size() : task.list[pick].source;
-          if (c.axis_plane) planes_->push_back(std::move(*c.axis_plane));  // a plane of no polygon, after the sources
-        }
+        SplitChoice<FT> c = choose_sampled_split(k_, *planes_, task.list, opt.sampled, [&](std::size_t m) { return rng.below(m); }, signs);
+        pick = c.axis_plane ? none : c.fragment;
+        plane = c.axis_plane ? planes_->size() : task.list[pick].source;
+        if (c.axis_plane) add_plane(std::move(*c.axis_plane), task, stack);  // a plane of no polygon, after the sources
       } else {
         pick = choose(task.list, opt, rng, signs);
         plane = task.list[pick].source;
@@ -249,6 +244,37 @@ class BspTree {
     }
     stats_.nodes = nodes_.size();
     stats_.fragments = fragments_.size();
+  }
+
+  // Appends a plane (the sampled choice's axis planes). Implicit vertices and edge labels
+  // refer to planes by address: when the vector must grow, the planes are copied to a
+  // larger one and the references of every live fragment (the task's, the stack's and the
+  // placed ones: no other exists during the build) are moved to the copies first.
+  void add_plane(SourcePlane<FT>&& p, Task& task, std::vector<Task>& stack) {
+    if constexpr (!kCoordinateFragments) {
+      if (planes_->size() == planes_->capacity()) {
+        auto grown = std::make_shared<std::vector<SourcePlane<FT>>>();
+        grown->reserve(2 * planes_->size() + 16);
+        grown->assign(planes_->begin(), planes_->end());
+        const auto lo = reinterpret_cast<std::uintptr_t>(planes_->data());
+        const auto hi = reinterpret_cast<std::uintptr_t>(planes_->data() + planes_->size());
+        auto moved = [&](const PlaneThroughPoints<FT>* h) -> const PlaneThroughPoints<FT>* {
+          const auto a = reinterpret_cast<std::uintptr_t>(h);
+          if (a < lo || a >= hi) return h;  // not a plane of this tree (or none)
+          return &(*grown)[(a - lo) / sizeof(SourcePlane<FT>)].through;
+        };
+        auto move_fragment = [&](Frag& f) {
+          for (auto& v : f.polygon) k_.remap_planes(v, moved);
+          for (auto& e : f.edges) k_.remap_planes(e, moved);
+        };
+        for (Frag& f : task.list) move_fragment(f);
+        for (Task& t : stack)
+          for (Frag& f : t.list) move_fragment(f);
+        for (Frag& f : fragments_) move_fragment(f);
+        planes_ = std::move(grown);
+      }
+    }
+    planes_->push_back(std::move(p));
   }
 
   [[noreturn]] static void throw_limit(std::size_t limit) {
@@ -408,7 +434,7 @@ class BspTree {
   K k_;
   // Shared: implicit vertices refer to these planes by address, so they stay where they are
   // when the tree is copied or moved. Only the sampled split choice appends to them (its axis
-  // planes, during the build), and the implicit kernel refuses it: an append may move them.
+  // planes, during the build, through add_plane, which moves the references when they move).
   std::shared_ptr<std::vector<SourcePlane<FT>>> planes_;
   static constexpr bool kCoordinateFragments = std::is_same_v<Frag, Fragment<FT>>;
   std::vector<Node> nodes_;

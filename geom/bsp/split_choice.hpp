@@ -68,7 +68,7 @@ SourcePlane<typename K::FT> axis_plane(const K& k, int axis, const typename K::F
 // `below(m)` draws an index in [0, m) (the tree's seeded generator).
 template <Kernel K, class Below>
 SplitChoice<typename K::FT> choose_sampled_split(const K& k, const std::vector<SourcePlane<typename K::FT>>& planes,
-                                                 const std::vector<Fragment<typename K::FT>>& list, const SampledSplitOptions& opt,
+                                                 const std::vector<FragmentOf<K>>& list, const SampledSplitOptions& opt,
                                                  Below&& below, std::vector<Sign>& signs) {
   using FT = typename K::FT;
   SplitChoice<FT> best;
@@ -118,13 +118,15 @@ SplitChoice<typename K::FT> choose_sampled_split(const K& k, const std::vector<S
   }
   // The axis of the largest extent of those points (a kd-tree's rule).
   auto coordinate = [](const Point3<FT>& p, int axis) -> const FT& { return axis == 0 ? p.x : (axis == 1 ? p.y : p.z); };
+  // The extents are constructed differences: a kernel with exact decisions (implicit,
+  // whose FT rounds) compares them in DecisionOf<K>, so that it picks the exact kernel's axis.
   int axis = 0;
-  FT widest = k.zero();
+  DecisionOf<K> widest = decision_value(k, k.zero());
   for (int a = 0; a < 3; ++a) {
     const auto [lo, hi] = std::minmax_element(vertices.begin(), vertices.end(), [&](const Point3<FT>* u, const Point3<FT>* v) {
       return k.compare_coordinate(*u, *v, a) == Sign::negative;
     });
-    const FT extent = coordinate(**hi, a) - coordinate(**lo, a);
+    const DecisionOf<K> extent = decision_value(k, coordinate(**hi, a)) - decision_value(k, coordinate(**lo, a));
     if (a == 0 || k.compare(extent, widest) == Sign::positive) axis = a, widest = extent;
   }
   const auto mid = vertices.begin() + static_cast<std::ptrdiff_t>(vertices.size() / 2);

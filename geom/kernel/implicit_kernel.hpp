@@ -236,9 +236,28 @@ struct ImplicitKernel : FilteredKernel {
   // same_point(p, q) — Exact: whether the exact points are equal (remove_degenerate_vertices).
   bool same_point(const ImplicitPoint2& p, const ImplicitPoint2& q) const { return compare_xy(p, q) == Sign::zero; }
 
-  // Attributes are exact rationals: their sign is exact.
+  // Attributes and decision values are exact rationals: their sign and order are exact.
   using FilteredKernel::sign;
   Sign sign(const mpq_class& a) const { return sgn(a) > 0 ? Sign::positive : (sgn(a) < 0 ? Sign::negative : Sign::zero); }
+  using FilteredKernel::compare;
+  Sign compare(const mpq_class& a, const mpq_class& b) const {
+    const int c = cmp(a, b);
+    return c > 0 ? Sign::positive : (c < 0 ? Sign::negative : Sign::zero);
+  }
+
+  // remap_planes(v, moved) — the plane references of a vertex or an edge label replaced by
+  //   moved(reference) (BspTree moves its planes to a larger vector when an axis plane is
+  //   appended, and the references with them). Input and zcut vertices refer to no plane.
+  template <class Moved>
+  static void remap_planes(ImplicitPoint3& v, const Moved& moved) {
+    if (v.kind == ImplicitPoint3::Kind::lpi) v.lpi.cut = moved(v.lpi.cut);
+    if (v.kind == ImplicitPoint3::Kind::tpi)
+      for (auto& h : v.tpi.h) h = moved(h);
+  }
+  template <class Moved>
+  static void remap_planes(ImplicitEdgeLabel& e, const Moved& moved) {
+    if (e.plane != nullptr) e.plane = moved(e.plane);
+  }
 
   // --- predicates on vertices ------------------------------------------------------------
   using FilteredKernel::side_of_plane;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <sightline/fuzz/bsp_scenes.hpp>
+#include <sightline/fuzz/meshes.hpp>
 #include <sightline/fuzz/visibility_oracle.hpp>
 #include <sightline/geom/bsp/bsp_tree.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
@@ -91,7 +92,8 @@ void compare_on(const gen::ScenePoints& pts, const std::string& name, Counts& co
   const ExactKernel ek;
   const auto iscene = gen::to_scene(ik, pts);
   const auto escene = gen::to_scene(ek, pts);
-  for (SplitHeuristic h : {SplitHeuristic::input, SplitHeuristic::random, SplitHeuristic::least_splits, SplitHeuristic::balanced}) {
+  for (SplitHeuristic h : {SplitHeuristic::input, SplitHeuristic::random, SplitHeuristic::least_splits, SplitHeuristic::balanced,
+                           SplitHeuristic::sampled}) {
     BspOptions opt;
     opt.heuristic = h, opt.seed = 3;
     const std::string where = name + " heuristic " + std::to_string(int(h));
@@ -136,6 +138,38 @@ TEST(ImplicitKernel, BspEqualsExactOnAPencilOfPlanes) {
   }
   EXPECT_GT(counts.tpi, 10u);
   EXPECT_GT(indirect::stats.expansion_fallbacks + indirect::stats.gmp_fallbacks, 0u);  // exact zeros were decided
+}
+
+// The sampled split choice appends axis planes during the build; implicit vertices refer
+// to planes by address, so the tree moves their references when the planes move to a
+// larger vector. Scenes large enough for many axis planes (several such moves), a closed
+// torus (render's default heuristic on a mesh) and a random soup with many splits.
+TEST(ImplicitKernel, SampledAxisPlanesEqualExact) {
+  const ImplicitKernel ik;
+  const ExactKernel ek;
+  std::vector<std::pair<std::string, gen::ScenePoints>> scenes;
+  Rng rng(77);
+  scenes.push_back({"random 40", gen::random_triangles(rng, 40)});
+  for (const meshes::Mesh& m : {meshes::torus(24, 12), meshes::joined(meshes::torus(16, 8), meshes::box({-0.5, -0.5, -2}, {0.5, 0.5, -1}))}) {
+    gen::ScenePoints mesh;
+    for (const auto& f : m.faces) mesh.push_back({m.points[f[0]], m.points[f[1]], m.points[f[2]]});
+    scenes.push_back({"mesh of " + std::to_string(mesh.size()), mesh});
+  }
+  std::size_t axis_planes = 0;
+  Counts counts;
+  for (const auto& [name, pts] : scenes) {
+    BspOptions opt;
+    opt.heuristic = SplitHeuristic::sampled;
+    const BspTree<ImplicitKernel> it(ik, gen::to_scene(ik, pts), opt);
+    const BspTree<ExactKernel> et(ek, gen::to_scene(ek, pts), opt);
+    expect_same_tree(ik, it, et, name, counts);
+    EXPECT_EQ(oracle::wrong_side_fragments(ik, it), 0u) << name;
+    const Point3<double> eye{3.25, -2.5, 4.0};
+    EXPECT_EQ(it.back_to_front(eye), et.back_to_front(Point3<Q>{eye.x, eye.y, eye.z})) << name;
+    axis_planes += it.planes().size() - pts.size();
+  }
+  EXPECT_GT(axis_planes, 40u);  // past the first capacity (sources + 16), so the planes moved at least twice
+  EXPECT_GT(counts.tpi, 10u);
 }
 
 TEST(ImplicitKernel, IsRegisteredAsAKernel) {
