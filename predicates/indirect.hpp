@@ -103,6 +103,7 @@ struct Stats {
   std::uint64_t running_decided = 0;      // decided by stage (a')
   std::uint64_t expansion_fallbacks = 0;  // decided by stage (b)
   std::uint64_t gmp_fallbacks = 0;        // decided by stage (c)
+  std::uint64_t rounding_fallbacks = 0;   // to_double: coordinates rounded from the exact rational
 };
 inline thread_local Stats stats;
 
@@ -638,5 +639,76 @@ inline Sign compare_coordinate(const Tpi3& p, const P3& q, int axis) { return de
 inline Sign compare_coordinate(const P2& q, const Ssi2& p, int axis) { return opposite(compare_coordinate(p, q, axis)); }
 inline Sign compare_coordinate(const P3& q, const Lpi3& p, int axis) { return opposite(compare_coordinate(p, q, axis)); }
 inline Sign compare_coordinate(const P3& q, const Tpi3& p, int axis) { return opposite(compare_coordinate(p, q, axis)); }
+
+// =======================================================================================
+// to_double(P) — Exact (correctly rounded): each coordinate of the exact point rounded to
+//   the nearest double, ties to even: the same doubles as implicit::to_double (which rounds
+//   the exact rational with MPFR), without rationals in most cases. So a vertex shared by
+//   two fragments, or reached through two definitions, rounds identically.
+// Method: P = o + X / W, o = P's anchor (an input point: the Lpi3's p, the Tpi3's first
+//   plane's p, the Ssi2's a), X and W evaluated in double with stage (a')'s running error
+//   bounds e_X, e_W (|x - X| <= e_X for the computed x; the rules at `Running` above).
+//   Per coordinate, q = fl(x / w) with a bound e_q >= |q - X_i / W|, and c = fl(o_i + q)
+//   with its rounding error r = (o_i + q) - c exactly (TwoSum, Knuth), so that
+//   |P_i - c| <= |r| + e_q. If that (computed, times 1 + 2^-50 for its own rounding) is
+//   smaller than half the gap from c to each neighbouring double, P_i lies strictly inside
+//   the interval of reals that round to c, so c is P_i correctly rounded (no tie is
+//   possible); otherwise the coordinate is rounded from the exact rational (counted once per
+//   point in stats.rounding_fallbacks). (Bounding the sum's rounding by u |c|, as stage
+//   (a') does, would never certify: u |c| is at least half a gap.)
+// Bound of the quotient: for computed x, w with |x - X| <= e_X, |w - W| <= e_W < |w|,
+//     |x/w - X/W| = |(x - X) w - x (w - W)| / |w W| <= (e_X + |x/w| e_W) / (|w| - e_W),
+//   and |x/w| <= |q| (1 + 2u), |q - x/w| <= u |q| + 2^-1075 (round to nearest, underflow
+//   included), so
+//     e_q = (e_X + |q| (1 + 2^-52) e_W) / (|w| - e_W) + u |q|,
+//   evaluated in double with at most 7 roundings on nonnegative terms (the denominator's
+//   rounding only divides by a number at least (1 - u) times the exact one): multiplied by
+//   1 + 2^-48 > (1 - u)^-8 and increased by 2^-1074 (the underflow term and more). TwoSum's
+//   r is exact for finite o_i + q (round to nearest, no FMA contraction: config.hpp). The gaps are differences of
+//   adjacent doubles, exact; halving them is exact except for the smallest subnormal gap
+//   2^-1074, whose half rounds to 0 (ties to even): the test then fails and the rational
+//   decides.
+// Range: every finite double; a point that does not exist (W = 0) is ErrorCode::degenerate
+//   (from the rational path: a bound with |w| <= e_W never certifies); a coordinate that
+//   overflows the double range is ErrorCode::out_of_range, as implicit::to_double.
+// Accuracy of the filter: e is a few tens of u times |X_i / W| (the offset from the
+//   anchor), against half an ulp of P_i: it certifies when the point is near its anchor
+//   relative to its own magnitude (the cut points of small polygons); a coordinate near 0
+//   with a long offset falls back. docs/kernels.md has the measured rate.
+// Source: this header (running error analysis, Higham 2002, 3.3).
+namespace detail {
+inline bool strictly_inside_rounding_cell(double c, double e) noexcept {
+  if (!std::isfinite(c) || !std::isfinite(e)) return false;
+  const double below = c - std::nextafter(c, -INFINITY), above = std::nextafter(c, INFINITY) - c;
+  return e < 0.5 * below && e < 0.5 * above;
+}
+}  // namespace detail
+
+template <class Pt>
+std::array<double, Pt::dim> to_double(const Pt& pt) {
+  using detail::Running;
+  const auto& o = pt.anchor();
+  const auto h = detail::hom_of(pt, o, detail::LiftRunning{});
+  std::array<double, Pt::dim> r{};
+  int pending = 0;  // bit i: coordinate i needs the rational
+  const double den = std::fabs(h.w.v) - h.w.e;
+  for (int i = 0; i < Pt::dim; ++i) {
+    const Running& x = detail::coord_of(h, i);
+    const double q = x.v / h.w.v;
+    const double eq = ((x.e + std::fabs(q) * (1.0 + 0x1p-52) * h.w.e) / den + detail::kU * std::fabs(q)) * detail::kRunningGrow +
+                      detail::kRunningTiny;
+    const double a = o[static_cast<std::size_t>(i)], c = a + q, bv = c - a, rounding = (a - (c - bv)) + (q - bv);
+    const double e = (std::fabs(rounding) + eq) * (1.0 + 0x1p-50);
+    r[static_cast<std::size_t>(i)] = c;
+    if (!(den > 0) || !detail::strictly_inside_rounding_cell(c, e)) pending |= 1 << i;
+  }
+  if (pending != 0) [[unlikely]] {
+    ++stats.rounding_fallbacks;
+    const auto exact = implicit::to_double(pt);
+    for (int i = 0; i < Pt::dim; ++i)
+      if (pending & (1 << i)) r[static_cast<std::size_t>(i)] = exact[static_cast<std::size_t>(i)];
+  }
+  return r;
+}
 
 }  // namespace sightline::indirect

@@ -314,11 +314,13 @@ struct ImplicitKernel : FilteredKernel {
     return {q[0], q[1]};
   }
   mpq_class to_rational(const mpq_class& a) const { return a; }
-  // Each coordinate of the exact 2D point rounded once to the nearest double.
+  // Each coordinate of the exact 2D point rounded once to the nearest double
+  // (indirect::to_double: a certified double evaluation, the exact rational where it cannot
+  // decide).
   Point2<double> to_double(const ImplicitPoint2& v) const {
     if (v.kind == ImplicitPoint2::Kind::input) return v.input;
-    const Point2<mpq_class> q = to_rational(v);
-    return {round_to_double(q.x), round_to_double(q.y)};
+    const auto d = indirect::to_double(v.ssi);
+    return {d[0], d[1]};
   }
   // The exact point as rationals.
   Point3<mpq_class> to_rational(const ImplicitPoint3& v) const {
@@ -336,10 +338,19 @@ struct ImplicitKernel : FilteredKernel {
   }
   // Each coordinate of the exact point rounded once to the nearest double: a vertex that
   // two fragments share (or reach through different definitions) rounds identically.
+  // indirect::to_double (a certified double evaluation, the exact rational where it cannot
+  // decide; precision block there); a zcut's z is its plane's, exactly.
   Point3<double> to_double(const ImplicitPoint3& v) const {
-    if (v.kind == ImplicitPoint3::Kind::input) return v.input;
-    const Point3<mpq_class> q = to_rational(v);
-    return {round_to_double(q.x), round_to_double(q.y), round_to_double(q.z)};
+    switch (v.kind) {
+      case ImplicitPoint3::Kind::input: return v.input;
+      case ImplicitPoint3::Kind::tpi: return point(indirect::to_double(tpi_of(v)));
+      case ImplicitPoint3::Kind::lpi: return point(indirect::to_double(lpi_of(v)));
+      case ImplicitPoint3::Kind::zcut: {
+        const Point3<double> p = point(indirect::to_double(lpi_of(v)));
+        return {p.x, p.y, v.zcut.z};
+      }
+    }
+    return {};
   }
 
  private:
@@ -383,6 +394,7 @@ struct ImplicitKernel : FilteredKernel {
     return {{plane_of(v.tpi.h[0]), plane_of(v.tpi.h[1]), plane_of(v.tpi.h[2])}};
   }
   static Point3<mpq_class> point(const std::array<mpq_class, 3>& q) { return {q[0], q[1], q[2]}; }
+  static Point3<double> point(const std::array<double, 3>& d) { return {d[0], d[1], d[2]}; }
 };
 
 // The lexicographic order of two implicit 2D points (geom/cut.hpp's compare_lexicographic

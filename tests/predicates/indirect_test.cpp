@@ -19,6 +19,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <functional>
 #include <random>
 #include <vector>
@@ -556,6 +558,108 @@ TEST(ImplicitRounding, CorrectlyRoundedOnce) {
       for (int k = 0; k < 3; ++k) EXPECT_EQ(r[k], sightline::round_to_double(z[k]));
     }
   }
+}
+
+// ---- indirect::to_double: the filtered rounding ------------------------------------------
+// The reference rounding, independent of MPFR: the nearest of the truncation and its two
+// neighbours, by exact rational distances, ties to the even significand.
+double nearest(const mpq_class& q) {
+  const double t = q.get_d();  // truncated toward zero: within one ulp
+  double best = t;
+  mpq_class best_err = abs(mpq_class(t) - q);
+  for (const double c : {std::nextafter(t, -INFINITY), std::nextafter(t, INFINITY)}) {
+    const mpq_class err = abs(mpq_class(c) - q);
+    std::uint64_t bits, best_bits;
+    std::memcpy(&bits, &c, 8), std::memcpy(&best_bits, &best, 8);
+    if (err < best_err || (err == best_err && (bits & 1) == 0 && (best_bits & 1) == 1)) best = c, best_err = err;
+  }
+  return best;
+}
+
+struct RoundingCount {
+  std::size_t points = 0, fallbacks = 0;
+};
+template <class Pt, class Ref>
+void check_to_double(const Pt& pt, const Ref& ref, RoundingCount& n) {
+  const std::uint64_t before = indirect::stats.rounding_fallbacks;
+  const auto r = indirect::to_double(pt);
+  for (std::size_t k = 0; k < r.size(); ++k) EXPECT_EQ(r[k], nearest(ref[k])) << "coordinate " << k << " of " << ref[k].get_str();
+  ++n.points;
+  n.fallbacks += indirect::stats.rounding_fallbacks - before;
+}
+
+// A point at the exact midpoint of two adjacent doubles a, b = next(a) (or of a and a + k
+// ulps, k odd): the x axis cut by the plane through (a, 0, -h), (b, 0, h) and (a, 1, -h),
+// which crosses it at x = (a + b) / 2; with `tilt`, B's z is h (1 + tilt) and the cut moves
+// off the midpoint by a fraction of an ulp (a near-tie).
+Lpi3 tie_lpi(double a, int k, double tilt) {
+  double b = a;
+  for (int i = 0; i < k; ++i) b = std::nextafter(b, INFINITY);
+  return {{-4.0, 0.0, 0.0}, {4.0, 0.0, 0.0}, {a, 0.0, -0.5}, {b, 0.0, 0.5 * (1 + tilt)}, {a, 1.0, -0.5}};
+}
+
+TEST(ImplicitRounding, FilteredToDoubleIsCorrectlyRounded) {
+  Gen g;
+  RoundingCount small, random, ties, near_ties, scaled;
+  auto small_lpi = [&](double size) {
+    const P3 c = g.p3();
+    auto near = [&] { return P3{c[0] + size * g.uni(), c[1] + size * g.uni(), c[2] + size * g.uni()}; };
+    return Lpi3{near(), near(), near(), near(), near()};
+  };
+  auto small_tpi = [&](double size) {
+    const P3 c = g.p3();
+    auto near = [&] { return P3{c[0] + size * g.uni(), c[1] + size * g.uni(), c[2] + size * g.uni()}; };
+    return Tpi3{{{{near(), near(), near()}, {near(), near(), near()}, {near(), near(), near()}}}};
+  };
+  Q2 a2;
+  Q3 a3;
+  // Small features (the cut points of small polygons): the filter decides some.
+  for (int i = 0; i < 4000; ++i) {
+    const Lpi3 l = small_lpi(0x1p-7);
+    if (ref_lpi(l, a3)) check_to_double(l, a3, small);
+    const Tpi3 t = small_tpi(0x1p-7);
+    if (ref_tpi(t, a3)) check_to_double(t, a3, small);
+  }
+  // Arbitrary configurations (long offsets from the anchor: the rational decides more often).
+  for (int i = 0; i < 2000; ++i) {
+    const Ssi2 s = g.ssi();
+    if (ref_ssi(s, a2)) check_to_double(s, a2, random);
+    const Lpi3 l = g.lpi();
+    if (ref_lpi(l, a3)) check_to_double(l, a3, random);
+    const Tpi3 t = g.tpi();
+    if (ref_tpi(t, a3)) check_to_double(t, a3, random);
+  }
+  // Exact ties (to even: the filter can never certify one) and near-ties, at magnitudes from
+  // 2^-30 to 2^30, as Lpi3 and as the Tpi3 of the planes y = 0, z = 0 and the cut plane.
+  for (int i = 0; i < 600; ++i) {
+    const double a = std::ldexp(1 + std::fabs(g.uni()), static_cast<int>(g.rng() % 61) - 30);
+    const int k = 1 + 2 * static_cast<int>(g.rng() % 3);
+    for (const double tilt : {0.0, 0x1p-45, -0x1p-50, 0x1p-30}) {
+      const Lpi3 l = tie_lpi(a, k, tilt);
+      const Tpi3 t{{{{{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}, {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}}, {l.r, l.s, l.t}}}};
+      RoundingCount& n = tilt == 0 ? ties : near_ties;
+      if (ref_lpi(l, a3)) check_to_double(l, a3, n);
+      if (ref_tpi(t, a3)) check_to_double(t, a3, n);
+    }
+  }
+  // Rescaled by 2^k, subnormal to near overflow (the ties too).
+  for (int i = 0; i < 200; ++i)
+    for (int k : kScales) {
+      Lpi3 l = i % 2 ? small_lpi(0x1p-7) : tie_lpi(1 + std::fabs(g.uni()), 1, 0x1p-46);
+      if (scale_pt(l, k) && ref_lpi(l, a3)) {
+        bool representable = true;
+        for (const auto& c : a3) representable = representable && std::fabs(c.get_d()) < 0x1p1023;
+        if (representable) check_to_double(l, a3, scaled);
+      }
+    }
+  EXPECT_GT(small.points, 7000u);
+  EXPECT_GT((small.points - small.fallbacks) * 20, small.points);  // the filter decides some (measured: 9 %, docs/kernels.md)
+  EXPECT_EQ(ties.fallbacks, ties.points);          // a tie is always the rational's
+  EXPECT_GT(near_ties.fallbacks, 0u);
+  EXPECT_GT(scaled.points, 1500u);
+  std::printf("to_double fallbacks: small %zu/%zu, random %zu/%zu, ties %zu/%zu, near ties %zu/%zu, scaled %zu/%zu\n", small.fallbacks,
+              small.points, random.fallbacks, random.points, ties.fallbacks, ties.points, near_ties.fallbacks, near_ties.points,
+              scaled.fallbacks, scaled.points);
 }
 
 // ---- the bound against the observed error -----------------------------------------------
