@@ -163,9 +163,13 @@ std::vector<Painted> order_faces(const K& k, const std::vector<Face>& faces, con
   }
   const Point3<FT> eye{k.number(cam.eye[0]), k.number(cam.eye[1]), k.number(cam.eye[2])};
   const Vector3<FT> dir{k.number(cam.forward[0]), k.number(cam.forward[1]), k.number(cam.forward[2])};
-  auto to_double = [&](const Polygon3<FT>& poly) {
+  // Each vertex correctly rounded (an implicit kernel's cut points from their exact values).
+  auto to_double = [&](const std::vector<PointOf3<K>>& poly) {
     std::vector<V3> pts;
-    for (const auto& p : poly) pts.push_back({k.to_double(p.x), k.to_double(p.y), k.to_double(p.z)});
+    for (const auto& p : poly) {
+      const Point3<double> d = vertex_to_double(k, p);
+      pts.push_back({d.x, d.y, d.z});
+    }
     return pts;
   };
   const Viewpoint<FT> viewpoint = o.ortho ? Viewpoint<FT>::from_direction(dir) : Viewpoint<FT>::from_eye(eye);
@@ -179,13 +183,16 @@ std::vector<Painted> order_faces(const K& k, const std::vector<Face>& faces, con
   options.method = o.method == "bsp" ? PaintMethod::bsp : o.method == "newell" ? PaintMethod::newell : PaintMethod::painter;
   options.bsp.heuristic = SplitHeuristic::sampled;  // no list of depth n on convex meshes (geom/bsp/split_choice.hpp)
   options.painter_key = o.painter_key == "min" ? PainterKey::min : o.painter_key == "max" ? PainterKey::max : PainterKey::centroid;
-  const PaintOrder<FT> order = paint_order(k, kept, viewpoint, options);
+  const PaintOrderOf<K> order = paint_order(k, kept, viewpoint, options);
   splits = order.splits;
   std::vector<Painted> out;
   for (const auto& f : order.fragments) {
     out.push_back({kept_face[f.source], to_double(f.polygon), {}});
     if (o.visible_only)
-      for (const auto& p : f.polygon) out.back().exact.push_back({k.to_rational(p.x), k.to_rational(p.y), k.to_rational(p.z)});
+      for (const auto& p : f.polygon) {
+        Point3<mpq_class> q = vertex_to_rational(k, p);
+        out.back().exact.push_back({std::move(q.x), std::move(q.y), std::move(q.z)});
+      }
   }
   return out;
 }
@@ -348,7 +355,8 @@ Mesh read_mesh(const RenderOptions& o, const KernelSpec& spec, int& e) {
   std::map<V3, std::size_t> first;
   for (std::size_t i = 0; i < soup.points.size(); ++i) vertex_id[i] = first.emplace(soup.points[i], i).first->second;
   Mesh m;
-  m.faces = with_kernel(spec, [&](const auto& k) { return usable_faces(k, soup, vertex_id, m.counts); });
+  // (The implicit kernel decides on these input points as filtered does: exactly.)
+  m.faces = with_kernel_or_implicit(spec, [&](const auto& k) { return usable_faces(k, soup, vertex_id, m.counts); });
   if (m.faces.empty()) throw Error(ErrorCode::degenerate, "mesh \"" + o.mesh + "\": every face is degenerate; nothing to draw");
   return m;
 }
@@ -826,6 +834,14 @@ int run_render(const RenderOptions& options, std::string* log) {
   RenderOptions o = options;
   if (!o.aa.empty()) o.visible_only = true;  // --aa rasterizes the exactly visible regions
   const KernelSpec spec = parse_kernel(o.kernel);
+  if (spec.family == KernelFamily::implicit) {
+    // Implicit points run through the BSP's body only (docs/kernels.md): Newell's sort and the
+    // painter's keys compute rounded coordinates, the depth buffer and --aa's coverage too.
+    const char* why = " does not support --kernel implicit (its body computes rounded coordinates; the implicit kernel runs --method bsp)";
+    if (o.method != "bsp") throw Error(ErrorCode::bad_argument, "--method " + o.method + why);
+    if (!o.zbuffer.empty()) throw Error(ErrorCode::bad_argument, std::string("--zbuffer") + why);
+    if (!o.aa.empty()) throw Error(ErrorCode::bad_argument, std::string("--aa") + why);
+  }
   ProgressBar progress(isatty(2) == 1);
   progress.stage("reading " + o.mesh, 0, 3);
   int e = 0;
@@ -867,10 +883,12 @@ int run_render(const RenderOptions& options, std::string* log) {
   std::size_t splits = 0;
   CullCounts cull;
   progress.stage("ordering " + std::to_string(mesh.faces.size()) + " polygons by " + o.method + " in " + spec.name(), 1, 3);
-  const std::vector<Painted> painted = with_kernel(spec, [&](const auto& k) { return order_faces(k, mesh.faces, o, cam, splits, cull); });
+  const std::vector<Painted> painted =
+      with_kernel_or_implicit(spec, [&](const auto& k) { return order_faces(k, mesh.faces, o, cam, splits, cull); });
   progress.stage("writing " + std::to_string(painted.size()) + " fragments", 2, 3);
   VisibleRegionsResult regions;
-  const bool rounded_cuts = splits > 0 && !with_kernel(spec, [](const auto& k) { return std::decay_t<decltype(k)>::exact_constructions; });
+  const bool rounded_cuts =
+      splits > 0 && !with_kernel_or_implicit(spec, [](const auto& k) { return std::decay_t<decltype(k)>::exact_constructions; });
   if (o.visible_only) progress.stage("computing the visible regions of " + std::to_string(painted.size()) + " fragments", 2, 3);
   const std::vector<DrawItem> items =
       o.visible_only ? visible_items(mesh.faces, painted, cam, o, rounded_cuts, regions) : draw_items(mesh.faces, painted, cam, o);

@@ -95,6 +95,9 @@ class BspTree {
   const std::vector<Node>& nodes() const { return nodes_; }
   const std::vector<Frag>& fragments() const { return fragments_; }
   const std::vector<SourcePlane<FT>>& planes() const { return *planes_; }
+  // The planes, shared: implicit fragments refer to them by address, so a copy of the
+  // fragments that outlives the tree keeps this (paint_order does).
+  std::shared_ptr<const std::vector<SourcePlane<FT>>> shared_planes() const { return planes_; }
   const BspStats& stats() const { return stats_; }
   std::size_t root() const { return nodes_.empty() ? none : 0; }
   // The node each fragment is stored at.

@@ -10,6 +10,8 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <sightline/geom/bsp/bsp_tree.hpp>
@@ -19,6 +21,7 @@
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/scene.hpp>
 #include <sightline/geom/split.hpp>
+#include <sightline/predicates/error.hpp>
 
 namespace sightline {
 
@@ -43,37 +46,56 @@ struct PaintOrderOptions {
 };
 
 // The fragments of the scene in painting order, back to front: pieces of source polygons
-// (bsp, newell) or the whole polygons (painter), and how many splits made them.
-template <class FT>
+// (bsp, newell) or the whole polygons (painter), and how many splits made them. Frag is
+// the kernel's fragment type (FragmentOf<K>: Fragment<FT> for the kernels whose points are
+// coordinates, implicit vertices for the implicit kernel); PaintOrderOf<K> names it.
+template <class FT, class Frag = Fragment<FT>>
 struct PaintOrder {
-  std::vector<Fragment<FT>> fragments;
+  std::vector<Frag> fragments;
   std::size_t splits = 0;
+  // What the fragments' implicit vertices refer to (the BSP tree's planes), kept alive with
+  // them; empty for the kernels whose points are coordinates.
+  std::shared_ptr<const void> storage;
 };
+template <class K>
+using PaintOrderOf = PaintOrder<typename K::FT, FragmentOf<K>>;
 
-// Not for kernels with implicit points (Newell's splits and the painter's keys are rounded there).
+// The name of a method, for messages ("bsp", "newell", "painter").
+inline const char* paint_method_name(PaintMethod m) {
+  return m == PaintMethod::bsp ? "bsp" : m == PaintMethod::newell ? "newell" : "painter";
+}
+
+// Under a kernel with implicit points only the bsp method runs: Newell's sort builds its
+// own splits and the painter's keys from rounded coordinates (their bodies refuse such
+// kernels at compile time). The others are Error(bad_argument) naming the method and kernel.
 template <Kernel K>
-  requires(!ImplicitPoints<K>)
-PaintOrder<typename K::FT> paint_order(const K& k, const Scene<typename K::FT>& scene, const Viewpoint<typename K::FT>& viewpoint,
-                                       const PaintOrderOptions& options = {}) {
+PaintOrderOf<K> paint_order(const K& k, const Scene<typename K::FT>& scene, const Viewpoint<typename K::FT>& viewpoint,
+                            const PaintOrderOptions& options = {}) {
   using FT = typename K::FT;
-  PaintOrder<FT> out;
+  PaintOrderOf<K> out;
   if (options.method == PaintMethod::bsp) {
     const BspTree<K> tree(k, scene, options.bsp);
     out.splits = tree.stats().splits;
     const auto order = viewpoint.at_infinity ? tree.back_to_front_direction(viewpoint.direction) : tree.back_to_front(viewpoint.eye);
     out.fragments.reserve(order.size());
     for (std::size_t f : order) out.fragments.push_back(tree.fragments()[f]);
+    if constexpr (ImplicitPoints<K>) out.storage = tree.shared_planes();
     return out;
   }
-  const View<FT> view = viewpoint.at_infinity ? view_from_direction(k, viewpoint.direction) : view_from_eye(k, scene, viewpoint.eye);
-  if (options.method == PaintMethod::newell) {
-    DepthSortResult<FT> r = newell_sort(k, scene, view, options.newell);
-    out.splits = r.splits;
-    out.fragments = std::move(r.fragments);
+  if constexpr (ImplicitPoints<K>) {
+    throw Error(ErrorCode::bad_argument, std::string("paint order: method ") + paint_method_name(options.method) + " does not support the " +
+                                             k.name() + " kernel (its body computes rounded coordinates); use method bsp, or another kernel");
+  } else {
+    const View<FT> view = viewpoint.at_infinity ? view_from_direction(k, viewpoint.direction) : view_from_eye(k, scene, viewpoint.eye);
+    if (options.method == PaintMethod::newell) {
+      DepthSortResult<FT> r = newell_sort(k, scene, view, options.newell);
+      out.splits = r.splits;
+      out.fragments = std::move(r.fragments);
+      return out;
+    }
+    for (std::size_t i : painter_order(k, scene, view, {options.painter_key})) out.fragments.push_back({i, scene.polygons[i]});
     return out;
   }
-  for (std::size_t i : painter_order(k, scene, view, {options.painter_key})) out.fragments.push_back({i, scene.polygons[i]});
-  return out;
 }
 
 }  // namespace sightline

@@ -214,4 +214,21 @@ using EdgeLabelOf = typename detail::KernelPoints<K>::Label;
 template <class K>
 using EdgeLabelsOf = typename detail::KernelPoints<K>::Labels;
 
+// A kernel's 3D vertex (PointOf3<K>) as numbers, where a consumer needs them (a picture, the
+// exact regions of one). vertex_to_double: each coordinate of the point as the kernel holds
+// it, rounded to nearest double (k.to_double of each coordinate for the coordinate kernels;
+// for a kernel with implicit points its to_double of the vertex, the exact point rounded
+// once per coordinate, so that a vertex shared by two fragments rounds identically).
+// vertex_to_rational: that point exactly (k.to_rational likewise).
+template <Kernel K>
+Point3<double> vertex_to_double(const K& k, const PointOf3<K>& p) {
+  if constexpr (ImplicitPoints<K>) return k.to_double(p);
+  else return {k.to_double(p.x), k.to_double(p.y), k.to_double(p.z)};
+}
+template <Kernel K>
+Point3<mpq_class> vertex_to_rational(const K& k, const PointOf3<K>& p) {
+  if constexpr (ImplicitPoints<K>) return k.to_rational(p);
+  else return {k.to_rational(p.x), k.to_rational(p.y), k.to_rational(p.z)};
+}
+
 }  // namespace sightline

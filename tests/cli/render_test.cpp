@@ -370,6 +370,68 @@ TEST_F(RenderTest, VisibleOnlyPixelsMatchExactRayCasts) {
   std::filesystem::remove_all(dir);
 }
 
+// The SVG without its summary comment (which names the kernel).
+std::string svg_without_summary(const std::string& path) {
+  std::istringstream in(test::read_file(path));
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("<!-- sightline render", 0) != 0) out += line + "\n";
+  return out;
+}
+
+// --kernel implicit: the BSP's cut points kept exact as the input that defines them,
+// rounded to the nearest double only for the picture. The pixels are those of the exact
+// rays, and the picture is the exact kernel's, element for element (the same fragments in
+// the same order, each vertex the exact point rounded: the same rationals), with fragments
+// painted and with the exactly visible regions.
+TEST_F(RenderTest, ImplicitKernelPaintsTheExactKernelsPicture) {
+  const std::string torus = torus_beside_box();
+  const std::string scenes = SIGHTLINE_SCENES;
+  struct Case {
+    std::string mesh, extra;
+    bool rays;  // the pixel check casts rays from an eye point: not for --ortho
+  };
+  const auto dir = test::temp_dir("render-implicit");
+  for (const Case& k : std::vector<Case>{{scenes + "/cyclic.off", "--eye 20,-30,900 --fov 32", true},
+                                         {scenes + "/interpenetrating.off", "--eye 20,-30,900 --fov 32", true},
+                                         {torus, "", true},
+                                         {torus, "--no-cull --eye 0.3,-0.2,4 --fov 60", true},
+                                         {torus, "--ortho", false},
+                                         {scenes + "/interpenetrating.off", "--visible-only --eye 20,-30,900 --fov 32", true},
+                                         {torus, "--visible-only", true}}) {
+    if (k.rays) {
+      const Check c = render_and_check_file(k.mesh, read_off(k.mesh), "bsp", "--kernel implicit " + k.extra);
+      EXPECT_GT(c.checked, 200) << k.mesh << " " << k.extra;
+      EXPECT_EQ(c.wrong, 0) << k.mesh << " " << k.extra;
+      EXPECT_NE(c.log.find("in implicit"), std::string::npos) << c.log;
+    }
+    std::string svg[2];
+    for (int i = 0; i < 2; ++i) {
+      const std::string kernel = i ? "exact" : "implicit", out = (dir / (kernel + ".svg")).string();
+      const auto r = test::run(std::string(SIGHTLINE_CLI) + " render " + k.mesh + " -o " + out + " --color-by id " + k.extra + " --kernel " + kernel);
+      ASSERT_EQ(r.status, 0) << r.out;
+      svg[i] = svg_without_summary(out);
+    }
+    EXPECT_GT(svg[0].size(), 1000u);
+    EXPECT_EQ(svg[0], svg[1]) << k.mesh << " " << k.extra;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// The methods and options whose bodies compute rounded coordinates refuse the implicit
+// kernel by name.
+TEST(Render, ImplicitKernelRefusesWhatItCannotRun) {
+  const std::string cli = SIGHTLINE_CLI, mesh = std::string(SIGHTLINE_SCENES) + "/cyclic.off";
+  for (const std::string option : {"--method newell", "--method painter"}) {
+    const auto r = test::run(cli + " render " + mesh + " -o /tmp/sightline-render-implicit.svg --kernel implicit " + option);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find("bad_argument"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(option + " does not support --kernel implicit"), std::string::npos) << r.out;
+  }
+  const auto r = test::run(cli + " render " + mesh + " -o /tmp/sightline-render-implicit.png --kernel implicit --aa exact");
+  EXPECT_NE(r.out.find("--aa does not support --kernel implicit"), std::string::npos) << r.out;
+}
+
 // A planar concave face (issue 14's chevron): its notch must be background, and the
 // summary must call it concave, not non-planar.
 TEST_F(RenderTest, ConcaveFaceIsTriangledNotFanned) {
