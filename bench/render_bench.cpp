@@ -15,6 +15,10 @@
 // on a 20,000-triangle terrain block written as an OFF file, for painter's SVG, the default
 // (bsp) SVG and the default with --visible-only, and report the SVG's size; the second table
 // gives --visible-only's size and time against painter's (the issue's target: size ≤ 1).
+//
+// The `svg/torus-10k/` runs time the whole command on a closed 10^4-triangle torus in each of
+// the kernels double, filtered, implicit and exact (three repetitions each; the last table
+// gives the best of the three and the ratios to double and filtered: issue 11's end to end).
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
@@ -217,23 +221,24 @@ void run(benchmark::State& st, const Case& c, Method method) {
   st.counters["peak_MB"] = static_cast<double>(peak) / (1 << 20);
 }
 
-// The whole command on a mesh file: `variant` is painter, bsp or visible-only.
+// A mesh written once as an OFF file in the temporary directory.
+std::string off_file(const std::string& name, const Mesh& m) {
+  const auto p = std::filesystem::temp_directory_path() / ("sightline-render-bench-" + name + "-" + std::to_string(::getpid()) + ".off");
+  std::ofstream(p) << meshes::off_text(m);
+  return p.string();
+}
 const std::string& terrain_file() {
-  static const std::string path = [] {
-    const Mesh m = terrain(100);  // 20,000 top triangles, as the issue's terrain
-    const auto p = std::filesystem::temp_directory_path() / ("sightline-render-bench-terrain-" + std::to_string(::getpid()) + ".off");
-    std::ofstream(p) << meshes::off_text(m);
-    return p.string();
-  }();
+  static const std::string path = off_file("terrain", terrain(100));  // 20,000 top triangles, as the issue's terrain
+  return path;
+}
+// A closed 10^4-triangle torus (issue 11's end to end: implicit against double, filtered, exact).
+const std::string& torus_file() {
+  static const std::string path = off_file("torus", meshes::torus(100, 50));
   return path;
 }
 
-void run_svg(benchmark::State& st, const std::string& variant) {
-  RenderOptions o;
-  o.mesh = terrain_file();
-  o.out = o.mesh + "." + variant + ".svg";
-  o.method = variant == "painter" ? "painter" : "bsp";
-  o.visible_only = variant == "visible-only";
+// The whole command with options `o`: its time, the picture's size and the summary's end.
+void time_render(benchmark::State& st, const RenderOptions& o) {
   std::string log;
   for (auto _ : st) run_render(o, &log);
   st.counters["svg_bytes"] = static_cast<double>(std::filesystem::file_size(o.out));
@@ -243,8 +248,28 @@ void run_svg(benchmark::State& st, const std::string& variant) {
   std::filesystem::remove(o.out);
 }
 
+// The terrain: `variant` is painter, bsp or visible-only.
+void run_svg(benchmark::State& st, const std::string& variant) {
+  RenderOptions o;
+  o.mesh = terrain_file();
+  o.out = o.mesh + "." + variant + ".svg";
+  o.method = variant == "painter" ? "painter" : "bsp";
+  o.visible_only = variant == "visible-only";
+  time_render(st, o);
+}
+
+// The torus with the default options but the kernel: `svg/torus-10k/<kernel>`.
+void run_kernel_svg(benchmark::State& st, const std::string& kernel) {
+  RenderOptions o;
+  o.mesh = torus_file();
+  o.out = o.mesh + "." + kernel + ".svg";
+  o.kernel = kernel;
+  time_render(st, o);
+}
+
 struct Result {
   double seconds = 0, peak_mb = 0, fragments = 0, svg_bytes = 0;
+  double best = 0;  // the least CPU time over repetitions
 };
 
 class TableReporter : public benchmark::ConsoleReporter {
@@ -255,6 +280,7 @@ class TableReporter : public benchmark::ConsoleReporter {
       if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
       Result& out = results[r.run_name.function_name];
       out.seconds = r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
+      out.best = out.best == 0 ? out.seconds : std::min(out.best, out.seconds);  // CPU time: the machine may be shared
       out.peak_mb = r.counters.at("peak_MB");
       out.fragments = r.counters.at("fragments");
       if (r.counters.count("svg_bytes")) out.svg_bytes = r.counters.at("svg_bytes");
@@ -277,6 +303,12 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("svg/terrain-20k/" + v).c_str(), [v](benchmark::State& st) { run_svg(st, v); })
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1);
+  const std::vector<std::string> kernels = {"double", "filtered", "implicit", "exact"};
+  for (const std::string& k : kernels)
+    benchmark::RegisterBenchmark(("svg/torus-10k/" + k).c_str(), [k](benchmark::State& st) { run_kernel_svg(st, k); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->Repetitions(3);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   TableReporter rep;
@@ -299,6 +331,14 @@ int main(int argc, char** argv) {
     std::printf("| %s | %.0f | %.0f | %.3f | %.1f |\n", v.c_str(), r->second.svg_bytes, 1e3 * r->second.seconds, r->second.svg_bytes / p->second.svg_bytes,
                 r->second.seconds / p->second.seconds);
   }
+  std::printf("\n| torus 10k, whole command, best of 3 (CPU) | ms | / double | / filtered |\n|---|---:|---:|---:|\n");
+  const auto d = rep.results.find("svg/torus-10k/double"), f = rep.results.find("svg/torus-10k/filtered");
+  for (const std::string& k : kernels) {
+    const auto r = rep.results.find("svg/torus-10k/" + k);
+    if (r == rep.results.end() || d == rep.results.end() || f == rep.results.end()) continue;
+    std::printf("| %s | %.0f | %.2f | %.2f |\n", k.c_str(), 1e3 * r->second.best, r->second.best / d->second.best, r->second.best / f->second.best);
+  }
   std::filesystem::remove(terrain_file());
+  std::filesystem::remove(torus_file());
   return 0;
 }

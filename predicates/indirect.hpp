@@ -654,7 +654,7 @@ inline Sign compare_coordinate(const P3& q, const Tpi3& p, int axis) { return op
 //   smaller than half the gap from c to each neighbouring double, P_i lies strictly inside
 //   the interval of reals that round to c, so c is P_i correctly rounded (no tie is
 //   possible); otherwise the coordinate is rounded from the exact rational (counted once per
-//   point in stats.rounding_fallbacks). (Bounding the sum's rounding by u |c|, as stage
+//   point in stats.rounding_fallbacks; computed from stage (c)'s scaled integers, below). (Bounding the sum's rounding by u |c|, as stage
 //   (a') does, would never certify: u |c| is at least half a gap.)
 // Bound of the quotient: for computed x, w with |x - X| <= e_X, |w - W| <= e_W < |w|,
 //     |x/w - X/W| = |(x - X) w - x (w - W)| / |w W| <= (e_X + |x/w| e_W) / (|w| - e_W),
@@ -677,6 +677,28 @@ inline Sign compare_coordinate(const P3& q, const Tpi3& p, int axis) { return op
 //   with a long offset falls back. docs/kernels.md has the measured rate.
 // Source: this header (running error analysis, Higham 2002, 3.3).
 namespace detail {
+// The fallback: the exact coordinates from the scaled-integer lift of stage (c) (mpz, no gcd
+// per operation): with inputs times 2^-e, X' / W' = (X / W) 2^-e (the degrees of X and W
+// differ by one), so P_i = (o'_i W' + X'_i) / W' * 2^e, one rational per coordinate, rounded
+// by round_to_double (MPFR, ties to even, subnormals included).
+template <class Pt>
+void round_exactly(const Pt& pt, int pending, std::array<double, Pt::dim>& r) {
+  const auto in = pt.coords();
+  require_finite(in.data(), in.size());
+  const LiftScaledInteger lift{LiftScaledInteger::unit_exponent(in)};
+  const auto& o = pt.anchor();
+  const auto h = hom_of(pt, o, lift);
+  if (sgn(h.w) == 0) throw_degenerate("an implicit point rounded to double");
+  for (int i = 0; i < Pt::dim; ++i) {
+    if (!(pending & (1 << i))) continue;
+    mpq_class q(mpz_class(lift(o[static_cast<std::size_t>(i)]) * h.w + coord_of(h, i)), h.w);
+    q.canonicalize();
+    if (lift.e >= 0) mpq_mul_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(lift.e));
+    else mpq_div_2exp(q.get_mpq_t(), q.get_mpq_t(), static_cast<mp_bitcnt_t>(-lift.e));
+    r[static_cast<std::size_t>(i)] = round_to_double(q);
+  }
+}
+
 inline bool strictly_inside_rounding_cell(double c, double e) noexcept {
   if (!std::isfinite(c) || !std::isfinite(e)) return false;
   const double below = c - std::nextafter(c, -INFINITY), above = std::nextafter(c, INFINITY) - c;
@@ -704,9 +726,7 @@ std::array<double, Pt::dim> to_double(const Pt& pt) {
   }
   if (pending != 0) [[unlikely]] {
     ++stats.rounding_fallbacks;
-    const auto exact = implicit::to_double(pt);
-    for (int i = 0; i < Pt::dim; ++i)
-      if (pending & (1 << i)) r[static_cast<std::size_t>(i)] = exact[static_cast<std::size_t>(i)];
+    detail::round_exactly(pt, pending, r);
   }
   return r;
 }
