@@ -117,5 +117,55 @@ TEST(PaintOrder, CyclicScenesAreSplitAndOrderedRight) {
   EXPECT_GT(splits[1], 0u);
 }
 
+// Under the implicit kernel the bsp method answers the exact kernel's fragments (sources in
+// order, equal rationals through vertex_to_rational, vertex_to_double the rounded exact
+// point), from an eye and from a direction, and its fragments outlive the tree (the planes
+// they refer to are kept with them). Newell and the painter are refused by name.
+TEST(PaintOrder, ImplicitBspEqualsExactAndTheOthersAreRefused) {
+  const ImplicitKernel ik;
+  const ExactKernel ek;
+  std::size_t splits = 0, constructed = 0;
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    Rng rng(seed * 29 + 3);
+    const gen::ScenePoints pts = seed % 2 ? gen::cyclic_sticks(rng) : gen::interpenetrating(rng, 3);
+    const Scene<double> iscene = gen::to_scene(ik, pts);
+    const Scene<Q> escene = to_scene(pts);
+    PaintOrderOptions o;
+    o.bsp.heuristic = SplitHeuristic::sampled;
+    for (const bool at_infinity : {false, true}) {
+      const auto ivp = at_infinity ? Viewpoint<double>::from_direction({0.125, -0.25, -1}) : Viewpoint<double>::from_eye({0.25, -3.5, 7});
+      const auto evp = at_infinity ? Viewpoint<Q>::from_direction({Q(1, 8), Q(-1, 4), Q(-1)}) : Viewpoint<Q>::from_eye({Q(1, 4), Q(-7, 2), Q(7)});
+      const PaintOrderOf<ImplicitKernel> a = paint_order(ik, iscene, ivp, o);
+      const PaintOrder<Q> b = paint_order(ek, escene, evp, o);
+      EXPECT_EQ(a.splits, b.splits);
+      splits += a.splits;
+      ASSERT_EQ(a.fragments.size(), b.fragments.size());
+      for (std::size_t f = 0; f < a.fragments.size(); ++f) {
+        EXPECT_EQ(a.fragments[f].source, b.fragments[f].source);
+        ASSERT_EQ(a.fragments[f].polygon.size(), b.fragments[f].polygon.size());
+        for (std::size_t v = 0; v < a.fragments[f].polygon.size(); ++v) {
+          const Point3<Q> p = vertex_to_rational(ik, a.fragments[f].polygon[v]), &q = b.fragments[f].polygon[v];
+          EXPECT_TRUE(p.x == q.x && p.y == q.y && p.z == q.z) << "seed " << seed << " fragment " << f;
+          const Point3<double> d = vertex_to_double(ik, a.fragments[f].polygon[v]), e = vertex_to_double(ek, q);
+          EXPECT_TRUE(d.x == e.x && d.y == e.y && d.z == e.z);
+          constructed += a.fragments[f].polygon[v].kind != ImplicitPoint3::Kind::input;
+        }
+      }
+    }
+    for (const PaintMethod m : {PaintMethod::newell, PaintMethod::painter}) {
+      try {
+        (void)paint_order(ik, iscene, Viewpoint<double>::from_eye({0.25, -3.5, 7}), with(m));
+        ADD_FAILURE() << "no error";
+      } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::bad_argument);
+        EXPECT_NE(std::string(e.what()).find(std::string("method ") + paint_method_name(m) + " does not support the implicit kernel"), std::string::npos)
+            << e.what();
+      }
+    }
+  }
+  EXPECT_GT(splits, 10u);
+  EXPECT_GT(constructed, 20u);
+}
+
 }  // namespace
 }  // namespace sightline
