@@ -17,9 +17,10 @@
 // the exact kernel's, and to_rational gives the exact rational point.
 //
 // Storage: a plane is referred to by the address of the PlaneThroughPoints<double> its
-// algorithm keeps for the source polygon (BspTree keeps its planes shared and immutable,
-// so the addresses stay valid while any copy of the tree lives); a line by its two input
-// points' doubles. A vertex takes 64 bytes (Point3<double>: 24), an edge label 56.
+// algorithm keeps for the source polygon (BspTree keeps its planes shared, immutable once
+// built, so the addresses stay valid while any copy of the tree or of a paint order made
+// from it lives; its build moves the references when axis planes make the vector grow:
+// remap_planes); a line by its two input points' doubles. A vertex takes 64 bytes (Point3<double>: 24), an edge label 56.
 //
 // In 2D (clip2d): a vertex is an input point or an ssi, the intersection of two lines each
 // through two input points (the subject edge's line, itself an input edge or a boundary
@@ -31,7 +32,8 @@
 //
 // Supported algorithm bodies: those that build their constructed points through
 // split_fragment (geom/split.hpp): the BSP tree's build and its back-to-front and
-// front-to-back orders (geom/bsp/bsp_tree.hpp); clip2d (geom/clip/sutherland_hodgman.hpp,
+// front-to-back orders (geom/bsp/bsp_tree.hpp, every split heuristic; paint_order's bsp
+// method, so sightline render --method bsp); clip2d (geom/clip/sutherland_hodgman.hpp,
 // through cut_at_line); clip_near (geom/clip/near_plane.hpp, through cut_at_z); and the
 // bodies that decide on input points only or in DecisionFT: backface, frustum culling,
 // V(P, Q) without bumps (geom/ray/scene_queries.hpp). The others compute coordinates from FT
