@@ -585,6 +585,17 @@ inline Sign orient3d(const P3& a, const P3& b, const P3& c, const Lpi3& p) {
       [&](auto lift) { return detail::nw_orient3d(a, b, c, p, lift); }, p);
 }
 
+// Stage (a) alone of orient3d(a, b, c, Lpi3): true and the sign in `s` when the semi-static
+// filter certifies it (N and W both), false otherwise (then orient3d decides). For callers
+// that know exact answers of their own to try before the exact stages.
+inline bool orient3d_filter(const P3& a, const P3& b, const P3& c, const Lpi3& p, Sign& s) {
+  const auto f = detail::nw_orient3d(a, b, c, p, detail::LiftRaw{});
+  Sign n, w;
+  const bool ok = (static_cast<int>(detail::certify(f.n, n)) & static_cast<int>(detail::certify(std::get<0>(f.w), w))) != 0;
+  s = detail::mul(n, w);
+  return ok;
+}
+
 inline Sign orient3d(const P3& a, const P3& b, const P3& c, const Tpi3& p) {
   detail::count_call();
   return detail::sign_times_w(

@@ -356,9 +356,23 @@ struct ImplicitKernel : FilteredKernel {
   }
 
  private:
-  [[gnu::noinline]] static Sign side_of_constructed(const PlaneThroughPoints<double>& h, const ImplicitPoint3& v) {
-    if (v.kind == ImplicitPoint3::Kind::tpi) return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), tpi_of(v));
-    return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), lpi_of(v));
+  // Zeros known from the definition first (no filter can certify a zero, and the exact
+  // stage of these degrees is GMP): a tpi lies on each of its three planes, an lpi on its
+  // cutting plane and on every plane through both points of its line (the cut of a mesh
+  // edge against the plane of the neighbour sharing that edge: exactly zero, and common).
+  // The points exist by cut_edge's precondition, so these zeros are exact.
+  [[gnu::noinline]] Sign side_of_constructed(const PlaneThroughPoints<double>& h, const ImplicitPoint3& v) const {
+    if (v.kind == ImplicitPoint3::Kind::tpi) {
+      if (v.tpi.h[0] == &h || v.tpi.h[1] == &h || v.tpi.h[2] == &h) return Sign::zero;
+      return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), tpi_of(v));
+    }
+    const implicit::Lpi3 l = lpi_of(v);
+    if (Sign s; indirect::orient3d_filter(arr(h.p), arr(h.q), arr(h.r), l, s)) return s;
+    if (v.kind == ImplicitPoint3::Kind::lpi && v.lpi.cut == &h) return Sign::zero;
+    if (orient3d(h.p, h.q, h.r, Point3<double>{l.p[0], l.p[1], l.p[2]}) == Sign::zero &&
+        orient3d(h.p, h.q, h.r, Point3<double>{l.q[0], l.q[1], l.q[2]}) == Sign::zero)
+      return Sign::zero;
+    return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), l);
   }
   static implicit::P3 arr(const Point3<double>& p) { return {p.x, p.y, p.z}; }
   static implicit::P2 arr(const Point2<double>& p) { return {p.x, p.y}; }
