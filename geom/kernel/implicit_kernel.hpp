@@ -17,9 +17,10 @@
 // the exact kernel's, and to_rational gives the exact rational point.
 //
 // Storage: a plane is referred to by the address of the PlaneThroughPoints<double> its
-// algorithm keeps for the source polygon (BspTree keeps its planes shared and immutable,
-// so the addresses stay valid while any copy of the tree lives); a line by its two input
-// points' doubles. A vertex takes 64 bytes (Point3<double>: 24), an edge label 56.
+// algorithm keeps for the source polygon (BspTree keeps its planes shared, immutable once
+// built, so the addresses stay valid while any copy of the tree or of a paint order made
+// from it lives; its build moves the references when axis planes make the vector grow:
+// remap_planes); a line by its two input points' doubles. A vertex takes 64 bytes (Point3<double>: 24), an edge label 56.
 //
 // In 2D (clip2d): a vertex is an input point or an ssi, the intersection of two lines each
 // through two input points (the subject edge's line, itself an input edge or a boundary
@@ -31,7 +32,8 @@
 //
 // Supported algorithm bodies: those that build their constructed points through
 // split_fragment (geom/split.hpp): the BSP tree's build and its back-to-front and
-// front-to-back orders (geom/bsp/bsp_tree.hpp); clip2d (geom/clip/sutherland_hodgman.hpp,
+// front-to-back orders (geom/bsp/bsp_tree.hpp, every split heuristic; paint_order's bsp
+// method, so sightline render --method bsp); clip2d (geom/clip/sutherland_hodgman.hpp,
 // through cut_at_line); clip_near (geom/clip/near_plane.hpp, through cut_at_z); and the
 // bodies that decide on input points only or in DecisionFT: backface, frustum culling,
 // V(P, Q) without bumps (geom/ray/scene_queries.hpp). The others compute coordinates from FT
@@ -392,9 +394,28 @@ struct ImplicitKernel : FilteredKernel {
   // same_point(p, q) — Exact: whether the exact points are equal (remove_degenerate_vertices).
   bool same_point(const ImplicitPoint2& p, const ImplicitPoint2& q) const { return compare_xy(p, q) == Sign::zero; }
 
-  // Attributes are exact rationals: their sign is exact.
+  // Attributes and decision values are exact rationals: their sign and order are exact.
   using FilteredKernel::sign;
   Sign sign(const mpq_class& a) const { return sgn(a) > 0 ? Sign::positive : (sgn(a) < 0 ? Sign::negative : Sign::zero); }
+  using FilteredKernel::compare;
+  Sign compare(const mpq_class& a, const mpq_class& b) const {
+    const int c = cmp(a, b);
+    return c > 0 ? Sign::positive : (c < 0 ? Sign::negative : Sign::zero);
+  }
+
+  // remap_planes(v, moved) — the plane references of a vertex or an edge label replaced by
+  //   moved(reference) (BspTree moves its planes to a larger vector when an axis plane is
+  //   appended, and the references with them). Input and zcut vertices refer to no plane.
+  template <class Moved>
+  static void remap_planes(ImplicitPoint3& v, const Moved& moved) {
+    if (v.kind == ImplicitPoint3::Kind::lpi) v.lpi.cut = moved(v.lpi.cut);
+    if (v.kind == ImplicitPoint3::Kind::tpi)
+      for (auto& h : v.tpi.h) h = moved(h);
+  }
+  template <class Moved>
+  static void remap_planes(ImplicitEdgeLabel& e, const Moved& moved) {
+    if (e.plane != nullptr) e.plane = moved(e.plane);
+  }
 
   // --- predicates on vertices ------------------------------------------------------------
   using FilteredKernel::side_of_plane;
@@ -451,11 +472,13 @@ struct ImplicitKernel : FilteredKernel {
     return {q[0], q[1]};
   }
   mpq_class to_rational(const mpq_class& a) const { return a; }
-  // Each coordinate of the exact 2D point rounded once to the nearest double.
+  // Each coordinate of the exact 2D point rounded once to the nearest double
+  // (indirect::to_double: a certified double evaluation, the exact rational where it cannot
+  // decide).
   Point2<double> to_double(const ImplicitPoint2& v) const {
     if (v.kind == ImplicitPoint2::Kind::input) return v.input;
-    const Point2<mpq_class> q = to_rational(v);
-    return {round_to_double(q.x), round_to_double(q.y)};
+    const auto d = indirect::to_double(v.ssi);
+    return {d[0], d[1]};
   }
   // The exact point as rationals.
   Point3<mpq_class> to_rational(const ImplicitPoint3& v) const {
@@ -473,16 +496,39 @@ struct ImplicitKernel : FilteredKernel {
   }
   // Each coordinate of the exact point rounded once to the nearest double: a vertex that
   // two fragments share (or reach through different definitions) rounds identically.
+  // indirect::to_double (a certified double evaluation, the exact rational where it cannot
+  // decide; precision block there); a zcut's z is its plane's, exactly.
   Point3<double> to_double(const ImplicitPoint3& v) const {
-    if (v.kind == ImplicitPoint3::Kind::input) return v.input;
-    const Point3<mpq_class> q = to_rational(v);
-    return {round_to_double(q.x), round_to_double(q.y), round_to_double(q.z)};
+    switch (v.kind) {
+      case ImplicitPoint3::Kind::input: return v.input;
+      case ImplicitPoint3::Kind::tpi: return point(indirect::to_double(tpi_of(v)));
+      case ImplicitPoint3::Kind::lpi: return point(indirect::to_double(lpi_of(v)));
+      case ImplicitPoint3::Kind::zcut: {
+        const Point3<double> p = point(indirect::to_double(lpi_of(v)));
+        return {p.x, p.y, v.zcut.z};
+      }
+    }
+    return {};
   }
 
  private:
-  [[gnu::noinline]] static Sign side_of_constructed(const PlaneThroughPoints<double>& h, const ImplicitPoint3& v) {
-    if (v.kind == ImplicitPoint3::Kind::tpi) return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), tpi_of(v));
-    return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), lpi_of(v));
+  // Zeros known from the definition first (no filter can certify a zero, and the exact
+  // stage of these degrees is GMP): a tpi lies on each of its three planes, an lpi on its
+  // cutting plane and on every plane through both points of its line (the cut of a mesh
+  // edge against the plane of the neighbour sharing that edge: exactly zero, and common).
+  // The points exist by cut_edge's precondition, so these zeros are exact.
+  [[gnu::noinline]] Sign side_of_constructed(const PlaneThroughPoints<double>& h, const ImplicitPoint3& v) const {
+    if (v.kind == ImplicitPoint3::Kind::tpi) {
+      if (v.tpi.h[0] == &h || v.tpi.h[1] == &h || v.tpi.h[2] == &h) return Sign::zero;
+      return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), tpi_of(v));
+    }
+    const implicit::Lpi3 l = lpi_of(v);
+    if (Sign s; indirect::orient3d_filter(arr(h.p), arr(h.q), arr(h.r), l, s)) return s;
+    if (v.kind == ImplicitPoint3::Kind::lpi && v.lpi.cut == &h) return Sign::zero;
+    if (orient3d(h.p, h.q, h.r, Point3<double>{l.p[0], l.p[1], l.p[2]}) == Sign::zero &&
+        orient3d(h.p, h.q, h.r, Point3<double>{l.q[0], l.q[1], l.q[2]}) == Sign::zero)
+      return Sign::zero;
+    return indirect::orient3d(arr(h.p), arr(h.q), arr(h.r), l);
   }
   static implicit::P3 arr(const Point3<double>& p) { return {p.x, p.y, p.z}; }
   static implicit::P2 arr(const Point2<double>& p) { return {p.x, p.y}; }
@@ -541,6 +587,7 @@ struct ImplicitKernel : FilteredKernel {
     return {{plane_of(v.tpi.h[0]), plane_of(v.tpi.h[1]), plane_of(v.tpi.h[2])}};
   }
   static Point3<mpq_class> point(const std::array<mpq_class, 3>& q) { return {q[0], q[1], q[2]}; }
+  static Point3<double> point(const std::array<double, 3>& d) { return {d[0], d[1], d[2]}; }
 };
 
 // The lexicographic order of two implicit 2D points (geom/cut.hpp's compare_lexicographic
