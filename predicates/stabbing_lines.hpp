@@ -42,6 +42,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <gmpxx.h>
@@ -65,7 +66,9 @@ struct Portal {
 // The answer with the certificate it was checked by.
 struct ConeTest {
   bool possible;  // false: no line passes through every portal forward (proved)
-  Row line;       // possible: a point x of the cone with A x >= 0 and sum(A x) > 0
+  // possible: a point x of the cone, with A x >= 0 and sum(A x) > 0, or (a sequence kept
+  // for an affine line in A's null space) A x = 0 with u != 0.
+  Row line;
   std::vector<Rational> multipliers;  // refuted: y > 0 with A^T y = 0 (one per row)
   std::size_t pivots = 0;
 };
@@ -84,11 +87,11 @@ inline Rational row_dot(const Row& r, const Row& x) {
   return s;
 }
 
-// Whether the null space of the rows holds a point with a nonzero u part (the first three
-// coordinates): Gaussian elimination to reduced row echelon form; the null space is spanned
-// by one vector per free column, and its u parts are all zero exactly when every free
-// column's vector has zeros in columns 0..2.
-inline bool null_space_has_affine_line(std::vector<Row> rows) {
+// A point of the rows' null space with a nonzero u part (the first three coordinates), if
+// there is one: Gaussian elimination to reduced row echelon form; the null space is spanned
+// by one vector per free column (1 there, minus the column's entries at the pivot columns),
+// and its u parts are all zero exactly when every such vector has zeros in columns 0..2.
+inline std::optional<Row> affine_null_vector(std::vector<Row> rows) {
   std::array<int, 6> pivot_row;
   pivot_row.fill(-1);
   std::size_t r = 0;
@@ -108,12 +111,14 @@ inline bool null_space_has_affine_line(std::vector<Row> rows) {
   }
   for (std::size_t free = 0; free < 6; ++free) {
     if (pivot_row[free] >= 0) continue;
-    // The null vector of this free column: 1 there, -rows[pivot_row[c]][free] at pivot column c.
-    if (free < 3) return true;
-    for (std::size_t c = 0; c < 3; ++c)
-      if (pivot_row[c] >= 0 && sgn(rows[std::size_t(pivot_row[c])][free]) != 0) return true;
+    Row x;
+    for (Rational& c : x) c = 0;
+    x[free] = 1;
+    for (std::size_t c = 0; c < 6; ++c)
+      if (pivot_row[c] >= 0) x[c] = -rows[std::size_t(pivot_row[c])][free];
+    if (sgn(x[0]) != 0 || sgn(x[1]) != 0 || sgn(x[2]) != 0) return x;
   }
-  return false;
+  return std::nullopt;
 }
 
 }  // namespace detail
@@ -216,8 +221,12 @@ inline ConeTest stabbing_cone_test(const std::vector<Row>& rows) {
       for (std::size_t j = 0; j < m; ++j) s += out.multipliers[j] * rows[j][c];
       if (sgn(s) != 0) throw Error(ErrorCode::internal, "stabbing lines: the refutation's multipliers fail A^T y = 0");
     }
-    // C is A's null space: kept if it holds an affine line (see above).
-    if (detail::null_space_has_affine_line(rows)) out.possible = true, out.multipliers.clear();
+    // C is A's null space: kept if it holds an affine line (see above), which is checked.
+    if (const auto x = detail::affine_null_vector(rows)) {
+      for (const Row& row : rows)
+        if (sgn(detail::row_dot(row, *x)) != 0) throw Error(ErrorCode::internal, "stabbing lines: a null vector with a nonzero side");
+      out.possible = true, out.line = *x, out.multipliers.clear();
+    }
     return out;
   }
   // Infeasible: the multipliers pi_i = 1 - r[m + i] give x = -D pi with A x >= 0 and

@@ -71,8 +71,10 @@ ClipPolygon4Of<K> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, A
     poly.reserve(n);
     for (std::size_t i = 0; i < n; ++i)
       poly.push_back({k.input_point(polygon[i].point), polygon[i].attributes, k.input_edge(i)});
-    if (n < 3) return poly;
-    std::array<std::size_t, 3> span{0, 1, 2};
+    if (n == 0) return poly;
+    // Fewer than three vertices span no plane; their cuts are never cut again (a closing
+    // edge joins two cuts of one line by one plane: the same point), so any span will do.
+    std::array<std::size_t, 3> span{0, 1 % n, 2 % n};
     if (n > 3) {
       std::vector<P> points;
       for (const auto& v : polygon) points.push_back(v.point);

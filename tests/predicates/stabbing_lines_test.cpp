@@ -87,6 +87,18 @@ TEST(StabbingLines, RandomSequencesAgreeWithWitnessesAndConvexity) {
   EXPECT_GT(refuted, 20);
 }
 
+// A null vector of the rows with u != 0, checked here: every side 0.
+void expect_affine_null_vector(const std::vector<Row>& rows) {
+  const auto x = detail::affine_null_vector(rows);
+  ASSERT_TRUE(x.has_value());
+  EXPECT_TRUE(sgn((*x)[0]) != 0 || sgn((*x)[1]) != 0 || sgn((*x)[2]) != 0);
+  for (const Row& r : rows) {
+    Q side = 0;
+    for (std::size_t j = 0; j < 6; ++j) side += r[j] * (*x)[j];
+    EXPECT_EQ(sgn(side), 0);
+  }
+}
+
 // The null-space rule: the edge lines of parallel portals all meet a line at infinity (u =
 // 0), which is no line of sight; portals on two crossing planes share an affine line (their
 // planes' common line), whose sides are all 0.
@@ -94,17 +106,17 @@ TEST(StabbingLines, TheNullSpaceHoldsAnAffineLineOnlyForCrossingPlanes) {
   std::vector<Row> parallel;
   for (const Portal& p : {square_x(0, 0, 1, 0, 1), square_x(1, 10, 11, 0, 1), square_x(2, 0, 1, 0, 1)})
     for (const Row& r : stabbing_rows(p)) parallel.push_back(r);
-  EXPECT_FALSE(detail::null_space_has_affine_line(parallel));
+  EXPECT_FALSE(detail::affine_null_vector(parallel));
   std::vector<Row> crossing = stabbing_rows(square_x(0, 0, 1, 0, 1));
   const Portal on_y{{{3, 5, 0}, {4, 5, 0}, {4, 5, 1}, {3, 5, 1}}, {0, 1, 0}};
   for (const Row& r : stabbing_rows(on_y)) crossing.push_back(r);
-  EXPECT_TRUE(detail::null_space_has_affine_line(crossing));
+  expect_affine_null_vector(crossing);
   // Planes x = 0 and y = 0 meet in the z axis, whose v = p x u is 0: its null vector has no
   // v part at all.
   std::vector<Row> through_origin = stabbing_rows(square_x(0, 2, 3, 0, 1));
   const Portal on_y0{{{3, 0, 0}, {4, 0, 0}, {4, 0, 1}, {3, 0, 1}}, {0, 1, 0}};
   for (const Row& r : stabbing_rows(on_y0)) through_origin.push_back(r);
-  EXPECT_TRUE(detail::null_space_has_affine_line(through_origin));
+  expect_affine_null_vector(through_origin);
 }
 
 // A tilted convex portal near the plane x = x0: a quadrilateral around (x0, cy, cz) whose
@@ -184,7 +196,8 @@ TEST(StabbingLines, CertificatesHoldAndRefutedSequencesAreMissedBySampledLines) 
         EXPECT_GE(sgn(side), 0) << n;
         sum += side;
       }
-      EXPECT_GT(sgn(sum), 0) << n;
+      // A positive sum, or every side 0 for an affine line (u != 0) in A's null space.
+      EXPECT_TRUE(sgn(sum) > 0 || sgn(got.line[0]) != 0 || sgn(got.line[1]) != 0 || sgn(got.line[2]) != 0) << n;
     } else {
       ++refuted;
       EXPECT_FALSE(stabbed) << n << ": a sampled line crosses every portal of a refuted sequence";

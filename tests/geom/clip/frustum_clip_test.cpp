@@ -123,3 +123,30 @@ TEST(FrustumClip, ImplicitEqualsExact) {
 }
 
 }  // namespace
+
+namespace {
+
+// Degenerate inputs under the implicit kernel are clipped as exact clips them: a segment
+// (two vertices) and a triangle with two equal vertices, crossing several planes.
+TEST(FrustumClip, ImplicitClipsDegeneratePolygonsAsExactDoes) {
+  const ExactKernel ek;
+  const ImplicitKernel ik;
+  const std::vector<std::vector<Point4<double>>> cases = {
+      {{-3, 0.5, 0.25, 1}, {2, -2, 0.5, 1.5}},
+      {{-3, 0.5, 0.25, 1}, {-3, 0.5, 0.25, 1}, {2, -2, 0.5, 1.5}},
+      {{-3, 2.5, 0.25, 1}, {0.5, -0.25, 3, -0.5}, {2, -2, 0.5, 1.5}, {2, -2, 0.5, 1.5}},
+  };
+  for (const auto& pts : cases) {
+    std::vector<P4> q;
+    for (const auto& p : pts) q.push_back({Q(p.x), Q(p.y), Q(p.z), Q(p.w)});
+    const auto got = clip_frustum(ik, make_clip_polygon(ik, pts));
+    const auto want = clip_frustum(ek, make_clip_polygon(ek, q));
+    ASSERT_EQ(got.size(), want.size()) << pts.size() << " vertices";
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const Point4<mpq_class> g = ik.to_rational(got[i].point);
+      EXPECT_TRUE(g.x == want[i].point.x && g.y == want[i].point.y && g.z == want[i].point.z && g.w == want[i].point.w) << i;
+    }
+  }
+}
+
+}  // namespace
