@@ -8,7 +8,8 @@
 //                                     docs/benchmarks.md), ratios to double; the counter
 //                                     bytes_per_fragment is the fragments' payload (struct,
 //                                     vertices, edge labels; for exact and cgal-epeck without
-//                                     the numbers' heap or lazy DAG)
+//                                     the numbers' heap or lazy DAG); V(P, Q) through such
+//                                     a tree (BM_BspVisible: 4096 segments per iteration)
 // Quote ratios from one run, not seconds: the machines are shared.
 #include <benchmark/benchmark.h>
 
@@ -148,6 +149,33 @@ BENCHMARK_TEMPLATE(BM_BspBuildOrder, FilteredKernel)->Arg(10000)->Arg(1000)->Uni
 BENCHMARK_TEMPLATE(BM_BspBuildOrder, ImplicitKernel)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_BspBuildOrder, ExactKernel)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_BspBuildOrder, CgalEpeckKernel)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// V(P, Q) through a built tree (10^3 or 10^4 small triangles, least-splits): 4096 segments
+// between random points of [-1.5, 1.5]^3, per iteration; the tree is built outside the
+// timed loop. The counter blocked is the share of blocked segments (equal in exact kernels).
+template <class K>
+void BM_BspVisible(benchmark::State& state) {
+  const K k;
+  const auto pts = small_triangles(std::size_t(state.range(0)), 11, 0.5 / std::sqrt(double(state.range(0))));
+  const BspTree<K> tree(k, to_scene(k, pts), BspOptions{SplitHeuristic::least_splits, 1, 10, 8, 0});
+  Rng rng(5);
+  std::vector<std::pair<Point3<typename K::FT>, Point3<typename K::FT>>> segments(4096);
+  for (auto& [p, q] : segments) {
+    p = {k.number(1.5 * gen::uniform_coordinate(rng)), k.number(1.5 * gen::uniform_coordinate(rng)), k.number(1.5 * gen::uniform_coordinate(rng))};
+    q = {k.number(1.5 * gen::uniform_coordinate(rng)), k.number(1.5 * gen::uniform_coordinate(rng)), k.number(1.5 * gen::uniform_coordinate(rng))};
+  }
+  std::size_t blocked = 0;
+  for (auto _ : state) {
+    blocked = 0;
+    for (const auto& [p, q] : segments) blocked += !tree.visible(p, q);
+    benchmark::DoNotOptimize(blocked);
+  }
+  state.counters["blocked"] = double(blocked) / double(segments.size());
+}
+BENCHMARK_TEMPLATE(BM_BspVisible, DoubleKernel)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_BspVisible, FilteredKernel)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_BspVisible, ImplicitKernel)->Arg(10000)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_BspVisible, ExactKernel)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 template <class K>
 void BM_NewellSort(benchmark::State& state) {

@@ -160,7 +160,8 @@ void split_polygon(const K& k, const Plane3<typename K::FT>& h, const Polygon3<t
 // edge lies on (its label: an input edge gives the line through two input points, an
 // earlier split the plane pair own ∩ that plane) and the splitter's input points, so
 // every cut is a line-plane or three-plane intersection of input points, never a point of
-// a constructed point; and each new edge is labelled with the plane it lies on.
+// a constructed point; and each new edge is labelled with the plane it lies on and the
+// side of it its fragment keeps.
 template <Kernel K>
 void split_fragment(const K& k, const SourcePlane<typename K::FT>& h, const SourcePlane<typename K::FT>& own,
                     const FragmentOf<K>& f, const std::vector<Sign>& signs, FragmentOf<K>& front, FragmentOf<K>& back) {
@@ -170,7 +171,7 @@ void split_fragment(const K& k, const SourcePlane<typename K::FT>& h, const Sour
     split_polygon(k, h.equation, f.polygon, signs, front.polygon, back.polygon);
   } else {
     front = {f.source, {}, {}}, back = {f.source, {}, {}};
-    const auto on_h = k.plane_edge(h.through);
+    const auto front_on_h = k.plane_edge(h.through, Sign::positive), back_on_h = k.plane_edge(h.through, Sign::negative);
     const auto& poly = f.polygon;
     const std::size_t n = poly.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -178,12 +179,12 @@ void split_fragment(const K& k, const SourcePlane<typename K::FT>& h, const Sour
       const Sign si = signs[i], sj = signs[j];
       // The label of the edge leaving each pushed vertex: the source edge i, unless the
       // next vertex of that side is across the plane (then the new edge lies in h).
-      if (si != Sign::negative) front.polygon.push_back(poly[i]), front.edges.push_back(si == Sign::zero && sj == Sign::negative ? on_h : f.edges[i]);
-      if (si != Sign::positive) back.polygon.push_back(poly[i]), back.edges.push_back(si == Sign::zero && sj == Sign::positive ? on_h : f.edges[i]);
+      if (si != Sign::negative) front.polygon.push_back(poly[i]), front.edges.push_back(si == Sign::zero && sj == Sign::negative ? front_on_h : f.edges[i]);
+      if (si != Sign::positive) back.polygon.push_back(poly[i]), back.edges.push_back(si == Sign::zero && sj == Sign::positive ? back_on_h : f.edges[i]);
       if ((si == Sign::positive && sj == Sign::negative) || (si == Sign::negative && sj == Sign::positive)) {
         const auto x = k.cut_edge(f.edges[i], own.through, h.through);
-        front.polygon.push_back(x), front.edges.push_back(si == Sign::positive ? on_h : f.edges[i]);
-        back.polygon.push_back(x), back.edges.push_back(si == Sign::negative ? on_h : f.edges[i]);
+        front.polygon.push_back(x), front.edges.push_back(si == Sign::positive ? front_on_h : f.edges[i]);
+        back.polygon.push_back(x), back.edges.push_back(si == Sign::negative ? back_on_h : f.edges[i]);
       }
     }
   }

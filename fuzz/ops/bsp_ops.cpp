@@ -172,14 +172,9 @@ Outcome run_bsp(const K& k, Kind kind, const CaseView& v) {
     out.fragments = tree.stats().fragments, out.nodes = tree.stats().nodes, out.depth = tree.stats().depth;
     out.splits = tree.stats().splits;
     if (kind == Kind::visible) {
-      // (Op::supports_kernel refuses implicit points here: visible needs orient3d with two
-      // constructed points.)
-      if constexpr (ImplicitPoints<K>) throw_unsupported_kernel("bsp_visible", KernelSpec{KernelFamily::implicit, 0});
-      else {
-        const Point3<FT> p{k.number(v.p[0]), k.number(v.p[1]), k.number(v.p[2])}, q{k.number(v.q[0]), k.number(v.q[1]), k.number(v.q[2])};
-        out.visible = tree.visible(p, q);
-        return out;
-      }
+      const Point3<FT> p{k.number(v.p[0]), k.number(v.p[1]), k.number(v.p[2])}, q{k.number(v.q[0]), k.number(v.q[1]), k.number(v.q[2])};
+      out.visible = tree.visible(p, q);
+      return out;
     }
     out.wrong_side = oracle::wrong_side_fragments(k, tree);
     std::vector<std::size_t> order;
@@ -397,10 +392,10 @@ struct BspSpec {
     if constexpr (kind == Kind::order) m.unseen_in_one_answer = tags.bit(tags::wrong_side_fragment);
     return m;
   }
-  // implicit: the BSP build and its orders (geom/split.hpp's split_fragment); bsp_visible,
-  // depth_sort and painter refuse it.
+  // implicit: the BSP build, its orders (geom/split.hpp's split_fragment) and V(P, Q) through
+  // the tree (decided from the fragments' edge labels); depth_sort and painter refuse it.
   bool supports_kernel(const KernelSpec& kernel) const {
-    return kernel.family != KernelFamily::implicit || kind == Kind::build || kind == Kind::order;
+    return kernel.family != KernelFamily::implicit || kind == Kind::build || kind == Kind::order || kind == Kind::visible;
   }
   std::vector<std::string> families() const {
     if (kind == Kind::visible) return {"random", "cyclic", "interpenetrating", "on-plane"};
@@ -564,7 +559,7 @@ struct BspSpec {
 
   // libFuzzer, besides the exact kernels against the oracle: bsp_visible and visible agree
   // under exact (same V, two algorithms); the implicit kernel answers exactly what the
-  // exact kernel answers (fragments as rationals, order, tree statistics).
+  // exact kernel answers (fragments as rationals, order, tree statistics, V).
   std::optional<std::string> invariant_violation(const double* c) const {
     const auto v = decode(c);
     if (!v) return std::nullopt;
@@ -577,7 +572,7 @@ struct BspSpec {
       const Point3<mpq_class> p{v->p[0], v->p[1], v->p[2]}, q{v->q[0], v->q[1], v->q[2]};
       if (rays.visible(p, q, BumpPolicy::none, mpq_class(0)) != exact->outcome.visible) return std::string("disagrees with visible");
     }
-    if constexpr (kind == Kind::build || kind == Kind::order) {
+    if constexpr (kind == Kind::build || kind == Kind::order || kind == Kind::visible) {
       const auto ex = spec::attempt([&] { return run(ExactKernel{}, c); });
       const auto im = spec::attempt([&] { return run(ImplicitKernel{}, c); });
       if (ex.has_value() != im.has_value() || (ex && answer_json(*ex) != answer_json(*im)))

@@ -128,10 +128,9 @@ class BspTree {
   // or q lies on a splitting plane: a child is skipped only when the open segment lies in
   // the open half-space opposite to it, so a segment in a node's plane searches both
   // children (the textbook listing assumes p strictly on one side: docs/design.md, errata).
-  // Not for kernels with implicit points (it needs orient3d with two constructed points).
-  bool visible(const Point3<FT>& p, const Point3<FT>& q) const
-    requires(!ImplicitPoints<K>)
-  {
+  // Kernels with implicit points decide each fragment from its edge labels, never from its
+  // constructed vertices (line_through_labels).
+  bool visible(const Point3<FT>& p, const Point3<FT>& q) const {
     if (nodes_.empty()) return true;
     std::vector<std::size_t> stack{0};
     while (!stack.empty()) {
@@ -154,11 +153,8 @@ class BspTree {
   // The fragment a ray from `origin` through `through` (two distinct points) meets first,
   // at a parameter t > 0: the first fragment of the front-to-back order that it meets
   // (a nearer one would come earlier in that order). Decided on constructed plane values
-  // (exact under exact kernels).
-  // Not for kernels with implicit points (as visible).
-  std::optional<std::size_t> first_hit(const Point3<FT>& origin, const Point3<FT>& through) const
-    requires(!ImplicitPoints<K>)
-  {
+  // (exact under exact kernels; under implicit points, on the input points).
+  std::optional<std::size_t> first_hit(const Point3<FT>& origin, const Point3<FT>& through) const {
     for (std::size_t f : front_to_back(origin))
       if (ray_meets_fragment(f, origin, through)) return f;
     return std::nullopt;
@@ -363,10 +359,15 @@ class BspTree {
   // The open segment (p, q) against a closed convex fragment, with sp, sq the sides of p
   // and q of the fragment's plane (the node's plane).
   bool segment_meets_fragment(std::size_t f, const Point3<FT>& p, const Point3<FT>& q, Sign sp, Sign sq) const {
-    const auto& poly = fragments_[f].polygon;
-    if (sp == Sign::zero && sq == Sign::zero) return coplanar_segment_meets(planes()[fragments_[f].source], poly, p, q);
+    const Frag& frag = fragments_[f];
+    if (sp == Sign::zero && sq == Sign::zero) {
+      if constexpr (ImplicitPoints<K>) return coplanar_segment_meets_labels(planes()[frag.source], frag, p, q);
+      else return coplanar_segment_meets(planes()[frag.source], frag.polygon, p, q);
+    }
     if (sp == Sign::zero || sq == Sign::zero || sp == sq) return false;  // the open segment stays off the plane
-    return line_through_polygon(p, q, poly);
+    // With p and q strictly on opposite sides, n · (q − p) has the sign of q's side.
+    if constexpr (ImplicitPoints<K>) return line_through_labels(p, q, frag, sq);
+    else return line_through_polygon(p, q, frag.polygon);
   }
 
   // Whether the line pq passes through the closed convex polygon: the orientations of
@@ -379,6 +380,49 @@ class BspTree {
       neg = neg || s == Sign::negative;
     }
     return !(pos && neg);
+  }
+
+  // line_through_polygon for a fragment of implicit points, edge by edge from its labels
+  // (ImplicitKernel::edge_orientation), for a line pq crossing its plane at one point with
+  // tau = sign(n · (q − p)), n the normal of the fragment's source plane.
+  bool line_through_labels(const Point3<FT>& p, const Point3<FT>& q, const Frag& frag, Sign tau) const {
+    const auto& own = planes()[frag.source].through;
+    bool pos = false, neg = false;
+    for (const auto& e : frag.edges) {
+      const Sign s = k_.edge_orientation(p, q, own, e, tau);
+      pos = pos || s == Sign::positive;
+      neg = neg || s == Sign::negative;
+      if (pos && neg) return false;
+    }
+    return true;
+  }
+
+  // coplanar_segment_meets for a fragment of implicit points: the closed fragment is the
+  // set where every edge's value (ImplicitKernel::coplanar_edge_value, affine along the
+  // segment) is ≥ 0, so the parameters t ∈ [0, 1] of the segment inside it form one
+  // interval [lo, hi], bounded by where the segment crosses edge lines (ratios of exact
+  // values); the open segment meets the fragment iff that interval has an interior point
+  // or is a single point strictly between the ends.
+  bool coplanar_segment_meets_labels(const SourcePlane<FT>& plane, const Frag& frag, const Point3<FT>& p,
+                                     const Point3<FT>& q) const {
+    if (compare_lexicographic(k_, drop_axis(p, plane.axis), drop_axis(q, plane.axis)) == Sign::zero) return false;  // empty
+    using D = DecisionOf<K>;
+    D lo(0), hi(1);
+    for (const auto& e : frag.edges) {
+      const D gp = k_.coplanar_edge_value(plane.axis, plane.orientation, e, p);
+      const D gq = k_.coplanar_edge_value(plane.axis, plane.orientation, e, q);
+      const Sign sp = k_.sign(gp), sq = k_.sign(gq);
+      if (sp == Sign::negative && sq == Sign::negative) return false;
+      if (sp != Sign::negative && sq != Sign::negative) continue;
+      const D t(gp / (gp - gq));  // the crossing of the edge's line: inside beyond it (sp < 0) or before it
+      if (sp == Sign::negative) {
+        if (k_.compare(t, lo) == Sign::positive) lo = t;
+      } else if (k_.compare(t, hi) == Sign::negative) {
+        hi = t;
+      }
+    }
+    const Sign c = k_.compare(lo, hi);
+    return c == Sign::negative || (c == Sign::zero && k_.sign(lo) == Sign::positive && k_.compare(lo, D(1)) == Sign::negative);
   }
 
   // The open segment (p, q), lying in the polygon's plane, against the closed polygon, in
@@ -425,13 +469,19 @@ class BspTree {
 
   // Whether the ray from o through t meets fragment f at a parameter t > 0.
   bool ray_meets_fragment(std::size_t f, const Point3<FT>& o, const Point3<FT>& t) const {
-    const auto& poly = fragments_[f].polygon;
     const auto& h = planes()[fragments_[f].source];
     const Sign so = k_.side_of_plane(h.through, o);
     if (so == Sign::zero) return false;  // the ray starts in the plane: it meets it edge-on or not at all
-    const FT fo = detail::plane_value(h.equation, o), ft = detail::plane_value(h.equation, t);
-    if (k_.sign(FT(fo - ft)) != so) return false;  // moving away from the plane, or parallel
-    return line_through_polygon(o, t, poly);
+    if constexpr (ImplicitPoints<K>) {
+      // Towards the plane iff n · (t − o) has the sign opposite to o's side.
+      const Sign tau = k_.normal_dot_sign(h.through, o, t);
+      if (tau == Sign::zero || tau == so) return false;
+      return line_through_labels(o, t, fragments_[f], tau);
+    } else {
+      const FT fo = detail::plane_value(h.equation, o), ft = detail::plane_value(h.equation, t);
+      if (k_.sign(FT(fo - ft)) != so) return false;  // moving away from the plane, or parallel
+      return line_through_polygon(o, t, fragments_[f].polygon);
+    }
   }
 
   K k_;

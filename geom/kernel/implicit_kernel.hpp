@@ -33,7 +33,8 @@
 // Supported algorithm bodies: those that build their constructed points through
 // split_fragment (geom/split.hpp): the BSP tree's build and its back-to-front and
 // front-to-back orders (geom/bsp/bsp_tree.hpp, every split heuristic; paint_order's bsp
-// method, so sightline render --method bsp); clip2d (geom/clip/sutherland_hodgman.hpp,
+// method, so sightline render --method bsp) and its V(P, Q) and first hit (decided from the
+// fragments' edge labels: edge_orientation, coplanar_edge_value); clip2d (geom/clip/sutherland_hodgman.hpp,
 // through cut_at_line); clip_near (geom/clip/near_plane.hpp, through cut_at_z); and the
 // bodies that decide on input points only or in DecisionFT: backface, frustum culling,
 // V(P, Q) without bumps (geom/ray/scene_queries.hpp). The others compute coordinates from FT
@@ -55,6 +56,7 @@
 #include <sightline/predicates/error.hpp>
 #include <sightline/predicates/implicit_point.hpp>
 #include <sightline/predicates/indirect.hpp>
+#include <sightline/predicates/polynomials.hpp>
 #include <sightline/predicates/rounding.hpp>
 #include <sightline/predicates/sign.hpp>
 
@@ -132,10 +134,18 @@ struct ImplicitLine4 {
 };
 
 // What a fragment edge lies on besides its fragment's plane: the line through two input
-// points (plane == nullptr), or a splitting plane.
+// points (plane == nullptr; a before b in the fragment's vertex order), or a splitting
+// plane and the side of it the fragment lies on (what V(P, Q) needs to tell a point's side
+// of the edge without the edge's constructed endpoints). 56 bytes.
 struct ImplicitEdgeLabel {
+  struct Line {
+    Point3<double> a, b;
+  };
   const PlaneThroughPoints<double>* plane;
-  Point3<double> a, b;
+  union {
+    Line line;  // plane == nullptr
+    Sign side;  // plane != nullptr: positive for the front fragment of the split
+  };
 };
 
 struct ImplicitKernel : FilteredKernel {
@@ -160,8 +170,17 @@ struct ImplicitKernel : FilteredKernel {
     v.input = p;
     return v;
   }
-  ImplicitEdgeLabel input_edge(const Point3<double>& a, const Point3<double>& b) const { return {nullptr, a, b}; }
-  ImplicitEdgeLabel plane_edge(const PlaneThroughPoints<double>& h) const { return {&h, {}, {}}; }
+  ImplicitEdgeLabel input_edge(const Point3<double>& a, const Point3<double>& b) const {
+    ImplicitEdgeLabel e;
+    e.plane = nullptr, e.line = {a, b};
+    return e;
+  }
+  // The edge a split by h made, of the fragment on side `side` of h.
+  ImplicitEdgeLabel plane_edge(const PlaneThroughPoints<double>& h, Sign side) const {
+    ImplicitEdgeLabel e;
+    e.plane = &h, e.side = side;
+    return e;
+  }
 
   // cut_edge — the point where an edge with label `edge`, lying in plane `own`, crosses
   //   plane `h` (the caller has decided, exactly, that its endpoints lie strictly on
@@ -173,7 +192,7 @@ struct ImplicitKernel : FilteredKernel {
     ImplicitPoint3 v;
     if (edge.plane == nullptr) {
       v.kind = ImplicitPoint3::Kind::lpi;
-      v.lpi = {edge.a, edge.b, &h};
+      v.lpi = {edge.line.a, edge.line.b, &h};
     } else {
       v.kind = ImplicitPoint3::Kind::tpi;
       v.tpi = {{&own, edge.plane, &h}};
@@ -452,14 +471,63 @@ struct ImplicitKernel : FilteredKernel {
   //   differences of inputs (d enters as d − 0); indirect.hpp's semi-static filter, then
   //   expansions or GMP. Range: every finite double. Source: this header.
   Sign normal_dot_sign(const PlaneThroughPoints<double>& h, const Vector3<double>& d) const {
-    const std::array<double, 13> in{h.p.x, h.p.y, h.p.z, h.q.x, h.q.y, h.q.z, h.r.x, h.r.y, h.r.z, d.x, d.y, d.z, 0.0};
+    return normal_dot_sign(h, Point3<double>{0.0, 0.0, 0.0}, Point3<double>{d.x, d.y, d.z});
+  }
+  // normal_dot_sign(h, a, b) — Exact: the sign of ((h.q − h.p) × (h.r − h.p)) · (b − a)
+  //   for input points a, b: whether the segment from a to b runs towards h's positive
+  //   side (BspTree::first_hit's ray from a through b). As above: degree 3 in differences
+  //   of inputs, indirect.hpp's stages. Range: every finite double. Source: this header.
+  Sign normal_dot_sign(const PlaneThroughPoints<double>& h, const Point3<double>& a, const Point3<double>& b) const {
+    const std::array<double, 15> in{h.p.x, h.p.y, h.p.z, h.q.x, h.q.y, h.q.z, h.r.x, h.r.y, h.r.z, a.x, a.y, a.z, b.x, b.y, b.z};
     return indirect::detail::sign_of_poly([&] { return in; }, [&](auto lift) {
       using poly::m;
       auto ux = m(lift(h.q.x) - lift(h.p.x)), uy = m(lift(h.q.y) - lift(h.p.y)), uz = m(lift(h.q.z) - lift(h.p.z));
       auto vx = m(lift(h.r.x) - lift(h.p.x)), vy = m(lift(h.r.y) - lift(h.p.y)), vz = m(lift(h.r.z) - lift(h.p.z));
-      auto dx = m(lift(d.x) - lift(0.0)), dy = m(lift(d.y) - lift(0.0)), dz = m(lift(d.z) - lift(0.0));
+      auto dx = m(lift(b.x) - lift(a.x)), dy = m(lift(b.y) - lift(a.y)), dz = m(lift(b.z) - lift(a.z));
       return indirect::detail::det3(ux, uy, uz, vx, vy, vz, dx, dy, dz);
     });
+  }
+
+  // --- a line of sight against a fragment, without its constructed vertices (BspTree's
+  //     visible and first_hit) --------------------------------------------------------------
+  // edge_orientation(p, q, own, e, tau) — Exact: the sign of orient3d(p, q, v, w) for the
+  //   edge (v, w) of a fragment in plane `own` whose label is e, for input points p, q
+  //   with the line pq crossing own at one point X, and tau = sign(n · (q − p)) ≠ 0 for
+  //   own's normal n = (own.q − own.p) × (own.r − own.p). Why it needs no v, w:
+  //   orient3d(p, q, v, w) = (q − p) · ((v − X) × (w − X)). An input edge's v, w lie on
+  //   its line (a, b) in that order, so the sign is orient3d(p, q, a, b) (filtered, on
+  //   inputs). For an edge on splitting plane h, (v − X) × (w − X) is n times a factor that
+  //   is positive iff X is on the fragment's side of the edge (the fragment's vertices run
+  //   counter-clockwise about n: a source polygon's order, which own's three points keep,
+  //   geom/convex_polygon.hpp), i.e. on e.side of h; so the sign is tau · e.side ·
+  //   side(h, X), X the lpi of line pq and own (indirect::orient3d, the known zeros of
+  //   side_of_constructed first). Range: every finite double.
+  Sign edge_orientation(const Point3<double>& p, const Point3<double>& q, const PlaneThroughPoints<double>& own,
+                        const ImplicitEdgeLabel& e, Sign tau) const {
+    if (e.plane == nullptr) return orient3d(p, q, e.line.a, e.line.b);
+    ImplicitPoint3 x;
+    x.kind = ImplicitPoint3::Kind::lpi;
+    x.lpi = {p, q, &own};
+    return mul(mul(tau, e.side), side_of_constructed(*e.plane, x));
+  }
+  // coplanar_edge_value(axis, orientation, e, y) — Exact: for a point y in the plane of a
+  //   fragment (which projects along `axis` to a polygon turning `orientation`), a value
+  //   affine in y along any line of that plane, positive on the fragment's side of edge
+  //   label e's line, zero on it: orient2d of the projected input edge times orientation,
+  //   or e.side times orient3d(h, y) for a splitting plane h. In rationals: the coplanar
+  //   case of V(P, Q) compares their ratios (where the segment crosses each edge line).
+  mpq_class coplanar_edge_value(int axis, Sign orientation, const ImplicitEdgeLabel& e, const Point3<double>& y) const {
+    const auto r = [](const Point3<double>& v) { return std::array<mpq_class, 3>{mpq_class(v.x), mpq_class(v.y), mpq_class(v.z)}; };
+    const auto ry = r(y);
+    if (e.plane != nullptr) {
+      const auto a = r(e.plane->p), b = r(e.plane->q), c = r(e.plane->r);
+      const mpq_class v = poly::orient3d(a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2], ry[0], ry[1], ry[2]);
+      return to_int(e.side) > 0 ? v : mpq_class(-v);
+    }
+    const int i = (axis + 1) % 3, j = (axis + 2) % 3;  // the kept coordinates in cyclic order, as drop_axis
+    const auto a = r(e.line.a), b = r(e.line.b);
+    const mpq_class v = poly::orient2d(a[i], a[j], b[i], b[j], ry[i], ry[j]);
+    return to_int(orientation) > 0 ? v : mpq_class(-v);
   }
 
   // --- output -------------------------------------------------------------------------------

@@ -2,8 +2,8 @@
 // (an eye 2^62 from a scene of size 2^-7; coordinates from 2^-136 to 2^103 and an eye at
 // 2^83) replay to their requests and show no failure tag under the exact kernel, which is
 // what Op::check_invariants asserts (the sample oracle misjudged them; see
-// tests/fuzz/visibility_oracle_test.cpp). The implicit kernel equals exact on bsp_build and
-// bsp_order, and every other op refuses it.
+// tests/fuzz/visibility_oracle_test.cpp). The implicit kernel equals exact on bsp_build,
+// bsp_order and bsp_visible, and every other op refuses it.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -80,10 +80,27 @@ TEST(BspOps, FuzzerReproducersPassUnderExact) {
 // outcome and the exact oracle), and eval answers equal to exact's (fragments as exact
 // rationals, in the same order).
 TEST(BspOps, ImplicitEqualsExactOnEveryFamily) {
-  for (const char* name : {"bsp_build", "bsp_order"}) {
+  for (const char* name : {"bsp_build", "bsp_order", "bsp_visible"}) {
     Rng rng(2026);
     EXPECT_GT(test::expect_implicit_equals_exact(find_op(name), rng, 40, 3).compared, 60u) << name;
   }
+}
+
+// A generated cyclic scene (three quadrilaterals) where `filtered`'s rounded cut points let
+// the segment through (campaign --op bsp_visible --seed 3): under `implicit` the answer is
+// `exact`'s, blocked.
+TEST(BspOps, ImplicitBspVisibleWhereFilteredIsWrong) {
+  json req = json::parse(
+      R"({"candidates":4,"heuristic":"input","op":"bsp_visible","p":["-0x1.dp+1","0x1.6cp+3","0x1.cp+1"],"q":["0x1.64p+2","0x1p-1","0x1p-4"],"scene":{"polygons":[[["-0x1.fp+1","0x1.12p+3","-0x1.c8p+1"],["-0x1.1p+2","0x1.94p+2","-0x1.c8p+1"],["0x1.64p+3","0x1.d8p+1","0x1.b8p+1"],["0x1.7p+3","0x1.7cp+2","0x1.b8p+1"]],[["0x1.18p+3","0x1.1p+3","-0x1.bp+1"],["0x1.fp+2","0x1.0cp+3","-0x1.bp+1"],["0x1.58p+3","-0x1.58p+3","0x1.cp+1"],["0x1.78p+3","-0x1.54p+3","0x1.cp+1"]],[["0x1.9cp+3","-0x1.7cp+3","-0x1.bp+1"],["0x1.d8p+3","-0x1.4cp+3","-0x1.bp+1"],["-0x1.dp+1","0x1.6cp+3","0x1.cp+1"],["-0x1.6p+2","0x1.3cp+3","0x1.cp+1"]]]},"seed":981})");
+  const auto answer = [&](const char* kernel) {
+    req["kernel"] = kernel;
+    const json a = eval_line(req.dump());
+    EXPECT_TRUE(a.value("ok", false)) << a.dump();
+    return a.value("visible", true);
+  };
+  EXPECT_TRUE(answer("filtered"));
+  EXPECT_FALSE(answer("exact"));
+  EXPECT_FALSE(answer("implicit"));
 }
 
 // Every op that does not support implicit points refuses the kernel with bad_argument,

@@ -5,7 +5,9 @@
 // front-to-back orders, on every generated family, every split heuristic, and on a
 // degenerate family (a pencil of planes through one line, where constructed vertices lie
 // exactly on later splitting planes, so the indirect predicates must decide zeros).
-// to_double is the correctly rounded exact point.
+// to_double is the correctly rounded exact point. V(P, Q) and the first hit through the
+// tree, decided from the fragments' edge labels, equal the exact tree's and the brute-force
+// exact V of geom/ray (an independent algorithm: segment against every source triangle).
 #include <sightline/geom/kernel/implicit_kernel.hpp>
 
 #include <gtest/gtest.h>
@@ -19,6 +21,7 @@
 #include <sightline/fuzz/visibility_oracle.hpp>
 #include <sightline/geom/bsp/bsp_tree.hpp>
 #include <sightline/geom/kernel/kernels.hpp>
+#include <sightline/geom/ray/scene_queries.hpp>
 #include <sightline/predicates/indirect.hpp>
 #include <sightline/predicates/rounding.hpp>
 
@@ -48,6 +51,7 @@ gen::ScenePoints pencil(Rng& rng, std::size_t pages, std::size_t crossers) {
 
 struct Counts {
   std::size_t scenes = 0, splits = 0, constructed = 0, tpi = 0;
+  std::size_t segments = 0, blocked = 0, in_plane_blocked = 0, hits = 0, hits_on_split_fragments = 0;
 };
 
 // The two trees are equal: same nodes, and each fragment has the same source and the
@@ -87,11 +91,90 @@ void expect_same_tree(const ImplicitKernel& ik, const BspTree<ImplicitKernel>& i
   counts.splits += et.stats().splits;
 }
 
+// Segments (p, q) for V(P, Q): random ones, ones through the scene's vertices and edge
+// midpoints (exact: the scenes' coordinates are floats, so v ± d is exact for d = 2^-4..2^-6),
+// and ones lying in a polygon's plane: between points of that plane made exactly from its
+// vertices (vertices, edge midpoints, reflections of a vertex in another), so along edges,
+// through the inside, touching at one point, ending on the boundary, or missing it; and the
+// line through a vertex parallel to the opposite edge (touching the triangle at the vertex
+// only, when its ends are exact).
+std::vector<std::pair<Point3<double>, Point3<double>>> segments_for(const gen::ScenePoints& pts, Rng& rng, std::size_t spread) {
+  std::vector<std::pair<Point3<double>, Point3<double>>> out;
+  const Point3<double> d{0.0625, -0.03125, 0.015625};
+  auto plus = [](const Point3<double>& a, const Point3<double>& b) { return Point3<double>{a.x + b.x, a.y + b.y, a.z + b.z}; };
+  auto minus = [](const Point3<double>& a, const Point3<double>& b) { return Point3<double>{a.x - b.x, a.y - b.y, a.z - b.z}; };
+  auto mid = [](const Point3<double>& a, const Point3<double>& b) { return Point3<double>{(a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2}; };
+  auto reflect = [&](const Point3<double>& a, const Point3<double>& b) { return minus(plus(a, a), b); };  // 2a − b
+  // `spread` polygons spread over the scene, and its last eight (a box after a mesh: faces
+  // in the planes x, y and z = constant, so every projection axis of the coplanar case).
+  std::vector<std::size_t> chosen;
+  for (std::size_t i = 0; i < pts.size(); i += pts.size() / spread + 1) chosen.push_back(i);
+  for (std::size_t i = pts.size() > 8 ? pts.size() - 8 : 0; i < pts.size(); ++i)
+    if (chosen.back() < i) chosen.push_back(i);
+  for (std::size_t i : chosen) {
+    const auto point = [](const std::array<double, 3>& v) { return Point3<double>{v[0], v[1], v[2]}; };
+    const Point3<double> a = point(pts[i][0]), b = point(pts[i][1]), c = point(pts[i][2]);
+    const Point3<double> e = mid(a, b), m = mid(b, c);
+    out.push_back({plus(a, d), minus(a, d)});
+    out.push_back({plus(e, d), minus(e, d)});
+    const Point3<double> half_bc = mid(minus(b, c), Point3<double>{0, 0, 0});
+    out.push_back({plus(a, half_bc), minus(a, half_bc)});
+    const std::vector<Point3<double>> in_plane{a, b, c, e, m, mid(a, c), reflect(a, b), reflect(b, c), reflect(c, a), reflect(a, m), reflect(m, a)};
+    for (int r = 0; r < 12; ++r) {
+      const auto u = std::size_t(rng.uniform_int(0, 10)), v = std::size_t(rng.uniform_int(0, 10));
+      if (u != v) out.push_back({in_plane[u], in_plane[v]});
+    }
+  }
+  for (int r = 0; r < 24; ++r) {
+    Point3<double> p{float(rng.uniform(-2, 2)), float(rng.uniform(-2, 2)), float(rng.uniform(-2, 2))};
+    Point3<double> q{float(rng.uniform(-2, 2)), float(rng.uniform(-2, 2)), float(rng.uniform(-2, 2))};
+    out.push_back({p, q});
+  }
+  return out;
+}
+
+// V(P, Q) and first hits through the implicit tree against the exact tree and the
+// brute-force exact V.
+void compare_queries(const BspTree<ImplicitKernel>& it, const BspTree<ExactKernel>& et, const RayScene<ExactKernel>& brute,
+                     const gen::ScenePoints& pts, const std::string& where, Counts& counts, std::size_t spread = 8) {
+  Rng rng(pts.size() * 7 + 1);
+  const auto rational = [](const Point3<double>& p) { return Point3<Q>{p.x, p.y, p.z}; };
+  for (const auto& [p, q] : segments_for(pts, rng, spread)) {
+    if (p.x == q.x && p.y == q.y && p.z == q.z) continue;
+    const bool exact = brute.visible(rational(p), rational(q), BumpPolicy::none, Q(0));
+    EXPECT_EQ(it.visible(p, q), exact) << where << " segment (" << p.x << " " << p.y << " " << p.z << ") (" << q.x << " " << q.y << " "
+                                       << q.z << ")";
+    EXPECT_EQ(et.visible(rational(p), rational(q)), exact) << where;
+    ++counts.segments;
+    counts.blocked += !exact;
+    const ImplicitKernel ik;
+    bool in_plane = false;
+    for (const auto& poly : pts) {
+      const Point3<double> a{poly[0][0], poly[0][1], poly[0][2]}, b{poly[1][0], poly[1][1], poly[1][2]}, c{poly[2][0], poly[2][1], poly[2][2]};
+      in_plane = in_plane || (ik.orient3d(a, b, c, p) == Sign::zero && ik.orient3d(a, b, c, q) == Sign::zero);
+    }
+    counts.in_plane_blocked += in_plane && !exact;
+    // The ray from p through q.
+    const auto hit = it.first_hit(p, q);
+    EXPECT_EQ(hit, et.first_hit(rational(p), rational(q))) << where;
+    if (hit) {
+      ++counts.hits;
+      for (const auto& e : it.fragments()[*hit].edges) {
+        if (e.plane != nullptr) {
+          ++counts.hits_on_split_fragments;
+          break;
+        }
+      }
+    }
+  }
+}
+
 void compare_on(const gen::ScenePoints& pts, const std::string& name, Counts& counts) {
   const ImplicitKernel ik;
   const ExactKernel ek;
   const auto iscene = gen::to_scene(ik, pts);
   const auto escene = gen::to_scene(ek, pts);
+  const RayScene<ExactKernel> brute(ek, escene, {RayMethod::exact});
   for (SplitHeuristic h : {SplitHeuristic::input, SplitHeuristic::random, SplitHeuristic::least_splits, SplitHeuristic::balanced,
                            SplitHeuristic::sampled}) {
     BspOptions opt;
@@ -108,6 +191,8 @@ void compare_on(const gen::ScenePoints& pts, const std::string& name, Counts& co
       const Vector3<double> d{eye.x, eye.y, eye.z};
       EXPECT_EQ(it.back_to_front_direction(d), et.back_to_front_direction(Vector3<Q>{qeye.x, qeye.y, qeye.z})) << where;
     }
+    // (The queries on two of the heuristics' trees: the others make trees of the same kinds.)
+    if (h == SplitHeuristic::input || h == SplitHeuristic::least_splits) compare_queries(it, et, brute, pts, where, counts);
     ++counts.scenes;
   }
 }
@@ -126,6 +211,11 @@ TEST(ImplicitKernel, BspEqualsExactOnEveryFamily) {
   EXPECT_GT(counts.splits, 100u);
   EXPECT_GT(counts.constructed, 200u);
   EXPECT_GT(counts.tpi, 10u);
+  // The queries saw both answers, segments in a polygon's plane, and hits on split fragments.
+  EXPECT_GT(counts.blocked, counts.segments / 10);
+  EXPECT_LT(counts.blocked, counts.segments - counts.segments / 10);
+  EXPECT_GT(counts.in_plane_blocked, 100u);
+  EXPECT_GT(counts.hits_on_split_fragments, 100u);
 }
 
 // Vertices exactly on later planes: the indirect predicates' exact stages must decide.
@@ -166,6 +256,10 @@ TEST(ImplicitKernel, SampledAxisPlanesEqualExact) {
     EXPECT_EQ(oracle::wrong_side_fragments(ik, it), 0u) << name;
     const Point3<double> eye{3.25, -2.5, 4.0};
     EXPECT_EQ(it.back_to_front(eye), et.back_to_front(Point3<Q>{eye.x, eye.y, eye.z})) << name;
+    // V(P, Q) on the torus beside the box (its faces and two others: the exact tree's queries
+    // are slow on these trees).
+    if (&pts == &scenes.back().second)
+      compare_queries(it, et, RayScene<ExactKernel>(ek, gen::to_scene(ek, pts), {RayMethod::exact}), pts, name, counts, 2);
     axis_planes += it.planes().size() - pts.size();
   }
   EXPECT_GT(axis_planes, 40u);  // past the first capacity (sources + 16), so the planes moved at least twice
