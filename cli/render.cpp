@@ -835,10 +835,11 @@ int run_render(const RenderOptions& options, std::string* log) {
   if (!o.aa.empty()) o.visible_only = true;  // --aa rasterizes the exactly visible regions
   const KernelSpec spec = parse_kernel(o.kernel);
   if (spec.family == KernelFamily::implicit) {
-    // Implicit points run through the BSP's body only (docs/kernels.md): Newell's sort and the
-    // painter's keys compute rounded coordinates, the depth buffer and --aa's coverage too.
-    const char* why = " does not support --kernel implicit (its body computes rounded coordinates; the implicit kernel runs --method bsp)";
-    if (o.method != "bsp") throw Error(ErrorCode::bad_argument, "--method " + o.method + why);
+    // Implicit points run through the BSP's body and the painter's sort (docs/kernels.md):
+    // Newell's sort computes rounded coordinates, the depth buffer and --aa's coverage too.
+    const char* why =
+        " does not support --kernel implicit (its body computes rounded coordinates; the implicit kernel runs --method bsp and painter)";
+    if (o.method == "newell") throw Error(ErrorCode::bad_argument, "--method " + o.method + why);
     if (!o.zbuffer.empty()) throw Error(ErrorCode::bad_argument, std::string("--zbuffer") + why);
     if (!o.aa.empty()) throw Error(ErrorCode::bad_argument, std::string("--aa") + why);
   }

@@ -138,7 +138,7 @@ struct Outcome {
 // Typed failures of a run, by the tag they stand for.
 enum class RunError { none, fragment_limit, nontermination, rejected };
 
-// Newell's sort and the painter's sort (kernels whose points are coordinates only).
+// Newell's sort (kernels whose points are coordinates only) and the painter's sort.
 template <class K>
 Outcome run_paint_order(const K& k, Kind kind, const Scene<typename K::FT>& scene, const Point3<typename K::FT>& eye, const CaseView& v) {
   using FT = typename K::FT;
@@ -148,13 +148,13 @@ Outcome run_paint_order(const K& k, Kind kind, const Scene<typename K::FT>& scen
   options.method = kind == Kind::painter ? PaintMethod::painter : PaintMethod::newell;
   options.painter_key = v.key;
   if (kind == Kind::painter) {
-    // The view's errors first, then the polygons' (the painter's sort itself checks no
-    // polygon: reject degenerate, non-planar, non-convex ones like the other ops).
-    if (viewpoint.at_infinity) view_from_direction(k, viewpoint.direction);
-    else view_from_eye(k, scene, viewpoint.eye);
+    // The view's errors first (in the numbers the keys are computed in: exact under
+    // implicit), then the polygons' (the painter's sort itself checks no polygon: reject
+    // degenerate, non-planar, non-convex ones like the other ops).
+    decision_view(k, scene, viewpoint);
     source_planes(k, scene);
   }
-  const PaintOrder<FT> r = paint_order(k, scene, viewpoint, options);
+  const PaintOrderOf<K> r = paint_order(k, scene, viewpoint, options);
   for (const auto& f : r.fragments) out.painted.push_back({f.source, oracle::rational(k, f.polygon)});
   out.fragments = r.fragments.size(), out.splits = r.splits;
   return out;
@@ -184,8 +184,10 @@ Outcome run_bsp(const K& k, Kind kind, const CaseView& v) {
     for (std::size_t f : order) out.painted.push_back({tree.fragments()[f].source, oracle::rational(k, tree.fragments()[f].polygon)});
     return out;
   }
-  if constexpr (ImplicitPoints<K>) throw_unsupported_kernel(kind == Kind::painter ? "painter" : "depth_sort", KernelSpec{KernelFamily::implicit, 0});
-  else return run_paint_order(k, kind, scene, eye, v);
+  if constexpr (ImplicitPoints<K>) {
+    if (kind == Kind::depth_sort) throw_unsupported_kernel("depth_sort", KernelSpec{KernelFamily::implicit, 0});
+  }
+  return run_paint_order(k, kind, scene, eye, v);
 }
 
 // By code only (never by message): each kind of failure has its own ErrorCode.
@@ -393,10 +395,9 @@ struct BspSpec {
     return m;
   }
   // implicit: the BSP build, its orders (geom/split.hpp's split_fragment) and V(P, Q) through
-  // the tree (decided from the fragments' edge labels); depth_sort and painter refuse it.
-  bool supports_kernel(const KernelSpec& kernel) const {
-    return kernel.family != KernelFamily::implicit || kind == Kind::build || kind == Kind::order || kind == Kind::visible;
-  }
+  // the tree (decided from the fragments' edge labels), and the painter's sort (its keys in
+  // rationals, from the exact view); depth_sort refuses it.
+  bool supports_kernel(const KernelSpec& kernel) const { return kernel.family != KernelFamily::implicit || kind != Kind::depth_sort; }
   std::vector<std::string> families() const {
     if (kind == Kind::visible) return {"random", "cyclic", "interpenetrating", "on-plane"};
     return {"random", "cyclic", "interpenetrating"};
@@ -559,7 +560,8 @@ struct BspSpec {
 
   // libFuzzer, besides the exact kernels against the oracle: bsp_visible and visible agree
   // under exact (same V, two algorithms); the implicit kernel answers exactly what the
-  // exact kernel answers (fragments as rationals, order, tree statistics, V).
+  // exact kernel answers (fragments as rationals, order, tree statistics, V, the painter's
+  // order).
   std::optional<std::string> invariant_violation(const double* c) const {
     const auto v = decode(c);
     if (!v) return std::nullopt;
@@ -572,7 +574,7 @@ struct BspSpec {
       const Point3<mpq_class> p{v->p[0], v->p[1], v->p[2]}, q{v->q[0], v->q[1], v->q[2]};
       if (rays.visible(p, q, BumpPolicy::none, mpq_class(0)) != exact->outcome.visible) return std::string("disagrees with visible");
     }
-    if constexpr (kind == Kind::build || kind == Kind::order || kind == Kind::visible) {
+    if constexpr (kind != Kind::depth_sort) {
       const auto ex = spec::attempt([&] { return run(ExactKernel{}, c); });
       const auto im = spec::attempt([&] { return run(ImplicitKernel{}, c); });
       if (ex.has_value() != im.has_value() || (ex && answer_json(*ex) != answer_json(*im)))

@@ -65,9 +65,33 @@ inline const char* paint_method_name(PaintMethod m) {
   return m == PaintMethod::bsp ? "bsp" : m == PaintMethod::newell ? "newell" : "painter";
 }
 
-// Under a kernel with implicit points only the bsp method runs: Newell's sort builds its
-// own splits and the painter's keys from rounded coordinates (their bodies refuse such
-// kernels at compile time). The others are Error(bad_argument) naming the method and kernel.
+// The view of `viewpoint` in decision numbers (DecisionOf<K>), what the painter's keys are
+// computed in: view_from_eye / view_from_direction in K itself for the coordinate kernels,
+// and for a kernel with exact decisions in its DecisionKernel (the exact kernel) on the
+// scene's input numbers, so the view, its errors and the keys are the exact kernel's.
+template <Kernel K>
+View<DecisionOf<K>> decision_view(const K& k, const Scene<typename K::FT>& scene, const Viewpoint<typename K::FT>& viewpoint) {
+  if constexpr (!ExactDecisions<K>) {
+    return viewpoint.at_infinity ? view_from_direction(k, viewpoint.direction) : view_from_eye(k, scene, viewpoint.eye);
+  } else {
+    const DecisionKernelOf<K> dk = decision_kernel(k);
+    if (viewpoint.at_infinity) {
+      const auto& d = viewpoint.direction;
+      return view_from_direction(dk, Vector3<DecisionOf<K>>{decision_value(k, d.x), decision_value(k, d.y), decision_value(k, d.z)});
+    }
+    Scene<DecisionOf<K>> exact;
+    exact.polygons.reserve(scene.polygons.size());
+    for (const auto& poly : scene.polygons) {
+      exact.polygons.emplace_back();
+      for (const auto& p : poly) exact.polygons.back().push_back(decision_value(k, p));
+    }
+    return view_from_eye(dk, exact, decision_value(k, viewpoint.eye));
+  }
+}
+
+// Under a kernel with implicit points the bsp and painter methods run: Newell's sort builds
+// its own splits from rounded coordinates (its body refuses such kernels at compile time);
+// it is Error(bad_argument) naming the method and kernel there.
 template <Kernel K>
 PaintOrderOf<K> paint_order(const K& k, const Scene<typename K::FT>& scene, const Viewpoint<typename K::FT>& viewpoint,
                             const PaintOrderOptions& options = {}) {
@@ -82,18 +106,19 @@ PaintOrderOf<K> paint_order(const K& k, const Scene<typename K::FT>& scene, cons
     if constexpr (ImplicitPoints<K>) out.storage = tree.shared_planes();
     return out;
   }
+  if (options.method == PaintMethod::painter) {
+    for (std::size_t i : painter_order(k, scene, decision_view(k, scene, viewpoint), {options.painter_key}))
+      out.fragments.push_back(source_fragment(k, i, scene.polygons[i]));
+    return out;
+  }
   if constexpr (ImplicitPoints<K>) {
     throw Error(ErrorCode::bad_argument, std::string("paint order: method ") + paint_method_name(options.method) + " does not support the " +
-                                             k.name() + " kernel (its body computes rounded coordinates); use method bsp, or another kernel");
+                                             k.name() + " kernel (its body computes rounded coordinates); use method bsp or painter, or another kernel");
   } else {
     const View<FT> view = viewpoint.at_infinity ? view_from_direction(k, viewpoint.direction) : view_from_eye(k, scene, viewpoint.eye);
-    if (options.method == PaintMethod::newell) {
-      DepthSortResult<FT> r = newell_sort(k, scene, view, options.newell);
-      out.splits = r.splits;
-      out.fragments = std::move(r.fragments);
-      return out;
-    }
-    for (std::size_t i : painter_order(k, scene, view, {options.painter_key})) out.fragments.push_back({i, scene.polygons[i]});
+    DepthSortResult<FT> r = newell_sort(k, scene, view, options.newell);
+    out.splits = r.splits;
+    out.fragments = std::move(r.fragments);
     return out;
   }
 }

@@ -23,13 +23,14 @@ struct PainterOptions {
 };
 
 // Polygon indices of `scene` painted back to front (decreasing key; ties keep scene order).
-// Not for kernels with implicit points: its depth keys are constructed (rounded there).
+// The depth keys are constructed in DecisionOf<K> from the view in those numbers (FT for the
+// coordinate kernels; exact rationals under implicit, whose view is then the exact kernel's:
+// paint_order's decision_view), so a kernel with exact decisions orders as the exact kernel.
 template <Kernel K>
-  requires(!ImplicitPoints<K>)
-std::vector<std::size_t> painter_order(const K& k, const Scene<typename K::FT>& scene, const View<typename K::FT>& view,
+std::vector<std::size_t> painter_order(const K& k, const Scene<typename K::FT>& scene, const View<DecisionOf<K>>& view,
                                        const PainterOptions& options = {}) {
   const PainterKey key = options.key;
-  using FT = typename K::FT;
+  using FT = DecisionOf<K>;
   struct Key {
     FT value;           // the sum of the depths (centroid), or the min or max depth
     std::size_t count;  // vertices summed (centroid), else 1
@@ -38,9 +39,9 @@ std::vector<std::size_t> painter_order(const K& k, const Scene<typename K::FT>& 
   keys.reserve(scene.polygons.size());
   for (const auto& poly : scene.polygons) {
     if (poly.empty()) throw Error(ErrorCode::wrong_arity, "painter: a polygon without vertices");
-    Key kv{view_depth(view, poly[0]), key == PainterKey::centroid ? poly.size() : 1};
+    Key kv{view_depth(view, decision_value(k, poly[0])), key == PainterKey::centroid ? poly.size() : 1};
     for (std::size_t i = 1; i < poly.size(); ++i) {
-      const FT z = view_depth(view, poly[i]);
+      const FT z = view_depth(view, decision_value(k, poly[i]));
       if (key == PainterKey::centroid) kv.value = FT(kv.value + z);
       else if ((key == PainterKey::min) == (k.compare(z, kv.value) == Sign::negative)) kv.value = z;
     }

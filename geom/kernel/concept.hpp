@@ -6,6 +6,7 @@
 #include <concepts>
 #include <cstddef>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <gmpxx.h>
@@ -207,6 +208,27 @@ struct KernelDecision<K> {
 
 template <class K>
 using DecisionOf = typename detail::KernelDecision<K>::D;
+
+// The kernel whose FT is DecisionOf<K>, for a construction made wholly in decision values
+// (the view a depth sort derives from the scene): K itself, or K::DecisionKernel.
+namespace detail {
+template <class K>
+struct KernelDecisionKernel {
+  using type = K;
+};
+template <class K>
+  requires requires { typename K::DecisionKernel; }
+struct KernelDecisionKernel<K> {
+  using type = typename K::DecisionKernel;
+};
+}  // namespace detail
+template <class K>
+using DecisionKernelOf = typename detail::KernelDecisionKernel<K>::type;
+template <Kernel K>
+DecisionKernelOf<K> decision_kernel(const K& k) {
+  if constexpr (std::is_same_v<DecisionKernelOf<K>, K>) return k;
+  else return DecisionKernelOf<K>{};
+}
 
 template <Kernel K>
 const typename K::FT& decision_value(const K&, const typename K::FT& x) requires(!ExactDecisions<K>) {

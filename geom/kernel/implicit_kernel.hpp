@@ -49,6 +49,7 @@
 
 #include <gmpxx.h>
 
+#include <sightline/geom/kernel/exact_kernel.hpp>
 #include <sightline/geom/kernel/filtered_kernel.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
@@ -159,6 +160,9 @@ struct ImplicitKernel : FilteredKernel {
   // Values constructed only to be decided by sign (backface's Newell sum, the sphere test of
   // frustum culling; concept.hpp's DecisionOf) are rationals: exact on the double inputs.
   using DecisionFT = mpq_class;
+  // What constructs values of DecisionFT from input numbers where a body needs a whole
+  // construction in it (the view of the painter's sort: concept.hpp's DecisionKernelOf).
+  using DecisionKernel = ExactKernel;
   static constexpr PrecisionTag predicate_tag = PrecisionTag::filtered;
   static constexpr bool exact_constructions = true;  // of its points (FT arithmetic is not used)
   std::string name() const { return "implicit"; }

@@ -3,7 +3,7 @@
 // 2^83) replay to their requests and show no failure tag under the exact kernel, which is
 // what Op::check_invariants asserts (the sample oracle misjudged them; see
 // tests/fuzz/visibility_oracle_test.cpp). The implicit kernel equals exact on bsp_build,
-// bsp_order and bsp_visible, and every other op refuses it.
+// bsp_order, bsp_visible and painter, and every other op refuses it.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -80,7 +80,7 @@ TEST(BspOps, FuzzerReproducersPassUnderExact) {
 // outcome and the exact oracle), and eval answers equal to exact's (fragments as exact
 // rationals, in the same order).
 TEST(BspOps, ImplicitEqualsExactOnEveryFamily) {
-  for (const char* name : {"bsp_build", "bsp_order", "bsp_visible"}) {
+  for (const char* name : {"bsp_build", "bsp_order", "bsp_visible", "painter"}) {
     Rng rng(2026);
     EXPECT_GT(test::expect_implicit_equals_exact(find_op(name), rng, 40, 3).compared, 60u) << name;
   }

@@ -1,6 +1,7 @@
 // Shared by the op tests of the ops that run under the implicit kernel (bsp_ops_test,
 // clip_ops_test, ray_ops_test): on `per_family` generated cases of every family, the implicit kernel
-// shows no tag in the differential (judged against the exact kernel's answer), its
+// shows no tag in the differential (judged against the exact kernel's answer) — for a
+// heuristic op (the painter, wrong in every kernel) the exact kernel's own tags — its
 // outcome (the eval-shaped answer: exact rationals) equals the exact kernel's, and on the
 // first `invariant_cases` of each family the libFuzzer invariants hold (check_invariants
 // aborts when implicit != exact).
@@ -33,9 +34,10 @@ inline ImplicitComparison expect_implicit_equals_exact(const Op& op, Rng& rng, s
     for (std::size_t i = 0; i < per_family; ++i) {
       std::vector<double> c(op.case_size());
       op.generate(family, rng, c.data());
-      std::uint32_t mask = ~0u;
+      std::uint32_t mask = ~0u, exact_mask = 0u;
       op.differential(implicit, c.data(), 1, &mask);
-      EXPECT_EQ(mask, 0u) << op.case_request(c.data()).dump();
+      if (!op.exact_under_exact_kernels()) op.differential(exact, c.data(), 1, &exact_mask);
+      EXPECT_EQ(mask, exact_mask) << op.case_request(c.data()).dump();
       const nlohmann::json a = op.outcome(implicit, c.data()), b = op.outcome(exact, c.data());
       EXPECT_EQ(a, b) << op.case_request(c.data()).dump();
       r.compared += !b.contains("error");

@@ -120,7 +120,8 @@ TEST(PaintOrder, CyclicScenesAreSplitAndOrderedRight) {
 // Under the implicit kernel the bsp method answers the exact kernel's fragments (sources in
 // order, equal rationals through vertex_to_rational, vertex_to_double the rounded exact
 // point), from an eye and from a direction, and its fragments outlive the tree (the planes
-// they refer to are kept with them). Newell and the painter are refused by name.
+// they refer to are kept with them). The painter's order is the exact kernel's (its keys in
+// rationals from the exact view). Newell is refused by name.
 TEST(PaintOrder, ImplicitBspEqualsExactAndTheOthersAreRefused) {
   const ImplicitKernel ik;
   const ExactKernel ek;
@@ -152,7 +153,21 @@ TEST(PaintOrder, ImplicitBspEqualsExactAndTheOthersAreRefused) {
         }
       }
     }
-    for (const PaintMethod m : {PaintMethod::newell, PaintMethod::painter}) {
+    for (const bool at_infinity : {false, true})
+      for (const PainterKey key : {PainterKey::centroid, PainterKey::min, PainterKey::max}) {
+        const auto ivp = at_infinity ? Viewpoint<double>::from_direction({0.125, -0.25, -1}) : Viewpoint<double>::from_eye({0.25, -3.5, 7});
+        const auto evp = at_infinity ? Viewpoint<Q>::from_direction({Q(1, 8), Q(-1, 4), Q(-1)}) : Viewpoint<Q>::from_eye({Q(1, 4), Q(-7, 2), Q(7)});
+        PaintOrderOptions o = with(PaintMethod::painter);
+        o.painter_key = key;
+        const PaintOrderOf<ImplicitKernel> a = paint_order(ik, iscene, ivp, o);
+        ASSERT_EQ(a.fragments.size(), pts.size());
+        EXPECT_EQ(sources(paint_order(ek, escene, evp, o)), [&] {
+          std::vector<std::size_t> s;
+          for (const auto& f : a.fragments) s.push_back(f.source);
+          return s;
+        }());
+      }
+    for (const PaintMethod m : {PaintMethod::newell}) {
       try {
         (void)paint_order(ik, iscene, Viewpoint<double>::from_eye({0.25, -3.5, 7}), with(m));
         ADD_FAILURE() << "no error";
@@ -165,6 +180,32 @@ TEST(PaintOrder, ImplicitBspEqualsExactAndTheOthersAreRefused) {
   }
   EXPECT_GT(splits, 10u);
   EXPECT_GT(constructed, 20u);
+}
+
+// Two triangles whose mean depths along z are equal (1 + 2^-52 over three), so the painter
+// keeps scene order; summed in double, the first one's depths round to 1 and the second's
+// do not, and the rounded keys swap them. The implicit kernel's keys and view are exact.
+TEST(PaintOrder, ImplicitPainterKeysAreExact) {
+  const double e = 0x1p-53;
+  const gen::ScenePoints pts{{{0, 0, 1}, {1, 0, e}, {0, 1, e}}, {{0, 0, 1}, {1, 0, 0}, {0, 1, 2 * e}}};
+  const auto order = [&](const auto& k, const auto& scene, const auto& vp) {
+    std::vector<std::size_t> s;
+    for (const auto& f : paint_order(k, scene, vp, with(PaintMethod::painter)).fragments) s.push_back(f.source);
+    return s;
+  };
+  const std::vector<std::size_t> exact = order(ExactKernel{}, to_scene(pts), Viewpoint<Q>::from_direction({Q(0), Q(0), Q(1)}));
+  EXPECT_EQ(exact, (std::vector<std::size_t>{0, 1}));
+  const auto vp = Viewpoint<double>::from_direction({0, 0, 1});
+  EXPECT_EQ(order(ImplicitKernel{}, gen::to_scene(ImplicitKernel{}, pts), vp), exact);
+  EXPECT_NE(order(FilteredKernel{}, gen::to_scene(FilteredKernel{}, pts), vp), exact);  // the rounded keys
+  // A triangle and its mirror image in x = 0, seen from the origin: the exact view's axis
+  // (the sum of the vertices) lies in the mirror plane, so the keys tie and scene order
+  // stays; summed in double, 1 + 2^-53 + 2^-53 rounds to 1 and the axis tilts by 2^-52 in
+  // x, which would put the mirror image first. The view must be the exact kernel's.
+  const gen::ScenePoints mirror{{{1, 0, 10}, {e, 1, 11}, {e, -1, 12}}, {{-1, 0, 10}, {-e, 1, 11}, {-e, -1, 12}}};
+  const std::vector<std::size_t> exact_mirror = order(ExactKernel{}, to_scene(mirror), Viewpoint<Q>::from_eye({Q(0), Q(0), Q(0)}));
+  EXPECT_EQ(exact_mirror, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(order(ImplicitKernel{}, gen::to_scene(ImplicitKernel{}, mirror), Viewpoint<double>::from_eye({0, 0, 0})), exact_mirror);
 }
 
 }  // namespace
