@@ -49,15 +49,17 @@ Point3<mpq_class> rational_point(const K& k, const Point3<typename K::FT>& p) {
 // answer when one is not finite (non_finite_result); the campaigns' judges decide on the
 // hit and the primitive, so there a construction that overflowed is only left out.
 enum class Constructions { strict, when_finite };
-template <class K>
-std::optional<mpq_class> rational(const K& k, const typename K::FT& x, Constructions how) {
+// T: the kernel's FT, or its HitFTOf (rationals under implicit).
+template <class K, class T>
+std::optional<mpq_class> rational(const K& k, const T& x, Constructions how) {
   if (how == Constructions::strict) return k.to_rational(x);
   return spec::attempt([&] { return k.to_rational(x); });
 }
-template <class K>
-std::optional<Point3<mpq_class>> rational_point(const K& k, const Point3<typename K::FT>& p, Constructions how) {
-  if (how == Constructions::strict) return rational_point(k, p);
-  return spec::attempt([&] { return rational_point(k, p); });
+template <class K, class T>
+std::optional<Point3<mpq_class>> rational_point(const K& k, const Point3<T>& p, Constructions how) {
+  auto q = [&] { return Point3<mpq_class>{k.to_rational(p.x), k.to_rational(p.y), k.to_rational(p.z)}; };
+  if (how == Constructions::strict) return q();
+  return spec::attempt(q);
 }
 
 // Members of answers (parse_answer): Error(bad_argument) when absent or of the wrong type.
@@ -387,6 +389,10 @@ struct FirstHitSpec : LeakCaseSpec {
   static constexpr auto tags = spec::tag_table(tags::wrong_first_hit);
 
   std::string name() const { return "first_hit"; }
+  // run() and eval compile under the implicit kernel: its ray hits are exact
+  // (geom/kernel/implicit_ray.hpp), t and the point rationals; the watertight method only.
+  static constexpr bool implicit_points = true;
+  bool supports_kernel(const KernelSpec&) const { return true; }
   std::string summary() const { return "the nearest hit of a ray in a scene: primitive, t, point (and its error bound in inexact kernels)"; }
   // Not exact in every kernel (rounded depths can swap two surfaces closer than their error
   // bound), but its families, rays through shared features of closed meshes, have no such
@@ -406,19 +412,21 @@ struct FirstHitSpec : LeakCaseSpec {
     const io::SceneInput in = scene_input(req);
     const RayInput ri = ray_input(req);
     const RayMethod method = method_of(req);
-    return spec::evaluate(kernel, [&](const auto& k, auto& conv) {
+    if (kernel.family == KernelFamily::implicit && method != RayMethod::watertight)
+      throw Error(ErrorCode::bad_argument, "first_hit: the implicit kernel takes method watertight only (the others decide on rounded constructions there)");
+    return spec::evaluate_or_implicit(kernel, [&](const auto& k, auto& conv) {
       return answer_json(answer_of(k, scene_of(in, method, conv).first_hit(ray_of(ri, conv)), Constructions::strict));
     });
   }
-  template <class K>
-  static Answer answer_of(const K& k, const FirstHit<typename K::FT>& h, Constructions how) {
+  template <class K, class T>
+  static Answer answer_of(const K& k, const FirstHit<T>& h, Constructions how) {
     Answer a;
     a.hit = h.hit;
     if (!h.hit) return a;
     a.primitive = h.primitive;
     a.t = rational(k, h.t, how);
     a.point = rational_point(k, h.point, how);
-    if constexpr (!K::exact_constructions) a.error = rational_point(k, Point3<typename K::FT>{h.error.x, h.error.y, h.error.z}, how);
+    if constexpr (!K::exact_constructions) a.error = rational_point(k, Point3<T>{h.error.x, h.error.y, h.error.z}, how);
     return a;
   }
   // The kernel's answer comes from its BVH (so the op also checks the BVH's box filter: a
@@ -476,6 +484,16 @@ struct FirstHitSpec : LeakCaseSpec {
   // The exact kernels' watertight tie-breaks are not judged against the scan's (no
   // guarantee: measured only).
   std::uint32_t exact_guarantee(const double*) const { return 0; }
+  // libFuzzer: the implicit kernel answers what the exact kernel answers (the same hit,
+  // primitive, t and point, as rationals, in the eval answer; the same error, if any).
+  std::optional<std::string> invariant_violation(const double* c) const {
+    if (!raycases::leak_case_valid(c)) return std::nullopt;  // a case no generator made: nothing to check
+    const auto key = [&](const Answer& a) { return answer_json(a).dump(); };
+    const auto ex = spec::attempt([&] { return key(run(ExactKernel{}, c)); });
+    const auto im = spec::attempt([&] { return key(run(ImplicitKernel{}, c)); });
+    if (ex != im) return std::string("differs from the implicit kernel's answer");
+    return std::nullopt;
+  }
 };
 
 // --- visible ---------------------------------------------------------------------------------

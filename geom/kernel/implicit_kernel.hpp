@@ -49,6 +49,7 @@
 #include <gmpxx.h>
 
 #include <sightline/geom/kernel/filtered_kernel.hpp>
+#include <sightline/geom/kernel/implicit_ray.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/clip_space.hpp>
@@ -461,6 +462,28 @@ struct ImplicitKernel : FilteredKernel {
       return indirect::detail::det3(ux, uy, uz, vx, vy, vz, dx, dy, dz);
     });
   }
+
+  // --- ray hits (RayScene::first_hit; geom/kernel/implicit_ray.hpp, geom/ray/ray_hits.hpp) ---
+  // A hit is the ray and the triangle (t = N / D never rounded); decisions are the exact
+  // kernel's watertight ones, as signs of polynomials in the input (predicates/ray_plane.hpp).
+  using RayHit = ImplicitRayHit;
+  using HitFT = mpq_class;
+  void check_hit_ray(const Ray3<double>& ray, RayMethod method) const { implicit_ray::check_ray(ray, method); }
+  ImplicitRayHit ray_hit(const Ray3<double>& ray, int kx, int ky, int kz, const Triangle3<double>& t) const {
+    return implicit_ray::hit(*this, ray, kx, ky, kz, t);
+  }
+  // sign(t_a - t_b), exact.
+  Sign compare_ray_hits(const Ray3<double>& ray, const Triangle3<double>& ta, const ImplicitRayHit& ha, const Triangle3<double>& tb,
+                        const ImplicitRayHit& hb) const {
+    return implicit_ray::compare(ray, ta, ha, tb, hb);
+  }
+  // A double >= the hit's exact t (the BVH prunes beyond it).
+  double ray_hit_t_upper(const Ray3<double>& ray, const Triangle3<double>& t) const {
+    return indirect::ray_t_upper(implicit_ray::arr(ray.origin), implicit_ray::arr(ray.direction), implicit_ray::arr(t));
+  }
+  ImplicitRayAnswer ray_hit_answer(const Ray3<double>& ray, const Triangle3<double>& t) const { return implicit_ray::answer(ray, t); }
+  // A constructed answer (an mpq_class) rounded once to the nearest double.
+  double to_double(const mpq_class& q) const { return round_to_double(q); }
 
   // --- output -------------------------------------------------------------------------------
   using FilteredKernel::to_double;

@@ -26,6 +26,7 @@
 #include <sightline/geom/kernel/concept.hpp>
 #include <sightline/geom/kernel/enclosure.hpp>
 #include <sightline/geom/ray/ray.hpp>
+#include <sightline/geom/ray/ray_hits.hpp>
 #include <sightline/geom/ray/watertight.hpp>
 #include <sightline/geom/scene.hpp>
 #include <sightline/predicates/box_filter.hpp>
@@ -78,9 +79,11 @@ class Bvh {
     }
     // The kernel's rounding for the leaf filter: its unit roundoff and its absolute error on
     // underflow (subnormal spacing in IEEE arithmetic, none under exact constructions). The
-    // filter is off (keta = inf) where neither is known: MPFR numbers, implicit points.
+    // filter is off (keta = inf) where neither is known: MPFR numbers, implicit points whose
+    // ray tests round. A kernel with exact ray hits (ray_hits.hpp) decides the exact edge
+    // signs in the shear's frame, which keta = 0 covers (its u only widens the bound).
     Real keta = inf();
-    if constexpr (K::exact_constructions && !ImplicitPoints<K>) keta = 0;
+    if constexpr (K::exact_constructions && (!ImplicitPoints<K> || ExactRayHits<K>)) keta = 0;
     else if constexpr (std::numeric_limits<FT>::is_iec559 && !ImplicitPoints<K>)
       keta = enclose(k_, std::numeric_limits<FT>::denorm_min()).hi;
     edge_ = boxfilter::make_edge_scene(scene_max, width, enclose(k_, k_.unit_roundoff()).hi, keta);

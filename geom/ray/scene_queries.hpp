@@ -30,6 +30,7 @@
 #include <sightline/geom/ray/bump.hpp>
 #include <sightline/geom/ray/bvh.hpp>
 #include <sightline/geom/ray/ray.hpp>
+#include <sightline/geom/ray/ray_hits.hpp>
 #include <sightline/geom/ray/ray_triangle.hpp>
 #include <sightline/geom/scene.hpp>
 
@@ -83,24 +84,24 @@ class RayScene {
   RayMethod method() const { return method_; }
   const std::vector<Triangle3<FT>>& triangles() const { return plain_; }
 
-  // Not for kernels with implicit points: t and the point are constructions, rounded there.
-  FirstHit<FT> first_hit(const Ray3<FT>& ray) const
-    requires(!ImplicitPoints<K>)
-  {
-    const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
-    const FT zero = k_.zero();
-    FirstHit<FT> best{false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};
-    std::optional<TriangleHit<FT>> best_hit;
+  // The nearest hit. Under a kernel with exact ray hits (ExactRayHits: implicit) t and the
+  // point are exact rationals (HitFTOf<K>) and every decision is the exact kernel's; the
+  // other kernels construct them in FT (ray_hits.hpp).
+  FirstHit<HitFTOf<K>> first_hit(const Ray3<FT>& ray) const {
+    using HT = HitFTOf<K>;
+    const PreparedRay<FT> r = prepare_hit_ray(k_, ray, method_);
+    std::optional<RayHitOf<K>> best_hit;
+    std::size_t best_triangle = 0;
     // Whether triangle i becomes the best hit.
     auto visit = [&](std::size_t i, const Triangle3<FT>& tri) {
-      const TriangleHit<FT> h = ray_triangle(k_, r, tri);
+      const RayHitOf<K> h = hit_triangle(k_, r, tri);
       if (!h.hit) return false;
       if (best_hit) {
-        const Sign c = k_.compare(h.t, best_hit->t);
-        if (c == Sign::positive || (c == Sign::zero && i > best.triangle)) return false;
+        const Sign c = compare_hit_t(k_, r, h, tri, *best_hit, plain_[best_triangle]);
+        if (c == Sign::positive || (c == Sign::zero && i > best_triangle)) return false;
       }
       best_hit = h;
-      best.triangle = i;
+      best_triangle = i;
       return true;
     };
     if (bvh_) {
@@ -110,31 +111,34 @@ class RayScene {
       const FT widen = FT(k_.number(4.0) * gamma_bound(k_, u_, 3));
       typename Bvh<K>::Query q = bvh_->query(ray, r.shear ? &*r.shear : nullptr);
       bvh_->traverse(q, [&](std::size_t i, const Triangle3<FT>& tri) {
-        if (visit(i, tri)) bvh_->shrink(q, FT(best_hit->t + FT(widen * k_.abs(best_hit->t))));
+        if (visit(i, tri)) bvh_->shrink(q, hit_t_limit(k_, r, *best_hit, tri, widen));
         return true;
       });
     } else {
       for (std::size_t i = 0; i < plain_.size(); ++i) visit(i, plain_[i]);
     }
-    if (!best_hit) return best;
-    const Triangle3<FT>& tri = plain_[best.triangle];
-    const HitPoint<FT> hp = hit_point(k_, *best_hit, tri);
-    best.hit = true;
-    best.primitive = tris_[best.triangle].polygon;
-    best.t = best_hit->t;
-    best.point = hp.point;
-    best.error = hp.error;
-    best.normal = cross(tri.b - tri.a, tri.c - tri.a);
-    best.facing = best_hit->facing;
-    return best;
+    if (!best_hit) {
+      const HT zero(k_.zero());
+      return {false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};
+    }
+    const Triangle3<FT>& tri = plain_[best_triangle];
+    if constexpr (ExactRayHits<K>) {
+      const auto a = k_.ray_hit_answer(ray, tri);
+      const HT zero(0);
+      return {true, best_triangle, tris_[best_triangle].polygon, a.t, a.point, {zero, zero, zero}, a.normal, best_hit->facing};
+    } else {
+      const HitPoint<FT> hp = hit_point(k_, *best_hit, tri);
+      return {true, best_triangle, tris_[best_triangle].polygon, best_hit->t, hp.point, hp.error, cross(tri.b - tri.a, tri.c - tri.a),
+              best_hit->facing};
+    }
   }
 
   // Whether any triangle meets the ray (or the open segment, for a segment ray).
   bool any_hit(const Ray3<FT>& ray) const {
-    const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
+    const PreparedRay<FT> r = prepare_hit_ray(k_, ray, method_);
     bool found = false;
     auto visit = [&](std::size_t, const Triangle3<FT>& tri) {
-      found = ray_triangle(k_, r, tri).hit;
+      found = hit_triangle(k_, r, tri).hit;
       return !found;
     };
     for_each_candidate(ray, visit, r.shear ? &*r.shear : nullptr);
@@ -142,10 +146,10 @@ class RayScene {
   }
 
   std::size_t count_hits(const Ray3<FT>& ray, Backfaces backfaces) const {
-    const PreparedRay<FT> r = prepare_ray(k_, ray, {method_});
+    const PreparedRay<FT> r = prepare_hit_ray(k_, ray, method_);
     std::size_t n = 0;
     auto visit = [&](std::size_t, const Triangle3<FT>& tri) {
-      const TriangleHit<FT> h = ray_triangle(k_, r, tri);
+      const RayHitOf<K> h = hit_triangle(k_, r, tri);
       if (h.hit && (backfaces == Backfaces::count || h.facing != Sign::positive)) ++n;
       return true;
     };

@@ -196,5 +196,51 @@ TEST(RayOps, VisibleImplicitEqualsExact) {
   }
 }
 
+// first_hit under implicit gives the exact kernel's answer on every family (rays exactly
+// through shared vertices and edges of closed meshes: zero edge signs, the top-left rule):
+// no tag, the same outcome (primitive, t and point as rationals), and the libFuzzer
+// invariant (implicit == exact) holds. Eval: hand-made scenes where the decisions are
+// degenerate, each answered as exact answers; the other methods and segments are refused.
+TEST(RayOps, FirstHitImplicitEqualsExact) {
+  Rng rng(43);
+  const auto r = test::expect_implicit_equals_exact(find_op("first_hit"), rng, 300, 3);
+  EXPECT_GT(r.compared, 800u);
+  const auto both = [](const std::string& body) {
+    json a = eval_line(R"({"op":"first_hit","kernel":"implicit",)" + body + "}");
+    json b = eval_line(R"({"op":"first_hit","kernel":"exact",)" + body + "}");
+    EXPECT_TRUE(a.at("ok").get<bool>()) << a.dump();
+    a.erase("kernel"), b.erase("kernel");
+    EXPECT_EQ(a, b) << body;
+    return a;
+  };
+  // Two triangles sharing the edge x + y = 1 at z = 0, and a square of two triangles at
+  // z = 1 sharing its diagonal; the ray through the shared edge, the shared vertex, a
+  // third of the way (t = 1/3 after a rounded direction), and a hair (2^-52) off the edge.
+  const std::string pair = R"("scene":{"triangles":[[[0,0,0],[1,0,0],[0,1,0]],[[1,0,0],[1,1,0],[0,1,0]],[[0,0,1],[2,0,1],[2,2,1]],[[0,0,1],[2,2,1],[0,2,1]]]})";
+  EXPECT_EQ(both(pair + R"(,"origin":[0.5,0.5,2],"direction":[0,0,-1])")["t"], 1.0);          // the diagonal of the square
+  EXPECT_EQ(both(pair + R"(,"origin":[1,1,2],"direction":[0,0,-1])")["t"], 1.0);              // a vertex of both
+  EXPECT_EQ(both(pair + R"(,"origin":[0.5,0.5,-2],"direction":[0,0,1])")["t"], 2.0);          // the shared edge, from below
+  EXPECT_EQ(both(pair + R"(,"origin":[0.5,"0x1.0000000000001p-1",-1],"direction":[0,0,3])")["t"], "1/3");
+  EXPECT_EQ(both(pair + R"(,"origin":[0.5,0.5,-1],"direction":[1e-300,0,1])")["primitive"], 1);
+  // Coplanar overlapping triangles at equal t: the lower index; two planes crossing where the
+  // ray meets them (z = 1 and z = 1 + y: t = 1 on both): the lower index again, and 2^-60
+  // off the crossing line the nearer plane.
+  const std::string twins = R"("scene":{"triangles":[[[0,0,0],[4,0,0],[0,4,0]],[[-1,-1,0],[3,-1,0],[-1,3,0]]]})";
+  EXPECT_EQ(both(twins + R"(,"origin":[0.5,0.5,1],"direction":[0,0,-1])")["primitive"], 0);
+  const std::string cross = R"("scene":{"triangles":[[[-2,-2,1],[2,-2,1],[0,2,1]],[[-2,-2,-1],[2,-2,-1],[0,2,3]]]})";
+  EXPECT_EQ(both(cross + R"(,"origin":[0,0,0],"direction":[0,0,1])")["primitive"], 0);
+  EXPECT_EQ(both(cross + R"(,"origin":[0,"0x1p-60",0],"direction":[0,0,1])")["primitive"], 0);
+  EXPECT_EQ(both(cross + R"(,"origin":[0,"-0x1p-60",0],"direction":[0,0,1])")["primitive"], 1);
+  // A near-tie: the second plane 2^-50 nearer than the first.
+  const std::string near = R"("scene":{"triangles":[[[-1,-1,1],[1,-1,1],[0,1,1]],[[-1,-1,"0x1.ffffffffffffcp-1"],[1,-1,"0x1.ffffffffffffcp-1"],[0,1,"0x1.ffffffffffffcp-1"]]]})";
+  EXPECT_EQ(both(near + R"(,"origin":[0,0,0],"direction":[0,0,1])")["primitive"], 1);
+  // A miss, and a ray along a triangle's plane.
+  EXPECT_EQ(both(pair + R"(,"origin":[5,5,2],"direction":[0,0,-1])")["hit"], false);
+  EXPECT_EQ(both(R"("scene":{"triangles":[[[0,0,0],[1,0,0],[0,1,0]]]},"origin":[-1,0.25,0],"direction":[1,0,0])")["hit"], false);
+  const json mt = eval_line(R"({"op":"first_hit","kernel":"implicit","method":"exact",)" + pair + R"(,"origin":[0.5,0.5,2],"direction":[0,0,-1]})");
+  EXPECT_EQ(code(mt), "bad_argument");
+  EXPECT_NE(mt.at("error").at("message").get<std::string>().find("implicit"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace sightline
