@@ -427,6 +427,8 @@ void BM_BvhFirstHit(benchmark::State& state) {
 }
 BENCHMARK(BM_BvhFirstHit<DoubleKernel>)->Name("bvh_first_hit/watertight/double")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BvhFirstHit<FilteredKernel>)->Name("bvh_first_hit/watertight/filtered")->Unit(benchmark::kMillisecond);
+// Exact decisions on the input doubles (geom/kernel/implicit_ray.hpp): the exact kernel's hits.
+BENCHMARK(BM_BvhFirstHit<ImplicitKernel>)->Name("bvh_first_hit/watertight/implicit")->Unit(benchmark::kMillisecond);
 
 // --- scenes of 10^4 to 10^6 triangles, camera rays, build times ------------------------------
 //
@@ -628,6 +630,9 @@ const bool scene_benchmarks_registered = [] {
           ->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("bvh_first_hit/watertight/filtered/" + name + "/" + rays).c_str(),
                                    [=](benchmark::State& st) { BM_SceneFirstHit<FilteredKernel>(st, name, rays); })
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("bvh_first_hit/watertight/implicit/" + name + "/" + rays).c_str(),
+                                   [=](benchmark::State& st) { BM_SceneFirstHit<ImplicitKernel>(st, name, rays); })
           ->Unit(benchmark::kMillisecond);
 #if defined(SIGHTLINE_HAVE_EMBREE)
       benchmark::RegisterBenchmark(("bvh_first_hit/embree3-robust/float/" + name + "/" + rays).c_str(),

@@ -85,7 +85,7 @@ using Tri3 = std::array<P3, 3>;
 //   sheared coordinates (header comment). Zero when the line o + t d meets the line pq or
 //   is parallel to it.
 // Precision: Exact (tag exact): stage (a), (a'), (b) stack expansions, (c) GMP.
-// Bound: degree 3 in input differences, K = 6, S = 6: 36 u (1 + 2^-30) M^3 + 2^-1022 (1 + M)
+// Bound: degree 3 in input differences, K = 8, S = 6: 48 u (1 + 2^-30) M^3 + 2^-1022 (1 + M)
 //   (indirect.hpp's claim, M the largest rounded difference).
 // Range: every finite double; expansions for inputs below 2^319 and nonzero ones at least
 //   2^-306 (expansion_range_ok<3>), GMP otherwise.
@@ -101,8 +101,8 @@ inline Sign ray_edge_sign(const P3& o, const P3& d, const P3& p, const P3& q) {
 // Contract: the sign of (q - p)[k] d[kz] - d[k] (q - p)[kz], k, kz axes (0, 1, 2): times
 //   sign d[kz], the sign of q' - p' in sheared coordinate k (the top-left rule's
 //   comparisons).
-// Precision: Exact: stage (a), (a'), (b), (c). Bound: degree 2, K = 3, S = 2:
-//   6 u (1 + 2^-30) M^2 + 2^-1022.
+// Precision: Exact: stage (a), (a'), (b), (c). Bound: degree 2, K = 4, S = 2:
+//   8 u (1 + 2^-30) M^2 + 2^-1022.
 // Range: every finite double (expansions for inputs below 2^479, nonzero ones >= 2^-485).
 // Source: this header.
 inline Sign sheared_step_sign(const P3& d, const P3& p, const P3& q, int k, int kz) {
@@ -117,8 +117,8 @@ inline Sign sheared_step_sign(const P3& d, const P3& p, const P3& q, int k, int 
 //   sign(t1 - t2) = compare_ray_t(...) * sign D1 * sign D2 (both nonzero: the caller has
 //   decided that the ray crosses both planes).
 // Precision: Exact: stage (a), (a'), then GMP (the expansion capacity of degree 6 products
-//   of two 3x3 determinants exceeds the stack budget). Bound: degree 6, K = 13, S = 72:
-//   936 u (1 + 2^-30) M^6 + 2^-1022 (1 + M)^4.
+//   of two 3x3 determinants exceeds the stack budget). Bound: degree 6, K = 18, S = 72:
+//   1296 u (1 + 2^-30) M^6 + 2^-1022 (1 + M)^4.
 // Range: every finite double.
 // Source: this header.
 inline Sign compare_ray_t(const P3& o, const P3& d, const Tri3& t1, const Tri3& t2) {

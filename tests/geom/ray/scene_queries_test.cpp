@@ -1,6 +1,6 @@
 // Scene queries: the BVH answers what the array scan answers (first hit, any hit, counts),
 // depth complexity and quantitative invisibility with both backface policies, V(P, Q) on the
-// open segment, and typed errors.
+// open segment, and typed errors; the implicit kernel's first hit equals the exact kernel's.
 #include <gtest/gtest.h>
 
 #include "ray_test_support.hpp"
@@ -144,6 +144,170 @@ TEST(Visibility, TypedErrors) {
   }
   EXPECT_THROW(parse_ray_method("fast"), Error);
   EXPECT_THROW(parse_bump_policy("huge"), Error);
+}
+
+// --- the implicit kernel's first hit ---------------------------------------------------------
+// Judged by a reference of this test: every triangle tested by the exact kernel's watertight
+// ray/triangle test (not the scene's body), the nearest by t with ties to the lower index,
+// t recomputed here from the plane (n . (a - o) / n . d, rationals) and the point o + t d.
+struct ReferenceHit {
+  bool hit = false;
+  std::size_t triangle = 0;
+  mpq_class t;
+};
+ReferenceHit reference_first_hit(const std::vector<SceneTriangle<double>>& tris, const MeshRay& r) {
+  const ExactKernel e;
+  const Ray3<mpq_class> ray{P(e, r.origin[0], r.origin[1], r.origin[2]), V(e, r.direction[0], r.direction[1], r.direction[2]), {}};
+  ReferenceHit best;
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    const auto& t = tris[i].triangle;
+    const Triangle3<mpq_class> q{P(e, t.a.x, t.a.y, t.a.z), P(e, t.b.x, t.b.y, t.b.z), P(e, t.c.x, t.c.y, t.c.z)};
+    if (!ray_triangle(e, ray, q, {RayMethod::watertight}).hit) continue;
+    const Vector3<mpq_class> n = cross(q.b - q.a, q.c - q.a);
+    const mpq_class tt = dot(q.a - ray.origin, n) / dot(ray.direction, n);
+    if (!best.hit || tt < best.t) best = {true, i, tt};
+  }
+  return best;
+}
+
+RayScene<ImplicitKernel> scan_of(const ImplicitKernel& k, const std::vector<SceneTriangle<double>>& tris) {
+  return RayScene<ImplicitKernel>(k, tris, {RayMethod::watertight, Traversal::scan});
+}
+
+// Whether x is the double nearest to q (no neighbour nearer).
+bool nearest_double(double x, const mpq_class& q) {
+  const mpq_class d = abs(mpq_class(x) - q);
+  return d <= abs(mpq_class(std::nextafter(x, INFINITY)) - q) && d <= abs(mpq_class(std::nextafter(x, -INFINITY)) - q);
+}
+
+// One ray: the implicit kernel's scan and BVH against the reference and the exact kernel's
+// scene (t, point and normal equal as rationals, the same triangle and facing).
+void expect_implicit_first_hit(const std::vector<SceneTriangle<double>>& tris, const RayScene<ImplicitKernel>& scan,
+                               const RayScene<ImplicitKernel>& bvh, const RayScene<ExactKernel>& exact, const MeshRay& r) {
+  const ImplicitKernel k;
+  const ExactKernel e;
+  const Ray3<double> ray{P(k, r.origin[0], r.origin[1], r.origin[2]), V(k, r.direction[0], r.direction[1], r.direction[2]), {}};
+  const Ray3<mpq_class> eray{P(e, r.origin[0], r.origin[1], r.origin[2]), V(e, r.direction[0], r.direction[1], r.direction[2]), {}};
+  const ReferenceHit ref = reference_first_hit(tris, r);
+  const auto x = exact.first_hit(eray);
+  for (const auto* s : {&scan, &bvh}) {
+    const auto h = s->first_hit(ray);
+    ASSERT_EQ(h.hit, ref.hit);
+    ASSERT_EQ(h.hit, x.hit);
+    if (!h.hit) continue;
+    EXPECT_EQ(h.triangle, ref.triangle);
+    EXPECT_EQ(h.triangle, x.triangle);
+    EXPECT_EQ(h.t, ref.t);
+    EXPECT_EQ(h.t, x.t);
+    EXPECT_EQ(h.point.x, ref.t * r.direction[0] + r.origin[0]);
+    EXPECT_EQ(h.point.y, ref.t * r.direction[1] + r.origin[1]);
+    EXPECT_EQ(h.point.z, ref.t * r.direction[2] + r.origin[2]);
+    EXPECT_EQ(h.normal.x, x.normal.x);
+    EXPECT_EQ(h.normal.z, x.normal.z);
+    EXPECT_EQ(h.facing, x.facing);
+    EXPECT_TRUE(nearest_double(k.to_double(h.t), h.t));
+  }
+}
+
+// Rays exactly through the vertices and edge midpoints of closed meshes (zero edge signs,
+// the top-left rule), random rays, and rays a few ulps off an edge.
+TEST(ImplicitFirstHit, EqualsExactOnMeshes) {
+  const ImplicitKernel k;
+  const ExactKernel e;
+  // Each mesh with a point inside it to aim at (the tube's middle for the torus).
+  const std::vector<std::pair<meshes::Mesh, std::array<double, 3>>> cases = {
+      {two_meshes(), {0.0625, 0.125, 0.03125}}, {meshes::box({0, 0, 0}, {1, 1, 1}), {0.5, 0.375, 0.625}}, {meshes::torus(8, 6, 1.0, 0.375), {1, 0, 0}}};
+  for (const auto& [m, centre] : cases) {
+    const auto tris = mesh_triangles(k, m);
+    const RayScene<ImplicitKernel> scan(k, tris, {RayMethod::watertight, Traversal::scan}), bvh(k, tris, {RayMethod::watertight, Traversal::bvh});
+    const RayScene<ExactKernel> exact(e, mesh_triangles(e, m), {RayMethod::watertight, Traversal::scan});
+    Rng rng(31);
+    int hits = 0, aimed = 0;
+    for (std::size_t f = 0; f < m.faces.size(); f += std::max<std::size_t>(1, m.faces.size() / 60)) {
+      const auto& face = m.faces[f];
+      for (std::size_t j = 0; j < face.size(); ++j) {
+        const auto& a = m.points[face[j]];
+        const auto& b = m.points[face[(j + 1) % face.size()]];
+        const std::array<double, 3> mid{(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2};
+        for (const auto& x : {a, mid, std::array<double, 3>{std::nextafter(mid[0], INFINITY), mid[1], mid[2]}}) {
+          MeshRay r;
+          if (!aim_through(x, centre, rng, r)) continue;
+          expect_implicit_first_hit(tris, scan, bvh, exact, r);
+          hits += reference_first_hit(tris, r).hit;
+          ++aimed;
+        }
+      }
+    }
+    for (int i = 0; i < 40; ++i) {
+      auto c = [&] { return sightline::gen::uniform_coordinate(rng) * 4; };
+      expect_implicit_first_hit(tris, scan, bvh, exact, MeshRay{{c(), c(), c()}, {c(), c(), c()}});
+    }
+    EXPECT_GT(2 * hits, aimed) << m.faces.size() << " faces";
+    EXPECT_GT(aimed, 15);
+  }
+}
+
+// Hand-made ties: coplanar overlapping triangles (equal t, the lower index whichever comes
+// first), two planes crossing on the ray (equal t at a point of both), the second of two
+// parallel planes 2^-52 nearer, a ray along a plane, a ray through a vertex shared by a fan.
+TEST(ImplicitFirstHit, TiesAndNearTies) {
+  const ImplicitKernel k;
+  const ExactKernel e;
+  auto tri = [](std::array<double, 9> v, std::size_t poly) {
+    return SceneTriangle<double>{{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}}, poly};
+  };
+  const double below = std::nextafter(1.0, 0.0);
+  const std::vector<std::vector<SceneTriangle<double>>> scenes = {
+      {tri({-1, -1, 0, 3, -1, 0, -1, 3, 0}, 0), tri({0, 0, 0, 4, 0, 0, 0, 4, 0}, 1)},
+      {tri({0, 0, 0, 4, 0, 0, 0, 4, 0}, 0), tri({-1, -1, 0, 3, -1, 0, -1, 3, 0}, 1)},
+      {tri({-2, -2, -1, 2, -2, -1, 0, 2, 3}, 0), tri({-2, -2, 1, 2, -2, 1, 0, 2, 1}, 1)},
+      {tri({-2, -2, 1, 2, -2, 1, 0, 2, 1}, 0), tri({-2, -2, below, 2, -2, below, 0, 2, below}, 1)},
+      {tri({0, 0, 1, 1, 0, 1, 0, 1, 1}, 0), tri({0, 0, 1, 0, 1, 1, -1, 0, 1}, 1), tri({0, 0, 1, -1, 0, 1, 0, -1, 1}, 2),
+       tri({0, 0, 1, 0, -1, 1, 1, 0, 1}, 3)},
+  };
+  const std::vector<MeshRay> rays = {{{0.5, 0.5, 2}, {0, 0, -1}},     {{0, 0, 0}, {0, 0, 1}},       {{0, 0x1p-60, 0}, {0, 0, 1}},
+                                     {{0, -0x1p-60, 0}, {0, 0, 1}},   {{0, 0, -3}, {0, 0, 3}},      {{0, 0, 2}, {0x1p-40, 0x1p-41, -1}},
+                                     {{0, 0.25, 1}, {1, 0, 0}},       {{-3, -3, -3}, {1, 1, 1}}};
+  std::array<int, 2> seen{0, 0};
+  for (const auto& tris : scenes) {
+    std::vector<SceneTriangle<mpq_class>> etris;
+    for (const auto& t : tris)
+      etris.push_back({{P(e, t.triangle.a.x, t.triangle.a.y, t.triangle.a.z), P(e, t.triangle.b.x, t.triangle.b.y, t.triangle.b.z),
+                        P(e, t.triangle.c.x, t.triangle.c.y, t.triangle.c.z)},
+                       t.polygon});
+    const RayScene<ImplicitKernel> scan(k, tris, {RayMethod::watertight, Traversal::scan}), bvh(k, tris, {RayMethod::watertight, Traversal::bvh});
+    const RayScene<ExactKernel> exact(e, etris, {RayMethod::watertight, Traversal::scan});
+    for (const auto& r : rays) {
+      expect_implicit_first_hit(tris, scan, bvh, exact, r);
+      const ReferenceHit ref = reference_first_hit(tris, r);
+      if (ref.hit) ++seen[ref.triangle == 0 ? 0 : 1];
+    }
+  }
+  EXPECT_GT(seen[0], 3);
+  EXPECT_GT(seen[1], 3);
+  // Ties resolved as the test expects, not only as exact does.
+  EXPECT_EQ(scan_of(k, scenes[0]).first_hit(Ray3<double>{{0.5, 0.5, 2}, {0, 0, -1}, {}}).triangle, 0u);
+  EXPECT_EQ(scan_of(k, scenes[2]).first_hit(Ray3<double>{{0, 0, 0}, {0, 0, 1}, {}}).triangle, 0u);
+  EXPECT_EQ(scan_of(k, scenes[2]).first_hit(Ray3<double>{{0, -0x1p-60, 0}, {0, 0, 1}, {}}).triangle, 0u);
+  EXPECT_EQ(scan_of(k, scenes[2]).first_hit(Ray3<double>{{0, 0x1p-60, 0}, {0, 0, 1}, {}}).triangle, 1u);
+  EXPECT_EQ(scan_of(k, scenes[3]).first_hit(Ray3<double>{{0, 0, 0}, {0, 0, 1}, {}}).triangle, 1u);
+}
+
+// Under implicit: the watertight method and rays only (bad_argument otherwise).
+TEST(ImplicitFirstHit, RefusesOtherMethodsAndSegments) {
+  const ImplicitKernel k;
+  const auto tris = mesh_triangles(k, meshes::box({0, 0, 0}, {1, 1, 1}));
+  for (RayMethod m : {RayMethod::exact, RayMethod::moller_trumbore}) {
+    const RayScene<ImplicitKernel> s(k, tris, {m, Traversal::bvh});
+    try {
+      s.first_hit(Ray3<double>{{2, 2, 2}, {-1, -1, -1}, {}});
+      ADD_FAILURE();
+    } catch (const Error& err) {
+      EXPECT_EQ(err.code(), ErrorCode::bad_argument);
+    }
+  }
+  const RayScene<ImplicitKernel> s(k, tris);
+  EXPECT_THROW(s.first_hit(segment_ray(Point3<double>{2, 2, 2}, Point3<double>{0.5, 0.5, 0.5})), Error);
 }
 
 }  // namespace
