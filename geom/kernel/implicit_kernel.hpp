@@ -36,7 +36,8 @@
 // method, so sightline render --method bsp); clip2d (geom/clip/sutherland_hodgman.hpp,
 // through cut_at_line); clip_near (geom/clip/near_plane.hpp, through cut_at_z); and the
 // bodies that decide on input points only or in DecisionFT: backface, frustum culling,
-// V(P, Q) without bumps (geom/ray/scene_queries.hpp). The others compute coordinates from FT
+// V(P, Q) without bumps (geom/ray/scene_queries.hpp); and RayScene::first_hit, whose hits
+// are exact through geom/ray/ray_hits.hpp (geom/kernel/implicit_ray.hpp). The others compute coordinates from FT
 // arithmetic; FT here is double (the inputs), so their results would be rounded: the ops
 // refuse this kernel for them (fuzz/engine/with_kernel.hpp), see docs/kernels.md.
 #pragma once
@@ -467,7 +468,7 @@ struct ImplicitKernel : FilteredKernel {
   // A hit is the ray and the triangle (t = N / D never rounded); decisions are the exact
   // kernel's watertight ones, as signs of polynomials in the input (predicates/ray_plane.hpp).
   using RayHit = ImplicitRayHit;
-  using HitFT = mpq_class;
+  using HitFT = ImplicitHitNumber;
   void check_hit_ray(const Ray3<double>& ray, RayMethod method) const { implicit_ray::check_ray(ray, method); }
   ImplicitRayHit ray_hit(const Ray3<double>& ray, int kx, int ky, int kz, const Triangle3<double>& t) const {
     return implicit_ray::hit(*this, ray, kx, ky, kz, t);
@@ -482,8 +483,10 @@ struct ImplicitKernel : FilteredKernel {
     return indirect::ray_t_upper(implicit_ray::arr(ray.origin), implicit_ray::arr(ray.direction), implicit_ray::arr(t));
   }
   ImplicitRayAnswer ray_hit_answer(const Ray3<double>& ray, const Triangle3<double>& t) const { return implicit_ray::answer(ray, t); }
-  // A constructed answer (an mpq_class) rounded once to the nearest double.
-  double to_double(const mpq_class& q) const { return round_to_double(q); }
+  ImplicitHitNumber hit_zero() const { return {}; }
+  // A number of a hit's answer exactly, and rounded once to the nearest double.
+  mpq_class to_rational(const ImplicitHitNumber& x) const { return implicit_ray::rational(x); }
+  double to_double(const ImplicitHitNumber& x) const { return round_to_double(implicit_ray::rational(x)); }
 
   // --- output -------------------------------------------------------------------------------
   using FilteredKernel::to_double;

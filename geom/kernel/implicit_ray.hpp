@@ -17,6 +17,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
+#include <cstdint>
 
 #include <gmpxx.h>
 
@@ -37,11 +39,22 @@ struct ImplicitRayHit {
   Sign facing;
 };
 
-// The constructed answer of a hit, exact.
+// A number of a hit's answer, kept as its definition (no GMP until a consumer asks): t, a
+// coordinate of the point o + t d, or of the normal (b - a) x (c - a), of the ray o, d and
+// the triangle a, b, c (`in`: o, d, a, b, c, 15 input doubles); or 0. to_rational gives it
+// exactly, to_double rounded once to nearest (ImplicitKernel).
+struct ImplicitHitNumber {
+  enum class Kind : std::uint8_t { zero, t, point, normal };
+  Kind kind = Kind::zero;
+  std::uint8_t axis = 0;
+  std::array<double, 15> in{};
+};
+
+// The constructed answer of a hit.
 struct ImplicitRayAnswer {
-  mpq_class t;
-  Point3<mpq_class> point;
-  Vector3<mpq_class> normal;
+  ImplicitHitNumber t;
+  Point3<ImplicitHitNumber> point;
+  Vector3<ImplicitHitNumber> normal;
 };
 
 namespace implicit_ray {
@@ -93,13 +106,38 @@ inline Sign compare(const Ray3<double>& ray, const Triangle3<double>& ta, const 
 }
 
 inline ImplicitRayAnswer answer(const Ray3<double>& ray, const Triangle3<double>& t) {
-  ImplicitRayAnswer r;
-  r.t = indirect::ray_t(arr(ray.origin), arr(ray.direction), arr(t));
-  const Point3<mpq_class> o{ray.origin.x, ray.origin.y, ray.origin.z};
-  r.point = {mpq_class(o.x + r.t * ray.direction.x), mpq_class(o.y + r.t * ray.direction.y), mpq_class(o.z + r.t * ray.direction.z)};
-  const Point3<mpq_class> a{t.a.x, t.a.y, t.a.z}, b{t.b.x, t.b.y, t.b.z}, c{t.c.x, t.c.y, t.c.z};
-  r.normal = cross(b - a, c - a);
-  return r;
+  ImplicitHitNumber n;
+  const Point3<double> o = ray.origin, a = t.a, b = t.b, c = t.c;
+  n.in = {o.x, o.y, o.z, ray.direction.x, ray.direction.y, ray.direction.z, a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z};
+  auto with = [&](ImplicitHitNumber::Kind kind, std::uint8_t axis) {
+    ImplicitHitNumber x = n;
+    x.kind = kind, x.axis = axis;
+    return x;
+  };
+  using Kind = ImplicitHitNumber::Kind;
+  return {with(Kind::t, 0),
+          {with(Kind::point, 0), with(Kind::point, 1), with(Kind::point, 2)},
+          {with(Kind::normal, 0), with(Kind::normal, 1), with(Kind::normal, 2)}};
+}
+
+// The number exactly.
+inline mpq_class rational(const ImplicitHitNumber& x) {
+  using Kind = ImplicitHitNumber::Kind;
+  const auto& v = x.in;
+  const indirect::P3 o{v[0], v[1], v[2]}, d{v[3], v[4], v[5]};
+  const indirect::Tri3 tri{indirect::P3{v[6], v[7], v[8]}, indirect::P3{v[9], v[10], v[11]}, indirect::P3{v[12], v[13], v[14]}};
+  switch (x.kind) {
+    case Kind::zero: return mpq_class(0);
+    case Kind::t: return indirect::ray_t(o, d, tri);
+    case Kind::point: return mpq_class(mpq_class(o[x.axis]) + indirect::ray_t(o, d, tri) * d[x.axis]);
+    case Kind::normal: {
+      const std::size_t i = (x.axis + 1u) % 3u, j = (x.axis + 2u) % 3u;
+      const mpq_class ui = mpq_class(tri[1][i]) - tri[0][i], uj = mpq_class(tri[1][j]) - tri[0][j];
+      const mpq_class vi = mpq_class(tri[2][i]) - tri[0][i], vj = mpq_class(tri[2][j]) - tri[0][j];
+      return mpq_class(ui * vj - uj * vi);
+    }
+  }
+  return mpq_class(0);
 }
 
 }  // namespace implicit_ray

@@ -7,12 +7,13 @@
 //   compare_hit_t(k, r, a, ta, b, tb) sign(t_a - t_b) (k.compare of the constructed t's);
 //   hit_t_limit(k, r, h, tri, widen) a t beyond which no box can hold a nearer hit
 //                                    (t widened by widen |t| against t's rounding);
-//   hit answer                       t, the point o + t d and the normal, in HitFTOf<K>.
+//   hit_zero(k), hit answer          t, the point o + t d and the normal, in HitFTOf<K>.
 // A kernel whose hits are not coordinates (ImplicitKernel: the hit is the ray and the
 // triangle, t = N / D never rounded; geom/kernel/implicit_ray.hpp) declares
 //   using RayHit = ...;   // the outcome of one test: at least `hit` and `facing`
 //   using HitFT = ...;    // the number type of its answers (exact rationals)
-// and provides check_hit_ray, ray_hit, compare_ray_hits, ray_hit_t_upper and ray_hit_answer.
+// and provides check_hit_ray, ray_hit, compare_ray_hits, ray_hit_t_upper, ray_hit_answer and
+// hit_zero, and to_rational / to_double of a HitFT.
 #pragma once
 
 #include <sightline/geom/kernel/concept.hpp>
@@ -43,6 +44,13 @@ template <class K>
 using RayHitOf = typename detail::KernelRayHits<K>::Hit;
 template <class K>
 using HitFTOf = typename detail::KernelRayHits<K>::Number;
+
+// 0 in HitFTOf<K> (an answer's fields for a miss).
+template <Kernel K>
+HitFTOf<K> hit_zero(const K& k) {
+  if constexpr (ExactRayHits<K>) return k.hit_zero();
+  else return k.zero();
+}
 
 template <Kernel K, class FT = typename K::FT>
 PreparedRay<FT> prepare_hit_ray(const K& k, const Ray3<FT>& ray, RayMethod method) {

@@ -84,9 +84,9 @@ class RayScene {
   RayMethod method() const { return method_; }
   const std::vector<Triangle3<FT>>& triangles() const { return plain_; }
 
-  // The nearest hit. Under a kernel with exact ray hits (ExactRayHits: implicit) t and the
-  // point are exact rationals (HitFTOf<K>) and every decision is the exact kernel's; the
-  // other kernels construct them in FT (ray_hits.hpp).
+  // The nearest hit. Under a kernel with exact ray hits (ExactRayHits: implicit) every
+  // decision is the exact kernel's and t, the point and the normal are HitFTOf<K> numbers
+  // (exact on demand: to_rational); the other kernels construct them in FT (ray_hits.hpp).
   FirstHit<HitFTOf<K>> first_hit(const Ray3<FT>& ray) const {
     using HT = HitFTOf<K>;
     const PreparedRay<FT> r = prepare_hit_ray(k_, ray, method_);
@@ -118,13 +118,13 @@ class RayScene {
       for (std::size_t i = 0; i < plain_.size(); ++i) visit(i, plain_[i]);
     }
     if (!best_hit) {
-      const HT zero(k_.zero());
+      const HT zero = hit_zero(k_);
       return {false, 0, 0, zero, {zero, zero, zero}, {zero, zero, zero}, {zero, zero, zero}, Sign::zero};
     }
     const Triangle3<FT>& tri = plain_[best_triangle];
     if constexpr (ExactRayHits<K>) {
       const auto a = k_.ray_hit_answer(ray, tri);
-      const HT zero(0);
+      const HT zero = hit_zero(k_);
       return {true, best_triangle, tris_[best_triangle].polygon, a.t, a.point, {zero, zero, zero}, a.normal, best_hit->facing};
     } else {
       const HitPoint<FT> hp = hit_point(k_, *best_hit, tri);

@@ -197,15 +197,18 @@ void expect_implicit_first_hit(const std::vector<SceneTriangle<double>>& tris, c
     if (!h.hit) continue;
     EXPECT_EQ(h.triangle, ref.triangle);
     EXPECT_EQ(h.triangle, x.triangle);
-    EXPECT_EQ(h.t, ref.t);
-    EXPECT_EQ(h.t, x.t);
-    EXPECT_EQ(h.point.x, ref.t * r.direction[0] + r.origin[0]);
-    EXPECT_EQ(h.point.y, ref.t * r.direction[1] + r.origin[1]);
-    EXPECT_EQ(h.point.z, ref.t * r.direction[2] + r.origin[2]);
-    EXPECT_EQ(h.normal.x, x.normal.x);
-    EXPECT_EQ(h.normal.z, x.normal.z);
+    EXPECT_EQ(k.to_rational(h.t), ref.t);
+    EXPECT_EQ(k.to_rational(h.t), x.t);
+    EXPECT_EQ(k.to_rational(h.point.x), ref.t * r.direction[0] + r.origin[0]);
+    EXPECT_EQ(k.to_rational(h.point.y), ref.t * r.direction[1] + r.origin[1]);
+    EXPECT_EQ(k.to_rational(h.point.z), ref.t * r.direction[2] + r.origin[2]);
+    EXPECT_EQ(k.to_rational(h.normal.x), x.normal.x);
+    EXPECT_EQ(k.to_rational(h.normal.y), x.normal.y);
+    EXPECT_EQ(k.to_rational(h.normal.z), x.normal.z);
+    EXPECT_EQ(k.to_rational(h.error.x), 0);
     EXPECT_EQ(h.facing, x.facing);
-    EXPECT_TRUE(nearest_double(k.to_double(h.t), h.t));
+    EXPECT_TRUE(nearest_double(k.to_double(h.t), ref.t));
+    EXPECT_TRUE(nearest_double(k.to_double(h.point.y), ref.t * r.direction[1] + r.origin[1]));
   }
 }
 
