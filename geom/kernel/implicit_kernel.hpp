@@ -37,7 +37,8 @@
 // fragments' edge labels: edge_orientation, coplanar_edge_value); clip2d (geom/clip/sutherland_hodgman.hpp,
 // through cut_at_line); clip_near (geom/clip/near_plane.hpp, through cut_at_z); and the
 // bodies that decide on input points only or in DecisionFT: backface, frustum culling,
-// V(P, Q) without bumps (geom/ray/scene_queries.hpp). The others compute coordinates from FT
+// V(P, Q) without bumps (geom/ray/scene_queries.hpp); and RayScene::first_hit, whose hits
+// are exact through geom/ray/ray_hits.hpp (geom/kernel/implicit_ray.hpp). The others compute coordinates from FT
 // arithmetic; FT here is double (the inputs), so their results would be rounded: the ops
 // refuse this kernel for them (fuzz/engine/with_kernel.hpp), see docs/kernels.md.
 #pragma once
@@ -51,6 +52,7 @@
 
 #include <sightline/geom/kernel/exact_kernel.hpp>
 #include <sightline/geom/kernel/filtered_kernel.hpp>
+#include <sightline/geom/kernel/implicit_ray.hpp>
 #include <sightline/geom/plane.hpp>
 #include <sightline/geom/point.hpp>
 #include <sightline/predicates/clip_space.hpp>
@@ -533,6 +535,29 @@ struct ImplicitKernel : FilteredKernel {
     const mpq_class v = poly::orient2d(a[i], a[j], b[i], b[j], ry[i], ry[j]);
     return to_int(orientation) > 0 ? v : mpq_class(-v);
   }
+  // --- ray hits (RayScene::first_hit; geom/kernel/implicit_ray.hpp, geom/ray/ray_hits.hpp) ---
+  // A hit is the ray and the triangle (t = N / D never rounded); decisions are the exact
+  // kernel's watertight ones, as signs of polynomials in the input (predicates/ray_plane.hpp).
+  using RayHit = ImplicitRayHit;
+  using HitFT = ImplicitHitNumber;
+  void check_hit_ray(const Ray3<double>& ray, RayMethod method) const { implicit_ray::check_ray(ray, method); }
+  ImplicitRayHit ray_hit(const Ray3<double>& ray, int kx, int ky, int kz, const Triangle3<double>& t) const {
+    return implicit_ray::hit(*this, ray, kx, ky, kz, t);
+  }
+  // sign(t_a - t_b), exact.
+  Sign compare_ray_hits(const Ray3<double>& ray, const Triangle3<double>& ta, const ImplicitRayHit& ha, const Triangle3<double>& tb,
+                        const ImplicitRayHit& hb) const {
+    return implicit_ray::compare(ray, ta, ha, tb, hb);
+  }
+  // A double >= the hit's exact t (the BVH prunes beyond it).
+  double ray_hit_t_upper(const Ray3<double>& ray, const Triangle3<double>& t) const {
+    return indirect::ray_t_upper(implicit_ray::arr(ray.origin), implicit_ray::arr(ray.direction), implicit_ray::arr(t));
+  }
+  ImplicitRayAnswer ray_hit_answer(const Ray3<double>& ray, const Triangle3<double>& t) const { return implicit_ray::answer(ray, t); }
+  ImplicitHitNumber hit_zero() const { return {}; }
+  // A number of a hit's answer exactly, and rounded once to the nearest double.
+  mpq_class to_rational(const ImplicitHitNumber& x) const { return implicit_ray::rational(x); }
+  double to_double(const ImplicitHitNumber& x) const { return round_to_double(implicit_ray::rational(x)); }
 
   // --- output -------------------------------------------------------------------------------
   using FilteredKernel::to_double;
