@@ -65,13 +65,21 @@ ClipPolygon4Of<K> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, A
   using P = Point4<FT>;
   const DepthRange depth = options.depth;
   if constexpr (ImplicitPoints4<K>) {
-    using V = typename ClipPolygon4Of<K>::value_type;
+    // The passes run on vertices that refer to the input polygon by index (8 bytes a point,
+    // copied by every pass); the result gets the self-contained points once, at the end.
+    using R = decltype(k.input_point4(0));
+    using W = ClipVertex<R, AttributeOf<K>, Line4LabelOf<K>>;
     const std::size_t n = polygon.size();
-    ClipPolygon4Of<K> poly;
-    poly.reserve(n);
-    for (std::size_t i = 0; i < n; ++i)
-      poly.push_back({k.input_point(polygon[i].point), polygon[i].attributes, k.input_edge(i)});
-    if (n == 0) return poly;
+    ClipPolygon4Of<K> out;
+    if (n == 0) return out;
+    // Two buffers and the sides, allocated once for the six passes.
+    std::vector<W> poly(n), next;
+    std::vector<Sign> sides;
+    next.reserve(n + 6);
+    for (std::size_t i = 0; i < n; ++i) {
+      poly[i].point = k.input_point4(i), poly[i].edge = k.input_edge(i);
+      poly[i].attributes = std::move(polygon[i].attributes);
+    }
     // Fewer than three vertices span no plane; their cuts are never cut again (a closing
     // edge joins two cuts of one line by one plane: the same point), so any span will do.
     std::array<std::size_t, 3> span{0, 1 % n, 2 % n};
@@ -80,27 +88,37 @@ ClipPolygon4Of<K> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, A
       for (const auto& v : polygon) points.push_back(v.point);
       span = k.plane_spanning_vertices(points);
     }
-    const P& a = polygon[span[0]].point;
-    const P& b = polygon[span[1]].point;
-    const P& c = polygon[span[2]].point;
-    auto vertex = [&](std::size_t i) -> const P& { return polygon[i % n].point; };
+    // Indices reach n at most (an edge's second vertex), so the wrap needs no division.
+    auto vertex = [&](std::size_t i) -> const P& { return polygon[i < n ? i : i - n].point; };
+    const auto in = k.clip_input(vertex, polygon[span[0]].point, polygon[span[1]].point, polygon[span[2]].point);
     for (int plane = 0; plane < 6 && !poly.empty(); ++plane) {
       const int h = plane == 4 && depth == DepthRange::zero_to_one ? 6 : plane;  // clip_space.hpp's numbering
-      auto side = [&](const PointOf4<K>& p) { return k.clip_side(p, h); };
-      auto cut = [&](const V& s, const V& e) {
-        V v;  // not V{...}: value-initializing the whole vertex first costs a rep stos per cut
-        v.point = k.cut_at_clip_plane(s.edge, h, vertex, a, b, c);
+      auto side = [&](const R& p) { return k.clip_side(p, h, in); };
+      auto cut = [&](const W& s, const W& e) {
+        W v;  // not W{...}: value-initializing the whole vertex first costs a rep stos per cut
+        v.point = k.cut_at_clip_plane(s.edge, h, in);
         v.edge = s.edge;
         if (!s.attributes.empty()) {
-          const auto t = k.clip_cut_parameter(s.point, e.point, h);
+          const auto t = k.clip_cut_parameter(s.point, e.point, h, in);
           v.attributes.reserve(s.attributes.size());
           for (std::size_t j = 0; j < s.attributes.size(); ++j) v.attributes.push_back(s.attributes[j] + t * (e.attributes[j] - s.attributes[j]));
         }
         return v;
       };
-      poly = clip_pass_with(k, poly, side, cut, k.clip_plane_edge(h), options.inside);
+      if (clip_pass_into(k, poly, next, sides, side, cut, k.clip_plane_edge(h), options.inside)) poly.swap(next);
     }
-    return poly;
+    // Each result point is built in its slot, through a conversion the slot's initialization
+    // calls (a value-initialized slot costs a rep stos of its 144 bytes, a copied temporary a
+    // store-forwarding stall).
+    struct Built {
+      const K& k;
+      const R& p;
+      const decltype(in)& input;
+      operator PointOf4<K>() const { return k.to_point(p, input); }
+    };
+    out.reserve(poly.size());
+    for (auto& v : poly) out.emplace_back(Built{k, v.point, in}, std::move(v.attributes), v.edge);
+    return out;
   } else {
     for (int plane = 0; plane < 6 && !polygon.empty(); ++plane) {
       auto side = [&](const P& p) { return frustum_side(k, p, plane, depth); };

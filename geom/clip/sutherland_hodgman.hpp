@@ -127,12 +127,19 @@ inline bool strictly_opposite(Sign a, Sign b) {
 // edge's label while the output follows that edge (to the next input vertex or to the
 // cut on it), the boundary's where the output leaves the input along the boundary (after
 // an exiting cut, or after an on-line vertex whose successor is outside).
+//
+// clip_pass_into writes the result into caller-owned buffers (out: the vertices, its old
+// contents dropped and its capacity kept; s: the sides), so a clipper running several
+// passes allocates for them once, and returns false, leaving out untouched, when every
+// vertex is strictly inside (the result is `in` itself, not copied). clip_pass_with
+// returns the result as a new vector.
 template <Kernel K, class V, class Side, class Cut, class L>
-std::vector<V> clip_pass_with(const K& k, const std::vector<V>& in, Side&& side, Cut&& cut, const L& boundary, InsidePolicy policy) {
+bool clip_pass_into(const K& k, const std::vector<V>& in, std::vector<V>& out, std::vector<Sign>& s, Side&& side, Cut&& cut, const L& boundary,
+                    InsidePolicy policy) {
   (void)k;
   const std::size_t n = in.size();
-  if (n == 0) return {};
-  std::vector<Sign> s(n);
+  if (n == 0) return out.clear(), true;
+  s.resize(n);
   bool any_inside = false, any_kept = false, all_inside = true;
   for (std::size_t i = 0; i < n; ++i) {
     s[i] = side(in[i].point);
@@ -140,9 +147,9 @@ std::vector<V> clip_pass_with(const K& k, const std::vector<V>& in, Side&& side,
     any_kept = any_kept || s[i] != Sign::negative;
     all_inside = all_inside && s[i] == Sign::positive;
   }
-  if (all_inside) return in;
-  if (policy == InsidePolicy::open ? !any_inside : !any_kept) return {};
-  std::vector<V> out;
+  if (all_inside) return false;
+  out.clear();
+  if (policy == InsidePolicy::open ? !any_inside : !any_kept) return true;
   out.reserve(n + 2);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t prev = (i + n - 1) % n, next = (i + 1) % n;
@@ -158,6 +165,14 @@ std::vector<V> clip_pass_with(const K& k, const std::vector<V>& in, Side&& side,
       out.back().edge = s[i] == Sign::positive ? boundary : in[i].edge;
     }
   }
+  return true;
+}
+
+template <Kernel K, class V, class Side, class Cut, class L>
+std::vector<V> clip_pass_with(const K& k, const std::vector<V>& in, Side&& side, Cut&& cut, const L& boundary, InsidePolicy policy) {
+  std::vector<V> out;
+  std::vector<Sign> s;
+  if (!clip_pass_into(k, in, out, s, side, cut, boundary, policy)) return in;
   return out;
 }
 

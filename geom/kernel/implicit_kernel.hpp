@@ -126,9 +126,46 @@ struct ImplicitPoint4 {
 // The line a clipped clip-space polygon's edge lies on: the input polygon's edge from its
 // vertex `edge` to the next one (plane < 0), or the trace of clip plane `plane` on the
 // polygon's plane. Indices, not points: the label is copied with every vertex of every pass.
+// Two 4-byte fields, no padding: the label is then copied as one 8-byte word.
 struct ImplicitLine4 {
   std::uint32_t edge = 0;
-  std::int8_t plane = -1;
+  std::int32_t plane = -1;
+};
+
+// A clip-space vertex while clip_frustum's passes run: ImplicitPoint4's three kinds, by
+// index into the input polygon, whose vertices live once per clip call (ImplicitClipInput4),
+// so a pass copies 8 bytes per point instead of 112:
+//   input   vertex `index`;
+//   edge    the input edge from vertex `index` to the next one cut by clip plane j;
+//   corner  the polygon's plane (the input's three spanning vertices) cut by planes i and j.
+// The denominator's sign is for that order (vertex index, then index + 1), decided once.
+// The fields are packed in one word, written by one store: a pass copies a cut right after
+// building it, and a load of 8 bytes from several narrower stores stalls (store forwarding).
+class ImplicitPoint4Ref {
+ public:
+  using Kind = ImplicitPoint4::Kind;
+  ImplicitPoint4Ref() = default;
+  ImplicitPoint4Ref(std::uint32_t index, Kind kind, int i, int j, Sign denominator)
+      : bits_(std::uint64_t(index) | std::uint64_t(static_cast<std::uint8_t>(kind)) << 32 | std::uint64_t(static_cast<std::uint8_t>(i)) << 40 |
+              std::uint64_t(static_cast<std::uint8_t>(j)) << 48 | std::uint64_t(static_cast<std::uint8_t>(denominator)) << 56) {}
+  std::uint32_t index() const { return static_cast<std::uint32_t>(bits_); }
+  Kind kind() const { return static_cast<Kind>(static_cast<std::uint8_t>(bits_ >> 32)); }
+  int i() const { return static_cast<std::int8_t>(bits_ >> 40); }
+  int j() const { return static_cast<std::int8_t>(bits_ >> 48); }
+  Sign denominator() const { return static_cast<Sign>(static_cast<std::int8_t>(bits_ >> 56)); }
+
+ private:
+  std::uint64_t bits_;
+};
+
+// The input polygon an ImplicitPoint4Ref refers to: vertex(i), its vertex i (indices wrap),
+// and a, b, c, three of its vertices spanning its plane in clip space.
+template <class Vertex>
+struct ImplicitClipInput4 {
+  Vertex vertex;
+  const Point4<double>& a;
+  const Point4<double>& b;
+  const Point4<double>& c;
 };
 
 // What a fragment edge lies on besides its fragment's plane: the line through two input
@@ -239,44 +276,57 @@ struct ImplicitKernel : FilteredKernel {
   // --- clip-space constructions and predicates (clip_frustum) -----------------------------
   // Clip planes are numbered as in predicates/clip_space.hpp: 0..5 the six of the gl
   // volume, 6 the near plane z >= 0 of the zero-to-one depth range.
-  ImplicitPoint4 input_point(const Point4<double>& p) const {
-    ImplicitPoint4 v;
-    v.kind = ImplicitPoint4::Kind::input;
-    v.input = p;
-    return v;
-  }
-  // The label of the input polygon's edge from vertex i to the next.
-  ImplicitLine4 input_edge(std::size_t i) const { return {static_cast<std::uint32_t>(i), -1}; }
-  ImplicitLine4 clip_plane_edge(int plane) const { return {0, static_cast<std::int8_t>(plane)}; }
-
-  // cut_at_clip_plane(edge, plane, vertex, a, b, c) — the point where an edge lying on
-  //   `edge` crosses clip plane `plane` (the caller has decided, exactly, that its endpoints
-  //   lie strictly on opposite sides, so the point exists and is unique); vertex(i) is the
-  //   input polygon's vertex i (indices wrap), and a, b, c are three input points spanning
-  //   the polygon's plane (used for a cut of a trace). Exact: the edge kind for an input
-  //   edge, the corner kind for a trace; the denominator's sign is decided here
-  //   (clip_space's precision block). Error(degenerate) when the point does not exist (a
-  //   caller that broke the precondition, or a polygon that is not planar).
+  // The input polygon that clip_frustum's vertices refer to (ImplicitClipInput4).
   template <class Vertex>
-  ImplicitPoint4 cut_at_clip_plane(const ImplicitLine4& edge, int plane, const Vertex& vertex, const Point4<double>& a,
-                                   const Point4<double>& b, const Point4<double>& c) const {
-    ImplicitPoint4 v;
-    if (edge.plane < 0) {
-      const Point4<double>& p = vertex(edge.edge);
-      const Point4<double>& q = vertex(std::size_t(edge.edge) + 1);
-      const bool pq = lexicographic_less_equal(p, q);
-      v.kind = ImplicitPoint4::Kind::edge;
-      v.edge.p = pq ? p : q, v.edge.q = pq ? q : p, v.edge.plane = static_cast<std::int8_t>(plane);
-      v.edge.denominator = clip_space::edge_denominator(arr(v.edge.p), arr(v.edge.q), plane);
-      if (v.edge.denominator == Sign::zero) throw Error(ErrorCode::degenerate, "implicit: the cut of an edge parallel to its clip plane");
-    } else {
-      v.kind = ImplicitPoint4::Kind::corner;
-      v.corner.a = a, v.corner.b = b, v.corner.c = c, v.corner.i = edge.plane, v.corner.j = static_cast<std::int8_t>(plane);
-      v.corner.denominator = clip_space::corner_denominator(arr(a), arr(b), arr(c), edge.plane, plane);
-      if (v.corner.denominator == Sign::zero)
-        throw Error(ErrorCode::degenerate, "implicit: a corner of two clip planes whose traces on the polygon's plane are parallel");
+  ImplicitClipInput4<Vertex> clip_input(const Vertex& vertex, const Point4<double>& a, const Point4<double>& b, const Point4<double>& c) const {
+    return {vertex, a, b, c};
+  }
+  // The input polygon's vertex i, and the label of its edge from vertex i to the next.
+  ImplicitPoint4Ref input_point4(std::size_t i) const { return {static_cast<std::uint32_t>(i), ImplicitPoint4::Kind::input, -1, -1, Sign::zero}; }
+  ImplicitLine4 input_edge(std::size_t i) const { return {static_cast<std::uint32_t>(i), -1}; }
+  ImplicitLine4 clip_plane_edge(int plane) const { return {0, plane}; }
+
+  // cut_at_clip_plane(edge, plane, in) — the point where an edge lying on `edge` crosses
+  //   clip plane `plane` (the caller has decided, exactly, that its endpoints lie strictly
+  //   on opposite sides, so the point exists and is unique), referring into the input
+  //   polygon `in`: the edge kind for an input edge, the corner kind for a trace (of in's
+  //   plane); the denominator's sign is decided here (clip_space's precision block).
+  //   Exact. Error(degenerate) when the point does not exist (a caller that broke the
+  //   precondition, or a polygon that is not planar).
+  template <class Vertex>
+  ImplicitPoint4Ref cut_at_clip_plane(const ImplicitLine4& edge, int plane, const ImplicitClipInput4<Vertex>& in) const {
+    const bool on_edge = edge.plane < 0;
+    const Sign d = on_edge ? clip_space::edge_denominator(arr(in.vertex(edge.edge)), arr(in.vertex(std::size_t(edge.edge) + 1)), plane)
+                           : clip_space::corner_denominator(arr(in.a), arr(in.b), arr(in.c), edge.plane, plane);
+    if (d == Sign::zero) [[unlikely]]
+      throw Error(ErrorCode::degenerate, on_edge ? "implicit: the cut of an edge parallel to its clip plane"
+                                                 : "implicit: a corner of two clip planes whose traces on the polygon's plane are parallel");
+    return {edge.edge, on_edge ? ImplicitPoint4::Kind::edge : ImplicitPoint4::Kind::corner, edge.plane, plane, d};
+  }
+  // to_point(v, in) — the self-contained clip-space vertex (its input points by value, an
+  //   edge's in lexicographic order, so both polygons sharing the edge store the same
+  //   vertex): what clip_frustum returns, valid after its input is gone. Exact (no
+  //   arithmetic; swapping an edge's endpoints negates its denominator, f_i(q)'s sign).
+  template <class Vertex>
+  ImplicitPoint4 to_point(const ImplicitPoint4Ref& v, const ImplicitClipInput4<Vertex>& in) const {
+    ImplicitPoint4 r;
+    r.kind = v.kind();
+    switch (v.kind()) {
+      case ImplicitPoint4::Kind::input: r.input = in.vertex(v.index()); break;
+      case ImplicitPoint4::Kind::edge: {
+        const Point4<double>& p = in.vertex(v.index());
+        const Point4<double>& q = in.vertex(std::size_t(v.index()) + 1);
+        const bool pq = lexicographic_less_equal(p, q);
+        r.edge.p = pq ? p : q, r.edge.q = pq ? q : p, r.edge.plane = static_cast<std::int8_t>(v.j());
+        r.edge.denominator = pq ? v.denominator() : static_cast<Sign>(-to_int(v.denominator()));
+        break;
+      }
+      case ImplicitPoint4::Kind::corner:
+        r.corner.a = in.a, r.corner.b = in.b, r.corner.c = in.c, r.corner.i = static_cast<std::int8_t>(v.i()), r.corner.j = static_cast<std::int8_t>(v.j());
+        r.corner.denominator = v.denominator();
+        break;
     }
-    return v;
+    return r;
   }
   // plane_spanning_vertices(points) — three of the polygon's vertices spanning its affine
   //   plane in clip space (every vertex of its clipped result is then an affine
@@ -310,29 +360,24 @@ struct ImplicitKernel : FilteredKernel {
     while (chosen.size() < 3) chosen.push_back(0);
     return {chosen[0], chosen[1], chosen[2]};
   }
-  // clip_side(v, plane) — Exact: the sign of f_plane at the exact point v (positive
+  // clip_side(v, plane, in) — Exact: the sign of f_plane at the exact point v (positive
   //   inside; clip_space.hpp's planes). Input vertices compare two doubles; cuts take the
   //   indirect numerator times the stored denominator sign (a cut's own planes give a
   //   numerator with a repeated row: exactly 0). Range: every finite double.
-  Sign clip_side(const ImplicitPoint4& v, int plane) const {
-    switch (v.kind) {
-      case ImplicitPoint4::Kind::input: return clip_space::input_side(arr(v.input), plane);
-      case ImplicitPoint4::Kind::edge: {
-        const auto& e = v.edge;
-        return mul(clip_space::edge_numerator(arr(e.p), arr(e.q), e.plane, plane), e.denominator);
-      }
-      case ImplicitPoint4::Kind::corner: {
-        const auto& c = v.corner;
-        return mul(clip_space::corner_numerator(arr(c.a), arr(c.b), arr(c.c), c.i, c.j, plane), c.denominator);
-      }
-    }
-    return Sign::zero;
+  template <class Vertex>
+  Sign clip_side(const ImplicitPoint4Ref& v, int plane, const ImplicitClipInput4<Vertex>& in) const {
+    if (v.kind() == ImplicitPoint4::Kind::input) [[likely]]
+      return clip_space::input_side(arr(in.vertex(v.index())), plane);
+    if (v.kind() == ImplicitPoint4::Kind::edge)
+      return mul(clip_space::edge_numerator(arr(in.vertex(v.index())), arr(in.vertex(std::size_t(v.index()) + 1)), v.j(), plane), v.denominator());
+    return mul(clip_space::corner_numerator(arr(in.a), arr(in.b), arr(in.c), v.i(), v.j(), plane), v.denominator());
   }
-  // clip_cut_parameter(s, e, plane) — Exact: t with cut = s + t (e − s) where segment
+  // clip_cut_parameter(s, e, plane, in) — Exact: t with cut = s + t (e − s) where segment
   //   (s, e) crosses clip plane `plane`, as a rational f(s) / (f(s) − f(e)) on the exact
   //   points (attribute interpolation only). Precondition: f(s) ≠ f(e).
-  mpq_class clip_cut_parameter(const ImplicitPoint4& s, const ImplicitPoint4& e, int plane) const {
-    const Point4<mpq_class> rs = to_rational(s), re = to_rational(e);
+  template <class Vertex>
+  mpq_class clip_cut_parameter(const ImplicitPoint4Ref& s, const ImplicitPoint4Ref& e, int plane, const ImplicitClipInput4<Vertex>& in) const {
+    const Point4<mpq_class> rs = to_rational(to_point(s, in)), re = to_rational(to_point(e, in));
     const mpq_class fs = plane_value(rs, plane), fe = plane_value(re, plane);
     return mpq_class(fs / (fs - fe));
   }
