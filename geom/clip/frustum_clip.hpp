@@ -72,10 +72,9 @@ ClipPolygon4Of<K> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, A
     const std::size_t n = polygon.size();
     ClipPolygon4Of<K> out;
     if (n == 0) return out;
-    // Two buffers and the sides, allocated once for the six passes.
+    // Two buffers and the sides, allocated once for the six passes (next when first needed).
     std::vector<W> poly(n), next;
     std::vector<Sign> sides;
-    next.reserve(n + 6);
     for (std::size_t i = 0; i < n; ++i) {
       poly[i].point = k.input_point4(i), poly[i].edge = k.input_edge(i);
       poly[i].attributes = std::move(polygon[i].attributes);
