@@ -99,21 +99,20 @@ struct ImplicitLine2 {
   Point2<double> a, b;
 };
 
-// A clip-space vertex of the implicit kernel (clip_frustum; predicates/clip_space.hpp): an
-// input point, the input edge (p, q) cut by clip plane `plane`, or the plane of the input
-// polygon's points a, b, c cut by clip planes i and j. The sign of the cut's denominator is
-// decided once, when it is built (every side test multiplies by it).
+// A clip-space vertex of the implicit kernel (clip_frustum's result; predicates/clip_space.hpp):
+// an input point, the input edge (p, q) cut by clip plane `plane`, or the plane of the input
+// polygon's points a, b, c cut by clip planes i and j. Self-contained (its input points by
+// value, 112 bytes), so that a clipped polygon outlives its input; the passes that build it
+// run on ImplicitPoint4Ref.
 struct ImplicitPoint4 {
   enum class Kind : std::uint8_t { input, edge, corner };
   struct Edge {
     Point4<double> p, q;  // p before q lexicographically: both polygons sharing the edge store the same vertex
     std::int8_t plane;
-    Sign denominator;
   };
   struct Corner {
     Point4<double> a, b, c;
     std::int8_t i, j;
-    Sign denominator;
   };
   union {
     Point4<double> input;
@@ -306,7 +305,7 @@ struct ImplicitKernel : FilteredKernel {
   // to_point(v, in) — the self-contained clip-space vertex (its input points by value, an
   //   edge's in lexicographic order, so both polygons sharing the edge store the same
   //   vertex): what clip_frustum returns, valid after its input is gone. Exact (no
-  //   arithmetic; swapping an edge's endpoints negates its denominator, f_i(q)'s sign).
+  //   arithmetic).
   template <class Vertex>
   ImplicitPoint4 to_point(const ImplicitPoint4Ref& v, const ImplicitClipInput4<Vertex>& in) const {
     ImplicitPoint4 r;
@@ -318,12 +317,10 @@ struct ImplicitKernel : FilteredKernel {
         const Point4<double>& q = in.vertex(std::size_t(v.index()) + 1);
         const bool pq = lexicographic_less_equal(p, q);
         r.edge.p = pq ? p : q, r.edge.q = pq ? q : p, r.edge.plane = static_cast<std::int8_t>(v.j());
-        r.edge.denominator = pq ? v.denominator() : static_cast<Sign>(-to_int(v.denominator()));
         break;
       }
       case ImplicitPoint4::Kind::corner:
         r.corner.a = in.a, r.corner.b = in.b, r.corner.c = in.c, r.corner.i = static_cast<std::int8_t>(v.i()), r.corner.j = static_cast<std::int8_t>(v.j());
-        r.corner.denominator = v.denominator();
         break;
     }
     return r;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include <sightline/fuzz/rng.hpp>
@@ -147,6 +148,50 @@ TEST(FrustumClip, ImplicitClipsDegeneratePolygonsAsExactDoes) {
       EXPECT_TRUE(g.x == want[i].point.x && g.y == want[i].point.y && g.z == want[i].point.z && g.w == want[i].point.w) << i;
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Two triangles sharing an edge that crosses x = w, the edge running one way in one and the
+// other way in the other: under the implicit kernel both results hold that cut as the same
+// stored vertex (the edge's endpoints in lexicographic order, the same plane), so consumers
+// that compare stored vertices see one point; its exact value is exact's.
+TEST(FrustumClip, ImplicitSharedEdgeCutIsStoredIdentically) {
+  const ImplicitKernel ik;
+  const ExactKernel ek;
+  const Point4<double> a{-0.5, 0.25, 0.25, 1}, b{3, -0.5, 0.5, 1.5}, c{0.25, 0.75, 0.125, 1}, d{0.5, -0.75, 0.25, 1};
+  const auto first = clip_frustum(ik, make_clip_polygon(ik, std::vector<Point4<double>>{a, b, c}));
+  const auto second = clip_frustum(ik, make_clip_polygon(ik, std::vector<Point4<double>>{b, a, d}));
+  auto cut_of_ab = [](const auto& poly) {
+    std::vector<ImplicitPoint4> cuts;
+    for (const auto& v : poly)
+      if (v.point.kind == ImplicitPoint4::Kind::edge) cuts.push_back(v.point);
+    return cuts;
+  };
+  const auto c1 = cut_of_ab(first), c2 = cut_of_ab(second);
+  ASSERT_EQ(c1.size(), 2u);
+  ASSERT_EQ(c2.size(), 2u);
+  // The cut of (a, b) is the one whose endpoints are a and b, in either result.
+  auto on_ab = [&](const ImplicitPoint4& p) {
+    auto same = [](const Point4<double>& u, const Point4<double>& v) { return u.x == v.x && u.y == v.y && u.z == v.z && u.w == v.w; };
+    return (same(p.edge.p, a) && same(p.edge.q, b)) || (same(p.edge.p, b) && same(p.edge.q, a));
+  };
+  const ImplicitPoint4* p1 = nullptr;
+  const ImplicitPoint4* p2 = nullptr;
+  for (const auto& p : c1) if (on_ab(p)) p1 = &p;
+  for (const auto& p : c2) if (on_ab(p)) p2 = &p;
+  ASSERT_TRUE(p1 != nullptr && p2 != nullptr);
+  EXPECT_EQ(std::memcmp(&p1->edge.p, &p2->edge.p, sizeof(Point4<double>)), 0);
+  EXPECT_EQ(std::memcmp(&p1->edge.q, &p2->edge.q, sizeof(Point4<double>)), 0);
+  EXPECT_EQ(p1->edge.plane, p2->edge.plane);
+  // Exact's cut of that edge on x = w (plane 1): a + t (b - a), t = f(a) / (f(a) - f(b)).
+  const Point4<mpq_class> g = ik.to_rational(*p1);
+  const P4 qa{Q(a.x), Q(a.y), Q(a.z), Q(a.w)}, qb{Q(b.x), Q(b.y), Q(b.z), Q(b.w)};
+  const Q fa = qa.w - qa.x, fb = qb.w - qb.x, t = fa / (fa - fb);
+  EXPECT_TRUE(g.x == qa.x + t * (qb.x - qa.x) && g.y == qa.y + t * (qb.y - qa.y) && g.z == qa.z + t * (qb.z - qa.z) && g.w == qa.w + t * (qb.w - qa.w));
+  EXPECT_TRUE(inside(ek, P4{g.x, g.y, g.z, g.w}, DepthRange::gl));
 }
 
 }  // namespace
