@@ -65,20 +65,30 @@ ClipPolygon4Of<K> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, A
   using P = Point4<FT>;
   const DepthRange depth = options.depth;
   if constexpr (ImplicitPoints4<K>) {
-    // The passes run on vertices that refer to the input polygon by index (8 bytes a point,
-    // copied by every pass); the result gets the self-contained points once, at the end.
+    // The passes run on vertices that refer to the input polygon by index (8 bytes a point)
+    // and to their attribute list, kept aside once per vertex that has one: 24 bytes,
+    // trivially copied by every pass. The result gets the self-contained points once, at the end.
     using R = decltype(k.input_point4(0));
-    using W = ClipVertex<R, AttributeOf<K>, Line4LabelOf<K>>;
+    using A = std::vector<AttributeOf<K>>;
+    struct W {
+      R point;
+      Line4LabelOf<K> edge;
+      std::size_t attributes;  // index into lists
+    };
     const std::size_t n = polygon.size();
     ClipPolygon4Of<K> out;
     if (n == 0) return out;
     // Two buffers and the sides, allocated once for the six passes (next when first needed).
     std::vector<W> poly(n), next;
     std::vector<Sign> sides;
+    std::vector<A> lists;  // empty when no vertex has attributes
+    bool attributed = false;
     for (std::size_t i = 0; i < n; ++i) {
-      poly[i].point = k.input_point4(i), poly[i].edge = k.input_edge(i);
-      poly[i].attributes = std::move(polygon[i].attributes);
+      poly[i].point = k.input_point4(i), poly[i].edge = k.input_edge(i), poly[i].attributes = i;
+      attributed = attributed || !polygon[i].attributes.empty();
     }
+    if (attributed)
+      for (auto& v : polygon) lists.push_back(std::move(v.attributes));
     // Fewer than three vertices span no plane; their cuts are never cut again (a closing
     // edge joins two cuts of one line by one plane: the same point), so any span will do.
     std::array<std::size_t, 3> span{0, 1 % n, 2 % n};
@@ -94,13 +104,21 @@ ClipPolygon4Of<K> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, A
       const int h = plane == 4 && depth == DepthRange::zero_to_one ? 6 : plane;  // clip_space.hpp's numbering
       auto side = [&](const R& p) { return k.clip_side(p, h, in); };
       auto cut = [&](const W& s, const W& e) {
-        W v;  // not W{...}: value-initializing the whole vertex first costs a rep stos per cut
+        W v;
         v.point = k.cut_at_clip_plane(s.edge, h, in);
         v.edge = s.edge;
-        if (!s.attributes.empty()) {
-          const auto t = k.clip_cut_parameter(s.point, e.point, h, in);
-          v.attributes.reserve(s.attributes.size());
-          for (std::size_t j = 0; j < s.attributes.size(); ++j) v.attributes.push_back(s.attributes[j] + t * (e.attributes[j] - s.attributes[j]));
+        v.attributes = 0;
+        if (attributed) {
+          const A& as = lists[s.attributes];
+          const A& ae = lists[e.attributes];
+          A c;
+          if (!as.empty()) {
+            const auto t = k.clip_cut_parameter(s.point, e.point, h, in);
+            c.reserve(as.size());
+            for (std::size_t j = 0; j < as.size(); ++j) c.push_back(as[j] + t * (ae[j] - as[j]));
+          }
+          v.attributes = lists.size();
+          lists.push_back(std::move(c));
         }
         return v;
       };
@@ -116,7 +134,8 @@ ClipPolygon4Of<K> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, A
       operator PointOf4<K>() const { return k.to_point(p, input); }
     };
     out.reserve(poly.size());
-    for (auto& v : poly) out.emplace_back(Built{k, v.point, in}, std::move(v.attributes), v.edge);
+    // Each list index occurs once in a polygon (a pass emits each of its vertices and cuts once).
+    for (const W& v : poly) out.emplace_back(Built{k, v.point, in}, attributed ? std::move(lists[v.attributes]) : A{}, v.edge);
     return out;
   } else {
     for (int plane = 0; plane < 6 && !polygon.empty(); ++plane) {
