@@ -10,8 +10,9 @@
 // decisions are exact in every kernel; a cut is put exactly on its plane (x = w, ...),
 // though later passes may move it off again by rounding (measured by the clip_frustum op:
 // outside-boundary, spurious-empty, wrong-attribute, duplicate-vertex). Under `implicit`
-// the cuts are kept exactly as the input that defines them (ImplicitPoint4), and the sides
-// of cut points are indirect predicates (predicates/clip_space.hpp).
+// the cuts are kept exactly as the input that defines them (ImplicitPoint4Ref, by index,
+// while the passes run; ImplicitPoint4 in the result), and the sides of cut points are
+// indirect predicates (predicates/clip_space.hpp).
 #pragma once
 
 #include <array>
