@@ -298,6 +298,23 @@ std::string failure_catalogue(const Results& results, const ReportOptions& o, do
     }
     md << "How to avoid it: " << t.avoid << ".\n\n";
   }
+  // The rows of zeros the tag sections leave out: per op, the kernels that showed no tag on
+  // any family (the exact kernels, and where it runs, implicit).
+  md << "## Kernels with no failure\n\n"
+        "Per op, the kernels of this run that showed no case of any tag on any input family, with the cases they ran. "
+        "A kernel missing here for an op showed a tag above, or does not run that op (`implicit` runs the ops that "
+        "support it: docs/kernels.md).\n\n| op | kernels with no case of any tag (cases) |\n|---|---|\n";
+  for (const auto& res : results) {
+    const auto& r = res.main;
+    std::string cells;
+    for (std::size_t k = 0; k < r.kernel_names.size(); ++k) {
+      std::uint64_t cases = 0, failing = 0;
+      for (const auto& c : r.counts[k]) cases += c.cases, failing += c.failing;
+      if (cases > 0 && failing == 0) cells += (cells.empty() ? "" : ", ") + r.kernel_names[k] + " (" + std::to_string(cases) + ")";
+    }
+    md << "| " << r.op << " | " << (cells.empty() ? "none" : cells) << " |\n";
+  }
+  md << "\n";
   return md.str();
 }
 

@@ -300,6 +300,16 @@ TEST(Cli, ReportWritesThePageAndTheCatalogue) {
   const std::string md = read_file(dir / "failure-modes.md");
   for (const char* tag : {"sign-flip", "false-zero", "false-nonzero", "non-finite"}) EXPECT_NE(md.find(tag), std::string::npos);
   EXPECT_NE(md.find("sightline eval"), std::string::npos);
+  // The rows of zeros: implicit ran beside exact and showed no tag on the ops it supports.
+  const auto zeros = md.find("## Kernels with no failure");
+  ASSERT_NE(zeros, std::string::npos);
+  for (const char* op : {"| clip2d | ", "| bsp_visible | ", "| first_hit | "}) {
+    const auto row = md.find(op, zeros);
+    ASSERT_NE(row, std::string::npos) << op;
+    const std::string line = md.substr(row, md.find('\n', row) - row);
+    EXPECT_NE(line.find("implicit ("), std::string::npos) << line;
+    EXPECT_NE(line.find("exact ("), std::string::npos) << line;
+  }
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <sightline/geom/split.hpp>
 #include <sightline/geom/kernel/exact_kernel.hpp>
 
+#include "../sanitizers.hpp"
 #include "png_read.hpp"
 #include "run.hpp"
 
@@ -349,6 +350,7 @@ TEST_F(RenderTest, VisibleOnlyPixelsMatchExactRayCasts) {
                                          {scenes + "/interpenetrating.off", "bsp", "--eye 20,-30,900 --fov 32", true},
                                          {torus, "bsp", "", false},
                                          {torus, "newell", "--no-cull --eye 0.3,-0.2,4 --fov 60", false}}) {
+    if (test::kSanitized && k.mesh == torus && k.method == "bsp") continue;  // (sanitizers.hpp: the newell torus remains)
     const auto faces = k.mesh == torus ? torus_faces : read_off(k.mesh);
     const Check c = render_and_check_file(k.mesh, faces, k.method, "--visible-only " + k.extra, k.cairo);
     EXPECT_GT(c.checked, 200) << k.mesh << " " << k.method << " " << k.extra;
@@ -399,6 +401,8 @@ TEST_F(RenderTest, ImplicitKernelPaintsTheExactKernelsPicture) {
                                          {torus, "--ortho", false},
                                          {scenes + "/interpenetrating.off", "--visible-only --eye 20,-30,900 --fov 32", true},
                                          {torus, "--visible-only", true}}) {
+    // (sanitizers.hpp: under the sanitizers the torus cases but the first are left out.)
+    if (test::kSanitized && k.mesh == torus && k.extra != "") continue;
     if (k.rays) {
       const Check c = render_and_check_file(k.mesh, read_off(k.mesh), "bsp", "--kernel implicit " + k.extra);
       EXPECT_GT(c.checked, 200) << k.mesh << " " << k.extra;

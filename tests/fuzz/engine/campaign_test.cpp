@@ -10,6 +10,8 @@
 #include <sightline/fuzz/engine/shrink.hpp>
 #include <sightline/predicates/error.hpp>
 
+#include "../../sanitizers.hpp"
+
 namespace sightline {
 namespace {
 
@@ -59,7 +61,7 @@ TEST(Campaign, EveryOpExactKernelsAgree) {
     // Heuristics (the painter's sort) misorder even in exact arithmetic: measured, not a bug.
     if (!op->exact_under_exact_kernels()) continue;
     const char* kernels = op->answers_are_predicates() ? "exact,cgal-epeck,cgal-epick" : "exact,cgal-epeck";
-    auto cfg = config(op->name(), kernels, cases_for(*op, 6000, 300, 60));
+    auto cfg = config(op->name(), kernels, test::sanitized_share<std::uint64_t>(cases_for(*op, 6000, 300, 60), 2));
     const CampaignResult r = run_campaign(cfg);
     for (std::size_t k = 0; k < r.kernel_names.size(); ++k)
       for (const auto& c : r.counts[k]) EXPECT_EQ(c.failing, 0u) << op->name() << " " << r.kernel_names[k];

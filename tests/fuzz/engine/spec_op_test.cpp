@@ -18,6 +18,8 @@
 #include <sightline/fuzz/tags.hpp>
 #include <sightline/predicates/error.hpp>
 
+#include "../../sanitizers.hpp"
+
 namespace sightline {
 namespace {
 
@@ -38,8 +40,8 @@ bool unwritable(const SubjectReply& r) {
 
 int cases_per_family(const Op& op) {
   switch (op.case_cost()) {
-    case Op::Cost::predicate: return 300;
-    case Op::Cost::construction: return 60;
+    case Op::Cost::predicate: return test::sanitized_share(300, 2);
+    case Op::Cost::construction: return test::sanitized_share(60, 2);
     case Op::Cost::scene: return 6;
   }
   return 0;

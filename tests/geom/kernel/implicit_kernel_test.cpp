@@ -25,6 +25,8 @@
 #include <sightline/predicates/indirect.hpp>
 #include <sightline/predicates/rounding.hpp>
 
+#include "../../sanitizers.hpp"
+
 namespace sightline {
 namespace {
 
@@ -200,7 +202,7 @@ void compare_on(const gen::ScenePoints& pts, const std::string& name, Counts& co
 TEST(ImplicitKernel, BspEqualsExactOnEveryFamily) {
   Counts counts;
   for (int family = 0; family < 3; ++family)
-    for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    for (std::uint64_t seed = 0; seed < test::sanitized_share<std::uint64_t>(12, 2); ++seed) {
       Rng rng(seed * 131 + family);
       const gen::ScenePoints pts = family == 0   ? gen::random_triangles(rng, 2 + seed % 7)
                                    : family == 1 ? gen::cyclic_sticks(rng)
