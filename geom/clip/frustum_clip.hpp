@@ -136,7 +136,15 @@ ClipPolygon4Of<K> clip_frustum(const K& k, ClipPolygon<Point4<typename K::FT>, A
     };
     out.reserve(poly.size());
     // Each list index occurs once in a polygon (a pass emits each of its vertices and cuts once).
-    for (const W& v : poly) out.emplace_back(Built{k, v.point, in}, attributed ? std::move(lists[v.attributes]) : A{}, v.edge);
+    for (const W& v : poly) {
+#if defined(__cpp_aggregate_paren_init)
+      out.emplace_back(Built{k, v.point, in}, attributed ? std::move(lists[v.attributes]) : A{}, v.edge);
+#else
+      // (Without C++20's parenthesized aggregate initialization, as in clang before 16: a
+      // temporary, moved into the slot.)
+      out.push_back({Built{k, v.point, in}, attributed ? std::move(lists[v.attributes]) : A{}, v.edge});
+#endif
+    }
     return out;
   } else {
     for (int plane = 0; plane < 6 && !polygon.empty(); ++plane) {
